@@ -1,0 +1,111 @@
+"""The `comptine` command line (contract in DESIGN.md, "CLI").
+
+Each subcommand lives in ``server.commands.<module>`` and is imported only when it is
+chosen, so `comptine classify` never loads onnxruntime and `--help` stays fast. With
+``--json`` a command prints one JSON object per result line and nothing else on stdout;
+diagnostics go to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+
+def _add_json(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--json", action="store_true", help="one JSON object per result line on stdout")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of every subcommand."""
+    parser = argparse.ArgumentParser(prog="comptine", description=__doc__.splitlines()[0])
+    parser.add_argument("-v", "--verbose", action="store_true", help="debug logging on stderr")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    serve = sub.add_parser(
+        "serve", help="run the game server (simulated robot and child by default)"
+    )
+    serve.add_argument("--robot", choices=["sim", "naoqi"], help="robot backend (default: sim)")
+    serve.add_argument("--robot-url", help="NAOqi URL, e.g. tcp://192.168.1.10:9559")
+    serve.add_argument(
+        "--camera",
+        help="camera SPEC: sim-child, webcam:N, file:PATH, url:URL, browser, naoqi, replay:PATH",
+    )
+    serve.add_argument("--host", help="address to listen on (default 127.0.0.1)")
+    serve.add_argument("--port", type=int, help="port to listen on (default 8000)")
+    serve.set_defaults(handler="serve:run")
+
+    pose = sub.add_parser("pose", help="pose estimation tools").add_subparsers(
+        dest="pose_command", required=True, metavar="ACTION"
+    )
+    detect = pose.add_parser("detect", help="keypoints per person in images, COCO-18 names")
+    detect.add_argument("images", nargs="+", type=Path, metavar="IMAGE")
+    detect.add_argument(
+        "--model", help="pose estimator config name or ONNX path (default: blazepose)"
+    )
+    _add_json(detect)
+    detect.set_defaults(handler="pose:detect")
+    bench = pose.add_parser("bench", help="per-frame latency p50/p95, fps and memory, per stage")
+    bench.add_argument("video", type=Path, metavar="VIDEO")
+    bench.add_argument("--frames", type=int, default=300, help="frames to time (default 300)")
+    bench.add_argument("--warmup", type=int, default=10, help="untimed frames first (default 10)")
+    bench.add_argument(
+        "--width", type=int, default=640, help="resize frames to this width (default 640)"
+    )
+    bench.add_argument(
+        "--height", type=int, default=480, help="resize frames to this height (default 480)"
+    )
+    bench.add_argument(
+        "--model", help="pose estimator config name or ONNX path (default: blazepose)"
+    )
+    bench.add_argument("--classifier", default="mains-en-lair", help="classifier NAME|PATH")
+    _add_json(bench)
+    bench.set_defaults(handler="pose:bench")
+
+    classify = sub.add_parser("classify", help="label OpenPose JSON skeletons with pose ids")
+    classify.add_argument("inputs", nargs="+", type=Path, metavar="INPUT")
+    classify.add_argument("--model", default="mains-en-lair", help="classifier NAME|PATH")
+    _add_json(classify)
+    classify.set_defaults(handler="poses:classify")
+
+    train = sub.add_parser("train", help="train a pose classifier from DIR/<pose_id>/*.json")
+    train.add_argument("--data", type=Path, required=True, metavar="DIR")
+    train.add_argument("--out", type=Path, required=True, metavar="PATH")
+    train.add_argument("--folds", type=int, default=5, help="cross-validation folds (default 5)")
+    train.add_argument("--seed", type=int, default=0)
+    _add_json(train)
+    train.set_defaults(handler="poses:train")
+
+    evaluate = sub.add_parser("evaluate", help="accuracy, per-class recall, confusion matrix")
+    evaluate.add_argument("--model", default="mains-en-lair", help="classifier NAME|PATH")
+    evaluate.add_argument("--data", type=Path, required=True, metavar="DIR")
+    _add_json(evaluate)
+    evaluate.set_defaults(handler="poses:evaluate")
+
+    rhymes = sub.add_parser("rhymes", help="rhyme library tools").add_subparsers(
+        dest="rhymes_command", required=True, metavar="ACTION"
+    )
+    validate = rhymes.add_parser(
+        "validate", help="check rhyme files; name the file, line and field of each error"
+    )
+    validate.add_argument("path", nargs="?", type=Path, metavar="PATH")
+    validate.set_defaults(handler="rhymes:validate")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the `comptine` console script; returns the process exit code."""
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(
+        level=logging.DEBUG if args.verbose else logging.INFO,
+        stream=sys.stderr,
+        format="%(levelname)s %(name)s: %(message)s",
+    )
+    module_name, func_name = str(args.handler).split(":")
+    module = importlib.import_module(f"server.commands.{module_name}")
+    result: int = getattr(module, func_name)(args)
+    return result

@@ -1,0 +1,1 @@
+"""Implementations of the `comptine` subcommands, imported only when chosen."""
