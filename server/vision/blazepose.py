@@ -1,0 +1,303 @@
+"""BlazePose full on onnxruntime: person detector, landmark model, tracking one person.
+
+The pipeline is mediapipe's pose_landmark graph (0.10.14), re-done with OpenCV and numpy:
+
+1. Only when no person is tracked: the detector on a 224x224 letterbox of the frame (black
+   padding, i.e. -1 after the [-1, 1] normalisation); its hip-centre and scale keypoints give
+   a rotated square region (:func:`server.vision.crop.roi_from_points`).
+2. The landmark model on a 256x256 crop of that region (replicated edges): 39 landmarks
+   (33 body points + alignment points), a pose-presence score and 64x64 heatmaps that refine
+   the points.
+3. The alignment landmarks 33 and 34 give the next frame's region, so the detector stays idle
+   while the person is followed; a presence under ``min_presence`` drops the track and the
+   detector runs again on the same frame.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from server.vision.blazepose_decode import INPUT_SIZE as DETECTOR_SIZE
+from server.vision.blazepose_decode import NUM_ANCHORS, Detection, decode
+from server.vision.crop import Letterbox, Roi, crop, crop_to_image, roi_from_points
+from server.vision.estimator import BlazePoseConfig
+from server.vision.onnx_session import check_input, find_outputs, open_session
+from server.vision.skeleton import DEFAULT_CONFIDENCE_THRESHOLD, NUM_JOINTS, Skeleton
+
+logger = logging.getLogger(__name__)
+
+LANDMARK_SIZE = 256
+NUM_LANDMARKS = 39  # 33 body landmarks, then alignment points (33: hip centre, 34: scale)
+NUM_BODY = 33
+HEATMAP_SIZE = 64
+HEATMAP_KERNEL = 7
+HEATMAP_MIN_CONFIDENCE = 0.5
+MIN_ROI_PIXELS = 8.0
+
+# COCO-18 index -> BlazePose-33 index (-1: the neck, derived from the shoulders).
+BLAZEPOSE_TO_COCO18: tuple[int, ...] = (
+    0, -1, 12, 14, 16, 11, 13, 15, 24, 26, 28, 23, 25, 27, 5, 2, 8, 7,
+)  # fmt: skip
+_COCO_IDX = np.array([i for i, b in enumerate(BLAZEPOSE_TO_COCO18) if b >= 0])
+_BP_IDX = np.array([b for b in BLAZEPOSE_TO_COCO18 if b >= 0])
+
+
+def _sigmoid(x: NDArray[np.float32]) -> NDArray[np.float32]:
+    return np.asarray(1.0 / (1.0 + np.exp(-np.clip(x, -80.0, 80.0))), dtype=np.float32)
+
+
+class BlazePoseDetector:
+    """The BlazePose person detector on full frames, results in frame pixels.
+
+    Also used by :mod:`server.vision.onnx_topdown` to find the person box.
+    """
+
+    def __init__(self, path: Path, *, threads: int, min_score: float) -> None:
+        """Open and check the model.
+
+        Raises:
+            ModelLoadError: the file is missing, unreadable, or not the detector.
+        """
+        self.path = path
+        self.min_score = min_score
+        self._session = open_session(self.path, threads=threads, what="BlazePose detector")
+        what = "BlazePose detector"
+        self._input = check_input(
+            self._session, self.path, what, (1, DETECTOR_SIZE, DETECTOR_SIZE, 3)
+        )
+        self._outputs = find_outputs(
+            self._session, self.path, what, [(1, NUM_ANCHORS, 12), (1, NUM_ANCHORS, 1)]
+        )
+        self._rgb = np.empty((DETECTOR_SIZE, DETECTOR_SIZE, 3), np.uint8)
+        self._tensor = np.empty((1, DETECTOR_SIZE, DETECTOR_SIZE, 3), np.float32)
+        self.runs = 0
+
+    def warm_up(self) -> None:
+        """One inference on zeros (not counted as a run)."""
+        self._session.run(self._outputs, {self._input: np.zeros_like(self._tensor)})
+
+    def detect(self, frame_bgr: NDArray[np.uint8]) -> list[Detection]:
+        """People in the frame, best first, box and keypoints in frame pixels."""
+        h, w = frame_bgr.shape[:2]
+        lb = Letterbox.fit(w, h, DETECTOR_SIZE)
+        boxed = cv2.warpAffine(
+            frame_bgr,
+            lb.matrix(),
+            (DETECTOR_SIZE, DETECTOR_SIZE),
+            flags=cv2.INTER_LINEAR,
+            borderMode=cv2.BORDER_CONSTANT,
+            borderValue=(0, 0, 0),
+        )
+        cv2.cvtColor(boxed, cv2.COLOR_BGR2RGB, dst=self._rgb)
+        np.multiply(self._rgb, np.float32(1.0 / 127.5), out=self._tensor[0])
+        self._tensor -= np.float32(1.0)
+        raw_boxes, raw_scores = self._session.run(self._outputs, {self._input: self._tensor})
+        self.runs += 1
+        found = decode(raw_boxes, raw_scores, self.min_score)
+        return [
+            Detection(
+                d.score,
+                lb.to_image(d.box.reshape(2, 2)).reshape(4),
+                lb.to_image(d.keypoints),
+            )
+            for d in found
+        ]
+
+
+def detection_roi(det: Detection) -> Roi:
+    """The landmark model's region for a detection (hip centre and full-body scale point)."""
+    return roi_from_points(det.keypoints[0], det.keypoints[1])
+
+
+class BlazePoseEstimator:
+    """BlazePose full, following one person (see the module docstring).
+
+    Attributes:
+        name: ``"blazepose"``.
+        last_timings: ms of the last :meth:`estimate` per stage (``detector``, ``landmarks``,
+            ``postprocess``).
+        detector_runs: detector inferences since load.
+    """
+
+    name = "blazepose"
+
+    def __init__(
+        self, config: BlazePoseConfig, *, threshold: float = DEFAULT_CONFIDENCE_THRESHOLD
+    ) -> None:
+        """Open both models, check their shapes, and warm them up.
+
+        The warm-up runs each model once on zeros: onnxruntime allocates its memory arenas
+        and prepares kernels on the first run, which takes several times longer than the
+        next ones, and that pause must not land on the first camera frame.
+
+        Raises:
+            ModelLoadError: a model file is missing, unreadable, or of the wrong shape.
+        """
+        self.config = config
+        self.threshold = threshold
+        self.detector = BlazePoseDetector(
+            config.detector_path, threads=config.threads, min_score=config.min_detection_score
+        )
+        path = config.landmark_path
+        what = "BlazePose landmark"
+        self._session = open_session(path, threads=config.threads, what=what)
+        self._input = check_input(self._session, path, what, (1, LANDMARK_SIZE, LANDMARK_SIZE, 3))
+        self._outputs = find_outputs(
+            self._session,
+            path,
+            what,
+            [(1, NUM_LANDMARKS * 5), (1, 1), (1, HEATMAP_SIZE, HEATMAP_SIZE, NUM_LANDMARKS)],
+        )
+        self._crop = np.empty((LANDMARK_SIZE, LANDMARK_SIZE, 3), np.uint8)
+        self._rgb = np.empty_like(self._crop)
+        self._tensor = np.empty((1, LANDMARK_SIZE, LANDMARK_SIZE, 3), np.float32)
+        self._roi: Roi | None = None
+        self.last_timings: dict[str, float] = {
+            "detector": 0.0,
+            "landmarks": 0.0,
+            "postprocess": 0.0,
+        }
+        self.detector.warm_up()
+        self._session.run(self._outputs, {self._input: np.zeros_like(self._tensor)})
+        logger.info("BlazePose loaded: %s, %s", config.detector_path, path)
+
+    @property
+    def detector_runs(self) -> int:
+        """Detector inferences since load (the warm-up is not counted)."""
+        return self.detector.runs
+
+    def reset(self) -> None:
+        """Forget the tracked person: the next frame runs the detector."""
+        self._roi = None
+
+    def estimate(self, frame_bgr: NDArray[np.uint8]) -> list[Skeleton]:
+        """The tracked (or newly detected) person's skeleton, or ``[]``.
+
+        Args:
+            frame_bgr: H x W x 3 uint8 BGR image.
+
+        Returns:
+            At most one COCO-18 skeleton in frame pixels, with BlazePose's 33 landmarks in
+            ``extras["blazepose33"]`` (x, y, confidence).
+
+        Raises:
+            ValueError: the frame is not H x W x 3.
+        """
+        timings = {"detector": 0.0, "landmarks": 0.0, "postprocess": 0.0}
+        self.last_timings = timings
+        if frame_bgr.ndim != 3 or frame_bgr.shape[2] != 3:
+            raise ValueError(f"expected an H x W x 3 BGR image, got shape {frame_bgr.shape}")
+        if frame_bgr.shape[0] == 0 or frame_bgr.shape[1] == 0:
+            self._roi = None
+            return []
+        # Two tries: when the tracked person is lost, detect again on this same frame.
+        for _ in range(2):
+            detected = False
+            if self._roi is None:
+                t0 = time.perf_counter()
+                found = self.detector.detect(frame_bgr)
+                timings["detector"] += (time.perf_counter() - t0) * 1000.0
+                if not found:
+                    return []
+                self._roi = detection_roi(found[0])
+                detected = True
+            result = self._landmarks(frame_bgr, self._roi, timings)
+            if result is not None:
+                return [result]
+            self._roi = None
+            if detected:
+                return []
+        return []
+
+    def _landmarks(
+        self, frame_bgr: NDArray[np.uint8], roi: Roi, timings: dict[str, float]
+    ) -> Skeleton | None:
+        """Run the landmark model on ``roi``; update the track. None when nobody is there."""
+        if not (roi.size >= MIN_ROI_PIXELS and math.isfinite(roi.cx + roi.cy + roi.rotation)):
+            return None
+        t0 = time.perf_counter()
+        crop(frame_bgr, roi, LANDMARK_SIZE, out=self._crop)
+        cv2.cvtColor(self._crop, cv2.COLOR_BGR2RGB, dst=self._rgb)
+        np.multiply(self._rgb, np.float32(1.0 / 255.0), out=self._tensor[0])
+        raw, flag, heatmap = self._session.run(self._outputs, {self._input: self._tensor})
+        t1 = time.perf_counter()
+        timings["landmarks"] += (t1 - t0) * 1000.0
+
+        presence = float(np.asarray(flag).reshape(-1)[0])
+        if not presence >= self.config.min_presence:
+            timings["postprocess"] += (time.perf_counter() - t1) * 1000.0
+            return None
+        lms = np.asarray(raw, dtype=np.float32).reshape(NUM_LANDMARKS, 5)
+        xy = (lms[:, :2] * np.float32(1.0 / LANDMARK_SIZE)).astype(np.float32)
+        if self.config.refine_with_heatmap:
+            xy = refine_from_heatmap(xy, np.asarray(heatmap, dtype=np.float32)[0])
+        points = crop_to_image(xy * LANDMARK_SIZE, roi, LANDMARK_SIZE)
+        conf = np.minimum(_sigmoid(lms[:NUM_BODY, 3]), _sigmoid(lms[:NUM_BODY, 4]))
+        body = np.concatenate([points[:NUM_BODY], conf[:, None]], axis=1).astype(np.float32)
+        skeleton = to_skeleton(body, self.threshold)
+        self._roi = roi_from_points(points[33], points[34])
+        timings["postprocess"] += (time.perf_counter() - t1) * 1000.0
+        return skeleton
+
+
+def refine_from_heatmap(
+    xy: NDArray[np.float32],
+    heatmap: NDArray[np.float32],
+    kernel: int = HEATMAP_KERNEL,
+    min_confidence: float = HEATMAP_MIN_CONFIDENCE,
+) -> NDArray[np.float32]:
+    """Landmarks moved to the score-weighted centre of their heatmap window.
+
+    mediapipe's RefineLandmarksFromHeatmapCalculator: for each landmark, a ``kernel``-wide
+    window of the sigmoid of its heatmap around the point; when the window's peak reaches
+    ``min_confidence`` the point moves to the window's weighted mean. Points outside the
+    heatmap stay.
+
+    Args:
+        xy: (N, 2) landmark positions in [0, 1] of the crop.
+        heatmap: (H, W, N) logits.
+    """
+    h, w, n = heatmap.shape
+    col = (xy[:, 0] * w).astype(np.int64)
+    row = (xy[:, 1] * h).astype(np.int64)
+    inside = (col >= 0) & (col < w) & (row >= 0) & (row < h)
+    off = np.arange(kernel) - (kernel - 1) // 2
+    rows = row[:, None] + off[None, :]
+    cols = col[:, None] + off[None, :]
+    valid = (
+        ((rows >= 0) & (rows < h))[:, :, None]
+        & ((cols >= 0) & (cols < w))[:, None, :]
+        & inside[:, None, None]
+    )
+    ch = np.arange(n)[:, None, None]
+    vals = heatmap[np.clip(rows, 0, h - 1)[:, :, None], np.clip(cols, 0, w - 1)[:, None, :], ch]
+    conf = np.where(valid, _sigmoid(vals), 0.0)
+    total = conf.sum(axis=(1, 2))
+    peak = conf.max(axis=(1, 2))
+    ok = (peak >= min_confidence) & (total > 0)
+    safe = np.where(total > 0, total, 1.0)
+    ref_x = (conf * cols[:, None, :]).sum(axis=(1, 2)) / safe / w
+    ref_y = (conf * rows[:, :, None]).sum(axis=(1, 2)) / safe / h
+    out = xy.copy()
+    out[ok, 0] = ref_x[ok]
+    out[ok, 1] = ref_y[ok]
+    return out
+
+
+def to_skeleton(body: NDArray[np.float32], threshold: float) -> Skeleton:
+    """A COCO-18 skeleton from BlazePose's 33 (x, y, confidence) rows.
+
+    The neck is the shoulders' midpoint; all 33 points (hands, mouth corners, ...) are kept
+    in ``extras["blazepose33"]`` for recognisers that look at the face and hands.
+    """
+    kp = np.zeros((NUM_JOINTS, 3), np.float32)
+    kp[_COCO_IDX] = body[_BP_IDX]
+    base = Skeleton.from_array(kp, threshold)
+    return Skeleton(base.keypoints, threshold, {"blazepose33": body})

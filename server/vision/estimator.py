@@ -1,0 +1,254 @@
+"""The pose-estimator interface, its configuration models and the factory.
+
+An estimator turns one BGR camera frame into COCO-18 skeletons in source-image pixels. The
+backend is chosen by configuration (a pydantic discriminated union on ``type``), so another
+ONNX model can be dropped in without code changes:
+
+- ``blazepose`` (default): BlazePose full from the mediapipe 0.10.14 wheel, converted to ONNX
+  (models/blazepose/PROVENANCE.md); person detector + landmark model, tracking the person.
+- ``onnx-topdown``: any top-down ONNX keypoint model (e.g. a COCO-17 heatmap or SimCC model),
+  fed person boxes by the BlazePose detector.
+
+Model files are opened and checked at load time: a missing, unreadable or wrong-shaped file
+raises :class:`ModelLoadError` at start-up, never at the first frame.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import Annotated, Literal, Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import BaseModel, ConfigDict, Field
+
+from server.paths import MODELS_DIR
+from server.vision.skeleton import DEFAULT_CONFIDENCE_THRESHOLD, Skeleton
+
+logger = logging.getLogger(__name__)
+
+BLAZEPOSE_DIR = MODELS_DIR / "blazepose"
+
+# Keypoint layouts a top-down model may use, as COCO-18 index -> model keypoint index
+# (-1: the model has no such joint; the neck is derived from the shoulders).
+COCO17_TO_COCO18: tuple[int, ...] = (0, -1, 6, 8, 10, 5, 7, 9, 12, 14, 16, 11, 13, 15, 2, 1, 4, 3)
+
+
+class ModelLoadError(RuntimeError):
+    """A pose model file is missing, unreadable, or not the model its configuration says.
+
+    The message names the file and what is wrong with it.
+    """
+
+
+class _Config(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    threads: int = Field(
+        default=2,
+        ge=1,
+        le=64,
+        title="Inference threads",
+        description="onnxruntime intra-op threads per model (2 suits a 2-core laptop).",
+    )
+
+
+class BlazePoseConfig(_Config):
+    """BlazePose full (33 landmarks), two ONNX models, tracking one person."""
+
+    type: Literal["blazepose"] = Field(
+        default="blazepose", title="Estimator type", description="Selects this backend."
+    )
+    detector_path: Path = Field(
+        default=BLAZEPOSE_DIR / "pose_detection.onnx",
+        title="Detector model",
+        description="BlazePose person detector ONNX file (input 1x224x224x3).",
+    )
+    landmark_path: Path = Field(
+        default=BLAZEPOSE_DIR / "pose_landmark_full.onnx",
+        title="Landmark model",
+        description="BlazePose full landmark ONNX file (input 1x256x256x3).",
+    )
+    min_detection_score: float = Field(
+        default=0.5,
+        ge=0.0,
+        le=1.0,
+        title="Minimum detection score",
+        description="Person detections scoring under this are ignored (mediapipe: 0.5).",
+    )
+    min_presence: float = Field(
+        default=0.5,
+        ge=0.0,
+        le=1.0,
+        title="Minimum pose presence",
+        description="Under this pose-presence score the person is lost and the detector runs again.",
+    )
+    refine_with_heatmap: bool = Field(
+        default=True,
+        title="Heatmap refinement",
+        description="Refine landmarks from the model's 64x64 heatmaps, as mediapipe does.",
+    )
+
+
+class OnnxTopDownConfig(_Config):
+    """A generic top-down ONNX keypoint model on person boxes from the BlazePose detector."""
+
+    type: Literal["onnx-topdown"] = Field(
+        default="onnx-topdown", title="Estimator type", description="Selects this backend."
+    )
+    model_path: Path = Field(
+        title="Keypoint model", description="ONNX file: input 1x3xHxW, heatmaps or SimCC out."
+    )
+    input_size: tuple[int, int] | None = Field(
+        default=None,
+        title="Input size",
+        description="Model input (width, height); read from the model when it is fixed.",
+    )
+    keypoint_layout: Literal["coco17"] | list[int] = Field(
+        default="coco17",
+        title="Keypoint layout",
+        description=(
+            "How model keypoints map to COCO-18: 'coco17', or 18 model indices in COCO-18 "
+            "order with -1 for a joint the model lacks."
+        ),
+    )
+    mean: tuple[float, float, float] = Field(
+        default=(123.675, 116.28, 103.53),
+        title="Input mean",
+        description="Per-channel RGB mean subtracted from 0-255 pixels (ImageNet by default).",
+    )
+    std: tuple[float, float, float] = Field(
+        default=(58.395, 57.12, 57.375),
+        title="Input std",
+        description="Per-channel RGB divisor applied after the mean.",
+    )
+    box_padding: float = Field(
+        default=1.25,
+        gt=0.0,
+        title="Box padding",
+        description="Person box enlarged by this factor before cropping (mmpose: 1.25).",
+    )
+    simcc_split_ratio: float = Field(
+        default=2.0,
+        gt=0.0,
+        title="SimCC split ratio",
+        description="Bins per input pixel of a SimCC model's x/y outputs (RTMPose: 2.0).",
+    )
+    min_keypoints: int = Field(
+        default=4,
+        ge=1,
+        title="Keypoints to keep tracking",
+        description="Fewer confident keypoints than this and the detector runs again.",
+    )
+    detector_path: Path = Field(
+        default=BLAZEPOSE_DIR / "pose_detection.onnx",
+        title="Detector model",
+        description="BlazePose person detector ONNX file giving the person box.",
+    )
+    min_detection_score: float = Field(
+        default=0.5,
+        ge=0.0,
+        le=1.0,
+        title="Minimum detection score",
+        description="Person detections scoring under this are ignored.",
+    )
+
+    def mapping(self) -> tuple[int, ...]:
+        """COCO-18 index -> model keypoint index (-1 when absent)."""
+        if self.keypoint_layout == "coco17":
+            return COCO17_TO_COCO18
+        layout = tuple(int(i) for i in self.keypoint_layout)
+        if len(layout) != 18:
+            raise ValueError(f"keypoint_layout needs 18 indices, got {len(layout)}")
+        return layout
+
+
+EstimatorConfig = Annotated[BlazePoseConfig | OnnxTopDownConfig, Field(discriminator="type")]
+
+
+@runtime_checkable
+class PoseEstimator(Protocol):
+    """Frame in, skeletons out.
+
+    Attributes:
+        name: short backend name for logs and benchmarks.
+        last_timings: milliseconds spent in the last :meth:`estimate` call, per stage:
+            ``"detector"`` (0.0 when the tracked person needed no detection),
+            ``"landmarks"`` (crop and keypoint model), ``"postprocess"`` (decoding and the
+            skeleton). Their sum is close to the call's wall time.
+        detector_runs: how many times the person detector has run since load (a property).
+    """
+
+    name: str
+    last_timings: dict[str, float]
+
+    @property
+    def detector_runs(self) -> int:
+        """Detector inferences since load (warm-up excluded)."""
+        ...
+
+    def estimate(self, frame_bgr: NDArray[np.uint8]) -> list[Skeleton]:
+        """Skeletons found in one frame.
+
+        Args:
+            frame_bgr: H x W x 3 uint8 image in OpenCV's BGR order.
+
+        Returns:
+            COCO-18 skeletons in ``frame_bgr`` pixels, most confident first; ``[]`` when no
+            person is found. Tracking estimators return at most one.
+
+        Raises:
+            ValueError: the frame is not H x W x 3.
+        """
+        ...
+
+    def reset(self) -> None:
+        """Forget the tracked person: the next frame runs the detector."""
+        ...
+
+
+def load_estimator(
+    config: BlazePoseConfig | OnnxTopDownConfig | None = None,
+    *,
+    threshold: float = DEFAULT_CONFIDENCE_THRESHOLD,
+) -> PoseEstimator:
+    """Build the configured estimator, opening and warming up its models.
+
+    Args:
+        config: which backend and model files; BlazePose with the shipped models by default.
+        threshold: joint confidence under which a joint is missing in the skeletons.
+
+    Returns:
+        A ready estimator.
+
+    Raises:
+        ModelLoadError: a model file is missing, unreadable or has the wrong inputs/outputs.
+    """
+    config = config or BlazePoseConfig()
+    # Backends are imported only when chosen, so importing this module stays light.
+    if isinstance(config, BlazePoseConfig):
+        from server.vision.blazepose import BlazePoseEstimator
+
+        return BlazePoseEstimator(config, threshold=threshold)
+    from server.vision.onnx_topdown import OnnxTopDownEstimator
+
+    return OnnxTopDownEstimator(config, threshold=threshold)
+
+
+def config_from_spec(spec: str | None) -> BlazePoseConfig | OnnxTopDownConfig:
+    """The estimator config for a CLI ``--model`` value.
+
+    Args:
+        spec: None or ``"blazepose"`` for the default, or a path to a top-down ONNX model
+            (COCO-17 layout).
+
+    Raises:
+        ModelLoadError: ``spec`` is neither a known name nor an existing file.
+    """
+    if spec is None or spec == "blazepose":
+        return BlazePoseConfig()
+    path = Path(spec)
+    if path.suffix.lower() != ".onnx" and not path.exists():
+        raise ModelLoadError(f"unknown pose model {spec!r}: use 'blazepose' or an ONNX file path")
+    return OnnxTopDownConfig(model_path=path)
