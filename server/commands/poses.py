@@ -1,0 +1,371 @@
+"""`comptine classify`, `comptine train` and `comptine evaluate` on OpenPose JSON files.
+
+Files that cannot be read as skeletons are reported by name on stderr and skipped. With
+``--json`` stdout holds only JSON objects, one per line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from server.vision.classifier import (
+    NONE_LABEL,
+    ClassifierLoadError,
+    FitOptions,
+    PoseClassifier,
+    coarse_label,
+    fit_classifier,
+    is_negative,
+    load_classifier,
+)
+from server.vision.openpose_json import SkeletonFileError, iter_json_files, read_openpose
+from server.vision.skeleton import Skeleton
+
+logger = logging.getLogger(__name__)
+
+
+def _warn(message: str) -> None:
+    print(f"warning: {message}", file=sys.stderr)
+
+
+def _emit(obj: dict[str, Any]) -> None:
+    print(json.dumps(obj), flush=True)
+
+
+def read_skeleton_file(path: Path) -> list[Skeleton] | None:
+    """The skeletons of a file, or None (with a warning naming it) when it is unusable."""
+    try:
+        skeletons = read_openpose(path)
+    except SkeletonFileError as exc:
+        _warn(f"skipped {exc}")
+        return None
+    if not skeletons:
+        _warn(f"skipped {path}: no person in the file")
+        return None
+    return skeletons
+
+
+# ----- labelled folders ----------------------------------------------------------------
+def label_of(path: Path, root: Path) -> str:
+    """The label of a file under ``root``: its top folder; ``none/<kind>/`` is a family."""
+    parts = path.relative_to(root).parts
+    if len(parts) >= 3 and parts[0] == NONE_LABEL:
+        return f"{NONE_LABEL}/{parts[1]}"
+    return parts[0]
+
+
+def load_labelled(root: Path) -> dict[str, list[Skeleton]]:
+    """Skeletons per label from ``root/<label>/**/*.json`` (every person of every file).
+
+    Raises:
+        FileNotFoundError: when ``root`` is not a folder.
+    """
+    if not root.is_dir():
+        raise FileNotFoundError(f"{root} is not a folder")
+    data: dict[str, list[Skeleton]] = {}
+    for path in iter_json_files([root]):
+        if path.parent == root:
+            _warn(f"skipped {path}: not in a <label>/ folder")
+            continue
+        skeletons = read_skeleton_file(path)
+        if skeletons:
+            data.setdefault(label_of(path, root), []).extend(skeletons)
+    return data
+
+
+# ----- metrics -------------------------------------------------------------------------
+@dataclass
+class Evaluation:
+    """Accuracy, per-class recall and the confusion matrix (rows: truth, columns: answer)."""
+
+    labels: list[str]
+    confusion: list[list[int]]
+    mirrored: int = 0
+
+    @property
+    def total(self) -> int:
+        """Number of skeletons evaluated."""
+        return int(np.sum(self.confusion))
+
+    @property
+    def accuracy(self) -> float:
+        """Share of skeletons given their true label."""
+        m = np.asarray(self.confusion)
+        return float(np.trace(m) / m.sum()) if m.sum() else 0.0
+
+    def recall(self) -> dict[str, float]:
+        """Per true label, the share given that label."""
+        m = np.asarray(self.confusion)
+        return {lab: float(m[i, i] / m[i].sum()) for i, lab in enumerate(self.labels) if m[i].sum()}
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready figures."""
+        return {
+            "n": self.total,
+            "accuracy": round(self.accuracy, 4),
+            "recall": {k: round(v, 4) for k, v in self.recall().items()},
+            "labels": self.labels,
+            "confusion": self.confusion,
+            "mirrored": self.mirrored,
+        }
+
+
+def evaluate_labelled(clf: PoseClassifier, data: dict[str, list[Skeleton]]) -> Evaluation:
+    """Classify every skeleton (mirror counted) and compare with its label (families → none)."""
+    truth: list[str] = []
+    answers: list[str] = []
+    mirrored = 0
+    for label, skeletons in data.items():
+        for res in clf.classify_many(skeletons):
+            truth.append(coarse_label(label))
+            answers.append(res.label)
+            mirrored += res.mirrored
+    order = [*clf.pose_ids, NONE_LABEL]
+    labels = order + sorted(set(truth + answers) - set(order))
+    index = {lab: i for i, lab in enumerate(labels)}
+    m = np.zeros((len(labels), len(labels)), dtype=int)
+    for t, a in zip(truth, answers, strict=True):
+        m[index[t], index[a]] += 1
+    return Evaluation(labels, m.tolist(), mirrored)
+
+
+@dataclass
+class CrossValidation:
+    """Stratified k-fold figures, the way the study reports train and test accuracy."""
+
+    folds: int
+    train_accuracy: list[float] = field(default_factory=list)
+    test_accuracy: list[float] = field(default_factory=list)
+    test_pose_accuracy: list[float] = field(default_factory=list)
+    test: Evaluation | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready figures (means and per fold)."""
+        return {
+            "folds": self.folds,
+            "train_accuracy": round(float(np.mean(self.train_accuracy)), 4),
+            "test_accuracy": round(float(np.mean(self.test_accuracy)), 4),
+            "test_accuracy_std": round(float(np.std(self.test_accuracy)), 4),
+            "test_pose_accuracy": round(float(np.mean(self.test_pose_accuracy)), 4),
+            "train_accuracy_per_fold": [round(v, 4) for v in self.train_accuracy],
+            "test_accuracy_per_fold": [round(v, 4) for v in self.test_accuracy],
+            "test_pooled": self.test.to_dict() if self.test else None,
+        }
+
+
+def _subset(
+    data: dict[str, list[Skeleton]], keys: list[tuple[str, int]]
+) -> dict[str, list[Skeleton]]:
+    out: dict[str, list[Skeleton]] = {}
+    for label, i in keys:
+        out.setdefault(label, []).append(data[label][i])
+    return out
+
+
+def _pose_accuracy(ev: Evaluation) -> float:
+    m = np.asarray(ev.confusion)
+    rows = [i for i, lab in enumerate(ev.labels) if lab != NONE_LABEL and m[i].sum()]
+    total = m[rows].sum()
+    return float(sum(m[i, i] for i in rows) / total) if total else 0.0
+
+
+def cross_validate(
+    data: dict[str, list[Skeleton]], folds: int, options: FitOptions
+) -> CrossValidation:
+    """Stratified k-fold cross-validation (by label, negative families included).
+
+    Raises:
+        ValueError: for fewer than 2 folds or a class with fewer samples than folds.
+    """
+    from sklearn.model_selection import StratifiedKFold
+
+    if folds < 2:
+        raise ValueError("cross-validation needs at least 2 folds")
+    keys = [(label, i) for label, sks in data.items() for i in range(len(sks))]
+    y = [label for label, _ in keys]
+    small = [lab for lab, sks in data.items() if len(sks) < folds]
+    if small:
+        raise ValueError(f"classes {small} have fewer skeletons than the {folds} folds")
+    cv = CrossValidation(folds)
+    tests: list[Evaluation] = []
+    splitter = StratifiedKFold(n_splits=folds, shuffle=True, random_state=options.seed)
+    for k, (tr, te) in enumerate(splitter.split(np.zeros(len(y)), y)):
+        train = _subset(data, [keys[i] for i in tr])
+        test = _subset(data, [keys[i] for i in te])
+        clf = fit_classifier(train, options)
+        ev_train, ev_test = evaluate_labelled(clf, train), evaluate_labelled(clf, test)
+        cv.train_accuracy.append(ev_train.accuracy)
+        cv.test_accuracy.append(ev_test.accuracy)
+        cv.test_pose_accuracy.append(_pose_accuracy(ev_test))
+        tests.append(ev_test)
+        logger.info(
+            "fold %s/%s: train %.4f test %.4f", k + 1, folds, ev_train.accuracy, ev_test.accuracy
+        )
+    labels = list(dict.fromkeys(lab for ev in tests for lab in ev.labels))
+    pooled = sum((_align(ev, labels) for ev in tests), np.zeros((len(labels),) * 2, dtype=int))
+    cv.test = Evaluation(labels, pooled.tolist())
+    return cv
+
+
+def _align(ev: Evaluation, labels: list[str]) -> NDArray[np.int64]:
+    """The confusion matrix re-indexed to ``labels`` (a superset of ``ev.labels``)."""
+    idx = [labels.index(lab) for lab in ev.labels]
+    m = np.zeros((len(labels), len(labels)), dtype=np.int64)
+    m[np.ix_(idx, idx)] = np.asarray(ev.confusion)
+    return m
+
+
+def train_from_dir(
+    data_dir: Path,
+    out: Path,
+    *,
+    folds: int,
+    options: FitOptions,
+    metadata: dict[str, Any] | None = None,
+) -> tuple[PoseClassifier, CrossValidation | None]:
+    """What `comptine train` does: load, cross-validate, fit on everything, save.
+
+    Args:
+        data_dir: ``DIR/<pose_id>/*.json``; ``DIR/none/`` (or ``DIR/none/<kind>/``) negatives.
+        out: where to write the model (JSON).
+        folds: cross-validation folds (0 or 1: no cross-validation).
+        options: fitting options.
+        metadata: stored in the model file, with the cross-validation figures.
+
+    Raises:
+        FileNotFoundError: when ``data_dir`` is not a folder.
+        ValueError: when the data cannot train a classifier.
+    """
+    data = load_labelled(data_dir)
+    if not data:
+        raise ValueError(f"no usable skeleton files under {data_dir}")
+    cv = cross_validate(data, folds, options) if folds >= 2 else None
+    info = dict(metadata or {})
+    if cv is not None:
+        info["cross_validation"] = {k: v for k, v in cv.to_dict().items() if k != "test_pooled"}
+    clf = fit_classifier(data, options, info)
+    clf.save(out)
+    return clf, cv
+
+
+# ----- commands ------------------------------------------------------------------------
+def _load(model: str) -> PoseClassifier | None:
+    try:
+        return load_classifier(model)
+    except ClassifierLoadError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return None
+
+
+def classify(args: argparse.Namespace) -> int:
+    """`comptine classify --model NAME|PATH INPUT... [--json]`."""
+    clf = _load(args.model)
+    if clf is None:
+        return 2
+    seen = 0
+    for path in iter_json_files(args.inputs):
+        if not path.exists():
+            _warn(f"skipped {path}: no such file")
+            continue
+        skeletons = read_skeleton_file(path)
+        if skeletons is None:
+            continue
+        for person, res in enumerate(clf.classify_many(skeletons)):
+            seen += 1
+            if args.json:
+                _emit(
+                    {
+                        "file": str(path),
+                        "person": person,
+                        "label": res.label,
+                        "confidence": round(res.confidence, 4),
+                        "mirrored": res.mirrored,
+                        "scores": {k: round(v, 4) for k, v in res.scores.items()},
+                    }
+                )
+            else:
+                mirror = " (mirrored)" if res.mirrored else ""
+                print(f"{path}\tperson {person}\t{res.label}\t{res.confidence:.2f}{mirror}")
+    if seen == 0:
+        print("error: no skeleton could be read from the inputs", file=sys.stderr)
+        return 1
+    return 0
+
+
+def train(args: argparse.Namespace) -> int:
+    """`comptine train --data DIR --out PATH [--folds K] [--seed S] [--json]`."""
+    options = FitOptions(seed=args.seed)
+    try:
+        clf, cv = train_from_dir(args.data, args.out, folds=args.folds, options=options)
+    except (FileNotFoundError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    counts = clf.metadata["training"]["samples"]
+    if args.json:
+        _emit(
+            {
+                "model": str(args.out),
+                "pose_ids": list(clf.pose_ids),
+                "samples": counts,
+                "components": clf.metadata["training"]["components"],
+                "cross_validation": cv.to_dict() if cv else None,
+            }
+        )
+        return 0
+    negatives = sum(n for lab, n in counts.items() if is_negative(lab))
+    print(
+        f"trained {len(clf.pose_ids)} poses ({sum(counts.values()) - negatives} skeletons, {negatives} negatives)"
+    )
+    if cv is not None:
+        d = cv.to_dict()
+        print(
+            f"{cv.folds}-fold cross-validation: train accuracy {100 * d['train_accuracy']:.2f} %, "
+            f"test accuracy {100 * d['test_accuracy']:.2f} % (+/- {100 * d['test_accuracy_std']:.2f}), "
+            f"test accuracy on poses only {100 * d['test_pose_accuracy']:.2f} %"
+        )
+        if cv.test is not None:
+            _print_evaluation(cv.test, heading="pooled held-out folds")
+    print(f"wrote {args.out}")
+    return 0
+
+
+def evaluate(args: argparse.Namespace) -> int:
+    """`comptine evaluate --model NAME|PATH --data DIR [--json]`."""
+    clf = _load(args.model)
+    if clf is None:
+        return 2
+    try:
+        data = load_labelled(args.data)
+    except FileNotFoundError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    if not data:
+        print(f"error: no usable skeleton files under {args.data}", file=sys.stderr)
+        return 1
+    ev = evaluate_labelled(clf, data)
+    if args.json:
+        _emit({"model": str(args.model), "data": str(args.data), **ev.to_dict()})
+    else:
+        _print_evaluation(ev, heading=f"{args.model} on {args.data}")
+    return 0
+
+
+def _print_evaluation(ev: Evaluation, heading: str) -> None:
+    print(f"{heading}: {ev.total} skeletons, accuracy {100 * ev.accuracy:.2f} %")
+    for label, r in ev.recall().items():
+        print(f"  recall {label:<20} {100 * r:6.2f} %")
+    width = max(len(lab) for lab in ev.labels) + 1
+    print("confusion (rows: truth, columns: answer)")
+    print(" " * width + " ".join(f"{lab[:8]:>8}" for lab in ev.labels))
+    for lab, row in zip(ev.labels, ev.confusion, strict=True):
+        if sum(row):
+            print(f"{lab:<{width}}" + " ".join(f"{v:>8}" for v in row))

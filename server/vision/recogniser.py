@@ -1,0 +1,73 @@
+"""Per-frame pose recognition: the static classifier and the movement recognisers together.
+
+Each frame goes to the static classifier (poses such as hands_up) and to every movement
+recogniser (rolling_hands). A movement whose window score reaches ``movement_threshold``
+wins over the static label: the moulinet passes through positions that look like
+arms_crossed on single frames.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+
+from server.vision.classifier import NONE_LABEL, PoseClassifier, PoseScores
+from server.vision.movement import MovementRecogniser, RollingHandsRecogniser
+from server.vision.skeleton import Skeleton
+
+logger = logging.getLogger(__name__)
+
+
+class Recogniser:
+    """Static classifier plus movement recognisers, one verdict per frame."""
+
+    def __init__(
+        self,
+        classifier: PoseClassifier,
+        movements: Sequence[MovementRecogniser] | None = None,
+        movement_threshold: float = 0.5,
+    ) -> None:
+        """Args:
+        classifier: the static pose classifier (e.g. ``load_classifier("mains-en-lair")``).
+        movements: movement recognisers; by default the rolling-hands one.
+        movement_threshold: the score from which a movement's label wins.
+        """
+        self.classifier = classifier
+        self.movements: list[MovementRecogniser] = (
+            list(movements) if movements is not None else [RollingHandsRecogniser()]
+        )
+        self.movement_threshold = movement_threshold
+
+    @property
+    def pose_ids(self) -> tuple[str, ...]:
+        """Every label this recogniser can give besides ``none``."""
+        extra = tuple(
+            m.pose_id for m in self.movements if m.pose_id not in self.classifier.pose_ids
+        )
+        return self.classifier.pose_ids + extra
+
+    def reset(self) -> None:
+        """Forget the movement windows (e.g. when a new line of the rhyme starts)."""
+        for m in self.movements:
+            m.reset()
+
+    def update(self, t: float, sk: Skeleton | None) -> PoseScores:
+        """The verdict for the frame at time ``t`` (None: nobody in view).
+
+        Returns:
+            the static verdict with each movement's score added to ``scores``, or the
+            best movement when it reaches the threshold.
+        """
+        moves = {m.pose_id: m.update(t, sk) for m in self.movements}
+        if sk is None:
+            static = PoseScores(NONE_LABEL, 1.0, dict.fromkeys(self.classifier.pose_ids, 0.0))
+        else:
+            static = self.classifier.classify(sk)
+        scores = {**static.scores, **moves}
+        if moves:
+            best = max(moves, key=lambda k: moves[k])
+            if moves[best] >= self.movement_threshold:
+                return PoseScores(best, moves[best], scores)
+        if static.label == NONE_LABEL:
+            return PoseScores(NONE_LABEL, 1.0 - max(scores.values(), default=0.0), scores)
+        return PoseScores(static.label, static.confidence, scores, static.mirrored)

@@ -1,0 +1,380 @@
+"""The static poses of *Mains en l'air*, and the negative poses that must give `none`.
+
+Each pose is a pair of arm generators (active arm, other arm) drawn with natural
+variation: angles for free arms, wrist targets on the body for contact poses. Negatives
+cover what a child does between lines (standing, T-pose, one arm raised, salutes, hands on
+the lap, random arm configurations filtered so none of them looks like a real pose).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from server.vision.skeleton import NUM_JOINTS, Joint, Skeleton
+from server.vision.synthetic.body import (
+    LEFT,
+    RIGHT,
+    Body,
+    Vec,
+    ViewRange,
+    head_points,
+    render,
+    sample_body,
+    sample_camera,
+    sample_head,
+    sample_noise,
+)
+from server.vision.synthetic.kinematics import (
+    assemble,
+    direction,
+    free_arm,
+    frontal_down,
+    frontal_up,
+    reach,
+)
+
+Rng = np.random.Generator
+# (rng, body, head points, side, shoulder) -> (elbow, wrist)
+ArmFn = Callable[[Rng, Body, dict[str, Vec], int, Vec], tuple[Vec, Vec]]
+
+
+def _u(rng: Rng, lo: float, hi: float) -> float:
+    return float(rng.uniform(lo, hi))
+
+
+def _lengths(body: Body) -> tuple[float, float]:
+    return body.upper_arm, body.forearm
+
+
+def arm_relaxed(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Hanging at the side: the upper arm a little out, the forearm back in toward the thigh."""
+    del hp
+    return free_arm(
+        s,
+        frontal_down(side, _u(rng, 2, 18), _u(rng, -10, 15)),
+        frontal_down(side, _u(rng, -12, 8), _u(rng, 0, 35)),
+        _lengths(body),
+    )
+
+
+def arm_up(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Raised above the head: straight up with the hands close, or open in a V, or bent."""
+    del hp
+    fwd = _u(rng, -10, 25)
+    if rng.random() < 0.6:  # straight up, hands meeting over the head (a yoga salute)
+        out = _u(rng, -12, 10)
+        fore_out = out - _u(rng, 0, 25)
+    else:
+        out = _u(rng, 0, 35)
+        fore_out = max(-40.0, out - _u(rng, -10, 45))
+    return free_arm(
+        s,
+        frontal_up(side, out, fwd),
+        frontal_up(side, fore_out, fwd + _u(rng, -10, 10)),
+        _lengths(body),
+    )
+
+
+def arm_on_head(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Hand on top of the head, elbow out."""
+    hw, hh = body.head_width, body.head_height
+    target = hp["top"] + np.array(
+        [side * _u(rng, 0.15, 0.65) * hw, _u(rng, -0.30, 0.05) * hh, _u(rng, -0.35, 0.35) * hw]
+    )
+    hint = np.array([side, _u(rng, 0.0, 0.6), _u(rng, -0.4, 0.6)])
+    return reach(s, target, hint, _lengths(body))
+
+
+def arm_on_shoulder(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Hand on its own shoulder: the arm folded, elbow out and down."""
+    del hp
+    h = body.height
+    target = s + h * np.array(
+        [side * _u(rng, -0.05, 0.01), _u(rng, -0.05, 0.03), _u(rng, 0.03, 0.08)]
+    )
+    hint = np.array([side * _u(rng, 0.2, 1.0), -_u(rng, 0.2, 1.0), _u(rng, 0.1, 1.0)])
+    return reach(s, target, hint, _lengths(body))
+
+
+def arm_forward(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Straight forward at shoulder height, toward the camera."""
+    del hp
+    e, a = _u(rng, 72, 105), _u(rng, 65, 100)
+    return free_arm(
+        s,
+        direction(side, e, a),
+        direction(side, e + _u(rng, -8, 15), a + _u(rng, -10, 10)),
+        _lengths(body),
+    )
+
+
+def arm_crossed(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Forearm across the chest, the hand on the other side."""
+    del hp
+    h = body.height
+    target = h * np.array([-side * _u(rng, 0.02, 0.13), -_u(rng, 0.08, 0.22), _u(rng, 0.08, 0.16)])
+    hint = np.array([side * _u(rng, 0.3, 1.0), -1.0, _u(rng, 0.0, 0.8)])
+    return reach(s, target, hint, _lengths(body))
+
+
+def arm_on_hip(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Hand on the hip (the waist), elbow out."""
+    del hp
+    h = body.height
+    # The hand rests on the waist (above the hip joint), so the elbow bends and sticks out.
+    target = body.hip(side) + h * np.array(
+        [side * _u(rng, 0.0, 0.05), _u(rng, 0.05, 0.13), _u(rng, -0.04, 0.05)]
+    )
+    hint = np.array([side, _u(rng, -0.1, 0.4), _u(rng, -0.6, 0.1)])
+    return reach(s, target, hint, _lengths(body))
+
+
+def arm_finger_on_lips(
+    rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec
+) -> tuple[Vec, Vec]:
+    """Index finger at the lips: the wrist a hand's length below or beside the mouth."""
+    h = body.height
+    tilt = math.radians(_u(rng, 0, 35))
+    hand = _u(rng, 0.065, 0.10) * h
+    target = hp["mouth"] + np.array(
+        [side * hand * math.sin(tilt), -hand * math.cos(tilt), _u(rng, 0.01, 0.05) * h]
+    )
+    hint = np.array([side * _u(rng, 0.0, 0.6), -1.0, _u(rng, 0.3, 1.0)])
+    return reach(s, target, hint, _lengths(body))
+
+
+def arm_a(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Held down and out (an A)."""
+    del hp
+    e, a = _u(rng, 20, 60), _u(rng, -20, 40)
+    return free_arm(
+        s,
+        direction(side, e, a),
+        direction(side, e + _u(rng, 0, 20), a + _u(rng, 0, 30)),
+        _lengths(body),
+    )
+
+
+def arm_t(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Out to the side at shoulder height (a T)."""
+    del hp
+    e, a = _u(rng, 75, 105), _u(rng, -15, 25)
+    return free_arm(
+        s,
+        direction(side, e, a),
+        direction(side, e + _u(rng, -15, 15), a + _u(rng, -10, 15)),
+        _lengths(body),
+    )
+
+
+def arm_salute(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Hand at the brow, elbow out (a military salute)."""
+    hw, hh = body.head_width, body.head_height
+    target = hp["forehead"] + np.array(
+        [side * _u(rng, 0.1, 0.5) * hw, _u(rng, -0.1, 0.15) * hh, _u(rng, 0.0, 0.15) * hw]
+    )
+    hint = np.array([side, _u(rng, 0.0, 0.5), _u(rng, -0.2, 0.5)])
+    return reach(s, target, hint, _lengths(body))
+
+
+def arm_wave(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Elbow out near shoulder height, forearm up (waving, or "stop")."""
+    del hp
+    return free_arm(
+        s,
+        direction(side, _u(rng, 50, 100), _u(rng, -10, 60)),
+        frontal_up(side, _u(rng, -25, 30), _u(rng, -10, 20)),
+        _lengths(body),
+    )
+
+
+def arm_clasped_low(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Hands together in front of the belly."""
+    del hp
+    h = body.height
+    target = h * np.array([side * _u(rng, -0.01, 0.04), -_u(rng, 0.28, 0.40), _u(rng, 0.06, 0.15)])
+    return reach(s, target, np.array([side, -1.0, 0.2]), _lengths(body))
+
+
+def arm_lap(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Seated, hand resting on the thigh."""
+    del hp
+    h = body.height
+    target = body.hip(side) + h * np.array(
+        [-side * _u(rng, 0.0, 0.06), _u(rng, -0.02, 0.10), _u(rng, 0.12, 0.30)]
+    )
+    return reach(s, target, np.array([side * 0.5, -1.0, -0.3]), _lengths(body))
+
+
+def arm_behind(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Hands behind the back."""
+    del hp
+    h = body.height
+    target = h * np.array([side * _u(rng, 0.0, 0.05), -_u(rng, 0.26, 0.38), -_u(rng, 0.06, 0.12)])
+    return reach(s, target, np.array([side, -1.0, -0.5]), _lengths(body))
+
+
+def arm_random(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Any reachable arm configuration (the elbow bent at most 150 degrees)."""
+    del hp
+    upper = direction(side, _u(rng, 0, 180), _u(rng, -60, 150))
+    while True:
+        fore = direction(side, _u(rng, 0, 180), _u(rng, -60, 150))
+        if float(np.dot(upper, fore)) > math.cos(math.radians(150)):
+            break
+    return free_arm(s, upper, fore, _lengths(body))
+
+
+@dataclass(frozen=True)
+class PoseSpec:
+    """How to draw one pose.
+
+    Attributes:
+        active: the arm that makes the pose.
+        other: the other arm (the same function for symmetric poses).
+        random_side: put the active arm on either side at random; otherwise it is the
+            right arm (e.g. finger_on_lips: the left hand is recognised through the mirror).
+        occlusion: extra drop probability per joint (foreshortened or hidden points).
+        seated: legs folded forward.
+        reject_positive_like: redraw samples that look like one of the real poses.
+    """
+
+    active: ArmFn
+    other: ArmFn
+    random_side: bool = True
+    occlusion: dict[Joint, float] = field(default_factory=dict)
+    seated: bool = False
+    reject_positive_like: bool = False
+
+
+_ARM_JOINTS = (Joint.RIGHT_ELBOW, Joint.RIGHT_WRIST, Joint.LEFT_ELBOW, Joint.LEFT_WRIST)
+_WRISTS = (Joint.RIGHT_WRIST, Joint.LEFT_WRIST)
+
+POSE_SPECS: dict[str, PoseSpec] = {
+    "hands_up": PoseSpec(arm_up, arm_up),
+    "hands_on_head": PoseSpec(arm_on_head, arm_on_head),
+    "hands_on_shoulders": PoseSpec(arm_on_shoulder, arm_on_shoulder),
+    "arms_forward": PoseSpec(arm_forward, arm_forward, occlusion=dict.fromkeys(_ARM_JOINTS, 0.06)),
+    "arms_crossed": PoseSpec(arm_crossed, arm_crossed, occlusion=dict.fromkeys(_WRISTS, 0.06)),
+    "hands_on_hips": PoseSpec(arm_on_hip, arm_on_hip),
+    "finger_on_lips": PoseSpec(arm_finger_on_lips, arm_relaxed, random_side=False),
+}
+
+# Negative kinds and their relative weights in the `none` class.
+NEGATIVE_SPECS: dict[str, tuple[PoseSpec, float]] = {
+    "stand": (PoseSpec(arm_relaxed, arm_relaxed), 16),
+    "a_pose": (PoseSpec(arm_a, arm_a), 6),
+    "t_pose": (PoseSpec(arm_t, arm_t), 8),
+    "one_arm_up": (PoseSpec(arm_up, arm_relaxed), 8),
+    "one_arm_side": (PoseSpec(arm_t, arm_relaxed), 4),
+    "one_arm_forward": (PoseSpec(arm_forward, arm_relaxed), 4),
+    "up_and_side": (PoseSpec(arm_up, arm_t), 3),
+    "salute": (PoseSpec(arm_salute, arm_relaxed), 5),
+    "one_hand_on_head": (PoseSpec(arm_on_head, arm_relaxed), 3),
+    "one_hand_on_shoulder": (PoseSpec(arm_on_shoulder, arm_relaxed), 3),
+    "one_hand_on_hip": (PoseSpec(arm_on_hip, arm_relaxed), 3),
+    "one_arm_across": (PoseSpec(arm_crossed, arm_relaxed), 3),
+    "head_and_hip": (PoseSpec(arm_on_head, arm_on_hip), 2),
+    "up_and_hip": (PoseSpec(arm_up, arm_on_hip), 2),
+    "wave": (PoseSpec(arm_wave, arm_relaxed), 5),
+    "clasped_low": (PoseSpec(arm_clasped_low, arm_clasped_low), 3),
+    "seated_lap": (PoseSpec(arm_lap, arm_lap, seated=True), 5),
+    "behind_back": (PoseSpec(arm_behind, arm_behind, occlusion=dict.fromkeys(_WRISTS, 0.5)), 2),
+    "random": (PoseSpec(arm_random, arm_random, reject_positive_like=True), 8),
+    "random_one_arm": (PoseSpec(arm_random, arm_relaxed, reject_positive_like=True), 4),
+}
+
+
+def looks_like_a_pose(body: Body, hp: dict[str, Vec], joints: Vec) -> bool:
+    """Whether 3D joints are close to one of the real poses (generous margins).
+
+    Used to keep random negatives from teaching the classifier that a real pose is `none`.
+    """
+    h = body.height
+    top, mouth = hp["top"], hp["mouth"] - np.array([0.0, 0.06 * h, 0.0])
+    arms = (
+        (RIGHT, joints[Joint.RIGHT_WRIST], joints[Joint.RIGHT_SHOULDER]),
+        (LEFT, joints[Joint.LEFT_WRIST], joints[Joint.LEFT_SHOULDER]),
+    )
+
+    def near(a: Vec, b: Vec, radius: float) -> bool:
+        return float(np.linalg.norm(a - b)) < radius * h
+
+    per_arm = []
+    for side, w, s in arms:
+        waist = body.hip(side) + h * np.array([side * 0.04, 0.03, 0.0])
+        per_arm.append(
+            (
+                w[1] > top[1] - 0.08 * h,  # hands_up
+                near(w, top, 0.18),  # hands_on_head
+                near(w, s, 0.14),  # hands_on_shoulders
+                w[2] - s[2] > 0.18 * h and abs(w[1] - s[1]) < 0.14 * h,  # arms_forward
+                side * w[0] < 0.02 * h and -0.30 * h < w[1] < 0.0 and w[2] > 0.0,  # arms_crossed
+                near(w, waist, 0.12),  # hands_on_hips
+            )
+        )
+    both_arms = any(a and b for a, b in zip(per_arm[0], per_arm[1], strict=True))
+    return both_arms or any(near(w, mouth, 0.10) for _, w, _ in arms)  # finger_on_lips
+
+
+def _shoulder_follows_arm(
+    rng: Rng, body: Body, side: int, shoulder: Vec, elbow: Vec, wrist: Vec
+) -> tuple[Vec, tuple[Vec, Vec]]:
+    """Move the shoulder point as a raised arm moves it, carrying the arm along.
+
+    Raising an arm lifts the shoulder, and overhead the estimator's shoulder point slides
+    toward the neck: on real skeletons with both hands up the shoulder width is about a
+    quarter narrower than standing (measured on the pose-classification-kit).
+    """
+    a, b = body.upper_arm, body.forearm
+    rise = float(np.clip((wrist[1] - shoulder[1]) / (a + b), 0.0, 1.0))
+    upper = (elbow - shoulder) / a
+    overhead = float(np.clip((upper[1] - 0.3) / 0.7, 0.0, 1.0))  # from ~20 deg over horizontal
+    shift = np.array(
+        [
+            -side * overhead * _u(rng, 0.04, 0.22) * body.shoulder_width,
+            rise * _u(rng, 0.0, 0.035) * body.height,
+            0.0,
+        ]
+    )
+    return shoulder + shift, (elbow + shift, wrist + shift)
+
+
+def sample_pose(
+    rng: Rng,
+    spec: PoseSpec,
+    *,
+    child_fraction: float = 0.5,
+    view: ViewRange | None = None,
+) -> Skeleton:
+    """One random person making a pose, seen by a random camera, as a COCO-18 Skeleton."""
+    body = sample_body(rng, child_fraction)
+    head = sample_head(rng)
+    hp = head_points(body, head)
+    active_side = RIGHT
+    if spec.random_side and rng.random() < 0.5:
+        active_side = LEFT
+    for _ in range(50):
+        shoulders = {
+            side: body.shoulder(side) + body.height * rng.normal(0.0, 0.008, size=3)
+            for side in (RIGHT, LEFT)
+        }
+        arms: dict[int, tuple[Vec, Vec]] = {}
+        for side in (RIGHT, LEFT):
+            fn = spec.active if side == active_side else spec.other
+            elbow, wrist = fn(rng, body, hp, side, shoulders[side])
+            shoulders[side], arms[side] = _shoulder_follows_arm(
+                rng, body, side, shoulders[side], elbow, wrist
+            )
+        joints = assemble(body, head, arms, shoulders, seated=spec.seated)
+        if not (spec.reject_positive_like and looks_like_a_pose(body, hp, joints)):
+            break
+    cam = sample_camera(rng, body, view)
+    extra = np.zeros(NUM_JOINTS)
+    for joint, p in spec.occlusion.items():
+        extra[joint] = p
+    return render(joints, cam, sample_noise(rng), rng, extra)

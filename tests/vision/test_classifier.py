@@ -1,0 +1,136 @@
+"""The Gaussian-mixture pose classifier: shipped model, rejection, mirror, model files."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from server.vision.classifier import (
+    ClassifierLoadError,
+    FitOptions,
+    PoseClassifier,
+    fit_classifier,
+    load_classifier,
+    log_chi2_sf_even,
+)
+from server.vision.synthetic import SyntheticConfig, class_rng, generate_pose, generate_pose_dataset
+from server.vision.synthetic.poses import NEGATIVE_SPECS, POSE_SPECS, sample_pose
+
+HELD_OUT = SyntheticConfig(seed=4242, samples_per_pose=40)
+
+
+@pytest.fixture(scope="module")
+def shipped() -> PoseClassifier:
+    return load_classifier("mains-en-lair")
+
+
+@pytest.mark.parametrize("pose_id", sorted(POSE_SPECS))
+def test_shipped_model_recognises_unseen_synthetic_people(
+    shipped: PoseClassifier, pose_id: str
+) -> None:
+    results = shipped.classify_many(generate_pose(pose_id, 40, HELD_OUT))
+    recall = np.mean([r.label == pose_id for r in results])
+    assert recall >= 0.7, f"{pose_id}: {recall:.2f}"
+    assert all(0.0 <= v <= 1.0 for r in results for v in r.scores.values())
+
+
+@pytest.mark.parametrize("kind", ["stand", "t_pose", "one_arm_up", "salute", "seated_lap", "wave"])
+def test_shipped_model_rejects_what_is_not_a_pose(shipped: PoseClassifier, kind: str) -> None:
+    rng = class_rng(4242, kind)
+    spec = NEGATIVE_SPECS[kind][0]
+    results = shipped.classify_many([sample_pose(rng, spec) for _ in range(40)])
+    assert np.mean([r.label == "none" for r in results]) >= 0.9
+
+
+def test_a_left_hand_at_the_lips_is_recognised_through_the_mirror(shipped: PoseClassifier) -> None:
+    # Trained with the right hand only; the child mirroring the robot uses the left.
+    right = generate_pose("finger_on_lips", 30, HELD_OUT)
+    left = [sk.mirrored() for sk in right]
+    results = shipped.classify_many(left)
+    hits = [r for r in results if r.label == "finger_on_lips"]
+    assert len(hits) >= 0.7 * len(left)
+    assert all(r.mirrored for r in hits)
+    assert not shipped.classify(right[0]).mirrored
+
+
+def test_a_missing_skeleton_part_gives_none_not_an_error(shipped: PoseClassifier) -> None:
+    sk = generate_pose("hands_up", 1, HELD_OUT)[0]
+    kp = sk.keypoints.copy()
+    kp[:8, 2] = 0.0
+    res = shipped.classify(dataclasses.replace(sk, keypoints=kp))
+    assert res.label == "none"
+
+
+def test_chi_square_tail_matches_the_closed_forms() -> None:
+    x = np.array([0.0, 1.0, 4.0, 10.0])
+    np.testing.assert_allclose(np.exp(log_chi2_sf_even(x, 2)), np.exp(-x / 2))
+    np.testing.assert_allclose(np.exp(log_chi2_sf_even(x, 4)), np.exp(-x / 2) * (1 + x / 2))
+
+
+@pytest.fixture(scope="module")
+def small_model() -> PoseClassifier:
+    cfg = SyntheticConfig(
+        seed=5,
+        samples_per_pose=60,
+        negatives=200,
+        poses=("hands_up", "hands_on_hips", "arms_crossed"),
+    )
+    return fit_classifier(generate_pose_dataset(cfg, negative_families=False), FitOptions(seed=5))
+
+
+def test_a_saved_model_loads_back_and_answers_the_same(
+    small_model: PoseClassifier, tmp_path: Path
+) -> None:
+    path = tmp_path / "m.json"
+    small_model.save(path)
+    doc = json.loads(path.read_text())
+    assert doc["feature_kind"] == "robust" and "pickle" not in path.read_text()
+    loaded = load_classifier(path)
+    assert loaded.pose_ids == small_model.pose_ids
+    sks = generate_pose("hands_up", 10, HELD_OUT)
+    assert [r.label for r in loaded.classify_many(sks)] == [
+        r.label for r in small_model.classify_many(sks)
+    ]
+    np.testing.assert_allclose(
+        [r.confidence for r in loaded.classify_many(sks)],
+        [r.confidence for r in small_model.classify_many(sks)],
+    )
+
+
+def test_paper_features_can_be_trained_too() -> None:
+    cfg = SyntheticConfig(
+        seed=6, samples_per_pose=40, negatives=0, poses=("hands_up", "hands_on_hips")
+    )
+    clf = fit_classifier(generate_pose_dataset(cfg), FitOptions(feature_kind="paper"))
+    assert clf.feature_kind == "paper"
+    res = clf.classify_many(generate_pose("hands_up", 20, HELD_OUT))
+    assert np.mean([r.label == "hands_up" for r in res]) >= 0.6
+
+
+def test_unknown_names_and_broken_files_give_clear_errors(tmp_path: Path) -> None:
+    with pytest.raises(ClassifierLoadError, match="no-such-model"):
+        load_classifier("no-such-model")
+    with pytest.raises(ClassifierLoadError, match="does not exist"):
+        load_classifier(tmp_path / "absent.json")
+    broken = tmp_path / "broken.json"
+    broken.write_text("{not json")
+    with pytest.raises(ClassifierLoadError, match="broken.json"):
+        load_classifier(broken)
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps({"format": "something-else"}))
+    with pytest.raises(ClassifierLoadError, match="not a pose classifier"):
+        load_classifier(other)
+
+
+def test_a_tampered_model_is_refused(small_model: PoseClassifier, tmp_path: Path) -> None:
+    doc = small_model.to_dict()
+    label = small_model.pose_ids[0]
+    doc["classes"][label]["covariances"][0][0][0] = -1.0
+    path = tmp_path / "tampered.json"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ClassifierLoadError, match="tampered.json"):
+        load_classifier(path)
