@@ -35,11 +35,12 @@ import sklearn  # noqa: E402
 
 from server.commands.poses import Evaluation, evaluate_labelled, load_labelled, train_from_dir  # noqa: E402
 from server.paths import MODELS_DIR  # noqa: E402
-from server.vision.classifier import FitOptions, PoseClassifier  # noqa: E402
+from server.vision.classifier import PoseClassifier  # noqa: E402
 from server.vision.movement import RollingHandsRecogniser  # noqa: E402
 from server.vision.synthetic import SyntheticConfig, generate_pose_dataset, write_dataset  # noqa: E402
 from server.vision.synthetic.poses import NEGATIVE_SPECS  # noqa: E402
 from server.vision.synthetic.sequences import generate_sequences  # noqa: E402
+from server.vision.training import FitOptions  # noqa: E402
 
 logger = logging.getLogger("build_classifier")
 NAME = "mains-en-lair"

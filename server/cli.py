@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -98,7 +99,15 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the `comptine` console script; returns the process exit code."""
+    """Entry point of the `comptine` console script.
+
+    Args:
+        argv: the arguments after the program name (default: ``sys.argv[1:]``).
+
+    Returns:
+        the process exit code: the subcommand's, or 1, without a traceback, when the reader
+        of stdout went away early (``comptine classify ... | head``).
+    """
     args = build_parser().parse_args(argv)
     logging.basicConfig(
         level=logging.DEBUG if args.verbose else logging.INFO,
@@ -107,5 +116,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     module_name, func_name = str(args.handler).split(":")
     module = importlib.import_module(f"server.commands.{module_name}")
-    result: int = getattr(module, func_name)(args)
+    try:
+        result: int = getattr(module, func_name)(args)
+        # Flush here, not at exit, so a closed pipe is caught below too.
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # Python ignores SIGPIPE, so the closed pipe surfaces as an exception. Point stdout
+        # at devnull: the flush at interpreter exit would raise (and print) it again.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+        return 1
     return result

@@ -20,15 +20,14 @@ from numpy.typing import NDArray
 from server.vision.classifier import (
     NONE_LABEL,
     ClassifierLoadError,
-    FitOptions,
     PoseClassifier,
     coarse_label,
-    fit_classifier,
     is_negative,
     load_classifier,
 )
 from server.vision.openpose_json import SkeletonFileError, iter_json_files, read_openpose
 from server.vision.skeleton import Skeleton
+from server.vision.training import FitOptions, fit_classifier
 
 logger = logging.getLogger(__name__)
 

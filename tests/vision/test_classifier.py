@@ -4,20 +4,22 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from server.paths import REPO_ROOT
 from server.vision.classifier import (
     ClassifierLoadError,
-    FitOptions,
     PoseClassifier,
-    fit_classifier,
     load_classifier,
     log_chi2_sf_even,
 )
-from server.vision.synthetic import SyntheticConfig, class_rng, generate_pose, generate_pose_dataset
+from server.vision.openpose_json import write_openpose
+from server.vision.synthetic import SyntheticConfig, class_rng, generate_pose
 from server.vision.synthetic.poses import NEGATIVE_SPECS, POSE_SPECS, sample_pose
 
 HELD_OUT = SyntheticConfig(seed=4242, samples_per_pose=40)
@@ -71,46 +73,6 @@ def test_chi_square_tail_matches_the_closed_forms() -> None:
     np.testing.assert_allclose(np.exp(log_chi2_sf_even(x, 4)), np.exp(-x / 2) * (1 + x / 2))
 
 
-@pytest.fixture(scope="module")
-def small_model() -> PoseClassifier:
-    cfg = SyntheticConfig(
-        seed=5,
-        samples_per_pose=60,
-        negatives=200,
-        poses=("hands_up", "hands_on_hips", "arms_crossed"),
-    )
-    return fit_classifier(generate_pose_dataset(cfg, negative_families=False), FitOptions(seed=5))
-
-
-def test_a_saved_model_loads_back_and_answers_the_same(
-    small_model: PoseClassifier, tmp_path: Path
-) -> None:
-    path = tmp_path / "m.json"
-    small_model.save(path)
-    doc = json.loads(path.read_text())
-    assert doc["feature_kind"] == "robust" and "pickle" not in path.read_text()
-    loaded = load_classifier(path)
-    assert loaded.pose_ids == small_model.pose_ids
-    sks = generate_pose("hands_up", 10, HELD_OUT)
-    assert [r.label for r in loaded.classify_many(sks)] == [
-        r.label for r in small_model.classify_many(sks)
-    ]
-    np.testing.assert_allclose(
-        [r.confidence for r in loaded.classify_many(sks)],
-        [r.confidence for r in small_model.classify_many(sks)],
-    )
-
-
-def test_paper_features_can_be_trained_too() -> None:
-    cfg = SyntheticConfig(
-        seed=6, samples_per_pose=40, negatives=0, poses=("hands_up", "hands_on_hips")
-    )
-    clf = fit_classifier(generate_pose_dataset(cfg), FitOptions(feature_kind="paper"))
-    assert clf.feature_kind == "paper"
-    res = clf.classify_many(generate_pose("hands_up", 20, HELD_OUT))
-    assert np.mean([r.label == "hands_up" for r in res]) >= 0.6
-
-
 def test_unknown_names_and_broken_files_give_clear_errors(tmp_path: Path) -> None:
     with pytest.raises(ClassifierLoadError, match="no-such-model"):
         load_classifier("no-such-model")
@@ -126,11 +88,41 @@ def test_unknown_names_and_broken_files_give_clear_errors(tmp_path: Path) -> Non
         load_classifier(other)
 
 
-def test_a_tampered_model_is_refused(small_model: PoseClassifier, tmp_path: Path) -> None:
-    doc = small_model.to_dict()
-    label = small_model.pose_ids[0]
+def test_a_tampered_model_is_refused(shipped: PoseClassifier, tmp_path: Path) -> None:
+    doc = shipped.to_dict()
+    label = shipped.pose_ids[0]
     doc["classes"][label]["covariances"][0][0][0] = -1.0
     path = tmp_path / "tampered.json"
     path.write_text(json.dumps(doc))
     with pytest.raises(ClassifierLoadError, match="tampered.json"):
         load_classifier(path)
+
+
+RUNTIME_PROBE = """
+import sys
+from pathlib import Path
+from server.vision.classifier import load_classifier
+from server.vision.openpose_json import read_openpose
+clf = load_classifier("mains-en-lair")
+print(clf.classify(read_openpose(Path(sys.argv[1]))[0]).label)
+print(" ".join(m for m in sys.modules if m.split(".")[0] == "sklearn" or m.endswith(".training")))
+"""
+
+
+def test_classifying_needs_neither_the_training_code_nor_scikit_learn(
+    shipped: PoseClassifier, tmp_path: Path
+) -> None:
+    # The game loads a model and classifies: that must not pull in the training stack.
+    sk = generate_pose("hands_up", 1, HELD_OUT)[0]
+    path = tmp_path / "one.json"
+    write_openpose(path, [sk])
+    run = subprocess.run(
+        [sys.executable, "-c", RUNTIME_PROBE, str(path)],
+        cwd=REPO_ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    label, loaded = (run.stdout.splitlines() + ["", ""])[:2]
+    assert label == shipped.classify(sk).label
+    assert loaded == "", f"imported at run time: {loaded}"
