@@ -1,0 +1,91 @@
+# The pose library: every pose a rhyme line may ask for.
+#
+# Each pose has its labels (one per language), the robot's gesture and how the game judges it:
+#   kind: static (held still) or movement (a repeated motion, e.g. rolling hands)
+#   mirror_ok: whether the mirror image counts (a child facing the robot often mirrors it)
+#   gesture: Pepper joint keyframes, radians, times in seconds from the start of the gesture.
+#     Every keyframe names the same joints; the motion starts from the neutral posture
+#     (server/robot/joints.py) and must stay within Pepper's joint limits and the speed cap.
+#     Joint conventions (NAOqi): ShoulderPitch 0 = arm forward, +1.57 down, -1.57 up;
+#     LShoulderRoll > 0 and RShoulderRoll < 0 open the arms; LElbowRoll < 0 and
+#     RElbowRoll > 0 bend the elbows; Hand 0 closed, 1 open.
+#   figure (optional): joint angles for the child's pictogram when the robot cannot show the
+#     pose exactly (scripts/make_pictograms.py); `finger: L|R` draws a pointing finger.
+# Run `comptine rhymes validate` after an edit, then `python scripts/make_pictograms.py`.
+poses:
+  hands_up:
+    labels: {fr: "Mains en l'air", en: "Hands up"}
+    kind: static
+    mirror_ok: true
+    gesture:
+      keyframes:
+        - {t: 1.6, angles: {LShoulderPitch: -1.5, LShoulderRoll: 0.2, LElbowYaw: -1.2, LElbowRoll: -0.05, LWristYaw: 0, LHand: 1.0, RShoulderPitch: -1.5, RShoulderRoll: -0.2, RElbowYaw: 1.2, RElbowRoll: 0.05, RWristYaw: 0, RHand: 1.0}}
+  hands_on_head:
+    labels: {fr: "Sur la tête", en: "Hands on head"}
+    kind: static
+    mirror_ok: true
+    gesture:
+      keyframes:
+        - {t: 1.6, angles: {LShoulderPitch: -1.537, LShoulderRoll: 0.491, LElbowYaw: 0.083, LElbowRoll: -1.315, LWristYaw: 0, LHand: 0.6, RShoulderPitch: -1.537, RShoulderRoll: -0.491, RElbowYaw: -0.083, RElbowRoll: 1.315, RWristYaw: 0, RHand: 0.6}}
+    figure:
+      # Hands flat on top of the head, above the face, so the picture reads clearly.
+      angles: {LShoulderPitch: -1.547, LShoulderRoll: 0.36, LElbowYaw: 0.055, LElbowRoll: -0.978, RShoulderPitch: -1.547, RShoulderRoll: -0.36, RElbowYaw: -0.055, RElbowRoll: 0.978}
+  hands_on_shoulders:
+    labels: {fr: "Aux épaules", en: "Hands on shoulders"}
+    kind: static
+    mirror_ok: true
+    gesture:
+      keyframes:
+        - {t: 1.5, angles: {LShoulderPitch: -0.403, LShoulderRoll: 1.121, LElbowYaw: -0.714, LElbowRoll: -1.55, LWristYaw: 0, LHand: 0.6, RShoulderPitch: -0.403, RShoulderRoll: -1.121, RElbowYaw: 0.714, RElbowRoll: 1.55, RWristYaw: 0, RHand: 0.6}}
+    figure:
+      # Pepper's elbows bend only 90 degrees: its hands stop above the shoulders. The
+      # child's picture shows the real pose.
+      angles: {LShoulderPitch: 1.106, LShoulderRoll: 1.305, LElbowYaw: -2.086, LElbowRoll: -2.6, RShoulderPitch: 1.106, RShoulderRoll: -1.305, RElbowYaw: 2.086, RElbowRoll: 2.6}
+  arms_forward:
+    labels: {fr: "Bras en avant", en: "Arms forward"}
+    kind: static
+    mirror_ok: true
+    gesture:
+      keyframes:
+        - {t: 1.2, angles: {LShoulderPitch: 0.0, LShoulderRoll: 0.05, LElbowYaw: -1.5, LElbowRoll: -0.02, LWristYaw: 0, LHand: 1.0, RShoulderPitch: 0.0, RShoulderRoll: -0.05, RElbowYaw: 1.5, RElbowRoll: 0.02, RWristYaw: 0, RHand: 1.0}}
+    figure:
+      # Seen from the front, arms pointing at the child vanish: turn the drawing a little.
+      turn: 0.35
+  arms_crossed:
+    labels: {fr: "Bras croisés", en: "Arms crossed"}
+    kind: static
+    mirror_ok: true
+    gesture:
+      keyframes:
+        - {t: 1.4, angles: {LShoulderPitch: 0.747, LShoulderRoll: 0.01, LElbowYaw: -0.17, LElbowRoll: -1.55, LWristYaw: 0, LHand: 0.3, RShoulderPitch: 0.872, RShoulderRoll: -0.01, RElbowYaw: 0.108, RElbowRoll: 1.377, RWristYaw: 0, RHand: 0.3}}
+  hands_on_hips:
+    labels: {fr: "Sur les côtés", en: "Hands on hips"}
+    kind: static
+    mirror_ok: true
+    gesture:
+      keyframes:
+        - {t: 1.2, angles: {LShoulderPitch: 1.56, LShoulderRoll: 0.535, LElbowYaw: -0.083, LElbowRoll: -0.996, LWristYaw: 0, LHand: 0.3, RShoulderPitch: 1.56, RShoulderRoll: -0.535, RElbowYaw: 0.083, RElbowRoll: 0.996, RWristYaw: 0, RHand: 0.3}}
+  rolling_hands:
+    labels: {fr: "Moulinet", en: "Rolling hands"}
+    kind: movement
+    mirror_ok: true
+    gesture:
+      keyframes:
+        - {t: 1.0, angles: {LShoulderPitch: 0.759, LShoulderRoll: 0.255, LElbowYaw: -0.672, LElbowRoll: -1.55, LWristYaw: 0, LHand: 0.6, RShoulderPitch: 0.886, RShoulderRoll: -0.227, RElbowYaw: 0.344, RElbowRoll: 1.114, RWristYaw: 0, RHand: 0.6}}
+        - {t: 1.4, angles: {LShoulderPitch: 0.886, LShoulderRoll: 0.227, LElbowYaw: -0.344, LElbowRoll: -1.114, LWristYaw: 0, LHand: 0.6, RShoulderPitch: 0.759, RShoulderRoll: -0.255, RElbowYaw: 0.672, RElbowRoll: 1.55, RWristYaw: 0, RHand: 0.6}}
+        - {t: 1.8, angles: {LShoulderPitch: 0.759, LShoulderRoll: 0.255, LElbowYaw: -0.672, LElbowRoll: -1.55, LWristYaw: 0, LHand: 0.6, RShoulderPitch: 0.886, RShoulderRoll: -0.227, RElbowYaw: 0.344, RElbowRoll: 1.114, RWristYaw: 0, RHand: 0.6}}
+        - {t: 2.2, angles: {LShoulderPitch: 0.886, LShoulderRoll: 0.227, LElbowYaw: -0.344, LElbowRoll: -1.114, LWristYaw: 0, LHand: 0.6, RShoulderPitch: 0.759, RShoulderRoll: -0.255, RElbowYaw: 0.672, RElbowRoll: 1.55, RWristYaw: 0, RHand: 0.6}}
+        - {t: 2.6, angles: {LShoulderPitch: 0.759, LShoulderRoll: 0.255, LElbowYaw: -0.672, LElbowRoll: -1.55, LWristYaw: 0, LHand: 0.6, RShoulderPitch: 0.886, RShoulderRoll: -0.227, RElbowYaw: 0.344, RElbowRoll: 1.114, RWristYaw: 0, RHand: 0.6}}
+        - {t: 3.0, angles: {LShoulderPitch: 0.886, LShoulderRoll: 0.227, LElbowYaw: -0.344, LElbowRoll: -1.114, LWristYaw: 0, LHand: 0.6, RShoulderPitch: 0.759, RShoulderRoll: -0.255, RElbowYaw: 0.672, RElbowRoll: 1.55, RWristYaw: 0, RHand: 0.6}}
+        - {t: 3.4, angles: {LShoulderPitch: 0.759, LShoulderRoll: 0.255, LElbowYaw: -0.672, LElbowRoll: -1.55, LWristYaw: 0, LHand: 0.6, RShoulderPitch: 0.886, RShoulderRoll: -0.227, RElbowYaw: 0.344, RElbowRoll: 1.114, RWristYaw: 0, RHand: 0.6}}
+  finger_on_lips:
+    labels: {fr: "Chut", en: "Finger on lips"}
+    kind: static
+    mirror_ok: true
+    gesture:
+      keyframes:
+        - {t: 1.4, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.15, RShoulderRoll: -0.01, RElbowYaw: 0.711, RElbowRoll: 1.55, RWristYaw: 0, RHand: 0.0}}
+    figure:
+      # The fist under the chin, the finger up on the lips.
+      angles: {RShoulderPitch: 1.199, RShoulderRoll: -0.077, RElbowYaw: 0.654, RElbowRoll: 2.378}
+      finger: R

@@ -1,0 +1,250 @@
+"""Draw one pictogram per pose of the library, and the reward star, as SVG files.
+
+    python scripts/make_pictograms.py [--rhymes DIR] [--out DIR]
+
+A friendly stick figure seen from the front, driven by the pose's gesture (its last keyframe,
+or the first for a movement) through the same forward kinematics as the on-screen robot,
+overridden by the pose's ``figure`` where a child's body bends further than Pepper's. Big,
+thick, high-contrast shapes: readable by a child at 1 m from a 10-inch tablet. The output is
+committed (web/static/pictograms); run this again after editing rhymes/poses.yaml.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import sys
+from pathlib import Path
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO_ROOT))
+
+from server.paths import RHYMES_DIR, WEB_DIR  # noqa: E402
+from server.rhymes import PoseSpec, load_poses  # noqa: E402
+from server.robot.kinematics import (  # noqa: E402
+    HEAD_CENTRE,
+    HEAD_RADIUS,
+    HIP_HALF_WIDTH,
+    HIP_Z,
+    SHOULDER_HALF_WIDTH,
+    Vec3,
+    arm_points,
+    project_front,
+)
+
+logger = logging.getLogger(__name__)
+
+SIZE = 400
+SCALE = 265.0  # pixels per metre
+ORIGIN = (SIZE / 2, 158.0)  # where the point between the shoulders lands
+FEET_Z = -0.75
+INK = "#1d2b53"
+SHIRT = "#2f80ed"
+TROUSERS = "#27408b"
+SKIN = "#ffd29d"
+BACKGROUND = "#fff4d6"
+ACCENT = "#ff7a1a"
+LIMB = 30
+OUTLINE = 8
+
+
+def _xy(p: Vec3, turn: float) -> tuple[float, float]:
+    right, up, _ = project_front(p, turn)
+    return round(ORIGIN[0] + right * SCALE, 1), round(ORIGIN[1] - up * SCALE, 1)
+
+
+def _limb(points: list[tuple[float, float]], colour: str, width: int = LIMB) -> str:
+    d = " ".join(f"{x},{y}" for x, y in points)
+    outline = (
+        f'<polyline points="{d}" fill="none" stroke="{INK}" stroke-width="{width + OUTLINE}" '
+        'stroke-linecap="round" stroke-linejoin="round"/>'
+    )
+    inner = (
+        f'<polyline points="{d}" fill="none" stroke="{colour}" stroke-width="{width}" '
+        'stroke-linecap="round" stroke-linejoin="round"/>'
+    )
+    return outline + inner
+
+
+def _circle(c: tuple[float, float], r: float, fill: str, stroke_width: int = 6) -> str:
+    return (
+        f'<circle cx="{c[0]}" cy="{c[1]}" r="{round(r, 1)}" fill="{fill}" '
+        f'stroke="{INK}" stroke-width="{stroke_width}"/>'
+    )
+
+
+def _head(turn: float) -> str:
+    cx, cy = _xy(HEAD_CENTRE, turn)
+    r = HEAD_RADIUS * SCALE
+    shift = math.sin(turn) * r * 0.35  # the face follows the turn a little
+    eye_y = cy - r * 0.12
+    parts = [_circle((cx, cy), r, SKIN, 7)]
+    for dx in (-0.38, 0.38):
+        parts.append(
+            f'<circle cx="{round(cx + dx * r + shift, 1)}" cy="{round(eye_y, 1)}" '
+            f'r="{round(r * 0.12, 1)}" fill="{INK}"/>'
+        )
+    mx, my = cx + shift, cy + r * 0.3
+    parts.append(
+        f'<path d="M {round(mx - r * 0.4, 1)} {round(my, 1)} Q {round(mx, 1)} '
+        f'{round(my + r * 0.35, 1)} {round(mx + r * 0.4, 1)} {round(my, 1)}" fill="none" '
+        f'stroke="{INK}" stroke-width="7" stroke-linecap="round"/>'
+    )
+    return "".join(parts)
+
+
+def _body(turn: float) -> str:
+    squeeze = math.cos(turn)
+    corners = [
+        (0.0, SHOULDER_HALF_WIDTH * squeeze, 0.02),
+        (0.0, HIP_HALF_WIDTH * squeeze, HIP_Z),
+        (0.0, -HIP_HALF_WIDTH * squeeze, HIP_Z),
+        (0.0, -SHOULDER_HALF_WIDTH * squeeze, 0.02),
+    ]
+    pts = " ".join(f"{x},{y}" for x, y in (_xy(c, 0.0) for c in corners))
+    legs = []
+    for side in (1, -1):
+        hip = (0.0, side * HIP_HALF_WIDTH * 0.6 * squeeze, HIP_Z)
+        foot = (0.0, side * HIP_HALF_WIDTH * 0.9 * squeeze, FEET_Z)
+        legs.append(_limb([_xy(hip, 0.0), _xy(foot, 0.0)], TROUSERS, LIMB + 4))
+    torso = (
+        f'<polygon points="{pts}" fill="{SHIRT}" stroke="{INK}" stroke-width="{OUTLINE}" '
+        'stroke-linejoin="round"/>'
+    )
+    return "".join(legs) + torso
+
+
+def _pose_angles(pose: PoseSpec) -> dict[str, float]:
+    keyframes = pose.gesture.keyframes
+    angles = dict((keyframes[0] if pose.kind == "movement" else keyframes[-1]).angles)
+    if pose.figure is not None:
+        angles.update(pose.figure.angles)
+    return angles
+
+
+def _arms(pose: PoseSpec, turn: float, raised: bool) -> str:
+    """The arms whose hands are above the head's centre (``raised``) or the others."""
+    angles = _pose_angles(pose)
+    arms = []
+    for side in ("L", "R"):
+        shoulder, elbow, hand = arm_points(angles, side)
+        if (hand[2] > HEAD_CENTRE[2]) != raised:
+            continue
+        depth = project_front(hand, turn)[2] + project_front(elbow, turn)[2]
+        arms.append((depth, side, [_xy(p, turn) for p in (shoulder, elbow, hand)]))
+    parts = []
+    for _, side, (s, e, h) in sorted(arms):  # the farther arm first
+        finger = pose.figure is not None and pose.figure.finger == side
+        # Nearer hands look bigger: the only depth cue a flat front view has.
+        near = 1.0 + 1.2 * max(0.0, project_front(arm_points(angles, side)[2], turn)[2])
+        parts.append(_limb([s, e, h], SHIRT))
+        if finger:
+            parts.append(_limb([h, (h[0], h[1] - 52)], SKIN, 13))
+        parts.append(_circle(h, LIMB * (0.6 if finger else 0.75) * near, SKIN))
+    return "".join(parts)
+
+
+def _motion_marks(pose: PoseSpec, turn: float) -> str:
+    """Two circular arrows around the hands: this pose is a movement."""
+    angles = _pose_angles(pose)
+    hands = [_xy(arm_points(angles, side)[2], turn) for side in ("L", "R")]
+    cx = (hands[0][0] + hands[1][0]) / 2
+    cy = (hands[0][1] + hands[1][1]) / 2
+    r = 70
+    arc = (
+        f'<path d="M {cx - r} {cy} A {r} {r} 0 1 1 {cx} {cy + r}" fill="none" '
+        f'stroke="{ACCENT}" stroke-width="12" stroke-linecap="round"/>'
+    )
+    tip = (
+        f'<polygon points="{cx - 18},{cy + r - 16} {cx + 10},{cy + r} {cx - 18},{cy + r + 16}" '
+        f'fill="{ACCENT}"/>'
+    )
+    return arc + tip
+
+
+def _svg(title: str, body: str) -> str:
+    return (
+        f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {SIZE} {SIZE}" '
+        f'width="{SIZE}" height="{SIZE}" role="img" aria-label="{title}">'
+        f"<title>{title}</title>"
+        f'<rect x="6" y="6" width="{SIZE - 12}" height="{SIZE - 12}" rx="48" '
+        f'fill="{BACKGROUND}" stroke="{INK}" stroke-width="6"/>'
+        f"{body}</svg>\n"
+    )
+
+
+def render_pose(pose: PoseSpec) -> str:
+    """The SVG text of one pose's pictogram."""
+    turn = pose.figure.turn if pose.figure is not None else 0.0
+    # Raised hands go behind the head: hands on the head then rest on it, not on the face.
+    body = _body(turn) + _arms(pose, turn, True) + _head(turn) + _arms(pose, turn, False)
+    if pose.kind == "movement":
+        body += _motion_marks(pose, turn)
+    return _svg(pose.label("en").replace("'", ""), body)
+
+
+def render_reward() -> str:
+    """The SVG text of the reward picture: a big smiling star."""
+    cx, cy, outer, inner = SIZE / 2, SIZE / 2 + 10, 170, 75
+    pts = []
+    for i in range(10):
+        r = outer if i % 2 == 0 else inner
+        a = -math.pi / 2 + i * math.pi / 5
+        pts.append(f"{round(cx + r * math.cos(a), 1)},{round(cy + r * math.sin(a), 1)}")
+    star = (
+        f'<polygon points="{" ".join(pts)}" fill="#ffd23f" stroke="{INK}" stroke-width="10" '
+        'stroke-linejoin="round"/>'
+    )
+    face = (
+        f'<circle cx="{cx - 28}" cy="{cy - 10}" r="11" fill="{INK}"/>'
+        f'<circle cx="{cx + 28}" cy="{cy - 10}" r="11" fill="{INK}"/>'
+        f'<path d="M {cx - 38} {cy + 22} Q {cx} {cy + 62} {cx + 38} {cy + 22}" fill="none" '
+        f'stroke="{INK}" stroke-width="10" stroke-linecap="round"/>'
+    )
+    sparkles = "".join(
+        f'<circle cx="{x}" cy="{y}" r="{r}" fill="{ACCENT}"/>'
+        for x, y, r in ((60, 70, 14), (345, 85, 11), (330, 330, 15), (70, 320, 10))
+    )
+    return _svg("Bravo", sparkles + star + face)
+
+
+def write_all(rhymes_dir: Path, out_dir: Path) -> list[Path]:
+    """Write every pose's pictogram and reward.svg into ``out_dir``.
+
+    Returns:
+        The files written.
+
+    Raises:
+        SystemExit: the pose library has errors (they are printed first).
+    """
+    poses, errors, _ = load_poses(rhymes_dir / "poses.yaml")
+    for error in errors:
+        print(error, file=sys.stderr)
+    if errors:
+        raise SystemExit(1)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for pose_id, pose in poses.items():
+        path = out_dir / f"{pose_id}.svg"
+        path.write_text(render_pose(pose), encoding="utf-8")
+        written.append(path)
+    reward = out_dir / "reward.svg"
+    reward.write_text(render_reward(), encoding="utf-8")
+    written.append(reward)
+    return written
+
+
+def main() -> int:
+    """Command-line entry point."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rhymes", type=Path, default=RHYMES_DIR, help="folder with poses.yaml")
+    parser.add_argument("--out", type=Path, default=WEB_DIR / "static" / "pictograms")
+    args = parser.parse_args()
+    for path in write_all(args.rhymes, args.out):
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,93 @@
+"""The least-to-most prompt ladder and what the robot says at each rung.
+
+Rung 0 is the independent opportunity. Each failure (no response, or a wrong pose held)
+climbs one rung: 1 repeats the invitation (verbal), 2 demonstrates again more slowly with the
+picture highlighted (gestural), 3 asks the therapist on the dashboard for a model or physical
+prompt. The ladder is bounded (``prompt_rungs``, default 3): after the last rung the line is
+recorded and the game moves on, never an endless retry.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from typing import Literal
+
+logger = logging.getLogger(__name__)
+
+PromptKind = Literal["independent", "verbal", "gestural", "therapist"]
+LADDER: tuple[PromptKind, ...] = ("verbal", "gestural", "therapist")
+SLOW_SPEED = 0.6
+MAX_RUNGS = 5
+
+PHRASES: dict[str, dict[str, str]] = {
+    "fr": {
+        "invite": "À toi, {name} !",
+        "verbal": "Allez {name}, fais comme moi : {label} !",
+        "gestural": "Regarde bien, {name}. Je le refais doucement.",
+        "therapist": "On le fait ensemble, {name} ?",
+        "move_on": "Ce n'est pas grave, {name}. On continue !",
+        "recall": "{name}, où es-tu ? Viens jouer avec moi !",
+        "intro": "Bonjour {name} ! On joue ensemble ? Regarde-moi bien.",
+        "outro": "C'est fini, {name}. Merci, au revoir !",
+    },
+    "en": {
+        "invite": "Your turn, {name}!",
+        "verbal": "Come on {name}, do like me: {label}!",
+        "gestural": "Watch carefully, {name}. I'll do it again, slowly.",
+        "therapist": "Shall we do it together, {name}?",
+        "move_on": "That's all right, {name}. Let's go on!",
+        "recall": "{name}, where are you? Come and play with me!",
+        "intro": "Hello {name}! Shall we play together? Watch me.",
+        "outro": "All done, {name}. Thank you, goodbye!",
+    },
+}
+
+
+def phrase(key: str, language: str, **values: str) -> str:
+    """A robot sentence in ``language`` (English when there is none), filled in."""
+    table = PHRASES.get(language, PHRASES["en"])
+    return table[key].format(**values)
+
+
+@dataclass(frozen=True)
+class PromptStep:
+    """What the game does at one rung before opening the response window.
+
+    Attributes:
+        rung: 0 independent, then 1..prompt_rungs.
+        kind: the prompt given.
+        demonstrate: the robot shows the gesture (again).
+        speed: gesture speed factor.
+        highlight: the tablet highlights the picture.
+        ask_therapist: the dashboard asks the therapist for a model or physical prompt.
+        say_before: phrase key said before a demonstration, if any.
+        say_after: phrase key said to open the response window.
+    """
+
+    rung: int
+    kind: PromptKind
+    demonstrate: bool
+    speed: float
+    highlight: bool
+    ask_therapist: bool
+    say_before: str | None
+    say_after: str
+
+
+def ladder_step(rung: int) -> PromptStep:
+    """The step of ``rung``; rungs past 3 repeat the therapist rung.
+
+    Raises:
+        ValueError: a negative rung.
+    """
+    if rung < 0:
+        raise ValueError(f"rung must be >= 0, not {rung}")
+    if rung == 0:
+        return PromptStep(0, "independent", True, 1.0, False, False, None, "invite")
+    kind = LADDER[min(rung, len(LADDER)) - 1]
+    if kind == "verbal":
+        return PromptStep(rung, kind, False, 1.0, False, False, None, "verbal")
+    if kind == "gestural":
+        return PromptStep(rung, kind, True, SLOW_SPEED, True, False, "gestural", "invite")
+    return PromptStep(rung, kind, False, 1.0, True, True, None, "therapist")

@@ -1,0 +1,105 @@
+"""Trial records in the shape of an ABA data sheet, behind a store interface.
+
+One record per line played: the prompt level that produced the response, the outcome, the
+latency to a correct response and the recogniser's confidence, plus any therapist override.
+Records stay in memory for now; a database store comes later behind :class:`TrialStore`.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+from datetime import datetime
+from typing import Literal, Protocol
+
+from pydantic import BaseModel, ConfigDict, Field
+
+logger = logging.getLogger(__name__)
+
+Outcome = Literal["independent_correct", "prompted_correct", "incorrect", "no_response", "skipped"]
+OUTCOMES: tuple[Outcome, ...] = (
+    "independent_correct",
+    "prompted_correct",
+    "incorrect",
+    "no_response",
+    "skipped",
+)
+
+
+class TrialRecord(BaseModel):
+    """One trial: one line of the rhyme, from its first demonstration to its verdict."""
+
+    model_config = ConfigDict(frozen=True)
+
+    session_id: str
+    index: int = Field(ge=0, description="trial number in the session, from 0")
+    line_index: int = Field(ge=0)
+    pose_id: str
+    prompt_level: int = Field(ge=0, description="0 independent; n = the n-th prompt rung")
+    outcome: Outcome
+    latency_s: float | None = Field(
+        default=None, description="seconds from the invitation to the correct response"
+    )
+    confidence: float | None = Field(
+        default=None,
+        description="recogniser confidence: of the pose held for a success, else the best "
+        "score the target pose reached during the trial",
+    )
+    overridden_by: str | None = None
+    override_from: str | None = Field(
+        default=None, description="the verdict the override replaced ('pending' mid-trial)"
+    )
+    response_pose: str | None = Field(
+        default=None, description="the pose the child held (for an incorrect one: which)"
+    )
+    started_at: datetime
+    ended_at: datetime
+
+
+class TrialStore(Protocol):
+    """Where trial records are kept."""
+
+    def add(self, record: TrialRecord) -> None:
+        """Keep a new record."""
+
+    def list(self, session_id: str) -> list[TrialRecord]:
+        """A session's records in trial order."""
+
+    def replace(self, record: TrialRecord) -> None:
+        """Replace the record with the same session and index.
+
+        Raises:
+            KeyError: there is none.
+        """
+
+
+class InMemoryTrialStore:
+    """Records in a dict per session; thread-safe (REST handlers run in a thread pool)."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._records: dict[str, list[TrialRecord]] = {}
+
+    def add(self, record: TrialRecord) -> None:
+        """Keep a new record."""
+        with self._lock:
+            self._records.setdefault(record.session_id, []).append(record)
+
+    def list(self, session_id: str) -> list[TrialRecord]:
+        """A session's records in trial order (empty for an unknown session)."""
+        with self._lock:
+            return sorted(self._records.get(session_id, []), key=lambda r: r.index)
+
+    def replace(self, record: TrialRecord) -> None:
+        """Replace the record with the same session and index.
+
+        Raises:
+            KeyError: there is none.
+        """
+        with self._lock:
+            records = self._records.get(record.session_id, [])
+            for i, old in enumerate(records):
+                if old.index == record.index:
+                    records[i] = record
+                    return
+        raise KeyError(f"no trial {record.index} in session {record.session_id}")

@@ -1,0 +1,61 @@
+"""Per-session settings (per child) and the error for a command that makes no sense now."""
+
+from __future__ import annotations
+
+import logging
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from server.game.prompts import MAX_RUNGS
+
+logger = logging.getLogger(__name__)
+
+
+class InvalidAction(Exception):
+    """A command that makes no sense in the session's current state (HTTP 409).
+
+    Attributes:
+        message: a sentence for the therapist.
+    """
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.message = message
+
+
+class SessionSettings(BaseModel):
+    """How one session plays; every timing can be set per child."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    child_name: str = Field(min_length=1, max_length=60, title="Child's name")
+    rhyme_id: str = Field(min_length=1, title="Rhyme")
+    language: str | None = Field(
+        default=None,
+        pattern=r"^[a-z]{2}$",
+        title="Language",
+        description="What the robot speaks besides the rhyme's words; the rhyme's by default.",
+    )
+    response_window_s: float = Field(
+        default=8.0, gt=0, le=120, title="Response window (s)", description="per opportunity"
+    )
+    hold_s: float = Field(
+        default=0.5, ge=0, le=10, title="Hold (s)", description="how long the pose must be held"
+    )
+    confidence_threshold: float = Field(
+        default=0.5, ge=0, le=1, title="Confidence threshold", description="recogniser score"
+    )
+    prompt_rungs: int = Field(
+        default=3,
+        ge=0,
+        le=MAX_RUNGS,
+        title="Prompt rungs",
+        description="prompts after the independent try: 1 verbal, 2 gestural, 3 therapist",
+    )
+    absence_pause_s: float = Field(
+        default=20.0, gt=0, le=600, title="Absence pause (s)", description="then pause and alert"
+    )
+    between_lines_s: float = Field(
+        default=2.0, ge=0, le=60, title="Between lines (s)", description="pause between lines"
+    )
+    seed: int | None = Field(default=None, description="fixes the praise variety (for tests)")

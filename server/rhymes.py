@@ -1,0 +1,399 @@
+"""Rhymes and the pose library: loading, validation and the lookups the game needs.
+
+Layout: ``rhymes/poses.yaml`` (the pose library) and one folder per rhyme,
+``rhymes/<id>/rhyme.yaml`` with its pictures and optional audio. A broken rhyme (or a broken
+pose) is refused on its own with errors naming the file, the field path and the YAML line;
+everything else still loads.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+from dataclasses import dataclass, field
+from pathlib import Path, PurePosixPath
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from server.robot.joints import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
+
+logger = logging.getLogger(__name__)
+
+POSES_FILE = "poses.yaml"
+RHYME_FILE = "rhyme.yaml"
+REQUIRED_LANGUAGES = ("fr", "en")
+PICTOGRAM_URL = "/static/pictograms/{pose_id}.svg"
+REWARD_PICTURE_URL = "/static/pictograms/reward.svg"
+ANGLE_TOLERANCE = 1e-6
+
+Loc = tuple[str | int, ...]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Keyframe(_Strict):
+    """Joint angles (radians; hands 0..1) the robot reaches at ``t`` seconds."""
+
+    t: float = Field(gt=0, description="seconds from the start of the gesture")
+    angles: dict[str, float] = Field(min_length=1)
+
+
+class Gesture(_Strict):
+    """A robot gesture: keyframes from the neutral posture, all naming the same joints."""
+
+    keyframes: list[Keyframe] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _check(self) -> Gesture:
+        names = set(self.keyframes[0].angles)
+        unknown = sorted(names - set(JOINT_LIMITS))
+        if unknown:
+            raise ValueError(f"unknown joint(s) {', '.join(unknown)}")
+        prev_t, prev = 0.0, dict(NEUTRAL_POSTURE)
+        for i, kf in enumerate(self.keyframes):
+            if set(kf.angles) != names:
+                raise ValueError(f"keyframes[{i}] names other joints than keyframes[0]")
+            if kf.t <= prev_t:
+                raise ValueError(f"keyframes[{i}].t must come after the previous keyframe")
+            for joint, value in kf.angles.items():
+                low, high = JOINT_LIMITS[joint]
+                if not low - ANGLE_TOLERANCE <= value <= high + ANGLE_TOLERANCE:
+                    raise ValueError(
+                        f"keyframes[{i}]: {joint} = {value} is outside Pepper's limits "
+                        f"[{low}, {high}]"
+                    )
+                speed = abs(value - prev[joint]) / (kf.t - prev_t)
+                if speed > speed_cap(joint) + ANGLE_TOLERANCE:
+                    raise ValueError(
+                        f"keyframes[{i}]: {joint} would move at {speed:.2f}/s, over the "
+                        f"speed cap {speed_cap(joint)}/s; give it more time"
+                    )
+            prev_t, prev = kf.t, {**prev, **kf.angles}
+        return self
+
+    @property
+    def names(self) -> list[str]:
+        """The joints this gesture moves."""
+        return list(self.keyframes[0].angles)
+
+    @property
+    def duration_s(self) -> float:
+        """Seconds the gesture takes at speed 1."""
+        return self.keyframes[-1].t
+
+    def to_payload(self) -> dict[str, Any]:
+        """The JSON-safe form sent to pages: ``{names, keyframes: [{t, angles: {name: rad}}]}``."""
+        return {
+            "names": self.names,
+            "keyframes": [{"t": kf.t, "angles": dict(kf.angles)} for kf in self.keyframes],
+        }
+
+
+class Figure(_Strict):
+    """How a pose's pictogram differs from its gesture (a child's body bends further)."""
+
+    angles: dict[str, float] = Field(default_factory=dict)
+    finger: Literal["L", "R"] | None = None
+    turn: float = Field(default=0.0, ge=-1.2, le=1.2, description="radians about the vertical")
+
+
+class PoseSpec(_Strict):
+    """One pose of the library."""
+
+    id: str
+    labels: dict[str, str]
+    kind: Literal["static", "movement"]
+    mirror_ok: bool = True
+    gesture: Gesture
+    figure: Figure | None = None
+
+    @model_validator(mode="after")
+    def _labels(self) -> PoseSpec:
+        missing = [lang for lang in REQUIRED_LANGUAGES if not self.labels.get(lang)]
+        if missing:
+            raise ValueError(f"labels needs {' and '.join(missing)}")
+        return self
+
+    def label(self, language: str) -> str:
+        """The pose's name in ``language`` (English when that language has none)."""
+        return self.labels.get(language) or self.labels["en"]
+
+
+class LineAudio(_Strict):
+    """A line's audio: its own file, or a span of the rhyme's song (or of ``file``)."""
+
+    file: str | None = None
+    start: float | None = Field(default=None, ge=0)
+    end: float | None = Field(default=None, gt=0)
+
+    @model_validator(mode="after")
+    def _span(self) -> LineAudio:
+        if self.file is None and self.start is None:
+            raise ValueError("audio needs a file, or a start (and end) in the rhyme's song")
+        if self.start is not None and self.end is not None and self.end <= self.start:
+            raise ValueError("audio end must come after its start")
+        return self
+
+
+class Line(_Strict):
+    """One line of a rhyme: the words, the pose to imitate and how to show it."""
+
+    words: str = Field(min_length=1)
+    pose: str
+    audio: LineAudio | None = None
+    picture: str | None = None
+    gesture: Gesture | None = None
+
+
+class Rhyme(_Strict):
+    """A rhyme: ordered lines, one pose each. ``id`` is its folder name."""
+
+    id: str
+    title: str = Field(min_length=1)
+    language: str
+
+    @field_validator("language")
+    @classmethod
+    def _language(cls, value: str) -> str:
+        if not re.fullmatch(r"[a-z]{2}", value):
+            raise ValueError(f"language must be a two-letter code such as fr or en, not {value!r}")
+        return value
+
+    song: str | None = None
+    intro: str | None = None
+    outro: str | None = None
+    lines: list[Line] = Field(min_length=1)
+
+
+@dataclass(frozen=True)
+class RhymeError:
+    """One problem in a rhyme or pose file."""
+
+    path: Path
+    loc: str
+    message: str
+    yaml_line: int | None = None
+
+    def __str__(self) -> str:
+        where = f"{_display(self.path)}: {self.loc}: " if self.loc else f"{_display(self.path)}: "
+        suffix = f" (yaml line {self.yaml_line})" if self.yaml_line else ""
+        return f"{where}{self.message}{suffix}"
+
+
+@dataclass
+class RhymeLibrary:
+    """Every rhyme and pose that loaded, and the errors of those refused."""
+
+    root: Path
+    rhymes: dict[str, Rhyme] = field(default_factory=dict)
+    poses: dict[str, PoseSpec] = field(default_factory=dict)
+    errors: list[RhymeError] = field(default_factory=list)
+
+    def rhyme(self, rhyme_id: str) -> Rhyme:
+        """The rhyme with this id.
+
+        Raises:
+            KeyError: no such rhyme loaded (unknown, or refused: see ``errors``).
+        """
+        return self.rhymes[rhyme_id]
+
+    def gesture_for(self, line: Line) -> Gesture:
+        """The line's own gesture, or its pose's."""
+        return line.gesture or self.poses[line.pose].gesture
+
+    def picture_url(self, rhyme: Rhyme, line: Line) -> str:
+        """URL of the line's picture: its own file under /rhymes/<id>/, or the pictogram."""
+        if line.picture:
+            return f"/rhymes/{rhyme.id}/{line.picture}"
+        return PICTOGRAM_URL.format(pose_id=line.pose)
+
+    def audio_for(self, rhyme: Rhyme, line: Line) -> tuple[Path, float | None, float | None] | None:
+        """(file, start_s, end_s) of the line's audio, or None when it is spoken by TTS."""
+        if line.audio is None:
+            return None
+        name = line.audio.file or rhyme.song
+        if name is None:
+            return None
+        return self.root / rhyme.id / name, line.audio.start, line.audio.end
+
+
+def _display(path: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
+
+
+def format_loc(loc: Loc) -> str:
+    """A pydantic location as a field path: ``("lines", 3, "pose")`` -> ``lines[3].pose``."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += f".{part}" if out else str(part)
+    return out
+
+
+def _yaml_line(node: yaml.Node | None, loc: Loc) -> int | None:
+    """1-based YAML line of the node at ``loc`` (or of its nearest existing parent)."""
+    if node is None:
+        return None
+    for part in loc:
+        child: yaml.Node | None = None
+        if isinstance(node, yaml.MappingNode):
+            child = next((v for k, v in node.value if k.value == part), None)
+        elif isinstance(node, yaml.SequenceNode) and isinstance(part, int):
+            child = node.value[part] if part < len(node.value) else None
+        if child is None:
+            break
+        node = child
+    return node.start_mark.line + 1
+
+
+def _read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
+    text = path.read_text(encoding="utf-8")
+    return yaml.safe_load(text), yaml.compose(text, Loader=yaml.SafeLoader)
+
+
+def _validation_errors(
+    path: Path, exc: ValidationError, node: yaml.Node | None, prefix: Loc = ()
+) -> list[RhymeError]:
+    errors = []
+    for err in exc.errors():
+        loc = prefix + tuple(err["loc"])
+        # Errors raised by a model validator carry the model's loc; strip pydantic's wording.
+        message = str(err["msg"]).removeprefix("Value error, ")
+        errors.append(RhymeError(path, format_loc(loc), message, _yaml_line(node, loc)))
+    return errors
+
+
+def load_poses(path: Path) -> tuple[dict[str, PoseSpec], list[RhymeError], set[str]]:
+    """Read the pose library; each broken pose is refused alone.
+
+    Returns:
+        (poses by id, errors, ids of the refused poses).
+    """
+    try:
+        data, node = _read_yaml(path)
+    except (OSError, yaml.YAMLError) as exc:
+        return {}, [RhymeError(path, "", f"cannot read the pose library: {exc}")], set()
+    if not isinstance(data, dict) or not isinstance(data.get("poses"), dict):
+        return {}, [RhymeError(path, "poses", "expected a mapping of pose id to pose", 1)], set()
+    poses: dict[str, PoseSpec] = {}
+    errors: list[RhymeError] = []
+    refused: set[str] = set()
+    for pose_id, body in data["poses"].items():
+        loc: Loc = ("poses", str(pose_id))
+        if not isinstance(body, dict):
+            errors.append(RhymeError(path, format_loc(loc), "expected a mapping", None))
+            refused.add(str(pose_id))
+            continue
+        try:
+            poses[str(pose_id)] = PoseSpec.model_validate({**body, "id": str(pose_id)})
+        except ValidationError as exc:
+            errors.extend(_validation_errors(path, exc, node, loc))
+            refused.add(str(pose_id))
+    return poses, errors, refused
+
+
+def _check_references(
+    data: dict[str, Any], folder: Path, poses: dict[str, PoseSpec], refused: set[str]
+) -> list[tuple[Loc, str]]:
+    """What pydantic cannot see alone: pose ids, files on disk, song spans.
+
+    Works on the raw YAML data, so these errors are reported even when others are.
+    """
+    problems: list[tuple[Loc, str]] = []
+
+    def check_file(loc: Loc, name: Any) -> None:
+        if not isinstance(name, str):
+            return  # pydantic reports the type
+        rel = PurePosixPath(name)
+        if rel.is_absolute() or ".." in rel.parts:
+            problems.append((loc, f"{name!r} must be a file inside the rhyme's folder"))
+        elif not (folder / rel).is_file():
+            problems.append((loc, f"no file {name!r} in {folder.name}/"))
+
+    song = data.get("song")
+    if song is not None:
+        check_file(("song",), song)
+    lines = data.get("lines")
+    for i, line in enumerate(lines if isinstance(lines, list) else []):
+        if not isinstance(line, dict):
+            continue
+        pose = line.get("pose")
+        if isinstance(pose, str) and pose in refused:
+            problems.append((("lines", i, "pose"), f"pose {pose!r} is refused (see {POSES_FILE})"))
+        elif isinstance(pose, str) and pose not in poses:
+            problems.append((("lines", i, "pose"), f"unknown pose {pose!r}"))
+        if line.get("picture") is not None:
+            check_file(("lines", i, "picture"), line["picture"])
+        audio = line.get("audio")
+        if isinstance(audio, dict):
+            if audio.get("file") is not None:
+                check_file(("lines", i, "audio", "file"), audio["file"])
+            elif audio.get("start") is not None and song is None:
+                problems.append(
+                    (("lines", i, "audio"), "a start/end needs the rhyme's `song` file")
+                )
+    return problems
+
+
+def load_rhyme(
+    folder: Path, poses: dict[str, PoseSpec], refused_poses: set[str] | None = None
+) -> tuple[Rhyme | None, list[RhymeError]]:
+    """Read and check one rhyme folder.
+
+    Args:
+        folder: the rhyme's folder (its name is the rhyme id).
+        poses: the loaded pose library.
+        refused_poses: ids of poses that exist but were refused, for a clearer message.
+
+    Returns:
+        (the rhyme, or None when refused; its errors).
+    """
+    path = folder / RHYME_FILE
+    try:
+        data, node = _read_yaml(path)
+    except (OSError, yaml.YAMLError) as exc:
+        return None, [RhymeError(path, "", f"cannot read the rhyme: {exc}")]
+    if not isinstance(data, dict):
+        return None, [RhymeError(path, "", "expected a mapping (title, language, lines)", 1)]
+    rhyme: Rhyme | None = None
+    errors: list[RhymeError] = []
+    try:
+        rhyme = Rhyme.model_validate({**data, "id": folder.name})
+    except ValidationError as exc:
+        errors = _validation_errors(path, exc, node)
+    errors += [
+        RhymeError(path, format_loc(loc), msg, _yaml_line(node, loc))
+        for loc, msg in _check_references(data, folder, poses, refused_poses or set())
+    ]
+    errors.sort(key=lambda e: e.yaml_line or 0)
+    return (None if errors else rhyme), errors
+
+
+def load_library(rhymes_dir: Path) -> RhymeLibrary:
+    """Load the pose library and every rhyme folder under ``rhymes_dir``.
+
+    A rhyme or pose with errors is left out and its errors listed in ``errors``; a missing
+    ``poses.yaml`` is one error (and then every rhyme's poses are unknown).
+    """
+    poses, errors, refused = load_poses(rhymes_dir / POSES_FILE)
+    library = RhymeLibrary(root=rhymes_dir, poses=poses, errors=errors)
+    if not rhymes_dir.is_dir():
+        library.errors.append(RhymeError(rhymes_dir, "", "no such rhymes folder"))
+        return library
+    for folder in sorted(p for p in rhymes_dir.iterdir() if (p / RHYME_FILE).is_file()):
+        rhyme, rhyme_errors = load_rhyme(folder, poses, refused)
+        library.errors.extend(rhyme_errors)
+        if rhyme is not None:
+            library.rhymes[rhyme.id] = rhyme
+        else:
+            logger.warning("rhyme %s refused: %d error(s)", folder.name, len(rhyme_errors))
+    return library

@@ -1,0 +1,394 @@
+"""Camera sources: specs, frame sources (OpenCV, browser) and skeleton sources (replay).
+
+Spec strings (DESIGN.md): ``sim-child``, ``webcam:N``, ``file:PATH`` (a video, looped),
+``url:URL`` (RTSP/HTTP), ``browser`` (the page's own camera), ``naoqi`` (issue 4) and
+``replay:PATH`` (OpenPose JSON frames). A frame source reads on its own thread and offers
+both "wait for the next fresh frame" (for the recogniser) and "the latest, never block" (for
+a preview). Privacy: only the latest frame is held, in memory; nothing is written.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal, NamedTuple
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from server.vision.openpose_json import iter_json_files, read_openpose
+from server.vision.skeleton import Skeleton
+
+logger = logging.getLogger(__name__)
+
+CameraKind = Literal["sim-child", "webcam", "file", "url", "browser", "naoqi", "replay"]
+SPEC_HELP = "sim-child, webcam:N, file:PATH, url:URL, browser, naoqi or replay:PATH"
+NAOQI_CAMERA_NOT_YET = (
+    "The robot's own camera (naoqi) arrives with issue 4; for now use webcam:0, file:PATH, "
+    "browser or sim-child."
+)
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """A parsed camera spec.
+
+    Attributes:
+        kind: which source.
+        index: webcam number.
+        path: video file, or replay folder/file.
+        url: stream address.
+        spec: the original spec string.
+    """
+
+    kind: CameraKind
+    index: int | None = None
+    path: Path | None = None
+    url: str | None = None
+    spec: str = ""
+
+    @property
+    def gives_skeletons(self) -> bool:
+        """The source gives skeletons directly (no pose estimator needed)."""
+        return self.kind in ("sim-child", "replay")
+
+
+def parse_camera_spec(spec: str) -> CameraConfig:
+    """Parse a camera spec string.
+
+    Raises:
+        ValueError: with a sentence saying what is wrong and what is accepted.
+    """
+    text = spec.strip()
+    kind, _, arg = text.partition(":")
+    if kind in ("sim-child", "browser", "naoqi") and not arg:
+        return CameraConfig(kind, spec=text)  # type: ignore[arg-type]  # literal checked
+    if kind == "webcam":
+        arg = arg or "0"
+        if not arg.isdigit():
+            raise ValueError(f"camera {spec!r}: webcam needs a device number, e.g. webcam:0")
+        return CameraConfig("webcam", index=int(arg), spec=text)
+    if kind in ("file", "replay"):
+        if not arg:
+            raise ValueError(f"camera {spec!r}: {kind} needs a path, e.g. {kind}:/path/to/it")
+        path = Path(arg).expanduser()
+        if not path.exists():
+            raise ValueError(f"camera {spec!r}: there is no file or folder at {path}")
+        return CameraConfig(kind, path=path, spec=text)  # type: ignore[arg-type]
+    if kind == "url":
+        if "://" not in arg:
+            raise ValueError(f"camera {spec!r}: url needs a stream address, e.g. url:rtsp://host/s")
+        return CameraConfig("url", url=arg, spec=text)
+    raise ValueError(f"unknown camera {spec!r}: use {SPEC_HELP}")
+
+
+class Frame(NamedTuple):
+    """One camera image: when it was read (``time.monotonic``), its number, BGR pixels."""
+
+    t: float
+    seq: int
+    image: NDArray[np.uint8]
+
+
+class FrameSource:
+    """Images from a camera; subclasses fill in :meth:`_offer` from their own thread."""
+
+    def __init__(self) -> None:
+        self._cond = threading.Condition()
+        self._latest: Frame | None = None
+        self._taken = -1
+        self._seq = 0
+        self._connected = False
+        self._stop = threading.Event()
+
+    @property
+    def connected(self) -> bool:
+        """Frames are arriving."""
+        return self._connected
+
+    def start(self) -> None:
+        """Start reading (no-op for push sources)."""
+
+    def stop(self) -> None:
+        """Stop reading and wake any waiter."""
+        self._stop.set()
+        with self._cond:
+            self._cond.notify_all()
+
+    def _offer(self, image: NDArray[np.uint8]) -> None:
+        with self._cond:
+            self._seq += 1
+            self._latest = Frame(time.monotonic(), self._seq, image)
+            self._connected = True
+            self._cond.notify_all()
+
+    def _set_connected(self, connected: bool) -> None:
+        if connected != self._connected:
+            logger.info("camera %s", "connected" if connected else "disconnected")
+        self._connected = connected
+
+    def wait_frame(self, timeout: float) -> Frame | None:
+        """The next frame not returned before, waiting up to ``timeout`` s (None if none)."""
+        with self._cond:
+            self._cond.wait_for(
+                lambda: (
+                    self._stop.is_set()
+                    or (self._latest is not None and self._latest.seq > self._taken)
+                ),
+                timeout,
+            )
+            frame = self._latest
+            if frame is None or frame.seq <= self._taken:
+                return None
+            self._taken = frame.seq
+            return frame
+
+    def latest(self) -> Frame | None:
+        """The most recent frame, never waiting (None before the first)."""
+        return self._latest
+
+
+class CaptureCamera(FrameSource):
+    """An OpenCV ``VideoCapture`` (webcam, video file, stream) read on its own thread.
+
+    A file plays at its own frame rate and loops; a webcam or stream that stops giving
+    frames is reported disconnected and reopened with a growing delay.
+    """
+
+    def __init__(
+        self,
+        opener: Callable[[], cv2.VideoCapture],
+        *,
+        name: str,
+        loop_file: bool = False,
+        reconnect_max_s: float = 10.0,
+    ) -> None:
+        """Args:
+        opener: opens the capture (called again to reconnect).
+        name: for logs and errors (no secrets: a URL's password is not logged).
+        loop_file: a file: pace at its fps and start over at the end.
+        reconnect_max_s: the longest wait between two reopen attempts.
+        """
+        super().__init__()
+        self._opener = opener
+        self.name = name
+        self._loop_file = loop_file
+        self._reconnect_max_s = reconnect_max_s
+        self._thread: threading.Thread | None = None
+
+    def start(self) -> None:
+        """Start the reading thread."""
+        if self._thread is None:
+            self._stop.clear()
+            self._thread = threading.Thread(target=self._run, name="camera", daemon=True)
+            self._thread.start()
+
+    def stop(self) -> None:
+        """Stop and join the reading thread."""
+        super().stop()
+        if self._thread is not None:
+            self._thread.join(5.0)
+            self._thread = None
+
+    def _run(self) -> None:
+        backoff = 0.5
+        while not self._stop.is_set():
+            cap = self._opener()
+            if not cap.isOpened():
+                cap.release()
+                self._set_connected(False)
+                logger.warning("camera %s: cannot open; retrying in %.1f s", self.name, backoff)
+                self._stop.wait(backoff)
+                backoff = min(backoff * 2, self._reconnect_max_s)
+                continue
+            backoff = 0.5
+            try:
+                self._read(cap)
+            finally:
+                cap.release()
+            if not self._stop.is_set():
+                self._set_connected(False)
+                logger.warning("camera %s: frames stopped; reopening", self.name)
+                self._stop.wait(backoff)
+
+    def _read(self, cap: cv2.VideoCapture) -> None:
+        fps = cap.get(cv2.CAP_PROP_FPS) if self._loop_file else 0.0
+        period = 1.0 / fps if 1.0 <= fps <= 120.0 else (1.0 / 25.0 if self._loop_file else 0.0)
+        next_t = time.monotonic()
+        empty_reads = 0
+        while not self._stop.is_set():
+            ok, image = cap.read()
+            if not ok or image is None:
+                if self._loop_file and empty_reads == 0:
+                    empty_reads += 1
+                    cap.set(cv2.CAP_PROP_POS_FRAMES, 0)
+                    continue
+                return
+            empty_reads = 0
+            self._offer(np.asarray(image, dtype=np.uint8))
+            if period:
+                next_t += period
+                delay = next_t - time.monotonic()
+                if delay > 0:
+                    self._stop.wait(delay)
+                else:
+                    next_t = time.monotonic()
+
+
+class BrowserCamera(FrameSource):
+    """Frames pushed by the web layer (JPEG from a page's camera over the WebSocket)."""
+
+    def __init__(self, stale_s: float = 3.0) -> None:
+        """Args:
+        stale_s: no frame for this long counts as a lost camera.
+        """
+        super().__init__()
+        self._stale_s = stale_s
+
+    @property
+    def connected(self) -> bool:
+        """A frame arrived within ``stale_s``."""
+        frame = self._latest
+        return frame is not None and time.monotonic() - frame.t < self._stale_s
+
+    def push_jpeg(self, data: bytes) -> None:
+        """Decode one JPEG (or PNG) frame and offer it.
+
+        Raises:
+            ValueError: the bytes are not an image.
+        """
+        buf = np.frombuffer(data, dtype=np.uint8)
+        image = cv2.imdecode(buf, cv2.IMREAD_COLOR) if buf.size else None
+        if image is None:
+            raise ValueError("the camera frame is not a JPEG or PNG image")
+        self._offer(np.asarray(image, dtype=np.uint8))
+
+
+class SkeletonSource:
+    """Skeletons straight from a source, no estimator (replay files, the simulated child)."""
+
+    @property
+    def connected(self) -> bool:
+        """The source is giving skeletons."""
+        return True
+
+    def start(self) -> None:
+        """Start (no-op by default)."""
+
+    def stop(self) -> None:
+        """Stop (no-op by default)."""
+
+    def wait_skeletons(self, timeout: float) -> tuple[float, list[Skeleton]] | None:
+        """The next (time, skeletons), waiting up to ``timeout`` s; None when none came."""
+        raise NotImplementedError
+
+
+class ReplaySource(SkeletonSource):
+    """OpenPose JSON frames (a folder, one file, or a list of files) played at ``fps``."""
+
+    def __init__(
+        self, paths: Path | Sequence[Path], *, fps: float = 15.0, loop: bool = True
+    ) -> None:
+        """Args:
+        paths: a folder (its JSON files, sorted), a file, or a list of files.
+        fps: frames per second.
+        loop: start over after the last frame.
+
+        Raises:
+            ValueError: no JSON file found, or one cannot be read (the message names it).
+        """
+        items = [paths] if isinstance(paths, Path) else list(paths)
+        self._frames: list[list[Skeleton]] = []
+        for path in iter_json_files(items):
+            try:
+                self._frames.append(read_openpose(path))
+            except ValueError as exc:
+                raise ValueError(f"replay: {exc}") from exc
+        if not self._frames:
+            raise ValueError(f"replay: no OpenPose JSON file in {', '.join(map(str, items))}")
+        self._period = 1.0 / fps
+        self._loop = loop
+        self._index = 0
+        self._next_t: float | None = None
+        self._stop = threading.Event()
+
+    @property
+    def connected(self) -> bool:
+        """Frames remain (always, when looping)."""
+        return self._loop or self._index < len(self._frames)
+
+    def stop(self) -> None:
+        """Wake a waiting reader."""
+        self._stop.set()
+
+    def wait_skeletons(self, timeout: float) -> tuple[float, list[Skeleton]] | None:
+        """The next frame's skeletons, paced at ``fps``."""
+        if self._index >= len(self._frames):
+            if not self._loop:
+                self._stop.wait(timeout)
+                return None
+            self._index = 0
+        now = time.monotonic()
+        if self._next_t is None:
+            self._next_t = now
+        delay = self._next_t - now
+        if delay > timeout:
+            self._stop.wait(timeout)
+            return None
+        if delay > 0 and self._stop.wait(delay):
+            return None
+        frame = self._frames[self._index]
+        self._index += 1
+        self._next_t += self._period
+        return time.monotonic(), frame
+
+
+def open_frame_capture(config: CameraConfig) -> CaptureCamera:
+    """The OpenCV source of a webcam, file or url spec.
+
+    Raises:
+        ValueError: the spec is not an OpenCV one.
+    """
+    if config.kind == "webcam" and config.index is not None:
+        index = config.index
+        return CaptureCamera(lambda: cv2.VideoCapture(index), name=f"webcam:{index}")
+    if config.kind == "file" and config.path is not None:
+        path = str(config.path)
+        return CaptureCamera(lambda: cv2.VideoCapture(path), name=path, loop_file=True)
+    if config.kind == "url" and config.url is not None:
+        url = config.url
+        shown = url.split("@")[-1]  # keep a user:password out of the logs
+        return CaptureCamera(lambda: cv2.VideoCapture(url), name=shown)
+    raise ValueError(f"camera {config.spec!r} is not a webcam, file or url")
+
+
+def open_camera(
+    config: CameraConfig, *, fps: float = 15.0, seed: int = 0
+) -> FrameSource | SkeletonSource:
+    """The source for a parsed spec (not started).
+
+    Args:
+        config: from :func:`parse_camera_spec`.
+        fps: frame rate of replay and sim-child sources.
+        seed: the simulated child's random seed.
+
+    Raises:
+        NotImplementedError: ``naoqi`` (issue 4), with a sentence for the user.
+        ValueError: a replay folder without readable frames.
+    """
+    if config.kind == "naoqi":
+        raise NotImplementedError(NAOQI_CAMERA_NOT_YET)
+    if config.kind == "browser":
+        return BrowserCamera()
+    if config.kind == "replay" and config.path is not None:
+        return ReplaySource(config.path, fps=fps)
+    if config.kind == "sim-child":
+        from server.vision.sim_child import SimChild, SimChildConfig, SimChildSource
+
+        return SimChildSource(SimChild(SimChildConfig(seed=seed)), fps=fps)
+    return open_frame_capture(config)

@@ -1,0 +1,239 @@
+"""The simulated child: imitates the current line after a random delay, sometimes wrongly,
+sometimes not at all, sometimes walking out of view; for demos and tests without a person.
+
+It produces skeletons directly (no images) from the synthetic body generator
+(server/vision/synthetic): one posture is drawn per pose the child takes, brought to the
+same place and size in the image (the generator draws a new person and camera each time),
+then jittered a little on every frame, so the child looks like one steady person. Rolling
+hands, a movement the static generator does not make, is drawn here: the wrists circle in
+anti-phase in front of the chest.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import threading
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from server.vision.cameras import SkeletonSource
+from server.vision.skeleton import Joint, Skeleton
+from server.vision.synthetic import class_rng
+from server.vision.synthetic.body import ViewRange
+from server.vision.synthetic.poses import NEGATIVE_SPECS, POSE_SPECS, sample_pose
+
+logger = logging.getLogger(__name__)
+
+NEUTRAL = "none"
+ROLLING = "rolling_hands"
+NECK_PX = (320.0, 190.0)
+SHOULDER_PX = 120.0
+TYPICAL_OF = 9
+# A child facing the robot from about 1.5-2 m.
+VIEW = ViewRange(yaw_sd_deg=5.0, max_yaw_deg=12.0, roll_sd_deg=1.0, distance_m=(1.5, 2.2))
+
+
+@dataclass(frozen=True)
+class SimChildConfig:
+    """How the simulated child behaves at each opportunity (one response window).
+
+    Attributes:
+        seed: random seed: the same seed and the same game give the same child.
+        p_correct: chance of doing the target pose at the first, independent try.
+        prompt_boost: added to ``p_correct`` per prompt rung (prompts help).
+        p_wrong: chance of doing another pose instead.
+        p_leave: chance of walking out of view for a while.
+        delay_s: range of the delay before responding.
+        hold_s: range of how long a pose is kept.
+        away_s: range of how long the child stays out of view.
+    """
+
+    seed: int = 0
+    p_correct: float = 0.6
+    prompt_boost: float = 0.15
+    p_wrong: float = 0.15
+    p_leave: float = 0.05
+    delay_s: tuple[float, float] = (0.8, 3.5)
+    hold_s: tuple[float, float] = (2.0, 4.0)
+    away_s: tuple[float, float] = (3.0, 9.0)
+
+
+@dataclass(frozen=True)
+class _Plan:
+    pose: str | None  # None: out of view
+    start: float
+    end: float
+
+
+class SimChild:
+    """Decides what to do at each opportunity and draws the matching skeleton."""
+
+    def __init__(self, config: SimChildConfig | None = None) -> None:
+        self.config = config or SimChildConfig()
+        self._rng = np.random.default_rng(self.config.seed)
+        self._lock = threading.Lock()
+        self._plan: _Plan | None = None
+        self._postures: dict[str, Skeleton] = {}
+        self._last_key: tuple[Any, ...] | None = None
+        self.target: str | None = None
+
+    def follow_state(self, state: dict[str, Any]) -> None:
+        """Follow the game's ``state`` payload: a new response window is a new opportunity."""
+        line = state.get("line") or {}
+        responding = state.get("phase") == "respond" and state.get("status") == "running"
+        key = (
+            (state.get("session_id"), state.get("line_index"), state.get("prompt_level"))
+            if responding
+            else None
+        )
+        if key == self._last_key:
+            return
+        self._last_key = key
+        self.set_target(
+            line.get("pose_id") if responding else None, int(state.get("prompt_level") or 0)
+        )
+
+    def set_target(self, pose_id: str | None, rung: int = 0, now: float | None = None) -> None:
+        """A new opportunity to imitate ``pose_id`` (None: no window open, stand still).
+
+        Args:
+            pose_id: the pose the robot asks for.
+            rung: the prompt rung (0 independent); prompts make success likelier.
+            now: the time (``time.monotonic`` by default).
+        """
+        t = time.monotonic() if now is None else now
+        cfg = self.config
+        with self._lock:
+            self.target = pose_id
+            if pose_id is None:
+                plan = self._plan
+                if plan is not None and plan.pose is None and plan.end > t:
+                    return  # still away: walking back takes its time
+                self._plan = None
+                return
+            roll = float(self._rng.random())
+            delay = float(self._rng.uniform(*cfg.delay_s))
+            p_correct = min(1.0, cfg.p_correct + rung * cfg.prompt_boost)
+            if roll < cfg.p_leave:
+                self._plan = _Plan(
+                    None, t + delay, t + delay + float(self._rng.uniform(*cfg.away_s))
+                )
+            elif roll < cfg.p_leave + p_correct:
+                self._plan = _Plan(
+                    pose_id, t + delay, t + delay + float(self._rng.uniform(*cfg.hold_s))
+                )
+            elif roll < cfg.p_leave + p_correct + cfg.p_wrong:
+                others = [p for p in (*POSE_SPECS, ROLLING) if p != pose_id]
+                other = others[int(self._rng.integers(len(others)))]
+                self._plan = _Plan(
+                    other, t + delay, t + delay + float(self._rng.uniform(*cfg.hold_s))
+                )
+            else:
+                self._plan = None
+            logger.debug("sim child, target %s rung %s: %s", pose_id, rung, self._plan)
+
+    def skeleton_at(self, t: float) -> Skeleton | None:
+        """What the camera sees at ``t``: the child's skeleton, or None when out of view."""
+        with self._lock:
+            plan = self._plan
+            pose = NEUTRAL
+            if plan is not None and plan.start <= t < plan.end:
+                if plan.pose is None:
+                    return None
+                pose = plan.pose
+            base = self._posture(ROLLING if pose == ROLLING else pose)
+            jitter = self._rng.normal(0.0, 1.5, size=(18, 2)).astype(np.float32)
+        kp = base.keypoints.copy()
+        kp[:, :2] += jitter
+        if pose == ROLLING:
+            _roll_wrists(kp, t)
+        return Skeleton(kp, base.threshold)
+
+    def _posture(self, pose: str) -> Skeleton:
+        if pose not in self._postures:
+            # Neutral, and the base of rolling hands, is a child standing.
+            spec = POSE_SPECS[pose] if pose in POSE_SPECS else NEGATIVE_SPECS["stand"][0]
+            rng = class_rng(self.config.seed, f"sim-child/{pose}")
+            # The generator spans every way of making a pose; a steady demo child makes
+            # a typical one: the draw nearest the mean of a few.
+            drawn = [
+                _normalise(_complete(sample_pose(rng, spec, child_fraction=1.0, view=VIEW)))
+                for _ in range(TYPICAL_OF)
+            ]
+            mean = np.mean([sk.keypoints[:, :2] for sk in drawn], axis=0)
+            self._postures[pose] = min(
+                drawn, key=lambda sk: float(np.abs(sk.keypoints[:, :2] - mean).sum())
+            )
+        return self._postures[pose]
+
+
+def _complete(sk: Skeleton) -> Skeleton:
+    """The generator drops joints at random like an estimator; a steady child keeps them."""
+    kp = sk.keypoints.copy()
+    kp[:, 2] = np.maximum(kp[:, 2], 0.9)
+    return Skeleton(kp, sk.threshold)
+
+
+def _normalise(sk: Skeleton) -> Skeleton:
+    """Put the neck at NECK_PX with SHOULDER_PX between the shoulders."""
+    kp = sk.keypoints.copy()
+    neck = kp[Joint.NECK, :2].copy()
+    width = float(np.linalg.norm(kp[Joint.LEFT_SHOULDER, :2] - kp[Joint.RIGHT_SHOULDER, :2]))
+    scale = SHOULDER_PX / width if width > 1e-3 else 1.0
+    kp[:, :2] = (kp[:, :2] - neck) * scale + np.array(NECK_PX, dtype=np.float32)
+    return Skeleton(kp, sk.threshold)
+
+
+def _roll_wrists(kp: np.ndarray[Any, np.dtype[np.float32]], t: float, hz: float = 1.5) -> None:
+    """Wrists circling in anti-phase in front of the chest (image y grows downwards)."""
+    cx, cy = NECK_PX[0], NECK_PX[1] + 0.9 * SHOULDER_PX
+    r = 0.28 * SHOULDER_PX
+    phase = 2 * math.pi * hz * t
+    for wrist, elbow, shoulder, sign in (
+        (Joint.RIGHT_WRIST, Joint.RIGHT_ELBOW, Joint.RIGHT_SHOULDER, -1.0),
+        (Joint.LEFT_WRIST, Joint.LEFT_ELBOW, Joint.LEFT_SHOULDER, 1.0),
+    ):
+        angle = phase + (0.0 if sign < 0 else math.pi)
+        kp[wrist, 0] = cx + sign * 0.15 * SHOULDER_PX + r * math.cos(angle)
+        kp[wrist, 1] = cy + r * math.sin(angle)
+        kp[elbow, 0] = kp[shoulder, 0] + sign * 0.1 * SHOULDER_PX
+        kp[elbow, 1] = kp[shoulder, 1] + 0.8 * SHOULDER_PX
+        kp[[wrist, elbow], 2] = 0.95
+
+
+class SimChildSource(SkeletonSource):
+    """The simulated child as a camera: its skeleton at ``fps``."""
+
+    def __init__(self, child: SimChild, *, fps: float = 15.0) -> None:
+        self.child = child
+        self._period = 1.0 / fps
+        self._next_t: float | None = None
+        self._stop = threading.Event()
+
+    def follow_state(self, state: dict[str, Any]) -> None:
+        """Forward the game state to the child (see :meth:`SimChild.follow_state`)."""
+        self.child.follow_state(state)
+
+    def stop(self) -> None:
+        """Wake a waiting reader."""
+        self._stop.set()
+
+    def wait_skeletons(self, timeout: float) -> tuple[float, list[Skeleton]] | None:
+        """The child's skeleton (an empty list when out of view), paced at ``fps``."""
+        now = time.monotonic()
+        if self._next_t is None or self._next_t < now - 1.0:
+            self._next_t = now
+        delay = self._next_t - now
+        if delay > timeout:
+            self._stop.wait(timeout)
+            return None
+        if delay > 0 and self._stop.wait(delay):
+            return None
+        self._next_t += self._period
+        t = time.monotonic()
+        sk = self.child.skeleton_at(t)
+        return t, ([] if sk is None else [sk])

@@ -1,0 +1,144 @@
+"""A real session (real rhymes, simulated robot on its worker) with a scripted child."""
+
+from __future__ import annotations
+
+import asyncio
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from server.game.engine import GameSession, SessionSettings
+from server.game.events import PoseObservation
+from server.game.manager import SessionManager
+from server.game.records import InMemoryTrialStore, TrialRecord
+from server.paths import RHYMES_DIR
+from server.rhymes import load_library
+from server.robot.sim import SimulatedRobot
+from server.robot.worker import RobotWorker
+from server.vision.classifier import PoseScores
+from tests.game.vtime import VirtualTimeLoop
+
+# What the child does: given the state and the seconds since the response window opened
+# (None outside one), a pose id, "none" (in view, no pose) or None (out of view).
+Policy = Callable[[dict[str, Any], float | None], str | None]
+
+
+def imitate_after(delay: float) -> Policy:
+    """A child who does the target pose ``delay`` s into every response window."""
+
+    def policy(state: dict[str, Any], since: float | None) -> str | None:
+        if since is not None and since >= delay and state["line"]:
+            return str(state["line"]["pose_id"])
+        return "none"
+
+    return policy
+
+
+def scores_for(label: str) -> PoseScores:
+    """Recogniser output that is sure of ``label``."""
+    if label == "none":
+        return PoseScores("none", 0.9, {"hands_up": 0.05})
+    return PoseScores(label, 0.9, {label: 0.9})
+
+
+@dataclass
+class Harness:
+    """Wires the pieces; ``events`` keeps every published (topic, payload)."""
+
+    loop: VirtualTimeLoop
+    policy: Policy = field(default_factory=lambda: imitate_after(1.0))
+    settings: dict[str, Any] = field(default_factory=dict)
+    events: list[tuple[str, dict[str, Any]]] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.library = load_library(RHYMES_DIR)
+        self.robot = SimulatedRobot(self.publish, time_scale=0.0)
+        self.worker = RobotWorker(self.robot, poll_s=0.05, reconnect_max_s=0.2)
+        self.loop.busy = lambda: self.worker.busy
+        self.trials = InMemoryTrialStore()
+        self.manager = SessionManager(self.library, self.worker, self.trials, self.publish)
+        base = {"child_name": "Léo", "rhyme_id": "mains-en-lair", "seed": 1}
+        self.session: GameSession = self.manager.create(SessionSettings(**(base | self.settings)))
+        self._respond_since: float | None = None
+        self._driver: asyncio.Task[None] | None = None
+
+    def publish(self, topic: str, payload: dict[str, Any]) -> None:
+        self.events.append((topic, payload))
+        if topic == "state":
+            in_window = payload["phase"] == "respond"
+            if in_window and self._respond_since is None:
+                self._respond_since = self.loop.time()
+            elif not in_window:
+                self._respond_since = None
+
+    def topics(self, topic: str) -> list[dict[str, Any]]:
+        return [p for t, p in self.events if t == topic]
+
+    def robot_said(self) -> list[str]:
+        return [p["text"] for p in self.topics("robot") if p["action"] == "speak"]
+
+    def records(self) -> list[TrialRecord]:
+        return self.trials.list(self.session.session_id)
+
+    async def __aenter__(self) -> Harness:
+        self.worker.start(self.loop)
+        await self.real_wait(lambda: self.session.robot_connected)
+        self._driver = asyncio.create_task(self._drive())
+        return self
+
+    async def __aexit__(self, *exc: object) -> None:
+        if self._driver is not None:
+            self._driver.cancel()
+        await self.manager.close()
+        self.worker.stop()
+
+    async def _drive(self) -> None:
+        while True:
+            await asyncio.sleep(0.1)
+            now = self.loop.time()
+            state = self.session.snapshot()
+            since = None if self._respond_since is None else now - self._respond_since
+            label = self.policy(state, since)
+            obs = PoseObservation(
+                now,
+                label is not None,
+                None,
+                None if label is None else scores_for(label),
+            )
+            self.manager.observe(obs)
+
+    async def real_wait(self, condition: Callable[[], bool], within: float = 5.0) -> None:
+        """Wait in real time (virtual time stands still) for the robot worker's thread."""
+        busy, self.loop.busy = self.loop.busy, lambda: True
+        try:
+            for _ in range(int(within / 0.01)):
+                if condition():
+                    return
+                await asyncio.sleep(0)
+                await asyncio.sleep(0.01)
+            raise AssertionError(f"timed out (real time); state: {self.session.snapshot()}")
+        finally:
+            self.loop.busy = busy
+
+    async def wait_for(self, condition: Callable[[], bool], within: float = 600.0) -> None:
+        """Wait (virtual seconds) until ``condition()``; fail the test after ``within``."""
+        end = self.loop.time() + within
+        while not condition():
+            if self.loop.time() > end:
+                raise AssertionError(f"timed out; state: {self.session.snapshot()}")
+            await asyncio.sleep(0.05)
+
+    async def until_phase(self, phase: str, line: int | None = None) -> None:
+        """Wait until a state with this phase (and line) has been published from now on.
+
+        Speech takes no virtual time here, so a phase may come and go between two polls.
+        """
+        start = len(self.events)
+
+        def reached() -> bool:
+            return any(
+                t == "state" and p["phase"] == phase and (line is None or p["line_index"] == line)
+                for t, p in self.events[start:]
+            )
+
+        await self.wait_for(reached)

@@ -1,0 +1,391 @@
+"""The game engine end to end on virtual time: real rhymes, simulated robot, scripted child."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Coroutine
+from typing import Any
+
+import pytest
+
+from server.game.engine import InvalidAction, SessionSettings
+from server.rhymes import Gesture
+from server.robot.base import RobotError
+from tests.game.harness import Harness, Policy, imitate_after
+from tests.game.vtime import VirtualTimeLoop, run_virtual
+
+Scenario = Callable[[Harness], Coroutine[Any, Any, None]]
+
+
+def play(scenario: Scenario, policy: Policy | None = None, **settings: Any) -> Harness:
+    """Run ``scenario`` against a fresh harness on virtual time; return the harness."""
+
+    async def main(loop: VirtualTimeLoop) -> Harness:
+        harness = Harness(loop, settings=settings)
+        if policy is not None:
+            harness.policy = policy
+        async with harness:
+            await scenario(harness)
+        return harness
+
+    return run_virtual(main)
+
+
+def never(_state: dict[str, Any], _since: float | None) -> str | None:
+    return "none"
+
+
+async def start_and_finish(h: Harness) -> None:
+    await h.session.start()
+    await h.wait_for(lambda: h.session.status == "ended")
+
+
+def test_a_child_who_imitates_every_line_gets_eight_independent_successes() -> None:
+    h = play(start_and_finish, imitate_after(1.0))
+    records = h.records()
+    assert [r.outcome for r in records] == ["independent_correct"] * 8
+    assert [r.pose_id for r in records] == [line.pose for line in h.session.rhyme.lines]
+    assert all(r.prompt_level == 0 for r in records)
+    # The pose is first seen 1 s into the window (observations every 0.1 s).
+    assert all(r.latency_s is not None and 0.9 <= r.latency_s <= 1.2 for r in records)
+    assert all(r.confidence == pytest.approx(0.9) for r in records)
+    said = h.robot_said()
+    assert said[0].startswith("Bonjour Léo")
+    assert "Mains en l'air" in said and "Et on se tait" in said
+    assert said[-1].startswith("C'est fini, Léo")
+    praises = h.topics("praise")
+    assert len(praises) == 8 and all(p["strong"] for p in praises)
+    assert all("Léo" in p["text"] for p in praises)
+    assert len({p["text"] for p in praises}) > 1, "praise should vary"
+    assert all(p["picture_url"] == "/static/pictograms/reward.svg" for p in praises)
+    phases = [p["phase"] for p in h.topics("state")]
+    for phase in ("intro", "demonstrate", "respond", "praise", "between", "ended"):
+        assert phase in phases
+    assert h.topics("state")[-1]["status"] == "ended"
+    gestures = [p for p in h.topics("robot") if p["action"] == "gesture"]
+    assert len(gestures) == 8 and all(g["speed"] == 1.0 for g in gestures)
+
+
+def test_the_tablet_gets_each_lines_picture_while_it_is_demonstrated() -> None:
+    h = play(start_and_finish)
+    shown = [p["line"]["picture_url"] for p in h.topics("state") if p["phase"] == "demonstrate"]
+    assert shown[0] == "/static/pictograms/hands_up.svg"
+    assert shown[-1] == "/static/pictograms/finger_on_lips.svg"
+
+
+def test_no_response_climbs_the_whole_ladder_then_moves_on() -> None:
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 1)
+        await h.session.stop()
+
+    h = play(scenario, never)
+    (record,) = h.records()
+    assert record.outcome == "no_response" and record.prompt_level == 3
+    assert record.latency_s is None
+    said = h.robot_said()
+    assert any(s.startswith("Allez Léo, fais comme moi : Mains en l'air") for s in said)
+    assert any("doucement" in s for s in said)
+    assert any(s.startswith("On le fait ensemble, Léo") for s in said)
+    assert any(s.startswith("Ce n'est pas grave, Léo") for s in said)
+    speeds = [p["speed"] for p in h.topics("robot") if p["action"] == "gesture"]
+    assert speeds == [1.0, 0.6], "rung 2 demonstrates again, slower"
+    alerts = [a["kind"] for a in h.topics("alert")]
+    assert "prompt_request" in alerts
+    highlighted = {p["prompt_level"] for p in h.topics("state") if p["highlight"]}
+    assert highlighted == {2, 3}
+    # Four response windows of 8 s: independent + 3 rungs.
+    windows = [p for p in h.topics("state") if p["phase"] == "respond" and p["deadline"]]
+    assert sorted({p["prompt_level"] for p in windows}) == [0, 1, 2, 3]
+
+
+def test_a_response_after_the_gestural_prompt_is_prompted_correct() -> None:
+    def after_rung_2(state: dict[str, Any], since: float | None) -> str | None:
+        if since is not None and state["prompt_level"] >= 2 and since > 0.5:
+            return str(state["line"]["pose_id"])
+        return "none"
+
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    h = play(scenario, after_rung_2)
+    (record,) = h.records()
+    assert record.outcome == "prompted_correct" and record.prompt_level == 2
+    assert h.topics("praise")[0]["strong"] is False
+
+
+def test_a_wrong_pose_held_counts_as_incorrect() -> None:
+    def wrong(_state: dict[str, Any], since: float | None) -> str | None:
+        return "arms_crossed" if since is not None and since > 1 else "none"
+
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    h = play(scenario, wrong, prompt_rungs=1)
+    (record,) = h.records()
+    assert record.outcome == "incorrect" and record.prompt_level == 1
+    assert record.response_pose == "arms_crossed"
+    # A wrong pose ends the window early: no waiting out the 8 s.
+    assert (record.ended_at - record.started_at).total_seconds() < 60
+
+
+def test_the_ladder_is_bounded_by_the_sessions_setting() -> None:
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 2)
+
+    h = play(scenario, never, prompt_rungs=0)
+    assert [(r.outcome, r.prompt_level) for r in h.records()] == [("no_response", 0)] * 2
+    assert not any("fais comme moi" in s for s in h.robot_said())
+
+
+def test_a_child_out_of_view_stops_the_clock_and_is_called_back() -> None:
+    def leaves_then_returns(state: dict[str, Any], since: float | None) -> str | None:
+        if since is None:
+            return "none"
+        if 0.5 <= since < 6.0:
+            return None  # out of view
+        return str(state["line"]["pose_id"]) if since >= 7.0 else "none"
+
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    h = play(scenario, leaves_then_returns)
+    record = h.records()[0]
+    # 7 s of window time minus ~4.5 s away (1 s grace counts): still independent.
+    assert record.outcome == "independent_correct"
+    assert record.latency_s is not None and 2.0 < record.latency_s < 3.5
+    assert any(s.startswith("Léo, où es-tu") for s in h.robot_said())
+
+
+def test_a_long_absence_pauses_the_session_and_alerts_the_therapist() -> None:
+    gone = {"flag": True}
+
+    def away(state: dict[str, Any], since: float | None) -> str | None:
+        if gone["flag"] and since is not None:
+            return None
+        return str(state["line"]["pose_id"]) if since is not None else "none"
+
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: h.session.status == "paused", 120)
+        state = h.session.snapshot()
+        assert state["paused_reasons"] == ["absence"]
+        assert state["alert"]["kind"] == "absence" and "Léo" in state["alert"]["message"]
+        recalls = [s for s in h.robot_said() if s.startswith("Léo, où es-tu")]
+        assert len(recalls) >= 3, "called back every few seconds"
+        assert h.records() == [], "the trial is not recorded while paused"
+        gone["flag"] = False
+        await h.session.resume()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    h = play(scenario, away)
+    assert h.records()[0].outcome == "independent_correct"
+
+
+def test_commands_that_make_no_sense_are_refused() -> None:
+    async def scenario(h: Harness) -> None:
+        s = h.session
+        for command in (s.skip_line, s.pause, s.resume, s.repeat_line, s.previous_line):
+            with pytest.raises(InvalidAction):
+                await command()
+        with pytest.raises(InvalidAction, match="no trial"):
+            await s.override("incorrect", "therapist")
+        await s.start()
+        with pytest.raises(InvalidAction):
+            await s.start()
+        with pytest.raises(InvalidAction):
+            await s.resume()
+        with pytest.raises(InvalidAction, match="first line"):
+            await s.previous_line()
+        with pytest.raises(InvalidAction, match="unknown outcome"):
+            await s.override("great", "therapist")
+        await s.stop()
+        with pytest.raises(InvalidAction):
+            await s.stop()
+        with pytest.raises(InvalidAction):
+            await s.skip_line()
+        await s.emergency_stop()  # never refused
+
+    play(scenario)
+
+
+def test_pause_and_resume_replay_the_current_rung() -> None:
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.until_phase("respond", 0)
+        await h.session.pause()
+        assert h.session.snapshot()["phase"] == "paused"
+        assert h.topics("robot")[-1]["action"] == "rest"
+        gestures = sum(p["action"] == "gesture" for p in h.topics("robot"))
+        await h.session.resume()
+        await h.wait_for(lambda: len(h.records()) == 1)
+        again = sum(p["action"] == "gesture" for p in h.topics("robot"))
+        assert again == gestures + 1, "the line is demonstrated again after the pause"
+
+    h = play(scenario, imitate_after(1.0))
+    assert h.records()[0].outcome == "independent_correct"
+
+
+def test_skip_previous_and_repeat_move_through_the_rhyme() -> None:
+    async def scenario(h: Harness) -> None:
+        s = h.session
+        await s.start()
+        await h.until_phase("respond", 0)
+        await s.skip_line()
+        assert h.records()[-1].outcome == "skipped"
+        await h.until_phase("respond", 1)
+        await s.previous_line()
+        assert s.line_index == 0
+        await h.until_phase("respond", 0)
+        await s.repeat_line()
+        assert s.line_index == 0 and s.prompt_level == 0
+        await h.until_phase("demonstrate", 0)
+        await s.stop()
+
+    h = play(scenario, never)
+    assert [r.outcome for r in h.records()] == ["skipped"]
+    assert h.session.status == "ended"
+
+
+def test_skipping_the_last_line_ends_the_session() -> None:
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        for i in range(8):
+            await h.until_phase("respond", i)
+            await h.session.skip_line()
+        await h.wait_for(lambda: h.session.status == "ended")
+
+    h = play(scenario, never)
+    assert [r.outcome for r in h.records()] == ["skipped"] * 8
+    assert [r.index for r in h.records()] == list(range(8))
+
+
+def test_overrides_name_who_changed_what() -> None:
+    async def scenario(h: Harness) -> None:
+        s = h.session
+        await s.start()
+        await h.until_phase("respond", 0)
+        live = await s.override("prompted_correct", "Dr Martin")
+        assert (live.outcome, live.overridden_by, live.override_from) == (
+            "prompted_correct",
+            "Dr Martin",
+            "pending",
+        )
+        await h.until_phase("praise")
+        await h.until_phase("respond", 1)
+        await h.wait_for(lambda: len(h.records()) == 2)
+        after = await s.override("incorrect", "Dr Martin")
+        assert after.index == 1 and after.override_from == "independent_correct"
+        await s.stop()
+
+    h = play(scenario, imitate_after(2.0))
+    records = h.records()
+    assert records[0].outcome == "prompted_correct" and records[0].overridden_by == "Dr Martin"
+    assert records[1].outcome == "incorrect" and records[1].override_from == "independent_correct"
+    assert h.topics("trial")[-1]["outcome"] == "incorrect"
+
+
+def test_emergency_stop_halts_the_robot_and_pauses() -> None:
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.until_phase("respond", 0)
+        await h.session.emergency_stop()
+        assert h.topics("robot")[-1]["action"] == "stop"
+        state = h.session.snapshot()
+        assert state["status"] == "paused" and state["alert"]["kind"] == "emergency_stop"
+        await h.session.resume()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    play(scenario)
+
+
+def test_a_lost_camera_pauses_the_game_until_it_is_back() -> None:
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.until_phase("respond", 0)
+        h.manager.set_camera_connected(False)
+        await h.wait_for(lambda: h.session.status == "paused")
+        state = h.session.snapshot()
+        assert state["camera_connected"] is False and state["alert"]["kind"] == "camera_lost"
+        with pytest.raises(InvalidAction, match="camera"):
+            await h.session.resume()
+        h.manager.set_camera_connected(True)
+        await h.wait_for(lambda: h.session.status == "running")
+        assert h.session.snapshot()["alert"] is None
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    h = play(scenario)
+    assert h.records()[0].outcome == "independent_correct"
+
+
+def test_a_lost_robot_pauses_the_game_until_it_is_back() -> None:
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.until_phase("respond", 0)
+        h.robot.set_reachable(False)
+        await h.real_wait(lambda: h.session.status == "paused")
+        assert h.session.snapshot()["robot_connected"] is False
+        assert h.session.snapshot()["paused_reasons"] == ["robot"]
+        h.robot.set_reachable(True)
+        await h.real_wait(lambda: h.session.status == "running")
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    play(scenario)
+
+
+def test_a_session_started_without_a_camera_waits_for_it() -> None:
+    async def scenario(h: Harness) -> None:
+        h.manager.set_camera_connected(False)
+        await h.session.start()
+        assert h.session.snapshot()["paused_reasons"] == ["camera"]
+        h.manager.set_camera_connected(True)
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    play(scenario)
+
+
+def test_a_failing_robot_call_is_reported_not_fatal() -> None:
+    async def scenario(h: Harness) -> None:
+        def broken(gesture: Gesture, speed: float) -> None:
+            del gesture, speed
+            raise RobotError("arm motor overheated")
+
+        h.robot.perform_gesture = broken  # type: ignore[method-assign]
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    h = play(scenario)
+    alerts = [a for a in h.topics("alert") if a["kind"] == "robot_error"]
+    assert alerts and "arm motor overheated" in alerts[0]["message"]
+    assert h.records()[0].outcome == "independent_correct"
+
+
+def test_a_session_can_be_stopped_before_it_starts_or_while_paused() -> None:
+    async def scenario(h: Harness) -> None:
+        other = h.manager.create(SessionSettings(child_name="Sam", rhyme_id="hands-up"))
+        await other.stop()
+        assert other.status == "ended"
+        with pytest.raises(InvalidAction):
+            await other.start()
+        await h.session.start()
+        await h.until_phase("respond", 0)
+        await h.session.pause()
+        await h.session.skip_line()  # moves while paused, plays nothing
+        assert h.session.status == "paused" and h.session.line_index == 0
+        await h.session.stop()
+        assert h.session.snapshot()["phase"] == "ended"
+
+    h = play(scenario, never)
+    assert [r.outcome for r in h.records()] == ["skipped"]
+
+
+def test_the_english_rhyme_speaks_english() -> None:
+    h = play(start_and_finish, imitate_after(1.0), rhyme_id="hands-up", child_name="Sam")
+    said = h.robot_said()
+    assert said[0].startswith("Hello Sam!") and "Hands up high" in said
+    assert any(s == "Your turn, Sam!" for s in said)
+    assert all(p["language"] == "en" for p in h.topics("robot") if p["action"] == "speak")
+    assert [r.outcome for r in h.records()] == ["independent_correct"] * 8

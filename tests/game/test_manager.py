@@ -1,0 +1,57 @@
+"""The session manager: creation, lookup, one playing session, observation routing."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from server.game.engine import InvalidAction, SessionSettings
+from server.game.events import PoseObservation
+from tests.game.harness import Harness, scores_for
+from tests.game.vtime import VirtualTimeLoop, run_virtual
+
+
+def test_sessions_are_created_found_and_only_one_plays_at_a_time() -> None:
+    seen: list[dict[str, Any]] = []
+
+    async def main(loop: VirtualTimeLoop) -> None:
+        async with Harness(loop) as h:
+            manager = h.manager
+            manager._on_state = seen.append  # what a simulated child would follow
+            with pytest.raises(ValueError, match="unknown rhyme 'nope'"):
+                manager.create(SessionSettings(child_name="A", rhyme_id="nope"))
+            with pytest.raises(KeyError):
+                manager.get("missing")
+            other = manager.create(SessionSettings(child_name="Sam", rhyme_id="hands-up"))
+            assert manager.get(other.session_id) is other
+            assert manager.list() == [h.session, other]
+            assert manager.active is None
+            await h.session.start()
+            assert manager.active is h.session
+            with pytest.raises(InvalidAction, match="is playing"):
+                await other.start()
+            await h.session.stop()
+            await other.start()
+            assert manager.active is other
+            assert seen[-1]["child_name"] == "Sam" and seen[-1]["language"] == "en"
+            await manager.close()
+            assert other.status == "ended"
+
+    run_virtual(main)
+
+
+def test_observations_are_published_at_most_ten_times_a_second() -> None:
+    async def main(loop: VirtualTimeLoop) -> Harness:
+        async with Harness(loop) as h:
+            h.events.clear()
+            for i in range(30):
+                h.manager.observe(
+                    PoseObservation(100.0 + i / 30, True, None, scores_for("hands_up"))
+                )
+            return h
+
+    h = run_virtual(main)
+    published = h.topics("observation")
+    assert 9 <= len(published) <= 11
+    assert published[0]["label"] == "hands_up" and published[0]["scores"] == {"hands_up": 0.9}

@@ -1,0 +1,177 @@
+"""The robot worker, the simulated robot and the backend factory."""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from server.paths import RHYMES_DIR
+from server.rhymes import Gesture, load_library
+from server.robot.base import Robot, RobotError
+from server.robot.factory import BackendUnavailable, make_robot
+from server.robot.sim import SimulatedRobot
+from server.robot.worker import RobotCallError, RobotWorker
+
+
+def hands_up() -> Gesture:
+    return load_library(RHYMES_DIR).poses["hands_up"].gesture
+
+
+class Recorder:
+    def __init__(self) -> None:
+        self.events: list[tuple[str, dict[str, Any]]] = []
+        self.threads: set[str] = set()
+
+    def __call__(self, topic: str, payload: dict[str, Any]) -> None:
+        self.events.append((topic, payload))
+        self.threads.add(threading.current_thread().name)
+
+    def actions(self) -> list[str]:
+        return [p["action"] for t, p in self.events if t == "robot"]
+
+
+def test_the_simulated_robot_publishes_what_it_does() -> None:
+    rec = Recorder()
+    robot = SimulatedRobot(rec, time_scale=0.0)
+    assert isinstance(robot, Robot)
+    robot.connect()
+    robot.speak("Bonjour", "fr")
+    robot.perform_gesture(hands_up(), 0.5)
+    robot.play_audio(Path("rhymes/hands-up/song.ogg"), 1.0, 3.5)
+    robot.rest()
+    robot.emergency_stop()
+    assert rec.actions() == ["rest", "speak", "gesture", "audio", "rest", "stop"]
+    speak = rec.events[1][1]
+    assert speak["text"] == "Bonjour" and speak["language"] == "fr" and speak["duration_s"] > 0.5
+    gesture = rec.events[2][1]
+    assert gesture["speed"] == 0.5
+    assert gesture["gesture"]["names"][0] == "LShoulderPitch"
+    assert gesture["gesture"]["keyframes"][0]["angles"]["LShoulderPitch"] == -1.5
+    audio = rec.events[3][1]
+    assert audio["duration_s"] == 2.5 and audio["file"] == "song.ogg"
+    assert audio["url"] == "/rhymes/hands-up/song.ogg"
+    with pytest.raises(ValueError):
+        robot.perform_gesture(hands_up(), 1.5)
+
+
+def test_simulated_speech_takes_as_long_as_saying_it() -> None:
+    robot = SimulatedRobot(Recorder(), time_scale=0.05)
+    robot.connect()
+    started = time.monotonic()
+    robot.speak("Bonjour Léo ! On joue ensemble ?", "fr")
+    took = time.monotonic() - started
+    assert 0.05 * 2.5 < took < 0.05 * 3.5 + 0.1  # ~3 s of speech, scaled
+
+
+def test_an_unreachable_simulated_robot_refuses_calls() -> None:
+    robot = SimulatedRobot(Recorder(), time_scale=0.0)
+    robot.set_reachable(False)
+    with pytest.raises(RobotError):
+        robot.connect()
+    assert not robot.is_connected
+    with pytest.raises(RobotError):
+        robot.speak("x", "en")
+
+
+class SlowRobot(SimulatedRobot):
+    """A robot whose speech lasts ``speak_s`` and that fails on a gesture."""
+
+    speak_s = 0.2
+
+    def speak(self, text: str, language: str) -> None:
+        super().speak(text, language)
+        self._interrupt.wait(self.speak_s)
+
+    def perform_gesture(self, gesture: Gesture, speed: float) -> None:
+        del gesture, speed
+        raise RobotError("motor overheated")
+
+
+def test_the_worker_serialises_calls_on_one_thread_and_reports_failures() -> None:
+    rec = Recorder()
+
+    async def main() -> None:
+        worker = RobotWorker(SlowRobot(rec, time_scale=0.0), poll_s=0.05)
+        changes: list[bool] = []
+        worker.add_connection_listener(changes.append)
+        worker.start()
+        try:
+            await asyncio.gather(
+                worker.speak("one", "en"), worker.speak("two", "en"), worker.rest()
+            )
+            assert rec.actions()[-3:] == ["speak", "speak", "rest"]
+            with pytest.raises(RobotCallError, match="perform_gesture failed: motor overheated"):
+                await worker.perform_gesture(hands_up(), 1.0)
+            await worker.speak("still working", "en")  # a failure is not fatal
+            await asyncio.sleep(0.05)
+            assert changes == [True] and worker.is_connected
+        finally:
+            worker.stop()
+
+    asyncio.run(main())
+    assert rec.threads == {"robot-worker"}
+
+
+def test_the_emergency_stop_skips_the_queue() -> None:
+    rec = Recorder()
+
+    async def main() -> None:
+        robot = SlowRobot(rec, time_scale=0.0)
+        robot.speak_s = 5.0
+        worker = RobotWorker(robot)
+        worker.start()
+        try:
+            first = asyncio.ensure_future(worker.speak("a long sentence", "en"))
+            queued = asyncio.ensure_future(worker.speak("never said", "en"))
+            await asyncio.sleep(0.1)
+            started = time.monotonic()
+            worker.emergency_stop()
+            with pytest.raises(RobotCallError, match="cancelled by a stop"):
+                await queued
+            await first  # the speech in progress is cut short
+            assert time.monotonic() - started < 1.0
+        finally:
+            worker.stop()
+
+    asyncio.run(main())
+    assert "stop" in rec.actions()
+    assert not any(p.get("text") == "never said" for _, p in rec.events)
+
+
+def test_the_worker_notices_a_lost_robot_and_reconnects() -> None:
+    rec = Recorder()
+
+    async def main() -> None:
+        robot = SimulatedRobot(rec, time_scale=0.0)
+        worker = RobotWorker(robot, poll_s=0.02, reconnect_max_s=0.05)
+        changes: list[bool] = []
+        worker.add_connection_listener(changes.append)
+        worker.start()
+        try:
+            for expected in (True, False, True):
+                if expected is False:
+                    robot.set_reachable(False)
+                elif changes:
+                    robot.set_reachable(True)
+                for _ in range(200):
+                    if changes and changes[-1] is expected:
+                        break
+                    await asyncio.sleep(0.01)
+            assert changes == [True, False, True]
+        finally:
+            worker.stop()
+
+    asyncio.run(main())
+
+
+def test_the_factory_builds_the_sim_robot_and_explains_naoqi() -> None:
+    assert isinstance(make_robot("sim", Recorder()), SimulatedRobot)
+    with pytest.raises(BackendUnavailable, match="arrives with issue 4"):
+        make_robot("naoqi", Recorder())
+    with pytest.raises(ValueError, match="unknown robot type"):
+        make_robot("nao6", Recorder())
