@@ -374,7 +374,7 @@ def test_a_session_can_be_stopped_before_it_starts_or_while_paused() -> None:
         await h.until_phase("respond", 0)
         await h.session.pause()
         await h.session.skip_line()  # moves while paused, plays nothing
-        assert h.session.status == "paused" and h.session.line_index == 0
+        assert h.session.status == "paused" and h.session.line_index == 1
         await h.session.stop()
         assert h.session.snapshot()["phase"] == "ended"
 
@@ -389,3 +389,52 @@ def test_the_english_rhyme_speaks_english() -> None:
     assert any(s == "Your turn, Sam!" for s in said)
     assert all(p["language"] == "en" for p in h.topics("robot") if p["action"] == "speak")
     assert [r.outcome for r in h.records()] == ["independent_correct"] * 8
+
+
+def test_skipping_while_paused_shows_the_next_line_at_once() -> None:
+    async def scenario(h: Harness) -> None:
+        s = h.session
+        lines = s.rhyme.lines
+        await s.start()
+        await h.until_phase("respond", 0)
+        await s.pause()
+        for expected in (1, 2):
+            await s.skip_line()
+            shown = h.topics("state")[-1]
+            assert shown == s.snapshot(), "the dashboard is told at once"
+            assert (shown["status"], shown["phase"]) == ("paused", "paused")
+            assert shown["line_index"] == expected
+            assert shown["line"]["pose_id"] == lines[expected].pose
+            assert shown["line"]["words"] == lines[expected].words
+        await s.previous_line()
+        shown = h.topics("state")[-1]
+        assert (shown["status"], shown["line_index"]) == ("paused", 1)
+        assert shown["line"]["pose_id"] == lines[1].pose
+        start = len(h.events)
+        await s.resume()
+        await h.until_phase("respond", 1)
+        played = {p["line_index"] for t, p in h.events[start:] if t == "state"}
+        assert played == {1}, "resuming plays the line shown, nothing before it"
+        await s.stop()
+
+    h = play(scenario, never)
+    assert [(r.line_index, r.outcome) for r in h.records()] == [(0, "skipped"), (1, "skipped")]
+
+
+def test_skipping_the_last_line_while_paused_stays_on_it_and_resuming_ends() -> None:
+    async def scenario(h: Harness) -> None:
+        s = h.session
+        await s.start()
+        await h.until_phase("respond", 0)
+        await s.pause()
+        for _ in range(8):
+            await s.skip_line()
+        shown = s.snapshot()
+        assert (shown["status"], shown["line_index"]) == ("paused", 7)
+        assert shown["line"]["pose_id"] == s.rhyme.lines[7].pose
+        await s.resume()
+        await h.wait_for(lambda: s.status == "ended")
+
+    h = play(scenario, never)
+    assert [r.outcome for r in h.records()] == ["skipped"] * 8
+    assert h.robot_said()[-1].startswith("C'est fini, Léo")

@@ -1,0 +1,195 @@
+"""What every part of a session shares: its collaborators, its state and how it speaks out.
+
+The script, the therapist commands and the automatic pauses each hold the one
+:class:`SessionContext` of their session; it publishes the ``state``, ``alert`` and ``trial``
+topics, calls the robot (a failing call becomes an alert, never a crash) and records trials.
+"""
+
+from __future__ import annotations
+
+import logging
+import random
+import time
+from collections.abc import Awaitable, Callable
+from typing import Any
+
+from server.game.attention import AttentionWatch, TrialClock
+from server.game.clock import Clock
+from server.game.events import Publish, alert_payload
+from server.game.praise import Praise, PraiseGiver
+from server.game.records import Outcome, TrialRecord, TrialStore
+from server.game.settings import SessionSettings
+from server.game.state import SessionState, TrialDraft, snapshot_payload
+from server.rhymes import Rhyme, RhymeLibrary
+from server.robot.worker import RobotCallError, RobotWorker
+
+logger = logging.getLogger(__name__)
+
+
+class SessionContext:
+    """One session's identity, collaborators and state, with the helpers its parts share."""
+
+    def __init__(
+        self,
+        session_id: str,
+        settings: SessionSettings,
+        rhyme: Rhyme,
+        *,
+        robot: RobotWorker,
+        trials: TrialStore,
+        publish: Publish,
+        clock: Clock,
+        library: RhymeLibrary,
+    ) -> None:
+        """Args:
+        session_id: unique id.
+        settings: per-child settings.
+        rhyme: the rhyme to play (from ``library``).
+        robot: the robot worker.
+        trials: where trial records go.
+        publish: where events go.
+        clock: the time source.
+        library: poses, gestures and pictures of the rhyme.
+        """
+        self.session_id = session_id
+        self.settings = settings
+        self.rhyme = rhyme
+        self.language = settings.language or rhyme.language
+        self.robot = robot
+        self.trials = trials
+        self.publish = publish
+        self.clock = clock
+        self.library = library
+        self.praiser = PraiseGiver(random.Random(settings.seed))
+        self.attention = AttentionWatch(absence_pause_s=settings.absence_pause_s)
+        self.trial_clock = TrialClock()
+        self.state = SessionState(robot_connected=robot.is_connected)
+
+    # ----- what the pages see -----
+
+    def deadline(self) -> float | None:
+        """Epoch seconds when the open response window closes (None when none is counting)."""
+        if self.state.phase != "respond" or not self.trial_clock.running:
+            return None
+        remaining = self.settings.response_window_s - self.trial_clock.elapsed(self.clock.now())
+        return round(time.time() + max(0.0, remaining), 3)
+
+    def snapshot(self) -> dict[str, Any]:
+        """The ``state`` payload."""
+        return snapshot_payload(
+            session_id=self.session_id,
+            settings=self.settings,
+            rhyme=self.rhyme,
+            language=self.language,
+            library=self.library,
+            state=self.state,
+            deadline=self.deadline(),
+        )
+
+    def publish_state(self) -> None:
+        """Publish the ``state`` topic."""
+        self.publish("state", self.snapshot())
+
+    def set_alert(self, kind: str, message: str) -> None:
+        """Raise an alert on the dashboard (the ``alert`` topic, then the state)."""
+        self.state.alert = alert_payload(kind, message)
+        logger.info("session %s alert %s: %s", self.session_id, kind, message)
+        self.publish("alert", self.state.alert)
+        self.publish_state()
+
+    def clear_alert(self, *kinds: str) -> None:
+        """Drop the current alert if it is one of ``kinds`` (any alert when none given)."""
+        alert = self.state.alert
+        if alert is not None and (not kinds or alert["kind"] in kinds):
+            self.state.alert = None
+
+    def end(self) -> None:
+        """Mark the session ended and say so."""
+        state = self.state
+        state.status, state.phase, state.highlight = "ended", "ended", False
+        self.clear_alert("prompt_request")
+        self.publish_state()
+
+    # ----- the robot -----
+
+    async def robot_call(self, fn: Callable[..., Awaitable[None]], *args: Any) -> bool:
+        """Await one robot call; a failure becomes a ``robot_error`` alert.
+
+        Returns:
+            Whether the call succeeded.
+        """
+        try:
+            await fn(*args)
+        except RobotCallError as exc:
+            self.set_alert("robot_error", f"The robot could not do that: {exc}")
+            return False
+        return True
+
+    async def say(self, text: str, language: str | None = None) -> None:
+        """The robot says ``text`` (in the session's language by default)."""
+        await self.robot_call(self.robot.speak, text, language or self.language)
+
+    async def hush(self) -> None:
+        """The robot stops any audio and goes back to rest, when it is there."""
+        if self.state.robot_connected:
+            await self.robot_call(self.robot.stop_audio)
+            await self.robot_call(self.robot.rest)
+
+    # ----- trials -----
+
+    def praise(self, *, strong: bool) -> Praise:
+        """Praise for the child (``strong`` for an independent success)."""
+        return self.praiser.praise(self.settings.child_name, self.language, strong=strong)
+
+    def last_outcome(self) -> str | None:
+        """The outcome of the session's last recorded trial, if any."""
+        records = self.trials.list(self.session_id)
+        return records[-1].outcome if records else None
+
+    def record(
+        self,
+        outcome: Outcome,
+        latency_s: float | None,
+        confidence: float | None,
+        *,
+        by: str | None = None,
+        override_from: str | None = None,
+        response_pose: str | None = None,
+    ) -> TrialRecord:
+        """Record the current line's trial with ``outcome``; the line is then done.
+
+        Args:
+            outcome: the verdict.
+            latency_s: seconds to a correct response, if one.
+            confidence: the recogniser's confidence to store.
+            by: who overrode the verdict, if someone did.
+            override_from: the verdict an override replaced.
+            response_pose: the pose the child held (the draft's by default).
+
+        Returns:
+            The record as stored (also published on the ``trial`` topic).
+        """
+        state = self.state
+        trial = state.trial or TrialDraft(state.trial_count, self.clock.wall())
+        record = TrialRecord(
+            session_id=self.session_id,
+            index=trial.index,
+            line_index=state.line_index,
+            pose_id=self.rhyme.lines[state.line_index].pose,
+            prompt_level=state.rung,
+            outcome=outcome,
+            latency_s=latency_s,
+            confidence=None if confidence is None else round(confidence, 3),
+            overridden_by=by,
+            override_from=override_from,
+            response_pose=response_pose or trial.response_pose,
+            started_at=trial.started_at,
+            ended_at=self.clock.wall(),
+        )
+        self.trials.add(record)
+        state.trial_count = trial.index + 1
+        state.trial, state.line_done = None, True
+        self.clear_alert("prompt_request")
+        self.publish("trial", record.model_dump(mode="json"))
+        self.publish_state()
+        return record

@@ -1,0 +1,230 @@
+"""The script a session plays: intro, then per line demonstrate, respond, prompt and praise.
+
+:meth:`LineScript.play` runs from the session's current position (line, rung) to the outro;
+the runner (server/game/runner.py) cancels it whenever a command moves the position and
+plays it again from there. Each line climbs the bounded prompt ladder
+(server/game/prompts.py) until a correct response or the last rung, and leaves one trial
+record. While a response window is open, observations feed a :class:`ResponseJudge` and the
+child's attention stops the clock or makes the robot call them back.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+from collections.abc import Callable
+from contextlib import suppress
+
+from server.game.attention import AttentionEvent
+from server.game.context import SessionContext
+from server.game.judge import ResponseJudge, Verdict
+from server.game.prompts import PromptStep, ladder_step, phrase
+from server.game.state import TrialDraft
+from server.rhymes import Line
+from server.vision.classifier import PoseScores
+
+logger = logging.getLogger(__name__)
+
+TICK_S = 0.1  # how often the response window checks its clock and the child's absence
+MODEL_HOLD_S = 0.6  # the robot holds the final pose this long before going back to rest
+
+
+class LineScript:
+    """Plays the rhyme from the session's position; judges the child's responses."""
+
+    def __init__(self, ctx: SessionContext, *, on_long_absence: Callable[[], None]) -> None:
+        """Args:
+        ctx: the session's shared context.
+        on_long_absence: called (on the loop, must not block) when the child has been out
+            of view for longer than ``absence_pause_s``.
+        """
+        self._ctx = ctx
+        self._on_long_absence = on_long_absence
+        self._wake = asyncio.Event()
+        self._judge: ResponseJudge | None = None
+        self._verdict: Verdict | None = None
+        self._recall_due = False
+
+    # ----- observations -----
+
+    def interrupt(self) -> None:
+        """Forget the open response window (the runner is being cancelled)."""
+        self._judge, self._verdict = None, None
+
+    def observe(self, now: float, visible: bool, scores: PoseScores | None) -> None:
+        """One observation while the session runs (on the loop; never blocks)."""
+        self._attend(now, visible)
+        judge = self._judge
+        if judge is not None and self._verdict is None:
+            verdict = judge.update(now, scores if visible else None)
+            if verdict is not None:
+                self._verdict = verdict
+                self._wake.set()
+
+    def _attend(self, now: float, visible: bool | None) -> None:
+        for event in self._ctx.attention.update(now, visible):
+            self._on_attention(event, now)
+
+    def _on_attention(self, event: AttentionEvent, now: float) -> None:
+        ctx = self._ctx
+        if event == "long_absence":
+            self._on_long_absence()
+            return
+        if ctx.state.phase != "respond":
+            return
+        if event == "away":
+            ctx.trial_clock.pause(now)
+            ctx.publish_state()
+        elif event == "back":
+            ctx.trial_clock.resume(now)
+            ctx.publish_state()
+        elif event == "recall":
+            self._recall_due = True
+            self._wake.set()
+
+    # ----- the script -----
+
+    def _fill(self, template: str) -> str:
+        return template.replace("{name}", self._ctx.settings.child_name)
+
+    async def play(self) -> None:
+        """Play from the current position through the outro (the caller then ends it)."""
+        ctx, state = self._ctx, self._ctx.state
+        if not state.intro_done:
+            state.phase = "intro"
+            ctx.publish_state()
+            await ctx.say(self._fill(ctx.rhyme.intro or phrase("intro", ctx.language)))
+            state.intro_done = True
+        while state.line_index < len(ctx.rhyme.lines):
+            if state.line_done:
+                await self._after_line()
+            else:
+                await self._play_line()
+        state.phase = "ended"
+        ctx.publish_state()
+        await ctx.say(self._fill(ctx.rhyme.outro or phrase("outro", ctx.language)))
+        await ctx.robot_call(ctx.robot.rest)
+
+    async def _play_line(self) -> None:
+        ctx, state = self._ctx, self._ctx.state
+        line = ctx.rhyme.lines[state.line_index]
+        if state.trial is None:
+            state.trial = TrialDraft(state.trial_count, ctx.clock.wall())
+        while True:
+            step = ladder_step(state.rung)
+            await self._present(step, line)
+            verdict = await self._respond(line)
+            trial = state.trial
+            if verdict is not None and verdict.kind == "correct":
+                independent = state.rung == 0
+                latency = round(max(0.0, ctx.trial_clock.elapsed(verdict.onset_t)), 3)
+                ctx.record(
+                    "independent_correct" if independent else "prompted_correct",
+                    latency,
+                    verdict.confidence,
+                    response_pose=verdict.label,
+                )
+                state.pending_praise = ctx.praise(strong=independent)
+                return
+            if verdict is not None:
+                trial.failure, trial.response_pose = "incorrect", verdict.label
+            else:
+                trial.failure, trial.response_pose = "no_response", None
+            if state.rung >= ctx.settings.prompt_rungs:
+                ctx.record(trial.failure, None, trial.best_confidence)
+                return
+            state.rung += 1
+
+    async def _present(self, step: PromptStep, line: Line) -> None:
+        ctx, state = self._ctx, self._ctx.state
+        name = ctx.settings.child_name
+        label = ctx.library.poses[line.pose].label(ctx.language)
+        state.highlight = step.highlight
+        state.phase = "demonstrate" if step.rung == 0 else "prompt"
+        if step.ask_therapist:
+            ctx.set_alert(
+                "prompt_request",
+                f"Please help {name} with '{label}': show it, or guide their arms gently.",
+            )
+        else:
+            ctx.publish_state()
+        if step.say_before:
+            await ctx.say(phrase(step.say_before, ctx.language, name=name))
+        if step.demonstrate:
+            await self._demonstrate(line, step.speed)
+        await ctx.say(phrase(step.say_after, ctx.language, name=name, label=label))
+
+    async def _demonstrate(self, line: Line, speed: float) -> None:
+        ctx = self._ctx
+        gesture = ctx.library.gesture_for(line)
+        started = ctx.clock.now()
+        await ctx.robot_call(ctx.robot.perform_gesture, gesture, speed)
+        audio = ctx.library.audio_for(ctx.rhyme, line)
+        if audio is not None:
+            await ctx.robot_call(ctx.robot.play_audio, *audio)
+        else:
+            await ctx.say(line.words, ctx.rhyme.language)
+        remaining = gesture.duration_s / speed + MODEL_HOLD_S - (ctx.clock.now() - started)
+        if remaining > 0:
+            await ctx.clock.sleep(remaining)
+        await ctx.robot_call(ctx.robot.rest)
+
+    async def _respond(self, line: Line) -> Verdict | None:
+        ctx, state = self._ctx, self._ctx.state
+        self._verdict, self._recall_due = None, False
+        self._judge = ResponseJudge(
+            line.pose,
+            hold_s=ctx.settings.hold_s,
+            threshold=ctx.settings.confidence_threshold,
+            mirror_ok=ctx.library.poses[line.pose].mirror_ok,
+        )
+        state.phase = "respond"
+        ctx.trial_clock.start(ctx.clock.now(), running=not ctx.attention.away)
+        self._recall_due = ctx.attention.away  # they left during the demonstration
+        ctx.publish_state()
+        try:
+            while True:
+                if self._verdict is not None:
+                    return self._verdict
+                now = ctx.clock.now()
+                self._attend(now, None)
+                if self._recall_due:
+                    self._recall_due = False
+                    await ctx.say(phrase("recall", ctx.language, name=ctx.settings.child_name))
+                    continue
+                remaining = ctx.settings.response_window_s - ctx.trial_clock.elapsed(now)
+                if remaining <= 1e-3:
+                    return None
+                self._wake.clear()
+                timeout = min(remaining, TICK_S) if ctx.trial_clock.running else TICK_S
+                with suppress(TimeoutError):
+                    await asyncio.wait_for(self._wake.wait(), timeout)
+        finally:
+            self._keep_best_confidence()
+
+    def _keep_best_confidence(self) -> None:
+        judge, self._judge = self._judge, None
+        trial = self._ctx.state.trial
+        if judge is not None and trial is not None:
+            seen = judge.best_target_confidence
+            if seen is not None:
+                best = trial.best_confidence
+                trial.best_confidence = seen if best is None else max(best, seen)
+
+    async def _after_line(self) -> None:
+        ctx, state = self._ctx, self._ctx.state
+        praise, state.pending_praise = state.pending_praise, None
+        state.highlight = False
+        if praise is not None:
+            state.phase = "praise"
+            ctx.publish("praise", praise.to_payload())
+            ctx.publish_state()
+            await ctx.say(praise.text)
+        elif ctx.trials.list(ctx.session_id)[-1:] and ctx.last_outcome() != "skipped":
+            state.phase = "between"
+            ctx.publish_state()
+            await ctx.say(phrase("move_on", ctx.language, name=ctx.settings.child_name))
+        state.phase = "between"
+        ctx.publish_state()
+        await ctx.clock.sleep(ctx.settings.between_lines_s)
+        state.goto(state.line_index + 1)

@@ -1,0 +1,154 @@
+"""What a game session knows about itself, and the ``state`` payload built from it.
+
+Plain data with no behaviour of its own beyond small, self-evident moves (go to a line, note
+a device): the script, the commands and the automatic pauses all read and change one
+:class:`SessionState`, and :func:`snapshot_payload` turns it into what the pages show.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from datetime import datetime
+from typing import Any, Literal
+
+from server.game.praise import Praise
+from server.game.settings import SessionSettings
+from server.rhymes import Line, Rhyme, RhymeLibrary
+
+logger = logging.getLogger(__name__)
+
+Status = Literal["ready", "running", "paused", "ended"]
+Phase = Literal[
+    "idle", "intro", "demonstrate", "respond", "prompt", "praise", "between", "paused", "ended"
+]
+Device = Literal["camera", "robot"]
+# Reasons a session is paused; the device ones clear by themselves when the device is back.
+DEVICE_REASONS: frozenset[str] = frozenset({"camera", "robot"})
+
+
+@dataclass
+class TrialDraft:
+    """The trial under way on the current line, until it is recorded.
+
+    Attributes:
+        index: its number in the session (from 0).
+        started_at: when its first demonstration began.
+        best_confidence: the best score the target pose reached so far.
+        failure: how the last response window failed, if it did.
+        response_pose: the pose the child held in the last window, if any.
+    """
+
+    index: int
+    started_at: datetime
+    best_confidence: float | None = None
+    failure: Literal["incorrect", "no_response"] = "no_response"
+    response_pose: str | None = None
+
+
+@dataclass
+class SessionState:
+    """The position in the script and everything the dashboard shows about a session."""
+
+    robot_connected: bool
+    camera_connected: bool = True
+    status: Status = "ready"
+    phase: Phase = "idle"
+    reasons: set[str] = field(default_factory=set)
+    line_index: int = 0
+    rung: int = 0
+    line_done: bool = False  # the current line is recorded; what remains is praise/between
+    intro_done: bool = False
+    trial: TrialDraft | None = None
+    trial_count: int = 0
+    pending_praise: Praise | None = None
+    highlight: bool = False
+    alert: dict[str, Any] | None = None
+
+    def goto(self, index: int) -> None:
+        """Stand at the start of line ``index``: rung 0, no trial, nothing to praise."""
+        self.line_index, self.rung, self.line_done = index, 0, False
+        self.trial, self.pending_praise = None, None
+
+    def paused_for(self, reason: str) -> None:
+        """Mark the session paused for ``reason`` (the picture is no longer highlighted)."""
+        self.reasons.add(reason)
+        self.status, self.phase = "paused", "paused"
+        self.highlight = False
+
+    def connected(self, device: str) -> bool:
+        """Whether ``device`` ("camera" or "robot") is connected."""
+        return self.camera_connected if device == "camera" else self.robot_connected
+
+    def set_connected(self, device: Device, connected: bool) -> None:
+        """Note that ``device`` is connected or not."""
+        if device == "camera":
+            self.camera_connected = connected
+        else:
+            self.robot_connected = connected
+
+
+def current_line(rhyme: Rhyme, state: SessionState) -> Line | None:
+    """The line the session stands on, or None past the last one."""
+    if 0 <= state.line_index < len(rhyme.lines):
+        return rhyme.lines[state.line_index]
+    return None
+
+
+def snapshot_payload(
+    *,
+    session_id: str,
+    settings: SessionSettings,
+    rhyme: Rhyme,
+    language: str,
+    library: RhymeLibrary,
+    state: SessionState,
+    deadline: float | None,
+) -> dict[str, Any]:
+    """The ``state`` topic payload (JSON-safe).
+
+    Args:
+        session_id: the session's id.
+        settings: its settings.
+        rhyme: the rhyme it plays.
+        language: what the robot speaks.
+        library: poses and pictures.
+        state: where it stands.
+        deadline: epoch seconds when the open response window closes, or None.
+
+    Returns:
+        Everything the pages show about the session.
+    """
+    line = current_line(rhyme, state)
+    line_payload = None
+    if line is not None:
+        pose = library.poses[line.pose]
+        line_payload = {
+            "words": line.words,
+            "pose_id": line.pose,
+            "label": pose.label(language),
+            "kind": pose.kind,
+            "picture_url": library.picture_url(rhyme, line),
+        }
+    return {
+        "session_id": session_id,
+        "status": state.status,
+        "rhyme_id": rhyme.id,
+        "rhyme_title": rhyme.title,
+        "language": language,
+        "child_name": settings.child_name,
+        "line_index": state.line_index,
+        "line_count": len(rhyme.lines),
+        "line": line_payload,
+        "phase": state.phase,
+        "prompt_level": state.rung,
+        "prompt_rungs": settings.prompt_rungs,
+        "deadline": deadline,
+        "response_window_s": settings.response_window_s,
+        "highlight": state.highlight,
+        "robot_connected": state.robot_connected,
+        "camera_connected": state.camera_connected,
+        "paused_reasons": sorted(state.reasons),
+        "alert": state.alert,
+        "trial_count": state.trial_count,
+    }
