@@ -50,7 +50,7 @@ def test_round_trip_writes_coco18_with_missing_joints_as_zero(tmp_path: Path) ->
     [
         ("", "not valid JSON"),
         ("{not json", "not valid JSON"),
-        ('{"foo": 1}', "no \"people\" list"),
+        ('{"foo": 1}', 'no "people" list'),
         ('{"people": [{"pose_keypoints_2d": [1, 2, 3]}]}', "expected 54"),
         ('{"people": [{"face": []}]}', "pose_keypoints_2d"),
     ],

@@ -1,0 +1,44 @@
+"""The two pages: the child's tablet and the therapist's dashboard (Jinja2 templates)."""
+
+from __future__ import annotations
+
+import logging
+
+from fastapi import APIRouter, Request
+from fastapi.responses import HTMLResponse, RedirectResponse
+from fastapi.templating import Jinja2Templates
+
+from server.deps import ServicesDep
+from server.paths import WEB_DIR
+
+logger = logging.getLogger(__name__)
+
+router = APIRouter(include_in_schema=False)
+templates = Jinja2Templates(directory=WEB_DIR / "templates")
+
+
+@router.get("/")
+def home() -> RedirectResponse:
+    """Send a visitor to the dashboard."""
+    return RedirectResponse("/dashboard")
+
+
+@router.get("/tablet", response_class=HTMLResponse)
+def tablet(request: Request, services: ServicesDep, robot: int = 0) -> HTMLResponse:
+    """The child's page (?robot=1 also shows the simulated robot)."""
+    context = {"language": services.default_language(), "show_robot": robot == 1}
+    return templates.TemplateResponse(request, "tablet.html", context)
+
+
+@router.get("/dashboard", response_class=HTMLResponse)
+def dashboard(request: Request, services: ServicesDep) -> HTMLResponse:
+    """The therapist's page."""
+    settings = services.settings
+    context = {
+        "allow_images": settings.allow_images,
+        "robot_type": settings.robot.type,
+        "camera": settings.camera,
+        "response_window_s": settings.response_window_s,
+        "hold_s": settings.hold_s,
+    }
+    return templates.TemplateResponse(request, "dashboard.html", context)

@@ -1,0 +1,31 @@
+"""The pose library."""
+
+from __future__ import annotations
+
+import logging
+
+from fastapi import APIRouter
+
+from server.api.schemas import PoseOut
+from server.deps import LibraryDep
+from server.rhymes import PICTOGRAM_URL
+
+logger = logging.getLogger(__name__)
+
+router = APIRouter(prefix="/api/poses", tags=["poses"])
+
+
+@router.get("", response_model=list[PoseOut])
+def list_poses(library: LibraryDep) -> list[PoseOut]:
+    """List the poses a rhyme line may ask for."""
+    return [
+        PoseOut(
+            id=p.id,
+            labels=p.labels,
+            kind=p.kind,
+            mirror_ok=p.mirror_ok,
+            picture_url=PICTOGRAM_URL.format(pose_id=p.id),
+            gesture=p.gesture,
+        )
+        for p in library.poses.values()
+    ]

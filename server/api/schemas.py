@@ -1,0 +1,142 @@
+"""Response and request bodies of the REST API (what /docs shows)."""
+
+from __future__ import annotations
+
+import logging
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from server.rhymes import Gesture, RhymeError, RhymeLibrary
+
+logger = logging.getLogger(__name__)
+
+Outcome = Literal["independent_correct", "prompted_correct", "incorrect", "no_response", "skipped"]
+
+
+class Health(BaseModel):
+    """Whether the server, the robot and the camera are up."""
+
+    status: Literal["ok", "degraded"]
+    version: str
+    robot: str = Field(description="robot backend: sim or naoqi")
+    robot_connected: bool
+    camera: str = Field(description="camera spec")
+    camera_connected: bool
+    active_session: str | None
+    rhymes: int
+    refused_rhymes: int
+
+
+class RhymeSummary(BaseModel):
+    """One playable rhyme."""
+
+    id: str
+    title: str
+    language: str
+    line_count: int
+
+
+class LineOut(BaseModel):
+    """One line of a rhyme, as the pages show it."""
+
+    index: int
+    words: str
+    pose_id: str
+    picture_url: str
+    has_audio: bool
+
+
+class RhymeDetail(RhymeSummary):
+    """A rhyme with its lines."""
+
+    intro: str | None
+    outro: str | None
+    lines: list[LineOut]
+
+
+class RhymeErrorOut(BaseModel):
+    """Why a rhyme or pose file was refused: file, field and message."""
+
+    file: str
+    rhyme_id: str | None = Field(description="the refused rhyme's folder, when in one")
+    loc: str
+    message: str
+    yaml_line: int | None
+
+    @classmethod
+    def from_error(cls, error: RhymeError, library: RhymeLibrary) -> RhymeErrorOut:
+        """The API form of one loading error."""
+        try:
+            parts = error.path.resolve().relative_to(library.root.resolve()).parts
+        except ValueError:
+            parts = ()
+        rhyme_id = parts[0] if len(parts) > 1 else None
+        return cls(
+            file=str(error.path),
+            rhyme_id=rhyme_id,
+            loc=error.loc,
+            message=error.message,
+            yaml_line=error.yaml_line,
+        )
+
+
+class PoseOut(BaseModel):
+    """One pose of the library."""
+
+    id: str
+    labels: dict[str, str]
+    kind: Literal["static", "movement"]
+    mirror_ok: bool
+    picture_url: str
+    gesture: Gesture
+
+
+class SessionCreate(BaseModel):
+    """A new session; timings left out take the server's defaults."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    child_name: str = Field(min_length=1, max_length=60, description="the name the robot uses")
+    rhyme_id: str = Field(min_length=1)
+    language: str | None = Field(default=None, description="default: the rhyme's language")
+    response_window_s: float | None = Field(default=None, gt=0, le=120)
+    hold_s: float | None = Field(default=None, ge=0, le=10)
+    confidence_threshold: float | None = Field(default=None, ge=0, le=1)
+    prompt_rungs: int | None = Field(default=None, ge=0, le=3)
+
+
+class Override(BaseModel):
+    """The therapist's verdict replacing the recogniser's on the current trial."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    outcome: Outcome
+    by: str = Field(default="therapist", min_length=1, max_length=60)
+
+
+class SessionState(BaseModel):
+    """A session's snapshot, the same as the "state" WebSocket topic."""
+
+    model_config = ConfigDict(extra="allow")
+
+    session_id: str | None
+    status: str
+    rhyme_id: str | None = None
+    language: str | None = None
+    line_index: int | None = None
+    line: dict[str, Any] | None = None
+    phase: str | None = None
+    prompt_level: int | None = None
+    deadline: float | None = None
+    child_name: str | None = None
+    highlight: bool = False
+    robot_connected: bool | None = None
+    camera_connected: bool | None = None
+    alert: Any = None
+
+
+class Stopped(BaseModel):
+    """The robot was told to stop all motion."""
+
+    stopped: bool

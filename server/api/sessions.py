@@ -1,0 +1,136 @@
+"""Sessions: create, list, read, the therapist's commands, and the trial records."""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+from fastapi import APIRouter, HTTPException
+from pydantic import ValidationError
+
+from server.api.actions import run_action
+from server.api.schemas import Override, SessionCreate, SessionState
+from server.deps import ServicesDep, SessionDep
+from server.game.engine import GameSession, InvalidAction, SessionSettings
+from server.game.records import TrialRecord
+
+logger = logging.getLogger(__name__)
+
+router = APIRouter(prefix="/api/sessions", tags=["sessions"])
+# Every route is async: sessions live on the event loop, and a thread-pool route would read or
+# change them from another thread while the loop runs them.
+CONFLICT: dict[int | str, dict[str, Any]] = {
+    409: {"description": "The action makes no sense in the session's state"}
+}
+
+
+def _settings(body: SessionCreate, services: ServicesDep) -> SessionSettings:
+    """The request over the server's defaults, checked against the library (422 if not)."""
+    library = services.library
+    if body.rhyme_id not in library.rhymes:
+        known = ", ".join(sorted(library.rhymes)) or "none"
+        refused = any(body.rhyme_id in e.path.parts for e in library.errors)
+        why = "was refused (see GET /api/rhymes/errors)" if refused else "is unknown"
+        raise HTTPException(422, f"rhyme {body.rhyme_id!r} {why}; playable: {known}")
+    defaults = services.settings
+    values: dict[str, Any] = {
+        "response_window_s": defaults.response_window_s,
+        "hold_s": defaults.hold_s,
+        "confidence_threshold": defaults.confidence_threshold,
+    }
+    if defaults.between_lines_s is not None:
+        values["between_lines_s"] = defaults.between_lines_s
+    values.update(body.model_dump(exclude_none=True))
+    try:
+        return SessionSettings.model_validate(values)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        where = ".".join(str(p) for p in first["loc"])
+        raise HTTPException(422, f"{where}: {first['msg']}") from None
+
+
+async def _act(session: GameSession, action: str, body: dict[str, Any] | None = None) -> Any:
+    try:
+        await run_action(session, action, body or {})
+    except InvalidAction as exc:
+        raise HTTPException(409, exc.message) from None
+    return session.snapshot()
+
+
+@router.post("", status_code=201, response_model=SessionState)
+async def create_session(body: SessionCreate, services: ServicesDep) -> Any:
+    """Create a session for a child and a rhyme (start it with POST .../start)."""
+    session = services.manager.create(_settings(body, services))
+    return session.snapshot()
+
+
+@router.get("", response_model=list[SessionState])
+async def list_sessions(services: ServicesDep) -> Any:
+    """List every session of this server run, oldest first."""
+    return [s.snapshot() for s in services.manager.list()]
+
+
+@router.get("/{session_id}", response_model=SessionState)
+async def get_session(session: SessionDep) -> Any:
+    """Get one session's current state."""
+    return session.snapshot()
+
+
+@router.get("/{session_id}/trials", response_model=list[TrialRecord])
+async def list_trials(session: SessionDep, services: ServicesDep) -> list[TrialRecord]:
+    """List a session's trial records, in order."""
+    return services.trials.list(session.session_id)
+
+
+@router.post("/{session_id}/start", response_model=SessionState, responses=CONFLICT)
+async def start(session: SessionDep) -> Any:
+    """Start playing (the robot greets the child)."""
+    return await _act(session, "start")
+
+
+@router.post("/{session_id}/pause", response_model=SessionState, responses=CONFLICT)
+async def pause(session: SessionDep) -> Any:
+    """Pause: the robot stops and rests."""
+    return await _act(session, "pause")
+
+
+@router.post("/{session_id}/resume", response_model=SessionState, responses=CONFLICT)
+async def resume(session: SessionDep) -> Any:
+    """Resume a paused session at the current line."""
+    return await _act(session, "resume")
+
+
+@router.post("/{session_id}/repeat", response_model=SessionState, responses=CONFLICT)
+async def repeat(session: SessionDep) -> Any:
+    """Play the current line again from its first demonstration."""
+    return await _act(session, "repeat")
+
+
+@router.post("/{session_id}/skip", response_model=SessionState, responses=CONFLICT)
+async def skip(session: SessionDep) -> Any:
+    """Record the current line as skipped and go to the next."""
+    return await _act(session, "skip")
+
+
+@router.post("/{session_id}/previous", response_model=SessionState, responses=CONFLICT)
+async def previous(session: SessionDep) -> Any:
+    """Go back one line."""
+    return await _act(session, "previous")
+
+
+@router.post("/{session_id}/override", response_model=SessionState, responses=CONFLICT)
+async def override(session: SessionDep, body: Override) -> Any:
+    """Replace the verdict of the current trial (or else the last one)."""
+    return await _act(session, "override", body.model_dump())
+
+
+@router.post("/{session_id}/stop", response_model=SessionState, responses=CONFLICT)
+async def stop(session: SessionDep) -> Any:
+    """End the session."""
+    return await _act(session, "stop")
+
+
+@router.post("/{session_id}/emergency-stop", response_model=SessionState)
+async def emergency_stop(session: SessionDep) -> Any:
+    """Halt all robot motion now; a playing session pauses. Never refused."""
+    return await _act(session, "emergency-stop")

@@ -1,0 +1,96 @@
+"""`comptine serve`: the game server (simulated robot and child unless told otherwise)."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from typing import Any
+
+from pydantic import ValidationError
+
+from server.config import Settings
+
+logger = logging.getLogger(__name__)
+
+
+def settings_from_args(args: argparse.Namespace) -> Settings:
+    """Settings from the environment with the command-line flags on top.
+
+    Args:
+        args: ``robot``, ``robot_url``, ``camera``, ``host``, ``port`` (None when not given).
+
+    Raises:
+        ValidationError: a flag or a ``COMPTINE_*`` variable has a bad value.
+    """
+    overrides: dict[str, Any] = {}
+    robot: dict[str, Any] = {}
+    if getattr(args, "robot", None):
+        robot["type"] = args.robot
+    if getattr(args, "robot_url", None):
+        robot.setdefault("type", "naoqi")  # a URL only means something for a real robot
+        robot["url"] = args.robot_url
+    if robot:
+        overrides["robot"] = robot
+    for name in ("camera", "host", "port"):
+        value = getattr(args, name, None)
+        if value is not None:
+            overrides[name] = value
+    return Settings(**overrides)
+
+
+def check(settings: Settings) -> str | None:
+    """A sentence saying why these settings cannot start, or None when they can."""
+    from server.game.events import null_publish
+    from server.robot.factory import BackendUnavailable, make_robot
+    from server.vision.cameras import NAOQI_CAMERA_NOT_YET, parse_camera_spec
+
+    try:
+        camera = parse_camera_spec(settings.camera)
+    except ValueError as exc:
+        return f"--camera {settings.camera}: {exc}"
+    if camera.kind == "naoqi":
+        return NAOQI_CAMERA_NOT_YET
+    try:
+        make_robot(settings.robot, null_publish)  # builds nothing that runs
+    except (BackendUnavailable, ValueError) as exc:
+        return str(exc)
+    return None
+
+
+def run(args: argparse.Namespace) -> int:
+    """Start the server and serve until interrupted.
+
+    Args:
+        args: the parsed `serve` flags.
+
+    Returns:
+        0 after a clean shutdown, 2 when the settings cannot start a server.
+    """
+    import uvicorn
+
+    from server.main import create_app
+
+    try:
+        settings = settings_from_args(args)
+    except ValidationError as exc:
+        for error in exc.errors():
+            where = ".".join(str(p) for p in error["loc"])
+            print(f"comptine serve: {where}: {error['msg']}", file=sys.stderr)
+        return 2
+    problem = check(settings)
+    if problem:
+        print(f"comptine serve: {problem}", file=sys.stderr)
+        return 2
+    base = settings.base_url()
+    print(f"Comptine: robot {settings.robot.type}, camera {settings.camera}")
+    print(f"  therapist dashboard: {base}/dashboard")
+    print(
+        f"  child's tablet:      {base}/tablet   (with the on-screen robot: {base}/tablet?robot=1)"
+    )
+    print(f"  API:                 {base}/docs")
+    if settings.demo and settings.camera == "sim-child":
+        print("  a demo session with the simulated child starts when the first page opens")
+    sys.stdout.flush()
+    uvicorn.run(create_app(settings), host=settings.host, port=settings.port, log_level="info")
+    return 0

@@ -1,0 +1,202 @@
+"""Server settings: pydantic-settings read from ``COMPTINE_*`` environment variables.
+
+Nested fields use ``__``: ``COMPTINE_ROBOT__TYPE=naoqi COMPTINE_ROBOT__URL=tcp://...``. The robot
+backend is a discriminated union on ``type`` (one small config class per backend), the camera a
+spec string parsed by :func:`server.vision.cameras.parse_camera_spec` when the server starts.
+Nothing here is built at import time: :func:`get_settings` reads the environment on first use.
+"""
+
+from __future__ import annotations
+
+import logging
+from functools import lru_cache
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, Discriminator, Field, SecretStr, Tag
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+from server.paths import MODELS_DIR, REPO_ROOT, RHYMES_DIR
+
+logger = logging.getLogger(__name__)
+
+
+class SimRobotConfig(BaseModel):
+    """The simulated robot: the pages draw it and speak with the browser's voice."""
+
+    type: Literal["sim"] = Field(
+        default="sim", title="Backend", description="The simulated, on-screen robot."
+    )
+    time_scale: float = Field(
+        default=1.0,
+        ge=0.0,
+        title="Time scale",
+        description="Multiplies how long the simulated robot takes to speak (1 real pace, "
+        "0 instant: for tests).",
+    )
+
+
+class NaoqiRobotConfig(BaseModel):
+    """A real Pepper reached over NAOqi (the backend comes with its own issue)."""
+
+    type: Literal["naoqi"] = Field(
+        default="naoqi", title="Backend", description="A Pepper robot over NAOqi."
+    )
+    url: str = Field(
+        default="tcp://127.0.0.1:9559",
+        title="NAOqi URL",
+        description="Where the robot's NAOqi session listens, e.g. tcp://192.168.1.10:9559.",
+    )
+    user: str | None = Field(
+        default=None, title="User", description="NAOqi 2.9 login, when the robot asks for one."
+    )
+    password: SecretStr | None = Field(
+        default=None, title="Password", description="NAOqi 2.9 password, never logged."
+    )
+    tablet_base_url: str | None = Field(
+        default=None,
+        title="Tablet base URL",
+        description="The server address as the robot's tablet reaches it, e.g. "
+        "http://192.168.1.20:8000; guessed from the host and port when unset.",
+    )
+
+
+def _robot_type(value: Any) -> str:
+    """The robot union's tag; a robot given without a type is the simulated one, so
+    ``COMPTINE_ROBOT__TIME_SCALE=0`` alone works."""
+    if isinstance(value, dict):
+        return str(value.get("type", "sim"))
+    return str(getattr(value, "type", "sim"))
+
+
+RobotConfig = Annotated[
+    Annotated[SimRobotConfig, Tag("sim")] | Annotated[NaoqiRobotConfig, Tag("naoqi")],
+    Discriminator(_robot_type),
+]
+
+
+class Settings(BaseSettings):
+    """Everything the server reads at start; each field documents itself."""
+
+    model_config = SettingsConfigDict(
+        env_prefix="COMPTINE_", env_nested_delimiter="__", extra="ignore"
+    )
+
+    host: str = Field(
+        default="127.0.0.1",
+        title="Host",
+        description="Address to listen on; 0.0.0.0 lets a robot's tablet on the LAN connect.",
+    )
+    port: int = Field(default=8000, ge=0, le=65535, title="Port", description="Port to listen on.")
+    data_dir: Path = Field(
+        default=REPO_ROOT / "var",
+        title="Data directory",
+        description="Where the server keeps what it records (kept out of git).",
+    )
+    rhymes_dir: Path = Field(
+        default=RHYMES_DIR,
+        title="Rhymes directory",
+        description="One folder per rhyme (rhyme.yaml, pictures, audio) plus poses.yaml.",
+    )
+    models_dir: Path = Field(
+        default=MODELS_DIR,
+        title="Models directory",
+        description="Pose estimator ONNX files and trained classifiers.",
+    )
+    robot: RobotConfig = Field(
+        default_factory=SimRobotConfig,
+        title="Robot",
+        description="Which robot plays: the simulated one (sim) or a Pepper (naoqi).",
+    )
+    camera: str = Field(
+        default="sim-child",
+        title="Camera",
+        description="Camera spec: sim-child, webcam:N, file:PATH, url:URL, browser, naoqi, "
+        "replay:PATH.",
+    )
+    estimator: str | None = Field(
+        default=None,
+        title="Pose estimator",
+        description="Pose estimator config name or ONNX path; the default one when unset. "
+        "Unused by sim-child and replay cameras, which give skeletons directly.",
+    )
+    classifier: str = Field(
+        default="mains-en-lair",
+        title="Classifier",
+        description="Pose classifier name (in the models directory) or path.",
+    )
+    confidence_threshold: float = Field(
+        default=0.5,
+        ge=0.0,
+        le=1.0,
+        title="Confidence threshold",
+        description="A pose counts only at or above this recogniser confidence.",
+    )
+    hold_s: float = Field(
+        default=0.5,
+        ge=0.0,
+        title="Hold time (s)",
+        description="How long the target pose must be held to count.",
+    )
+    response_window_s: float = Field(
+        default=8.0,
+        gt=0.0,
+        title="Response window (s)",
+        description="How long the child has to respond after each demonstration.",
+    )
+    between_lines_s: float | None = Field(
+        default=None,
+        ge=0.0,
+        title="Pause between lines (s)",
+        description="Pause between two lines; the engine's default when unset.",
+    )
+    allow_images: bool = Field(
+        default=False,
+        title="Allow camera images",
+        description="Privacy by default: only skeletons leave the camera thread. Set to show "
+        "the camera preview under the skeleton on the dashboard.",
+    )
+    public_base_url: str | None = Field(
+        default=None,
+        title="Public base URL",
+        description="How pages and the robot's tablet reach this server; guessed from host "
+        "and port when unset.",
+    )
+    demo: bool = Field(
+        default=True,
+        title="Demo session",
+        description="With the sim-child camera, start a demo session when the first page "
+        "connects and no session exists yet, so a newcomer sees the game play.",
+    )
+    demo_child_name: str = Field(
+        default="Alex",
+        title="Demo child name",
+        description="The name the robot greets in the demo session.",
+    )
+    ws_queue_size: int = Field(
+        default=256,
+        ge=1,
+        title="WebSocket send queue",
+        description="Messages queued per page before a too-slow page is dropped (it "
+        "reconnects and resyncs).",
+    )
+
+    def base_url(self) -> str:
+        """The server's address as pages and the robot's tablet should use it.
+
+        Returns:
+            ``public_base_url`` when set; otherwise ``http://host:port`` with a wildcard
+            host replaced by the loopback address.
+        """
+        if self.public_base_url:
+            return self.public_base_url.rstrip("/")
+        host = "127.0.0.1" if self.host in ("0.0.0.0", "::", "") else self.host
+        if ":" in host:
+            host = f"[{host}]"
+        return f"http://{host}:{self.port}"
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> Settings:
+    """The process's settings, read from the environment on first call."""
+    return Settings()

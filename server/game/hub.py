@@ -1,0 +1,340 @@
+"""The WebSocket hub: fans engine events out to the tablet and dashboard pages.
+
+Every message is ``{"topic": str, "payload": {...}}``. Each connected page has its own bounded
+send queue drained by its own sender task, so a slow or dead page never delays the others:
+when its queue overflows or a send times out, that page alone is dropped (it reconnects by
+itself and is resynced with the current state on connect). Each role has an allow-list of
+topics it may send and of topics it receives; anything else gets an ``error`` reply and the
+connection stays up.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import itertools
+import json
+import logging
+import threading
+from collections.abc import Awaitable, Callable
+from contextlib import suppress
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+logger = logging.getLogger(__name__)
+
+Role = Literal["tablet", "dashboard"]
+
+# What each role may send. Commands only come from the therapist's dashboard; a tablet only
+# greets, says it is ready, or (browser camera mode) sends its camera frames.
+ALLOWED_INCOMING: dict[Role, frozenset[str]] = {
+    "tablet": frozenset({"hello", "ready", "camera_frame"}),
+    "dashboard": frozenset({"hello", "command", "camera_frame"}),
+}
+# What each role receives; None means every topic. The child's tablet gets no skeletons,
+# scores or trial data: it needs only what it shows.
+OUTGOING: dict[Role, frozenset[str] | None] = {
+    "tablet": frozenset({"state", "praise", "robot", "alert", "error", "hello"}),
+    "dashboard": None,
+}
+
+MessageHandler = Callable[["HubClient", str, dict[str, Any]], Awaitable[None]]
+StateProvider = Callable[[], dict[str, Any]]
+
+
+def _json_default(value: object) -> object:
+    """Encode the few non-JSON values an event may carry (numpy scalars and arrays)."""
+    tolist = getattr(value, "tolist", None)
+    if callable(tolist):
+        return tolist()
+    return str(value)
+
+
+def encode(topic: str, payload: dict[str, Any]) -> str:
+    """One wire message. NaN and infinities become null: browsers' JSON.parse rejects them."""
+    text = json.dumps({"topic": topic, "payload": payload}, default=_json_default)
+    if "NaN" in text or "Infinity" in text:
+        text = json.dumps(
+            {"topic": topic, "payload": _finite(payload)}, default=_json_default, allow_nan=False
+        )
+    return text
+
+
+def _finite(value: Any) -> Any:
+    if isinstance(value, float):
+        return value if value == value and abs(value) != float("inf") else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    tolist = getattr(value, "tolist", None)
+    return _finite(tolist()) if callable(tolist) else value
+
+
+@dataclass(eq=False)
+class HubClient:
+    """One connected page.
+
+    Attributes:
+        id: a number unique in this process, for logs.
+        role: which page it is.
+        websocket: its socket.
+        queue: the messages waiting to be sent to it.
+        speech: whether this page offers to speak the simulated robot's lines.
+    """
+
+    id: int
+    role: Role
+    websocket: WebSocket
+    queue: asyncio.Queue[str]
+    speech: bool
+    sender: asyncio.Task[None] | None = field(default=None, repr=False)
+    reader: asyncio.Task[Any] | None = field(default=None, repr=False)
+    waiting: bool = field(default=False, repr=False)
+    dropped: bool = field(default=False, repr=False)
+
+    def wants(self, topic: str) -> bool:
+        """Whether this page receives ``topic``."""
+        allowed = OUTGOING[self.role]
+        return allowed is None or topic in allowed
+
+
+class Hub:
+    """Connected pages and the publish side the engine calls.
+
+    Args:
+        queue_size: messages queued per page before that page is dropped.
+        send_timeout_s: a single send slower than this drops the page.
+        speech: whether "robot" events are to be spoken by a page (simulated robot); when
+            true, exactly one page gets ``speak: true`` on each "robot" event.
+    """
+
+    def __init__(
+        self, *, queue_size: int = 256, send_timeout_s: float = 5.0, speech: bool = True
+    ) -> None:
+        self._queue_size = queue_size
+        self._send_timeout_s = send_timeout_s
+        self._speech = speech
+        self._clients: list[HubClient] = []
+        self._ids = itertools.count(1)
+        self._loop: asyncio.AbstractEventLoop | None = None
+        self._loop_thread: int | None = None
+        self._state_provider: StateProvider = dict
+        self._on_connect: Callable[[HubClient], None] | None = None
+
+    def bind(
+        self,
+        loop: asyncio.AbstractEventLoop,
+        state_provider: StateProvider,
+        on_connect: Callable[[HubClient], None] | None = None,
+    ) -> None:
+        """Attach the hub to the server's loop (called once by the lifespan).
+
+        Args:
+            loop: the loop the sockets run on; publishes from other threads hop onto it.
+            state_provider: the current "state" payload, sent to every page on connect and
+                on "hello" so a reconnecting page resyncs.
+            on_connect: called on the loop after a page connected (e.g. a demo autostart).
+        """
+        self._loop = loop
+        self._loop_thread = threading.get_ident()
+        self._state_provider = state_provider
+        self._on_connect = on_connect
+
+    @property
+    def clients(self) -> list[HubClient]:
+        """The pages connected now, oldest first."""
+        return list(self._clients)
+
+    def counts(self) -> dict[str, int]:
+        """How many pages of each role are connected."""
+        return {
+            role: sum(1 for c in self._clients if c.role == role)
+            for role in ("tablet", "dashboard")
+        }
+
+    def publish(self, topic: str, payload: dict[str, Any]) -> None:
+        """Queue an event for every page that receives ``topic``; never blocks.
+
+        Safe to call from any thread: the simulated robot publishes from the robot worker
+        thread, and those calls hop onto the loop.
+        """
+        loop = self._loop
+        if loop is not None and threading.get_ident() != self._loop_thread:
+            with suppress(RuntimeError):  # the loop is closing: nobody left to tell
+                loop.call_soon_threadsafe(self._publish_now, topic, payload)
+            return
+        self._publish_now(topic, payload)
+
+    def send(self, client: HubClient, topic: str, payload: dict[str, Any]) -> None:
+        """Queue one message for one page (a reply)."""
+        self._offer(client, encode(topic, payload))
+
+    def send_error(self, client: HubClient, reason: str) -> None:
+        """Tell one page its message was refused, and why."""
+        self.send(client, "error", {"reason": reason})
+
+    def _publish_now(self, topic: str, payload: dict[str, Any]) -> None:
+        targets = [c for c in self._clients if c.wants(topic)]
+        if not targets:
+            return
+        if topic == "robot":
+            speaker = self._speaker()
+            for client in targets:
+                self._offer(client, encode(topic, {**payload, "speak": client is speaker}))
+            return
+        text = encode(topic, payload)
+        for client in targets:
+            self._offer(client, text)
+
+    def _speaker(self) -> HubClient | None:
+        """The one page that speaks the simulated robot: the oldest tablet, else dashboard."""
+        if not self._speech:
+            return None
+        for role in ("tablet", "dashboard"):
+            for client in self._clients:
+                if client.role == role and client.speech:
+                    return client
+        return None
+
+    def _offer(self, client: HubClient, text: str) -> None:
+        try:
+            client.queue.put_nowait(text)
+        except asyncio.QueueFull:
+            logger.warning(
+                "dropping %s page %s: %s messages unsent", client.role, client.id, self._queue_size
+            )
+            self._drop(client)
+
+    def _drop(self, client: HubClient) -> None:
+        """Forget a page now (it gets nothing more) and end its connection."""
+        if client.dropped:
+            return
+        client.dropped = True
+        self._forget(client)
+        # Interrupt the reader only while it waits for the page: a command it is running
+        # finishes first, then the read loop sees ``dropped`` and ends.
+        if client.waiting and client.reader is not None:
+            client.reader.cancel()
+
+    def _forget(self, client: HubClient) -> None:
+        if client in self._clients:
+            self._clients.remove(client)
+        if client.sender is not None and client.sender is not asyncio.current_task():
+            client.sender.cancel()
+
+    async def serve(self, websocket: WebSocket, role: Role, handler: MessageHandler) -> None:
+        """Run one page's connection until it closes or is dropped.
+
+        Args:
+            websocket: the page's socket, not yet accepted.
+            role: which page it is; decides what it may send and receive.
+            handler: called for each allowed message other than "hello"; exceptions it
+                raises become an error reply, the connection stays.
+        """
+        await websocket.accept()
+        client = HubClient(
+            id=next(self._ids),
+            role=role,
+            websocket=websocket,
+            queue=asyncio.Queue(maxsize=self._queue_size),
+            speech=True,
+            reader=asyncio.current_task(),
+        )
+        self._clients.append(client)
+        logger.info("%s page %s connected", role, client.id)
+        self.send(client, "state", self._state_provider())
+        self._publish_now("clients", self.counts())
+        client.sender = asyncio.create_task(self._send_loop(client))
+        if self._on_connect is not None:
+            self._on_connect(client)
+        try:
+            await self._read_loop(client, handler)
+        except asyncio.CancelledError:
+            if not client.dropped:
+                raise  # the server is shutting down, not our drop
+            current = asyncio.current_task()
+            if current is not None:
+                current.uncancel()
+        finally:
+            self._forget(client)
+            logger.info("%s page %s disconnected", role, client.id)
+            self._publish_now("clients", self.counts())
+        if client.dropped:
+            with suppress(Exception):  # the page may be gone already
+                await websocket.close()
+
+    async def close(self) -> None:
+        """Drop every page (server shutdown)."""
+        for client in list(self._clients):
+            self._drop(client)
+        await asyncio.sleep(0)
+
+    async def _send_loop(self, client: HubClient) -> None:
+        while True:
+            text = await client.queue.get()
+            try:
+                await asyncio.wait_for(client.websocket.send_text(text), self._send_timeout_s)
+            except Exception as exc:  # a dead or stuck page: drop it, never the others
+                logger.info(
+                    "dropping %s page %s: %s", client.role, client.id, exc or type(exc).__name__
+                )
+                self._drop(client)
+                return
+
+    async def _read_loop(self, client: HubClient, handler: MessageHandler) -> None:
+        while not client.dropped:
+            client.waiting = True
+            try:
+                message = await client.websocket.receive()
+            finally:
+                client.waiting = False
+            if message["type"] == "websocket.disconnect":
+                return
+            text = message.get("text")
+            if text is None:
+                self.send_error(client, "messages are JSON text, not binary")
+                continue
+            parsed = self._parse(client, text)
+            if parsed is None:
+                continue
+            topic, payload = parsed
+            if topic == "hello":
+                self._hello(client, payload)
+                continue
+            try:
+                await handler(client, topic, payload)
+            except WebSocketDisconnect:
+                return
+            except Exception as exc:
+                logger.exception("%s page %s: %s failed", client.role, client.id, topic)
+                self.send_error(client, f"{topic} failed: {exc}")
+
+    def _parse(self, client: HubClient, text: str) -> tuple[str, dict[str, Any]] | None:
+        try:
+            data = json.loads(text)
+        except ValueError:
+            self.send_error(client, 'not JSON: send {"topic": ..., "payload": {...}}')
+            return None
+        if not isinstance(data, dict) or not isinstance(data.get("topic"), str):
+            self.send_error(client, 'a message is an object with a string "topic"')
+            return None
+        payload = data.get("payload", {})
+        if not isinstance(payload, dict):
+            self.send_error(client, '"payload" must be an object')
+            return None
+        topic: str = data["topic"]
+        if topic not in ALLOWED_INCOMING[client.role]:
+            allowed = ", ".join(sorted(ALLOWED_INCOMING[client.role]))
+            self.send_error(client, f"a {client.role} may not send {topic!r} (allowed: {allowed})")
+            return None
+        return topic, payload
+
+    def _hello(self, client: HubClient, payload: dict[str, Any]) -> None:
+        speech = payload.get("speech")
+        if isinstance(speech, bool):
+            client.speech = speech
+        self.send(client, "state", self._state_provider())
+        if client.wants("clients"):
+            self.send(client, "clients", self.counts())

@@ -1,0 +1,231 @@
+"""The services one server runs, built once by the app's lifespan and handed over typed.
+
+Build order: rhyme library, WebSocket hub, robot worker, trial store, session manager, camera
+pipeline. The exit stack tears them down in reverse: the camera stops first, then the sessions
+end (the robot rests), then the robot disconnects, then the pages are dropped.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+from collections.abc import Callable
+from contextlib import AsyncExitStack
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from server.config import Settings
+from server.game.engine import GameSession, SessionSettings
+from server.game.hub import Hub, HubClient
+from server.game.manager import SessionManager
+from server.game.records import InMemoryTrialStore, TrialStore
+from server.paths import MODELS_DIR
+from server.rhymes import RhymeLibrary, load_library
+from server.robot.factory import make_robot
+from server.robot.worker import RobotWorker
+from server.vision.cameras import BrowserCamera
+from server.vision.classifier import load_classifier
+from server.vision.estimator import config_from_spec, load_estimator
+from server.vision.pipeline import PosePipeline, open_pipeline
+from server.vision.recogniser import Recogniser
+
+logger = logging.getLogger(__name__)
+
+# The study's rhyme plays in the demo when it is there.
+DEMO_RHYME = "mains-en-lair"
+# How long start-up waits for the camera's first frame, so a session started at once does
+# not begin paused "camera lost"; a camera still missing then is reported as lost.
+CAMERA_WAIT_S = 3.0
+
+
+@dataclass
+class Services:
+    """Everything the routes use. Built by :func:`open_services`, never at import time.
+
+    Attributes:
+        settings: the server's settings.
+        library: rhymes and poses that loaded, and the errors of those refused.
+        hub: the pages' WebSockets.
+        robot: the worker making every robot call.
+        trials: trial records.
+        manager: the sessions.
+        pipeline: camera and recogniser thread.
+        browser_camera_push: hands a page's JPEG frame to the camera, in ``browser`` mode.
+    """
+
+    settings: Settings
+    library: RhymeLibrary
+    hub: Hub
+    robot: RobotWorker
+    trials: TrialStore
+    manager: SessionManager
+    pipeline: PosePipeline | None = None
+    browser_camera_push: Callable[[bytes], None] | None = None
+    _demo_started: bool = field(default=False, repr=False)
+    _tasks: set[asyncio.Task[Any]] = field(default_factory=set, repr=False)
+
+    def robot_connected(self) -> bool:
+        """The robot answers."""
+        return self.robot.is_connected
+
+    def camera_connected(self) -> bool:
+        """The camera gives frames."""
+        return self.pipeline is not None and self.pipeline.connected
+
+    def default_language(self) -> str:
+        """The active session's language, else the first rhyme's, else French."""
+        active = self.manager.active
+        if active is not None:
+            return active.language
+        first = next(iter(self.library.rhymes.values()), None)
+        return first.language if first is not None else "fr"
+
+    def current_session(self) -> GameSession | None:
+        """The session the pages follow: the one playing, else the latest created."""
+        sessions = self.manager.list()
+        return self.manager.active or (sessions[-1] if sessions else None)
+
+    def state(self) -> dict[str, Any]:
+        """The "state" a page gets on connect: the current session's, or idle."""
+        session = self.current_session()
+        if session is not None:
+            return session.snapshot()
+        return {
+            "session_id": None,
+            "status": "idle",
+            "phase": "idle",
+            "line": None,
+            "highlight": False,
+            "robot_connected": self.robot_connected(),
+            "camera_connected": self.camera_connected(),
+            "alert": None,
+        }
+
+    def on_page_connected(self, client: HubClient) -> None:
+        """Start the demo session when the first page opens (sim-child, demo setting on)."""
+        del client
+        settings = self.settings
+        if self._demo_started or not settings.demo or settings.camera != "sim-child":
+            return
+        self._demo_started = True
+        if self.manager.list():
+            return
+        task = asyncio.get_running_loop().create_task(self.start_demo())
+        self._tasks.add(task)
+        task.add_done_callback(self._tasks.discard)
+
+    async def start_demo(self) -> GameSession | None:
+        """Create and start a session with the demo child; None when no rhyme loaded."""
+        rhymes = self.library.rhymes
+        rhyme_id = DEMO_RHYME if DEMO_RHYME in rhymes else next(iter(rhymes), None)
+        if rhyme_id is None:
+            logger.warning("no demo: no rhyme loaded")
+            return None
+        settings = self.settings
+        session = self.manager.create(
+            SessionSettings(
+                child_name=settings.demo_child_name,
+                rhyme_id=rhyme_id,
+                response_window_s=settings.response_window_s,
+                hold_s=settings.hold_s,
+                confidence_threshold=settings.confidence_threshold,
+            )
+        )
+        await session.start()
+        logger.info("demo session %s started (%s)", session.session_id, rhyme_id)
+        return session
+
+
+async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
+    """Build every service; each registers its own teardown on ``stack``.
+
+    Args:
+        settings: the server's settings.
+        stack: closed by the lifespan at shutdown, in reverse order of registration.
+
+    Returns:
+        The services, ready.
+
+    Raises:
+        ValueError: a bad camera spec; BackendUnavailable: a robot this version cannot drive.
+    """
+    loop = asyncio.get_running_loop()
+    library = load_library(settings.rhymes_dir)
+    for error in library.errors:
+        logger.warning("refused: %s", error)
+
+    hub = Hub(queue_size=settings.ws_queue_size, speech=settings.robot.type == "sim")
+    stack.push_async_callback(hub.close)
+
+    robot = RobotWorker(make_robot(settings.robot, hub.publish))
+    robot.start(loop)
+    stack.callback(robot.stop)
+
+    trials = InMemoryTrialStore()
+    followers: list[Callable[[dict[str, Any]], None]] = []
+    manager = SessionManager(
+        library, robot, trials, hub.publish, on_state=lambda state: _tell(followers, state)
+    )
+    stack.push_async_callback(manager.close)
+
+    services = Services(settings, library, hub, robot, trials, manager)
+    _open_camera(services, stack, followers, loop)
+    if services.browser_camera_push is None:  # a browser camera waits for a page to open
+        await _first_frame(services, CAMERA_WAIT_S)
+    hub.bind(loop, services.state, services.on_page_connected)
+    return services
+
+
+def _tell(followers: list[Callable[[dict[str, Any]], None]], state: dict[str, Any]) -> None:
+    for follow in followers:
+        follow(state)
+
+
+def _open_camera(
+    services: Services,
+    stack: AsyncExitStack,
+    followers: list[Callable[[dict[str, Any]], None]],
+    loop: asyncio.AbstractEventLoop,
+) -> None:
+    """Start the camera pipeline on its thread and plug it into the sessions."""
+    settings, manager = services.settings, services.manager
+    recogniser = Recogniser(load_classifier(_classifier_ref(settings)))
+    pipeline = open_pipeline(
+        settings.camera,
+        recogniser=recogniser,
+        on_observation=manager.observe,
+        loop=loop,
+        load_estimator=lambda: load_estimator(config_from_spec(settings.estimator)),
+        on_connection=manager.set_camera_connected,
+        allow_images=settings.allow_images,
+    )
+    # No frame yet: a session waits (paused) until the first one rather than play blind.
+    manager.set_camera_connected(False)
+    followers.append(pipeline.follow_state)
+    pipeline.start()
+    stack.callback(pipeline.stop)
+    services.pipeline = pipeline
+    if isinstance(pipeline.source, BrowserCamera):
+        services.browser_camera_push = pipeline.push_jpeg
+
+
+async def _first_frame(services: Services, timeout_s: float) -> None:
+    loop = asyncio.get_running_loop()
+    end = loop.time() + timeout_s
+    # The pipeline reports "connected" from its own thread: polling is the simple way here.
+    while not services.camera_connected() and loop.time() < end:  # noqa: ASYNC110
+        await asyncio.sleep(0.02)
+    await asyncio.sleep(0)  # let the pipeline's "connected" hand-over run first
+    if not services.camera_connected():
+        logger.warning(
+            "no frame from camera %s yet: sessions wait for it", services.settings.camera
+        )
+
+
+def _classifier_ref(settings: Settings) -> str | Path:
+    """A classifier name resolves in the settings' models folder when that is not the default."""
+    name = settings.classifier
+    if "/" in name or name.endswith(".json") or settings.models_dir == MODELS_DIR:
+        return name
+    return settings.models_dir / "classifiers" / f"{name}.json"

@@ -1,0 +1,68 @@
+"""Rhymes and poses over REST, including a library with a broken rhyme."""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+
+from server.main import create_app
+from server.paths import RHYMES_DIR
+from tests.conftest import fast_settings
+
+
+def test_the_shipped_rhymes_are_listed(client: TestClient) -> None:
+    rhymes = {r["id"]: r for r in client.get("/api/rhymes").json()}
+    assert rhymes["mains-en-lair"]["language"] == "fr"
+    assert rhymes["mains-en-lair"]["line_count"] == 8
+    assert rhymes["hands-up"]["language"] == "en"
+    assert client.get("/api/rhymes/errors").json() == []
+
+
+def test_one_rhyme_has_its_lines_and_pictures(client: TestClient) -> None:
+    rhyme = client.get("/api/rhymes/mains-en-lair").json()
+    assert rhyme["title"] == "Mains en l'air"
+    assert [line["pose_id"] for line in rhyme["lines"]][:2] == ["hands_up", "hands_on_head"]
+    assert "{name}" in rhyme["intro"]
+    assert client.get("/api/rhymes/nope").status_code == 404
+
+
+def test_the_pose_library_has_the_eight_poses(client: TestClient) -> None:
+    poses = {p["id"]: p for p in client.get("/api/poses").json()}
+    assert len(poses) == 8
+    assert poses["rolling_hands"]["kind"] == "movement"
+    assert poses["hands_up"]["labels"]["en"] == "Hands up"
+    assert poses["hands_up"]["gesture"]["keyframes"][0]["angles"]["LShoulderPitch"] < 0
+
+
+def test_every_line_picture_is_served(client: TestClient) -> None:
+    for rhyme in client.get("/api/rhymes").json():
+        for line in client.get(f"/api/rhymes/{rhyme['id']}").json()["lines"]:
+            response = client.get(line["picture_url"])
+            assert response.status_code == 200, line["picture_url"]
+
+
+@pytest.fixture
+def broken_client(tmp_path: Path) -> Iterator[TestClient]:
+    rhymes = tmp_path / "rhymes"
+    shutil.copytree(RHYMES_DIR, rhymes)
+    yaml = rhymes / "hands-up" / "rhyme.yaml"
+    yaml.write_text(yaml.read_text(encoding="utf-8").replace("pose: hands_up", "pose: jazz_hands"))
+    with TestClient(create_app(fast_settings(tmp_path, rhymes_dir=rhymes))) as client:
+        yield client
+
+
+def test_a_broken_rhyme_is_refused_alone_and_says_why(broken_client: TestClient) -> None:
+    assert [r["id"] for r in broken_client.get("/api/rhymes").json()] == ["mains-en-lair"]
+    errors = broken_client.get("/api/rhymes/errors").json()
+    assert errors and all(e["rhyme_id"] == "hands-up" for e in errors)
+    assert any("jazz_hands" in e["message"] for e in errors)
+    assert all(e["file"].endswith("rhyme.yaml") for e in errors)
+    missing = broken_client.get("/api/rhymes/hands-up")
+    assert missing.status_code == 404 and "refused" in missing.json()["detail"]
+    create = broken_client.post("/api/sessions", json={"child_name": "Sam", "rhyme_id": "hands-up"})
+    assert create.status_code == 422 and "refused" in create.json()["detail"]
+    assert broken_client.get("/api/health").json()["refused_rhymes"] == 1

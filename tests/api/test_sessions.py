@@ -1,0 +1,124 @@
+"""Sessions over REST with the real app: create, commands, trials, and the errors."""
+
+from __future__ import annotations
+
+from fastapi.testclient import TestClient
+
+from tests.api.helpers import create_session, wait_state
+
+
+def test_a_new_session_is_ready_and_listed(client: TestClient) -> None:
+    state = create_session(client, response_window_s=5)
+    assert state["status"] == "ready"
+    assert state["child_name"] == "Léo"
+    assert state["language"] == "fr"
+    assert state["response_window_s"] == 5
+    assert state["line"]["pose_id"] == "hands_up"
+    listed = client.get("/api/sessions").json()
+    assert [s["session_id"] for s in listed] == [state["session_id"]]
+    one = client.get(f"/api/sessions/{state['session_id']}").json()
+    assert one["session_id"] == state["session_id"]
+
+
+def test_server_defaults_fill_the_timings_left_out(client: TestClient) -> None:
+    state = create_session(client)
+    assert state["response_window_s"] == 2.0  # the test settings' default, not the engine's 8
+
+
+def test_unknown_session_is_404(client: TestClient) -> None:
+    for method, path in [
+        ("GET", "/api/sessions/nope"),
+        ("GET", "/api/sessions/nope/trials"),
+        ("POST", "/api/sessions/nope/start"),
+        ("POST", "/api/sessions/nope/emergency-stop"),
+    ]:
+        response = client.request(method, path)
+        assert response.status_code == 404, path
+        assert "nope" in response.json()["detail"]
+
+
+def test_skip_before_start_is_409_with_a_reason(client: TestClient) -> None:
+    sid = create_session(client)["session_id"]
+    for action in ("skip", "pause", "resume", "repeat", "previous"):
+        response = client.post(f"/api/sessions/{sid}/{action}")
+        assert response.status_code == 409, action
+        assert "ready" in response.json()["detail"]
+
+
+def test_bad_bodies_are_422_with_a_reason(client: TestClient) -> None:
+    bad = [
+        {"child_name": "", "rhyme_id": "mains-en-lair"},
+        {"rhyme_id": "mains-en-lair"},
+        {"child_name": "Léo", "rhyme_id": "mains-en-lair", "response_window_s": -1},
+        {"child_name": "Léo", "rhyme_id": "mains-en-lair", "colour": "blue"},
+    ]
+    for body in bad:
+        response = client.post("/api/sessions", json=body)
+        assert response.status_code == 422, body
+        assert response.json()["detail"]
+    unknown = client.post("/api/sessions", json={"child_name": "Léo", "rhyme_id": "nope"})
+    assert unknown.status_code == 422
+    assert "nope" in unknown.json()["detail"] and "mains-en-lair" in unknown.json()["detail"]
+    sid = create_session(client)["session_id"]
+    override = client.post(f"/api/sessions/{sid}/override", json={"outcome": "great"})
+    assert override.status_code == 422
+
+
+def test_the_therapist_commands_drive_the_session(client: TestClient) -> None:
+    sid = create_session(client)["session_id"]
+    assert client.post(f"/api/sessions/{sid}/start").json()["status"] == "running"
+    assert client.post(f"/api/sessions/{sid}/start").status_code == 409
+    assert client.post(f"/api/sessions/{sid}/pause").json()["status"] == "paused"
+    assert client.post(f"/api/sessions/{sid}/pause").status_code == 409
+    assert client.post(f"/api/sessions/{sid}/resume").json()["status"] == "running"
+    assert client.post(f"/api/sessions/{sid}/previous").status_code == 409  # first line
+    client.post(f"/api/sessions/{sid}/skip")
+    state = wait_state(client, sid, lambda s: s["line_index"] == 1)
+    assert state["line"]["pose_id"] == "hands_on_head"
+    assert client.post(f"/api/sessions/{sid}/previous").json()["line_index"] == 0
+    assert client.post(f"/api/sessions/{sid}/repeat").json()["line_index"] == 0
+    assert client.post(f"/api/sessions/{sid}/stop").json()["status"] == "ended"
+    assert client.post(f"/api/sessions/{sid}/stop").status_code == 409
+
+
+def test_a_skip_is_a_trial_and_an_override_changes_it(client: TestClient) -> None:
+    sid = create_session(client)["session_id"]
+    assert (
+        client.post(f"/api/sessions/{sid}/override", json={"outcome": "skipped"}).status_code == 409
+    )
+    client.post(f"/api/sessions/{sid}/start")
+    client.post(f"/api/sessions/{sid}/skip")
+    trials = client.get(f"/api/sessions/{sid}/trials").json()
+    assert [(t["line_index"], t["pose_id"], t["outcome"]) for t in trials] == [
+        (0, "hands_up", "skipped")
+    ]
+    client.post(f"/api/sessions/{sid}/stop")  # no trial in progress: the last one changes
+    response = client.post(
+        f"/api/sessions/{sid}/override", json={"outcome": "prompted_correct", "by": "Dr Martin"}
+    )
+    assert response.status_code == 200
+    first = client.get(f"/api/sessions/{sid}/trials").json()[0]
+    assert first["outcome"] == "prompted_correct"
+    assert first["overridden_by"] == "Dr Martin"
+    assert first["override_from"] == "skipped"
+
+
+def test_emergency_stop_is_never_refused(client: TestClient) -> None:
+    sid = create_session(client)["session_id"]
+    assert client.post(f"/api/sessions/{sid}/emergency-stop").status_code == 200
+    client.post(f"/api/sessions/{sid}/start")
+    state = client.post(f"/api/sessions/{sid}/emergency-stop").json()
+    assert state["status"] == "paused"
+    assert state["alert"]["kind"] == "emergency_stop"
+    assert client.post("/api/robot/emergency-stop").json() == {"stopped": True}
+
+
+def test_only_one_session_plays_at_a_time(client: TestClient) -> None:
+    first = create_session(client)["session_id"]
+    second = create_session(client, child_name="Zoé")["session_id"]
+    client.post(f"/api/sessions/{first}/start")
+    response = client.post(f"/api/sessions/{second}/start")
+    assert response.status_code == 409
+    assert first in response.json()["detail"]
+    client.post(f"/api/sessions/{first}/stop")
+    assert client.post(f"/api/sessions/{second}/start").json()["status"] == "running"

@@ -1,0 +1,122 @@
+"""The pages' WebSockets with the real app: resync on connect, errors, commands, dead pages."""
+
+from __future__ import annotations
+
+import base64
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+from fastapi.testclient import TestClient
+
+from server.main import create_app
+from tests.api.helpers import create_session, receive_until
+from tests.conftest import fast_settings
+
+
+def test_hello_gets_the_current_state(client: TestClient) -> None:
+    sid = create_session(client)["session_id"]
+    with client.websocket_connect("/ws/tablet") as ws:
+        assert receive_until(ws, "state")["session_id"] == sid  # on connect
+        ws.send_json({"topic": "hello", "payload": {}})
+        state = receive_until(ws, "state")
+        assert state["session_id"] == sid
+        assert state["line"]["picture_url"].endswith("hands_up.svg")
+
+
+def test_an_idle_server_says_so(client: TestClient) -> None:
+    with client.websocket_connect("/ws/dashboard") as ws:
+        state = receive_until(ws, "state")
+        assert state["session_id"] is None
+        assert state["status"] == "idle"
+
+
+def test_a_malformed_message_gets_an_error_and_the_socket_stays(client: TestClient) -> None:
+    with client.websocket_connect("/ws/dashboard") as ws:
+        receive_until(ws, "state")
+        ws.send_text("{not json")
+        assert "JSON" in receive_until(ws, "error")["reason"]
+        ws.send_json({"topic": "launch_rockets", "payload": {}})
+        assert "may not send" in receive_until(ws, "error")["reason"]
+        ws.send_json({"topic": "command", "payload": {"action": "dance"}})
+        assert "unknown action" in receive_until(ws, "error")["reason"]
+        ws.send_bytes(b"\x00\x01")
+        assert "binary" in receive_until(ws, "error")["reason"]
+        ws.send_json({"topic": "hello", "payload": {}})
+        assert receive_until(ws, "state")["status"] == "idle"
+
+
+def test_a_tablet_cannot_command(client: TestClient) -> None:
+    sid = create_session(client)["session_id"]
+    client.post(f"/api/sessions/{sid}/start")
+    with client.websocket_connect("/ws/tablet") as ws:
+        receive_until(ws, "state")
+        ws.send_json({"topic": "command", "payload": {"action": "stop"}})
+        assert "tablet may not send 'command'" in receive_until(ws, "error")["reason"]
+    assert client.get(f"/api/sessions/{sid}").json()["status"] == "running"
+
+
+def test_the_dashboard_commands_over_its_socket(client: TestClient) -> None:
+    sid = create_session(client)["session_id"]
+    with client.websocket_connect("/ws/dashboard") as ws:
+        receive_until(ws, "state")
+        ws.send_json({"topic": "command", "payload": {"action": "skip"}})
+        assert "ready" in receive_until(ws, "error")["reason"]  # 409's reason, socket-side
+        ws.send_json({"topic": "command", "payload": {"action": "start", "session_id": sid}})
+        receive_until(ws, "state", lambda s: s["status"] == "running")
+        ws.send_json({"topic": "command", "payload": {"action": "pause"}})
+        receive_until(ws, "state", lambda s: s["status"] == "paused")
+    assert client.get(f"/api/sessions/{sid}").json()["status"] == "paused"
+
+
+def test_a_page_that_vanished_does_not_stop_the_others_hearing(client: TestClient) -> None:
+    sid = create_session(client)["session_id"]
+    with client.websocket_connect("/ws/dashboard") as good:
+        receive_until(good, "state")
+        gone = client.websocket_connect("/ws/tablet")
+        ws = gone.__enter__()
+        receive_until(ws, "state")
+        gone.__exit__(None, None, None)  # closes without a goodbye
+        assert receive_until(good, "clients", lambda c: c["tablet"] == 0) == {
+            "tablet": 0,
+            "dashboard": 1,
+        }
+        client.post(f"/api/sessions/{sid}/start")
+        assert receive_until(good, "state", lambda s: s["status"] == "running")["session_id"] == sid
+
+
+def test_a_reconnecting_tablet_resyncs_to_the_session(client: TestClient) -> None:
+    sid = create_session(client)["session_id"]
+    with client.websocket_connect("/ws/tablet") as ws:
+        receive_until(ws, "state")
+    client.post(f"/api/sessions/{sid}/start")
+    client.post(f"/api/sessions/{sid}/pause")
+    with client.websocket_connect("/ws/tablet") as ws:
+        state = receive_until(ws, "state")
+        assert (state["session_id"], state["status"]) == (sid, "paused")
+
+
+def test_camera_frames_are_refused_unless_the_camera_is_the_browser(client: TestClient) -> None:
+    with client.websocket_connect("/ws/tablet") as ws:
+        receive_until(ws, "state")
+        ws.send_json({"topic": "camera_frame", "payload": {"jpeg": "AAAA"}})
+        assert "--camera browser" in receive_until(ws, "error")["reason"]
+
+
+def test_a_browser_camera_takes_the_pages_frames(tmp_path: Path) -> None:
+    ok, jpeg = cv2.imencode(".jpg", np.zeros((480, 640, 3), np.uint8))
+    assert ok
+    frame = "data:image/jpeg;base64," + base64.b64encode(jpeg.tobytes()).decode()
+    with TestClient(create_app(fast_settings(tmp_path, camera="browser"))) as client:
+        assert client.get("/api/health").json()["camera_connected"] is False  # no page yet
+        with client.websocket_connect("/ws/dashboard") as ws:
+            receive_until(ws, "state")
+            ws.send_json({"topic": "camera_frame", "payload": {"jpeg": "%%%"}})
+            assert "base64" in receive_until(ws, "error")["reason"]
+            for _ in range(40):
+                ws.send_json({"topic": "camera_frame", "payload": {"jpeg": frame}})
+                if client.get("/api/health").json()["camera_connected"]:
+                    break
+                time.sleep(0.05)
+            assert client.get("/api/health").json()["camera_connected"] is True

@@ -1,0 +1,145 @@
+"""End to end in a real headless browser: the dashboard starts a session, the tablet follows.
+
+A real server (`python -m server serve`, the simulated robot and child, fast timings) runs in
+a subprocess on a free loopback port; Debian's chromium is driven by Playwright. Playwright's
+own browser download is never used: chromium comes from apt (see .ci/run).
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from server.paths import REPO_ROOT
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+
+pytestmark = [
+    pytest.mark.browser,
+    pytest.mark.skipif(
+        not CHROMIUM.exists(),
+        reason="needs Debian's chromium at /usr/bin/chromium (apt-get install -y chromium)",
+    ),
+]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port: int = s.getsockname()[1]
+        return port
+
+
+@pytest.fixture(scope="module")
+def server_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """A real server with the simulated robot speaking instantly and short response windows."""
+    port = _free_port()
+    env = {
+        **os.environ,
+        "COMPTINE_DATA_DIR": str(tmp_path_factory.mktemp("var")),
+        "COMPTINE_ROBOT__TIME_SCALE": "0",
+        "COMPTINE_DEMO": "false",
+        "COMPTINE_RESPONSE_WINDOW_S": "1.0",
+        "COMPTINE_HOLD_S": "0.2",
+        "COMPTINE_BETWEEN_LINES_S": "0.2",
+    }
+    log = tmp_path_factory.mktemp("log") / "server.log"
+    with log.open("w") as out:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "server", "serve", "--port", str(port)],
+            cwd=REPO_ROOT,
+            env=env,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+        )
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 30
+        while True:
+            try:
+                with urllib.request.urlopen(f"{url}/api/health", timeout=1) as response:
+                    if response.status == 200:
+                        break
+            except OSError:
+                pass
+            if proc.poll() is not None or time.monotonic() > deadline:
+                raise AssertionError(f"server did not start:\n{log.read_text()}")
+            time.sleep(0.2)
+        yield url
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+def test_a_session_started_on_the_dashboard_plays_on_the_tablet(server_url: str) -> None:
+    from playwright.sync_api import sync_playwright
+
+    errors: list[str] = []
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+        try:
+            tablet = browser.new_page(viewport={"width": 1280, "height": 800})
+            tablet.on("pageerror", lambda exc: errors.append(f"tablet: {exc}"))
+            tablet.goto(f"{server_url}/tablet?robot=1")
+            tablet.wait_for_selector("body.idle", timeout=10_000)
+
+            dashboard = browser.new_page(viewport={"width": 1440, "height": 900})
+            dashboard.on("pageerror", lambda exc: errors.append(f"dashboard: {exc}"))
+            dashboard.goto(f"{server_url}/dashboard")
+            dashboard.wait_for_selector(
+                "#rhyme-select option[value='mains-en-lair']", state="attached"
+            )
+            dashboard.fill("input[name=child_name]", "Léa")
+            dashboard.select_option("#rhyme-select", "mains-en-lair")
+            dashboard.fill("input[name=response_window_s]", "1")
+            dashboard.click("#start-session")
+
+            # The tablet shows the first line's picture, then moves on to another one.
+            tablet.wait_for_function(
+                "document.body.getAttribute('data-picture').indexOf('hands_up') >= 0",
+                timeout=20_000,
+            )
+            assert tablet.locator("#words").inner_text() == "Mains en l'air"
+            tablet.wait_for_function(
+                "(function () { var p = document.body.getAttribute('data-picture');"
+                " return p && p.indexOf('hands_up') < 0; })()",
+                timeout=60_000,
+            )
+            assert tablet.locator("#picture-frame img.current").count() == 1
+            assert "playing" in (tablet.get_attribute("body", "class") or "")
+
+            # The dashboard followed: running, and the first trial is in the log.
+            assert dashboard.locator("#session-status").inner_text() == "running"
+            dashboard.wait_for_selector("#trials tr", timeout=10_000)
+            assert "hands_up" in dashboard.locator("#trials tr").first.inner_text()
+
+            # Esc is the emergency stop, from the keyboard.
+            dashboard.keyboard.press("Escape")
+            dashboard.wait_for_function(
+                "document.getElementById('session-status').textContent === 'paused'",
+                timeout=10_000,
+            )
+        finally:
+            browser.close()
+    assert errors == []

@@ -1,0 +1,487 @@
+// The therapist's dashboard: session setup, live state, skeleton, scores, trials, commands.
+// Modern JS (a laptop browser), no build step. Commands go over REST so each gets its answer
+// (a 409 says why an action makes no sense now); live events come over /ws/dashboard.
+"use strict";
+
+const $ = (id) => document.getElementById(id);
+const body = document.body;
+const allowImages = body.dataset.allowImages === "true";
+
+const BONES = [
+  ["neck", "nose"], ["neck", "right_shoulder"], ["right_shoulder", "right_elbow"],
+  ["right_elbow", "right_wrist"], ["neck", "left_shoulder"], ["left_shoulder", "left_elbow"],
+  ["left_elbow", "left_wrist"], ["neck", "right_hip"], ["right_hip", "right_knee"],
+  ["right_knee", "right_ankle"], ["neck", "left_hip"], ["left_hip", "left_knee"],
+  ["left_knee", "left_ankle"], ["nose", "right_eye"], ["right_eye", "right_ear"],
+  ["nose", "left_eye"], ["left_eye", "left_ear"],
+];
+const OUTCOMES = ["independent_correct", "prompted_correct", "incorrect", "no_response", "skipped"];
+
+const ui = {
+  state: null,
+  rhymes: [],
+  poses: [],
+  trials: new Map(),
+  muted: localStorage.getItem("comptine.muted") === "1",
+  overrideOpen: false,
+  figure: new window.PepperFigure($("robot")),
+  lastObservation: 0,
+};
+
+// ---------------------------------------------------------------- REST
+
+async function api(method, path, data) {
+  const init = { method, headers: {} };
+  if (data !== undefined) {
+    init.headers["Content-Type"] = "application/json";
+    init.body = JSON.stringify(data);
+  }
+  const res = await fetch(path, init);
+  const text = await res.text();
+  const json = text ? JSON.parse(text) : null;
+  if (!res.ok) {
+    throw new Error(reason(json) || `${res.status} ${res.statusText}`);
+  }
+  return json;
+}
+
+function reason(json) {
+  if (!json || json.detail === undefined) return "";
+  if (typeof json.detail === "string") return json.detail;
+  if (Array.isArray(json.detail)) {
+    return json.detail.map((d) => `${(d.loc || []).slice(1).join(".")}: ${d.msg}`).join("; ");
+  }
+  return JSON.stringify(json.detail);
+}
+
+function showError(id, err) {
+  $(id).textContent = err ? String(err.message || err) : "";
+  if (err) setTimeout(() => { if ($(id).textContent === String(err.message || err)) $(id).textContent = ""; }, 6000);
+}
+
+// ---------------------------------------------------------------- setup form
+
+async function loadLibrary() {
+  try {
+    const [rhymes, errors, poses] = await Promise.all([
+      api("GET", "/api/rhymes"), api("GET", "/api/rhymes/errors"), api("GET", "/api/poses"),
+    ]);
+    ui.rhymes = rhymes;
+    ui.poses = poses;
+    const select = $("rhyme-select");
+    select.replaceChildren(...rhymes.map((r) => new Option(`${r.title} (${r.language})`, r.id)));
+    if (rhymes.some((r) => r.id === "mains-en-lair")) select.value = "mains-en-lair";
+    select.addEventListener("change", fillLanguages);
+    fillLanguages();
+    $("refused").replaceChildren(...errors.map((e) => {
+      const li = document.createElement("li");
+      li.textContent = `Refused ${e.rhyme_id || e.file}: ${e.message}`;
+      return li;
+    }));
+    renderScores(null);
+  } catch (err) {
+    showError("setup-error", err);
+  }
+}
+
+function fillLanguages() {
+  const rhyme = ui.rhymes.find((r) => r.id === $("rhyme-select").value);
+  const langs = rhyme ? (rhyme.languages && rhyme.languages.length ? rhyme.languages : [rhyme.language]) : [];
+  $("language-select").replaceChildren(...langs.map((l) => new Option(l, l)));
+}
+
+async function startSession(fields) {
+  showError("setup-error", null);
+  try {
+    const created = await api("POST", "/api/sessions", fields);
+    const started = await api("POST", `/api/sessions/${created.session_id}/start`);
+    onState(started);
+    loadTrials(created.session_id);
+  } catch (err) {
+    showError("setup-error", err);
+  }
+}
+
+$("setup").addEventListener("submit", (event) => {
+  event.preventDefault();
+  const form = new FormData($("setup"));
+  startSession({
+    child_name: String(form.get("child_name") || "").trim(),
+    rhyme_id: form.get("rhyme_id"),
+    language: form.get("language") || null,
+    response_window_s: Number(form.get("response_window_s")),
+    hold_s: Number(form.get("hold_s")),
+  });
+});
+
+$("start-demo").addEventListener("click", () => {
+  const form = $("setup");
+  if (!form.child_name.value.trim()) form.child_name.value = "Alex";
+  form.requestSubmit();
+});
+
+// ---------------------------------------------------------------- commands
+
+const sessionId = () => (ui.state && ui.state.session_id) || null;
+
+async function command(action, data) {
+  showError("command-error", null);
+  const id = sessionId();
+  try {
+    if (action === "emergency-stop" && !id) {
+      await api("POST", "/api/robot/emergency-stop");
+      return;
+    }
+    if (!id) throw new Error("No session: start one first.");
+    const state = await api("POST", `/api/sessions/${id}/${action}`, data);
+    if (state && state.session_id) onState(state);
+  } catch (err) {
+    showError("command-error", err);
+  }
+}
+
+function pauseOrResume() {
+  const s = ui.state;
+  command(s && (s.status === "paused" || s.phase === "paused") ? "resume" : "pause");
+}
+
+function toggleOverride(open) {
+  ui.overrideOpen = open === undefined ? !ui.overrideOpen : open;
+  $("override").hidden = !ui.overrideOpen;
+}
+
+function override(outcome) {
+  toggleOverride(false);
+  command("override", { outcome, by: "therapist" });
+}
+
+document.querySelectorAll("#commands [data-action]").forEach((button) => {
+  button.addEventListener("click", () => {
+    const action = button.dataset.action;
+    if (action === "pause-resume") pauseOrResume();
+    else if (action === "override-menu") toggleOverride();
+    else command(action);
+  });
+});
+document.querySelectorAll("#override [data-outcome]").forEach((button) => {
+  button.addEventListener("click", () => override(button.dataset.outcome));
+});
+
+document.addEventListener("keydown", (event) => {
+  if (event.key === "Escape") { // always, even while typing: it stops the robot
+    event.preventDefault();
+    toggleOverride(false);
+    command("emergency-stop");
+    return;
+  }
+  const tag = (event.target && event.target.tagName) || "";
+  if (["INPUT", "SELECT", "TEXTAREA"].includes(tag) || event.ctrlKey || event.metaKey || event.altKey) return;
+  const key = event.key.length === 1 ? event.key.toLowerCase() : event.key;
+  if (ui.overrideOpen && key >= "1" && key <= "5") {
+    override(OUTCOMES[Number(key) - 1]);
+  } else if (key === " ") {
+    pauseOrResume();
+  } else if (key === "r") {
+    command("repeat");
+  } else if (key === "s" || key === "ArrowRight") {
+    command("skip");
+  } else if (key === "ArrowLeft") {
+    command("previous");
+  } else if (key === "o") {
+    toggleOverride();
+  } else {
+    return;
+  }
+  event.preventDefault();
+});
+
+// ---------------------------------------------------------------- live state
+
+const PHASE_TEXT = {
+  intro: "greeting", demonstrate: "robot demonstrates", respond: "waiting for the child",
+  prompt: "prompting", praise: "praise", between: "between lines", paused: "paused", ended: "ended",
+};
+
+function onState(state) {
+  ui.state = state;
+  // Seconds left in the response window, counted from when the snapshot arrived.
+  const left = state.remaining_s;
+  ui.deadlineAt = typeof left === "number" ? Date.now() / 1000 + left : null;
+  const active = Boolean(state.session_id);
+  $("session-status").textContent = state.status || "idle";
+  $("session-who").textContent = active
+    ? `${state.child_name} — ${state.rhyme_id} (${state.language})` : "No session.";
+  const line = state.line || null;
+  const total = state.line_count || state.lines || null;
+  $("line-counter").textContent = active && state.line_index !== undefined && state.line_index !== null
+    ? `Line ${state.line_index + 1}${total ? " of " + total : ""}` : "";
+  $("line-words").textContent = line ? line.words : "";
+  $("line-pose").textContent = line ? line.pose_id : "—";
+  const pic = $("line-picture");
+  pic.hidden = !(line && line.picture_url);
+  if (line && line.picture_url && pic.getAttribute("src") !== line.picture_url) pic.src = line.picture_url;
+  pic.classList.toggle("highlight", Boolean(state.highlight));
+  $("phase").textContent = PHASE_TEXT[state.phase] || state.phase || "—";
+  document.querySelectorAll("#rungs li").forEach((li) => {
+    const level = Number(li.dataset.level);
+    li.classList.toggle("done", active && level < (state.prompt_level || 0));
+    li.classList.toggle("current", active && level === (state.prompt_level || 0));
+  });
+  setPill("pill-robot", state.robot_connected);
+  setPill("pill-camera", state.camera_connected);
+  $("btn-pause").firstChild.textContent = state.status === "paused" || state.phase === "paused" ? "Resume " : "Pause ";
+  showBanner(state);
+  renderScores(ui.lastScores || null);
+  if (active && ui.trialsFor !== state.session_id) loadTrials(state.session_id);
+}
+
+function showBanner(state) {
+  const banner = $("alert-banner");
+  let text = "";
+  let prompt = false;
+  if (state.alert) {
+    text = typeof state.alert === "string" ? state.alert : state.alert.message || state.alert.kind;
+    prompt = typeof state.alert === "object" && /prompt/.test(state.alert.kind || "");
+  } else if (state.session_id && state.phase === "prompt" && state.prompt_level >= 3) {
+    text = "Therapist prompt: model the pose or guide the child's arms now.";
+    prompt = true;
+  }
+  banner.hidden = !text;
+  banner.textContent = text;
+  banner.classList.toggle("prompt", prompt);
+}
+
+function setPill(id, ok) {
+  if (ok === undefined || ok === null) return;
+  $(id).classList.toggle("ok", Boolean(ok));
+  $(id).classList.toggle("bad", !ok);
+}
+
+function tickCountdown() {
+  const s = ui.state;
+  const el = $("countdown");
+  // remaining_s is counted from the snapshot's arrival; deadline is wall-clock (epoch) seconds.
+  const end = ui.deadlineAt || (s && s.deadline > 1e9 ? s.deadline : null);
+  if (s && end && (s.phase === "respond" || s.phase === "prompt")) {
+    const left = Math.max(0, end - Date.now() / 1000);
+    el.textContent = `${left.toFixed(1)} s left`;
+  } else {
+    el.textContent = "";
+  }
+}
+setInterval(tickCountdown, 200);
+
+// ---------------------------------------------------------------- alerts
+
+function onAlert(alert) {
+  const li = document.createElement("li");
+  const time = document.createElement("span");
+  time.className = "time";
+  time.textContent = new Date().toLocaleTimeString();
+  li.append(time, `${alert.kind ? alert.kind + ": " : ""}${alert.message || ""}`);
+  $("alerts").prepend(li);
+  while ($("alerts").children.length > 50) $("alerts").lastChild.remove();
+}
+
+// ---------------------------------------------------------------- trials
+
+async function loadTrials(id) {
+  ui.trialsFor = id;
+  ui.trials.clear();
+  $("trials").replaceChildren();
+  try {
+    const trials = await api("GET", `/api/sessions/${id}/trials`);
+    trials.forEach(onTrial);
+  } catch (err) {
+    showError("command-error", err);
+  }
+}
+
+function onTrial(trial) {
+  if (ui.state && trial.session_id !== ui.state.session_id) return;
+  const fmt = (v, d) => (v === null || v === undefined ? "—" : Number(v).toFixed(d));
+  const cells = [
+    trial.index + 1, (trial.line_index ?? 0) + 1, trial.pose_id, trial.prompt_level,
+    trial.outcome.replace("_", " "), fmt(trial.latency_s, 2), fmt(trial.confidence, 2),
+    trial.overridden_by ? `${trial.override_from || "?"} → by ${trial.overridden_by}` : "",
+  ];
+  let row = ui.trials.get(trial.index);
+  if (!row) {
+    row = document.createElement("tr");
+    ui.trials.set(trial.index, row);
+    const after = [...ui.trials.keys()].filter((k) => k > trial.index).sort((a, b) => a - b)[0];
+    $("trials").insertBefore(row, after === undefined ? null : ui.trials.get(after));
+  }
+  row.replaceChildren(...cells.map((c, i) => {
+    const td = document.createElement("td");
+    td.textContent = String(c);
+    if (i === 4) td.className = `outcome-${trial.outcome}`;
+    return td;
+  }));
+}
+
+// ---------------------------------------------------------------- skeleton and scores
+
+const skeletonCanvas = $("skeleton");
+const sctx = skeletonCanvas.getContext("2d");
+
+function drawSkeleton(obs) {
+  const w = skeletonCanvas.width;
+  const h = skeletonCanvas.height;
+  sctx.clearRect(0, 0, w, h);
+  const joints = obs && obs.skeleton;
+  if (!joints) {
+    sctx.fillStyle = "#9aa5b1";
+    sctx.font = "20px system-ui";
+    sctx.textAlign = "center";
+    sctx.fillText(obs && obs.person_visible === false ? "nobody in view" : "no skeleton", w / 2, h / 2);
+    return;
+  }
+  const iw = obs.width || obs.image_width || 640;
+  const ih = obs.height || obs.image_height || 480;
+  const k = Math.min(w / iw, h / ih);
+  const ox = (w - iw * k) / 2;
+  const oy = (h - ih * k) / 2;
+  const at = (name) => {
+    const j = joints[name];
+    return j ? [ox + j[0] * k, oy + j[1] * k] : null;
+  };
+  sctx.lineWidth = 5;
+  sctx.lineCap = "round";
+  sctx.strokeStyle = "#3ebd93";
+  for (const [a, b] of BONES) {
+    const pa = at(a);
+    const pb = at(b);
+    if (!pa || !pb) continue;
+    sctx.beginPath();
+    sctx.moveTo(...pa);
+    sctx.lineTo(...pb);
+    sctx.stroke();
+  }
+  sctx.fillStyle = "#ffd166";
+  for (const name of Object.keys(joints)) {
+    const p = at(name);
+    if (!p) continue;
+    sctx.beginPath();
+    sctx.arc(p[0], p[1], 4, 0, Math.PI * 2);
+    sctx.fill();
+  }
+}
+
+function renderScores(scores) {
+  const target = ui.state && ui.state.line ? ui.state.line.pose_id : null;
+  const seen = ui.lastLabel || null;
+  const ids = ui.poses.length ? ui.poses.map((p) => p.id) : Object.keys(scores || {});
+  const box = $("scores");
+  if (box.children.length !== ids.length) {
+    box.replaceChildren(...ids.map((id) => {
+      const row = document.createElement("div");
+      row.className = "bar";
+      row.dataset.pose = id;
+      row.innerHTML = '<span class="name"></span><span class="track"><span class="fill"></span></span><span class="value"></span>';
+      row.querySelector(".name").textContent = id;
+      return row;
+    }));
+  }
+  for (const row of box.children) {
+    const id = row.dataset.pose;
+    const v = scores && scores[id] !== undefined ? Number(scores[id]) : 0;
+    row.querySelector(".fill").style.width = `${Math.round(Math.max(0, Math.min(1, v)) * 100)}%`;
+    row.querySelector(".value").textContent = scores ? v.toFixed(2) : "";
+    row.classList.toggle("target", id === target);
+    row.classList.toggle("seen", id === seen);
+  }
+}
+
+function onObservation(obs) {
+  ui.lastObservation = Date.now();
+  drawSkeleton(obs);
+  const scores = obs.scores && obs.scores.scores ? obs.scores.scores : obs.scores;
+  ui.lastScores = scores || null;
+  ui.lastLabel = obs.label || (obs.scores && obs.scores.label) || null;
+  const conf = obs.confidence ?? (obs.scores && obs.scores.confidence);
+  $("obs-label").textContent = ui.lastLabel || "—";
+  $("obs-conf").textContent = conf !== undefined && conf !== null ? `(${Number(conf).toFixed(2)})` : "";
+  renderScores(ui.lastScores);
+}
+
+function refreshPreview() {
+  if (!allowImages) return;
+  const img = $("preview");
+  const next = new Image();
+  next.onload = () => { img.src = next.src; img.hidden = false; setTimeout(refreshPreview, 200); };
+  next.onerror = () => { img.hidden = true; setTimeout(refreshPreview, 1000); };
+  next.src = `/api/camera/preview.jpg?t=${Date.now()}`;
+}
+
+// ---------------------------------------------------------------- robot and voice
+
+function onRobot(event) {
+  ui.figure.handle(event);
+  if (event.action === "speak") $("robot-said").textContent = `“${event.text}”`;
+  window.ComptineVoice.handle(event, ui.muted);
+}
+
+function renderVoice() {
+  $("voice").textContent = `Robot voice here: ${ui.muted ? "off" : "on"}`;
+}
+
+$("voice").addEventListener("click", () => {
+  ui.muted = !ui.muted;
+  localStorage.setItem("comptine.muted", ui.muted ? "1" : "0");
+  window.ComptineVoice.unlock();
+  if (ui.muted) window.ComptineVoice.handle({ action: "stop" }, true);
+  renderVoice();
+  socket.send("hello", { speech: !ui.muted });
+});
+document.addEventListener("pointerdown", () => window.ComptineVoice.unlock(), { once: true });
+
+// ---------------------------------------------------------------- socket
+
+function onMessage(topic, payload) {
+  switch (topic) {
+    case "state": onState(payload); break;
+    case "trial": onTrial(payload); break;
+    case "observation": onObservation(payload); break;
+    case "robot": onRobot(payload); break;
+    case "alert": onAlert(payload); break;
+    case "praise": $("robot-said").textContent = `“${payload.text}”`; break;
+    case "clients": $("pill-tablet").textContent = `tablet: ${payload.tablet || 0}`; setPill("pill-tablet", (payload.tablet || 0) > 0); break;
+    case "error": showError("command-error", payload.reason); break;
+    default: break;
+  }
+}
+
+const socket = new window.ComptineSocket(
+  body.dataset.ws, onMessage, () => ({ speech: !ui.muted }),
+  (connected) => setPill("pill-socket", connected),
+);
+window.comptineDashboard = { ui, socket, command };
+
+// ---------------------------------------------------------------- browser camera
+
+// With `--camera browser` this page's own camera feeds the recogniser: ~8 JPEG frames a
+// second over the socket. The frames go to the server only, never stored.
+async function startBrowserCamera() {
+  if (body.dataset.camera !== "browser" || !navigator.mediaDevices) return;
+  try {
+    const stream = await navigator.mediaDevices.getUserMedia({ video: { width: 640, height: 480 } });
+    const video = Object.assign(document.createElement("video"), { muted: true, playsInline: true });
+    video.srcObject = stream;
+    await video.play();
+    const grab = Object.assign(document.createElement("canvas"), { width: 640, height: 480 });
+    const g = grab.getContext("2d");
+    setInterval(() => {
+      g.drawImage(video, 0, 0, grab.width, grab.height);
+      socket.send("camera_frame", { jpeg: grab.toDataURL("image/jpeg", 0.7) });
+    }, 125);
+  } catch (err) {
+    onAlert({ kind: "camera", message: `This page's camera cannot start: ${err.message}` });
+  }
+}
+
+renderVoice();
+startBrowserCamera();
+loadLibrary();
+refreshPreview();
+drawSkeleton(null);

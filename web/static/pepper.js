@@ -1,0 +1,358 @@
+/*
+ * A Pepper-like figure drawn on a canvas from NAOqi joint angles (the simulated robot).
+ *
+ * ES5 only: the tablet page loads this file too, and Pepper's tablet runs an old WebView.
+ * Arms use Pepper's joint conventions (radians): ShoulderPitch 0 = arm forward, positive
+ * lowers it; LShoulderRoll positive / RShoulderRoll negative = arm out to the side;
+ * ElbowYaw turns the forearm about the upper arm; LElbowRoll negative / RElbowRoll
+ * positive bends the elbow. Forward kinematics in the robot frame (x forward, y left, z up)
+ * are projected onto the front view: the robot faces the viewer, so its left is on the right.
+ */
+(function (global) {
+    "use strict";
+
+    var REST = {
+        HeadYaw: 0, HeadPitch: -0.1,
+        LShoulderPitch: 1.55, LShoulderRoll: 0.14, LElbowYaw: -1.2, LElbowRoll: -0.5,
+        LWristYaw: 0, LHand: 0.3,
+        RShoulderPitch: 1.55, RShoulderRoll: -0.14, RElbowYaw: 1.2, RElbowRoll: 0.5,
+        RWristYaw: 0, RHand: 0.3,
+        HipPitch: 0, HipRoll: 0, KneePitch: 0
+    };
+    var UPPER_ARM = 0.18;
+    var FOREARM = 0.22;
+    var SHOULDER_Y = 0.15;
+    var SHOULDER_Z = 0.0;
+    var TURN = 0.3;
+
+    function copy(obj) {
+        var out = {};
+        var k;
+        for (k in obj) {
+            if (Object.prototype.hasOwnProperty.call(obj, k)) {
+                out[k] = obj[k];
+            }
+        }
+        return out;
+    }
+
+    function rotX(v, a) {
+        var c = Math.cos(a), s = Math.sin(a);
+        return [v[0], c * v[1] - s * v[2], s * v[1] + c * v[2]];
+    }
+
+    function rotY(v, a) {
+        var c = Math.cos(a), s = Math.sin(a);
+        return [c * v[0] + s * v[2], v[1], -s * v[0] + c * v[2]];
+    }
+
+    function rotZ(v, a) {
+        var c = Math.cos(a), s = Math.sin(a);
+        return [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]];
+    }
+
+    /* Shoulder, elbow and wrist of one arm in the robot frame (metres). */
+    function armPoints(angles, side) {
+        var p = angles[side + "ShoulderPitch"];
+        var r = angles[side + "ShoulderRoll"];
+        var ey = angles[side + "ElbowYaw"];
+        var er = angles[side + "ElbowRoll"];
+        var shoulder = [0, side === "L" ? SHOULDER_Y : -SHOULDER_Y, SHOULDER_Z];
+        var upper = rotY(rotZ([UPPER_ARM, 0, 0], r), p);
+        var fore = rotY(rotZ(rotX(rotZ([FOREARM, 0, 0], er), ey), r), p);
+        var elbow = [shoulder[0] + upper[0], shoulder[1] + upper[1], shoulder[2] + upper[2]];
+        var wrist = [elbow[0] + fore[0], elbow[1] + fore[1], elbow[2] + fore[2]];
+        return [shoulder, elbow, wrist];
+    }
+
+    /* A gesture's keyframes as [{t, angles: {name: value}}], whatever shape they came in. */
+    function normaliseKeyframes(gesture) {
+        var names = gesture.names || [];
+        var frames = gesture.keyframes || [];
+        var out = [];
+        var i, j, src, angles;
+        for (i = 0; i < frames.length; i++) {
+            src = frames[i].angles || {};
+            if (Object.prototype.toString.call(src) === "[object Array]") {
+                angles = {};
+                for (j = 0; j < names.length && j < src.length; j++) {
+                    angles[names[j]] = src[j];
+                }
+            } else {
+                angles = src;
+            }
+            out.push({ t: Number(frames[i].t) || 0, angles: angles });
+        }
+        out.sort(function (a, b) { return a.t - b.t; });
+        return out;
+    }
+
+    function smooth(x) {
+        return x * x * (3 - 2 * x);
+    }
+
+    function requestFrame(cb) {
+        if (global.requestAnimationFrame) {
+            return global.requestAnimationFrame(cb);
+        }
+        return global.setTimeout(function () { cb(new Date().getTime()); }, 33);
+    }
+
+    function now() {
+        return new Date().getTime() / 1000;
+    }
+
+    /**
+     * The figure on one canvas.
+     * @param {HTMLCanvasElement} canvas
+     */
+    function PepperFigure(canvas) {
+        this.canvas = canvas;
+        this.ctx = canvas.getContext("2d");
+        this.angles = copy(REST);
+        this.track = null;
+        this.bubble = "";
+        this.bubbleUntil = 0;
+        this.stopped = false;
+        this.running = false;
+        this.draw();
+    }
+
+    /** Play a gesture ({names, keyframes: [{t, angles}]}) at a speed (1 = as written). */
+    PepperFigure.prototype.play = function (gesture, speed) {
+        var frames = normaliseKeyframes(gesture || {});
+        var k = speed && speed > 0 ? speed : 1;
+        var start = copy(this.angles);
+        var steps = [{ t: 0, angles: start }];
+        var i, name, angles;
+        // Every step carries every joint (the last value set), so each segment is one lerp.
+        for (i = 0; i < frames.length; i++) {
+            angles = copy(steps[steps.length - 1].angles);
+            for (name in frames[i].angles) {
+                if (Object.prototype.hasOwnProperty.call(frames[i].angles, name)) {
+                    angles[name] = Number(frames[i].angles[name]) || 0;
+                }
+            }
+            steps.push({ t: frames[i].t / k, angles: angles });
+        }
+        this.stopped = false;
+        this.track = { start: now(), steps: steps };
+        this.loop();
+    };
+
+    /** Go back to the rest posture in a second. */
+    PepperFigure.prototype.rest = function () {
+        this.play({ keyframes: [{ t: 1.0, angles: REST }] }, 1);
+    };
+
+    /** Freeze where it is (emergency stop). */
+    PepperFigure.prototype.stop = function () {
+        this.track = null;
+        this.stopped = true;
+        this.bubble = "";
+        this.draw();
+    };
+
+    /** Show a speech bubble for about as long as the words take to say. */
+    PepperFigure.prototype.say = function (text) {
+        this.bubble = text || "";
+        this.bubbleUntil = now() + 1.5 + 0.07 * this.bubble.length;
+        this.loop();
+    };
+
+    PepperFigure.prototype.loop = function () {
+        var self = this;
+        if (this.running) {
+            return;
+        }
+        this.running = true;
+        requestFrame(function tick() {
+            var busy = self.advance();
+            self.draw();
+            if (busy) {
+                requestFrame(tick);
+            } else {
+                self.running = false;
+            }
+        });
+    };
+
+    /* Move the angles along the current track; true while something still changes. */
+    PepperFigure.prototype.advance = function () {
+        var busy = this.bubble !== "" && now() < this.bubbleUntil;
+        if (!busy) {
+            this.bubble = "";
+        }
+        if (!this.track) {
+            return busy;
+        }
+        var t = now() - this.track.start;
+        var steps = this.track.steps;
+        var i, a, b, x, name;
+        for (i = 1; i < steps.length; i++) {
+            if (t <= steps[i].t) {
+                break;
+            }
+        }
+        if (i >= steps.length) {
+            this.angles = copy(steps[steps.length - 1].angles);
+            this.track = null;
+            return busy;
+        }
+        a = steps[i - 1];
+        b = steps[i];
+        x = b.t > a.t ? smooth((t - a.t) / (b.t - a.t)) : 1;
+        for (name in b.angles) {
+            if (Object.prototype.hasOwnProperty.call(b.angles, name)) {
+                this.angles[name] = a.angles[name] + (b.angles[name] - a.angles[name]) * x;
+            }
+        }
+        return true;
+    };
+
+    PepperFigure.prototype.draw = function () {
+        var ctx = this.ctx;
+        var w = this.canvas.width, h = this.canvas.height;
+        var s = Math.min(w / 0.9, h / 1.25);
+        var cx = w / 2;
+        var cy = h * 0.34;
+        var self = this;
+        // A slight turn about the vertical axis, so arms pointing at the viewer still show.
+        var turnC = Math.cos(TURN), turnS = Math.sin(TURN);
+        function px(p) {
+            return [cx + (p[1] * turnC + p[0] * turnS) * s, cy - p[2] * s];
+        }
+        ctx.clearRect(0, 0, w, h);
+        ctx.lineCap = "round";
+        ctx.lineJoin = "round";
+
+        var left = armPoints(this.angles, "L");
+        var right = armPoints(this.angles, "R");
+        // Arms reaching behind the body are drawn first, so the torso hides them.
+        var behind = [], front = [];
+        (left[2][0] < -0.02 ? behind : front).push(left);
+        (right[2][0] < -0.02 ? behind : front).push(right);
+        var i;
+        for (i = 0; i < behind.length; i++) {
+            this.drawArm(behind[i], px, s);
+        }
+
+        // Base and legs: a white cone on wheels.
+        ctx.fillStyle = "#f4f6f8";
+        ctx.strokeStyle = "#9aa5b1";
+        ctx.lineWidth = Math.max(1, s * 0.006);
+        ctx.beginPath();
+        ctx.moveTo(cx - 0.09 * s, cy + 0.22 * s);
+        ctx.lineTo(cx + 0.09 * s, cy + 0.22 * s);
+        ctx.lineTo(cx + 0.2 * s, cy + 0.8 * s);
+        ctx.lineTo(cx - 0.2 * s, cy + 0.8 * s);
+        ctx.closePath();
+        ctx.fill();
+        ctx.stroke();
+
+        // Torso.
+        ctx.beginPath();
+        ctx.moveTo(cx - 0.17 * s, cy - 0.02 * s);
+        ctx.lineTo(cx + 0.17 * s, cy - 0.02 * s);
+        ctx.lineTo(cx + 0.12 * s, cy + 0.26 * s);
+        ctx.lineTo(cx - 0.12 * s, cy + 0.26 * s);
+        ctx.closePath();
+        ctx.fill();
+        ctx.stroke();
+
+        // The tablet on its chest.
+        ctx.fillStyle = "#1f2933";
+        ctx.fillRect(cx - 0.085 * s, cy + 0.04 * s, 0.17 * s, 0.11 * s);
+        ctx.fillStyle = "#7cc4fa";
+        ctx.fillRect(cx - 0.075 * s, cy + 0.05 * s, 0.15 * s, 0.09 * s);
+
+        // Head: yaw slides the face sideways, pitch up or down.
+        var yaw = this.angles.HeadYaw || 0;
+        var pitch = this.angles.HeadPitch || 0;
+        var hx = cx, hy = cy - 0.14 * s, hr = 0.1 * s;
+        ctx.fillStyle = "#f4f6f8";
+        ctx.beginPath();
+        ctx.arc(hx, hy, hr, 0, Math.PI * 2);
+        ctx.fill();
+        ctx.stroke();
+        var fx = hx - Math.sin(yaw) * hr * 0.6;
+        var fy = hy + Math.sin(pitch) * hr * 0.6;
+        ctx.fillStyle = "#2186eb";
+        ctx.beginPath();
+        ctx.arc(fx - 0.035 * s, fy - 0.01 * s, 0.018 * s, 0, Math.PI * 2);
+        ctx.arc(fx + 0.035 * s, fy - 0.01 * s, 0.018 * s, 0, Math.PI * 2);
+        ctx.fill();
+        ctx.strokeStyle = "#9aa5b1";
+        ctx.beginPath();
+        ctx.arc(fx, fy + 0.03 * s, 0.02 * s, 0.15 * Math.PI, 0.85 * Math.PI);
+        ctx.stroke();
+
+        for (i = 0; i < front.length; i++) {
+            this.drawArm(front[i], px, s);
+        }
+        if (this.bubble) {
+            self.drawBubble(this.bubble, w);
+        }
+        if (this.stopped) {
+            ctx.fillStyle = "rgba(200, 30, 30, 0.85)";
+            ctx.font = "bold " + Math.round(s * 0.05) + "px sans-serif";
+            ctx.textAlign = "center";
+            ctx.fillText("STOP", cx, h - 0.04 * s);
+        }
+    };
+
+    PepperFigure.prototype.drawArm = function (pts, px, s) {
+        var ctx = this.ctx;
+        var a = px(pts[0]), b = px(pts[1]), c = px(pts[2]);
+        ctx.strokeStyle = "#9aa5b1";
+        ctx.lineWidth = 0.065 * s;
+        ctx.beginPath();
+        ctx.moveTo(a[0], a[1]);
+        ctx.lineTo(b[0], b[1]);
+        ctx.lineTo(c[0], c[1]);
+        ctx.stroke();
+        ctx.strokeStyle = "#f4f6f8";
+        ctx.lineWidth = 0.05 * s;
+        ctx.stroke();
+        ctx.fillStyle = "#e4e7eb";
+        ctx.beginPath();
+        ctx.arc(c[0], c[1], 0.03 * s, 0, Math.PI * 2);
+        ctx.fill();
+    };
+
+    PepperFigure.prototype.drawBubble = function (text, w) {
+        var ctx = this.ctx;
+        var size = Math.max(12, Math.round(w / 22));
+        ctx.font = size + "px sans-serif";
+        ctx.textAlign = "center";
+        var shown = text.length > 60 ? text.slice(0, 57) + "..." : text;
+        var tw = Math.min(w - 8, ctx.measureText(shown).width + size);
+        ctx.fillStyle = "rgba(255, 255, 255, 0.92)";
+        ctx.strokeStyle = "#52606d";
+        ctx.lineWidth = 1;
+        ctx.fillRect((w - tw) / 2, 4, tw, size * 1.6);
+        ctx.strokeRect((w - tw) / 2, 4, tw, size * 1.6);
+        ctx.fillStyle = "#1f2933";
+        ctx.fillText(shown, w / 2, 4 + size * 1.15);
+    };
+
+    /** Apply one "robot" event of the simulated robot to the figure. */
+    PepperFigure.prototype.handle = function (event) {
+        if (!event) {
+            return;
+        }
+        if (event.action === "gesture" && event.gesture) {
+            this.play(event.gesture, event.speed);
+        } else if (event.action === "speak") {
+            this.say(event.text);
+        } else if (event.action === "rest") {
+            this.rest();
+        } else if (event.action === "stop") {
+            this.stop();
+        }
+    };
+
+    PepperFigure.REST = REST;
+    PepperFigure.armPoints = armPoints;
+    global.PepperFigure = PepperFigure;
+}(this));
