@@ -37,7 +37,7 @@ class SimRobotConfig(BaseModel):
 
 
 class NaoqiRobotConfig(BaseModel):
-    """A real Pepper reached over NAOqi (the backend comes with its own issue)."""
+    """A real Pepper reached over NAOqi (2.5 on tcp://IP:9559, 2.9 on tcps://IP:9503 with a login)."""
 
     type: Literal["naoqi"] = Field(
         default="naoqi", title="Backend", description="A Pepper robot over NAOqi."
@@ -58,6 +58,12 @@ class NaoqiRobotConfig(BaseModel):
         title="Tablet base URL",
         description="The server address as the robot's tablet reaches it, e.g. "
         "http://192.168.1.20:8000; guessed from the host and port when unset.",
+    )
+    robot_audio_dir: str | None = Field(
+        default=None,
+        title="Audio folder on the robot",
+        description="Where copies of the rhymes' audio files sit on the robot's disk; lines "
+        "that start mid-song need them (a stream cannot seek). Unset: audio is streamed.",
     )
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from server.config import Settings
-from server.game.engine import GameSession, SessionSettings
+from server.game.engine import GameSession, InvalidAction, SessionSettings
 from server.game.hub import Hub, HubClient
 from server.game.manager import SessionManager
 from server.game.records import InMemoryTrialStore, TrialStore
@@ -37,6 +37,9 @@ DEMO_RHYME = "mains-en-lair"
 # How long start-up waits for the camera's first frame, so a session started at once does
 # not begin paused "camera lost"; a camera still missing then is reported as lost.
 CAMERA_WAIT_S = 3.0
+# How often the idle robot worker checks the connection: a lost robot must pause the
+# session within 1 s.
+ROBOT_POLL_S = 0.25
 
 
 @dataclass
@@ -115,6 +118,16 @@ class Services:
         self._tasks.add(task)
         task.add_done_callback(self._tasks.discard)
 
+    def pause_on_touch(self, sensor: str) -> None:
+        """Pause the playing session: the child or therapist touched the robot's head."""
+        active = self.manager.active
+        if active is None or active.status != "running":
+            return
+        logger.info("head touched (%s): pausing session %s", sensor, active.session_id)
+        task = asyncio.get_running_loop().create_task(_pause_quietly(active))
+        self._tasks.add(task)
+        task.add_done_callback(self._tasks.discard)
+
     async def start_demo(self) -> GameSession | None:
         """Create and start a session with the demo child; None when no rhyme loaded."""
         rhymes = self.library.rhymes
@@ -158,7 +171,8 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     hub = Hub(queue_size=settings.ws_queue_size, speech=settings.robot.type == "sim")
     stack.push_async_callback(hub.close)
 
-    robot = RobotWorker(make_robot(settings.robot, hub.publish))
+    backend = make_robot(settings.robot, hub.publish, server_port=settings.port)
+    robot = RobotWorker(backend, poll_s=ROBOT_POLL_S)
     robot.start(loop)
     stack.callback(robot.stop)
 
@@ -170,11 +184,24 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     stack.push_async_callback(manager.close)
 
     services = Services(settings, library, hub, robot, trials, manager)
+    # A robot with head sensors (Pepper) pauses the session when its head is touched.
+    add_touch_listener = getattr(backend, "add_touch_listener", None)
+    if add_touch_listener is not None:
+        add_touch_listener(
+            lambda sensor: loop.call_soon_threadsafe(services.pause_on_touch, sensor)
+        )
     _open_camera(services, stack, followers, loop)
     if services.browser_camera_push is None:  # a browser camera waits for a page to open
         await _first_frame(services, CAMERA_WAIT_S)
     hub.bind(loop, services.state, services.on_page_connected)
     return services
+
+
+async def _pause_quietly(session: GameSession) -> None:
+    try:
+        await session.pause()
+    except InvalidAction as exc:  # it ended or paused meanwhile
+        logger.info("no pause on touch: %s", exc)
 
 
 def _tell(followers: list[Callable[[dict[str, Any]], None]], state: dict[str, Any]) -> None:

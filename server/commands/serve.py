@@ -43,14 +43,14 @@ def check(settings: Settings) -> str | None:
     """A sentence saying why these settings cannot start, or None when they can."""
     from server.game.events import null_publish
     from server.robot.factory import BackendUnavailable, make_robot
-    from server.vision.cameras import NAOQI_CAMERA_NOT_YET, parse_camera_spec
+    from server.vision.cameras import parse_camera_spec
 
     try:
         camera = parse_camera_spec(settings.camera)
     except ValueError as exc:
         return f"--camera {settings.camera}: {exc}"
-    if camera.kind == "naoqi":
-        return NAOQI_CAMERA_NOT_YET
+    if camera.kind == "naoqi" and settings.robot.type != "naoqi":
+        return "--camera naoqi is the robot's own head camera: it needs --robot naoqi"
     try:
         make_robot(settings.robot, null_publish)  # builds nothing that runs
     except (BackendUnavailable, ValueError) as exc:

@@ -12,26 +12,26 @@ logger = logging.getLogger(__name__)
 
 
 class BackendUnavailable(RuntimeError):
-    """A backend that this version cannot run yet; the message tells the user what to do."""
+    """A backend that cannot run here; the message tells the user what to do."""
 
 
-NAOQI_NOT_YET = (
-    "The NAOqi backend for a real Pepper arrives with issue 4; for now start the server with "
-    "the simulated robot (--robot sim), which the dashboard and tablet draw on screen."
-)
-
-
-def make_robot(config: Any, publish: Publish) -> Robot:
+def make_robot(config: Any, publish: Publish, *, server_port: int = 8000) -> Robot:
     """The robot for a robot config (anything with a ``type`` of "sim" or "naoqi").
+
+    Building one never connects (the robot worker does, on its thread).
 
     Args:
         config: e.g. ``server.config.SimRobotConfig`` (its ``time_scale``, when set, scales
-            the simulated robot's speech waits); a bare string "sim"/"naoqi" works too.
+            the simulated robot's speech waits) or ``NaoqiRobotConfig`` (``url``, ``user``,
+            ``password``, ``tablet_base_url``, and ``robot_audio_dir`` when it has one); a
+            bare string "sim"/"naoqi" works too (NAOqi on the loopback address).
         publish: where the simulated robot publishes its "robot" events.
+        server_port: the server's port, to guess the address the robot's tablet uses.
 
     Raises:
-        BackendUnavailable: the NAOqi backend (not in this version).
-        ValueError: an unknown robot type.
+        BackendUnavailable: NAOqi without the ``qi`` package (the message says how to
+            install it).
+        ValueError: an unknown robot type, or a robot URL that is not a NAOqi address.
     """
     kind = config if isinstance(config, str) else getattr(config, "type", None)
     if kind == "sim":
@@ -39,5 +39,26 @@ def make_robot(config: Any, publish: Publish) -> Robot:
 
         return SimulatedRobot(publish, time_scale=float(getattr(config, "time_scale", 1.0)))
     if kind == "naoqi":
-        raise BackendUnavailable(NAOQI_NOT_YET)
+        return _make_naoqi(config, server_port)
     raise ValueError(f"unknown robot type {kind!r}: choose sim or naoqi")
+
+
+def _make_naoqi(config: Any, server_port: int) -> Robot:
+    from server.robot.naoqi_net import NaoqiTarget, check_naoqi_url, remember_target
+
+    url = check_naoqi_url(str(getattr(config, "url", None) or "tcp://127.0.0.1:9559"))
+    password = getattr(config, "password", None)
+    if password is not None and hasattr(password, "get_secret_value"):
+        password = password.get_secret_value()  # pydantic SecretStr: never logged
+    target = NaoqiTarget(url, getattr(config, "user", None), password)
+    # qi is imported here, not before: without it this raises BackendUnavailable.
+    from server.robot.naoqi import NaoqiRobot
+
+    robot = NaoqiRobot(
+        target,
+        tablet_base_url=getattr(config, "tablet_base_url", None),
+        server_port=server_port,
+        robot_audio_dir=getattr(config, "robot_audio_dir", None),
+    )
+    remember_target(target)
+    return robot

@@ -1,7 +1,7 @@
 """Camera sources: specs, frame sources (OpenCV, browser) and skeleton sources (replay).
 
 Spec strings (DESIGN.md): ``sim-child``, ``webcam:N``, ``file:PATH`` (a video, looped),
-``url:URL`` (RTSP/HTTP), ``browser`` (the page's own camera), ``naoqi`` (issue 4) and
+``url:URL`` (RTSP/HTTP), ``browser`` (the page's own camera), ``naoqi`` (the robot's) and
 ``replay:PATH`` (OpenPose JSON frames). A frame source reads on its own thread and offers
 both "wait for the next fresh frame" (for the recogniser) and "the latest, never block" (for
 a preview). Privacy: only the latest frame is held, in memory; nothing is written.
@@ -28,10 +28,6 @@ logger = logging.getLogger(__name__)
 
 CameraKind = Literal["sim-child", "webcam", "file", "url", "browser", "naoqi", "replay"]
 SPEC_HELP = "sim-child, webcam:N, file:PATH, url:URL, browser, naoqi or replay:PATH"
-NAOQI_CAMERA_NOT_YET = (
-    "The robot's own camera (naoqi) arrives with issue 4; for now use webcam:0, file:PATH, "
-    "browser or sim-child."
-)
 
 
 @dataclass(frozen=True)
@@ -378,11 +374,14 @@ def open_camera(
         seed: the simulated child's random seed.
 
     Raises:
-        NotImplementedError: ``naoqi`` (issue 4), with a sentence for the user.
-        ValueError: a replay folder without readable frames.
+        ValueError: a replay folder without readable frames; ``naoqi`` without a NAOqi
+            robot to take the camera of, or without the ``qi`` package.
     """
     if config.kind == "naoqi":
-        raise NotImplementedError(NAOQI_CAMERA_NOT_YET)
+        # The robot's head camera: of the robot the NAOqi backend was built for.
+        from server.vision.naoqi_camera import open_robot_camera
+
+        return open_robot_camera(config.url, fps=fps)
     if config.kind == "browser":
         return BrowserCamera()
     if config.kind == "replay" and config.path is not None:

@@ -38,7 +38,9 @@ def test_a_bad_camera_or_robot_is_refused_with_a_sentence(
 ) -> None:
     assert run(_args("--camera", "telescope")) == 2
     assert "--camera telescope" in capsys.readouterr().err
-    assert run(_args("--robot", "naoqi")) == 2
-    assert "sim" in capsys.readouterr().err
+    assert run(_args("--robot-url", "http://x")) == 2
+    assert "not a NAOqi address" in capsys.readouterr().err
+    assert run(_args("--camera", "naoqi")) == 2
+    assert "needs --robot naoqi" in capsys.readouterr().err
     assert run(_args("--port", "70000")) == 2
     assert "port" in capsys.readouterr().err

@@ -6,6 +6,7 @@ import asyncio
 import threading
 import time
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import pytest
@@ -13,7 +14,7 @@ import pytest
 from server.paths import RHYMES_DIR
 from server.rhymes import Gesture, load_library
 from server.robot.base import Robot, RobotError
-from server.robot.factory import BackendUnavailable, make_robot
+from server.robot.factory import make_robot
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import RobotCallError, RobotWorker
 
@@ -169,9 +170,9 @@ def test_the_worker_notices_a_lost_robot_and_reconnects() -> None:
     asyncio.run(main())
 
 
-def test_the_factory_builds_the_sim_robot_and_explains_naoqi() -> None:
+def test_the_factory_builds_the_sim_robot_and_refuses_bad_ones() -> None:
     assert isinstance(make_robot("sim", Recorder()), SimulatedRobot)
-    with pytest.raises(BackendUnavailable, match="arrives with issue 4"):
-        make_robot("naoqi", Recorder())
+    with pytest.raises(ValueError, match="not a NAOqi address"):
+        make_robot(SimpleNamespace(type="naoqi", url="http://x"), Recorder())
     with pytest.raises(ValueError, match="unknown robot type"):
         make_robot("nao6", Recorder())

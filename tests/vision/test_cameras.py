@@ -52,8 +52,10 @@ def test_bad_specs_say_what_is_wrong(spec: str, message: str) -> None:
         parse_camera_spec(spec)
 
 
-def test_the_robot_camera_is_explained_as_a_later_issue() -> None:
-    with pytest.raises(NotImplementedError, match="arrives with issue 4"):
+def test_the_robot_camera_without_a_robot_is_explained(monkeypatch: pytest.MonkeyPatch) -> None:
+    # No NAOqi robot built in this process (other tests may have built one).
+    monkeypatch.setattr("server.robot.naoqi_net._current", None)
+    with pytest.raises(ValueError, match="needs the NAOqi robot"):
         open_camera(parse_camera_spec("naoqi"))
 
 

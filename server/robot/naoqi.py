@@ -1,0 +1,469 @@
+"""A real Pepper over NAOqi (``qi``): arms and head, voice, speakers, tablet, head touch.
+
+Only this backend (and its ``naoqi_*`` helpers) imports ``qi``, when it is chosen. Calls come
+one at a time from the robot worker's thread; :meth:`NaoqiRobot.emergency_stop` may come from
+any thread at any time and never waits for a call in progress (it fires its own asynchronous
+calls). Every blocking call has a deadline and stops waiting when the robot is lost, so a
+vanished robot is noticed within a second: by the session's ``disconnected`` signal when
+the connection drops, by a heartbeat when it goes silent. Reconnecting is the worker's job:
+:meth:`NaoqiRobot.connect` may be called again and starts from a fresh session.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+from urllib.parse import quote
+
+from server.rhymes import Gesture
+from server.robot.base import RobotError, speech_duration_s
+from server.robot.joints import NEUTRAL_POSTURE
+from server.robot.naoqi_motion import MotionPlan, plan_gesture, plan_move
+from server.robot.naoqi_net import NaoqiTarget, tablet_base_url
+from server.robot.naoqi_session import (
+    CallTimeout,
+    close_session,
+    import_qi,
+    open_session,
+    wait_future,
+)
+
+logger = logging.getLogger(__name__)
+
+LANGUAGES = {
+    "fr": "French",
+    "en": "English",
+    "es": "Spanish",
+    "de": "German",
+    "it": "Italian",
+    "nl": "Dutch",
+    "pt": "Portuguese",
+}
+TOUCH_KEYS = ("FrontTactilTouched", "MiddleTactilTouched", "RearTactilTouched")
+STIFF_CHAINS = ["Head", "LArm", "RArm"]
+REQUIRED = ("ALMotion", "ALTextToSpeech")
+OPTIONAL = ("ALAudioPlayer", "ALTabletService", "ALMemory", "ALAutonomousLife")
+REFUSAL_WAIT_S = 0.1  # a refused motion errors at once: wait this long for it
+
+TouchListener = Callable[[str], None]
+
+
+@dataclass
+class _Link:
+    """One connection: the session, its service proxies and its own stop flags."""
+
+    session: Any
+    services: dict[str, Any]
+    lost: threading.Event = field(default_factory=threading.Event)
+    closed: threading.Event = field(default_factory=threading.Event)
+    ready: bool = False
+    language: str | None = None
+    watcher: threading.Thread | None = None
+
+
+class NaoqiRobot:
+    """The :class:`server.robot.base.Robot` of a Pepper (NAOqi 2.5 or 2.9)."""
+
+    def __init__(
+        self,
+        target: NaoqiTarget,
+        *,
+        tablet_base_url: str | None = None,
+        server_port: int = 8000,
+        robot_audio_dir: str | None = None,
+        connect_timeout_s: float = 5.0,
+        call_timeout_s: float = 10.0,
+        poll_s: float = 0.1,
+        heartbeat_timeout_s: float = 2.0,
+    ) -> None:
+        """Args:
+        target: the robot's URL (and NAOqi 2.9 login).
+        tablet_base_url: the server as the tablet reaches it; guessed (this machine's
+            address toward the robot, ``server_port``) when None.
+        server_port: the port the server listens on (for the guess).
+        robot_audio_dir: a folder on the robot holding a copy of the rhymes' folders; line
+            audio then plays from there (and may start mid-song); else it is streamed.
+        connect_timeout_s: give up reaching the robot after this long.
+        call_timeout_s: deadline of a short call (longer ones get their duration on top).
+        poll_s: how often the head's touch sensors are read (also the heartbeat).
+        heartbeat_timeout_s: a robot silent this long is lost.
+
+        Raises:
+            BackendUnavailable: ``qi`` is not installed (the message says how to install it).
+        """
+        import_qi()
+        self.target = target
+        self._tablet_base = tablet_base_url
+        self._server_port = server_port
+        self._audio_dir = robot_audio_dir.rstrip("/") if robot_audio_dir else None
+        self._connect_timeout_s = connect_timeout_s
+        self._call_timeout_s = call_timeout_s
+        self._poll_s = poll_s
+        self._heartbeat_timeout_s = heartbeat_timeout_s
+        self._link: _Link | None = None
+        self._lock = threading.RLock()
+        self._halt = threading.Event()
+        self._life_before: str | None = None
+        self._touch_listeners: list[TouchListener] = []
+        self.base_url: str | None = None
+
+    # ----- connection -----
+
+    @property
+    def is_connected(self) -> bool:
+        """Connected, awake, and not lost since."""
+        link = self._link
+        return link is not None and link.ready and not link.lost.is_set()
+
+    @property
+    def tablet_url(self) -> str | None:
+        """The page the tablet shows (known once connected)."""
+        return f"{self.base_url}/tablet" if self.base_url else None
+
+    def add_touch_listener(self, listener: TouchListener) -> None:
+        """Call ``listener(sensor)`` (e.g. "FrontTactilTouched") when the head is touched.
+
+        It runs on the sensor thread: hop to asyncio with ``loop.call_soon_threadsafe``.
+        """
+        self._touch_listeners.append(listener)
+
+    def connect(self) -> None:
+        """Open a fresh session, quiet autonomous life, wake up, stiffen, neutral posture.
+
+        Safe to call again (after a loss): the old session is closed first.
+
+        Raises:
+            RobotError: the robot cannot be reached, or refused to wake up.
+        """
+        with self._lock:
+            self._drop(self._link)
+            session = open_session(self.target, self._connect_timeout_s)
+            link = _Link(session, {})
+            self._link = link
+            try:
+                session.disconnected.connect(lambda reason: self._lose(link, str(reason)))
+                self._open_services(link)
+                self._wake(link)
+            except Exception:
+                self._drop(link)
+                raise
+            link.ready = True
+            link.watcher = threading.Thread(
+                target=self._watch, args=(link,), name="naoqi-touch", daemon=True
+            )
+            link.watcher.start()
+        logger.info("connected to the robot at %s", self.target.url)
+        self._show_page(link)
+
+    def disconnect(self) -> None:
+        """Hide the page, rest (crouch, arms limp), restore autonomous life, close."""
+        with self._lock:
+            link = self._link
+            if link is None:
+                return
+            if link.ready and not link.lost.is_set():
+                self._try(link, "ALTabletService", "hideWebview")
+                self._try(link, "ALAudioPlayer", "stopAll")
+                self._try(link, "ALMotion", "rest", timeout_s=20.0)
+                if self._life_before is not None:
+                    self._try(link, "ALAutonomousLife", "setState", self._life_before)
+                    self._life_before = None
+            self._drop(link)
+        logger.info("disconnected from the robot at %s", self.target.url)
+
+    def _open_services(self, link: _Link) -> None:
+        for name in REQUIRED + OPTIONAL:
+            try:
+                proxy = wait_future(
+                    link.session.service(name, _async=True), self._call_timeout_s, name
+                )
+            except RobotError as exc:
+                if name in REQUIRED:
+                    raise RobotError(f"the robot has no {name} service ({exc})") from exc
+                logger.warning("the robot has no %s service: %s", name, exc)
+                continue
+            link.services[name] = proxy
+
+    def _wake(self, link: _Link) -> None:
+        if "ALAutonomousLife" in link.services:
+            state = str(self._call(link, "ALAutonomousLife", "getState"))
+            if state != "disabled":
+                self._life_before = state  # after a NAOqi restart: the robot's own default
+                self._call(link, "ALAutonomousLife", "setState", "disabled", timeout_s=30.0)
+        self._call(link, "ALMotion", "wakeUp", timeout_s=30.0)
+        self._call(link, "ALMotion", "setStiffnesses", STIFF_CHAINS, [1.0] * len(STIFF_CHAINS))
+        self._move(link, plan_move(NEUTRAL_POSTURE, self._angles(link, list(NEUTRAL_POSTURE))))
+        self.base_url = tablet_base_url(self._tablet_base, self.target.host, self._server_port)
+
+    def _show_page(self, link: _Link) -> None:
+        url = self.tablet_url
+        if url is None or "ALTabletService" not in link.services:
+            return
+        try:
+            self.show_on_tablet(url)
+        except RobotError as exc:
+            logger.warning("the tablet does not show %s: %s", url, exc)
+
+    def _drop(self, link: _Link | None) -> None:
+        if link is None:
+            return
+        link.closed.set()
+        link.ready = False
+        close_session(link.session)
+        if link.watcher is not None and link.watcher is not threading.current_thread():
+            link.watcher.join(2.0)
+        if self._link is link:
+            self._link = None
+
+    def _lose(self, link: _Link, reason: str) -> None:
+        if link.closed.is_set() or link.lost.is_set():
+            return
+        link.lost.set()
+        logger.warning("lost the robot at %s: %s", self.target.url, reason)
+
+    def _watch(self, link: _Link) -> None:
+        """Read the head's touch sensors (signals are unreliable on 2.5); silence = loss."""
+        memory = link.services.get("ALMemory")
+        before = [False] * len(TOUCH_KEYS)
+        while not link.closed.wait(self._poll_s):
+            if link.lost.is_set() or memory is None:
+                continue
+            try:
+                values = wait_future(
+                    memory.getListData(list(TOUCH_KEYS), _async=True),
+                    self._heartbeat_timeout_s,
+                    "ALMemory.getListData",
+                    abort=link.closed.is_set,
+                )
+            except CallTimeout as exc:
+                self._lose(link, str(exc))
+                continue
+            except RobotError as exc:
+                if not link.closed.is_set() and not link.session.isConnected():
+                    self._lose(link, str(exc))
+                continue
+            now = [bool(v) for v in values]
+            for key, was, touched in zip(TOUCH_KEYS, before, now, strict=True):
+                if touched and not was:
+                    self._touched(key)
+            before = now
+
+    def _touched(self, key: str) -> None:
+        logger.info("the robot's head was touched (%s)", key)
+        for listener in list(self._touch_listeners):
+            try:
+                listener(key)
+            except Exception:
+                logger.exception("touch listener failed")
+
+    # ----- calls -----
+
+    def _require(self) -> _Link:
+        link = self._link
+        if link is None or not link.ready or link.lost.is_set():
+            raise RobotError("the robot is not connected")
+        return link
+
+    def _call(
+        self,
+        link: _Link,
+        service: str,
+        method: str,
+        *args: Any,
+        timeout_s: float | None = None,
+        interruptible: bool = True,
+    ) -> Any:
+        """``service.method(*args)``, positional, waited for with a deadline.
+
+        Raises:
+            RobotError: a missing service or method, an error from the robot, no answer,
+                or the robot lost meanwhile.
+        """
+        what = f"{service}.{method}"
+        proxy = link.services.get(service)
+        if proxy is None:
+            raise RobotError(f"the robot has no {service} service")
+        try:
+            future = getattr(proxy, method)(*args, _async=True)
+        except (AttributeError, RuntimeError) as exc:
+            raise RobotError(f"{what} is not available on this robot: {exc}") from exc
+
+        def abort() -> bool:
+            return link.lost.is_set() or (interruptible and self._halt.is_set())
+
+        try:
+            return wait_future(future, timeout_s or self._call_timeout_s, what, abort=abort)
+        except RobotError as exc:
+            if link.lost.is_set():
+                raise RobotError(f"lost the robot during {what}") from exc
+            logger.warning("%s", exc)
+            raise
+
+    def _try(
+        self, link: _Link, service: str, method: str, *args: Any, timeout_s: float = 3.0
+    ) -> None:
+        try:
+            self._call(link, service, method, *args, timeout_s=timeout_s, interruptible=False)
+        except RobotError as exc:
+            logger.warning("%s", exc)
+
+    def _angles(self, link: _Link, names: list[str]) -> dict[str, float]:
+        values = self._call(link, "ALMotion", "getAngles", names, True)
+        return {n: float(v) for n, v in zip(names, values, strict=True)}
+
+    def _move(self, link: _Link, plan: MotionPlan) -> None:
+        self._call(
+            link,
+            "ALMotion",
+            "angleInterpolation",
+            plan.names,
+            plan.angles,
+            plan.times,
+            True,
+            timeout_s=plan.duration_s + self._call_timeout_s,
+        )
+
+    # ----- the Robot protocol -----
+
+    def speak(self, text: str, language: str) -> None:
+        """Say ``text`` with the robot's voice for ``language``; returns when said.
+
+        Raises:
+            RobotError: no such voice, or the robot failed or was lost.
+        """
+        link = self._require()
+        self._halt.clear()
+        voice = LANGUAGES.get(language, language)
+        if link.language != voice:
+            self._call(link, "ALTextToSpeech", "setLanguage", voice)
+            link.language = voice
+        timeout = 3 * speech_duration_s(text) + self._call_timeout_s
+        self._call(link, "ALTextToSpeech", "say", text, timeout_s=timeout)
+
+    def play_audio(self, path: Path, start_s: float | None, end_s: float | None) -> None:
+        """Play a rhyme's sound: from the robot's copy, or streamed from the server.
+
+        Raises:
+            RobotError: a span starting mid-song without a copy on the robot (streams cannot
+                seek), or the robot failed or was lost.
+        """
+        link = self._require()
+        self._halt.clear()
+        name = f"{path.parent.name}/{path.name}"
+        start = start_s or 0.0
+        duration = end_s - start if end_s is not None else None
+        if self._audio_dir is not None:
+            where = f"{self._audio_dir}/{name}"
+            args: tuple[Any, ...] = (where, start, 1.0, 0.0)
+            method = "playFileFromPosition"
+        elif start > 0:
+            raise RobotError(
+                f"{name} from {start:.1f} s: a stream cannot start mid-song; copy the rhymes "
+                "to the robot and set its audio folder"
+            )
+        else:
+            args = (f"{self.base_url}/rhymes/{quote(name)}", 1.0, 0.0)
+            method = "playWebStream"
+        try:
+            self._call(
+                link,
+                "ALAudioPlayer",
+                method,
+                *args,
+                timeout_s=duration if duration is not None else 600.0,
+            )
+        except CallTimeout:
+            if duration is None:
+                raise
+            self._try(link, "ALAudioPlayer", "stopAll")  # the span is over
+
+    def stop_audio(self) -> None:
+        """Cut speech and sound now."""
+        link = self._require()
+        self._try(link, "ALTextToSpeech", "stopAll")
+        self._try(link, "ALAudioPlayer", "stopAll")
+
+    def perform_gesture(self, gesture: Gesture, speed: float) -> None:
+        """Start the gesture from where the arms are and return at once.
+
+        Raises:
+            ValueError: speed not in (0, 1].
+            RobotError: the robot refused the motion or was lost.
+        """
+        link = self._require()
+        self._halt.clear()
+        plan = plan_gesture(gesture, speed, self._angles(link, gesture.names))
+        what = "ALMotion.angleInterpolation"
+        future = link.services["ALMotion"].angleInterpolation(
+            plan.names, plan.angles, plan.times, True, _async=True
+        )
+        try:
+            wait_future(future, REFUSAL_WAIT_S, what, abort=link.lost.is_set)
+        except CallTimeout:
+            future.addCallback(lambda f: self._log_late_failure(f, what, link))  # moving
+        except RobotError as exc:
+            logger.warning("%s", exc)
+            raise
+
+    def rest(self) -> None:
+        """Back to the neutral posture (arms down), still awake; returns when there."""
+        link = self._require()
+        self._halt.clear()
+        self._move(link, plan_move(NEUTRAL_POSTURE, self._angles(link, list(NEUTRAL_POSTURE))))
+
+    def show_on_tablet(self, url: str) -> None:
+        """Show a web page on the tablet.
+
+        Raises:
+            RobotError: no tablet, or it refused.
+        """
+        link = self._require()
+        if self._call(link, "ALTabletService", "showWebview", url) is False:
+            raise RobotError(f"the tablet refused to show {url}")
+        logger.info("the tablet shows %s", url)
+
+    def hide_tablet(self) -> None:
+        """Hide the web page (the tablet shows the robot's own screen again)."""
+        link = self._require()
+        self._call(link, "ALTabletService", "hideWebview")
+
+    def emergency_stop(self) -> None:
+        """Kill every motion task and cut speech and sound, without waiting (any thread).
+
+        The arms stay stiff where they stopped: nothing moves again until the therapist says so.
+        """
+        self._halt.set()
+        link = self._link
+        if link is None or link.lost.is_set() or link.closed.is_set():
+            return
+        for service, method in (
+            ("ALMotion", "killAll"),
+            ("ALMotion", "stopMove"),
+            ("ALTextToSpeech", "stopAll"),
+            ("ALAudioPlayer", "stopAll"),
+        ):
+            proxy = link.services.get(service)
+            if proxy is None:
+                continue
+            what = f"{service}.{method}"
+            try:
+                future = getattr(proxy, method)(_async=True)
+            except Exception as exc:
+                logger.warning("emergency stop: %s failed: %s", what, exc)
+                continue
+            future.addCallback(lambda f, what=what: self._log_late_failure(f, what, link))
+        logger.warning("emergency stop sent to the robot")
+
+    @staticmethod
+    def _log_late_failure(future: Any, what: str, link: _Link) -> None:
+        if link.closed.is_set() or link.lost.is_set():
+            return  # cut short by a disconnection, already reported
+        try:
+            if future.hasError():
+                logger.warning("%s failed: %s", what, future.error())
+        except Exception as exc:
+            logger.debug("%s: %s", what, exc)

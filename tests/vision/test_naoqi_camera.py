@@ -1,0 +1,125 @@
+"""The robot's head camera: real video frames served by the fake Pepper's ALVideoDevice."""
+
+from __future__ import annotations
+
+import asyncio
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]') is not installed")
+
+from server.game.events import PoseObservation  # noqa: E402
+from server.paths import SHARED_DATA_DIR  # noqa: E402
+from server.robot.naoqi_net import NaoqiTarget, remember_target  # noqa: E402
+from server.vision.classifier import load_classifier  # noqa: E402
+from server.vision.estimator import load_estimator  # noqa: E402
+from server.vision.naoqi_camera import K_BGR, K_RGB, NaoqiCamera, image_from_remote  # noqa: E402
+from server.vision.pipeline import open_pipeline  # noqa: E402
+from server.vision.recogniser import Recogniser  # noqa: E402
+from tests.robot.fakenaoqi import FakeNaoqi  # noqa: E402
+
+VIDEOS = sorted((SHARED_DATA_DIR / "videos").glob("*.mp4"))
+
+
+@pytest.fixture
+def video() -> Path:
+    if not VIDEOS:
+        pytest.skip(f"no recordings in {SHARED_DATA_DIR / 'videos'}")
+    return VIDEOS[0]
+
+
+@pytest.fixture
+def fake(video: Path) -> Iterator[FakeNaoqi]:
+    robot = FakeNaoqi(video=video)
+    robot.start()
+    try:
+        yield robot
+    finally:
+        robot.close()
+
+
+def test_a_bgr_image_is_a_view_of_the_buffer_and_rgb_is_swapped() -> None:
+    pixels = bytearray(np.arange(4 * 2 * 3, dtype=np.uint8).tobytes())
+    bgr = image_from_remote([4, 2, 3, K_BGR, 0, 0, pixels])
+    assert bgr.shape == (2, 4, 3) and np.shares_memory(bgr, np.frombuffer(pixels, np.uint8))
+    rgb = image_from_remote([4, 2, 3, K_RGB, 0, 0, pixels])
+    assert rgb[0, 0].tolist() == [2, 1, 0]
+    with pytest.raises(ValueError, match="not 4x4x3"):
+        image_from_remote([4, 4, 3, K_BGR, 0, 0, pixels])
+
+
+@pytest.mark.shared_data
+def test_the_head_camera_gives_real_vga_frames_and_unsubscribes(fake: FakeNaoqi) -> None:
+    camera = NaoqiCamera(NaoqiTarget(fake.url), fps=15.0)
+    camera.start()
+    try:
+        first = camera.wait_frame(10.0)
+        assert first is not None and camera.connected
+        assert first.image.shape == (480, 640, 3) and first.image.dtype == np.uint8
+        assert first.image.std() > 5  # a real picture, not a blank
+        started, frames = time.monotonic(), 0
+        while time.monotonic() - started < 2.0:
+            if camera.wait_frame(1.0) is not None:
+                frames += 1
+        assert frames >= 10  # 15 fps asked; generous for a loaded machine
+    finally:
+        camera.stop()
+    assert fake.calls("ALVideoDevice.subscribeCamera")[0]["args"] == ["comptine", 0, 2, 13, 15]
+    handle = fake.calls("ALVideoDevice.subscribeCamera")  # subscribed once
+    assert len(handle) == 1
+    assert fake.wait_call("ALVideoDevice.unsubscribe")[0]["args"] == ["comptine_0"]
+
+
+@pytest.mark.shared_data
+def test_a_lost_robot_camera_comes_back(fake: FakeNaoqi) -> None:
+    camera = NaoqiCamera(NaoqiTarget(fake.url), fps=15.0, reconnect_max_s=0.5)
+    camera.start()
+    try:
+        assert camera.wait_frame(10.0) is not None
+        fake.kill()
+        end = time.monotonic() + 5.0
+        while camera.connected and time.monotonic() < end:
+            time.sleep(0.02)
+        assert not camera.connected
+        fake.restart()
+        assert camera.wait_frame(15.0) is not None
+        assert camera.connected
+    finally:
+        camera.stop()
+
+
+@pytest.mark.shared_data
+def test_robot_camera_frames_reach_the_pose_pipeline(fake: FakeNaoqi) -> None:
+    remember_target(NaoqiTarget(fake.url))  # as the NAOqi robot backend does
+
+    async def main() -> list[PoseObservation]:
+        seen: list[PoseObservation] = []
+        enough = asyncio.Event()
+
+        def observe(obs: PoseObservation) -> None:
+            seen.append(obs)
+            if len(seen) >= 5:
+                enough.set()
+
+        pipeline = open_pipeline(
+            "naoqi",
+            recogniser=Recogniser(load_classifier("mains-en-lair")),
+            on_observation=observe,
+            loop=asyncio.get_running_loop(),
+            load_estimator=load_estimator,
+            fps=10.0,
+        )
+        pipeline.start()
+        try:
+            await asyncio.wait_for(enough.wait(), 30.0)
+        finally:
+            await asyncio.to_thread(pipeline.stop)
+        return seen
+
+    seen = asyncio.run(main())
+    assert len(seen) >= 5
+    assert any(obs.person_visible for obs in seen)
