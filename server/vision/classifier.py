@@ -113,27 +113,6 @@ class Mixture:
             self._cache[key] = hit
         return hit
 
-    def component_terms(
-        self, x: FloatArray, observed: NDArray[np.bool_]
-    ) -> tuple[FloatArray, FloatArray]:
-        """Per-sample, per-component log-density and squared Mahalanobis distance.
-
-        Args:
-            x: (N, D) samples that all share the same observed mask.
-            observed: (D,) which dimensions are observed.
-
-        Returns:
-            two (N, K) arrays: ``log w_k + log N(x_o; mu_k, Sigma_k)`` and ``m2_k``.
-        """
-        inv, logdet, means = self._factors(observed)
-        xo = x[:, observed]
-        diff = xo[:, None, :] - means[None, :, :]
-        z = np.einsum("kij,nkj->nki", inv, diff)
-        m2 = np.einsum("nki,nki->nk", z, z)
-        d = int(observed.sum())
-        log_pdf = -0.5 * (m2 + logdet[None, :] + d * math.log(2.0 * math.pi))
-        return np.log(self.weights)[None, :] + log_pdf, m2
-
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready parameters."""
         return {
@@ -191,6 +170,49 @@ def log_chi2_sf_even(x: FloatArray, dof: int) -> FloatArray:
     m = terms.max(axis=-1, keepdims=True)
     log_sum = m[..., 0] + np.log(np.exp(terms - m).sum(axis=-1))
     return np.asarray(-half + log_sum, dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class _Stack:
+    """The components of all classes side by side, for one pattern of observed features.
+
+    Scoring every class in one vectorised pass, instead of one numpy call chain per class,
+    is what keeps classification well under a millisecond per frame.
+    """
+
+    inv_chol: FloatArray  # (K, d, d) over all classes' components
+    log_norm: FloatArray  # (K,) log weight - (log det + d log 2 pi) / 2
+    means: FloatArray  # (K, d)
+    starts: NDArray[np.intp]  # (C,) first component of each class
+    dim: int
+
+    @classmethod
+    def build(cls, mixtures: list[Mixture], observed: NDArray[np.bool_]) -> _Stack:
+        inv, logdet, means, logw = [], [], [], []
+        for mixture in mixtures:
+            m_inv, m_logdet, m_means = mixture._factors(observed)
+            inv.append(m_inv)
+            logdet.append(m_logdet)
+            means.append(m_means)
+            logw.append(np.log(mixture.weights))
+        d = int(observed.sum())
+        log_norm = np.concatenate(logw) - 0.5 * (np.concatenate(logdet) + d * math.log(2 * math.pi))
+        sizes = [m.n_components for m in mixtures]
+        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.intp)
+        return cls(np.concatenate(inv), log_norm, np.concatenate(means), starts, d)
+
+    def score(self, xo: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(N, C) log-likelihood and log typicality of (N, d) observed features."""
+        diff = xo[:, None, :] - self.means[None, :, :]
+        z = np.einsum("kij,nkj->nki", self.inv_chol, diff)
+        m2 = np.einsum("nki,nki->nk", z, z)
+        terms = self.log_norm[None, :] - 0.5 * m2
+        top = np.maximum.reduceat(terms, self.starts, axis=1)
+        counts = np.diff(np.append(self.starts, terms.shape[1]))
+        spread = np.exp(terms - np.repeat(top, counts, axis=1))
+        ll = top + np.log(np.add.reduceat(spread, self.starts, axis=1))
+        typ = np.maximum.reduceat(log_chi2_sf_even(m2, self.dim), self.starts, axis=1)
+        return ll, typ
 
 
 @dataclass(frozen=True)
@@ -252,6 +274,16 @@ class PoseClassifier:
         self.classes: tuple[str, ...] = self.pose_ids + tuple(
             sorted(k for k in self.mixtures if is_negative(k))
         )
+        self._stacks: dict[bytes, _Stack] = {}
+
+    def _stack(self, observed: NDArray[np.bool_]) -> _Stack:
+        """Every class's components for one pattern of observed features, built once."""
+        key = observed.tobytes()
+        stack = self._stacks.get(key)
+        if stack is None:
+            stack = _Stack.build([self.mixtures[label] for label in self.classes], observed)
+            self._stacks[key] = stack
+        return stack
 
     # ----- scoring -------------------------------------------------------------------
     def features(self, sk: Skeleton) -> NDArray[np.float32] | None:
@@ -274,12 +306,7 @@ class PoseClassifier:
             rows = np.flatnonzero((inverse.ravel() == p_idx) & valid)
             if rows.size == 0:
                 continue
-            d = int(mask.sum())
-            for ci, label in enumerate(self.classes):
-                terms, m2 = self.mixtures[label].component_terms(x[rows], mask)
-                top = terms.max(axis=1, keepdims=True)
-                ll[rows, ci] = top[:, 0] + np.log(np.exp(terms - top).sum(axis=1))
-                typ[rows, ci] = log_chi2_sf_even(m2, d).max(axis=1)
+            ll[rows], typ[rows] = self._stack(mask).score(x[rows][:, mask])
         post = np.zeros((n, c))
         if valid.any():
             v = ll[valid]
