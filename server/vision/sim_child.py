@@ -165,16 +165,26 @@ class SimChild:
                 for _ in range(TYPICAL_OF)
             ]
             mean = np.mean([sk.keypoints[:, :2] for sk in drawn], axis=0)
+            # Fewest missing joints first (a steady child in full view), then the most typical.
             self._postures[pose] = min(
-                drawn, key=lambda sk: float(np.abs(sk.keypoints[:, :2] - mean).sum())
+                drawn,
+                key=lambda sk: (
+                    int((~sk.present).sum()),
+                    float(np.abs(sk.keypoints[:, :2] - mean).sum()),
+                ),
             )
         return self._postures[pose]
 
 
 def _complete(sk: Skeleton) -> Skeleton:
-    """The generator drops joints at random like an estimator; a steady child keeps them."""
+    """A steady child is seen with confidence: every joint the generator placed stays visible.
+
+    Joints it dropped or that fell outside the image are written as (0, 0): they stay missing
+    rather than be revived at the image corner.
+    """
     kp = sk.keypoints.copy()
-    kp[:, 2] = np.maximum(kp[:, 2], 0.9)
+    placed = np.any(kp[:, :2] != 0.0, axis=1)
+    kp[placed, 2] = np.maximum(kp[placed, 2], 0.9)
     return Skeleton(kp, sk.threshold)
 
 

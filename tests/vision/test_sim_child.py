@@ -85,3 +85,24 @@ def test_the_source_paces_skeletons() -> None:
     times = [g[0] for g in got if g is not None]
     assert len(times) == 6 and times[-1] - times[0] >= 5 * 0.02 - 0.005
     assert all(g is not None and len(g[1]) == 1 for g in got)
+
+
+def test_every_joint_the_child_shows_belongs_to_its_body() -> None:
+    # A joint the generator dropped must stay missing, not be drawn at the image corner:
+    # then a bone to it would be far longer than any limb.
+    import numpy as np
+
+    from server.vision.skeleton import BONES, Joint
+
+    for seed in range(4):
+        child = SimChild(SimChildConfig(seed=seed))
+        for pose in ("none", "hands_up", "arms_crossed", "finger_on_lips", "hands_on_hips"):
+            sk = child._posture(pose)
+            kp = sk.keypoints
+            width = float(
+                np.linalg.norm(kp[Joint.LEFT_SHOULDER, :2] - kp[Joint.RIGHT_SHOULDER, :2])
+            )
+            for a, b in BONES:
+                if sk.present[a] and sk.present[b]:
+                    bone = float(np.linalg.norm(kp[a, :2] - kp[b, :2]))
+                    assert bone < 2.5 * width, (seed, pose, a.name, b.name)
