@@ -149,7 +149,35 @@ class FrameSource:
         return self._latest
 
 
-class CaptureCamera(FrameSource):
+class ThreadedFrameSource(FrameSource):
+    """A frame source that reads on a thread of its own: subclasses write :meth:`_run`,
+    which loops until ``self._stop`` is set."""
+
+    thread_name = "camera"
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._thread: threading.Thread | None = None
+
+    def start(self) -> None:
+        """Start the reading thread."""
+        if self._thread is None:
+            self._stop.clear()
+            self._thread = threading.Thread(target=self._run, name=self.thread_name, daemon=True)
+            self._thread.start()
+
+    def stop(self) -> None:
+        """Stop and join the reading thread."""
+        super().stop()
+        if self._thread is not None:
+            self._thread.join(5.0)
+            self._thread = None
+
+    def _run(self) -> None:
+        raise NotImplementedError
+
+
+class CaptureCamera(ThreadedFrameSource):
     """An OpenCV ``VideoCapture`` (webcam, video file, stream) read on its own thread.
 
     A file plays at its own frame rate and loops; a webcam or stream that stops giving
@@ -175,21 +203,6 @@ class CaptureCamera(FrameSource):
         self.name = name
         self._loop_file = loop_file
         self._reconnect_max_s = reconnect_max_s
-        self._thread: threading.Thread | None = None
-
-    def start(self) -> None:
-        """Start the reading thread."""
-        if self._thread is None:
-            self._stop.clear()
-            self._thread = threading.Thread(target=self._run, name="camera", daemon=True)
-            self._thread.start()
-
-    def stop(self) -> None:
-        """Stop and join the reading thread."""
-        super().stop()
-        if self._thread is not None:
-            self._thread.join(5.0)
-            self._thread = None
 
     def _run(self) -> None:
         backoff = 0.5

@@ -11,7 +11,6 @@ behind a frame).
 from __future__ import annotations
 
 import logging
-import threading
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -23,7 +22,7 @@ from numpy.typing import NDArray
 from server.robot.base import RobotError
 from server.robot.naoqi_net import NaoqiTarget
 from server.robot.naoqi_session import close_session, open_session, wait_future
-from server.vision.cameras import FrameSource
+from server.vision.cameras import ThreadedFrameSource
 
 logger = logging.getLogger(__name__)
 
@@ -58,8 +57,11 @@ def image_from_remote(result: Sequence[Any]) -> NDArray[np.uint8]:
     return image
 
 
-class NaoqiCamera(FrameSource):
-    """Frames from Pepper's top camera, 640x480, read on their own thread."""
+class NaoqiCamera(ThreadedFrameSource):
+    """Frames from Pepper's top camera, 640x480, read on their own thread (which
+    unsubscribes and closes its session when stopped)."""
+
+    thread_name = "naoqi-camera"
 
     def __init__(
         self,
@@ -86,21 +88,6 @@ class NaoqiCamera(FrameSource):
         self._space = color_space
         self._connect_timeout_s = connect_timeout_s
         self._reconnect_max_s = reconnect_max_s
-        self._thread: threading.Thread | None = None
-
-    def start(self) -> None:
-        """Start the reading thread."""
-        if self._thread is None:
-            self._stop.clear()
-            self._thread = threading.Thread(target=self._run, name="naoqi-camera", daemon=True)
-            self._thread.start()
-
-    def stop(self) -> None:
-        """Stop reading, unsubscribe and close the session."""
-        super().stop()
-        if self._thread is not None:
-            self._thread.join(5.0)
-            self._thread = None
 
     def _run(self) -> None:
         backoff = 0.5
