@@ -95,6 +95,17 @@ def build_parser() -> argparse.ArgumentParser:
     )
     validate.add_argument("path", nargs="?", type=Path, metavar="PATH")
     validate.set_defaults(handler="rhymes:validate")
+
+    db = sub.add_parser("db", help="database tools").add_subparsers(
+        dest="db_command", required=True, metavar="ACTION"
+    )
+    upgrade = db.add_parser(
+        "upgrade", help="apply pending migrations (the server also does at start-up)"
+    )
+    upgrade.add_argument(
+        "--url", help="SQLAlchemy URL (default: COMPTINE_DATABASE_URL, else the data folder's file)"
+    )
+    upgrade.set_defaults(handler="db:upgrade")
     return parser
 
 

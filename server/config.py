@@ -99,6 +99,13 @@ class Settings(BaseSettings):
         title="Data directory",
         description="Where the server keeps what it records (kept out of git).",
     )
+    database_url: SecretStr | None = Field(
+        default=None,
+        title="Database URL",
+        description="Where sessions and trials are stored: any SQLAlchemy URL, e.g. "
+        "postgresql+psycopg://user:password@host/comptine (never logged); the SQLite file "
+        "<data directory>/comptine.db when unset.",
+    )
     rhymes_dir: Path = Field(
         default=RHYMES_DIR,
         title="Rhymes directory",
@@ -186,6 +193,12 @@ class Settings(BaseSettings):
         description="Messages queued per page before a too-slow page is dropped (it "
         "reconnects and resyncs).",
     )
+
+    def store_url(self) -> str:
+        """The database to use: ``database_url``, else ``sqlite:///<data_dir>/comptine.db``."""
+        if self.database_url is not None and self.database_url.get_secret_value():
+            return self.database_url.get_secret_value()
+        return f"sqlite:///{self.data_dir.resolve() / 'comptine.db'}"
 
     def base_url(self) -> str:
         """The server's address as pages and the robot's tablet should use it.

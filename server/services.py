@@ -1,8 +1,9 @@
 """The services one server runs, built once by the app's lifespan and handed over typed.
 
-Build order: rhyme library, WebSocket hub, robot worker, trial store, session manager, camera
-pipeline. The exit stack tears them down in reverse: the camera stops first, then the sessions
-end (the robot rests), then the robot disconnects, then the pages are dropped.
+Build order: rhyme library, WebSocket hub, robot worker, store (the database, migrated at
+start), session manager, camera pipeline. The exit stack tears them down in reverse: the camera
+stops first, then the sessions end (the robot rests, their rows say so), then the database
+closes, the robot disconnects, and the pages are dropped.
 """
 
 from __future__ import annotations
@@ -19,11 +20,12 @@ from server.config import Settings
 from server.game.engine import GameSession, InvalidAction, SessionSettings
 from server.game.hub import Hub, HubClient
 from server.game.manager import SessionManager
-from server.game.records import InMemoryTrialStore, TrialStore
+from server.game.records import TrialStore
 from server.paths import MODELS_DIR
 from server.rhymes import RhymeLibrary, load_library
 from server.robot.factory import make_robot
 from server.robot.worker import RobotWorker
+from server.store import Store, open_store
 from server.vision.cameras import BrowserCamera
 from server.vision.classifier import load_classifier
 from server.vision.estimator import config_from_spec, load_estimator
@@ -54,6 +56,7 @@ class Services:
         trials: trial records.
         manager: the sessions.
         pipeline: camera and recogniser thread.
+        store: the database (sessions, trials), when the server opened one.
         browser_camera_push: hands a page's JPEG frame to the camera, in ``browser`` mode.
     """
 
@@ -64,6 +67,7 @@ class Services:
     trials: TrialStore
     manager: SessionManager
     pipeline: PosePipeline | None = None
+    store: Store | None = None
     browser_camera_push: Callable[[bytes], None] | None = None
     _demo_started: bool = field(default=False, repr=False)
     _tasks: set[asyncio.Task[Any]] = field(default_factory=set, repr=False)
@@ -176,14 +180,23 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     robot.start(loop)
     stack.callback(robot.stop)
 
-    trials = InMemoryTrialStore()
+    # Migrations block: start-up, fine on a thread. The engine outlives the sessions' end.
+    store = await asyncio.to_thread(open_store, settings.store_url())
+    stack.callback(store.close)
     followers: list[Callable[[dict[str, Any]], None]] = []
     manager = SessionManager(
-        library, robot, trials, hub.publish, on_state=lambda state: _tell(followers, state)
+        library,
+        robot,
+        store.trials,
+        hub.publish,
+        on_state=lambda state: _tell(followers, state),
+        journal=store.session_log,
     )
     stack.push_async_callback(manager.close)
+    # Runs first at shutdown: a session the server stops mid-play is interrupted, not ended.
+    stack.callback(store.session_log.stop_following)
 
-    services = Services(settings, library, hub, robot, trials, manager)
+    services = Services(settings, library, hub, robot, store.trials, manager, store=store)
     # A robot with head sensors (Pepper) pauses the session when its head is touched.
     add_touch_listener = getattr(backend, "add_touch_listener", None)
     if add_touch_listener is not None:

@@ -5,19 +5,31 @@ from __future__ import annotations
 import logging
 import uuid
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Protocol
 
 from server.game.clock import Clock
 from server.game.engine import GameSession
 from server.game.events import PoseObservation, Publish
 from server.game.records import TrialStore
 from server.game.settings import InvalidAction, SessionSettings
-from server.rhymes import RhymeLibrary
+from server.rhymes import Rhyme, RhymeLibrary
 from server.robot.worker import RobotWorker
 
 logger = logging.getLogger(__name__)
 
 StateListener = Callable[[dict[str, Any]], None]
+
+
+class SessionJournal(Protocol):
+    """Told of each session's life, e.g. to keep a database row per session."""
+
+    def opened(
+        self, session_id: str, settings: SessionSettings, rhyme: Rhyme, language: str
+    ) -> None:
+        """A session was created (before its first ``state``)."""
+
+    def changed(self, session_id: str, state: dict[str, Any]) -> None:
+        """The session published this ``state`` payload."""
 
 
 class SessionManager:
@@ -37,6 +49,7 @@ class SessionManager:
         clock: Clock | None = None,
         on_state: StateListener | None = None,
         observation_hz: float = 10.0,
+        journal: SessionJournal | None = None,
     ) -> None:
         """Args:
         library: rhymes and poses.
@@ -48,6 +61,7 @@ class SessionManager:
             :meth:`server.vision.pipeline.PosePipeline.follow_state`, so a simulated child
             knows the pose to imitate).
         observation_hz: most ``observation`` events published per second.
+        journal: told of every session's creation and ``state`` (none by default).
         """
         self.library = library
         self.robot = robot
@@ -55,6 +69,7 @@ class SessionManager:
         self._publish = publish
         self._clock = clock
         self._on_state = on_state
+        self._journal = journal
         self._min_gap = 1.0 / observation_hz if observation_hz > 0 else 0.0
         self._last_obs_t = float("-inf")
         self._sessions: dict[str, GameSession] = {}
@@ -76,6 +91,8 @@ class SessionManager:
 
         def publish(topic: str, payload: dict[str, Any]) -> None:
             self._publish(topic, payload)
+            if topic == "state" and self._journal is not None:
+                self._journal.changed(session_id, payload)
             active = self.active
             if topic == "state" and self._on_state is not None:
                 mine = active is None or active.session_id == session_id
@@ -94,6 +111,8 @@ class SessionManager:
             claim=self._claim,
         )
         session.camera_connected = self.camera_connected
+        if self._journal is not None:
+            self._journal.opened(session_id, settings, rhyme, session.language)
         self._sessions[session_id] = session
         logger.info("session %s created: %s for %s", session_id, rhyme.id, settings.child_name)
         session._publish_state()

@@ -1,0 +1,53 @@
+"""Engine and session factory: SQLite in WAL mode with foreign keys on, or any SQLAlchemy URL."""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import Any
+
+from sqlalchemy import Engine, create_engine, event, make_url
+from sqlalchemy.orm import Session, sessionmaker
+
+logger = logging.getLogger(__name__)
+
+
+def make_engine(url: str) -> Engine:
+    """An engine for ``url``; a SQLite file gets WAL journaling and enforced foreign keys.
+
+    Args:
+        url: any SQLAlchemy URL (``sqlite:///path``, ``postgresql+psycopg://...``).
+
+    Returns:
+        The engine; its folder is created for a SQLite file.
+    """
+    parsed = make_url(url)
+    connect_args: dict[str, Any] = {}
+    is_sqlite = parsed.get_backend_name() == "sqlite"
+    if is_sqlite:
+        # Connections are pooled and handed from the event loop to REST threads.
+        connect_args["check_same_thread"] = False
+        if parsed.database and parsed.database != ":memory:":
+            Path(parsed.database).parent.mkdir(parents=True, exist_ok=True)
+    engine = create_engine(url, connect_args=connect_args, pool_pre_ping=not is_sqlite)
+    if is_sqlite:
+        event.listen(engine, "connect", _sqlite_pragmas)
+    logger.info("database: %s", parsed.render_as_string(hide_password=True))
+    return engine
+
+
+def _sqlite_pragmas(dbapi_connection: Any, connection_record: Any) -> None:
+    """WAL: readers never block the writer and a commit survives a killed process;
+    SQLite leaves foreign keys unenforced unless asked, per connection."""
+    del connection_record
+    cursor = dbapi_connection.cursor()
+    try:
+        cursor.execute("PRAGMA journal_mode=WAL")
+        cursor.execute("PRAGMA foreign_keys=ON")
+    finally:
+        cursor.close()
+
+
+def make_session_factory(engine: Engine) -> sessionmaker[Session]:
+    """A session factory whose objects stay readable after commit."""
+    return sessionmaker(engine, expire_on_commit=False)

@@ -1,0 +1,201 @@
+"""The database tables, as SQLAlchemy 2 typed models.
+
+Only skeletons are ever stored, never camera images. A child is known by a pseudonymous code
+and a display name; erasing a child deletes its sessions, trials, samples and models (the
+foreign keys cascade). Therapists are plain names until access control comes.
+"""
+
+from __future__ import annotations
+
+import logging
+from datetime import UTC, datetime
+from typing import Any
+
+from sqlalchemy import (
+    JSON,
+    DateTime,
+    Double,
+    ForeignKey,
+    Integer,
+    MetaData,
+    String,
+    Text,
+    TypeDecorator,
+    UniqueConstraint,
+)
+from sqlalchemy.engine import Dialect
+from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
+
+logger = logging.getLogger(__name__)
+
+# Named constraints: Alembic's batch mode (how SQLite alters a table) needs names to drop or
+# change one, and the names then match on every database.
+NAMING_CONVENTION = {
+    "ix": "ix_%(column_0_label)s",
+    "uq": "uq_%(table_name)s_%(column_0_name)s",
+    "ck": "ck_%(table_name)s_%(constraint_name)s",
+    "fk": "fk_%(table_name)s_%(column_0_name)s_%(referred_table_name)s",
+    "pk": "pk_%(table_name)s",
+}
+
+# Session statuses: the game's, plus "interrupted" for one a crash left running or paused.
+SESSION_STATUSES = ("ready", "running", "paused", "ended", "interrupted")
+
+
+def utcnow() -> datetime:
+    """The current time, timezone-aware UTC."""
+    return datetime.now(UTC)
+
+
+class UtcDateTime(TypeDecorator[datetime]):
+    """An aware UTC datetime on every database (SQLite keeps no time zone: naive means UTC)."""
+
+    impl = DateTime(timezone=True)
+    cache_ok = True
+
+    def process_bind_param(self, value: datetime | None, dialect: Dialect) -> datetime | None:
+        """Store UTC; a naive value is taken as UTC already."""
+        if value is None:
+            return None
+        value = value.replace(tzinfo=UTC) if value.tzinfo is None else value.astimezone(UTC)
+        # PostgreSQL needs the offset (a naive value would be read in the server's zone).
+        return value.replace(tzinfo=None) if dialect.name == "sqlite" else value
+
+    def process_result_value(self, value: datetime | None, dialect: Dialect) -> datetime | None:
+        """Read back as aware UTC."""
+        del dialect
+        if value is None:
+            return None
+        if value.tzinfo is None:
+            return value.replace(tzinfo=UTC)
+        return value.astimezone(UTC)
+
+
+class Base(DeclarativeBase):
+    """The models' base: one metadata with named constraints."""
+
+    metadata = MetaData(naming_convention=NAMING_CONVENTION)
+    # Spelled out: SQLAlchemy 2.0 and 2.1 map a bare float differently.
+    type_annotation_map = {datetime: UtcDateTime(), float: Double(), dict[str, Any]: JSON()}
+
+
+class Therapist(Base):
+    """Someone who runs sessions (a name only, until accounts and login come)."""
+
+    __tablename__ = "therapists"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    name: Mapped[str] = mapped_column(String(120))
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class Child(Base):
+    """A child, pseudonymous: a code for records, a display name for the robot's greeting."""
+
+    __tablename__ = "children"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    code: Mapped[str] = mapped_column(String(32), unique=True)
+    display_name: Mapped[str] = mapped_column(String(60))
+    birth_year: Mapped[int | None]
+    notes: Mapped[str] = mapped_column(Text, default="")
+    preferred_language: Mapped[str | None] = mapped_column(String(8))
+    response_window_s: Mapped[float | None] = mapped_column(
+        doc="this child's response window; the server's default when null"
+    )
+    hold_s: Mapped[float | None] = mapped_column(
+        doc="how long this child must hold a pose; the server's default when null"
+    )
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+    sessions: Mapped[list[SessionRow]] = relationship(
+        back_populates="child", cascade="all, delete-orphan", passive_deletes=True
+    )
+
+
+class SessionRow(Base):
+    """One game session: what was played, with which settings, by whom, and how it ended."""
+
+    __tablename__ = "sessions"
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    child_id: Mapped[int | None] = mapped_column(
+        ForeignKey("children.id", ondelete="CASCADE"), index=True
+    )
+    therapist_id: Mapped[int | None] = mapped_column(
+        ForeignKey("therapists.id", ondelete="SET NULL")
+    )
+    child_name: Mapped[str] = mapped_column(String(60), doc="the name the robot used")
+    rhyme_id: Mapped[str] = mapped_column(String(80))
+    language: Mapped[str] = mapped_column(String(8))
+    settings: Mapped[dict[str, Any]] = mapped_column(doc="the SessionSettings used, as JSON")
+    status: Mapped[str] = mapped_column(String(16), default="ready", index=True)
+    line_index: Mapped[int] = mapped_column(Integer, default=0, doc="the line it stands on")
+    line_count: Mapped[int] = mapped_column(Integer)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    started_at: Mapped[datetime | None]
+    ended_at: Mapped[datetime | None]
+
+    child: Mapped[Child | None] = relationship(back_populates="sessions")
+    trials: Mapped[list[TrialRow]] = relationship(
+        back_populates="session",
+        cascade="all, delete-orphan",
+        passive_deletes=True,
+        order_by="TrialRow.index",
+    )
+
+
+class TrialRow(Base):
+    """One trial, every field of :class:`server.game.records.TrialRecord`."""
+
+    __tablename__ = "trials"
+    __table_args__ = (UniqueConstraint("session_id", "index"),)
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    session_id: Mapped[str] = mapped_column(ForeignKey("sessions.id", ondelete="CASCADE"))
+    index: Mapped[int] = mapped_column(Integer, doc="trial number in the session, from 0")
+    line_index: Mapped[int]
+    pose_id: Mapped[str] = mapped_column(String(40))
+    prompt_level: Mapped[int]
+    outcome: Mapped[str] = mapped_column(String(24))
+    latency_s: Mapped[float | None]
+    confidence: Mapped[float | None]
+    overridden_by: Mapped[str | None] = mapped_column(String(120))
+    override_from: Mapped[str | None] = mapped_column(String(24))
+    response_pose: Mapped[str | None] = mapped_column(String(40))
+    started_at: Mapped[datetime]
+    ended_at: Mapped[datetime]
+
+    session: Mapped[SessionRow] = relationship(back_populates="trials")
+
+
+class PoseSample(Base):
+    """A recorded skeleton of a child doing a pose, for a child-specific classifier."""
+
+    __tablename__ = "pose_samples"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    child_id: Mapped[int] = mapped_column(ForeignKey("children.id", ondelete="CASCADE"), index=True)
+    session_id: Mapped[str | None] = mapped_column(ForeignKey("sessions.id", ondelete="SET NULL"))
+    pose_id: Mapped[str] = mapped_column(String(40))
+    skeleton: Mapped[dict[str, Any]] = mapped_column(doc="OpenPose COCO-18 JSON; never an image")
+    confirmed_by: Mapped[str | None] = mapped_column(String(120))
+    captured_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class ClassifierModel(Base):
+    """A trained pose classifier: one child's (child_id set) or shared (child_id null)."""
+
+    __tablename__ = "classifier_models"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    child_id: Mapped[int | None] = mapped_column(
+        ForeignKey("children.id", ondelete="CASCADE"), index=True
+    )
+    name: Mapped[str] = mapped_column(String(80))
+    params: Mapped[dict[str, Any]] = mapped_column(doc="the classifier file's JSON")
+    evaluation: Mapped[dict[str, Any]] = mapped_column(
+        doc="cross-validated accuracy, per-class recall, confusion matrix"
+    )
+    active: Mapped[bool] = mapped_column(default=False)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)

@@ -1,0 +1,98 @@
+"""Migrations from an empty database to head, on a real file (and PostgreSQL when given)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from alembic import command
+from alembic.autogenerate import compare_metadata
+from alembic.runtime.migration import MigrationContext
+from sqlalchemy import inspect, text
+
+from server.cli import main
+from server.config import Settings
+from server.store.engine import make_engine
+from server.store.migrate import alembic_config, current_revision, head_revision, upgrade
+from server.store.models import Base
+
+TABLES = {"therapists", "children", "sessions", "trials", "pose_samples", "classifier_models"}
+
+
+def test_upgrade_from_empty_creates_every_table(db_url: str) -> None:
+    engine = make_engine(db_url)
+    try:
+        assert current_revision(engine) is None
+        before, after = upgrade(engine)
+        assert (before, after) == (None, head_revision())
+        assert TABLES | {"alembic_version"} <= set(inspect(engine).get_table_names())
+        # A second start-up finds nothing to do.
+        assert upgrade(engine) == (after, after)
+    finally:
+        engine.dispose()
+
+
+def test_the_migrations_build_exactly_the_models(db_url: str) -> None:
+    engine = make_engine(db_url)
+    try:
+        upgrade(engine)
+        with engine.connect() as connection:
+            diff = compare_metadata(MigrationContext.configure(connection), Base.metadata)
+        assert diff == []
+    finally:
+        engine.dispose()
+
+
+def test_downgrade_to_empty_and_back(db_url: str) -> None:
+    engine = make_engine(db_url)
+    try:
+        upgrade(engine)
+        command.downgrade(alembic_config(engine), "base")
+        assert set(inspect(engine).get_table_names()) <= {"alembic_version"}
+        upgrade(engine)
+        assert set(inspect(engine).get_table_names()) >= TABLES
+    finally:
+        engine.dispose()
+
+
+def test_a_sqlite_file_is_in_wal_mode_with_foreign_keys_on(tmp_path: Path) -> None:
+    path = tmp_path / "deep" / "comptine.db"  # the folder is created
+    engine = make_engine(f"sqlite:///{path}")
+    try:
+        upgrade(engine)
+        with engine.connect() as connection:
+            assert connection.execute(text("PRAGMA journal_mode")).scalar() == "wal"
+            assert connection.execute(text("PRAGMA foreign_keys")).scalar() == 1
+    finally:
+        engine.dispose()
+    assert path.is_file()
+
+
+def test_comptine_db_upgrade(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    url = f"sqlite:///{tmp_path / 'clinic.db'}"
+    assert main(["db", "upgrade", "--url", url]) == 0
+    assert f"upgraded from empty to {head_revision()}" in capsys.readouterr().out
+    assert main(["db", "upgrade", "--url", url]) == 0
+    assert "already at revision" in capsys.readouterr().out
+
+
+def test_comptine_db_upgrade_uses_the_data_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setenv("COMPTINE_DATA_DIR", str(tmp_path / "var"))
+    monkeypatch.delenv("COMPTINE_DATABASE_URL", raising=False)
+    assert main(["db", "upgrade"]) == 0
+    assert "upgraded from empty" in capsys.readouterr().out
+    assert (tmp_path / "var" / "comptine.db").is_file()
+
+
+def test_a_database_url_setting_wins_over_the_data_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("COMPTINE_DATA_DIR", str(tmp_path / "var"))
+    monkeypatch.delenv("COMPTINE_DATABASE_URL", raising=False)
+    assert Settings().store_url() == f"sqlite:///{(tmp_path / 'var' / 'comptine.db').resolve()}"
+    monkeypatch.setenv("COMPTINE_DATABASE_URL", "postgresql+psycopg://u:secret@db/comptine")
+    settings = Settings()
+    assert settings.store_url() == "postgresql+psycopg://u:secret@db/comptine"
+    assert "secret" not in repr(settings)

@@ -1,0 +1,196 @@
+"""Trials survive the server: through the app, and across a SIGKILL of a real server process."""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any, TypeVar
+
+import httpx
+import pytest
+from fastapi.testclient import TestClient
+
+from server.main import create_app
+from server.paths import REPO_ROOT
+from server.store.engine import make_engine, make_session_factory
+from server.store.sessions import SqlSessionLog
+from server.store.trials import SqlTrialStore
+from tests.api.helpers import create_session
+from tests.conftest import fast_settings
+
+T = TypeVar("T")
+# Generous: two cold start-ups and a few trials on a loaded 2-core machine.
+START_TIMEOUT_S = 45.0
+TRIALS_TIMEOUT_S = 45.0
+
+
+def _readers(url: str) -> tuple[SqlTrialStore, SqlSessionLog, Callable[[], None]]:
+    engine = make_engine(url)
+    factory = make_session_factory(engine)
+    return SqlTrialStore(factory), SqlSessionLog(factory), engine.dispose
+
+
+def test_the_apps_sessions_and_trials_are_in_the_database(tmp_path: Path) -> None:
+    settings = fast_settings(tmp_path)
+    with TestClient(create_app(settings)) as client:
+        sid = create_session(client)["session_id"]
+        client.post(f"/api/sessions/{sid}/start")
+        client.post(f"/api/sessions/{sid}/skip")
+        served = client.get(f"/api/sessions/{sid}/trials").json()
+        client.post(f"/api/sessions/{sid}/stop")
+    assert (tmp_path / "var" / "comptine.db").is_file()
+    trials, log, close = _readers(settings.store_url())
+    try:
+        assert [t.model_dump(mode="json") for t in trials.list(sid)] == served
+        assert log.status(sid) == "ended"
+    finally:
+        close()
+
+
+def test_a_session_playing_when_the_server_stops_is_interrupted(tmp_path: Path) -> None:
+    settings = fast_settings(tmp_path)
+    with TestClient(create_app(settings)) as client:
+        playing = create_session(client)["session_id"]
+        client.post(f"/api/sessions/{playing}/start")
+        waiting = create_session(client)["session_id"]
+    _, log, close = _readers(settings.store_url())
+    try:
+        assert log.status(playing) == "interrupted"
+        point = log.resume_point(playing)
+        assert point.next_line == point.trial_count  # one trial per line so far
+        assert log.status(waiting) == "ready"
+    finally:
+        close()
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port: int = s.getsockname()[1]
+        return port
+
+
+def _comptine() -> list[str]:
+    script = Path(sys.executable).parent / "comptine"
+    return [str(script)] if script.exists() else [sys.executable, "-m", "server"]
+
+
+def _poll(
+    fetch: Callable[[], T | None], timeout: float, what: str, proc: subprocess.Popen[bytes]
+) -> T:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if proc.poll() is not None:
+            raise AssertionError(f"the server exited ({proc.returncode}) while waiting for {what}")
+        try:
+            value = fetch()
+        except httpx.HTTPError:
+            value = None
+        if value is not None:
+            return value
+        time.sleep(0.25)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+class Server:
+    """`comptine serve` in a subprocess on a data folder; always killed by the fixture."""
+
+    def __init__(self, env: dict[str, str], log: Path) -> None:
+        self.env, self.log = env, log
+        self.port = _free_port()
+        self.url = f"http://127.0.0.1:{self.port}"
+        self.proc: subprocess.Popen[bytes] | None = None
+
+    def start(self) -> subprocess.Popen[bytes]:
+        with self.log.open("ab") as out:
+            self.proc = proc = subprocess.Popen(
+                [*_comptine(), "serve", "--port", str(self.port)],
+                cwd=REPO_ROOT,
+                env=self.env,
+                stdout=out,
+                stderr=subprocess.STDOUT,
+            )
+
+        def healthy() -> bool | None:
+            return httpx.get(f"{self.url}/api/health", timeout=2).status_code == 200 or None
+
+        try:
+            _poll(healthy, START_TIMEOUT_S, "the server to start", proc)
+        except AssertionError as exc:
+            raise AssertionError(f"{exc}\n{self.log.read_text(errors='replace')}") from None
+        return proc
+
+    def kill(self) -> None:
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGKILL)
+            self.proc.wait(10)
+
+    def stop(self) -> None:
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.kill()
+
+
+@pytest.fixture
+def server(db_url: str, tmp_path: Path) -> Iterator[Server]:
+    """A server (not started) with the simulated robot speaking instantly and child imitating."""
+    env = {
+        **os.environ,
+        "COMPTINE_DATA_DIR": str(tmp_path / "var"),
+        "COMPTINE_DATABASE_URL": db_url,
+        "COMPTINE_CAMERA": "sim-child",
+        "COMPTINE_DEMO": "true",
+        "COMPTINE_ROBOT__TIME_SCALE": "0",
+        "COMPTINE_RESPONSE_WINDOW_S": "2.0",
+        "COMPTINE_HOLD_S": "0.2",
+        "COMPTINE_BETWEEN_LINES_S": "0",
+    }
+    running = Server(env, tmp_path / "server.log")
+    try:
+        yield running
+    finally:
+        running.kill()
+
+
+@pytest.mark.timeout(150)
+def test_completed_trials_survive_a_sigkill(server: Server, db_url: str) -> None:
+    proc = server.start()
+    body = {"child_name": "Léa", "rhyme_id": "mains-en-lair"}
+    created = httpx.post(f"{server.url}/api/sessions", json=body, timeout=10)
+    assert created.status_code == 201, created.text
+    sid = created.json()["session_id"]
+    assert httpx.post(f"{server.url}/api/sessions/{sid}/start", timeout=10).status_code == 200
+
+    def two_trials() -> list[dict[str, Any]] | None:
+        trials: list[dict[str, Any]] = httpx.get(
+            f"{server.url}/api/sessions/{sid}/trials", timeout=5
+        ).json()
+        return trials if len(trials) >= 2 else None
+
+    reported = _poll(two_trials, TRIALS_TIMEOUT_S, "two trials", proc)
+    server.kill()  # mid-session: no shutdown hook runs
+    assert proc.returncode == -signal.SIGKILL
+
+    server.start()  # same data folder: start-up finds the session unfinished
+    trials, log, close = _readers(db_url)
+    try:
+        stored = [t.model_dump(mode="json") for t in trials.list(sid)]
+        assert stored[: len(reported)] == reported  # every reported trial, unchanged
+        assert [t["index"] for t in stored] == list(range(len(stored)))
+        point = log.resume_point(sid)
+        assert point.status == "interrupted"
+        assert point.trial_count == len(stored)
+        # Resumable from the line after the last one recorded.
+        assert point.next_line == min(stored[-1]["line_index"] + 1, point.line_count)
+    finally:
+        close()
+    server.stop()
