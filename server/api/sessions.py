@@ -77,8 +77,9 @@ async def get_session(session: SessionDep) -> Any:
 
 
 @router.get("/{session_id}/trials", response_model=list[TrialRecord])
-async def list_trials(session: SessionDep, services: ServicesDep) -> list[TrialRecord]:
+def list_trials(session: SessionDep, services: ServicesDep) -> list[TrialRecord]:
     """List a session's trial records, in order."""
+    # A plain def: the store reads the database, so FastAPI runs this in its threadpool.
     return services.trials.list(session.session_id)
 
 
