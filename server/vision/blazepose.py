@@ -30,6 +30,7 @@ from server.vision.crop import Letterbox, Roi, crop, crop_to_image, roi_from_poi
 from server.vision.estimator import BlazePoseConfig
 from server.vision.onnx_session import check_input, find_outputs, open_session
 from server.vision.skeleton import DEFAULT_CONFIDENCE_THRESHOLD, NUM_JOINTS, Skeleton
+from server.vision.tracking import follow_or_detect, usable_frame
 
 logger = logging.getLogger(__name__)
 
@@ -192,29 +193,23 @@ class BlazePoseEstimator:
         """
         timings = {"detector": 0.0, "landmarks": 0.0, "postprocess": 0.0}
         self.last_timings = timings
-        if frame_bgr.ndim != 3 or frame_bgr.shape[2] != 3:
-            raise ValueError(f"expected an H x W x 3 BGR image, got shape {frame_bgr.shape}")
-        if frame_bgr.shape[0] == 0 or frame_bgr.shape[1] == 0:
+        skeleton = None
+        if usable_frame(frame_bgr):
+            skeleton = follow_or_detect(
+                self._roi,
+                lambda: self._detect(frame_bgr),
+                lambda roi: self._landmarks(frame_bgr, roi, timings),
+                timings,
+            )
+        if skeleton is None:
             self._roi = None
             return []
-        # Two tries: when the tracked person is lost, detect again on this same frame.
-        for _ in range(2):
-            detected = False
-            if self._roi is None:
-                t0 = time.perf_counter()
-                found = self.detector.detect(frame_bgr)
-                timings["detector"] += (time.perf_counter() - t0) * 1000.0
-                if not found:
-                    return []
-                self._roi = detection_roi(found[0])
-                detected = True
-            result = self._landmarks(frame_bgr, self._roi, timings)
-            if result is not None:
-                return [result]
-            self._roi = None
-            if detected:
-                return []
-        return []
+        return [skeleton]
+
+    def _detect(self, frame_bgr: NDArray[np.uint8]) -> Roi | None:
+        """The region of the most confident person the detector finds, or None."""
+        found = self.detector.detect(frame_bgr)
+        return detection_roi(found[0]) if found else None
 
     def _landmarks(
         self, frame_bgr: NDArray[np.uint8], roi: Roi, timings: dict[str, float]

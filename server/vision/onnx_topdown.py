@@ -28,6 +28,7 @@ from server.vision.blazepose import BlazePoseDetector, detection_roi
 from server.vision.estimator import ModelLoadError, OnnxTopDownConfig
 from server.vision.onnx_session import check_input, open_session
 from server.vision.skeleton import DEFAULT_CONFIDENCE_THRESHOLD, NUM_JOINTS, Skeleton
+from server.vision.tracking import follow_or_detect, usable_frame
 
 logger = logging.getLogger(__name__)
 
@@ -148,30 +149,27 @@ class OnnxTopDownEstimator:
         """
         timings = {"detector": 0.0, "landmarks": 0.0, "postprocess": 0.0}
         self.last_timings = timings
-        if frame_bgr.ndim != 3 or frame_bgr.shape[2] != 3:
-            raise ValueError(f"expected an H x W x 3 BGR image, got shape {frame_bgr.shape}")
-        if frame_bgr.shape[0] == 0 or frame_bgr.shape[1] == 0:
+        skeleton = None
+        if usable_frame(frame_bgr):
+            skeleton = follow_or_detect(
+                self._box,
+                lambda: self._detect(frame_bgr),
+                lambda box: self._keypoints(frame_bgr, box, timings),
+                timings,
+            )
+        if skeleton is None:
             self._box = None
             return []
-        for _ in range(2):
-            detected = False
-            if self._box is None:
-                t0 = time.perf_counter()
-                found = self.detector.detect(frame_bgr)
-                timings["detector"] += (time.perf_counter() - t0) * 1000.0
-                if not found:
-                    return []
-                roi = detection_roi(found[0])
-                # The ROI already holds mediapipe's 1.25 margin around the whole body.
-                self._box = Box(roi.cx, roi.cy, roi.size, roi.size)
-                detected = True
-            skeleton = self._keypoints(frame_bgr, self._box, timings)
-            if skeleton is not None:
-                return [skeleton]
-            self._box = None
-            if detected:
-                return []
-        return []
+        return [skeleton]
+
+    def _detect(self, frame_bgr: NDArray[np.uint8]) -> Box | None:
+        """A square box around the most confident person the detector finds, or None."""
+        found = self.detector.detect(frame_bgr)
+        if not found:
+            return None
+        roi = detection_roi(found[0])
+        # The ROI already holds mediapipe's 1.25 margin around the whole body.
+        return Box(roi.cx, roi.cy, roi.size, roi.size)
 
     def _keypoints(
         self, frame_bgr: NDArray[np.uint8], box: Box, timings: dict[str, float]
