@@ -10,7 +10,18 @@ from fastapi import APIRouter, FastAPI
 from fastapi.routing import APIRoute
 from fastapi.staticfiles import StaticFiles
 
-from server.api import devices, health, pages, poses, rhymes, sessions, ws
+from server.api import (
+    children,
+    devices,
+    health,
+    pages,
+    personalise,
+    poses,
+    reports,
+    rhymes,
+    sessions,
+    ws,
+)
 from server.api.health import package_version
 from server.config import Settings, get_settings
 from server.paths import WEB_DIR
@@ -45,7 +56,18 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         version=package_version(),
         lifespan=lifespan,
     )
-    for module in (health, rhymes, poses, sessions, devices, ws, pages):
+    for module in (
+        health,
+        rhymes,
+        poses,
+        sessions,
+        children,
+        reports,
+        personalise,
+        devices,
+        ws,
+        pages,
+    ):
         _summaries_from_docstrings(module.router)
         app.include_router(module.router)
     app.mount("/static", StaticFiles(directory=WEB_DIR / "static"), name="static")

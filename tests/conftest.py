@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -32,8 +33,15 @@ def settings(tmp_path: Path) -> Settings:
     return fast_settings(tmp_path)
 
 
+@contextmanager
+def open_client(settings: Settings) -> Iterator[TestClient]:
+    """A client of the real app built with ``settings``, its lifespan running (services up)."""
+    with TestClient(create_app(settings)) as test_client:
+        yield test_client
+
+
 @pytest.fixture
 def client(settings: Settings) -> Iterator[TestClient]:
     """A client of the real app; the lifespan runs (services up) for the test's duration."""
-    with TestClient(create_app(settings)) as test_client:
+    with open_client(settings) as test_client:
         yield test_client

@@ -2,7 +2,9 @@
 
 Only skeletons are ever stored, never camera images. A child is known by a pseudonymous code
 and a display name; erasing a child deletes its sessions, trials, samples and models (the
-foreign keys cascade). Therapists are plain names until access control comes.
+foreign keys cascade). Therapists log in with a username and a password (only its argon2
+hash is kept); API tokens, login sessions and the tablet's pairing token are stored as hashes
+too, except the pairing token, which the server must hand to the robot's tablet.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from typing import Any
 
 from sqlalchemy import (
     JSON,
+    Boolean,
     DateTime,
     Double,
     ForeignKey,
@@ -80,12 +83,64 @@ class Base(DeclarativeBase):
 
 
 class Therapist(Base):
-    """Someone who runs sessions (a name only, until accounts and login come)."""
+    """A therapist's account: who runs sessions and reads the children's data."""
 
     __tablename__ = "therapists"
 
     id: Mapped[int] = mapped_column(primary_key=True)
-    name: Mapped[str] = mapped_column(String(120))
+    name: Mapped[str] = mapped_column(String(120), doc="shown on records and overrides")
+    username: Mapped[str] = mapped_column(String(60), unique=True)
+    password_hash: Mapped[str] = mapped_column(String(255), doc="argon2id; '' = cannot log in")
+    must_change_password: Mapped[bool] = mapped_column(
+        Boolean, default=False, doc="set for a one-time password printed at first run"
+    )
+    active: Mapped[bool] = mapped_column(Boolean, default=True)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    last_login_at: Mapped[datetime | None]
+
+
+class ApiToken(Base):
+    """A bearer token for REST scripts, stored as its SHA-256 (the token is shown once)."""
+
+    __tablename__ = "api_tokens"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    therapist_id: Mapped[int] = mapped_column(
+        ForeignKey("therapists.id", ondelete="CASCADE"), index=True
+    )
+    name: Mapped[str] = mapped_column(String(80), doc="what the token is for")
+    token_hash: Mapped[str] = mapped_column(String(64), unique=True)
+    prefix: Mapped[str] = mapped_column(String(12), doc="its first characters, to tell it apart")
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    last_used_at: Mapped[datetime | None]
+    revoked_at: Mapped[datetime | None]
+
+
+class LoginSession(Base):
+    """A dashboard login: the cookie holds a random token, the table its SHA-256."""
+
+    __tablename__ = "login_sessions"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    therapist_id: Mapped[int] = mapped_column(
+        ForeignKey("therapists.id", ondelete="CASCADE"), index=True
+    )
+    token_hash: Mapped[str] = mapped_column(String(64), unique=True)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    expires_at: Mapped[datetime]
+
+
+class DevicePairing(Base):
+    """The pairing token of a robot's tablet: the only credential the child's page holds.
+
+    Kept in clear: the server hands it to the robot with the tablet page's address.
+    """
+
+    __tablename__ = "device_pairings"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    name: Mapped[str] = mapped_column(String(80), unique=True, doc="the robot, e.g. 'default'")
+    token: Mapped[str] = mapped_column(String(64), unique=True)
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
 
 
@@ -135,6 +190,11 @@ class SessionRow(Base):
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
     started_at: Mapped[datetime | None]
     ended_at: Mapped[datetime | None]
+    resumed_from: Mapped[str | None] = mapped_column(
+        ForeignKey("sessions.id", ondelete="SET NULL"),
+        doc="the interrupted session this one goes on from",
+    )
+    start_line: Mapped[int] = mapped_column(Integer, default=0, doc="the line it began at")
 
     child: Mapped[Child | None] = relationship(back_populates="sessions")
     trials: Mapped[list[TrialRow]] = relationship(

@@ -16,7 +16,17 @@ from server.store.engine import make_engine
 from server.store.migrate import alembic_config, current_revision, head_revision, upgrade
 from server.store.models import Base
 
-TABLES = {"therapists", "children", "sessions", "trials", "pose_samples", "classifier_models"}
+TABLES = {
+    "therapists",
+    "children",
+    "sessions",
+    "trials",
+    "pose_samples",
+    "classifier_models",
+    "api_tokens",
+    "login_sessions",
+    "device_pairings",
+}
 
 
 def test_upgrade_from_empty_creates_every_table(db_url: str) -> None:
