@@ -59,3 +59,6 @@ class SessionSettings(BaseModel):
         default=2.0, ge=0, le=60, title="Between lines (s)", description="pause between lines"
     )
     seed: int | None = Field(default=None, description="fixes the praise variety (for tests)")
+    # Who plays and who runs it: the game ignores them; the store files the session under them.
+    child_id: int | None = Field(default=None, description="the child's record, when known")
+    therapist_id: int | None = Field(default=None, description="who runs the session")
