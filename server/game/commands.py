@@ -3,6 +3,10 @@
 Each takes the session's lock, refuses with :class:`InvalidAction` what makes no sense in
 the current state, and otherwise cancels the runner, changes the position and starts a new
 runner when the session runs. :class:`server.game.engine.GameSession` documents each one.
+
+A command that records a trial (skip, override) answers once the trial is committed, so a
+caller reading the trial list next finds it; it waits for that after releasing the lock, so
+an emergency stop is never held up behind a slow database.
 """
 
 from __future__ import annotations
@@ -85,6 +89,7 @@ class TherapistCommands:
             if state.status == "running":
                 self._runner.start()
             ctx.publish_state()
+        await ctx.records_saved()
 
     async def repeat_line(self) -> None:
         """Play the current line again from rung 0."""
@@ -130,17 +135,15 @@ class TherapistCommands:
                 if state.status == "running":
                     self._runner.start()
                 ctx.publish_state()
-                return record
-            records = ctx.trials.list(ctx.session_id)
-            if not records:
-                raise InvalidAction("there is no trial to override yet")
-            last = records[-1]
-            record = last.model_copy(
-                update={"outcome": verdict, "overridden_by": by, "override_from": last.outcome}
-            )
-            ctx.trials.replace(record)
-            ctx.publish("trial", record.model_dump(mode="json"))
-            return record
+            else:
+                if not ctx.records:
+                    raise InvalidAction("there is no trial to override yet")
+                last = ctx.records[-1]
+                record = ctx.amend_last(
+                    outcome=verdict, overridden_by=by, override_from=last.outcome
+                )
+        await ctx.records_saved()
+        return record
 
     async def stop(self) -> None:
         """End the session (an unfinished trial is not recorded)."""

@@ -3,10 +3,19 @@
 The script, the therapist commands and the automatic pauses each hold the one
 :class:`SessionContext` of their session; it publishes the ``state``, ``alert`` and ``trial``
 topics, calls the robot (a failing call becomes an alert, never a crash) and records trials.
+
+Trials are kept here, in memory, in the order they were recorded: the engine decides from
+these (the last outcome, the trial an override changes) and never reads the database back on
+the loop. Each record is also written through the manager's :class:`StoreWriter`, off the
+loop and in order, and the ``trial`` topic announces it only once it is committed: a page
+never shows a trial that a crash at that moment would lose. A write that fails is logged and
+raised as an alert; the game goes on.
 """
 
 from __future__ import annotations
 
+import asyncio
+import functools
 import logging
 import random
 import time
@@ -20,6 +29,7 @@ from server.game.praise import Praise, PraiseGiver
 from server.game.records import Outcome, TrialRecord, TrialStore
 from server.game.settings import SessionSettings
 from server.game.state import SessionState, TrialDraft, snapshot_payload
+from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
 from server.robot.worker import RobotCallError, RobotWorker
 
@@ -40,6 +50,7 @@ class SessionContext:
         publish: Publish,
         clock: Clock,
         library: RhymeLibrary,
+        writer: StoreWriter | None = None,
     ) -> None:
         """Args:
         session_id: unique id.
@@ -50,6 +61,8 @@ class SessionContext:
         publish: where events go.
         clock: the time source.
         library: poses, gestures and pictures of the rhyme.
+        writer: the thread that makes the store's calls (the manager's; one of its own
+            by default).
         """
         self.session_id = session_id
         self.settings = settings
@@ -57,6 +70,9 @@ class SessionContext:
         self.language = settings.language or rhyme.language
         self.robot = robot
         self.trials = trials
+        self.writer = writer or StoreWriter()
+        self.records: list[TrialRecord] = []  # this session's trials, as last recorded
+        self._last_write: asyncio.Future[None] | None = None
         self.publish = publish
         self.clock = clock
         self.library = library
@@ -143,8 +159,7 @@ class SessionContext:
 
     def last_outcome(self) -> str | None:
         """The outcome of the session's last recorded trial, if any."""
-        records = self.trials.list(self.session_id)
-        return records[-1].outcome if records else None
+        return self.records[-1].outcome if self.records else None
 
     def record(
         self,
@@ -167,7 +182,8 @@ class SessionContext:
             response_pose: the pose the child held (the draft's by default).
 
         Returns:
-            The record as stored (also published on the ``trial`` topic).
+            The record, kept in :attr:`records` at once; it is published on the ``trial``
+            topic once committed (see :meth:`records_saved`).
         """
         state = self.state
         trial = state.trial or TrialDraft(state.trial_count, self.clock.wall())
@@ -186,10 +202,70 @@ class SessionContext:
             started_at=trial.started_at,
             ended_at=self.clock.wall(),
         )
-        self.trials.add(record)
+        self.records.append(record)
+        self._write(self.trials.add, record)
         state.trial_count = trial.index + 1
         state.trial, state.line_done = None, True
         self.clear_alert("prompt_request")
-        self.publish("trial", record.model_dump(mode="json"))
         self.publish_state()
         return record
+
+    def amend_last(self, **changes: Any) -> TrialRecord:
+        """Change the last recorded trial (e.g. an override of its verdict).
+
+        Returns:
+            The new record, kept at once and published once committed.
+
+        Raises:
+            IndexError: no trial was recorded yet.
+        """
+        record = self.records[-1].model_copy(update=changes)
+        self.records[-1] = record
+        self._write(self.trials.replace, record)
+        return record
+
+    async def records_saved(self) -> None:
+        """Wait until every trial recorded so far is committed (or its write has failed).
+
+        Being cancelled meanwhile does not stop the writes nor their ``trial`` events.
+        """
+        last = self._last_write
+        if last is not None and not last.done():
+            # asyncio.wait, not await: a cancelled waiter must not cancel the write's future.
+            await asyncio.wait([last])
+
+    def _write(self, call: Callable[[TrialRecord], None], record: TrialRecord) -> None:
+        # One writer thread for every store call: this one runs after those queued before.
+        try:
+            future = self.writer.submit(call, record)
+        except RuntimeError as exc:  # the server is shutting down
+            self._not_stored(record, exc)
+            return
+        future.add_done_callback(functools.partial(self._written, record))
+        self._last_write = future
+
+    def _written(self, record: TrialRecord, future: asyncio.Future[None]) -> None:
+        if future.cancelled():
+            return
+        exc = future.exception()
+        if exc is None:
+            self.publish("trial", record.model_dump(mode="json"))
+        else:
+            self._not_stored(record, exc)
+
+    def _not_stored(self, record: TrialRecord, exc: BaseException) -> None:
+        logger.error("session %s: trial %s not stored", self.session_id, record.index, exc_info=exc)
+        self.set_alert(
+            "store_error",
+            f"Trial {record.index + 1} (line {record.line_index + 1}, "
+            f"{record.outcome.replace('_', ' ')}) could not be saved ({_reason(exc)}). The "
+            "game goes "
+            "on; note this trial by hand.",
+        )
+
+
+def _reason(exc: BaseException) -> str:
+    """A short why for the dashboard (a database error's text can hold a whole statement)."""
+    first = (str(exc).strip().splitlines() or [""])[0]
+    text = f"{type(exc).__name__}: {first}" if first else type(exc).__name__
+    return text if len(text) <= 160 else text[:157] + "..."

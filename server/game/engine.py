@@ -34,6 +34,7 @@ from server.game.runner import Runner
 from server.game.script import LineScript
 from server.game.settings import InvalidAction, SessionSettings
 from server.game.state import Phase, Status
+from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
 from server.robot.worker import RobotWorker
 
@@ -57,6 +58,9 @@ class GameSession:
         *,
         library: RhymeLibrary,
         claim: Callable[[GameSession], None] | None = None,
+        start_line: int = 0,
+        resumed_from: str | None = None,
+        writer: StoreWriter | None = None,
     ) -> None:
         """Args:
         session_id: unique id.
@@ -68,7 +72,18 @@ class GameSession:
         clock: the time source (the running loop's by default).
         library: poses, gestures and pictures of the rhyme.
         claim: called by :meth:`start`; raises InvalidAction when another session plays.
+        start_line: the line it begins at (a session resumed after a crash goes on there).
+        resumed_from: the interrupted session it goes on from, if any.
+        writer: the thread making the store's calls, off the loop (the manager's).
+
+        Raises:
+            ValueError: ``start_line`` is not a line of the rhyme.
         """
+        if not 0 <= start_line < len(rhyme.lines):
+            raise ValueError(
+                f"start line {start_line} is not a line of {rhyme.id!r} "
+                f"(0 to {len(rhyme.lines) - 1})"
+            )
         self.session_id = session_id
         self.settings = settings
         self.rhyme = rhyme
@@ -81,8 +96,11 @@ class GameSession:
             publish=publish,
             clock=clock or LoopClock(),
             library=library,
+            writer=writer,
         )
         self.language = ctx.language
+        ctx.state.goto(start_line)
+        ctx.state.start_line, ctx.state.resumed_from = start_line, resumed_from
         # The script reports a long absence before the auto-pause exists: hence the lambda.
         self._script = LineScript(ctx, on_long_absence=lambda: self._autopause.child_gone())
         self._runner = Runner(ctx, self._script)
@@ -107,6 +125,16 @@ class GameSession:
     def line_index(self) -> int:
         """The current line (0-based)."""
         return self._ctx.state.line_index
+
+    @property
+    def start_line(self) -> int:
+        """The line the session began at (0 unless it resumes an interrupted one)."""
+        return self._ctx.state.start_line
+
+    @property
+    def resumed_from(self) -> str | None:
+        """The interrupted session this one goes on from, if any."""
+        return self._ctx.state.resumed_from
 
     @property
     def prompt_level(self) -> int:

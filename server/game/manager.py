@@ -12,6 +12,7 @@ from server.game.engine import GameSession
 from server.game.events import PoseObservation, Publish
 from server.game.records import TrialStore
 from server.game.settings import InvalidAction, SessionSettings
+from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
 from server.robot.worker import RobotWorker
 
@@ -24,12 +25,21 @@ class SessionJournal(Protocol):
     """Told of each session's life, e.g. to keep a database row per session."""
 
     def opened(
-        self, session_id: str, settings: SessionSettings, rhyme: Rhyme, language: str
+        self,
+        session_id: str,
+        settings: SessionSettings,
+        rhyme: Rhyme,
+        language: str,
+        *,
+        start_line: int = 0,
+        resumed_from: str | None = None,
     ) -> None:
-        """A session was created (before its first ``state``)."""
+        """A session was created (before its first ``state``), beginning at ``start_line``
+        and going on from the interrupted session ``resumed_from``, if any."""
 
     def changed(self, session_id: str, state: dict[str, Any]) -> None:
-        """The session published this ``state`` payload."""
+        """The session published this ``state`` payload (called on the manager's writer
+        thread, in publication order)."""
 
 
 class SessionManager:
@@ -50,6 +60,7 @@ class SessionManager:
         on_state: StateListener | None = None,
         observation_hz: float = 10.0,
         journal: SessionJournal | None = None,
+        writer: StoreWriter | None = None,
     ) -> None:
         """Args:
         library: rhymes and poses.
@@ -62,6 +73,8 @@ class SessionManager:
             knows the pose to imitate).
         observation_hz: most ``observation`` events published per second.
         journal: told of every session's creation and ``state`` (none by default).
+        writer: the one thread making every session's store calls, off the loop and in
+            order (a new one by default; :meth:`close` closes it).
         """
         self.library = library
         self.robot = robot
@@ -70,17 +83,30 @@ class SessionManager:
         self._clock = clock
         self._on_state = on_state
         self._journal = journal
+        self.writer = writer or StoreWriter()
         self._min_gap = 1.0 / observation_hz if observation_hz > 0 else 0.0
         self._last_obs_t = float("-inf")
         self._sessions: dict[str, GameSession] = {}
         self.camera_connected = True
         robot.add_connection_listener(self.set_robot_connected)
 
-    def create(self, settings: SessionSettings) -> GameSession:
+    def create(
+        self,
+        settings: SessionSettings,
+        *,
+        start_line: int = 0,
+        resumed_from: str | None = None,
+    ) -> GameSession:
         """A new session, ready to start.
 
+        Args:
+            settings: how it plays.
+            start_line: the line it begins at (a resumed session goes on there).
+            resumed_from: the interrupted session it goes on from, if any.
+
         Raises:
-            ValueError: the rhyme is unknown or was refused.
+            ValueError: the rhyme is unknown or was refused, or ``start_line`` is not one
+                of its lines.
         """
         try:
             rhyme = self.library.rhyme(settings.rhyme_id)
@@ -92,7 +118,7 @@ class SessionManager:
         def publish(topic: str, payload: dict[str, Any]) -> None:
             self._publish(topic, payload)
             if topic == "state" and self._journal is not None:
-                self._journal.changed(session_id, payload)
+                self.writer.post(self._journal.changed, session_id, payload)
             active = self.active
             if topic == "state" and self._on_state is not None:
                 mine = active is None or active.session_id == session_id
@@ -109,10 +135,20 @@ class SessionManager:
             self._clock,
             library=self.library,
             claim=self._claim,
+            start_line=start_line,
+            resumed_from=resumed_from,
+            writer=self.writer,
         )
         session.camera_connected = self.camera_connected
         if self._journal is not None:
-            self._journal.opened(session_id, settings, rhyme, session.language)
+            self._journal.opened(
+                session_id,
+                settings,
+                rhyme,
+                session.language,
+                start_line=start_line,
+                resumed_from=resumed_from,
+            )
         self._sessions[session_id] = session
         logger.info("session %s created: %s for %s", session_id, rhyme.id, settings.child_name)
         session._publish_state()
@@ -167,7 +203,8 @@ class SessionManager:
             session.set_robot_connected(connected)
 
     async def close(self) -> None:
-        """Stop every session that has not ended."""
+        """Stop every session that has not ended, then finish the store writes."""
         for session in self._sessions.values():
             if session.status != "ended":
                 await session.stop()
+        await self.writer.close()

@@ -29,6 +29,7 @@ PHRASES: dict[str, dict[str, str]] = {
         "move_on": "Ce n'est pas grave, {name}. On continue !",
         "recall": "{name}, où es-tu ? Viens jouer avec moi !",
         "intro": "Bonjour {name} ! On joue ensemble ? Regarde-moi bien.",
+        "go_on": "Re-bonjour {name} ! On continue la comptine. Regarde-moi bien.",
         "outro": "C'est fini, {name}. Merci, au revoir !",
     },
     "en": {
@@ -39,6 +40,7 @@ PHRASES: dict[str, dict[str, str]] = {
         "move_on": "That's all right, {name}. Let's go on!",
         "recall": "{name}, where are you? Come and play with me!",
         "intro": "Hello {name}! Shall we play together? Watch me.",
+        "go_on": "Hello again, {name}! Let's go on with the rhyme. Watch me.",
         "outro": "All done, {name}. Thank you, goodbye!",
     },
 }

@@ -2,7 +2,9 @@
 
 One record per line played: the prompt level that produced the response, the outcome, the
 latency to a correct response and the recogniser's confidence, plus any therapist override.
-Records stay in memory for now; a database store comes later behind :class:`TrialStore`.
+A :class:`TrialStore` keeps them (the database's, server/store/trials.py, or one in memory for
+tests); it is plain blocking code: the game calls it only from its writer thread
+(server/game/writer.py), never on the event loop, and keeps its own records in memory.
 """
 
 from __future__ import annotations

@@ -93,7 +93,12 @@ class LineScript:
         if not state.intro_done:
             state.phase = "intro"
             ctx.publish_state()
-            await ctx.say(self._fill(ctx.rhyme.intro or phrase("intro", ctx.language)))
+            # A session resumed after a crash goes on where the child left off: no new greeting.
+            name = ctx.settings.child_name
+            greeting = ctx.rhyme.intro or phrase("intro", ctx.language, name=name)
+            if state.resumed_from is not None:
+                greeting = phrase("go_on", ctx.language, name=name)
+            await ctx.say(self._fill(greeting))
             state.intro_done = True
         while state.line_index < len(ctx.rhyme.lines):
             if state.line_done:
@@ -220,7 +225,7 @@ class LineScript:
             ctx.publish("praise", praise.to_payload())
             ctx.publish_state()
             await ctx.say(praise.text)
-        elif ctx.trials.list(ctx.session_id)[-1:] and ctx.last_outcome() != "skipped":
+        elif ctx.last_outcome() not in (None, "skipped"):
             state.phase = "between"
             ctx.publish_state()
             await ctx.say(phrase("move_on", ctx.language, name=ctx.settings.child_name))

@@ -64,6 +64,9 @@ class SessionState:
     pending_praise: Praise | None = None
     highlight: bool = False
     alert: dict[str, Any] | None = None
+    # Where a session resumed after a crash began, and the session it goes on from.
+    start_line: int = 0
+    resumed_from: str | None = None
 
     def goto(self, index: int) -> None:
         """Stand at the start of line ``index``: rung 0, no trial, nothing to praise."""
@@ -151,4 +154,6 @@ def snapshot_payload(
         "paused_reasons": sorted(state.reasons),
         "alert": state.alert,
         "trial_count": state.trial_count,
+        "start_line": state.start_line,
+        "resumed_from": state.resumed_from,
     }

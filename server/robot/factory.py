@@ -15,7 +15,9 @@ class BackendUnavailable(RuntimeError):
     """A backend that cannot run here; the message tells the user what to do."""
 
 
-def make_robot(config: Any, publish: Publish, *, server_port: int = 8000) -> Robot:
+def make_robot(
+    config: Any, publish: Publish, *, server_port: int = 8000, tablet_token: str = ""
+) -> Robot:
     """The robot for a robot config (anything with a ``type`` of "sim" or "naoqi").
 
     Building one never connects (the robot worker does, on its thread).
@@ -27,6 +29,7 @@ def make_robot(config: Any, publish: Publish, *, server_port: int = 8000) -> Rob
             bare string "sim"/"naoqi" works too (NAOqi on the loopback address).
         publish: where the simulated robot publishes its "robot" events.
         server_port: the server's port, to guess the address the robot's tablet uses.
+        tablet_token: the pairing token the robot's tablet opens the page with.
 
     Raises:
         BackendUnavailable: NAOqi without the ``qi`` package (the message says how to
@@ -39,12 +42,12 @@ def make_robot(config: Any, publish: Publish, *, server_port: int = 8000) -> Rob
 
         return SimulatedRobot(publish, time_scale=float(getattr(config, "time_scale", 1.0)))
     if kind == "naoqi":
-        return _make_naoqi(config, server_port)
+        return _make_naoqi(config, server_port, tablet_token)
     raise ValueError(f"unknown robot type {kind!r}: choose sim or naoqi")
 
 
-def _make_naoqi(config: Any, server_port: int) -> Robot:
-    from server.robot.naoqi_net import NaoqiTarget, check_naoqi_url, remember_target
+def _make_naoqi(config: Any, server_port: int, tablet_token: str) -> Robot:
+    from server.robot.naoqi_net import NaoqiTarget, check_naoqi_url
 
     url = check_naoqi_url(str(getattr(config, "url", None) or "tcp://127.0.0.1:9559"))
     password = getattr(config, "password", None)
@@ -54,11 +57,10 @@ def _make_naoqi(config: Any, server_port: int) -> Robot:
     # qi is imported here, not before: without it this raises BackendUnavailable.
     from server.robot.naoqi import NaoqiRobot
 
-    robot = NaoqiRobot(
+    return NaoqiRobot(
         target,
         tablet_base_url=getattr(config, "tablet_base_url", None),
         server_port=server_port,
         robot_audio_dir=getattr(config, "robot_audio_dir", None),
+        tablet_token=tablet_token,
     )
-    remember_target(target)
-    return robot

@@ -75,6 +75,7 @@ class NaoqiRobot:
         tablet_base_url: str | None = None,
         server_port: int = 8000,
         robot_audio_dir: str | None = None,
+        tablet_token: str = "",
         connect_timeout_s: float = 5.0,
         call_timeout_s: float = 10.0,
         poll_s: float = 0.1,
@@ -87,6 +88,7 @@ class NaoqiRobot:
         server_port: the port the server listens on (for the guess).
         robot_audio_dir: a folder on the robot holding a copy of the rhymes' folders; line
             audio then plays from there (and may start mid-song); else it is streamed.
+        tablet_token: the pairing token the tablet's page address carries (none: unpaired).
         connect_timeout_s: give up reaching the robot after this long.
         call_timeout_s: deadline of a short call (longer ones get their duration on top).
         poll_s: how often the head's touch sensors are read (also the heartbeat).
@@ -100,6 +102,7 @@ class NaoqiRobot:
         self._tablet_base = tablet_base_url
         self._server_port = server_port
         self._audio_dir = robot_audio_dir.rstrip("/") if robot_audio_dir else None
+        self._tablet_query = f"?pair={quote(tablet_token)}" if tablet_token else ""
         self._connect_timeout_s = connect_timeout_s
         self._call_timeout_s = call_timeout_s
         self._poll_s = poll_s
@@ -122,7 +125,7 @@ class NaoqiRobot:
     @property
     def tablet_url(self) -> str | None:
         """The page the tablet shows (known once connected)."""
-        return f"{self.base_url}/tablet" if self.base_url else None
+        return f"{self.base_url}/tablet{self._tablet_query}" if self.base_url else None
 
     def add_touch_listener(self, listener: TouchListener) -> None:
         """Call ``listener(sensor)`` (e.g. "FrontTactilTouched") when the head is touched.

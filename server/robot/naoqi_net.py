@@ -1,8 +1,9 @@
 """Addresses for a Pepper on the LAN: its NAOqi URL, and the server as its tablet reaches it.
 
 No ``qi`` here: these are plain checks and socket look-ups, usable (and testable) without the
-optional extra. The robot backend remembers the robot it was built for, so the robot's camera
-(``--camera naoqi``) reaches the same robot without a second set of flags.
+optional extra. :func:`robot_target` tells the robot backend's target, which the services
+hand to the robot's camera (``--camera naoqi``): it reaches the same robot without a second
+set of flags.
 """
 
 from __future__ import annotations
@@ -105,15 +106,7 @@ def tablet_base_url(configured: str | None, robot_host: str, server_port: int) -
     return f"http://{address}:{server_port}"
 
 
-_current: NaoqiTarget | None = None
-
-
-def remember_target(target: NaoqiTarget) -> None:
-    """Record the robot this server drives (the robot camera uses the same one)."""
-    global _current
-    _current = target
-
-
-def current_target() -> NaoqiTarget | None:
-    """The robot the NAOqi backend was built for, if any."""
-    return _current
+def robot_target(robot: object) -> NaoqiTarget | None:
+    """How to reach the robot a backend drives: a NAOqi backend's target, else None."""
+    target = getattr(robot, "target", None)
+    return target if isinstance(target, NaoqiTarget) else None

@@ -15,7 +15,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal, NamedTuple
+from typing import TYPE_CHECKING, Literal, NamedTuple
 
 import cv2
 import numpy as np
@@ -23,6 +23,9 @@ from numpy.typing import NDArray
 
 from server.vision.openpose_json import iter_json_files, read_openpose
 from server.vision.skeleton import Skeleton
+
+if TYPE_CHECKING:
+    from server.robot.naoqi_net import NaoqiTarget
 
 logger = logging.getLogger(__name__)
 
@@ -377,7 +380,11 @@ def open_frame_capture(config: CameraConfig) -> CaptureCamera:
 
 
 def open_camera(
-    config: CameraConfig, *, fps: float = 15.0, seed: int = 0
+    config: CameraConfig,
+    *,
+    fps: float = 15.0,
+    seed: int = 0,
+    robot_target: NaoqiTarget | None = None,
 ) -> FrameSource | SkeletonSource:
     """The source for a parsed spec (not started).
 
@@ -385,16 +392,17 @@ def open_camera(
         config: from :func:`parse_camera_spec`.
         fps: frame rate of replay and sim-child sources.
         seed: the simulated child's random seed.
+        robot_target: the NAOqi robot the server drives, if one: ``naoqi`` takes its camera.
 
     Raises:
         ValueError: a replay folder without readable frames; ``naoqi`` without a NAOqi
             robot to take the camera of, or without the ``qi`` package.
     """
     if config.kind == "naoqi":
-        # The robot's head camera: of the robot the NAOqi backend was built for.
+        # The robot's head camera: of the robot the NAOqi backend drives, unless a URL says.
         from server.vision.naoqi_camera import open_robot_camera
 
-        return open_robot_camera(config.url, fps=fps)
+        return open_robot_camera(config.url, robot_target=robot_target, fps=fps)
     if config.kind == "browser":
         return BrowserCamera()
     if config.kind == "replay" and config.path is not None:

@@ -150,11 +150,15 @@ class NaoqiCamera(ThreadedFrameSource):
                 next_t = time.monotonic()
 
 
-def open_robot_camera(url: str | None, *, fps: float = 15.0) -> NaoqiCamera:
+def open_robot_camera(
+    url: str | None, *, robot_target: NaoqiTarget | None = None, fps: float = 15.0
+) -> NaoqiCamera:
     """The head camera of the robot at ``url``, or of the robot the server drives.
 
     Args:
-        url: a NAOqi URL; None for the robot the NAOqi backend was built for.
+        url: a NAOqi URL; None for the robot of ``robot_target``.
+        robot_target: how the server reaches the robot it drives (its NAOqi backend's
+            target, login included), if it drives one.
         fps: frames per second.
 
     Raises:
@@ -162,14 +166,17 @@ def open_robot_camera(url: str | None, *, fps: float = 15.0) -> NaoqiCamera:
             (each with a sentence saying what to do).
     """
     from server.robot.factory import BackendUnavailable
-    from server.robot.naoqi_net import check_naoqi_url, current_target
+    from server.robot.naoqi_net import check_naoqi_url
     from server.robot.naoqi_session import import_qi
 
     try:
         import_qi()
     except BackendUnavailable as exc:
         raise ValueError(str(exc)) from exc
-    target = NaoqiTarget(check_naoqi_url(url)) if url else current_target()
+    target = robot_target
+    # Another robot's camera, unless the URL is the driven robot's (whose login it keeps).
+    if url and (target is None or check_naoqi_url(url) != target.url):
+        target = NaoqiTarget(check_naoqi_url(url))
     if target is None:
         raise ValueError(
             "the robot's camera (naoqi) needs the NAOqi robot: start the server with "

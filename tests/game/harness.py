@@ -49,13 +49,15 @@ class Harness:
     policy: Policy = field(default_factory=lambda: imitate_after(1.0))
     settings: dict[str, Any] = field(default_factory=dict)
     events: list[tuple[str, dict[str, Any]]] = field(default_factory=list)
+    store: InMemoryTrialStore = field(default_factory=InMemoryTrialStore)  # the trials' store
 
     def __post_init__(self) -> None:
         self.library = load_library(RHYMES_DIR)
         self.robot = SimulatedRobot(self.publish, time_scale=0.0)
         self.worker = RobotWorker(self.robot, poll_s=0.05, reconnect_max_s=0.2)
-        self.loop.busy = lambda: self.worker.busy
-        self.trials = InMemoryTrialStore()
+        # Real work on the robot's and the store's threads: virtual time waits for it.
+        self.loop.busy = lambda: self.worker.busy or self.manager.writer.busy
+        self.trials = self.store
         self.manager = SessionManager(self.library, self.worker, self.trials, self.publish)
         base = {"child_name": "Léo", "rhyme_id": "mains-en-lair", "seed": 1}
         self.session: GameSession = self.manager.create(SessionSettings(**(base | self.settings)))
@@ -128,12 +130,15 @@ class Harness:
                 raise AssertionError(f"timed out; state: {self.session.snapshot()}")
             await asyncio.sleep(0.05)
 
-    async def until_phase(self, phase: str, line: int | None = None) -> None:
-        """Wait until a state with this phase (and line) has been published from now on.
+    async def until_phase(
+        self, phase: str, line: int | None = None, *, since: int | None = None
+    ) -> None:
+        """Wait until a state with this phase (and line) has been published from now on
+        (or since the ``since``-th event: a command may return after the game moved on).
 
         Speech takes no virtual time here, so a phase may come and go between two polls.
         """
-        start = len(self.events)
+        start = len(self.events) if since is None else since
 
         def reached() -> bool:
             return any(

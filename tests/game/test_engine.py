@@ -268,13 +268,15 @@ def test_overrides_name_who_changed_what() -> None:
         s = h.session
         await s.start()
         await h.until_phase("respond", 0)
+        # The override answers once its trial is stored: the game may have moved on by then.
+        mark = len(h.events)
         live = await s.override("prompted_correct", "Dr Martin")
         assert (live.outcome, live.overridden_by, live.override_from) == (
             "prompted_correct",
             "Dr Martin",
             "pending",
         )
-        await h.until_phase("praise")
+        await h.until_phase("praise", since=mark)
         await h.until_phase("respond", 1)
         await h.wait_for(lambda: len(h.records()) == 2)
         after = await s.override("incorrect", "Dr Martin")

@@ -18,7 +18,7 @@ from server.robot.base import Robot, RobotError  # noqa: E402
 from server.robot.factory import make_robot  # noqa: E402
 from server.robot.joints import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap  # noqa: E402
 from server.robot.naoqi import NaoqiRobot  # noqa: E402
-from server.robot.naoqi_net import check_naoqi_url, current_target  # noqa: E402
+from server.robot.naoqi_net import check_naoqi_url, robot_target  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
 
@@ -269,7 +269,10 @@ def test_the_factory_builds_the_naoqi_backend_without_connecting(fake: FakeNaoqi
     config = NaoqiRobotConfig(url=fake.url, user="nao", password=SecretStr("secret"))
     robot = make_robot(config, null_publish, server_port=8000)
     assert isinstance(robot, NaoqiRobot) and not robot.is_connected
-    assert "secret" not in repr(current_target())
+    target = robot_target(robot)  # what the services hand to the robot's camera
+    assert target is robot.target and target.url == fake.url and target.user == "nao"
+    assert "secret" not in repr(target)
+    assert robot_target(make_robot("sim", null_publish)) is None
     assert fake.calls() == []
     with pytest.raises(ValueError, match="not a NAOqi address"):
         make_robot(NaoqiRobotConfig(url="http://pepper.local"), null_publish)
@@ -281,3 +284,13 @@ def test_naoqi_urls_get_their_usual_port() -> None:
     assert check_naoqi_url("tcp://10.0.0.7:9559") == "tcp://10.0.0.7:9559"
     with pytest.raises(ValueError, match="tcps://IP:9503"):
         check_naoqi_url("tcp://10.0.0.7:port")
+
+
+def test_the_tablet_opens_the_page_paired(fake: FakeNaoqi) -> None:
+    robot = robot_for(fake, tablet_token="s3cret-token")
+    robot.connect()
+    try:
+        shown = fake.calls("ALTabletService.showWebview")[0]["args"]
+        assert shown == ["http://127.0.0.1:8123/tablet?pair=s3cret-token"]
+    finally:
+        robot.disconnect()

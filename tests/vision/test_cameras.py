@@ -52,9 +52,8 @@ def test_bad_specs_say_what_is_wrong(spec: str, message: str) -> None:
         parse_camera_spec(spec)
 
 
-def test_the_robot_camera_without_a_robot_is_explained(monkeypatch: pytest.MonkeyPatch) -> None:
-    # No NAOqi robot built in this process (other tests may have built one).
-    monkeypatch.setattr("server.robot.naoqi_net._current", None)
+def test_the_robot_camera_without_a_robot_is_explained() -> None:
+    # No NAOqi robot handed over (the simulated robot plays).
     with pytest.raises(ValueError, match="needs the NAOqi robot"):
         open_camera(parse_camera_spec("naoqi"))
 

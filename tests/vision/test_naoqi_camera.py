@@ -14,7 +14,8 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 
 from server.game.events import PoseObservation  # noqa: E402
 from server.paths import SHARED_DATA_DIR  # noqa: E402
-from server.robot.naoqi_net import NaoqiTarget, remember_target  # noqa: E402
+from server.robot.naoqi_net import NaoqiTarget  # noqa: E402
+from server.vision.cameras import CameraConfig, open_camera, parse_camera_spec  # noqa: E402
 from server.vision.classifier import load_classifier  # noqa: E402
 from server.vision.estimator import load_estimator  # noqa: E402
 from server.vision.naoqi_camera import K_BGR, K_RGB, NaoqiCamera, image_from_remote  # noqa: E402
@@ -50,6 +51,19 @@ def test_a_bgr_image_is_a_view_of_the_buffer_and_rgb_is_swapped() -> None:
     assert rgb[0, 0].tolist() == [2, 1, 0]
     with pytest.raises(ValueError, match="not 4x4x3"):
         image_from_remote([4, 4, 3, K_BGR, 0, 0, pixels])
+
+
+def test_the_camera_is_of_the_robot_it_is_handed() -> None:
+    driven = NaoqiTarget("tcps://10.0.0.7:9503", "nao", "secret")
+    camera = open_camera(parse_camera_spec("naoqi"), robot_target=driven)
+    assert isinstance(camera, NaoqiCamera) and camera.target is driven
+    # The same robot named by URL keeps its login; another URL is another robot.
+    same = open_camera(CameraConfig("naoqi", url="tcps://10.0.0.7:9503"), robot_target=driven)
+    assert isinstance(same, NaoqiCamera) and same.target is driven
+    other = open_camera(CameraConfig("naoqi", url="10.0.0.8"), robot_target=driven)
+    assert isinstance(other, NaoqiCamera) and other.target == NaoqiTarget("tcp://10.0.0.8:9559")
+    with pytest.raises(ValueError, match="needs the NAOqi robot"):
+        open_camera(parse_camera_spec("naoqi"))  # no robot handed over, nothing looked up
 
 
 @pytest.mark.shared_data
@@ -94,8 +108,6 @@ def test_a_lost_robot_camera_comes_back(fake: FakeNaoqi) -> None:
 
 @pytest.mark.shared_data
 def test_robot_camera_frames_reach_the_pose_pipeline(fake: FakeNaoqi) -> None:
-    remember_target(NaoqiTarget(fake.url))  # as the NAOqi robot backend does
-
     async def main() -> list[PoseObservation]:
         seen: list[PoseObservation] = []
         enough = asyncio.Event()
@@ -112,6 +124,7 @@ def test_robot_camera_frames_reach_the_pose_pipeline(fake: FakeNaoqi) -> None:
             loop=asyncio.get_running_loop(),
             load_estimator=load_estimator,
             fps=10.0,
+            robot_target=NaoqiTarget(fake.url),  # as the services hand the driven robot's
         )
         pipeline.start()
         try:

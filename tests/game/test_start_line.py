@@ -1,0 +1,79 @@
+"""A session that begins at a line: what a resumed session does, on virtual time."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from server.game.engine import SessionSettings
+from server.rhymes import Rhyme
+from tests.game.harness import Harness
+from tests.game.vtime import VirtualTimeLoop, run_virtual
+
+
+class Journal:
+    """Keeps what the manager tells a journal."""
+
+    def __init__(self) -> None:
+        self.seen: list[dict[str, Any]] = []
+
+    def opened(
+        self,
+        session_id: str,
+        settings: SessionSettings,
+        rhyme: Rhyme,
+        language: str,
+        *,
+        start_line: int = 0,
+        resumed_from: str | None = None,
+    ) -> None:
+        del settings, rhyme, language
+        self.seen.append(
+            {"session_id": session_id, "start_line": start_line, "resumed_from": resumed_from}
+        )
+
+    def changed(self, session_id: str, state: dict[str, Any]) -> None:
+        del session_id, state
+
+
+def test_a_resumed_session_goes_on_at_its_start_line_without_a_new_greeting() -> None:
+    journal = Journal()
+
+    async def main(loop: VirtualTimeLoop) -> Harness:
+        harness = Harness(loop)
+        harness.manager._journal = journal
+        settings = SessionSettings(child_name="Léo", rhyme_id="mains-en-lair", seed=1)
+        harness.session = harness.manager.create(settings, start_line=5, resumed_from="old1")
+        async with harness as h:
+            first = h.session.snapshot()
+            assert first["line_index"] == 5 and first["line"]["pose_id"] == "hands_on_hips"
+            assert first["start_line"] == 5 and first["resumed_from"] == "old1"
+            await h.session.start()
+            await h.wait_for(lambda: h.session.status == "ended")
+        return harness
+
+    h = run_virtual(main)
+    records = h.records()
+    assert [r.line_index for r in records] == [5, 6, 7]
+    assert [r.index for r in records] == [0, 1, 2]
+    assert [r.outcome for r in records] == ["independent_correct"] * 3
+    said = h.robot_said()
+    assert said[0].startswith("Re-bonjour Léo") and "continue" in said[0]
+    assert not any(s.startswith("Bonjour") for s in said)
+    assert "Mains en l'air" not in said and "Sur les côtés" in said
+    assert journal.seen[-1]["start_line"] == 5
+    assert journal.seen[-1]["resumed_from"] == "old1"
+
+
+def test_a_start_line_outside_the_rhyme_is_refused() -> None:
+    async def main(loop: VirtualTimeLoop) -> None:
+        async with Harness(loop) as h:
+            settings = SessionSettings(child_name="Léo", rhyme_id="mains-en-lair")
+            for bad in (-1, 8):
+                with pytest.raises(ValueError, match="not a line"):
+                    h.manager.create(settings, start_line=bad)
+            assert h.manager.list() == [h.session]
+            assert h.session.start_line == 0 and h.session.resumed_from is None
+
+    run_virtual(main)
