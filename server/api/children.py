@@ -1,7 +1,83 @@
-"""(being written)"""
+"""Children's records: create, list, read and change a child's settings.
+
+Plain ``def`` routes: they read and write the database, so FastAPI runs them in its
+threadpool, off the event loop. Erasing a child is the reports' job (it has a confirmation).
+"""
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+import logging
+from typing import Annotated, Any
 
-router = APIRouter()
+from fastapi import APIRouter, Depends, HTTPException
+from sqlalchemy.orm import Session, sessionmaker
+
+from server.api.children_schemas import ChildCreate, ChildOut, ChildUpdate
+from server.deps import ServicesDep
+from server.store.children import (
+    ChildRecord,
+    DuplicateCode,
+    create_child,
+    get_child,
+    list_children,
+    update_child,
+)
+
+logger = logging.getLogger(__name__)
+
+router = APIRouter(prefix="/api/children", tags=["children"])
+NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such child"}}
+CONFLICT: dict[int | str, dict[str, Any]] = {409: {"description": "The code is taken"}}
+
+
+def store_sessions(services: ServicesDep) -> sessionmaker[Session]:
+    """The database's session factory.
+
+    Raises:
+        HTTPException: 503 when the server runs without a database.
+    """
+    if services.store is None:
+        raise HTTPException(503, "this server has no database")
+    return services.store.sessions
+
+
+StoreDep = Annotated[sessionmaker[Session], Depends(store_sessions)]
+
+
+def _child(db: sessionmaker[Session], child_id: int) -> ChildRecord:
+    try:
+        return get_child(db, child_id)
+    except KeyError:
+        raise HTTPException(404, f"no child {child_id}") from None
+
+
+@router.post("", status_code=201, response_model=ChildOut, responses=CONFLICT)
+def create(body: ChildCreate, db: StoreDep) -> Any:
+    """Add a child (a code like C-7K2Q is generated when none is given)."""
+    try:
+        return create_child(db, body.model_dump())
+    except DuplicateCode as exc:
+        raise HTTPException(409, f"{exc}: choose another code, or leave it out") from None
+
+
+@router.get("", response_model=list[ChildOut])
+def list_all(db: StoreDep) -> Any:
+    """List every child, by name."""
+    return list_children(db)
+
+
+@router.get("/{child_id}", response_model=ChildOut, responses=NOT_FOUND)
+def get_one(child_id: int, db: StoreDep) -> Any:
+    """Get one child's record."""
+    return _child(db, child_id)
+
+
+@router.patch("/{child_id}", response_model=ChildOut, responses=NOT_FOUND | CONFLICT)
+def update(child_id: int, body: ChildUpdate, db: StoreDep) -> Any:
+    """Change a child's name, code, notes or settings (null clears an optional setting)."""
+    try:
+        return update_child(db, child_id, body.changes())
+    except KeyError:
+        raise HTTPException(404, f"no child {child_id}") from None
+    except DuplicateCode as exc:
+        raise HTTPException(409, f"{exc}: choose another code") from None

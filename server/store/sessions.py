@@ -60,31 +60,45 @@ class SqlSessionLog:
         self._following = True
 
     def opened(
-        self, session_id: str, settings: SessionSettings, rhyme: Rhyme, language: str
+        self,
+        session_id: str,
+        settings: SessionSettings,
+        rhyme: Rhyme,
+        language: str,
+        *,
+        start_line: int = 0,
+        resumed_from: str | None = None,
     ) -> None:
-        """Write the row of a session just created (status ``ready``).
+        """Write the row of a session just created (status ``ready``), filed under its
+        child and therapist when the settings name them.
 
         Args:
             session_id: its id.
             settings: the settings it plays with (kept as JSON).
             rhyme: the rhyme it plays.
             language: what the robot speaks.
+            start_line: the line it begins at.
+            resumed_from: the interrupted session it goes on from, if any.
         """
         with self._sessions.begin() as db:
             db.add(
                 SessionRow(
                     id=session_id,
+                    child_id=settings.child_id,
+                    therapist_id=settings.therapist_id,
                     child_name=settings.child_name,
                     rhyme_id=rhyme.id,
                     language=language,
                     settings=settings.model_dump(mode="json"),
                     status="ready",
-                    line_index=0,
+                    line_index=start_line,
                     line_count=len(rhyme.lines),
+                    start_line=start_line,
+                    resumed_from=resumed_from,
                 )
             )
         with self._lock:
-            self._seen[session_id] = ("ready", 0)
+            self._seen[session_id] = ("ready", start_line)
 
     def changed(self, session_id: str, state: dict[str, Any]) -> None:
         """Follow a session's ``state`` payload: its status and current line.

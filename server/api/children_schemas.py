@@ -1,0 +1,103 @@
+"""Request and response bodies of /api/children (what /docs shows)."""
+
+from __future__ import annotations
+
+import logging
+from datetime import date, datetime
+from typing import Annotated
+
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+
+logger = logging.getLogger(__name__)
+
+# A child in therapy was born within this many years; an older year is a typing mistake.
+MAX_AGE_YEARS = 30
+
+
+def _plausible_birth_year(year: int | None) -> int | None:
+    if year is None:
+        return None
+    this_year = date.today().year
+    if not this_year - MAX_AGE_YEARS <= year <= this_year:
+        raise ValueError(f"birth year must be between {this_year - MAX_AGE_YEARS} and {this_year}")
+    return year
+
+
+BirthYear = Annotated[int | None, AfterValidator(_plausible_birth_year)]
+Code = Annotated[
+    str,
+    Field(
+        min_length=2,
+        max_length=32,
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_-]*$",
+        description="pseudonymous code for records (letters, digits, - and _), e.g. C-7K2Q",
+    ),
+]
+Language = Annotated[
+    str | None, Field(pattern=r"^[a-z]{2}$", description="two lowercase letters, e.g. fr")
+]
+DisplayName = Annotated[
+    str, Field(min_length=1, max_length=60, description="the name the robot uses")
+]
+Notes = Annotated[str, Field(max_length=4000)]
+Window = Annotated[
+    float | None, Field(gt=0, le=120, description="seconds; the server's default when null")
+]
+Hold = Annotated[
+    float | None, Field(ge=0, le=10, description="seconds; the server's default when null")
+]
+
+
+class ChildCreate(BaseModel):
+    """A new child; the code is generated when left out."""
+
+    model_config = ConfigDict(extra="forbid", str_strip_whitespace=True)
+
+    code: Code | None = None
+    display_name: DisplayName
+    birth_year: BirthYear = None
+    notes: Notes = ""
+    preferred_language: Language = None
+    response_window_s: Window = None
+    hold_s: Hold = None
+
+
+class ChildUpdate(BaseModel):
+    """Fields to change; those left out are kept, a null clears an optional one."""
+
+    model_config = ConfigDict(extra="forbid", str_strip_whitespace=True)
+
+    code: Code | None = Field(default=None, description="null or left out: unchanged")
+    display_name: DisplayName | None = Field(default=None, description="null: unchanged")
+    birth_year: BirthYear = None
+    notes: Notes | None = Field(default=None, description="null: unchanged")
+    preferred_language: Language = None
+    response_window_s: Window = None
+    hold_s: Hold = None
+
+    def changes(self) -> dict[str, object]:
+        """The fields the request set; a null name, code or notes means "unchanged"."""
+        required = {"code", "display_name", "notes"}
+        return {
+            name: value
+            for name, value in self.model_dump(exclude_unset=True).items()
+            if not (name in required and value is None)
+        }
+
+
+class ChildOut(BaseModel):
+    """A child's record, with how many sessions are filed under it."""
+
+    model_config = ConfigDict(from_attributes=True)
+
+    id: int
+    code: str
+    display_name: str
+    birth_year: int | None
+    notes: str
+    preferred_language: str | None
+    response_window_s: float | None
+    hold_s: float | None
+    created_at: datetime
+    session_count: int
+    last_session_at: datetime | None

@@ -1,0 +1,126 @@
+"""Stored sessions: list them, read one with its trials, resume an interrupted one.
+
+Listing and reading are plain ``def`` routes (the database, in FastAPI's threadpool).
+Resuming creates a live session, so it is ``async`` and reads the database in a thread.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal
+
+from fastapi import APIRouter, HTTPException, Query, Response
+from pydantic import ValidationError
+
+from server.api.children import StoreDep
+from server.api.schemas import SessionState
+from server.auth.guard import TherapistDep
+from server.deps import ServicesDep
+from server.game.settings import SessionSettings
+from server.services import Services
+from server.store.history import StoredSession, StoredSessionDetail, get_stored, list_stored
+
+logger = logging.getLogger(__name__)
+
+router = APIRouter(prefix="/api/history", tags=["history"])
+NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such stored session"}}
+RESUME_ERRORS: dict[int | str, dict[str, Any]] = NOT_FOUND | {
+    409: {"description": "The session cannot be resumed (the reason says why)"}
+}
+StatusFilter = Literal["ready", "running", "paused", "ended", "interrupted"]
+MAX_PAGE = 200
+
+
+@router.get("", response_model=list[StoredSession])
+def list_history(
+    db: StoreDep,
+    response: Response,
+    child_id: Annotated[int | None, Query(ge=1, description="only this child's")] = None,
+    status: Annotated[StatusFilter | None, Query(description="only this status")] = None,
+    limit: Annotated[int, Query(ge=1, le=MAX_PAGE)] = 50,
+    offset: Annotated[int, Query(ge=0)] = 0,
+) -> Any:
+    """List stored sessions, newest first (X-Total-Count: how many match in all)."""
+    page = list_stored(db, child_id=child_id, status=status, limit=limit, offset=offset)
+    response.headers["X-Total-Count"] = str(page.total)
+    return page.sessions
+
+
+@router.get("/{session_id}", response_model=StoredSessionDetail, responses=NOT_FOUND)
+def get_history(session_id: str, db: StoreDep) -> Any:
+    """Get one stored session with its settings and trials."""
+    try:
+        return get_stored(db, session_id)
+    except KeyError:
+        raise HTTPException(404, f"no stored session {session_id!r}") from None
+
+
+@dataclass(frozen=True)
+class _Plan:
+    stored: StoredSessionDetail
+    next_line: int
+
+
+def _plan(services: Services, session_id: str) -> _Plan:
+    """What a resume would start from, or why it cannot (blocking: run it in a thread).
+
+    Raises:
+        HTTPException: 404 unknown; 409 not interrupted, already resumed, or all done.
+    """
+    store = services.store
+    if store is None:
+        raise HTTPException(503, "this server has no database")
+    try:
+        stored = get_stored(store.sessions, session_id)
+        point = store.session_log.resume_point(session_id)
+    except KeyError:
+        raise HTTPException(404, f"no stored session {session_id!r}") from None
+    if stored.status != "interrupted":
+        raise HTTPException(
+            409, f"session {session_id} is {stored.status}: only an interrupted one resumes"
+        )
+    if stored.resumed_by is not None:
+        raise HTTPException(409, f"session {session_id} was already resumed as {stored.resumed_by}")
+    if point.next_line >= point.line_count:
+        raise HTTPException(409, f"session {session_id} has every line done: nothing to resume")
+    return _Plan(stored, point.next_line)
+
+
+@router.post(
+    "/{session_id}/resume", status_code=201, response_model=SessionState, responses=RESUME_ERRORS
+)
+async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep) -> Any:
+    """Create a new session going on from an interrupted one, at its next line (start it
+    with POST /api/sessions/{id}/start)."""
+    plan = await asyncio.to_thread(_plan, services, session_id)
+    manager = services.manager
+    # Checked and created on the loop with no await between: two requests cannot both pass.
+    for live in manager.list():
+        if live.session_id == session_id:
+            raise HTTPException(409, f"session {session_id} is live in this server ({live.status})")
+        if live.resumed_from == session_id:
+            raise HTTPException(
+                409, f"session {session_id} was already resumed as {live.session_id}"
+            )
+    stored = plan.stored
+    rhyme = services.library.rhymes.get(stored.rhyme_id)
+    if rhyme is None:
+        raise HTTPException(409, f"rhyme {stored.rhyme_id!r} is no longer playable")
+    if len(rhyme.lines) != stored.line_count:
+        raise HTTPException(
+            409,
+            f"rhyme {stored.rhyme_id!r} changed since ({stored.line_count} lines then, "
+            f"{len(rhyme.lines)} now): start a new session instead",
+        )
+    try:
+        # Whoever resumes it runs it now.
+        settings = SessionSettings.model_validate(
+            {**stored.settings, "therapist_id": me.therapist_id}
+        )
+    except ValidationError as exc:
+        raise HTTPException(409, f"its stored settings are no longer valid: {exc}") from None
+    session = manager.create(settings, start_line=plan.next_line, resumed_from=session_id)
+    logger.info("session %s resumes %s at line %s", session.session_id, session_id, plan.next_line)
+    return session.snapshot()

@@ -1,0 +1,224 @@
+"""Children's records: create (with a pseudonymous code), list, get and update.
+
+Erasure is not here: deleting a child deletes its whole history, a step with its own
+confirmation (see the reports' routes). Every function is blocking: call it from a plain
+``def`` route or a thread, never on the event loop.
+"""
+
+from __future__ import annotations
+
+import logging
+import secrets
+from dataclasses import dataclass
+from datetime import datetime
+from typing import Any
+
+from sqlalchemy import func, select
+from sqlalchemy.exc import IntegrityError
+from sqlalchemy.orm import Session, sessionmaker
+
+from server.store.models import Child, SessionRow
+
+logger = logging.getLogger(__name__)
+
+# No 0/O or 1/I: a code is read aloud and copied by hand onto paper data sheets.
+CODE_ALPHABET = "23456789ABCDEFGHJKLMNPQRSTUVWXYZ"
+CODE_LENGTH = 4
+# Collisions are rare (32**4 codes); a few retries, then a longer code, never a loop.
+CODE_TRIES = 8
+
+# The fields a request may set, besides the code.
+EDITABLE = (
+    "display_name",
+    "birth_year",
+    "notes",
+    "preferred_language",
+    "response_window_s",
+    "hold_s",
+)
+
+
+class DuplicateCode(Exception):
+    """Another child already has this code (HTTP 409).
+
+    Attributes:
+        code: the code asked for.
+    """
+
+    def __init__(self, code: str) -> None:
+        super().__init__(f"a child with code {code!r} already exists")
+        self.code = code
+
+
+@dataclass(frozen=True)
+class ChildRecord:
+    """A child as the API and the pages show it.
+
+    Attributes:
+        id: the record's id.
+        code: the pseudonymous code written on records.
+        display_name: the name the robot uses.
+        birth_year: year of birth, if known.
+        notes: the therapist's notes.
+        preferred_language: what the robot speaks to this child (the rhyme's when None).
+        response_window_s: this child's response window (the server's when None).
+        hold_s: how long this child must hold a pose (the server's when None).
+        created_at: when the record was made.
+        session_count: stored sessions filed under this child.
+        last_session_at: when the latest of them was created, if any.
+    """
+
+    id: int
+    code: str
+    display_name: str
+    birth_year: int | None
+    notes: str
+    preferred_language: str | None
+    response_window_s: float | None
+    hold_s: float | None
+    created_at: datetime
+    session_count: int = 0
+    last_session_at: datetime | None = None
+
+
+def new_code() -> str:
+    """A random code like ``C-7K2Q`` (not yet checked for uniqueness)."""
+    return "C-" + "".join(secrets.choice(CODE_ALPHABET) for _ in range(CODE_LENGTH))
+
+
+def _record(child: Child, count: int = 0, last: datetime | None = None) -> ChildRecord:
+    return ChildRecord(
+        id=child.id,
+        code=child.code,
+        display_name=child.display_name,
+        birth_year=child.birth_year,
+        notes=child.notes,
+        preferred_language=child.preferred_language,
+        response_window_s=child.response_window_s,
+        hold_s=child.hold_s,
+        created_at=child.created_at,
+        session_count=count,
+        last_session_at=last,
+    )
+
+
+def _code_taken(db: Session, code: str, *, besides: int | None = None) -> bool:
+    query = select(Child.id).where(Child.code == code)
+    if besides is not None:
+        query = query.where(Child.id != besides)
+    return db.scalar(query) is not None
+
+
+def _free_code(db: Session) -> str:
+    for _ in range(CODE_TRIES):
+        code = new_code()
+        if not _code_taken(db, code):
+            return code
+    return new_code() + "".join(secrets.choice(CODE_ALPHABET) for _ in range(CODE_LENGTH))
+
+
+def create_child(sessions: sessionmaker[Session], values: dict[str, Any]) -> ChildRecord:
+    """Store a new child.
+
+    Args:
+        sessions: the store's session factory.
+        values: ``code`` (generated when missing or None) and any of :data:`EDITABLE`;
+            ``display_name`` is required.
+
+    Returns:
+        The stored child.
+
+    Raises:
+        DuplicateCode: the code is taken.
+    """
+    fields = {name: values[name] for name in EDITABLE if values.get(name) is not None}
+    fields.setdefault("notes", "")
+    code = values.get("code")
+    try:
+        with sessions.begin() as db:
+            if code is None:
+                code = _free_code(db)
+            elif _code_taken(db, code):
+                raise DuplicateCode(code)
+            child = Child(code=code, **fields)
+            db.add(child)
+            db.flush()
+            record = _record(child)
+    except IntegrityError:
+        # Another request took the code between the check and the insert.
+        raise DuplicateCode(str(code)) from None
+    logger.info("child %s created (%s)", record.id, record.code)
+    return record
+
+
+def _counts(db: Session, child_ids: list[int]) -> dict[int, tuple[int, datetime | None]]:
+    if not child_ids:
+        return {}
+    rows = db.execute(
+        select(SessionRow.child_id, func.count(), func.max(SessionRow.created_at))
+        .where(SessionRow.child_id.in_(child_ids))
+        .group_by(SessionRow.child_id)
+    )
+    out: dict[int, tuple[int, datetime | None]] = {}
+    for child_id, count, last in rows:
+        if child_id is not None:
+            out[child_id] = (int(count), last)
+    return out
+
+
+def list_children(sessions: sessionmaker[Session]) -> list[ChildRecord]:
+    """Every child, by display name then code, with their session counts."""
+    with sessions() as db:
+        children = list(db.scalars(select(Child).order_by(Child.display_name, Child.code)))
+        counts = _counts(db, [c.id for c in children])
+        return [_record(c, *counts.get(c.id, (0, None))) for c in children]
+
+
+def get_child(sessions: sessionmaker[Session], child_id: int) -> ChildRecord:
+    """One child.
+
+    Raises:
+        KeyError: no such child.
+    """
+    with sessions() as db:
+        child = db.get(Child, child_id)
+        if child is None:
+            raise KeyError(child_id)
+        return _record(child, *_counts(db, [child_id]).get(child_id, (0, None)))
+
+
+def update_child(
+    sessions: sessionmaker[Session], child_id: int, changes: dict[str, Any]
+) -> ChildRecord:
+    """Change some of a child's fields (a None clears an optional one).
+
+    Args:
+        sessions: the store's session factory.
+        child_id: the child.
+        changes: ``code`` and any of :data:`EDITABLE`; fields left out are kept.
+
+    Returns:
+        The child as stored now.
+
+    Raises:
+        KeyError: no such child.
+        DuplicateCode: the new code is another child's.
+    """
+    try:
+        with sessions.begin() as db:
+            child = db.get(Child, child_id)
+            if child is None:
+                raise KeyError(child_id)
+            code = changes.get("code")
+            if code is not None and code != child.code:
+                if _code_taken(db, code, besides=child_id):
+                    raise DuplicateCode(code)
+                child.code = code
+            for name in EDITABLE:
+                if name in changes:
+                    setattr(child, name, changes[name])
+            db.flush()
+    except IntegrityError:
+        raise DuplicateCode(str(changes.get("code"))) from None
+    logger.info("child %s updated: %s", child_id, ", ".join(sorted(changes)) or "nothing")
+    return get_child(sessions, child_id)

@@ -1,0 +1,143 @@
+// The children page: list children, add one, change a child's settings.
+// Modern JS (the therapist's laptop), no build step; everything over /api/children.
+"use strict";
+
+const $ = (id) => document.getElementById(id);
+const form = $("child-form");
+// Optional fields: an empty input means "none" (the server's default for a timing).
+const OPTIONAL = ["birth_year", "preferred_language", "response_window_s", "hold_s"];
+const NUMBERS = new Set(["birth_year", "response_window_s", "hold_s"]);
+let children = [];
+
+async function api(method, path, data) {
+  const init = { method, headers: {} };
+  if (data !== undefined) {
+    init.headers["Content-Type"] = "application/json";
+    init.body = JSON.stringify(data);
+  }
+  const res = await fetch(path, init);
+  const text = await res.text();
+  const json = text ? JSON.parse(text) : null;
+  if (!res.ok) throw new Error(reason(json) || `${res.status} ${res.statusText}`);
+  return json;
+}
+
+function reason(json) {
+  if (!json || json.detail === undefined) return "";
+  if (typeof json.detail === "string") return json.detail;
+  if (Array.isArray(json.detail)) {
+    return json.detail.map((d) => `${(d.loc || []).slice(1).join(".")}: ${d.msg}`).join("; ");
+  }
+  return JSON.stringify(json.detail);
+}
+
+function cell(text) {
+  const td = document.createElement("td");
+  td.textContent = text === null || text === undefined || text === "" ? "—" : String(text);
+  return td;
+}
+
+function link(href, text) {
+  const a = document.createElement("a");
+  a.href = href;
+  a.textContent = text;
+  return a;
+}
+
+function render() {
+  const editing = form.elements.id.value;
+  $("children-count").textContent = `(${children.length})`;
+  $("children").replaceChildren(...children.map((child) => {
+    const tr = document.createElement("tr");
+    tr.dataset.id = child.id;
+    if (String(child.id) === editing) tr.className = "editing";
+    const last = child.last_session_at ? new Date(child.last_session_at).toLocaleDateString() : "";
+    tr.append(
+      cell(child.code), cell(child.display_name), cell(child.birth_year),
+      cell(child.preferred_language), cell(child.response_window_s), cell(child.hold_s),
+      cell(child.session_count), cell(last),
+    );
+    const actions = document.createElement("td");
+    actions.className = "actions";
+    const edit = document.createElement("button");
+    edit.type = "button";
+    edit.textContent = "Edit";
+    edit.addEventListener("click", () => startEdit(child));
+    actions.append(
+      link(`/reports/children/${child.id}`, "Report"),
+      link(`/children/${child.id}/personalise`, "Personalise"),
+      edit,
+    );
+    tr.append(actions);
+    return tr;
+  }));
+}
+
+async function load() {
+  try {
+    children = await api("GET", "/api/children");
+    $("list-error").textContent = "";
+    render();
+  } catch (err) {
+    $("list-error").textContent = String(err.message || err);
+  }
+}
+
+function startEdit(child) {
+  form.reset();
+  form.elements.id.value = child.id;
+  for (const name of ["display_name", "code", "notes", ...OPTIONAL]) {
+    const value = child[name];
+    form.elements[name].value = value === null || value === undefined ? "" : value;
+  }
+  $("form-title").textContent = `Edit ${child.display_name} (${child.code})`;
+  $("save-child").textContent = "Save changes";
+  $("cancel-edit").hidden = false;
+  $("form-error").textContent = "";
+  render();
+  form.elements.display_name.focus();
+}
+
+function stopEdit() {
+  form.reset();
+  form.elements.id.value = "";
+  $("form-title").textContent = "Add a child";
+  $("save-child").textContent = "Add child";
+  $("cancel-edit").hidden = true;
+  render();
+}
+
+function body() {
+  const data = new FormData(form);
+  const out = { display_name: String(data.get("display_name") || "").trim() };
+  const code = String(data.get("code") || "").trim();
+  if (code) out.code = code;
+  out.notes = String(data.get("notes") || "");
+  for (const name of OPTIONAL) {
+    const raw = String(data.get(name) || "").trim();
+    out[name] = raw === "" ? null : NUMBERS.has(name) ? Number(raw) : raw;
+  }
+  return out;
+}
+
+form.addEventListener("submit", async (event) => {
+  event.preventDefault();
+  $("form-error").textContent = "";
+  $("form-done").textContent = "";
+  const id = form.elements.id.value;
+  try {
+    const saved = id
+      ? await api("PATCH", `/api/children/${id}`, body())
+      : await api("POST", "/api/children", body());
+    $("form-done").textContent = id
+      ? `Saved ${saved.display_name} (${saved.code}).`
+      : `Added ${saved.display_name} as ${saved.code}.`;
+    stopEdit();
+    await load();
+  } catch (err) {
+    $("form-error").textContent = String(err.message || err);
+  }
+});
+
+$("cancel-edit").addEventListener("click", stopEdit);
+load();
