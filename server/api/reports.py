@@ -1,7 +1,250 @@
-"""(being written)"""
+"""A child's progress: JSON report, SVG charts, CSV data sheets, JSON export, erasure, and
+the therapist's pages (progress report, printable session summary).
+
+Every route reads the store; ``?lang=fr|en`` picks the words (default: the child's preferred
+language, else the server's). Database work runs in the thread pool; only the erasure, which
+must check the live sessions first, is ``async``.
+"""
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+import logging
+from datetime import UTC, datetime
+from typing import Annotated, Any
+
+from fastapi import APIRouter, HTTPException, Query, Request, Response
+from fastapi.concurrency import run_in_threadpool
+from fastapi.responses import HTMLResponse, JSONResponse
+from fastapi.templating import Jinja2Templates
+from sqlalchemy.orm import Session, sessionmaker
+
+from server.deps import ServicesDep
+from server.paths import WEB_DIR
+from server.reports.charts import CHART_NAMES, render_chart
+from server.reports.erasure import erase_child
+from server.reports.export import child_document, child_trials_csv, session_trials_csv
+from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
+from server.reports.views import report_json, session_json
+from server.reports.words import LANGUAGES, OUTCOME_SYMBOLS, SCORED_OUTCOMES, words
+from server.services import Services
+from server.store.models import Child
+
+logger = logging.getLogger(__name__)
 
 router = APIRouter()
+templates = Jinja2Templates(directory=WEB_DIR / "templates")
+
+LangQuery = Annotated[
+    str | None, Query(pattern=r"^[a-z]{2}$", description="fr or en; the child's by default")
+]
+NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such child or session"}}
+# Excel opens a UTF-8 CSV as UTF-8 only with a byte-order mark (accents in pose labels).
+CSV_BOM = "\ufeff"
+
+
+def _db(services: Services) -> sessionmaker[Session]:
+    if services.store is None:
+        raise HTTPException(503, "this server keeps no database: no stored data to report")
+    return services.store.sessions
+
+
+def _language(services: Services, child: Child | None, lang: str | None) -> str:
+    chosen = lang or (child.preferred_language if child is not None else None)
+    chosen = chosen or services.default_language()
+    return chosen if chosen in LANGUAGES else "en"
+
+
+def _labels(services: Services, language: str) -> dict[str, str]:
+    return {pose_id: spec.label(language) for pose_id, spec in services.library.poses.items()}
+
+
+def _child(db: Session, child_id: int) -> Child:
+    child = db.get(Child, child_id)
+    if child is None:
+        raise HTTPException(404, f"no child {child_id}")
+    return child
+
+
+def _report(services: Services, child_id: int, lang: str | None) -> tuple[ChildReport, str]:
+    with _db(services)() as db:
+        language = _language(services, _child(db, child_id), lang)
+        return child_report(db, child_id), language
+
+
+def _summary(services: Services, session_id: str, lang: str | None) -> tuple[SessionStats, str]:
+    with _db(services)() as db:
+        try:
+            stats = session_summary(db, session_id)
+        except KeyError:
+            raise HTTPException(404, f"no stored session {session_id!r}") from None
+        child = db.get(Child, stats.child_id) if stats.child_id is not None else None
+        return stats, _language(services, child, lang or stats.language)
+
+
+def _csv_response(text: str, filename: str) -> Response:
+    return Response(
+        CSV_BOM + text,
+        media_type="text/csv; charset=utf-8",
+        headers={"Content-Disposition": f'attachment; filename="{filename}"'},
+    )
+
+
+@router.get("/api/children/{child_id}/report", tags=["reports"], responses=NOT_FOUND)
+def child_report_json(child_id: int, services: ServicesDep, lang: LangQuery = None) -> Any:
+    """A child's progress over every session: totals, per session, per pose.
+
+    Shares are of scored trials (skipped lines are left out); latency is of correct responses.
+    """
+    report, language = _report(services, child_id, lang)
+    return report_json(report, _labels(services, language), language=language)
+
+
+@router.get(
+    "/api/children/{child_id}/charts/{name}.{fmt}",
+    tags=["reports"],
+    responses={**NOT_FOUND, 200: {"content": {"image/svg+xml": {}, "image/png": {}}}},
+    response_class=Response,
+)
+def child_chart(
+    child_id: int, name: str, fmt: str, services: ServicesDep, lang: LangQuery = None
+) -> Response:
+    """One chart of a child's progress (outcomes, poses, progress) as SVG, or PNG."""
+    if name not in CHART_NAMES:
+        raise HTTPException(404, f"no chart {name!r}: try {', '.join(CHART_NAMES)}")
+    if fmt not in ("svg", "png"):
+        raise HTTPException(404, f"charts are .svg or .png, not .{fmt}")
+    report, language = _report(services, child_id, lang)
+    body = render_chart(
+        name, report, _labels(services, language), language, "png" if fmt == "png" else "svg"
+    )
+    return Response(body, media_type="image/svg+xml" if fmt == "svg" else "image/png")
+
+
+@router.get(
+    "/api/children/{child_id}/trials.csv",
+    tags=["reports"],
+    responses={**NOT_FOUND, 200: {"content": {"text/csv": {}}}},
+    response_class=Response,
+)
+def child_csv(child_id: int, services: ServicesDep, lang: LangQuery = None) -> Response:
+    """Every trial of a child as an ABA data sheet: one row per trial, a header row."""
+    with _db(services)() as db:
+        child = _child(db, child_id)
+        language = _language(services, child, lang)
+        text = child_trials_csv(db, child_id, _labels(services, language), language)
+        return _csv_response(text, f"comptine-{child.code}-trials.csv")
+
+
+@router.get(
+    "/api/sessions/{session_id}/trials.csv",
+    tags=["reports"],
+    responses={**NOT_FOUND, 200: {"content": {"text/csv": {}}}},
+    response_class=Response,
+)
+def session_csv(session_id: str, services: ServicesDep, lang: LangQuery = None) -> Response:
+    """One stored session's trials as an ABA data sheet."""
+    stats, language = _summary(services, session_id, lang)
+    with _db(services)() as db:
+        text = session_trials_csv(db, stats.session_id, _labels(services, language), language)
+    return _csv_response(text, f"comptine-session-{session_id}.csv")
+
+
+@router.get("/api/children/{child_id}/export.json", tags=["reports"], responses=NOT_FOUND)
+def child_export(child_id: int, services: ServicesDep) -> JSONResponse:
+    """Everything held about a child (record, sessions and trials, pose samples, classifier
+    models with their evaluations), as one versioned JSON document."""
+    with _db(services)() as db:
+        child = _child(db, child_id)
+        document = child_document(db, child_id, exported_at=datetime.now(UTC))
+        filename = f"comptine-{child.code}.json"
+    return JSONResponse(
+        document, headers={"Content-Disposition": f'attachment; filename="{filename}"'}
+    )
+
+
+@router.delete(
+    "/api/children/{child_id}",
+    tags=["children"],
+    status_code=204,
+    response_class=Response,
+    responses={
+        **NOT_FOUND,
+        409: {"description": "Not confirmed, or a session of the child is not over"},
+    },
+)
+async def erase(
+    child_id: int,
+    services: ServicesDep,
+    confirm: Annotated[str | None, Query(description="the child's code, to confirm")] = None,
+) -> Response:
+    """Erase a child and everything recorded about them, for ever (confirm with their code)."""
+    sessions = _db(services)
+
+    def code_of() -> str:
+        with sessions() as db:
+            return _child(db, child_id).code
+
+    code = await run_in_threadpool(code_of)
+    if confirm != code:
+        raise HTTPException(
+            409,
+            f"erasing child {child_id} deletes every session, trial, sample and model about "
+            "them: repeat the child's code as ?confirm=<code> to go ahead"
+            + (" (the code given does not match)" if confirm else ""),
+        )
+    for live in services.manager.list():
+        if live.settings.child_id == child_id and live.status != "ended":
+            raise HTTPException(
+                409, f"session {live.session_id} of this child is {live.status}: stop it first"
+            )
+    try:
+        await run_in_threadpool(erase_child, sessions, child_id)
+    except KeyError:
+        raise HTTPException(404, f"no child {child_id}") from None
+    if services.classifiers is not None:
+        # The child's own classifier, loaded for their sessions, goes with their data.
+        services.classifiers.set_model(child_id, None)
+    return Response(status_code=204)
+
+
+@router.get("/reports/children/{child_id}", response_class=HTMLResponse, include_in_schema=False)
+def child_page(
+    request: Request, child_id: int, services: ServicesDep, lang: LangQuery = None
+) -> HTMLResponse:
+    """The progress report page: charts, a table per session, downloads, erasure."""
+    report, language = _report(services, child_id, lang)
+    labels = _labels(services, language)
+    context = {
+        "w": words(language),
+        "language": language,
+        "report": report_json(report, labels, language=language),
+        "charts": CHART_NAMES,
+        "rhymes": {r.id: r.title for r in services.library.rhymes.values()},
+    }
+    return templates.TemplateResponse(request, "report_child.html", context)
+
+
+@router.get("/reports/sessions/{session_id}", response_class=HTMLResponse, include_in_schema=False)
+def session_page(
+    request: Request, session_id: str, services: ServicesDep, lang: LangQuery = None
+) -> HTMLResponse:
+    """The printable one-page summary of a stored session."""
+    stats, language = _summary(services, session_id, lang)
+    labels = _labels(services, language)
+    child = None
+    if stats.child_id is not None:
+        with _db(services)() as db:
+            found = db.get(Child, stats.child_id)
+            if found is not None:
+                child = {"id": found.id, "code": found.code, "display_name": found.display_name}
+    rhyme = services.library.rhymes.get(stats.rhyme_id)
+    context = {
+        "w": words(language),
+        "language": language,
+        "child": child,
+        "session": session_json(stats, labels, language=language, trials=True),
+        "rhyme_title": rhyme.title if rhyme is not None else stats.rhyme_id,
+        "outcomes": [*SCORED_OUTCOMES, "skipped"],
+        "symbols": OUTCOME_SYMBOLS,
+    }
+    return templates.TemplateResponse(request, "report_session.html", context)

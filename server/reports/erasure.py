@@ -1,0 +1,97 @@
+"""Erase a child and everything held about them (GDPR art. 17), in one transaction.
+
+The foreign keys cascade from the child, but the rows are deleted explicitly too, table by
+table, so the erasure does not depend on the database enforcing them (SQLite only does when
+asked, per connection), and then the tables are searched again: if any row still mentions the
+child the transaction is rolled back and nothing is erased. Sessions played under a name only
+(no child record) are not the child's: a name is not an identity.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+from sqlalchemy import delete, func, select, update
+from sqlalchemy.orm import Session, sessionmaker
+
+from server.reports.stats import child_sessions_clause
+from server.store.models import Child, ClassifierModel, PoseSample, SessionRow, TrialRow
+
+logger = logging.getLogger(__name__)
+
+
+class ErasureIncomplete(RuntimeError):
+    """Rows about the child remained after the deletes (nothing was erased)."""
+
+
+@dataclass(frozen=True)
+class Erased:
+    """What an erasure deleted: rows per table."""
+
+    sessions: int
+    trials: int
+    pose_samples: int
+    classifier_models: int
+
+
+def remaining(db: Session, child_id: int) -> dict[str, int]:
+    """Rows per table that still mention the child (all zero once erased)."""
+    session_ids = select(SessionRow.id).where(child_sessions_clause(child_id))
+
+    def count(table: type[object], *where: object) -> int:
+        return int(db.scalar(select(func.count()).select_from(table).where(*where)) or 0)  # type: ignore[arg-type]
+
+    return {
+        "children": count(Child, Child.id == child_id),
+        "sessions": count(SessionRow, child_sessions_clause(child_id)),
+        "trials": count(TrialRow, TrialRow.session_id.in_(session_ids)),
+        "pose_samples": count(PoseSample, PoseSample.child_id == child_id),
+        "classifier_models": count(ClassifierModel, ClassifierModel.child_id == child_id),
+    }
+
+
+def erase_child(sessions: sessionmaker[Session], child_id: int) -> Erased:
+    """Delete a child, their sessions, trials, pose samples and classifier models.
+
+    Args:
+        sessions: the store's session factory.
+        child_id: the child.
+
+    Returns:
+        How many rows went, per table (the child's own row besides).
+
+    Raises:
+        KeyError: no such child.
+        ErasureIncomplete: a row still mentioned the child; nothing was erased.
+    """
+    with sessions.begin() as db:
+        if db.get(Child, child_id) is None:
+            raise KeyError(child_id)
+        session_ids = list(db.scalars(select(SessionRow.id).where(child_sessions_clause(child_id))))
+        trials = db.execute(delete(TrialRow).where(TrialRow.session_id.in_(session_ids)))
+        samples = db.execute(delete(PoseSample).where(PoseSample.child_id == child_id))
+        models = db.execute(delete(ClassifierModel).where(ClassifierModel.child_id == child_id))
+        # What other rows point at these sessions lets go of them (the foreign keys' SET NULL).
+        db.execute(
+            update(PoseSample).where(PoseSample.session_id.in_(session_ids)).values(session_id=None)
+        )
+        db.execute(
+            update(SessionRow)
+            .where(SessionRow.resumed_from.in_(session_ids))
+            .values(resumed_from=None)
+        )
+        gone = db.execute(delete(SessionRow).where(SessionRow.id.in_(session_ids)))
+        db.execute(delete(Child).where(Child.id == child_id))
+        left = {table: n for table, n in remaining(db, child_id).items() if n}
+        if left:
+            # Leaving the block by an exception rolls the transaction back.
+            raise ErasureIncomplete(f"child {child_id}: rows remain after erasure: {left}")
+        erased = Erased(
+            sessions=gone.rowcount,  # type: ignore[attr-defined]
+            trials=trials.rowcount,  # type: ignore[attr-defined]
+            pose_samples=samples.rowcount,  # type: ignore[attr-defined]
+            classifier_models=models.rowcount,  # type: ignore[attr-defined]
+        )
+    logger.info("child %s erased: %s", child_id, erased)
+    return erased

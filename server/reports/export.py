@@ -1,0 +1,188 @@
+"""Exports: trials as CSV in the layout of an ABA data sheet, and everything held about a
+child as one versioned JSON document (the GDPR right of access and portability)."""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Iterable, Mapping
+from datetime import datetime
+from typing import Any
+
+from sqlalchemy import inspect, select
+from sqlalchemy.orm import Session
+
+from server.reports.stats import child_sessions_clause, filed_child_id
+from server.reports.words import OUTCOME_SYMBOLS, prompt_level_name
+from server.store.models import Base, Child, ClassifierModel, PoseSample, SessionRow, TrialRow
+
+# Bumped when a field changes meaning or goes; new fields keep the version.
+EXPORT_FORMAT = "comptine-child-export"
+EXPORT_VERSION = 1
+
+# One row per trial; trial and line are numbered from 1, as on a paper sheet.
+CSV_HEADER = (
+    "date",
+    "session",
+    "child_code",
+    "rhyme",
+    "trial",
+    "line",
+    "target_pose",
+    "target_label",
+    "prompt_level",
+    "prompt",
+    "outcome_code",
+    "outcome",
+    "latency_s",
+    "confidence",
+    "overridden_by",
+)
+
+
+def _number(value: float | None, digits: int) -> str:
+    return "" if value is None else f"{value:.{digits}f}"
+
+
+def _csv(
+    rows: Iterable[tuple[SessionRow, TrialRow]],
+    codes: Mapping[int, str],
+    labels: Mapping[str, str],
+    language: str,
+) -> str:
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\r\n")
+    writer.writerow(CSV_HEADER)
+    for session, trial in rows:
+        child_id = filed_child_id(session)
+        writer.writerow(
+            (
+                f"{trial.started_at:%Y-%m-%d %H:%M:%S}",
+                session.id,
+                codes.get(child_id, "") if child_id is not None else "",
+                session.rhyme_id,
+                trial.index + 1,
+                trial.line_index + 1,
+                trial.pose_id,
+                labels.get(trial.pose_id, trial.pose_id),
+                trial.prompt_level,
+                prompt_level_name(trial.prompt_level, language),
+                OUTCOME_SYMBOLS.get(trial.outcome, trial.outcome),
+                trial.outcome,
+                _number(trial.latency_s, 2),
+                _number(trial.confidence, 3),
+                trial.overridden_by or "",
+            )
+        )
+    return out.getvalue()
+
+
+def _codes(db: Session, sessions: Iterable[SessionRow]) -> dict[int, str]:
+    wanted = [i for i in {filed_child_id(s) for s in sessions} if i is not None]
+    if not wanted:
+        return {}
+    return {c.id: c.code for c in db.scalars(select(Child).where(Child.id.in_(wanted)))}
+
+
+def _trial_rows(db: Session, sessions: list[SessionRow]) -> list[tuple[SessionRow, TrialRow]]:
+    by_id = {s.id: s for s in sessions}
+    if not by_id:
+        return []
+    trials = db.scalars(select(TrialRow).where(TrialRow.session_id.in_(list(by_id))))
+    rows = [(by_id[t.session_id], t) for t in trials]
+    rows.sort(
+        key=lambda pair: (pair[0].started_at or pair[0].created_at, pair[0].id, pair[1].index)
+    )
+    return rows
+
+
+def session_trials_csv(
+    db: Session, session_id: str, labels: Mapping[str, str], language: str = "en"
+) -> str:
+    """One stored session's trials as a data sheet (header, then one row per trial).
+
+    Args:
+        db: a database session.
+        session_id: the stored session.
+        labels: pose id to the label written next to it.
+        language: of the prompt level names (the codes and outcome names stay English).
+
+    Raises:
+        KeyError: no such session.
+    """
+    session = db.get(SessionRow, session_id)
+    if session is None:
+        raise KeyError(session_id)
+    return _csv(_trial_rows(db, [session]), _codes(db, [session]), labels, language)
+
+
+def child_trials_csv(
+    db: Session, child_id: int, labels: Mapping[str, str], language: str = "en"
+) -> str:
+    """Every trial of a child's sessions as a data sheet, oldest session first.
+
+    Raises:
+        KeyError: no such child.
+    """
+    if db.get(Child, child_id) is None:
+        raise KeyError(child_id)
+    sessions = list(db.scalars(select(SessionRow).where(child_sessions_clause(child_id))))
+    return _csv(_trial_rows(db, sessions), _codes(db, sessions), labels, language)
+
+
+def _plain(value: Any) -> Any:
+    return value.isoformat() if isinstance(value, datetime) else value
+
+
+def row_dict(row: Base, *, leave_out: tuple[str, ...] = ()) -> dict[str, Any]:
+    """A row's columns as JSON-ready values (datetimes in ISO 8601)."""
+    columns = inspect(type(row)).columns
+    return {c.key: _plain(getattr(row, c.key)) for c in columns if c.key not in leave_out}
+
+
+def child_document(db: Session, child_id: int, *, exported_at: datetime) -> dict[str, Any]:
+    """Everything held about a child, as one JSON-ready document.
+
+    Sections: ``child`` (the row), ``sessions`` (each with its ``trials``), ``pose_samples``
+    (skeletons, never images) and ``classifier_models`` (with their evaluations).
+
+    Args:
+        db: a database session.
+        child_id: the child.
+        exported_at: written in the document (the caller's clock, so tests can fix it).
+
+    Raises:
+        KeyError: no such child.
+    """
+    child = db.get(Child, child_id)
+    if child is None:
+        raise KeyError(child_id)
+    sessions = list(
+        db.scalars(
+            select(SessionRow)
+            .where(child_sessions_clause(child_id))
+            .order_by(SessionRow.created_at, SessionRow.id)
+        )
+    )
+    trials: dict[str, list[dict[str, Any]]] = {s.id: [] for s in sessions}
+    for trial_row in db.scalars(
+        select(TrialRow).where(TrialRow.session_id.in_(list(trials))).order_by(TrialRow.index)
+    ):
+        trials[trial_row.session_id].append(row_dict(trial_row, leave_out=("session_id",)))
+    samples = db.scalars(
+        select(PoseSample).where(PoseSample.child_id == child_id).order_by(PoseSample.id)
+    )
+    models = db.scalars(
+        select(ClassifierModel)
+        .where(ClassifierModel.child_id == child_id)
+        .order_by(ClassifierModel.id)
+    )
+    return {
+        "format": EXPORT_FORMAT,
+        "version": EXPORT_VERSION,
+        "exported_at": exported_at.isoformat(),
+        "child": row_dict(child),
+        "sessions": [{**row_dict(s), "trials": trials[s.id]} for s in sessions],
+        "pose_samples": [row_dict(s) for s in samples],
+        "classifier_models": [row_dict(m) for m in models],
+    }

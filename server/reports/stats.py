@@ -1,0 +1,249 @@
+"""A child's progress across sessions, and one session's summary, read from the store.
+
+Rates are shares of the *scored* trials: skipped lines are left out of every rate and mean
+(the child had no opportunity to respond), but they are counted and listed. Latency is only
+known for a correct response, so the median latency is over those trials.
+"""
+
+from __future__ import annotations
+
+import statistics
+from collections import Counter
+from dataclasses import dataclass, field
+from datetime import datetime
+
+from sqlalchemy import ColumnElement, and_, or_, select
+from sqlalchemy.orm import Session
+
+from server.game.records import OUTCOMES
+from server.reports.words import SCORED_OUTCOMES
+from server.store.models import Child, SessionRow, TrialRow
+
+
+def child_sessions_clause(child_id: int) -> ColumnElement[bool]:
+    """The sessions filed under a child: by ``child_id``, or, for a row written before it
+    was filed (``child_id`` null), by the ``child_id`` of the settings it was played with."""
+    return or_(
+        SessionRow.child_id == child_id,
+        and_(
+            SessionRow.child_id.is_(None),
+            SessionRow.settings["child_id"].as_integer() == child_id,
+        ),
+    )
+
+
+def filed_child_id(row: SessionRow) -> int | None:
+    """The child a session is filed under (see :func:`child_sessions_clause`)."""
+    if row.child_id is not None:
+        return row.child_id
+    value = row.settings.get("child_id")
+    return value if isinstance(value, int) else None
+
+
+@dataclass(frozen=True)
+class Tally:
+    """Counts of outcomes over some trials, and the shares of the scored ones.
+
+    Attributes:
+        counts: trials per outcome (every outcome, skipped included, zero when absent).
+    """
+
+    counts: dict[str, int]
+
+    @classmethod
+    def of(cls, outcomes: list[str]) -> Tally:
+        """The tally of these outcomes."""
+        found = Counter(outcomes)
+        return cls({name: found.get(name, 0) for name in OUTCOMES})
+
+    @property
+    def scored(self) -> int:
+        """Trials with an opportunity to respond (skipped ones left out)."""
+        return sum(self.counts[name] for name in SCORED_OUTCOMES)
+
+    def share(self, outcome: str) -> float | None:
+        """``outcome``'s share of the scored trials, in [0, 1]; None without any."""
+        return self.counts[outcome] / self.scored if self.scored else None
+
+    @property
+    def success(self) -> float | None:
+        """Share of scored trials correct, independently or prompted."""
+        if not self.scored:
+            return None
+        return (self.counts["independent_correct"] + self.counts["prompted_correct"]) / self.scored
+
+
+@dataclass(frozen=True)
+class TrialLine:
+    """One trial as the summary shows it (a stored row, numbered from 1 for people)."""
+
+    number: int
+    line: int
+    pose_id: str
+    prompt_level: int
+    outcome: str
+    latency_s: float | None
+    confidence: float | None
+    overridden_by: str | None
+    override_from: str | None
+    response_pose: str | None
+    started_at: datetime
+
+
+@dataclass(frozen=True)
+class SessionStats:
+    """One stored session's figures.
+
+    Attributes:
+        session_id: its id.
+        child_id: the child it is filed under (None for a session played by name only).
+        child_name: the name the robot used.
+        rhyme_id: what was played.
+        language: what the robot spoke.
+        status: ended, interrupted, ...
+        date: when it started (when it was created, if it never started).
+        duration_s: from start to end, when both are known.
+        tally: outcome counts.
+        mean_prompt_level: over scored trials.
+        median_latency_s: over correct responses with a latency.
+        trials: each trial in order.
+    """
+
+    session_id: str
+    child_id: int | None
+    child_name: str
+    rhyme_id: str
+    language: str
+    status: str
+    date: datetime
+    duration_s: float | None
+    tally: Tally
+    mean_prompt_level: float | None
+    median_latency_s: float | None
+    trials: list[TrialLine] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class PoseStats:
+    """A child's results on one pose, over every session.
+
+    Attributes:
+        pose_id: the pose.
+        tally: outcome counts; ``tally.share("independent_correct")`` and
+            ``tally.share("prompted_correct")`` split ``tally.success``.
+    """
+
+    pose_id: str
+    tally: Tally
+
+
+@dataclass(frozen=True)
+class ChildReport:
+    """A child's progress report.
+
+    Attributes:
+        child_id: the child.
+        code: the child's pseudonymous code.
+        display_name: the name shown to the therapist.
+        sessions: the child's sessions, oldest first.
+        poses: per pose, in the order the poses were first played.
+        total: every trial of every session.
+    """
+
+    child_id: int
+    code: str
+    display_name: str
+    sessions: list[SessionStats]
+    poses: list[PoseStats]
+    total: Tally
+
+
+def _trial_line(row: TrialRow) -> TrialLine:
+    return TrialLine(
+        number=row.index + 1,
+        line=row.line_index + 1,
+        pose_id=row.pose_id,
+        prompt_level=row.prompt_level,
+        outcome=row.outcome,
+        latency_s=row.latency_s,
+        confidence=row.confidence,
+        overridden_by=row.overridden_by,
+        override_from=row.override_from,
+        response_pose=row.response_pose,
+        started_at=row.started_at,
+    )
+
+
+def _session_stats(row: SessionRow, trials: list[TrialRow]) -> SessionStats:
+    scored = [t for t in trials if t.outcome in SCORED_OUTCOMES]
+    latencies = [t.latency_s for t in scored if t.latency_s is not None]
+    duration = None
+    if row.started_at is not None and row.ended_at is not None:
+        duration = (row.ended_at - row.started_at).total_seconds()
+    return SessionStats(
+        session_id=row.id,
+        child_id=filed_child_id(row),
+        child_name=row.child_name,
+        rhyme_id=row.rhyme_id,
+        language=row.language,
+        status=row.status,
+        date=row.started_at or row.created_at,
+        duration_s=duration,
+        tally=Tally.of([t.outcome for t in trials]),
+        mean_prompt_level=statistics.fmean(t.prompt_level for t in scored) if scored else None,
+        median_latency_s=statistics.median(latencies) if latencies else None,
+        trials=[_trial_line(t) for t in trials],
+    )
+
+
+def _trials_of(db: Session, session_ids: list[str]) -> dict[str, list[TrialRow]]:
+    found: dict[str, list[TrialRow]] = {sid: [] for sid in session_ids}
+    if session_ids:
+        rows = db.scalars(
+            select(TrialRow)
+            .where(TrialRow.session_id.in_(session_ids))
+            .order_by(TrialRow.session_id, TrialRow.index)
+        )
+        for row in rows:
+            found[row.session_id].append(row)
+    return found
+
+
+def session_summary(db: Session, session_id: str) -> SessionStats:
+    """One stored session's figures and trials.
+
+    Raises:
+        KeyError: no such session.
+    """
+    row = db.get(SessionRow, session_id)
+    if row is None:
+        raise KeyError(session_id)
+    return _session_stats(row, _trials_of(db, [row.id])[row.id])
+
+
+def child_report(db: Session, child_id: int) -> ChildReport:
+    """A child's figures over every session filed under them, oldest session first.
+
+    Raises:
+        KeyError: no such child.
+    """
+    child = db.get(Child, child_id)
+    if child is None:
+        raise KeyError(child_id)
+    rows = list(db.scalars(select(SessionRow).where(child_sessions_clause(child_id))))
+    trials = _trials_of(db, [r.id for r in rows])
+    sessions = sorted(
+        (_session_stats(r, trials[r.id]) for r in rows), key=lambda s: (s.date, s.session_id)
+    )
+    by_pose: dict[str, list[str]] = {}
+    for stats in sessions:
+        for trial in stats.trials:
+            by_pose.setdefault(trial.pose_id, []).append(trial.outcome)
+    return ChildReport(
+        child_id=child.id,
+        code=child.code,
+        display_name=child.display_name,
+        sessions=sessions,
+        poses=[PoseStats(pose, Tally.of(outcomes)) for pose, outcomes in by_pose.items()],
+        total=Tally.of([t.outcome for s in sessions for t in s.trials]),
+    )

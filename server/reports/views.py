@@ -1,0 +1,81 @@
+"""Reports as JSON-ready dicts, for the REST API and the pages' templates."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from server.reports.stats import ChildReport, SessionStats, Tally
+from server.reports.words import OUTCOME_SYMBOLS, prompt_level_name, word
+
+
+def _rounded(value: float | None, digits: int = 3) -> float | None:
+    return None if value is None else round(value, digits)
+
+
+def tally_json(tally: Tally) -> dict[str, Any]:
+    """Counts per outcome, the scored trials and the shares (None when nothing was scored)."""
+    return {
+        "counts": tally.counts,
+        "scored": tally.scored,
+        "success": _rounded(tally.success),
+        "independent": _rounded(tally.share("independent_correct")),
+        "prompted": _rounded(tally.share("prompted_correct")),
+        "incorrect": _rounded(tally.share("incorrect")),
+        "no_response": _rounded(tally.share("no_response")),
+    }
+
+
+def session_json(
+    stats: SessionStats, labels: Mapping[str, str], *, language: str, trials: bool = False
+) -> dict[str, Any]:
+    """One session's figures (and its trials, when asked)."""
+    payload: dict[str, Any] = {
+        "session_id": stats.session_id,
+        "child_id": stats.child_id,
+        "child_name": stats.child_name,
+        "rhyme_id": stats.rhyme_id,
+        "language": stats.language,
+        "status": stats.status,
+        "date": stats.date.isoformat(),
+        "duration_s": _rounded(stats.duration_s, 1),
+        **tally_json(stats.tally),
+        "mean_prompt_level": _rounded(stats.mean_prompt_level, 2),
+        "median_latency_s": _rounded(stats.median_latency_s, 2),
+    }
+    if trials:
+        payload["trials"] = [
+            {
+                "trial": t.number,
+                "line": t.line,
+                "pose_id": t.pose_id,
+                "pose_label": labels.get(t.pose_id, t.pose_id),
+                "prompt_level": t.prompt_level,
+                "prompt": prompt_level_name(t.prompt_level, language),
+                "outcome": t.outcome,
+                "outcome_code": OUTCOME_SYMBOLS.get(t.outcome, t.outcome),
+                "outcome_label": word(t.outcome, language),
+                "latency_s": _rounded(t.latency_s, 2),
+                "confidence": _rounded(t.confidence),
+                "overridden_by": t.overridden_by,
+                "override_from": t.override_from,
+                "response_pose": t.response_pose,
+                "started_at": t.started_at.isoformat(),
+            }
+            for t in stats.trials
+        ]
+    return payload
+
+
+def report_json(report: ChildReport, labels: Mapping[str, str], *, language: str) -> dict[str, Any]:
+    """A child's progress report: totals, per session (oldest first), per pose."""
+    return {
+        "child": {"id": report.child_id, "code": report.code, "display_name": report.display_name},
+        "language": language,
+        "total": tally_json(report.total),
+        "sessions": [session_json(s, labels, language=language) for s in report.sessions],
+        "poses": [
+            {"pose_id": p.pose_id, "label": labels.get(p.pose_id, p.pose_id), **tally_json(p.tally)}
+            for p in report.poses
+        ],
+    }

@@ -1,0 +1,146 @@
+"""The words and symbols of the reports: outcome codes of an ABA data sheet, prompt level
+names, and the few labels the charts and pages show, in French and English."""
+
+from __future__ import annotations
+
+# The data sheet's symbols; "S" for a line the therapist skipped (not a trial outcome).
+OUTCOME_SYMBOLS: dict[str, str] = {
+    "independent_correct": "+",
+    "prompted_correct": "P",
+    "incorrect": "-",
+    "no_response": "NR",
+    "skipped": "S",
+}
+
+# The outcomes rates are computed over: a skipped line gave the child no opportunity.
+SCORED_OUTCOMES = ("independent_correct", "prompted_correct", "incorrect", "no_response")
+
+_WORDS: dict[str, dict[str, str]] = {
+    "en": {
+        "independent_correct": "Independent",
+        "prompted_correct": "Prompted",
+        "incorrect": "Incorrect",
+        "no_response": "No response",
+        "skipped": "Skipped",
+        "prompt_0": "independent",
+        "prompt_1": "verbal",
+        "prompt_2": "gestural",
+        "prompt_3": "therapist",
+        "outcomes_title": "Responses per session",
+        "poses_title": "Success per pose",
+        "progress_title": "Prompting and latency over sessions",
+        "share_of_trials": "Share of trials (%)",
+        "mean_prompt": "Mean prompt level",
+        "median_latency": "Median latency (s)",
+        "session": "Session",
+        "no_data": "No trials yet",
+        "progress_report": "Progress report",
+        "session_summary": "Session summary",
+        "child": "Child",
+        "code": "Code",
+        "date": "Date",
+        "rhyme": "Rhyme",
+        "duration": "Duration",
+        "status": "Status",
+        "trials": "Trials",
+        "trial": "Trial",
+        "line": "Line",
+        "pose": "Pose",
+        "prompt": "Prompt",
+        "outcome": "Outcome",
+        "latency": "Latency (s)",
+        "success": "Success",
+        "sessions": "Sessions",
+        "summary": "Summary",
+        "no_sessions": "No session recorded for this child yet.",
+        "download_csv": "Download trials (CSV)",
+        "download_json": "Download all data (JSON)",
+        "print": "Print",
+        "erase": "Erase this child",
+        "erase_warning": "This deletes the child and every session, trial, sample and model "
+        "recorded about them. It cannot be undone. Type the child's code to confirm.",
+        "cancel": "Cancel",
+        "erase_confirm": "Erase for ever",
+        "overridden": "changed by",
+        "back": "Back to the report",
+        "legend": "+ independent, P prompted, - incorrect, NR no response, S skipped",
+        "status_ready": "not started",
+        "status_running": "playing",
+        "status_paused": "paused",
+        "status_ended": "ended",
+        "status_interrupted": "interrupted",
+    },
+    "fr": {
+        "independent_correct": "Seul",
+        "prompted_correct": "Avec aide",
+        "incorrect": "Incorrect",
+        "no_response": "Pas de réponse",
+        "skipped": "Passé",
+        "prompt_0": "autonome",
+        "prompt_1": "verbale",
+        "prompt_2": "gestuelle",
+        "prompt_3": "thérapeute",
+        "outcomes_title": "Réponses par séance",
+        "poses_title": "Réussite par posture",
+        "progress_title": "Aide et temps de réponse au fil des séances",
+        "share_of_trials": "Part des essais (%)",
+        "mean_prompt": "Niveau d'aide moyen",
+        "median_latency": "Temps de réponse médian (s)",
+        "session": "Séance",
+        "no_data": "Pas encore d'essai",
+        "progress_report": "Suivi des progrès",
+        "session_summary": "Résumé de séance",
+        "child": "Enfant",
+        "code": "Code",
+        "date": "Date",
+        "rhyme": "Comptine",
+        "duration": "Durée",
+        "status": "État",
+        "trials": "Essais",
+        "trial": "Essai",
+        "line": "Ligne",
+        "pose": "Posture",
+        "prompt": "Aide",
+        "outcome": "Résultat",
+        "latency": "Temps de réponse (s)",
+        "success": "Réussite",
+        "sessions": "Séances",
+        "summary": "Résumé",
+        "no_sessions": "Aucune séance enregistrée pour cet enfant.",
+        "download_csv": "Télécharger les essais (CSV)",
+        "download_json": "Télécharger toutes les données (JSON)",
+        "print": "Imprimer",
+        "erase": "Effacer cet enfant",
+        "erase_warning": "Ceci efface l'enfant et toutes ses séances, essais, échantillons et "
+        "modèles. C'est définitif. Tapez le code de l'enfant pour confirmer.",
+        "cancel": "Annuler",
+        "erase_confirm": "Effacer définitivement",
+        "overridden": "modifié par",
+        "back": "Retour au suivi",
+        "legend": "+ seul, P avec aide, - incorrect, NR pas de réponse, S passé",
+        "status_ready": "pas commencée",
+        "status_running": "en cours",
+        "status_paused": "en pause",
+        "status_ended": "terminée",
+        "status_interrupted": "interrompue",
+    },
+}
+
+LANGUAGES = tuple(_WORDS)
+
+
+def word(key: str, language: str) -> str:
+    """``key`` in ``language`` (English when the language is not known)."""
+    return _WORDS.get(language, _WORDS["en"])[key]
+
+
+def words(language: str) -> dict[str, str]:
+    """Every word in ``language`` (English when the language is not known), for templates."""
+    return dict(_WORDS.get(language, _WORDS["en"]))
+
+
+def prompt_level_name(level: int, language: str = "en") -> str:
+    """The prompt rung's name: 0 independent, 1 verbal, 2 gestural, 3 therapist."""
+    if 0 <= level <= 3:
+        return word(f"prompt_{level}", language)
+    return str(level)

@@ -1,0 +1,35 @@
+// The progress report page: the "Erase this child" dialog (the therapist types the code).
+"use strict";
+
+(() => {
+  const dialog = document.getElementById("erase-dialog");
+  if (!dialog) return;
+  const form = document.getElementById("erase-form");
+  const error = document.getElementById("erase-error");
+  const childId = dialog.dataset.child;
+
+  document.getElementById("erase-open").addEventListener("click", () => {
+    error.textContent = "";
+    form.reset();
+    dialog.showModal();
+  });
+  document.getElementById("erase-cancel").addEventListener("click", () => dialog.close());
+
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    const code = form.elements.code.value.trim();
+    const url = `/api/children/${childId}?confirm=${encodeURIComponent(code)}`;
+    try {
+      const response = await fetch(url, { method: "DELETE" });
+      if (response.status === 204) {
+        dialog.close();
+        window.location.assign("/dashboard");
+        return;
+      }
+      const body = await response.json().catch(() => ({}));
+      error.textContent = body.detail || `error ${response.status}`;
+    } catch (exc) {
+      error.textContent = String(exc);
+    }
+  });
+})();
