@@ -1,7 +1,425 @@
-"""(being written)"""
+"""Personalising the recogniser for one child: samples, training, activation, the page.
+
+The therapist captures what the camera sees (a preview), keeps or discards it, trains a
+classifier from the child's kept samples starting from the shipped one, and activates it:
+the child's sessions then recognise with it. Routes touching the database are plain ``def``
+(FastAPI runs them on its thread pool, which also keeps training off the event loop); the
+robot's demonstration is ``async`` (robot calls are awaited on the loop).
+"""
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+import asyncio
+import logging
+from datetime import datetime
+from typing import Annotated, Any
 
-router = APIRouter()
+from fastapi import APIRouter, Body, HTTPException, Query, Request, Response
+from fastapi.responses import HTMLResponse
+from fastapi.templating import Jinja2Templates
+from pydantic import BaseModel, ConfigDict, Field
+
+from server.commands.poses import evaluate_labelled
+from server.deps import ServicesDep
+from server.game.prompts import phrase
+from server.paths import WEB_DIR
+from server.personal import activation, models, samples
+from server.personal.models import ModelInfo
+from server.personal.samples import TARGET_PER_POSE, Sample
+from server.personal.training import (
+    DEFAULT_FOLDS,
+    DEFAULT_MIN_SAMPLES,
+    MIN_SAMPLES_FLOOR,
+    TrainingError,
+    train_personal,
+)
+from server.rhymes import PICTOGRAM_URL, PoseSpec
+from server.robot.worker import RobotCallError
+from server.services import Services
+from server.store import Store
+from server.vision.classifier import PoseClassifier, load_classifier
+
+logger = logging.getLogger(__name__)
+
+router = APIRouter(tags=["personalise"])
+BASE = "/api/children/{child_id}"
+templates = Jinja2Templates(directory=WEB_DIR / "templates")
+NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "Unknown child or item"}}
+
+
+# ----- bodies and answers ----------------------------------------------------------------
+class PoseRequest(BaseModel):
+    """A pose to capture or to ask the child for."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    pose_id: str = Field(min_length=1, max_length=40)
+
+
+class SampleCreate(BaseModel):
+    """A capture the therapist keeps."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    pose_id: str = Field(min_length=1, max_length=40)
+    skeleton: dict[str, Any] = Field(description="OpenPose JSON, one person (what capture gave)")
+    confirmed_by: str | None = Field(default=None, max_length=120)
+
+
+class Capture(BaseModel):
+    """What the camera sees now, not stored: POST it to .../samples to keep it."""
+
+    pose_id: str
+    skeleton: dict[str, Any] = Field(description="OpenPose JSON (COCO-18), one person")
+    joints: dict[str, list[float] | None] = Field(description="joint name -> [x, y, confidence]")
+
+
+class SampleView(BaseModel):
+    """One stored sample."""
+
+    id: int
+    pose_id: str
+    confirmed_by: str | None
+    captured_at: datetime
+    joints: dict[str, list[float] | None]
+
+
+class SampleList(BaseModel):
+    """A child's samples and how many each pose has."""
+
+    target: int = Field(description="samples per pose the capture aims for (the study's 20)")
+    min_samples: int = Field(description="samples a pose needs to be trained on the child")
+    counts: dict[str, int]
+    samples: list[SampleView]
+
+
+class TrainRequest(BaseModel):
+    """How to train (everything optional)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str | None = Field(default=None, min_length=1, max_length=80)
+    min_samples: int = Field(default=DEFAULT_MIN_SAMPLES, ge=MIN_SAMPLES_FLOOR, le=1000)
+    folds: int = Field(default=DEFAULT_FOLDS, ge=2, le=10)
+    seed: int = 0
+
+
+class ModelView(BaseModel):
+    """A stored classifier of the child."""
+
+    id: int
+    name: str
+    active: bool
+    in_use: bool = Field(description="the camera recognises with it right now")
+    pose_ids: list[str]
+    created_at: datetime
+    evaluation: dict[str, Any]
+
+
+class ModelList(BaseModel):
+    """The child's classifiers, and the shipped one they start from."""
+
+    shipped: str
+    active_id: int | None
+    models: list[ModelView]
+
+
+class Asked(BaseModel):
+    """What the robot did."""
+
+    pose_id: str
+    said: str
+
+
+# ----- helpers ---------------------------------------------------------------------------
+def _store(services: Services) -> Store:
+    if services.store is None:
+        raise HTTPException(503, "this server has no database")
+    return services.store
+
+
+def _child(services: Services, child_id: int) -> Store:
+    store = _store(services)
+    if not samples.child_exists(store.sessions, child_id):
+        raise HTTPException(404, f"no child {child_id}")
+    return store
+
+
+def _pose(services: Services, pose_id: str) -> PoseSpec:
+    pose = services.library.poses.get(pose_id)
+    if pose is None:
+        known = ", ".join(sorted(_static_poses(services))) or "none"
+        raise HTTPException(422, f"unknown pose {pose_id!r}; poses: {known}")
+    if pose.kind != "static":
+        raise HTTPException(
+            422, f"{pose_id!r} is a movement: the pose classifier learns static poses only"
+        )
+    return pose
+
+
+def _static_poses(services: Services) -> dict[str, PoseSpec]:
+    """The static poses, in the order the rhymes use them, then the others."""
+    library = services.library
+    order = [line.pose for rhyme in library.rhymes.values() for line in rhyme.lines]
+    order += list(library.poses)
+    return {
+        pid: library.poses[pid]
+        for pid in dict.fromkeys(order)
+        if pid in library.poses and library.poses[pid].kind == "static"
+    }
+
+
+def _sample_view(s: Sample) -> SampleView:
+    return SampleView(
+        id=s.id,
+        pose_id=s.pose_id,
+        confirmed_by=s.confirmed_by,
+        captured_at=s.captured_at,
+        joints=s.to_skeleton().to_dict(),
+    )
+
+
+def _shipped(services: Services) -> tuple[PoseClassifier, str]:
+    switch = services.classifiers
+    if switch is not None:
+        return switch.shipped, switch.shipped_name
+    return load_classifier(services.settings.classifier), services.settings.classifier
+
+
+def _model_view(services: Services, info: ModelInfo) -> ModelView:
+    switch = services.classifiers
+    in_use = switch is not None and switch.in_use.model_id == info.id
+    return ModelView(
+        id=info.id,
+        name=info.name,
+        active=info.active,
+        in_use=in_use,
+        pose_ids=info.pose_ids,
+        created_at=info.created_at,
+        evaluation=info.evaluation,
+    )
+
+
+# ----- samples ---------------------------------------------------------------------------
+@router.post(
+    BASE + "/samples/capture",
+    response_model=Capture,
+    responses={**NOT_FOUND, 409: {"description": "Nobody in view"}},
+)
+def capture(child_id: int, body: PoseRequest, services: ServicesDep) -> Capture:
+    """Get the skeleton the camera sees now (the main person), as a preview: not stored."""
+    _child(services, child_id)
+    _pose(services, body.pose_id)
+    pipeline = services.pipeline
+    sk = pipeline.latest_person() if pipeline is not None else None
+    if sk is None:
+        raise HTTPException(409, "nobody in view of the camera: ask the child to stand in front")
+    return Capture(
+        pose_id=body.pose_id, skeleton=samples.skeleton_document(sk), joints=sk.to_dict()
+    )
+
+
+@router.post(BASE + "/samples", status_code=201, response_model=SampleView, responses=NOT_FOUND)
+def add_sample(child_id: int, body: SampleCreate, services: ServicesDep) -> SampleView:
+    """Store a capture the therapist confirmed (only the skeleton, never an image)."""
+    store = _child(services, child_id)
+    _pose(services, body.pose_id)
+    try:
+        sk = samples.parse_sample_document(body.skeleton)
+    except ValueError as exc:
+        raise HTTPException(422, f"skeleton: {exc}") from None
+    sample = samples.record_sample(
+        store.sessions, child_id, body.pose_id, sk, confirmed_by=body.confirmed_by
+    )
+    return _sample_view(sample)
+
+
+@router.get(BASE + "/samples", response_model=SampleList, responses=NOT_FOUND)
+def list_samples(child_id: int, services: ServicesDep) -> SampleList:
+    """List the child's samples with the count per pose."""
+    store = _child(services, child_id)
+    found = samples.list_samples(store.sessions, child_id)
+    return SampleList(
+        target=TARGET_PER_POSE,
+        min_samples=DEFAULT_MIN_SAMPLES,
+        counts=samples.count_by_pose(found),
+        samples=[_sample_view(s) for s in found],
+    )
+
+
+@router.delete(BASE + "/samples/{sample_id}", status_code=204, responses=NOT_FOUND)
+def delete_sample(child_id: int, sample_id: int, services: ServicesDep) -> Response:
+    """Delete one of the child's samples."""
+    store = _child(services, child_id)
+    if not samples.delete_sample(store.sessions, child_id, sample_id):
+        raise HTTPException(404, f"child {child_id} has no sample {sample_id}")
+    return Response(status_code=204)
+
+
+@router.get(
+    BASE + "/samples/export",
+    response_class=Response,
+    responses={200: {"content": {"application/zip": {}}}, **NOT_FOUND},
+)
+def export_samples(child_id: int, services: ServicesDep) -> Response:
+    """Download the samples as a zip of <pose_id>/<n>.json (what `comptine train` reads)."""
+    store = _child(services, child_id)
+    data = samples.export_zip(samples.list_samples(store.sessions, child_id))
+    headers = {"Content-Disposition": f'attachment; filename="child-{child_id}-samples.zip"'}
+    return Response(data, media_type="application/zip", headers=headers)
+
+
+@router.post(
+    BASE + "/samples/ask",
+    response_model=Asked,
+    responses={**NOT_FOUND, 409: {"description": "A session is playing, or no robot"}},
+)
+async def ask(child_id: int, body: PoseRequest, services: ServicesDep) -> Asked:
+    """The robot shows the pose and asks the child to do it (not while a session plays)."""
+    store = _store(services)
+    name = await asyncio.to_thread(samples.child_name, store.sessions, child_id)
+    if name is None:
+        raise HTTPException(404, f"no child {child_id}")
+    pose = _pose(services, body.pose_id)
+    active = services.manager.active
+    if active is not None:
+        raise HTTPException(409, f"session {active.session_id} is playing: the robot is busy")
+    if not services.robot.is_connected:
+        raise HTTPException(409, "the robot is not connected")
+    language = services.default_language()
+    said = phrase("verbal", language, name=name, label=pose.label(language))
+    try:
+        await services.robot.perform_gesture(pose.gesture, 1.0)
+        await services.robot.speak(said, language)
+        await services.robot.rest()
+    except RobotCallError as exc:
+        raise HTTPException(409, f"the robot failed: {exc}") from None
+    return Asked(pose_id=body.pose_id, said=said)
+
+
+# ----- classifiers -----------------------------------------------------------------------
+@router.post(
+    BASE + "/classifiers/train",
+    status_code=201,
+    response_model=ModelView,
+    responses={**NOT_FOUND, 422: {"description": "Not enough samples"}},
+)
+def train(
+    child_id: int, services: ServicesDep, body: Annotated[TrainRequest | None, Body()] = None
+) -> ModelView:
+    """Train a classifier from the child's samples, starting from the shipped one; stored
+    inactive, with its cross-validated accuracy, confusion matrix and each pose's source."""
+    body = body or TrainRequest()
+    store = _child(services, child_id)
+    found = samples.list_samples(store.sessions, child_id)
+    base, base_name = _shipped(services)
+    try:
+        result = train_personal(
+            samples.training_data(found),
+            base,
+            base_name=base_name,
+            min_samples=body.min_samples,
+            folds=body.folds,
+            seed=body.seed,
+            metadata={"child_id": child_id},
+        )
+    except TrainingError as exc:
+        raise HTTPException(422, str(exc)) from None
+    name = body.name or f"child-{child_id}-{len(models.list_models(store.sessions, child_id)) + 1}"
+    info = models.store_model(
+        store.sessions, child_id, name, result.classifier, result.evaluation()
+    )
+    return _model_view(services, info)
+
+
+@router.get(BASE + "/classifiers", response_model=ModelList, responses=NOT_FOUND)
+def list_classifiers(child_id: int, services: ServicesDep) -> ModelList:
+    """List the child's classifiers (which one is active, which one the camera uses)."""
+    store = _child(services, child_id)
+    found = models.list_models(store.sessions, child_id)
+    active = next((m.id for m in found if m.active), None)
+    return ModelList(
+        shipped=_shipped(services)[1],
+        active_id=active,
+        models=[_model_view(services, m) for m in found],
+    )
+
+
+@router.post(
+    BASE + "/classifiers/{model_id}/activate",
+    response_model=ModelView,
+    responses=NOT_FOUND,
+)
+def activate(child_id: int, model_id: int, services: ServicesDep) -> ModelView:
+    """Make this the child's classifier: their sessions recognise with it."""
+    store = _child(services, child_id)
+    try:
+        info = activation.activate_model(store, services.classifiers, child_id, model_id)
+    except ValueError as exc:
+        raise HTTPException(422, f"classifier {model_id} does not load: {exc}") from None
+    if info is None:
+        raise HTTPException(404, f"child {child_id} has no classifier {model_id}")
+    return _model_view(services, info)
+
+
+@router.post(BASE + "/classifiers/revert", response_model=ModelList, responses=NOT_FOUND)
+def revert(child_id: int, services: ServicesDep) -> ModelList:
+    """Go back to the shipped classifier for this child (no model active)."""
+    store = _child(services, child_id)
+    activation.revert_to_shipped(store, services.classifiers, child_id)
+    return list_classifiers(child_id, services)
+
+
+@router.post(
+    BASE + "/classifiers",
+    status_code=201,
+    response_model=ModelView,
+    responses={**NOT_FOUND, 422: {"description": "Not a classifier that loads"}},
+)
+def upload(
+    child_id: int,
+    services: ServicesDep,
+    document: Annotated[dict[str, Any], Body(description="a model file from `comptine train`")],
+    name: Annotated[str, Query(min_length=1, max_length=80)] = "uploaded",
+) -> ModelView:
+    """Upload a classifier trained offline (`comptine train --base ...`), stored inactive."""
+    store = _child(services, child_id)
+    try:
+        clf = models.parse_classifier(document)
+    except ValueError as exc:
+        raise HTTPException(422, f"not a usable classifier: {exc}") from None
+    data = samples.training_data(samples.list_samples(store.sessions, child_id))
+    known = {p: sks for p, sks in data.items() if p in clf.pose_ids}
+    evaluation: dict[str, Any] = {
+        "source": "upload",
+        "cross_validation": clf.metadata.get("cross_validation"),
+        # Figures on the child's stored samples, which it may have been trained on.
+        "on_samples": evaluate_labelled(clf, known).to_dict() if known else None,
+    }
+    info = models.store_model(store.sessions, child_id, name, clf, evaluation)
+    return _model_view(services, info)
+
+
+# ----- the page --------------------------------------------------------------------------
+@router.get(
+    "/children/{child_id}/personalise", response_class=HTMLResponse, include_in_schema=False
+)
+def personalise_page(request: Request, child_id: int, services: ServicesDep) -> HTMLResponse:
+    """The therapist's page to record a child's samples and train their classifier."""
+    store = _store(services)
+    name = samples.child_name(store.sessions, child_id)
+    if name is None:
+        raise HTTPException(404, f"no child {child_id}")
+    language = services.default_language()
+    poses = [
+        {"id": pid, "label": p.label(language), "picture_url": PICTOGRAM_URL.format(pose_id=pid)}
+        for pid, p in _static_poses(services).items()
+    ]
+    context = {
+        "child_id": child_id,
+        "child_name": name,
+        "poses": poses,
+        "target": TARGET_PER_POSE,
+        "min_samples": DEFAULT_MIN_SAMPLES,
+    }
+    return templates.TemplateResponse(request, "personalise.html", context)

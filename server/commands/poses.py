@@ -10,6 +10,7 @@ import argparse
 import json
 import logging
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -178,9 +179,19 @@ def _pose_accuracy(ev: Evaluation) -> float:
 
 
 def cross_validate(
-    data: dict[str, list[Skeleton]], folds: int, options: FitOptions
+    data: dict[str, list[Skeleton]],
+    folds: int,
+    options: FitOptions,
+    fit: Callable[[dict[str, list[Skeleton]]], PoseClassifier] | None = None,
 ) -> CrossValidation:
     """Stratified k-fold cross-validation (by label, negative families included).
+
+    Args:
+        data: skeletons per label.
+        folds: the number of folds.
+        options: fitting options (``seed`` also seeds the split).
+        fit: trains a classifier on one fold's training part (default:
+            :func:`fit_classifier` with ``options``; a personal model starts from a base).
 
     Raises:
         ValueError: for fewer than 2 folds or a class with fewer samples than folds.
@@ -200,7 +211,7 @@ def cross_validate(
     for k, (tr, te) in enumerate(splitter.split(np.zeros(len(y)), y)):
         train = _subset(data, [keys[i] for i in tr])
         test = _subset(data, [keys[i] for i in te])
-        clf = fit_classifier(train, options)
+        clf = fit(train) if fit is not None else fit_classifier(train, options)
         ev_train, ev_test = evaluate_labelled(clf, train), evaluate_labelled(clf, test)
         cv.train_accuracy.append(ev_train.accuracy)
         cv.test_accuracy.append(ev_test.accuracy)
@@ -301,7 +312,9 @@ def classify(args: argparse.Namespace) -> int:
 
 
 def train(args: argparse.Namespace) -> int:
-    """`comptine train --data DIR --out PATH [--folds K] [--seed S] [--json]`."""
+    """`comptine train --data DIR --out PATH [--folds K] [--seed S] [--base M] [--json]`."""
+    if getattr(args, "base", None):
+        return _train_from_base(args)
     options = FitOptions(seed=args.seed)
     try:
         clf, cv = train_from_dir(args.data, args.out, folds=args.folds, options=options)
@@ -333,6 +346,53 @@ def train(args: argparse.Namespace) -> int:
         )
         if cv.test is not None:
             _print_evaluation(cv.test, heading="pooled held-out folds")
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _train_from_base(args: argparse.Namespace) -> int:
+    """`comptine train --base M`: what the personalise page's "Train" does, from a folder."""
+    from server.personal.training import TrainingError, train_personal  # imports this module
+
+    base = _load(args.base)
+    if base is None:
+        return 2
+    try:
+        data = load_labelled(args.data)
+        result = train_personal(
+            data,
+            base,
+            base_name=str(args.base),
+            min_samples=args.min_samples,
+            folds=args.folds,
+            seed=args.seed,
+        )
+    except (FileNotFoundError, TrainingError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    evaluation = result.evaluation()
+    result.classifier.metadata["cross_validation"] = evaluation
+    result.classifier.save(args.out)
+    if args.json:
+        _emit(
+            {
+                "model": str(args.out),
+                "base": str(args.base),
+                "pose_ids": list(result.classifier.pose_ids),
+                "samples": result.samples,
+                "sources": result.sources,
+                "cross_validation": evaluation,
+            }
+        )
+        return 0
+    for pose_id, source in result.sources.items():
+        n = result.samples.get(pose_id, 0)
+        print(f"  {pose_id:<20} {n:>4} samples  from {'DIR' if source == 'child' else args.base}")
+    print(
+        f"{result.folds}-fold cross-validation on DIR: accuracy {100 * result.cross_validated.accuracy:.2f} %"
+        f" (the base model on the same samples: {100 * result.base_on_held_out.accuracy:.2f} %)"
+    )
+    _print_evaluation(result.cross_validated, heading="pooled held-out folds")
     print(f"wrote {args.out}")
     return 0
 

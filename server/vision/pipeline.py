@@ -13,7 +13,7 @@ import logging
 import threading
 import time
 from collections.abc import Callable
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import cv2
 import numpy as np
@@ -27,8 +27,11 @@ from server.vision.cameras import (
     open_camera,
     parse_camera_spec,
 )
-from server.vision.classifier import PoseScores
+from server.vision.classifier import PoseClassifier, PoseScores
 from server.vision.skeleton import Skeleton
+
+if TYPE_CHECKING:
+    from server.robot.naoqi_net import NaoqiTarget
 
 logger = logging.getLogger(__name__)
 
@@ -106,6 +109,8 @@ class PosePipeline:
         self.connected = False
         self.frames = 0
         self._last_seen = 0.0
+        # The main person of the latest frame (monotonic time, skeleton), for sample capture.
+        self._latest: tuple[float, Skeleton | None] = (0.0, None)
 
     def start(self) -> None:
         """Start the source and the pipeline thread."""
@@ -130,6 +135,24 @@ class PosePipeline:
         follow = getattr(self.source, "follow_state", None)
         if callable(follow):
             follow(state)
+
+    def set_classifier(self, classifier: PoseClassifier) -> None:
+        """Recognise with another static classifier from the next frame on (thread-safe).
+
+        Raises:
+            TypeError: the recogniser cannot change its classifier.
+        """
+        swap = getattr(self._recogniser, "set_classifier", None)
+        if not callable(swap):
+            raise TypeError("this pipeline's recogniser cannot change its classifier")
+        swap(classifier)
+
+    def latest_person(self, max_age_s: float = 1.0) -> Skeleton | None:
+        """The main person of the latest frame, None when nobody or the frame is older."""
+        seen_at, sk = self._latest
+        if not self.connected or time.monotonic() - seen_at > max_age_s:
+            return None
+        return sk
 
     def push_jpeg(self, data: bytes) -> None:
         """Hand a page's camera frame (JPEG) to a ``browser`` camera.
@@ -196,6 +219,7 @@ class PosePipeline:
             self._set_connected(True)
             t, skeletons = item
             sk = main_person(skeletons)
+            self._latest = (now, sk)
             scores = self._recogniser.update(t, sk)
             self.frames += 1
             obs = PoseObservation(t, sk is not None, sk, scores if sk is not None else None)
@@ -213,6 +237,7 @@ def open_pipeline(
     allow_images: bool = False,
     fps: float = 15.0,
     seed: int = 0,
+    robot_target: NaoqiTarget | None = None,
 ) -> PosePipeline:
     """Build the pipeline of a camera spec (not started: call ``start()``).
 
@@ -226,13 +251,14 @@ def open_pipeline(
         allow_images: allow the dashboard preview (privacy: off by default).
         fps: rate of the sim-child and replay sources.
         seed: the simulated child's seed.
+        robot_target: the NAOqi robot the server drives, if one (``naoqi`` takes its camera).
 
     Raises:
-        ValueError: a bad spec, or an image camera without ``load_estimator``.
-        NotImplementedError: the naoqi camera (issue 4).
+        ValueError: a bad spec, an image camera without ``load_estimator``, or ``naoqi``
+            without a NAOqi robot (or without ``qi``).
     """
     config = parse_camera_spec(spec)
-    source = open_camera(config, fps=fps, seed=seed)
+    source = open_camera(config, fps=fps, seed=seed, robot_target=robot_target)
     estimator = None
     if isinstance(source, FrameSource):
         if load_estimator is None:

@@ -9,6 +9,7 @@ arms_crossed on single frames.
 from __future__ import annotations
 
 import logging
+import threading
 from collections.abc import Sequence
 
 from server.vision.classifier import NONE_LABEL, PoseClassifier, PoseScores
@@ -33,6 +34,8 @@ class Recogniser:
         movement_threshold: the score from which a movement's label wins.
         """
         self.classifier = classifier
+        # The pipeline thread reads the classifier per frame; a route may swap it meanwhile.
+        self._lock = threading.Lock()
         self.movements: list[MovementRecogniser] = (
             list(movements) if movements is not None else [RollingHandsRecogniser()]
         )
@@ -46,6 +49,11 @@ class Recogniser:
         )
         return self.classifier.pose_ids + extra
 
+    def set_classifier(self, classifier: PoseClassifier) -> None:
+        """Recognise static poses with ``classifier`` from the next frame on (thread-safe)."""
+        with self._lock:
+            self.classifier = classifier
+
     def reset(self) -> None:
         """Forget the movement windows (e.g. when a new line of the rhyme starts)."""
         for m in self.movements:
@@ -58,11 +66,13 @@ class Recogniser:
             the static verdict with each movement's score added to ``scores``, or the
             best movement when it reaches the threshold.
         """
+        with self._lock:
+            classifier = self.classifier  # one model for the whole frame
         moves = {m.pose_id: m.update(t, sk) for m in self.movements}
         if sk is None:
-            static = PoseScores(NONE_LABEL, 1.0, dict.fromkeys(self.classifier.pose_ids, 0.0))
+            static = PoseScores(NONE_LABEL, 1.0, dict.fromkeys(classifier.pose_ids, 0.0))
         else:
-            static = self.classifier.classify(sk)
+            static = classifier.classify(sk)
         scores = {**static.scores, **moves}
         if moves:
             best = max(moves, key=lambda k: moves[k])
