@@ -78,6 +78,17 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--out", type=Path, required=True, metavar="PATH")
     train.add_argument("--folds", type=int, default=5, help="cross-validation folds (default 5)")
     train.add_argument("--seed", type=int, default=0)
+    train.add_argument(
+        "--base",
+        metavar="NAME|PATH",
+        help="start from this classifier: poses with too few samples in DIR keep its components",
+    )
+    train.add_argument(
+        "--min-samples",
+        type=int,
+        default=8,
+        help="with --base: samples a pose needs to be fitted on DIR (default 8)",
+    )
     _add_json(train)
     train.set_defaults(handler="poses:train")
 
@@ -106,6 +117,33 @@ def build_parser() -> argparse.ArgumentParser:
         "--url", help="SQLAlchemy URL (default: COMPTINE_DATABASE_URL, else the data folder's file)"
     )
     upgrade.set_defaults(handler="db:upgrade")
+
+    users = sub.add_parser("users", help="therapist accounts and API tokens").add_subparsers(
+        dest="users_command", required=True, metavar="ACTION"
+    )
+    add = users.add_parser(
+        "add", help="make an account (the password is asked, or read from stdin)"
+    )
+    add.add_argument("username")
+    add.add_argument("--name", help="the name shown on records (default: the username)")
+    add.add_argument(
+        "--password-stdin", action="store_true", help="read the password from stdin, not a prompt"
+    )
+    add.set_defaults(handler="users:add")
+    reset = users.add_parser(
+        "reset-password", help="print a new one-time password for an account (its logins end)"
+    )
+    reset.add_argument("username")
+    reset.set_defaults(handler="users:reset_password")
+    token = users.add_parser("token", help="make an API token for an account and print it once")
+    token.add_argument("username")
+    token.add_argument("--name", default="cli", help="what will use the token")
+    token.set_defaults(handler="users:token")
+    for p in (add, reset, token):
+        p.add_argument(
+            "--url",
+            help="SQLAlchemy URL (default: COMPTINE_DATABASE_URL, else the data folder's file)",
+        )
     return parser
 
 

@@ -186,6 +186,33 @@ class Settings(BaseSettings):
         title="Demo child name",
         description="The name the robot greets in the demo session.",
     )
+    admin_password: SecretStr | None = Field(
+        default=None,
+        title="First account's password",
+        description="On a database with no account, create 'admin' with this password; "
+        "when unset, a one-time password is printed at start-up instead (changed at the "
+        "first login).",
+    )
+    login_hours: float = Field(
+        default=12.0,
+        gt=0,
+        le=24 * 30,
+        title="Login lifetime (h)",
+        description="How long a dashboard login lasts before the therapist logs in again.",
+    )
+    secure_cookies: Literal["auto", "always", "never"] = Field(
+        default="auto",
+        title="Secure cookies",
+        description="Mark the login cookie Secure: 'auto' does when the request came over "
+        "HTTPS (serve behind TLS on a clinic network).",
+    )
+    login_max_failures: int = Field(
+        default=5,
+        ge=1,
+        title="Login failures before a lockout",
+        description="Failed logins (per username and per address, within 15 min) before "
+        "logging in is refused for a while (60 s, doubling).",
+    )
     ws_queue_size: int = Field(
         default=256,
         ge=1,

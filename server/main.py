@@ -5,24 +5,30 @@ from __future__ import annotations
 import logging
 from collections.abc import AsyncIterator
 from contextlib import AsyncExitStack, asynccontextmanager
+from urllib.parse import quote
 
-from fastapi import APIRouter, FastAPI
+from fastapi import APIRouter, Depends, FastAPI, Request
+from fastapi.responses import JSONResponse, RedirectResponse, Response
 from fastapi.routing import APIRoute
 from fastapi.staticfiles import StaticFiles
 
 from server.api import (
+    auth,
     children,
     devices,
     health,
+    history,
     pages,
     personalise,
     poses,
     reports,
     rhymes,
     sessions,
+    tablet,
     ws,
 )
 from server.api.health import package_version
+from server.auth.guard import LoginRequired, PasswordChangeRequired, require_therapist
 from server.config import Settings, get_settings
 from server.paths import WEB_DIR
 from server.services import open_services
@@ -56,23 +62,44 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         version=package_version(),
         lifespan=lifespan,
     )
-    for module in (
-        health,
-        rhymes,
-        poses,
-        sessions,
-        children,
-        reports,
-        personalise,
-        devices,
-        ws,
-        pages,
-    ):
+    # Public: health, the login form, the tablet page and the sockets (each checks its own
+    # credential: the tablet's pairing token, the dashboard's login).
+    for module in (health, auth, tablet, ws):
         _summaries_from_docstrings(module.router)
         app.include_router(module.router)
+    # Everything else needs a therapist: a login cookie or an API token.
+    protected = (rhymes, poses, sessions, children, history, reports, personalise, devices, pages)
+    for module in protected:
+        _summaries_from_docstrings(module.router)
+        app.include_router(module.router, dependencies=[Depends(require_therapist)])
+    _add_auth_handlers(app)
     app.mount("/static", StaticFiles(directory=WEB_DIR / "static"), name="static")
     app.mount("/rhymes", StaticFiles(directory=settings.rhymes_dir, check_dir=False), name="rhymes")
     return app
+
+
+def _add_auth_handlers(app: FastAPI) -> None:
+    """Refusals for lack of a credential: JSON on the API, a redirect for a page."""
+
+    def is_api(request: Request) -> bool:
+        return request.url.path.startswith("/api/")
+
+    @app.exception_handler(LoginRequired)
+    async def login_required(request: Request, exc: LoginRequired) -> Response:
+        if is_api(request):
+            return JSONResponse(
+                {"detail": exc.message}, status_code=401, headers={"WWW-Authenticate": "Bearer"}
+            )
+        target = quote(request.url.path + (f"?{request.url.query}" if request.url.query else ""))
+        return RedirectResponse(f"/login?next={target}", status_code=303)
+
+    @app.exception_handler(PasswordChangeRequired)
+    async def password_change(request: Request, exc: PasswordChangeRequired) -> Response:
+        del exc
+        if is_api(request):
+            message = "this account has a one-time password: change it (POST /api/auth/password)"
+            return JSONResponse({"detail": message}, status_code=403)
+        return RedirectResponse("/account/password", status_code=303)
 
 
 def _summaries_from_docstrings(router: APIRouter) -> None:

@@ -16,14 +16,20 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from server.auth.accounts import AccountStore
+from server.auth.bootstrap import open_accounts
+from server.auth.throttle import LoginThrottle
 from server.config import Settings
 from server.game.engine import GameSession, InvalidAction, SessionSettings
 from server.game.hub import Hub, HubClient
 from server.game.manager import SessionManager
 from server.game.records import TrialStore
 from server.paths import MODELS_DIR
+from server.personal.activation import load_active_models
+from server.personal.switch import ClassifierSwitch
 from server.rhymes import RhymeLibrary, load_library
 from server.robot.factory import make_robot
+from server.robot.naoqi_net import robot_target
 from server.robot.worker import RobotWorker
 from server.store import Store, open_store
 from server.vision.cameras import BrowserCamera
@@ -57,7 +63,11 @@ class Services:
         manager: the sessions.
         pipeline: camera and recogniser thread.
         store: the database (sessions, trials), when the server opened one.
+        accounts: therapist accounts and credentials (in the store).
+        throttle: failed logins per username and address.
+        pairing_token: what the robot's tablet presents (in its page's address, then a cookie).
         browser_camera_push: hands a page's JPEG frame to the camera, in ``browser`` mode.
+        classifiers: switches the pipeline to the playing child's own classifier.
     """
 
     settings: Settings
@@ -69,6 +79,10 @@ class Services:
     pipeline: PosePipeline | None = None
     store: Store | None = None
     browser_camera_push: Callable[[bytes], None] | None = None
+    classifiers: ClassifierSwitch | None = None
+    accounts: AccountStore | None = None
+    throttle: LoginThrottle = field(default_factory=LoginThrottle)
+    pairing_token: str = ""
     _demo_started: bool = field(default=False, repr=False)
     _tasks: set[asyncio.Task[Any]] = field(default_factory=set, repr=False)
 
@@ -175,14 +189,19 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     hub = Hub(queue_size=settings.ws_queue_size, speech=settings.robot.type == "sim")
     stack.push_async_callback(hub.close)
 
-    backend = make_robot(settings.robot, hub.publish, server_port=settings.port)
+    # Migrations block: start-up, fine on a thread. The engine outlives the sessions' end.
+    store = await asyncio.to_thread(open_store, settings.store_url())
+    stack.callback(store.close)
+    # Before the robot: it shows the tablet page with the pairing token as soon as it connects.
+    accounts = await asyncio.to_thread(open_accounts, settings, store.sessions)
+
+    backend = make_robot(
+        settings.robot, hub.publish, server_port=settings.port, tablet_token=accounts.pairing
+    )
     robot = RobotWorker(backend, poll_s=ROBOT_POLL_S)
     robot.start(loop)
     stack.callback(robot.stop)
 
-    # Migrations block: start-up, fine on a thread. The engine outlives the sessions' end.
-    store = await asyncio.to_thread(open_store, settings.store_url())
-    stack.callback(store.close)
     followers: list[Callable[[dict[str, Any]], None]] = []
     manager = SessionManager(
         library,
@@ -194,9 +213,21 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     )
     stack.push_async_callback(manager.close)
     # Runs first at shutdown: a session the server stops mid-play is interrupted, not ended.
-    stack.callback(store.session_log.stop_following)
+    # On the writer, after the state changes queued before it (it reads the last of them).
+    stack.push_async_callback(manager.writer.call, store.session_log.stop_following)
 
-    services = Services(settings, library, hub, robot, store.trials, manager, store=store)
+    services = Services(
+        settings,
+        library,
+        hub,
+        robot,
+        store.trials,
+        manager,
+        store=store,
+        accounts=accounts.store,
+        throttle=accounts.throttle,
+        pairing_token=accounts.pairing,
+    )
     # A robot with head sensors (Pepper) pauses the session when its head is touched.
     add_touch_listener = getattr(backend, "add_touch_listener", None)
     if add_touch_listener is not None:
@@ -204,6 +235,8 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
             lambda sensor: loop.call_soon_threadsafe(services.pause_on_touch, sensor)
         )
     _open_camera(services, stack, followers, loop)
+    if services.classifiers is not None:  # the children's active models, read once
+        await asyncio.to_thread(load_active_models, services.classifiers, store)
     if services.browser_camera_push is None:  # a browser camera waits for a page to open
         await _first_frame(services, CAMERA_WAIT_S)
     hub.bind(loop, services.state, services.on_page_connected)
@@ -230,7 +263,8 @@ def _open_camera(
 ) -> None:
     """Start the camera pipeline on its thread and plug it into the sessions."""
     settings, manager = services.settings, services.manager
-    recogniser = Recogniser(load_classifier(_classifier_ref(settings)))
+    shipped = load_classifier(_classifier_ref(settings))
+    recogniser = Recogniser(shipped)
     pipeline = open_pipeline(
         settings.camera,
         recogniser=recogniser,
@@ -239,15 +273,28 @@ def _open_camera(
         load_estimator=lambda: load_estimator(config_from_spec(settings.estimator)),
         on_connection=manager.set_camera_connected,
         allow_images=settings.allow_images,
+        # The robot's camera (``naoqi``) is the driven robot's: handed over, not looked up.
+        robot_target=robot_target(services.robot.robot),
     )
     # No frame yet: a session waits (paused) until the first one rather than play blind.
     manager.set_camera_connected(False)
     followers.append(pipeline.follow_state)
+    services.classifiers = ClassifierSwitch(
+        shipped, settings.classifier, pipeline.set_classifier, lambda sid: _child_of(manager, sid)
+    )
+    followers.append(services.classifiers.follow_state)
     pipeline.start()
     stack.callback(pipeline.stop)
     services.pipeline = pipeline
     if isinstance(pipeline.source, BrowserCamera):
         services.browser_camera_push = pipeline.push_jpeg
+
+
+def _child_of(manager: SessionManager, session_id: str) -> int | None:
+    try:
+        return manager.get(session_id).settings.child_id
+    except KeyError:
+        return None
 
 
 async def _first_frame(services: Services, timeout_s: float) -> None:

@@ -1,4 +1,4 @@
-"""The two pages: the child's tablet and the therapist's dashboard (Jinja2 templates)."""
+"""The therapist's pages (Jinja2 templates); main.py puts them behind the login."""
 
 from __future__ import annotations
 
@@ -23,13 +23,6 @@ def home() -> RedirectResponse:
     return RedirectResponse("/dashboard")
 
 
-@router.get("/tablet", response_class=HTMLResponse)
-def tablet(request: Request, services: ServicesDep, robot: int = 0) -> HTMLResponse:
-    """The child's page (?robot=1 also shows the simulated robot)."""
-    context = {"language": services.default_language(), "show_robot": robot == 1}
-    return templates.TemplateResponse(request, "tablet.html", context)
-
-
 @router.get("/dashboard", response_class=HTMLResponse)
 def dashboard(request: Request, services: ServicesDep) -> HTMLResponse:
     """The therapist's page."""
@@ -42,3 +35,11 @@ def dashboard(request: Request, services: ServicesDep) -> HTMLResponse:
         "hold_s": settings.hold_s,
     }
     return templates.TemplateResponse(request, "dashboard.html", context)
+
+
+@router.get("/children", response_class=HTMLResponse)
+def children_page(request: Request, services: ServicesDep) -> HTMLResponse:
+    """The children's records: list, add, change a child's settings."""
+    settings = services.settings
+    context = {"response_window_s": settings.response_window_s, "hold_s": settings.hold_s}
+    return templates.TemplateResponse(request, "children.html", context)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from server.rhymes import Gesture, RhymeError, RhymeLibrary
 
@@ -93,17 +93,32 @@ class PoseOut(BaseModel):
 
 
 class SessionCreate(BaseModel):
-    """A new session; timings left out take the server's defaults."""
+    """A new session; timings left out take the child's settings (with ``child_id``), else
+    the server's defaults."""
 
     model_config = ConfigDict(extra="forbid")
 
-    child_name: str = Field(min_length=1, max_length=60, description="the name the robot uses")
+    child_id: int | None = Field(
+        default=None, ge=1, description="the child's record: the session is filed under it"
+    )
+    child_name: str | None = Field(
+        default=None,
+        min_length=1,
+        max_length=60,
+        description="the name the robot uses (default: the child's display name)",
+    )
     rhyme_id: str = Field(min_length=1)
     language: str | None = Field(default=None, description="default: the rhyme's language")
     response_window_s: float | None = Field(default=None, gt=0, le=120)
     hold_s: float | None = Field(default=None, ge=0, le=10)
     confidence_threshold: float | None = Field(default=None, ge=0, le=1)
     prompt_rungs: int | None = Field(default=None, ge=0, le=3)
+
+    @model_validator(mode="after")
+    def _someone_plays(self) -> SessionCreate:
+        if self.child_name is None and self.child_id is None:
+            raise ValueError("child_name is required unless child_id is given")
+        return self
 
 
 class Override(BaseModel):
@@ -112,7 +127,13 @@ class Override(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     outcome: Outcome
-    by: str = Field(default="therapist", min_length=1, max_length=60)
+    by: str = Field(
+        default="therapist",
+        min_length=1,
+        max_length=60,
+        description="ignored over REST and the dashboard socket: the record names the "
+        "logged-in therapist",
+    )
 
 
 class SessionState(BaseModel):

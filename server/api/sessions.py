@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import logging
 from typing import Any
 
@@ -10,9 +11,11 @@ from pydantic import ValidationError
 
 from server.api.actions import run_action
 from server.api.schemas import Override, SessionCreate, SessionState
+from server.auth.guard import TherapistDep
 from server.deps import ServicesDep, SessionDep
 from server.game.engine import GameSession, InvalidAction, SessionSettings
 from server.game.records import TrialRecord
+from server.store.children import ChildRecord, get_child
 
 logger = logging.getLogger(__name__)
 
@@ -24,8 +27,42 @@ CONFLICT: dict[int | str, dict[str, Any]] = {
 }
 
 
-def _settings(body: SessionCreate, services: ServicesDep) -> SessionSettings:
-    """The request over the server's defaults, checked against the library (422 if not)."""
+def _child(body: SessionCreate, services: ServicesDep) -> ChildRecord | None:
+    """The child the request names, if it names one (blocking: run it in a thread).
+
+    Raises:
+        HTTPException: 422 when there is no such child.
+    """
+    if body.child_id is None:
+        return None
+    try:
+        if services.store is None:
+            raise KeyError(body.child_id)
+        return get_child(services.store.sessions, body.child_id)
+    except KeyError:
+        raise HTTPException(
+            422, f"child_id: no child {body.child_id} (see GET /api/children)"
+        ) from None
+
+
+def _child_values(child: ChildRecord | None) -> dict[str, Any]:
+    """A child's own settings: the defaults under the request's explicit values."""
+    if child is None:
+        return {}
+    values: dict[str, Any] = {
+        "child_name": child.display_name,
+        "language": child.preferred_language,
+        "response_window_s": child.response_window_s,
+        "hold_s": child.hold_s,
+    }
+    return {name: value for name, value in values.items() if value is not None}
+
+
+def _settings(
+    body: SessionCreate, services: ServicesDep, child: ChildRecord | None = None
+) -> SessionSettings:
+    """The request over the child's settings over the server's defaults, checked against
+    the library (422 if not)."""
     library = services.library
     if body.rhyme_id not in library.rhymes:
         known = ", ".join(sorted(library.rhymes)) or "none"
@@ -40,6 +77,7 @@ def _settings(body: SessionCreate, services: ServicesDep) -> SessionSettings:
     }
     if defaults.between_lines_s is not None:
         values["between_lines_s"] = defaults.between_lines_s
+    values.update(_child_values(child))
     values.update(body.model_dump(exclude_none=True))
     try:
         return SessionSettings.model_validate(values)
@@ -58,9 +96,12 @@ async def _act(session: GameSession, action: str, body: dict[str, Any] | None = 
 
 
 @router.post("", status_code=201, response_model=SessionState)
-async def create_session(body: SessionCreate, services: ServicesDep) -> Any:
+async def create_session(body: SessionCreate, services: ServicesDep, me: TherapistDep) -> Any:
     """Create a session for a child and a rhyme (start it with POST .../start)."""
-    session = services.manager.create(_settings(body, services))
+    # The child's row is read off the loop: this route is async (sessions live on the loop).
+    child = await asyncio.to_thread(_child, body, services)
+    settings = _settings(body, services, child)
+    session = services.manager.create(settings.model_copy(update={"therapist_id": me.therapist_id}))
     return session.snapshot()
 
 
@@ -120,9 +161,9 @@ async def previous(session: SessionDep) -> Any:
 
 
 @router.post("/{session_id}/override", response_model=SessionState, responses=CONFLICT)
-async def override(session: SessionDep, body: Override) -> Any:
-    """Replace the verdict of the current trial (or else the last one)."""
-    return await _act(session, "override", body.model_dump())
+async def override(session: SessionDep, body: Override, me: TherapistDep) -> Any:
+    """Replace the verdict of the current trial (or else the last one), in your name."""
+    return await _act(session, "override", {**body.model_dump(), "by": me.name})
 
 
 @router.post("/{session_id}/stop", response_model=SessionState, responses=CONFLICT)

@@ -7,9 +7,11 @@ import binascii
 import logging
 from typing import Any
 
-from fastapi import APIRouter, WebSocket
+from fastapi import APIRouter, WebSocket, status
+from fastapi.concurrency import run_in_threadpool
 
 from server.api.actions import ACTIONS, run_action
+from server.auth.guard import principal_of, same_origin, tablet_paired
 from server.deps import ServicesDep
 from server.game.engine import InvalidAction
 from server.game.hub import HubClient
@@ -50,8 +52,13 @@ def _handler(services: Services) -> Any:
                 return
             hub.send_error(client, f"no session {session_id!r}" if session_id else "no session")
             return
+        # The command's own fields (e.g. an override's outcome), in the therapist's name.
+        fields = {k: v for k, v in payload.items() if k not in ("action", "session_id")}
+        principal = getattr(client.websocket.state, "principal", None)
+        if principal is not None:
+            fields["by"] = principal.name
         try:
-            await run_action(session, action, payload)
+            await run_action(session, action, fields)
         except InvalidAction as exc:
             hub.send_error(client, str(exc))
 
@@ -75,11 +82,33 @@ def _camera_frame(services: Services, payload: dict[str, Any]) -> str | None:
 
 @router.websocket("/ws/tablet")
 async def tablet_socket(websocket: WebSocket, services: ServicesDep) -> None:
-    """The child's tablet page."""
+    """The child's tablet page: a paired tablet (or a logged-in therapist's preview)."""
+    if not tablet_paired(websocket, services) and not await _therapist(websocket, services):
+        await _refuse(websocket, "this tablet is not paired: open the pairing address")
+        return
     await services.hub.serve(websocket, "tablet", _handler(services))
 
 
 @router.websocket("/ws/dashboard")
 async def dashboard_socket(websocket: WebSocket, services: ServicesDep) -> None:
-    """The therapist's dashboard."""
+    """The therapist's dashboard: a login cookie (from one of this server's pages) or a token."""
+    if not same_origin(websocket):
+        await _refuse(websocket, "the dashboard socket only opens from this server's pages")
+        return
+    if not await _therapist(websocket, services):
+        await _refuse(websocket, "log in first, or send an API token")
+        return
     await services.hub.serve(websocket, "dashboard", _handler(services))
+
+
+async def _therapist(websocket: WebSocket, services: Services) -> bool:
+    """Whether a therapist opens the socket (then kept on it: commands are in their name)."""
+    principal = await run_in_threadpool(principal_of, websocket, services)
+    websocket.state.principal = principal
+    return principal is not None and not principal.must_change_password
+
+
+async def _refuse(websocket: WebSocket, reason: str) -> None:
+    """Refuse the handshake: the client sees HTTP 403 (policy violation on the socket)."""
+    logger.info("socket %s refused: %s", websocket.url.path, reason)
+    await websocket.close(code=status.WS_1008_POLICY_VIOLATION, reason=reason)

@@ -33,11 +33,22 @@ ALLOWED_INCOMING: dict[Role, frozenset[str]] = {
     "dashboard": frozenset({"hello", "command", "camera_frame"}),
 }
 # What each role receives; None means every topic. The child's tablet gets no skeletons,
-# scores or trial data: it needs only what it shows.
+# scores, alerts or trial data: it needs only what it shows.
 OUTGOING: dict[Role, frozenset[str] | None] = {
-    "tablet": frozenset({"state", "praise", "robot", "alert", "error", "hello"}),
+    "tablet": frozenset({"state", "praise", "robot", "error", "hello"}),
     "dashboard": None,
 }
+# What the tablet sees of a session's state: the picture and words, the phase, the highlight
+# (not the child's name, settings, connections or alerts).
+TABLET_STATE_KEYS = frozenset({"session_id", "status", "phase", "line", "highlight", "language"})
+
+
+def view(role: Role, topic: str, payload: dict[str, Any]) -> dict[str, Any]:
+    """The part of an event's payload a page of ``role`` receives."""
+    if role == "tablet" and topic == "state":
+        return {k: v for k, v in payload.items() if k in TABLET_STATE_KEYS}
+    return payload
+
 
 MessageHandler = Callable[["HubClient", str, dict[str, Any]], Awaitable[None]]
 StateProvider = Callable[[], dict[str, Any]]
@@ -169,7 +180,7 @@ class Hub:
 
     def send(self, client: HubClient, topic: str, payload: dict[str, Any]) -> None:
         """Queue one message for one page (a reply)."""
-        self._offer(client, encode(topic, payload))
+        self._offer(client, encode(topic, view(client.role, topic, payload)))
 
     def send_error(self, client: HubClient, reason: str) -> None:
         """Tell one page its message was refused, and why."""
@@ -184,9 +195,11 @@ class Hub:
             for client in targets:
                 self._offer(client, encode(topic, {**payload, "speak": client is speaker}))
             return
-        text = encode(topic, payload)
+        texts: dict[Role, str] = {}
         for client in targets:
-            self._offer(client, text)
+            if client.role not in texts:
+                texts[client.role] = encode(topic, view(client.role, topic, payload))
+            self._offer(client, texts[client.role])
 
     def _speaker(self) -> HubClient | None:
         """The one page that speaks the simulated robot: the oldest tablet, else dashboard."""

@@ -4,15 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from fastapi.testclient import TestClient
-
-from server.main import create_app
 from tests.api.helpers import receive_until
-from tests.conftest import fast_settings
+from tests.conftest import fast_settings, open_client
 
 
 def test_the_first_page_starts_the_demo_once(tmp_path: Path) -> None:
-    with TestClient(create_app(fast_settings(tmp_path, demo=True))) as client:
+    with open_client(fast_settings(tmp_path, demo=True)) as client:
         assert client.get("/api/sessions").json() == []
         with client.websocket_connect("/ws/dashboard") as ws:
             state = receive_until(ws, "state", lambda s: s["status"] == "running")

@@ -9,9 +9,8 @@ from pathlib import Path
 import pytest
 from fastapi.testclient import TestClient
 
-from server.main import create_app
 from server.paths import RHYMES_DIR
-from tests.conftest import fast_settings
+from tests.conftest import fast_settings, open_client
 
 
 def test_the_shipped_rhymes_are_listed(client: TestClient) -> None:
@@ -51,7 +50,7 @@ def broken_client(tmp_path: Path) -> Iterator[TestClient]:
     shutil.copytree(RHYMES_DIR, rhymes)
     yaml = rhymes / "hands-up" / "rhyme.yaml"
     yaml.write_text(yaml.read_text(encoding="utf-8").replace("pose: hands_up", "pose: jazz_hands"))
-    with TestClient(create_app(fast_settings(tmp_path, rhymes_dir=rhymes))) as client:
+    with open_client(fast_settings(tmp_path, rhymes_dir=rhymes)) as client:
         yield client
 
 

@@ -93,13 +93,11 @@ def test_a_skip_is_a_trial_and_an_override_changes_it(client: TestClient) -> Non
         (0, "hands_up", "skipped")
     ]
     client.post(f"/api/sessions/{sid}/stop")  # no trial in progress: the last one changes
-    response = client.post(
-        f"/api/sessions/{sid}/override", json={"outcome": "prompted_correct", "by": "Dr Martin"}
-    )
+    response = client.post(f"/api/sessions/{sid}/override", json={"outcome": "prompted_correct"})
     assert response.status_code == 200
     first = client.get(f"/api/sessions/{sid}/trials").json()[0]
     assert first["outcome"] == "prompted_correct"
-    assert first["overridden_by"] == "Dr Martin"
+    assert first["overridden_by"] == "Administrator"  # the therapist whose token it was
     assert first["override_from"] == "skipped"
 
 

@@ -10,9 +10,8 @@ import cv2
 import numpy as np
 from fastapi.testclient import TestClient
 
-from server.main import create_app
 from tests.api.helpers import create_session, receive_until
-from tests.conftest import fast_settings
+from tests.conftest import fast_settings, open_client
 
 
 def test_hello_gets_the_current_state(client: TestClient) -> None:
@@ -108,7 +107,7 @@ def test_a_browser_camera_takes_the_pages_frames(tmp_path: Path) -> None:
     ok, jpeg = cv2.imencode(".jpg", np.zeros((480, 640, 3), np.uint8))
     assert ok
     frame = "data:image/jpeg;base64," + base64.b64encode(jpeg.tobytes()).decode()
-    with TestClient(create_app(fast_settings(tmp_path, camera="browser"))) as client:
+    with open_client(fast_settings(tmp_path, camera="browser")) as client:
         assert client.get("/api/health").json()["camera_connected"] is False  # no page yet
         with client.websocket_connect("/ws/dashboard") as ws:
             receive_until(ws, "state")

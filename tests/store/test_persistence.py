@@ -9,20 +9,20 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable, Iterator
+from datetime import timedelta
 from pathlib import Path
 from typing import Any, TypeVar
 
 import httpx
 import pytest
-from fastapi.testclient import TestClient
 
-from server.main import create_app
+from server.auth.accounts import AccountStore
 from server.paths import REPO_ROOT
 from server.store.engine import make_engine, make_session_factory
 from server.store.sessions import SqlSessionLog
 from server.store.trials import SqlTrialStore
 from tests.api.helpers import create_session
-from tests.conftest import fast_settings
+from tests.conftest import ADMIN_PASSWORD, fast_settings, open_client
 
 T = TypeVar("T")
 # Generous: two cold start-ups and a few trials on a loaded 2-core machine.
@@ -38,7 +38,7 @@ def _readers(url: str) -> tuple[SqlTrialStore, SqlSessionLog, Callable[[], None]
 
 def test_the_apps_sessions_and_trials_are_in_the_database(tmp_path: Path) -> None:
     settings = fast_settings(tmp_path)
-    with TestClient(create_app(settings)) as client:
+    with open_client(settings) as client:
         sid = create_session(client)["session_id"]
         client.post(f"/api/sessions/{sid}/start")
         client.post(f"/api/sessions/{sid}/skip")
@@ -55,7 +55,7 @@ def test_the_apps_sessions_and_trials_are_in_the_database(tmp_path: Path) -> Non
 
 def test_a_session_playing_when_the_server_stops_is_interrupted(tmp_path: Path) -> None:
     settings = fast_settings(tmp_path)
-    with TestClient(create_app(settings)) as client:
+    with open_client(settings) as client:
         playing = create_session(client)["session_id"]
         client.post(f"/api/sessions/{playing}/start")
         waiting = create_session(client)["session_id"]
@@ -67,6 +67,18 @@ def test_a_session_playing_when_the_server_stops_is_interrupted(tmp_path: Path) 
         assert log.status(waiting) == "ready"
     finally:
         close()
+
+
+def _token_header(url: str) -> dict[str, str]:
+    """An API token of the first account, made in the database the server uses."""
+    engine = make_engine(url)
+    try:
+        accounts = AccountStore(make_session_factory(engine), login_ttl=timedelta(hours=1))
+        admin = accounts.find("admin")
+        assert admin is not None
+        return {"Authorization": f"Bearer {accounts.create_token(admin.therapist_id, 'test')[1]}"}
+    finally:
+        engine.dispose()
 
 
 def _free_port() -> int:
@@ -153,6 +165,7 @@ def server(db_url: str, tmp_path: Path) -> Iterator[Server]:
         "COMPTINE_RESPONSE_WINDOW_S": "2.0",
         "COMPTINE_HOLD_S": "0.2",
         "COMPTINE_BETWEEN_LINES_S": "0",
+        "COMPTINE_ADMIN_PASSWORD": ADMIN_PASSWORD,
     }
     running = Server(env, tmp_path / "server.log")
     try:
@@ -162,18 +175,20 @@ def server(db_url: str, tmp_path: Path) -> Iterator[Server]:
 
 
 @pytest.mark.timeout(150)
-def test_completed_trials_survive_a_sigkill(server: Server, db_url: str) -> None:
+def test_completed_trials_survive_a_sigkill(
+    server: Server, db_url: str, request: pytest.FixtureRequest
+) -> None:
     proc = server.start()
+    api = httpx.Client(base_url=server.url, headers=_token_header(db_url), timeout=10)
+    request.addfinalizer(api.close)
     body = {"child_name": "Léa", "rhyme_id": "mains-en-lair"}
-    created = httpx.post(f"{server.url}/api/sessions", json=body, timeout=10)
+    created = api.post("/api/sessions", json=body)
     assert created.status_code == 201, created.text
     sid = created.json()["session_id"]
-    assert httpx.post(f"{server.url}/api/sessions/{sid}/start", timeout=10).status_code == 200
+    assert api.post(f"/api/sessions/{sid}/start").status_code == 200
 
     def two_trials() -> list[dict[str, Any]] | None:
-        trials: list[dict[str, Any]] = httpx.get(
-            f"{server.url}/api/sessions/{sid}/trials", timeout=5
-        ).json()
+        trials: list[dict[str, Any]] = api.get(f"/api/sessions/{sid}/trials", timeout=5).json()
         return trials if len(trials) >= 2 else None
 
     reported = _poll(two_trials, TRIALS_TIMEOUT_S, "two trials", proc)

@@ -48,8 +48,9 @@ def _free_port() -> int:
 
 
 @pytest.fixture(scope="module")
-def server_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    """A real server with the simulated robot speaking instantly and short response windows."""
+def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[str, Path]]:
+    """A real server with the simulated robot speaking instantly and short response windows,
+    on an empty database (it prints a one-time password in its log), and its log."""
     port = _free_port()
     env = {
         **os.environ,
@@ -82,7 +83,7 @@ def server_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
             if proc.poll() is not None or time.monotonic() > deadline:
                 raise AssertionError(f"server did not start:\n{log.read_text()}")
             time.sleep(0.2)
-        yield url
+        yield url, log
     finally:
         proc.terminate()
         try:
@@ -92,20 +93,53 @@ def server_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
             proc.wait()
 
 
-def test_a_session_started_on_the_dashboard_plays_on_the_tablet(server_url: str) -> None:
+def _one_time_password(log: Path) -> str:
+    """The password the first run printed (what a newcomer reads on the console)."""
+    for line in log.read_text().splitlines():
+        if "one-time password:" in line:
+            return line.split("one-time password:")[1].strip()
+    raise AssertionError(f"no one-time password in the log:\n{log.read_text()}")
+
+
+def test_a_session_started_on_the_dashboard_plays_on_the_tablet(server: tuple[str, Path]) -> None:
     from playwright.sync_api import sync_playwright
 
+    server_url, log = server
     errors: list[str] = []
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
         try:
-            tablet = browser.new_page(viewport={"width": 1280, "height": 800})
-            tablet.on("pageerror", lambda exc: errors.append(f"tablet: {exc}"))
-            tablet.goto(f"{server_url}/tablet?robot=1")
-            tablet.wait_for_selector("body.idle", timeout=10_000)
-
-            dashboard = browser.new_page(viewport={"width": 1440, "height": 900})
+            # The therapist's laptop: the first login, with the printed one-time password,
+            # asks for a password of one's own, then the login again.
+            laptop = browser.new_context(viewport={"width": 1440, "height": 900})
+            dashboard = laptop.new_page()
             dashboard.on("pageerror", lambda exc: errors.append(f"dashboard: {exc}"))
+            dashboard.goto(f"{server_url}/dashboard")
+            assert "/login" in dashboard.url
+            dashboard.fill("input[name=username]", "admin")
+            dashboard.fill("input[name=password]", _one_time_password(log))
+            dashboard.click("button[type=submit]")
+            dashboard.wait_for_url("**/account/password")
+            dashboard.fill("input[name=current_password]", _one_time_password(log))
+            dashboard.fill("input[name=new_password]", "my own long password")
+            dashboard.fill("input[name=repeat_password]", "my own long password")
+            dashboard.click("button[type=submit]")
+            dashboard.wait_for_url("**/login**")
+            dashboard.fill("input[name=username]", "admin")
+            dashboard.fill("input[name=password]", "my own long password")
+            dashboard.click("button[type=submit]")
+            dashboard.wait_for_url("**/dashboard")
+
+            # The tablet is another device: it opens the pairing address the account page shows.
+            dashboard.goto(f"{server_url}/account")
+            pairing_url = dashboard.locator("#tablet-url").inner_text()
+            device = browser.new_context(viewport={"width": 1280, "height": 800})
+            tablet = device.new_page()
+            tablet.on("pageerror", lambda exc: errors.append(f"tablet: {exc}"))
+            tablet.goto(pairing_url.replace("/tablet?", "/tablet?robot=1&"))
+            tablet.wait_for_selector("body.idle", timeout=10_000)
+            assert "pair=" not in tablet.url  # the token moved to a cookie
+
             dashboard.goto(f"{server_url}/dashboard")
             dashboard.wait_for_selector(
                 "#rhyme-select option[value='mains-en-lair']", state="attached"

@@ -6,8 +6,7 @@ from pathlib import Path
 
 from fastapi.testclient import TestClient
 
-from server.main import create_app
-from tests.conftest import fast_settings
+from tests.conftest import fast_settings, open_client
 
 
 def test_root_goes_to_the_dashboard(client: TestClient) -> None:
@@ -53,7 +52,7 @@ def test_no_camera_image_leaves_the_server_by_default(client: TestClient) -> Non
 
 
 def test_the_sim_child_has_no_image_to_preview_even_when_allowed(tmp_path: Path) -> None:
-    with TestClient(create_app(fast_settings(tmp_path, allow_images=True))) as client:
+    with open_client(fast_settings(tmp_path, allow_images=True)) as client:
         assert 'data-allow-images="true"' in client.get("/dashboard").text
         assert client.get("/api/camera/preview.jpg").status_code == 404
 

@@ -7,14 +7,6 @@ const $ = (id) => document.getElementById(id);
 const body = document.body;
 const allowImages = body.dataset.allowImages === "true";
 
-const BONES = [
-  ["neck", "nose"], ["neck", "right_shoulder"], ["right_shoulder", "right_elbow"],
-  ["right_elbow", "right_wrist"], ["neck", "left_shoulder"], ["left_shoulder", "left_elbow"],
-  ["left_elbow", "left_wrist"], ["neck", "right_hip"], ["right_hip", "right_knee"],
-  ["right_knee", "right_ankle"], ["neck", "left_hip"], ["left_hip", "left_knee"],
-  ["left_knee", "left_ankle"], ["nose", "right_eye"], ["right_eye", "right_ear"],
-  ["nose", "left_eye"], ["left_eye", "left_ear"],
-];
 const OUTCOMES = ["independent_correct", "prompted_correct", "incorrect", "no_response", "skipped"];
 
 const ui = {
@@ -106,6 +98,7 @@ $("setup").addEventListener("submit", (event) => {
   event.preventDefault();
   const form = new FormData($("setup"));
   startSession({
+    child_id: form.get("child_id") ? Number(form.get("child_id")) : null,
     child_name: String(form.get("child_name") || "").trim(),
     rhyme_id: form.get("rhyme_id"),
     language: form.get("language") || null,
@@ -119,6 +112,75 @@ $("start-demo").addEventListener("click", () => {
   if (!form.child_name.value.trim()) form.child_name.value = "Alex";
   form.requestSubmit();
 });
+
+// Children's records: picking one fills the name and the child's own timings (the server's
+// defaults where the child has none); the session is then filed under the child.
+async function loadChildren() {
+  try {
+    const children = await api("GET", "/api/children");
+    ui.children = new Map(children.map((c) => [String(c.id), c]));
+    const select = $("child-select");
+    const picked = select.value;
+    select.replaceChildren(select.options[0], ...children.map((c) => new Option(`${c.display_name} (${c.code})`, c.id)));
+    select.value = ui.children.has(picked) ? picked : "";
+  } catch (err) {
+    showError("setup-error", err);
+  }
+}
+
+$("child-select").addEventListener("change", () => {
+  const form = $("setup");
+  const child = ui.children && ui.children.get(form.child_id.value);
+  if (!child) return;
+  form.child_name.value = child.display_name;
+  const timing = (name) => (child[name] === null ? form[name].defaultValue : child[name]);
+  form.response_window_s.value = timing("response_window_s");
+  form.hold_s.value = timing("hold_s");
+  const language = child.preferred_language;
+  if (language && [...$("language-select").options].some((o) => o.value === language)) {
+    $("language-select").value = language;
+  }
+});
+
+// Sessions the server stopped mid-play: "Resume" makes a new session at the next line and
+// starts it.
+async function loadInterrupted() {
+  try {
+    const stored = await api("GET", "/api/history?status=interrupted&limit=10");
+    const open = stored.filter((s) => !s.resumed_by && s.line_index < s.line_count);
+    $("resumable").hidden = open.length === 0;
+    $("interrupted-list").replaceChildren(...open.map((s) => {
+      const li = document.createElement("li");
+      const who = s.child_code ? `${s.child_name} (${s.child_code})` : s.child_name;
+      const when = new Date(s.started_at || s.created_at).toLocaleString();
+      li.append(`${who} — ${s.rhyme_id}, ${s.trial_count} trial(s), line ${s.line_index + 1}/${s.line_count}, ${when} `);
+      const button = document.createElement("button");
+      button.type = "button";
+      button.textContent = "Resume";
+      button.dataset.resume = s.session_id;
+      button.addEventListener("click", () => resumeStored(s.session_id, button));
+      li.append(button);
+      return li;
+    }));
+  } catch (err) {
+    showError("resume-error", err);
+  }
+}
+
+async function resumeStored(storedId, button) {
+  showError("resume-error", null);
+  button.disabled = true;
+  try {
+    const created = await api("POST", `/api/history/${storedId}/resume`);
+    const started = await api("POST", `/api/sessions/${created.session_id}/start`);
+    onState(started);
+    loadTrials(created.session_id);
+  } catch (err) {
+    showError("resume-error", err);
+  } finally {
+    loadInterrupted();
+  }
+}
 
 // ---------------------------------------------------------------- commands
 
@@ -152,7 +214,7 @@ function toggleOverride(open) {
 
 function override(outcome) {
   toggleOverride(false);
-  command("override", { outcome, by: "therapist" });
+  command("override", { outcome });
 }
 
 document.querySelectorAll("#commands [data-action]").forEach((button) => {
@@ -297,12 +359,30 @@ async function loadTrials(id) {
   }
 }
 
+// A pose's label in the session's language (its id when the library does not know it).
+function poseLabel(id) {
+  const pose = ui.poses.find((p) => p.id === id);
+  const labels = (pose && pose.labels) || {};
+  const language = ui.state && ui.state.language;
+  return labels[language] || Object.values(labels)[0] || id;
+}
+
+// What the child held, when it was not the pose asked for (an incorrect trial, mostly).
+function heldText(trial) {
+  const held = trial.response_pose;
+  if (!held || held === trial.pose_id) return "";
+  if (held === "none") return " (held: no pose)";
+  const label = poseLabel(held);
+  return label === held ? ` (held: ${held})` : ` (held: ${label}, ${held})`;
+}
+
 function onTrial(trial) {
   if (ui.state && trial.session_id !== ui.state.session_id) return;
   const fmt = (v, d) => (v === null || v === undefined ? "—" : Number(v).toFixed(d));
   const cells = [
     trial.index + 1, (trial.line_index ?? 0) + 1, trial.pose_id, trial.prompt_level,
-    trial.outcome.replace("_", " "), fmt(trial.latency_s, 2), fmt(trial.confidence, 2),
+    trial.outcome.replace("_", " ") + heldText(trial), fmt(trial.latency_s, 2),
+    fmt(trial.confidence, 2),
     trial.overridden_by ? `${trial.override_from || "?"} → by ${trial.overridden_by}` : "",
   ];
   let row = ui.trials.get(trial.index);
@@ -323,49 +403,13 @@ function onTrial(trial) {
 // ---------------------------------------------------------------- skeleton and scores
 
 const skeletonCanvas = $("skeleton");
-const sctx = skeletonCanvas.getContext("2d");
 
 function drawSkeleton(obs) {
-  const w = skeletonCanvas.width;
-  const h = skeletonCanvas.height;
-  sctx.clearRect(0, 0, w, h);
-  const joints = obs && obs.skeleton;
-  if (!joints) {
-    sctx.fillStyle = "#9aa5b1";
-    sctx.font = "20px system-ui";
-    sctx.textAlign = "center";
-    sctx.fillText(obs && obs.person_visible === false ? "nobody in view" : "no skeleton", w / 2, h / 2);
-    return;
-  }
-  const iw = obs.width || obs.image_width || 640;
-  const ih = obs.height || obs.image_height || 480;
-  const k = Math.min(w / iw, h / ih);
-  const ox = (w - iw * k) / 2;
-  const oy = (h - ih * k) / 2;
-  const at = (name) => {
-    const j = joints[name];
-    return j ? [ox + j[0] * k, oy + j[1] * k] : null;
-  };
-  sctx.lineWidth = 5;
-  sctx.lineCap = "round";
-  sctx.strokeStyle = "#3ebd93";
-  for (const [a, b] of BONES) {
-    const pa = at(a);
-    const pb = at(b);
-    if (!pa || !pb) continue;
-    sctx.beginPath();
-    sctx.moveTo(...pa);
-    sctx.lineTo(...pb);
-    sctx.stroke();
-  }
-  sctx.fillStyle = "#ffd166";
-  for (const name of Object.keys(joints)) {
-    const p = at(name);
-    if (!p) continue;
-    sctx.beginPath();
-    sctx.arc(p[0], p[1], 4, 0, Math.PI * 2);
-    sctx.fill();
-  }
+  window.ComptineSkeleton.draw(skeletonCanvas, (obs && obs.skeleton) || null, {
+    width: (obs && (obs.width || obs.image_width)) || 640,
+    height: (obs && (obs.height || obs.image_height)) || 480,
+    empty: obs && obs.person_visible === false ? "nobody in view" : "no skeleton",
+  });
 }
 
 function renderScores(scores) {
@@ -483,5 +527,7 @@ async function startBrowserCamera() {
 renderVoice();
 startBrowserCamera();
 loadLibrary();
+loadChildren();
+loadInterrupted();
 refreshPreview();
 drawSkeleton(null);

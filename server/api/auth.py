@@ -1,0 +1,283 @@
+"""Logging in and out, the account page, API tokens and the tablet's pairing link."""
+
+from __future__ import annotations
+
+import logging
+from datetime import datetime
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Depends, Form, HTTPException, Request
+from fastapi.responses import HTMLResponse, RedirectResponse, Response
+from fastapi.templating import Jinja2Templates
+from pydantic import BaseModel, ConfigDict, Field
+
+from server.auth.accounts import AccountError, AccountStore, Principal
+from server.auth.guard import SESSION_COOKIE, TherapistDep, require_therapist
+from server.deps import ServicesDep
+from server.paths import WEB_DIR
+from server.services import Services
+
+logger = logging.getLogger(__name__)
+
+router = APIRouter(tags=["access"])
+# Everything but the login form itself needs a therapist.
+protected = APIRouter(tags=["access"], dependencies=[Depends(require_therapist)])
+templates = Jinja2Templates(directory=WEB_DIR / "templates")
+
+
+class Me(BaseModel):
+    """The account a request acts for."""
+
+    id: int
+    username: str
+    name: str
+    via: str = Field(description="cookie (dashboard login) or token (API token)")
+    must_change_password: bool
+
+
+class PasswordChange(BaseModel):
+    """A new password for the account; the current one proves who asks."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    current_password: str = Field(min_length=1, max_length=200)
+    new_password: str = Field(min_length=1, max_length=200)
+
+
+class TokenCreate(BaseModel):
+    """A new API token, named after what will use it."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str = Field(min_length=1, max_length=80, examples=["weekly export script"])
+
+
+class TokenCreated(BaseModel):
+    """A token just made: copy it now, it is never shown again."""
+
+    id: int
+    name: str
+    token: str
+
+
+class TokenOut(BaseModel):
+    """A token as listed: its first characters only."""
+
+    id: int
+    name: str
+    prefix: str
+    created_at: datetime
+    last_used_at: datetime | None
+    revoked: bool
+
+
+class Pairing(BaseModel):
+    """The address to open on the robot's tablet (it pairs the tablet to this server)."""
+
+    tablet_url: str
+
+
+def _accounts(services: Services) -> AccountStore:
+    if services.accounts is None:
+        raise HTTPException(503, "accounts are not available: the store did not open")
+    return services.accounts
+
+
+def _safe_next(target: str) -> str:
+    """Only a path on this server: never an open redirect to another site."""
+    if not target.startswith("/") or target.startswith("//") or "\\" in target:
+        return "/dashboard"
+    return target
+
+
+def _secure(request: Request, services: Services) -> bool:
+    mode = services.settings.secure_cookies
+    return mode == "always" or (mode == "auto" and request.url.scheme == "https")
+
+
+def _client_key(request: Request) -> str:
+    return f"ip:{request.client.host if request.client else 'unknown'}"
+
+
+# ----- the login page (public) -----
+
+
+@router.get("/login", response_class=HTMLResponse, include_in_schema=False)
+def login_page(request: Request, next: str = "/dashboard", error: str = "") -> HTMLResponse:
+    """The login form."""
+    context = {"next": _safe_next(next), "error": error[:200]}
+    return templates.TemplateResponse(request, "login.html", context)
+
+
+@router.post("/login", include_in_schema=False, response_model=None)
+def login(
+    request: Request,
+    services: ServicesDep,
+    username: Annotated[str, Form(max_length=60)],
+    password: Annotated[str, Form(max_length=200)],
+    next: Annotated[str, Form()] = "/dashboard",
+) -> Response:
+    """Check the password, then set the login cookie and go on to ``next``."""
+    accounts = _accounts(services)
+    keys = (f"user:{username.strip().lower()}", _client_key(request))
+    target = _safe_next(next)
+    wait = services.throttle.retry_after(*keys)
+    if wait > 0:
+        message = f"Too many failed logins: try again in {int(wait) + 1} s."
+        context = {"next": target, "error": message}
+        refused = templates.TemplateResponse(request, "login.html", context, status_code=429)
+        refused.headers["Retry-After"] = str(int(wait) + 1)
+        return refused
+    principal = accounts.authenticate(username, password)
+    if principal is None:
+        services.throttle.failed(*keys)
+        logger.info("failed login for %r from %s", username, keys[1])
+        context = {"next": target, "error": "Wrong username or password."}
+        return templates.TemplateResponse(request, "login.html", context, status_code=401)
+    services.throttle.succeeded(*keys)
+    secret = accounts.open_login(principal.therapist_id)
+    if principal.must_change_password:
+        target = "/account/password"
+    response = RedirectResponse(target, status_code=303)
+    response.set_cookie(
+        SESSION_COOKIE,
+        secret,
+        max_age=int(services.settings.login_hours * 3600),
+        httponly=True,
+        samesite="strict",
+        secure=_secure(request, services),
+    )
+    logger.info("%s logged in", principal.username)
+    return response
+
+
+# ----- pages of a logged-in therapist -----
+
+
+@protected.post("/logout", include_in_schema=False)
+def logout(request: Request, services: ServicesDep) -> RedirectResponse:
+    """End this login and go back to the login page."""
+    secret = request.cookies.get(SESSION_COOKIE)
+    if secret:
+        _accounts(services).close_login(secret)
+    response = RedirectResponse("/login", status_code=303)
+    response.delete_cookie(SESSION_COOKIE, httponly=True, samesite="strict")
+    return response
+
+
+@protected.get("/account", response_class=HTMLResponse, include_in_schema=False)
+def account_page(request: Request, me: TherapistDep, services: ServicesDep) -> HTMLResponse:
+    """The account page: password, API tokens, the tablet's pairing link."""
+    context = {"me": me, "tablet_url": _tablet_url(services)}
+    return templates.TemplateResponse(request, "account.html", context)
+
+
+@protected.get("/account/password", response_class=HTMLResponse, include_in_schema=False)
+def password_page(request: Request, me: TherapistDep) -> HTMLResponse:
+    """The form to choose a new password (required after a one-time password)."""
+    return templates.TemplateResponse(request, "password.html", {"me": me, "error": ""})
+
+
+@protected.post("/account/password", include_in_schema=False, response_model=None)
+def change_password_form(
+    request: Request,
+    me: TherapistDep,
+    services: ServicesDep,
+    current_password: Annotated[str, Form(max_length=200)],
+    new_password: Annotated[str, Form(max_length=200)],
+    repeat_password: Annotated[str, Form(max_length=200)],
+) -> Response:
+    """Change the password from the form, then log in again with the new one."""
+    error = None
+    if new_password != repeat_password:
+        error = "The two new passwords differ."
+    else:
+        error = _change_password(services, me, current_password, new_password)
+    if error:
+        context = {"me": me, "error": error}
+        return templates.TemplateResponse(request, "password.html", context, status_code=422)
+    response = RedirectResponse("/login?error=Password+changed:+log+in+again.", status_code=303)
+    response.delete_cookie(SESSION_COOKIE, httponly=True, samesite="strict")
+    return response
+
+
+def _change_password(services: Services, me: Principal, current: str, new: str) -> str | None:
+    """Why the change was refused, or None once it is done (every login of the account ends)."""
+    accounts = _accounts(services)
+    if accounts.authenticate(me.username, current) is None:
+        return "The current password is wrong."
+    if current == new:
+        return "Choose a password different from the current one."
+    try:
+        accounts.set_password(me.therapist_id, new)
+    except AccountError as exc:
+        return f"{str(exc).capitalize()}."
+    logger.info("%s changed their password", me.username)
+    return None
+
+
+# ----- the API -----
+
+
+@protected.get("/api/auth/me", response_model=Me)
+def me(principal: TherapistDep) -> Me:
+    """Who the request acts for."""
+    return Me(
+        id=principal.therapist_id,
+        username=principal.username,
+        name=principal.name,
+        via=principal.via,
+        must_change_password=principal.must_change_password,
+    )
+
+
+@protected.post("/api/auth/password", status_code=204, responses={422: {"description": "Refused"}})
+def change_password(body: PasswordChange, principal: TherapistDep, services: ServicesDep) -> None:
+    """Change the account's password (its dashboard logins end; tokens stay)."""
+    error = _change_password(services, principal, body.current_password, body.new_password)
+    if error:
+        raise HTTPException(422, error)
+
+
+@protected.get("/api/auth/tokens", response_model=list[TokenOut])
+def list_tokens(principal: TherapistDep, services: ServicesDep) -> list[Any]:
+    """The account's API tokens (never the tokens themselves)."""
+    return [TokenOut(**vars(t)) for t in _accounts(services).tokens(principal.therapist_id)]
+
+
+@protected.post("/api/auth/tokens", status_code=201, response_model=TokenCreated)
+def create_token(body: TokenCreate, principal: TherapistDep, services: ServicesDep) -> Any:
+    """Make an API token for a script; it is shown in this answer only."""
+    token_id, secret = _accounts(services).create_token(principal.therapist_id, body.name)
+    logger.info("%s created API token %d (%s)", principal.username, token_id, body.name)
+    return TokenCreated(id=token_id, name=body.name, token=secret)
+
+
+@protected.delete("/api/auth/tokens/{token_id}", status_code=204)
+def revoke_token(token_id: int, principal: TherapistDep, services: ServicesDep) -> None:
+    """Revoke one of the account's tokens: it stops working at once."""
+    try:
+        _accounts(services).revoke_token(principal.therapist_id, token_id)
+    except KeyError:
+        raise HTTPException(404, f"you have no token {token_id}") from None
+
+
+@protected.get("/api/auth/pairing", response_model=Pairing)
+def pairing(services: ServicesDep) -> Pairing:
+    """The tablet page's address with this server's pairing token."""
+    return Pairing(tablet_url=_tablet_url(services))
+
+
+@protected.post("/api/auth/pairing", response_model=Pairing)
+def rotate_pairing(principal: TherapistDep, services: ServicesDep) -> Pairing:
+    """Make a new pairing token: tablets paired before must open the new address."""
+    services.pairing_token = _accounts(services).rotate_pairing()
+    logger.info("%s made a new tablet pairing token", principal.username)
+    return Pairing(tablet_url=_tablet_url(services))
+
+
+def _tablet_url(services: Services) -> str:
+    return f"{services.settings.base_url()}/tablet?pair={services.pairing_token}"
+
+
+router.include_router(protected)

@@ -1,0 +1,122 @@
+"""FastAPI dependencies that let a request through only with the right credential.
+
+A therapist is a dashboard login (the ``comptine_session`` cookie) or an API token
+(``Authorization: Bearer cpt_...``). A request without one is refused: a 401 for the API, a
+redirect to the login page for a page. The tablet presents its pairing token.
+"""
+
+from __future__ import annotations
+
+import logging
+import secrets
+from typing import Annotated
+
+from fastapi import Depends, HTTPException
+from fastapi.security import APIKeyCookie, HTTPAuthorizationCredentials, HTTPBearer
+from starlette.requests import HTTPConnection, Request
+
+from server.auth.accounts import Principal
+from server.deps import ServicesDep
+from server.services import Services
+
+logger = logging.getLogger(__name__)
+
+SESSION_COOKIE = "comptine_session"
+TABLET_COOKIE = "comptine_tablet"
+# Paths an account with a one-time password may still use: to change it, or to leave.
+PASSWORD_CHANGE_PATHS = frozenset(
+    {"/account/password", "/api/auth/password", "/api/auth/me", "/logout"}
+)
+
+bearer_scheme = HTTPBearer(
+    auto_error=False,
+    scheme_name="APIToken",
+    description="An API token, for scripts: create one on the dashboard's account page, "
+    "with POST /api/auth/tokens, or with `comptine users token USERNAME`. Send it as "
+    "`Authorization: Bearer cpt_...`.",
+)
+cookie_scheme = APIKeyCookie(
+    name=SESSION_COOKIE,
+    auto_error=False,
+    scheme_name="DashboardLogin",
+    description="The dashboard's login cookie, set by the login page (POST /login).",
+)
+
+
+class LoginRequired(Exception):
+    """No valid credential: answered 401 on the API, a redirect to /login on a page."""
+
+    def __init__(self, message: str, *, path: str) -> None:
+        super().__init__(message)
+        self.message = message
+        self.path = path
+
+
+class PasswordChangeRequired(Exception):
+    """The account still has its one-time password: only changing it is allowed."""
+
+
+def principal_of(conn: HTTPConnection, services: Services) -> Principal | None:
+    """The therapist a request or socket handshake acts for, from its token or cookie.
+
+    Blocking (a database read): call it from a thread.
+    """
+    accounts = services.accounts
+    if accounts is None:
+        return None
+    header = conn.headers.get("authorization", "")
+    scheme, _, token = header.partition(" ")
+    if scheme.lower() == "bearer" and token:
+        return accounts.token_principal(token.strip())
+    cookie = conn.cookies.get(SESSION_COOKIE)
+    return accounts.login_principal(cookie) if cookie else None
+
+
+def require_therapist(
+    request: Request,
+    services: ServicesDep,
+    token: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer_scheme)],
+    cookie: Annotated[str | None, Depends(cookie_scheme)],
+) -> Principal:
+    """The therapist the request acts for (a plain def: FastAPI runs the read in a thread).
+
+    Raises:
+        LoginRequired: no valid token or login cookie.
+        PasswordChangeRequired: the account must change its one-time password first.
+    """
+    del token, cookie  # declared for the OpenAPI page; read by principal_of
+    principal = principal_of(request, services)
+    if principal is None:
+        raise LoginRequired("log in first, or send an API token", path=request.url.path)
+    if principal.must_change_password and request.url.path not in PASSWORD_CHANGE_PATHS:
+        raise PasswordChangeRequired()
+    request.state.principal = principal
+    return principal
+
+
+TherapistDep = Annotated[Principal, Depends(require_therapist)]
+
+
+def tablet_paired(conn: HTTPConnection, services: Services) -> bool:
+    """Whether the page or socket presents this server's tablet pairing token."""
+    expected = services.pairing_token
+    given = conn.query_params.get("pair") or conn.cookies.get(TABLET_COOKIE) or ""
+    return bool(expected) and secrets.compare_digest(given.encode(), expected.encode())
+
+
+def same_origin(conn: HTTPConnection) -> bool:
+    """A browser's socket handshake comes from a page of this server (scripts send no Origin).
+
+    Cookies ride along with a WebSocket handshake from any site: this refuses a page on
+    another site opening the dashboard's socket with the therapist's login.
+    """
+    origin = conn.headers.get("origin")
+    if origin is None:
+        return True
+    host = conn.headers.get("host", "")
+    return origin.split("://", 1)[-1].rstrip("/") == host
+
+
+def forbid(message: str) -> HTTPException:
+    """A 403 with a reason."""
+    return HTTPException(403, message)

@@ -1,0 +1,90 @@
+"""`comptine users`: therapist accounts and API tokens, on the server's machine."""
+
+from __future__ import annotations
+
+import argparse
+import getpass
+import logging
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from datetime import timedelta
+
+from pydantic import ValidationError
+
+from server.auth.accounts import AccountError, AccountStore
+from server.config import Settings
+
+logger = logging.getLogger(__name__)
+
+
+@contextmanager
+def _accounts(args: argparse.Namespace) -> Iterator[AccountStore]:
+    """The accounts of the database the server uses (migrated first)."""
+    from server.store import open_store
+
+    url = getattr(args, "url", None) or Settings().store_url()
+    store = open_store(url)
+    try:
+        yield AccountStore(store.sessions, login_ttl=timedelta(hours=12))
+    finally:
+        store.close()
+
+
+def _fail(command: str, message: str, code: int = 1) -> int:
+    print(f"comptine users {command}: {message}", file=sys.stderr)
+    return code
+
+
+def add(args: argparse.Namespace) -> int:
+    """`comptine users add USERNAME [--name NAME] [--password-stdin]`.
+
+    Returns:
+        0 when made; 1 when refused (a taken username, a weak password), 2 on bad settings.
+    """
+    if args.password_stdin:
+        password = sys.stdin.readline().rstrip("\n")
+    else:
+        password = getpass.getpass("Password: ")
+        if getpass.getpass("Again: ") != password:
+            return _fail("add", "the two passwords differ")
+    try:
+        with _accounts(args) as accounts:
+            made = accounts.create(args.username, password, name=args.name)
+    except ValidationError as exc:
+        return _fail("add", f"bad settings: {exc}", 2)
+    except AccountError as exc:
+        return _fail("add", str(exc))
+    print(f"account {made.username!r} made")
+    return 0
+
+
+def reset_password(args: argparse.Namespace) -> int:
+    """`comptine users reset-password USERNAME`: print a new one-time password.
+
+    Returns:
+        0 when reset; 1 for an unknown account.
+    """
+    with _accounts(args) as accounts:
+        try:
+            password = accounts.reset_password(args.username)
+        except KeyError:
+            return _fail("reset-password", f"no account {args.username!r}")
+    print(f"one-time password for {args.username}: {password}")
+    print("(it must be changed at the next login)")
+    return 0
+
+
+def token(args: argparse.Namespace) -> int:
+    """`comptine users token USERNAME [--name NAME]`: print a new API token once.
+
+    Returns:
+        0 when made; 1 for an unknown account.
+    """
+    with _accounts(args) as accounts:
+        found = accounts.find(args.username)
+        if found is None:
+            return _fail("token", f"no account {args.username!r}")
+        _, secret = accounts.create_token(found.therapist_id, args.name)
+    print(secret)
+    return 0

@@ -1,0 +1,130 @@
+"""The dashboard login: form, cookie, logout, throttling and the first run's one-time password."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from http.cookies import SimpleCookie
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+
+from tests.conftest import ADMIN_PASSWORD, fast_settings, open_client
+
+
+def _login(client: TestClient, username: str, password: str, next: str = "/dashboard") -> object:
+    return client.post(
+        "/login",
+        data={"username": username, "password": password, "next": next},
+        follow_redirects=False,
+    )
+
+
+def test_logging_in_sets_a_safe_cookie_that_opens_the_dashboard(anonymous: TestClient) -> None:
+    assert anonymous.get("/dashboard", follow_redirects=False).headers["location"] == (
+        "/login?next=/dashboard"
+    )
+    form = anonymous.get("/login?next=/children")
+    assert 'name="password"' in form.text and 'value="/children"' in form.text
+
+    response = _login(anonymous, "admin", ADMIN_PASSWORD, next="/children")
+    assert response.status_code == 303  # type: ignore[attr-defined]
+    assert response.headers["location"] == "/children"  # type: ignore[attr-defined]
+    cookie = SimpleCookie(response.headers["set-cookie"])["comptine_session"]  # type: ignore[attr-defined]
+    assert cookie["httponly"] and cookie["samesite"].lower() == "strict"
+    assert not cookie["secure"]  # plain http here: "auto" marks it Secure over HTTPS only
+
+    assert anonymous.get("/dashboard").status_code == 200
+    assert anonymous.get("/api/auth/me").json()["via"] == "cookie"
+    with anonymous.websocket_connect("/ws/dashboard") as ws:
+        assert ws.receive_json()["topic"] == "state"
+
+    anonymous.post("/logout", follow_redirects=False)
+    assert anonymous.get("/api/sessions").status_code == 401
+
+
+def test_the_cookie_is_secure_over_https(tmp_path: Path) -> None:
+    with open_client(fast_settings(tmp_path), authenticated=False) as client:
+        client.base_url = client.base_url.copy_with(scheme="https")
+        response = _login(client, "admin", ADMIN_PASSWORD)
+        cookie = SimpleCookie(response.headers["set-cookie"])["comptine_session"]  # type: ignore[attr-defined]
+        assert cookie["secure"]
+
+
+def test_a_wrong_password_says_so_and_never_logs_in(anonymous: TestClient) -> None:
+    response = _login(anonymous, "admin", "not the password")
+    assert response.status_code == 401  # type: ignore[attr-defined]
+    assert "Wrong username or password" in response.text  # type: ignore[attr-defined]
+    assert "set-cookie" not in response.headers  # type: ignore[attr-defined]
+    unknown = _login(anonymous, "nobody", "not the password")
+    assert unknown.status_code == 401  # type: ignore[attr-defined]
+
+
+def test_repeated_failures_lock_the_login_even_with_the_right_password(
+    anonymous: TestClient,
+) -> None:
+    for _ in range(5):
+        assert _login(anonymous, "admin", "guess").status_code == 401  # type: ignore[attr-defined]
+    locked = _login(anonymous, "admin", ADMIN_PASSWORD)
+    assert locked.status_code == 429  # type: ignore[attr-defined]
+    assert int(locked.headers["retry-after"]) > 0  # type: ignore[attr-defined]
+    assert "Too many failed logins" in locked.text  # type: ignore[attr-defined]
+
+
+def test_the_next_page_stays_on_this_server(anonymous: TestClient) -> None:
+    for target in ("https://evil.example/", "//evil.example/x", "/\\evil.example"):
+        response = _login(anonymous, "admin", ADMIN_PASSWORD, next=target)
+        assert response.headers["location"] == "/dashboard"  # type: ignore[attr-defined]
+
+
+@pytest.fixture
+def first_run(
+    tmp_path: Path, capfd: pytest.CaptureFixture[str]
+) -> Iterator[tuple[TestClient, str]]:
+    """A server on an empty database with no configured password: it prints a one-time one."""
+    settings = fast_settings(tmp_path, admin_password=None)
+    with open_client(settings, authenticated=False) as client:
+        printed = capfd.readouterr().err
+        yield client, printed
+
+
+def test_the_first_run_prints_a_one_time_password_to_replace(
+    first_run: tuple[TestClient, str],
+) -> None:
+    client, printed = first_run
+    assert "First run: log in at" in printed and "username: admin" in printed
+    password = printed.split("one-time password: ")[1].split()[0]
+
+    response = _login(client, "admin", password)
+    assert response.headers["location"] == "/account/password"  # type: ignore[attr-defined]
+    # Until the password is changed, nothing else opens.
+    assert client.get("/api/sessions").status_code == 403
+    assert client.get("/dashboard", follow_redirects=False).headers["location"] == (
+        "/account/password"
+    )
+    short = client.post(
+        "/account/password",
+        data={"current_password": password, "new_password": "short", "repeat_password": "short"},
+    )
+    assert short.status_code == 422 and "at least 10 characters" in short.text
+    new = "a long new password"
+    changed = client.post(
+        "/account/password",
+        data={"current_password": password, "new_password": new, "repeat_password": new},
+        follow_redirects=False,
+    )
+    assert changed.status_code == 303
+    assert client.get("/api/sessions").status_code == 401  # logged out: log in again
+    assert _login(client, "admin", password).status_code == 401  # type: ignore[attr-defined]
+    assert _login(client, "admin", new).headers["location"] == "/dashboard"  # type: ignore[attr-defined]
+    assert client.get("/api/sessions").status_code == 200
+
+
+def test_the_one_time_password_is_printed_only_once(
+    tmp_path: Path, capfd: pytest.CaptureFixture[str]
+) -> None:
+    settings = fast_settings(tmp_path, admin_password=None)
+    with open_client(settings, authenticated=False):
+        assert "one-time password" in capfd.readouterr().err
+    with open_client(settings, authenticated=False):
+        assert "one-time password" not in capfd.readouterr().err
