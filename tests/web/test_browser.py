@@ -174,6 +174,18 @@ def test_a_session_started_on_the_dashboard_plays_on_the_tablet(server: tuple[st
                 "document.getElementById('session-status').textContent === 'paused'",
                 timeout=10_000,
             )
+
+            # The children page adds a child; its report and personalisation pages open.
+            dashboard.goto(f"{server_url}/children")
+            dashboard.fill("#child-form input[name=display_name]", "Noé")
+            dashboard.click("#save-child")
+            dashboard.wait_for_selector("#children tr a[href^='/reports/children/']")
+            report = dashboard.locator("#children tr a[href^='/reports/children/']").first
+            child_id = (report.get_attribute("href") or "").rsplit("/", 1)[-1]
+            dashboard.goto(f"{server_url}/reports/children/{child_id}")
+            assert "Noé" in dashboard.content()
+            dashboard.goto(f"{server_url}/children/{child_id}/personalise")
+            dashboard.wait_for_load_state("networkidle")
         finally:
             browser.close()
     assert errors == []

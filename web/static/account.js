@@ -3,19 +3,6 @@
 
 const tokenTable = document.querySelector("#tokens tbody");
 
-async function api(method, path, body) {
-  const response = await fetch(path, {
-    method,
-    headers: body ? { "Content-Type": "application/json" } : {},
-    body: body ? JSON.stringify(body) : undefined,
-  });
-  if (!response.ok) {
-    const detail = await response.json().catch(() => ({}));
-    throw new Error(detail.detail || `${response.status} ${response.statusText}`);
-  }
-  return response.status === 204 ? null : response.json();
-}
-
 function cell(text) {
   const td = document.createElement("td");
   td.textContent = text;

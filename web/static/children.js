@@ -9,28 +9,6 @@ const OPTIONAL = ["birth_year", "preferred_language", "response_window_s", "hold
 const NUMBERS = new Set(["birth_year", "response_window_s", "hold_s"]);
 let children = [];
 
-async function api(method, path, data) {
-  const init = { method, headers: {} };
-  if (data !== undefined) {
-    init.headers["Content-Type"] = "application/json";
-    init.body = JSON.stringify(data);
-  }
-  const res = await fetch(path, init);
-  const text = await res.text();
-  const json = text ? JSON.parse(text) : null;
-  if (!res.ok) throw new Error(reason(json) || `${res.status} ${res.statusText}`);
-  return json;
-}
-
-function reason(json) {
-  if (!json || json.detail === undefined) return "";
-  if (typeof json.detail === "string") return json.detail;
-  if (Array.isArray(json.detail)) {
-    return json.detail.map((d) => `${(d.loc || []).slice(1).join(".")}: ${d.msg}`).join("; ");
-  }
-  return JSON.stringify(json.detail);
-}
-
 function cell(text) {
   const td = document.createElement("td");
   td.textContent = text === null || text === undefined || text === "" ? "—" : String(text);

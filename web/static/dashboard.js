@@ -22,30 +22,6 @@ const ui = {
 
 // ---------------------------------------------------------------- REST
 
-async function api(method, path, data) {
-  const init = { method, headers: {} };
-  if (data !== undefined) {
-    init.headers["Content-Type"] = "application/json";
-    init.body = JSON.stringify(data);
-  }
-  const res = await fetch(path, init);
-  const text = await res.text();
-  const json = text ? JSON.parse(text) : null;
-  if (!res.ok) {
-    throw new Error(reason(json) || `${res.status} ${res.statusText}`);
-  }
-  return json;
-}
-
-function reason(json) {
-  if (!json || json.detail === undefined) return "";
-  if (typeof json.detail === "string") return json.detail;
-  if (Array.isArray(json.detail)) {
-    return json.detail.map((d) => `${(d.loc || []).slice(1).join(".")}: ${d.msg}`).join("; ");
-  }
-  return JSON.stringify(json.detail);
-}
-
 function showError(id, err) {
   $(id).textContent = err ? String(err.message || err) : "";
   if (err) setTimeout(() => { if ($(id).textContent === String(err.message || err)) $(id).textContent = ""; }, 6000);

@@ -9,22 +9,6 @@ const target = Number(body.dataset.target);
 const base = `/api/children/${childId}`;
 const page = { capture: null, busy: false };
 
-async function api(method, path, data) {
-  const init = { method, headers: {} };
-  if (data !== undefined) {
-    init.headers["Content-Type"] = "application/json";
-    init.body = JSON.stringify(data);
-  }
-  const res = await fetch(path, init);
-  const text = await res.text();
-  const json = text ? JSON.parse(text) : null;
-  if (!res.ok) {
-    const detail = json && json.detail;
-    throw new Error(typeof detail === "string" ? detail : `${res.status} ${res.statusText}`);
-  }
-  return json;
-}
-
 function showError(id, err) {
   $(id).textContent = err ? String(err.message || err) : "";
 }
