@@ -19,6 +19,7 @@ from fastapi.responses import HTMLResponse
 from fastapi.templating import Jinja2Templates
 from pydantic import BaseModel, ConfigDict, Field
 
+from server.auth.guard import TherapistDep
 from server.commands.poses import evaluate_labelled
 from server.deps import ServicesDep
 from server.game.prompts import phrase
@@ -63,7 +64,11 @@ class SampleCreate(BaseModel):
 
     pose_id: str = Field(min_length=1, max_length=40)
     skeleton: dict[str, Any] = Field(description="OpenPose JSON, one person (what capture gave)")
-    confirmed_by: str | None = Field(default=None, max_length=120)
+    confirmed_by: str | None = Field(
+        default=None,
+        max_length=120,
+        description="ignored: the sample names the logged-in therapist who kept it",
+    )
 
 
 class Capture(BaseModel):
@@ -220,7 +225,9 @@ def capture(child_id: int, body: PoseRequest, services: ServicesDep) -> Capture:
 
 
 @router.post(BASE + "/samples", status_code=201, response_model=SampleView, responses=NOT_FOUND)
-def add_sample(child_id: int, body: SampleCreate, services: ServicesDep) -> SampleView:
+def add_sample(
+    child_id: int, body: SampleCreate, services: ServicesDep, me: TherapistDep
+) -> SampleView:
     """Store a capture the therapist confirmed (only the skeleton, never an image)."""
     store = _child(services, child_id)
     _pose(services, body.pose_id)
@@ -228,9 +235,7 @@ def add_sample(child_id: int, body: SampleCreate, services: ServicesDep) -> Samp
         sk = samples.parse_sample_document(body.skeleton)
     except ValueError as exc:
         raise HTTPException(422, f"skeleton: {exc}") from None
-    sample = samples.record_sample(
-        store.sessions, child_id, body.pose_id, sk, confirmed_by=body.confirmed_by
-    )
+    sample = samples.record_sample(store.sessions, child_id, body.pose_id, sk, confirmed_by=me.name)
     return _sample_view(sample)
 
 

@@ -71,6 +71,7 @@ def test_capture_keep_count_delete(client: TestClient) -> None:
         f"/api/children/{cid}/samples", json={"pose_id": "hands_up", "skeleton": shot["skeleton"]}
     )
     assert kept.status_code == 201, kept.text
+    assert kept.json()["confirmed_by"] == "Administrator"  # who kept it, from the login
     capture_two = capture(client, cid, "hands_on_head")
     client.post(
         f"/api/children/{cid}/samples",
