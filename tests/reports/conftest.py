@@ -1,9 +1,8 @@
-"""A store of its own per test, in tmp_path, migrated like the server's."""
+"""A store of its own per test, migrated like the server's, on each database under test."""
 
 from __future__ import annotations
 
 from collections.abc import Iterator
-from pathlib import Path
 
 import pytest
 
@@ -11,9 +10,9 @@ from server.store import Store, open_store
 
 
 @pytest.fixture
-def store(tmp_path: Path) -> Iterator[Store]:
-    """An open, migrated SQLite store."""
-    opened = open_store(f"sqlite:///{tmp_path / 'comptine.db'}")
+def store(db_url: str) -> Iterator[Store]:
+    """An open, migrated store: a SQLite file, and PostgreSQL when the tests are given one."""
+    opened = open_store(db_url)
     try:
         yield opened
     finally:
