@@ -30,7 +30,7 @@ from server.vision.crop import Letterbox, Roi, crop, crop_to_image, roi_from_poi
 from server.vision.estimator import BlazePoseConfig
 from server.vision.onnx_session import check_input, find_outputs, open_session
 from server.vision.skeleton import DEFAULT_CONFIDENCE_THRESHOLD, NUM_JOINTS, Skeleton
-from server.vision.tracking import follow_or_detect, usable_frame
+from server.vision.tracking import TrackingEstimator
 
 logger = logging.getLogger(__name__)
 
@@ -117,8 +117,9 @@ def detection_roi(det: Detection) -> Roi:
     return roi_from_points(det.keypoints[0], det.keypoints[1])
 
 
-class BlazePoseEstimator:
-    """BlazePose full, following one person (see the module docstring).
+class BlazePoseEstimator(TrackingEstimator[Roi]):
+    """BlazePose full, following one person (see the module docstring). Its skeletons carry
+    BlazePose's 33 landmarks in ``extras["blazepose33"]`` (x, y, confidence).
 
     Attributes:
         name: ``"blazepose"``.
@@ -159,12 +160,7 @@ class BlazePoseEstimator:
         self._crop = np.empty((LANDMARK_SIZE, LANDMARK_SIZE, 3), np.uint8)
         self._rgb = np.empty_like(self._crop)
         self._tensor = np.empty((1, LANDMARK_SIZE, LANDMARK_SIZE, 3), np.float32)
-        self._roi: Roi | None = None
-        self.last_timings: dict[str, float] = {
-            "detector": 0.0,
-            "landmarks": 0.0,
-            "postprocess": 0.0,
-        }
+        super().__init__()
         self.detector.warm_up()
         self._session.run(self._outputs, {self._input: np.zeros_like(self._tensor)})
         logger.info("BlazePose loaded: %s, %s", config.detector_path, path)
@@ -174,44 +170,12 @@ class BlazePoseEstimator:
         """Detector inferences since load (the warm-up is not counted)."""
         return self.detector.runs
 
-    def reset(self) -> None:
-        """Forget the tracked person: the next frame runs the detector."""
-        self._roi = None
-
-    def estimate(self, frame_bgr: NDArray[np.uint8]) -> list[Skeleton]:
-        """The tracked (or newly detected) person's skeleton, or ``[]``.
-
-        Args:
-            frame_bgr: H x W x 3 uint8 BGR image.
-
-        Returns:
-            At most one COCO-18 skeleton in frame pixels, with BlazePose's 33 landmarks in
-            ``extras["blazepose33"]`` (x, y, confidence).
-
-        Raises:
-            ValueError: the frame is not H x W x 3.
-        """
-        timings = {"detector": 0.0, "landmarks": 0.0, "postprocess": 0.0}
-        self.last_timings = timings
-        skeleton = None
-        if usable_frame(frame_bgr):
-            skeleton = follow_or_detect(
-                self._roi,
-                lambda: self._detect(frame_bgr),
-                lambda roi: self._landmarks(frame_bgr, roi, timings),
-                timings,
-            )
-        if skeleton is None:
-            self._roi = None
-            return []
-        return [skeleton]
-
     def _detect(self, frame_bgr: NDArray[np.uint8]) -> Roi | None:
         """The region of the most confident person the detector finds, or None."""
         found = self.detector.detect(frame_bgr)
         return detection_roi(found[0]) if found else None
 
-    def _landmarks(
+    def _follow(
         self, frame_bgr: NDArray[np.uint8], roi: Roi, timings: dict[str, float]
     ) -> Skeleton | None:
         """Run the landmark model on ``roi``; update the track. None when nobody is there."""
@@ -237,7 +201,7 @@ class BlazePoseEstimator:
         conf = np.minimum(_sigmoid(lms[:NUM_BODY, 3]), _sigmoid(lms[:NUM_BODY, 4]))
         body = np.concatenate([points[:NUM_BODY], conf[:, None]], axis=1).astype(np.float32)
         skeleton = to_skeleton(body, self.threshold)
-        self._roi = roi_from_points(points[33], points[34])
+        self._tracked = roi_from_points(points[33], points[34])
         timings["postprocess"] += (time.perf_counter() - t1) * 1000.0
         return skeleton
 

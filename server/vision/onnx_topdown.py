@@ -28,7 +28,7 @@ from server.vision.blazepose import BlazePoseDetector, detection_roi
 from server.vision.estimator import ModelLoadError, OnnxTopDownConfig
 from server.vision.onnx_session import check_input, open_session
 from server.vision.skeleton import DEFAULT_CONFIDENCE_THRESHOLD, NUM_JOINTS, Skeleton
-from server.vision.tracking import follow_or_detect, usable_frame
+from server.vision.tracking import TrackingEstimator
 
 logger = logging.getLogger(__name__)
 
@@ -45,7 +45,7 @@ class Box:
     h: float
 
 
-class OnnxTopDownEstimator:
+class OnnxTopDownEstimator(TrackingEstimator[Box]):
     """A top-down ONNX keypoint model on BlazePose person boxes, following one person.
 
     Attributes:
@@ -97,12 +97,7 @@ class OnnxTopDownEstimator:
             )
         self._mean = np.asarray(config.mean, np.float32)
         self._inv_std = 1.0 / np.asarray(config.std, np.float32)
-        self._box: Box | None = None
-        self.last_timings: dict[str, float] = {
-            "detector": 0.0,
-            "landmarks": 0.0,
-            "postprocess": 0.0,
-        }
+        super().__init__()
         self.detector.warm_up()
         zeros = np.zeros((1, 3, self.input_h, self.input_w), np.float32)
         self._session.run(self._outputs, {self._input: zeros})
@@ -131,37 +126,6 @@ class OnnxTopDownEstimator:
         """Detector inferences since load (the warm-up is not counted)."""
         return self.detector.runs
 
-    def reset(self) -> None:
-        """Forget the tracked person: the next frame runs the detector."""
-        self._box = None
-
-    def estimate(self, frame_bgr: NDArray[np.uint8]) -> list[Skeleton]:
-        """The followed (or newly detected) person's skeleton, or ``[]``.
-
-        Args:
-            frame_bgr: H x W x 3 uint8 BGR image.
-
-        Returns:
-            At most one COCO-18 skeleton in frame pixels.
-
-        Raises:
-            ValueError: the frame is not H x W x 3.
-        """
-        timings = {"detector": 0.0, "landmarks": 0.0, "postprocess": 0.0}
-        self.last_timings = timings
-        skeleton = None
-        if usable_frame(frame_bgr):
-            skeleton = follow_or_detect(
-                self._box,
-                lambda: self._detect(frame_bgr),
-                lambda box: self._keypoints(frame_bgr, box, timings),
-                timings,
-            )
-        if skeleton is None:
-            self._box = None
-            return []
-        return [skeleton]
-
     def _detect(self, frame_bgr: NDArray[np.uint8]) -> Box | None:
         """A square box around the most confident person the detector finds, or None."""
         found = self.detector.detect(frame_bgr)
@@ -171,7 +135,7 @@ class OnnxTopDownEstimator:
         # The ROI already holds mediapipe's 1.25 margin around the whole body.
         return Box(roi.cx, roi.cy, roi.size, roi.size)
 
-    def _keypoints(
+    def _follow(
         self, frame_bgr: NDArray[np.uint8], box: Box, timings: dict[str, float]
     ) -> Skeleton | None:
         t0 = time.perf_counter()
@@ -228,7 +192,7 @@ class OnnxTopDownEstimator:
             return None
         lo, hi = img[good].min(axis=0), img[good].max(axis=0)
         side = float(max(hi[0] - lo[0], hi[1] - lo[1])) * self.config.box_padding
-        self._box = Box(float(lo[0] + hi[0]) / 2, float(lo[1] + hi[1]) / 2, side, side)
+        self._tracked = Box(float(lo[0] + hi[0]) / 2, float(lo[1] + hi[1]) / 2, side, side)
         timings["postprocess"] += (time.perf_counter() - t1) * 1000.0
         return skeleton
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from typing import TypeVar
+from typing import Generic, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -58,3 +58,65 @@ def follow_or_detect(
     region = detect()
     timings["detector"] += (time.perf_counter() - t0) * 1000.0
     return None if region is None else follow(region)
+
+
+def stage_timings() -> dict[str, float]:
+    """Zeroed per-stage times of one frame (ms): detector, landmarks, postprocess."""
+    return {"detector": 0.0, "landmarks": 0.0, "postprocess": 0.0}
+
+
+class TrackingEstimator(Generic[Region]):
+    """The frame loop of a top-down estimator that follows one person.
+
+    Subclasses give the person detector (:meth:`_detect`) and the landmark model on a region
+    (:meth:`_follow`, which records the region to follow next in ``self._tracked``).
+
+    Attributes:
+        last_timings: ms of the last :meth:`estimate` per stage (``detector``,
+            ``landmarks``, ``postprocess``).
+    """
+
+    def __init__(self) -> None:
+        self._tracked: Region | None = None
+        self.last_timings: dict[str, float] = stage_timings()
+
+    def reset(self) -> None:
+        """Forget the tracked person: the next frame runs the detector."""
+        self._tracked = None
+
+    def estimate(self, frame_bgr: NDArray[np.uint8]) -> list[Skeleton]:
+        """The tracked (or newly detected) person's skeleton, or ``[]``.
+
+        Args:
+            frame_bgr: H x W x 3 uint8 BGR image.
+
+        Returns:
+            At most one COCO-18 skeleton in frame pixels.
+
+        Raises:
+            ValueError: the frame is not H x W x 3.
+        """
+        timings = stage_timings()
+        self.last_timings = timings
+        skeleton = None
+        if usable_frame(frame_bgr):
+            skeleton = follow_or_detect(
+                self._tracked,
+                lambda: self._detect(frame_bgr),
+                lambda region: self._follow(frame_bgr, region, timings),
+                timings,
+            )
+        if skeleton is None:
+            self._tracked = None
+            return []
+        return [skeleton]
+
+    def _detect(self, frame_bgr: NDArray[np.uint8]) -> Region | None:
+        """The region of the person the detector finds in the frame, or None."""
+        raise NotImplementedError
+
+    def _follow(
+        self, frame_bgr: NDArray[np.uint8], region: Region, timings: dict[str, float]
+    ) -> Skeleton | None:
+        """The skeleton in ``region`` (setting ``self._tracked`` for the next frame), or None."""
+        raise NotImplementedError
