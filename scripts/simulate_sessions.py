@@ -3,8 +3,8 @@
 The real app runs in-process (FastAPI's TestClient, lifespan and all) with the simulated robot
 speaking instantly and the simulated child ("sim-child" camera) imitating. A child is created
 through ``POST /api/children`` and each session is played through the REST API, filed under
-the child. The simulated child's own luck varies from session to session (its random state
-runs on); a few therapist overrides are injected, as a therapist would correct the
+the child; each session starts the server again with another simulated child seed
+(``--seeds``), on the same data folder. A few therapist overrides are injected, as a therapist would correct the
 recogniser, so every outcome shows. Afterwards the sessions are spread over the past weeks
 (``--spread-days``) so the charts read like a real course of therapy: the dates are the only
 thing rewritten.
@@ -13,7 +13,7 @@ Writes to OUT (default ``report-demo/``): ``report.html`` (the progress page, po
 local charts), ``sessions/<id>.html`` (printable summaries), ``charts/*.svg`` and ``*.png``,
 ``trials.csv`` and ``export.json``.
 
-    .venv/bin/python scripts/simulate_sessions.py [--out DIR] [--lang fr|en]
+    .venv/bin/python scripts/simulate_sessions.py [--out DIR] [--lang fr|en] [--seeds 1 2 3]
 """
 
 from __future__ import annotations
@@ -156,12 +156,18 @@ def main() -> None:
         "--spread-days", type=int, default=7, help="days between sessions (0: as played)"
     )
     parser.add_argument("--window", type=float, default=4.0, help="response window (s)")
+    parser.add_argument(
+        "--seeds",
+        type=int,
+        nargs=len(OVERRIDES),
+        default=[1, 2, 3],
+        help="the simulated child's seed in each session",
+    )
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory(prefix="comptine-sim-") as data:
         settings = Settings(
             data_dir=Path(data),
-            camera="sim-child",
             robot=SimRobotConfig(time_scale=0.0),
             demo=False,
             response_window_s=args.window,
@@ -169,33 +175,34 @@ def main() -> None:
             between_lines_s=0.0,
             admin_password="simulate sessions only",
         )
-        with TestClient(create_app(settings)) as client:
-            _authenticate(client)
-            child = _ok(
-                client.post(
-                    "/api/children",
-                    json={"display_name": args.name, "preferred_language": args.lang},
-                ),
-                201,
-            )
-            child_id = int(child["id"])
-            print(f"child {child['code']} ({args.name}), id {child_id}")
-            session_ids = []
-            for number, overrides in enumerate(OVERRIDES, start=1):
+        child_id = 0
+        session_ids: list[str] = []
+        # One server start per session, each with its own simulated child (seed), on the same
+        # data folder: like a child coming back week after week.
+        for number, (seed, overrides) in enumerate(zip(args.seeds, OVERRIDES, strict=True), 1):
+            camera = {"camera": f"sim-child:{seed}"}
+            with TestClient(create_app(settings.model_copy(update=camera))) as client:
+                _authenticate(client)
+                if not child_id:
+                    body = {"display_name": args.name, "preferred_language": args.lang}
+                    child = _ok(client.post("/api/children", json=body), 201)
+                    child_id = int(child["id"])
+                    print(f"child {child['code']} ({args.name}), id {child_id}")
                 began = time.monotonic()
                 sid = play(client, child_id, args.name, overrides)
                 session_ids.append(sid)
                 report = _ok(client.get(f"/api/children/{child_id}/report"))
                 last = report["sessions"][-1]
                 print(
-                    f"session {number} {sid}: {last['counts']} "
+                    f"session {number} {sid} (sim-child seed {seed}): {last['counts']} "
                     f"mean prompt {last['mean_prompt_level']}, "
                     f"median latency {last['median_latency_s']} s "
                     f"({time.monotonic() - began:.0f} s)"
                 )
-            if args.spread_days:
-                spread(_services(client), session_ids, args.spread_days)
-            save(client, args.out, child_id, session_ids, args.lang)
+                if number == len(OVERRIDES):
+                    if args.spread_days:
+                        spread(_services(client), session_ids, args.spread_days)
+                    save(client, args.out, child_id, session_ids, args.lang)
     print(f"saved to {args.out}/ (open report.html)")
     print(f"stamp {datetime.now(UTC):%Y-%m-%d %H:%M} UTC")
 

@@ -34,10 +34,12 @@ def build_parser() -> argparse.ArgumentParser:
     serve.add_argument("--robot-url", help="NAOqi URL, e.g. tcp://192.168.1.10:9559")
     serve.add_argument(
         "--camera",
-        help="camera SPEC: sim-child, webcam:N, file:PATH, url:URL, browser, naoqi, replay:PATH",
+        help="camera SPEC: sim-child[:SEED], webcam:N, file:PATH, url:URL, browser, naoqi, replay:PATH",
     )
     serve.add_argument("--host", help="address to listen on (default 127.0.0.1)")
     serve.add_argument("--port", type=int, help="port to listen on (default 8000)")
+    serve.add_argument("--tls-cert", type=Path, help="serve HTTPS with this certificate (PEM)")
+    serve.add_argument("--tls-key", type=Path, help="the certificate's private key (PEM)")
     serve.set_defaults(handler="serve:run")
 
     pose = sub.add_parser("pose", help="pose estimation tools").add_subparsers(

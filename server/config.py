@@ -13,7 +13,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, Discriminator, Field, SecretStr, Tag
+from pydantic import BaseModel, Discriminator, Field, SecretStr, Tag, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from server.paths import MODELS_DIR, REPO_ROOT, RHYMES_DIR
@@ -200,6 +200,17 @@ class Settings(BaseSettings):
         title="Login lifetime (h)",
         description="How long a dashboard login lasts before the therapist logs in again.",
     )
+    tls_certfile: Path | None = Field(
+        default=None,
+        title="TLS certificate",
+        description="Serve HTTPS with this certificate (PEM) and tls_keyfile: logins and the "
+        "tablet's pairing then never cross the clinic's Wi-Fi in clear.",
+    )
+    tls_keyfile: Path | None = Field(
+        default=None,
+        title="TLS key",
+        description="The private key (PEM) of tls_certfile.",
+    )
     secure_cookies: Literal["auto", "always", "never"] = Field(
         default="auto",
         title="Secure cookies",
@@ -220,6 +231,31 @@ class Settings(BaseSettings):
         description="Messages queued per page before a too-slow page is dropped (it "
         "reconnects and resyncs).",
     )
+    server_name: str | None = Field(
+        default=None,
+        max_length=120,
+        title="Server name",
+        description="This server's name in a database other servers share (one per robot; "
+        "<host name>:<port> when unset): a restarted server finds its old sessions "
+        "interrupted at once, another server's only once that one stops answering.",
+    )
+
+    @model_validator(mode="after")
+    def _tls_pair(self) -> Settings:
+        """A certificate needs its key, and both files must be there."""
+        cert, key = self.tls_certfile, self.tls_keyfile
+        if (cert is None) != (key is None):
+            raise ValueError(
+                "HTTPS needs both tls_certfile and tls_keyfile (--tls-cert, --tls-key)"
+            )
+        for path in (cert, key):
+            if path is not None and not path.is_file():
+                raise ValueError(f"TLS file {path} does not exist")
+        return self
+
+    def simulated_child(self) -> bool:
+        """Whether the camera is the simulated child (``sim-child`` or ``sim-child:SEED``)."""
+        return self.camera.split(":", 1)[0].strip() == "sim-child"
 
     def store_url(self) -> str:
         """The database to use: ``database_url``, else ``sqlite:///<data_dir>/comptine.db``."""
@@ -239,7 +275,8 @@ class Settings(BaseSettings):
         host = "127.0.0.1" if self.host in ("0.0.0.0", "::", "") else self.host
         if ":" in host:
             host = f"[{host}]"
-        return f"http://{host}:{self.port}"
+        scheme = "https" if self.tls_certfile is not None else "http"
+        return f"{scheme}://{host}:{self.port}"
 
 
 @lru_cache(maxsize=1)

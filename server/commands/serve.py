@@ -18,7 +18,8 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
     """Settings from the environment with the command-line flags on top.
 
     Args:
-        args: ``robot``, ``robot_url``, ``camera``, ``host``, ``port`` (None when not given).
+        args: ``robot``, ``robot_url``, ``camera``, ``host``, ``port``, ``tls_cert``,
+            ``tls_key`` (None when not given).
 
     Raises:
         ValidationError: a flag or a ``COMPTINE_*`` variable has a bad value.
@@ -36,6 +37,9 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
         value = getattr(args, name, None)
         if value is not None:
             overrides[name] = value
+    for flag, name in (("tls_cert", "tls_certfile"), ("tls_key", "tls_keyfile")):
+        if getattr(args, flag, None) is not None:
+            overrides[name] = getattr(args, flag)
     return Settings(**overrides)
 
 
@@ -85,12 +89,18 @@ def run(args: argparse.Namespace) -> int:
     base = settings.base_url()
     print(f"Comptine: robot {settings.robot.type}, camera {settings.camera}")
     print(f"  therapist dashboard: {base}/dashboard")
-    print(
-        f"  child's tablet:      {base}/tablet   (with the on-screen robot: {base}/tablet?robot=1)"
-    )
+    print("  child's tablet:      its pairing address is on the dashboard's account page")
     print(f"  API:                 {base}/docs")
-    if settings.demo and settings.camera == "sim-child":
+    if settings.demo and settings.simulated_child():
         print("  a demo session with the simulated child starts when the first page opens")
     sys.stdout.flush()
-    uvicorn.run(create_app(settings), host=settings.host, port=settings.port, log_level="info")
+    tls = settings.tls_certfile is not None
+    uvicorn.run(
+        create_app(settings),
+        host=settings.host,
+        port=settings.port,
+        log_level="info",
+        ssl_certfile=settings.tls_certfile if tls else None,
+        ssl_keyfile=settings.tls_keyfile if tls else None,
+    )
     return 0

@@ -1,7 +1,7 @@
 """Camera sources: specs, frame sources (OpenCV, browser) and skeleton sources (replay).
 
-Spec strings (DESIGN.md): ``sim-child``, ``webcam:N``, ``file:PATH`` (a video, looped),
-``url:URL`` (RTSP/HTTP), ``browser`` (the page's own camera), ``naoqi`` (the robot's) and
+Spec strings (DESIGN.md): ``sim-child`` (``sim-child:SEED`` for another child), ``webcam:N``,
+``file:PATH`` (a video, looped), ``url:URL`` (RTSP/HTTP), ``browser`` (the page's own camera), ``naoqi`` (the robot's) and
 ``replay:PATH`` (OpenPose JSON frames). A frame source reads on its own thread and offers
 both "wait for the next fresh frame" (for the recogniser) and "the latest, never block" (for
 a preview). Privacy: only the latest frame is held, in memory; nothing is written.
@@ -30,7 +30,7 @@ if TYPE_CHECKING:
 logger = logging.getLogger(__name__)
 
 CameraKind = Literal["sim-child", "webcam", "file", "url", "browser", "naoqi", "replay"]
-SPEC_HELP = "sim-child, webcam:N, file:PATH, url:URL, browser, naoqi or replay:PATH"
+SPEC_HELP = "sim-child[:SEED], webcam:N, file:PATH, url:URL, browser, naoqi or replay:PATH"
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,7 @@ class CameraConfig:
         path: video file, or replay folder/file.
         url: stream address.
         spec: the original spec string.
+        seed: the simulated child's random seed (``sim-child:SEED``), when given.
     """
 
     kind: CameraKind
@@ -50,6 +51,7 @@ class CameraConfig:
     path: Path | None = None
     url: str | None = None
     spec: str = ""
+    seed: int | None = None
 
     @property
     def gives_skeletons(self) -> bool:
@@ -67,6 +69,10 @@ def parse_camera_spec(spec: str) -> CameraConfig:
     kind, _, arg = text.partition(":")
     if kind in ("sim-child", "browser", "naoqi") and not arg:
         return CameraConfig(kind, spec=text)  # type: ignore[arg-type]  # literal checked
+    if kind == "sim-child":
+        if not arg.isdigit():
+            raise ValueError(f"camera {spec!r}: sim-child takes a seed number, e.g. sim-child:3")
+        return CameraConfig("sim-child", seed=int(arg), spec=text)
     if kind == "webcam":
         arg = arg or "0"
         if not arg.isdigit():
@@ -391,7 +397,7 @@ def open_camera(
     Args:
         config: from :func:`parse_camera_spec`.
         fps: frame rate of replay and sim-child sources.
-        seed: the simulated child's random seed.
+        seed: the simulated child's random seed, unless the spec gives one.
         robot_target: the NAOqi robot the server drives, if one: ``naoqi`` takes its camera.
 
     Raises:
@@ -410,5 +416,6 @@ def open_camera(
     if config.kind == "sim-child":
         from server.vision.sim_child import SimChild, SimChildConfig, SimChildSource
 
-        return SimChildSource(SimChild(SimChildConfig(seed=seed)), fps=fps)
+        chosen = seed if config.seed is None else config.seed
+        return SimChildSource(SimChild(SimChildConfig(seed=chosen)), fps=fps)
     return open_frame_capture(config)

@@ -4,29 +4,23 @@ from __future__ import annotations
 
 import os
 import signal
-import socket
-import subprocess
-import sys
-import time
 from collections.abc import Callable, Iterator
 from datetime import timedelta
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
 import httpx
 import pytest
 
 from server.auth.accounts import AccountStore
-from server.paths import REPO_ROOT
 from server.store.engine import make_engine, make_session_factory
 from server.store.sessions import SqlSessionLog
 from server.store.trials import SqlTrialStore
 from tests.api.helpers import create_session
 from tests.conftest import ADMIN_PASSWORD, fast_settings, open_client
+from tests.server_process import Server, poll
 
-T = TypeVar("T")
-# Generous: two cold start-ups and a few trials on a loaded 2-core machine.
-START_TIMEOUT_S = 45.0
+# Generous: a few trials on a loaded 2-core machine.
 TRIALS_TIMEOUT_S = 45.0
 
 
@@ -81,77 +75,6 @@ def _token_header(url: str) -> dict[str, str]:
         engine.dispose()
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port: int = s.getsockname()[1]
-        return port
-
-
-def _comptine() -> list[str]:
-    script = Path(sys.executable).parent / "comptine"
-    return [str(script)] if script.exists() else [sys.executable, "-m", "server"]
-
-
-def _poll(
-    fetch: Callable[[], T | None], timeout: float, what: str, proc: subprocess.Popen[bytes]
-) -> T:
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if proc.poll() is not None:
-            raise AssertionError(f"the server exited ({proc.returncode}) while waiting for {what}")
-        try:
-            value = fetch()
-        except httpx.HTTPError:
-            value = None
-        if value is not None:
-            return value
-        time.sleep(0.25)
-    raise AssertionError(f"timed out waiting for {what}")
-
-
-class Server:
-    """`comptine serve` in a subprocess on a data folder; always killed by the fixture."""
-
-    def __init__(self, env: dict[str, str], log: Path) -> None:
-        self.env, self.log = env, log
-        self.port = _free_port()
-        self.url = f"http://127.0.0.1:{self.port}"
-        self.proc: subprocess.Popen[bytes] | None = None
-
-    def start(self) -> subprocess.Popen[bytes]:
-        with self.log.open("ab") as out:
-            self.proc = proc = subprocess.Popen(
-                [*_comptine(), "serve", "--port", str(self.port)],
-                cwd=REPO_ROOT,
-                env=self.env,
-                stdout=out,
-                stderr=subprocess.STDOUT,
-            )
-
-        def healthy() -> bool | None:
-            return httpx.get(f"{self.url}/api/health", timeout=2).status_code == 200 or None
-
-        try:
-            _poll(healthy, START_TIMEOUT_S, "the server to start", proc)
-        except AssertionError as exc:
-            raise AssertionError(f"{exc}\n{self.log.read_text(errors='replace')}") from None
-        return proc
-
-    def kill(self) -> None:
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGKILL)
-            self.proc.wait(10)
-
-    def stop(self) -> None:
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.kill()
-
-
 @pytest.fixture
 def server(db_url: str, tmp_path: Path) -> Iterator[Server]:
     """A server (not started) with the simulated robot speaking instantly and child imitating."""
@@ -191,7 +114,7 @@ def test_completed_trials_survive_a_sigkill(
         trials: list[dict[str, Any]] = api.get(f"/api/sessions/{sid}/trials", timeout=5).json()
         return trials if len(trials) >= 2 else None
 
-    reported = _poll(two_trials, TRIALS_TIMEOUT_S, "two trials", proc)
+    reported = poll(two_trials, TRIALS_TIMEOUT_S, "two trials", proc)
     server.kill()  # mid-session: no shutdown hook runs
     assert proc.returncode == -signal.SIGKILL
 

@@ -28,6 +28,8 @@ VIDEO = SHARED_DATA_DIR / "videos" / "mmpose_demo.mp4"  # 5 frames, 5 fps, 960x5
 def test_specs_parse_into_sources(tmp_path: Path) -> None:
     assert parse_camera_spec("sim-child").kind == "sim-child"
     assert parse_camera_spec("sim-child").gives_skeletons
+    assert parse_camera_spec("sim-child").seed is None
+    assert parse_camera_spec("sim-child:3").seed == 3
     assert parse_camera_spec("webcam:2").index == 2
     assert parse_camera_spec("webcam").index == 0
     assert parse_camera_spec(f"file:{tmp_path}").path == tmp_path
@@ -43,7 +45,8 @@ def test_specs_parse_into_sources(tmp_path: Path) -> None:
         ("file:", "needs a path"),
         ("file:/no/such/video.mp4", "there is no file or folder at /no/such/video.mp4"),
         ("url:camera.local", "needs a stream address"),
-        ("kinect", "unknown camera 'kinect': use sim-child, webcam:N"),
+        ("kinect", r"unknown camera 'kinect': use sim-child\[:SEED\], webcam:N"),
+        ("sim-child:shy", "sim-child takes a seed number"),
         ("browser:extra", "unknown camera"),
     ],
 )
@@ -56,6 +59,15 @@ def test_the_robot_camera_without_a_robot_is_explained() -> None:
     # No NAOqi robot handed over (the simulated robot plays).
     with pytest.raises(ValueError, match="needs the NAOqi robot"):
         open_camera(parse_camera_spec("naoqi"))
+
+
+def test_a_seed_in_the_spec_makes_another_simulated_child() -> None:
+    default, seeded = (
+        open_camera(parse_camera_spec("sim-child")),
+        open_camera(parse_camera_spec("sim-child:3")),
+    )
+    assert isinstance(default, SimChildSource) and isinstance(seeded, SimChildSource)
+    assert (default.child.config.seed, seeded.child.config.seed) == (0, 3)
 
 
 def test_open_camera_gives_the_right_kind_of_source() -> None:
