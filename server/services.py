@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import socket
 from collections.abc import Callable
 from contextlib import AsyncExitStack
 from dataclasses import dataclass, field
@@ -22,7 +23,7 @@ from server.auth.throttle import LoginThrottle
 from server.config import Settings
 from server.game.engine import GameSession, InvalidAction, SessionSettings
 from server.game.hub import Hub, HubClient
-from server.game.manager import SessionManager
+from server.game.manager import NotOpened, SessionManager
 from server.game.records import TrialStore
 from server.paths import MODELS_DIR
 from server.personal.activation import load_active_models
@@ -127,7 +128,7 @@ class Services:
         """Start the demo session when the first page opens (sim-child, demo setting on)."""
         del client
         settings = self.settings
-        if self._demo_started or not settings.demo or settings.camera != "sim-child":
+        if self._demo_started or not settings.demo or not settings.simulated_child():
             return
         self._demo_started = True
         if self.manager.list():
@@ -154,15 +155,19 @@ class Services:
             logger.warning("no demo: no rhyme loaded")
             return None
         settings = self.settings
-        session = self.manager.create(
-            SessionSettings(
-                child_name=settings.demo_child_name,
-                rhyme_id=rhyme_id,
-                response_window_s=settings.response_window_s,
-                hold_s=settings.hold_s,
-                confidence_threshold=settings.confidence_threshold,
+        try:
+            session = await self.manager.create(
+                SessionSettings(
+                    child_name=settings.demo_child_name,
+                    rhyme_id=rhyme_id,
+                    response_window_s=settings.response_window_s,
+                    hold_s=settings.hold_s,
+                    confidence_threshold=settings.confidence_threshold,
+                )
             )
-        )
+        except NotOpened as exc:
+            logger.warning("no demo: %s", exc.message)
+            return None
         await session.start()
         logger.info("demo session %s started (%s)", session.session_id, rhyme_id)
         return session
@@ -190,8 +195,11 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     stack.push_async_callback(hub.close)
 
     # Migrations block: start-up, fine on a thread. The engine outlives the sessions' end.
-    store = await asyncio.to_thread(open_store, settings.store_url())
+    name = settings.server_name or f"{socket.gethostname()}:{settings.port}"
+    store = await asyncio.to_thread(open_store, settings.store_url(), server_name=name)
     stack.callback(store.close)
+    # Other servers on this database must not take this one for dead (its own thread).
+    store.start_heartbeat()
     # Before the robot: it shows the tablet page with the pairing token as soon as it connects.
     accounts = await asyncio.to_thread(open_accounts, settings, store.sessions)
 

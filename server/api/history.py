@@ -16,8 +16,10 @@ from pydantic import ValidationError
 
 from server.api.children import StoreDep
 from server.api.schemas import SessionState
+from server.api.sessions import create_or_refuse
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
+from server.game.manager import AlreadyResumed
 from server.game.settings import SessionSettings
 from server.services import Services
 from server.store.history import StoredSession, StoredSessionDetail, get_stored, list_stored
@@ -27,7 +29,8 @@ logger = logging.getLogger(__name__)
 router = APIRouter(prefix="/api/history", tags=["history"])
 NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such stored session"}}
 RESUME_ERRORS: dict[int | str, dict[str, Any]] = NOT_FOUND | {
-    409: {"description": "The session cannot be resumed (the reason says why)"}
+    409: {"description": "The session cannot be resumed (the reason says why)"},
+    503: {"description": "The database did not record the new session: try again"},
 }
 StatusFilter = Literal["ready", "running", "paused", "ended", "interrupted"]
 MAX_PAGE = 200
@@ -96,14 +99,14 @@ async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep
     with POST /api/sessions/{id}/start)."""
     plan = await asyncio.to_thread(_plan, services, session_id)
     manager = services.manager
-    # Checked and created on the loop with no await between: two requests cannot both pass.
+    # Checked on the loop; the manager claims the resume before it awaits the new row, and
+    # refuses a second claim (AlreadyResumed): two requests cannot both pass.
     for live in manager.list():
         if live.session_id == session_id:
             raise HTTPException(409, f"session {session_id} is live in this server ({live.status})")
-        if live.resumed_from == session_id:
-            raise HTTPException(
-                409, f"session {session_id} was already resumed as {live.session_id}"
-            )
+    resumer = manager.resumed_by(session_id)
+    if resumer is not None:
+        raise HTTPException(409, f"session {session_id} was already resumed as {resumer}")
     stored = plan.stored
     rhyme = services.library.rhymes.get(stored.rhyme_id)
     if rhyme is None:
@@ -121,6 +124,11 @@ async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep
         )
     except ValidationError as exc:
         raise HTTPException(409, f"its stored settings are no longer valid: {exc}") from None
-    session = manager.create(settings, start_line=plan.next_line, resumed_from=session_id)
+    try:
+        session = await create_or_refuse(
+            manager, settings, start_line=plan.next_line, resumed_from=session_id
+        )
+    except AlreadyResumed as exc:  # by a request that passed the checks meanwhile
+        raise HTTPException(409, str(exc)) from None
     logger.info("session %s resumes %s at line %s", session.session_id, session_id, plan.next_line)
     return session.snapshot()

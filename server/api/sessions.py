@@ -14,6 +14,7 @@ from server.api.schemas import Override, SessionCreate, SessionState
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep, SessionDep
 from server.game.engine import GameSession, InvalidAction, SessionSettings
+from server.game.manager import JournalUnavailable, OpenConflict, SessionManager
 from server.game.records import TrialRecord
 from server.store.children import ChildRecord, get_child
 
@@ -25,6 +26,30 @@ router = APIRouter(prefix="/api/sessions", tags=["sessions"])
 CONFLICT: dict[int | str, dict[str, Any]] = {
     409: {"description": "The action makes no sense in the session's state"}
 }
+CREATE_ERRORS: dict[int | str, dict[str, Any]] = {
+    409: {"description": "The child was erased meanwhile"},
+    503: {"description": "The database did not record the session: try again"},
+}
+
+
+async def create_or_refuse(
+    manager: SessionManager,
+    settings: SessionSettings,
+    *,
+    start_line: int = 0,
+    resumed_from: str | None = None,
+) -> GameSession:
+    """Create a session; a row the database refused becomes an HTTP error.
+
+    Raises:
+        HTTPException: 409 what it refers to was erased meanwhile; 503 the database failed.
+    """
+    try:
+        return await manager.create(settings, start_line=start_line, resumed_from=resumed_from)
+    except OpenConflict as exc:
+        raise HTTPException(409, f"no session created: {exc.message}") from None
+    except JournalUnavailable as exc:
+        raise HTTPException(503, f"no session created: {exc.message}") from None
 
 
 def _child(body: SessionCreate, services: ServicesDep) -> ChildRecord | None:
@@ -95,13 +120,16 @@ async def _act(session: GameSession, action: str, body: dict[str, Any] | None = 
     return session.snapshot()
 
 
-@router.post("", status_code=201, response_model=SessionState)
+@router.post("", status_code=201, response_model=SessionState, responses=CREATE_ERRORS)
 async def create_session(body: SessionCreate, services: ServicesDep, me: TherapistDep) -> Any:
     """Create a session for a child and a rhyme (start it with POST .../start)."""
     # The child's row is read off the loop: this route is async (sessions live on the loop).
     child = await asyncio.to_thread(_child, body, services)
     settings = _settings(body, services, child)
-    session = services.manager.create(settings.model_copy(update={"therapist_id": me.therapist_id}))
+    mine = settings.model_copy(update={"therapist_id": me.therapist_id})
+    # The session's row is written on the store's writer thread; the child may be erased
+    # between the check above and that write (409 then).
+    session = await create_or_refuse(services.manager, mine)
     return session.snapshot()
 
 

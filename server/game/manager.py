@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import asyncio
+import functools
 import logging
 import uuid
 from collections.abc import Callable
@@ -21,6 +23,37 @@ logger = logging.getLogger(__name__)
 StateListener = Callable[[dict[str, Any]], None]
 
 
+class NotOpened(Exception):
+    """The journal could not record a new session, so the session was not created."""
+
+    def __init__(self, message: str) -> None:
+        """Args:
+        message: why, for the person who asked for the session.
+        """
+        super().__init__(message)
+        self.message = message
+
+
+class OpenConflict(NotOpened):
+    """What the session refers to is gone (its child was erased meanwhile): a conflict."""
+
+
+class JournalUnavailable(NotOpened):
+    """The journal failed (the database is down or refused the write): try again later."""
+
+
+class AlreadyResumed(Exception):
+    """Another session goes on, or is being created to go on, from the same interrupted one."""
+
+    def __init__(self, resumed_from: str, by: str) -> None:
+        """Args:
+        resumed_from: the interrupted session.
+        by: the session resuming it.
+        """
+        super().__init__(f"session {resumed_from} was already resumed as {by}")
+        self.resumed_from, self.by = resumed_from, by
+
+
 class SessionJournal(Protocol):
     """Told of each session's life, e.g. to keep a database row per session."""
 
@@ -34,8 +67,13 @@ class SessionJournal(Protocol):
         start_line: int = 0,
         resumed_from: str | None = None,
     ) -> None:
-        """A session was created (before its first ``state``), beginning at ``start_line``
-        and going on from the interrupted session ``resumed_from``, if any."""
+        """A session is being created, beginning at ``start_line`` and going on from the
+        interrupted session ``resumed_from``, if any (called on the manager's writer thread,
+        before its first ``state``; the session exists only once this returns).
+
+        Raises:
+            NotOpened: it could not be recorded (the session is then not created).
+        """
 
     def changed(self, session_id: str, state: dict[str, Any]) -> None:
         """The session published this ``state`` payload (called on the manager's writer
@@ -87,17 +125,21 @@ class SessionManager:
         self._min_gap = 1.0 / observation_hz if observation_hz > 0 else 0.0
         self._last_obs_t = float("-inf")
         self._sessions: dict[str, GameSession] = {}
+        # Interrupted session -> the session being created to resume it (its row not yet
+        # written): claimed before the await, so two resumes of one session cannot both pass.
+        self._resuming: dict[str, str] = {}
         self.camera_connected = True
         robot.add_connection_listener(self.set_robot_connected)
 
-    def create(
+    async def create(
         self,
         settings: SessionSettings,
         *,
         start_line: int = 0,
         resumed_from: str | None = None,
     ) -> GameSession:
-        """A new session, ready to start.
+        """A new session, ready to start: its row written (on the writer, off the loop), then
+        registered and its first ``state`` published.
 
         Args:
             settings: how it plays.
@@ -107,6 +149,8 @@ class SessionManager:
         Raises:
             ValueError: the rhyme is unknown or was refused, or ``start_line`` is not one
                 of its lines.
+            AlreadyResumed: another session of this server resumes ``resumed_from``.
+            NotOpened: the journal could not record it (nothing was created).
         """
         try:
             rhyme = self.library.rhyme(settings.rhyme_id)
@@ -139,20 +183,50 @@ class SessionManager:
             resumed_from=resumed_from,
             writer=self.writer,
         )
+        if resumed_from is not None:
+            holder = self.resumed_by(resumed_from)
+            if holder is not None:
+                raise AlreadyResumed(resumed_from, holder)
+            self._resuming[resumed_from] = session_id
+        try:
+            if self._journal is not None:
+                opened = functools.partial(
+                    self._journal.opened,
+                    session_id,
+                    settings,
+                    rhyme,
+                    session.language,
+                    start_line=start_line,
+                    resumed_from=resumed_from,
+                )
+                try:
+                    written = self.writer.submit(opened)
+                except RuntimeError as exc:  # the writer closed: the server is stopping
+                    raise JournalUnavailable(f"the server is stopping: {exc}") from exc
+                # Awaited before the session exists: its state writes, queued after, always
+                # find the row, and a refused row leaves nothing half-created here.
+                await asyncio.shield(written)
+        finally:
+            if resumed_from is not None:
+                self._resuming.pop(resumed_from, None)
+        # The devices may have come or gone during the write.
         session.camera_connected = self.camera_connected
-        if self._journal is not None:
-            self._journal.opened(
-                session_id,
-                settings,
-                rhyme,
-                session.language,
-                start_line=start_line,
-                resumed_from=resumed_from,
-            )
+        session.robot_connected = self.robot.is_connected
         self._sessions[session_id] = session
         logger.info("session %s created: %s for %s", session_id, rhyme.id, settings.child_name)
         session._publish_state()
         return session
+
+    def resumed_by(self, session_id: str) -> str | None:
+        """The session of this server going on (or being created to go on) from the
+        interrupted session ``session_id``, if any."""
+        pending = self._resuming.get(session_id)
+        if pending is not None:
+            return pending
+        for live in self._sessions.values():
+            if live.resumed_from == session_id:
+                return live.session_id
+        return None
 
     def _claim(self, session: GameSession) -> None:
         active = self.active

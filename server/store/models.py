@@ -195,6 +195,9 @@ class SessionRow(Base):
         doc="the interrupted session this one goes on from",
     )
     start_line: Mapped[int] = mapped_column(Integer, default=0, doc="the line it began at")
+    server_id: Mapped[str | None] = mapped_column(
+        String(32), doc="the server process that runs it (a ServerInstance id; null: older rows)"
+    )
 
     child: Mapped[Child | None] = relationship(back_populates="sessions")
     trials: Mapped[list[TrialRow]] = relationship(
@@ -203,6 +206,25 @@ class SessionRow(Base):
         passive_deletes=True,
         order_by="TrialRow.index",
     )
+
+
+class ServerInstance(Base):
+    """A running server process, so that servers sharing the database (two robots) tell a
+    live server's sessions from those a crash left behind.
+
+    No foreign key from sessions: a row whose server is not here counts as a dead server's.
+    """
+
+    __tablename__ = "server_instances"
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    name: Mapped[str] = mapped_column(
+        String(120),
+        doc="stable across restarts (host:port by default): a new process of it "
+        "knows the old one is gone",
+    )
+    started_at: Mapped[datetime] = mapped_column(default=utcnow)
+    heartbeat_at: Mapped[datetime] = mapped_column(default=utcnow, doc="refreshed while alive")
 
 
 class TrialRow(Base):

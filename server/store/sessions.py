@@ -1,5 +1,6 @@
 """Session rows kept in step with the game: created with the session, following its status
-and line, marked interrupted when a crash left them running or paused."""
+and line, marked interrupted when a crash left them running or paused (see
+:mod:`server.store.instances` for how a crash is told from another server's live session)."""
 
 from __future__ import annotations
 
@@ -9,17 +10,16 @@ from dataclasses import dataclass
 from typing import Any
 
 from sqlalchemy import func, select, update
-from sqlalchemy.exc import SQLAlchemyError
+from sqlalchemy.exc import IntegrityError, SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
+from server.game.manager import JournalUnavailable, OpenConflict
 from server.game.settings import SessionSettings
 from server.rhymes import Rhyme
-from server.store.models import SessionRow, TrialRow, utcnow
+from server.store.instances import DEAD_AFTER_S, UNFINISHED, ServerIdentity, sweep
+from server.store.models import Child, SessionRow, TrialRow, utcnow
 
 logger = logging.getLogger(__name__)
-
-# What a session was doing when the server died: it can be resumed, not continued.
-UNFINISHED = ("running", "paused")
 
 
 @dataclass(frozen=True)
@@ -50,11 +50,16 @@ class SqlSessionLog:
     Thread-safe; writes only when the status or the line changes, not on every ``state``.
     """
 
-    def __init__(self, sessions: sessionmaker[Session]) -> None:
+    def __init__(
+        self, sessions: sessionmaker[Session], server: ServerIdentity | None = None
+    ) -> None:
         """Args:
         sessions: the store's session factory.
+        server: the server process whose sessions this log writes (their rows name it);
+            None for a reader, or rows of no server.
         """
         self._sessions = sessions
+        self.server = server
         self._lock = threading.Lock()
         self._seen: dict[str, tuple[str, int]] = {}
         self._following = True
@@ -79,7 +84,33 @@ class SqlSessionLog:
             language: what the robot speaks.
             start_line: the line it begins at.
             resumed_from: the interrupted session it goes on from, if any.
+
+        Raises:
+            OpenConflict: its child (or the session it resumes) is no longer stored.
+            JournalUnavailable: any other database error.
         """
+        try:
+            self._insert(session_id, settings, rhyme, language, start_line, resumed_from)
+        except IntegrityError as exc:
+            # A foreign key: what the row refers to was deleted meanwhile (an erasure).
+            raise OpenConflict(self._why_refused(settings, resumed_from)) from exc
+        except SQLAlchemyError as exc:
+            logger.exception("session %s: row not written", session_id)
+            raise JournalUnavailable(
+                f"the database did not record the session ({type(exc).__name__}): try again"
+            ) from exc
+        with self._lock:
+            self._seen[session_id] = ("ready", start_line)
+
+    def _insert(
+        self,
+        session_id: str,
+        settings: SessionSettings,
+        rhyme: Rhyme,
+        language: str,
+        start_line: int,
+        resumed_from: str | None,
+    ) -> None:
         with self._sessions.begin() as db:
             db.add(
                 SessionRow(
@@ -95,10 +126,21 @@ class SqlSessionLog:
                     line_count=len(rhyme.lines),
                     start_line=start_line,
                     resumed_from=resumed_from,
+                    server_id=None if self.server is None else self.server.id,
                 )
             )
-        with self._lock:
-            self._seen[session_id] = ("ready", start_line)
+
+    def _why_refused(self, settings: SessionSettings, resumed_from: str | None) -> str:
+        """What an insert's integrity error most likely means, in words."""
+        try:
+            with self._sessions() as db:
+                if settings.child_id is not None and db.get(Child, settings.child_id) is None:
+                    return f"child {settings.child_id} was erased meanwhile"
+                if resumed_from is not None and db.get(SessionRow, resumed_from) is None:
+                    return f"session {resumed_from} was erased meanwhile"
+        except SQLAlchemyError:
+            logger.exception("could not tell why a session row was refused")
+        return "the session refers to data that was deleted meanwhile"
 
     def changed(self, session_id: str, state: dict[str, Any]) -> None:
         """Follow a session's ``state`` payload: its status and current line.
@@ -125,23 +167,17 @@ class SqlSessionLog:
         except SQLAlchemyError:
             logger.exception("session %s: status %s not stored", session_id, status)
 
-    def interrupt_unfinished(self) -> list[str]:
-        """Mark ``interrupted`` every session a crash left running or paused (at start-up).
+    def interrupt_unfinished(self, *, dead_after_s: float = DEAD_AFTER_S) -> list[str]:
+        """Mark ``interrupted`` the sessions a crash left running or paused (at start-up):
+        those of servers that are dead, not those another live server runs.
+
+        Args:
+            dead_after_s: a server silent for longer than this is dead.
 
         Returns:
             Their ids.
         """
-        with self._sessions.begin() as db:
-            ids = list(db.scalars(select(SessionRow.id).where(SessionRow.status.in_(UNFINISHED))))
-            if ids:
-                db.execute(
-                    update(SessionRow)
-                    .where(SessionRow.id.in_(ids))
-                    .values(status="interrupted", ended_at=utcnow())
-                )
-        for session_id in ids:
-            logger.warning("session %s was interrupted (the server stopped)", session_id)
-        return ids
+        return sweep(self._sessions, self.server, dead_after_s=dead_after_s)
 
     def stop_following(self) -> list[str]:
         """At shutdown, before the sessions are stopped: mark the sessions this log follows

@@ -217,9 +217,9 @@ def test_a_session_for_the_child_recognises_with_their_model(client: TestClient)
     assert switch is not None and switch.in_use.model_id is None  # nobody plays yet
 
     # A session for the child (its creation by child id belongs to the children feature).
-    def create(child_id: int) -> str:
+    async def create(child_id: int) -> str:
         settings = SessionSettings(child_name="Léo", rhyme_id="mains-en-lair", child_id=child_id)
-        return services.manager.create(settings).session_id
+        return (await services.manager.create(settings)).session_id
 
     sid = client.portal.call(create, cid)  # type: ignore[union-attr]
     assert client.post(f"/api/sessions/{sid}/start").status_code == 200

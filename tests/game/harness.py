@@ -59,10 +59,21 @@ class Harness:
         self.loop.busy = lambda: self.worker.busy or self.manager.writer.busy
         self.trials = self.store
         self.manager = SessionManager(self.library, self.worker, self.trials, self.publish)
-        base = {"child_name": "Léo", "rhyme_id": "mains-en-lair", "seed": 1}
-        self.session: GameSession = self.manager.create(SessionSettings(**(base | self.settings)))
+        # Created on entering (creation awaits the session's row): unless a test set one.
+        self._session: GameSession | None = None
         self._respond_since: float | None = None
         self._driver: asyncio.Task[None] | None = None
+
+    @property
+    def session(self) -> GameSession:
+        """The session under test (created by ``async with``, or set by the test)."""
+        if self._session is None:
+            raise AssertionError("no session yet: enter the harness (async with) first")
+        return self._session
+
+    @session.setter
+    def session(self, session: GameSession) -> None:
+        self._session = session
 
     def publish(self, topic: str, payload: dict[str, Any]) -> None:
         self.events.append((topic, payload))
@@ -83,6 +94,9 @@ class Harness:
         return self.trials.list(self.session.session_id)
 
     async def __aenter__(self) -> Harness:
+        if self._session is None:
+            base = {"child_name": "Léo", "rhyme_id": "mains-en-lair", "seed": 1}
+            self._session = await self.manager.create(SessionSettings(**(base | self.settings)))
         self.worker.start(self.loop)
         await self.real_wait(lambda: self.session.robot_connected)
         self._driver = asyncio.create_task(self._drive())

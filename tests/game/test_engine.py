@@ -367,7 +367,7 @@ def test_a_failing_robot_call_is_reported_not_fatal() -> None:
 
 def test_a_session_can_be_stopped_before_it_starts_or_while_paused() -> None:
     async def scenario(h: Harness) -> None:
-        other = h.manager.create(SessionSettings(child_name="Sam", rhyme_id="hands-up"))
+        other = await h.manager.create(SessionSettings(child_name="Sam", rhyme_id="hands-up"))
         await other.stop()
         assert other.status == "ended"
         with pytest.raises(InvalidAction):

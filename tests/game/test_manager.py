@@ -20,10 +20,10 @@ def test_sessions_are_created_found_and_only_one_plays_at_a_time() -> None:
             manager = h.manager
             manager._on_state = seen.append  # what a simulated child would follow
             with pytest.raises(ValueError, match="unknown rhyme 'nope'"):
-                manager.create(SessionSettings(child_name="A", rhyme_id="nope"))
+                await manager.create(SessionSettings(child_name="A", rhyme_id="nope"))
             with pytest.raises(KeyError):
                 manager.get("missing")
-            other = manager.create(SessionSettings(child_name="Sam", rhyme_id="hands-up"))
+            other = await manager.create(SessionSettings(child_name="Sam", rhyme_id="hands-up"))
             assert manager.get(other.session_id) is other
             assert manager.list() == [h.session, other]
             assert manager.active is None

@@ -44,7 +44,7 @@ def test_a_resumed_session_goes_on_at_its_start_line_without_a_new_greeting() ->
         harness = Harness(loop)
         harness.manager._journal = journal
         settings = SessionSettings(child_name="Léo", rhyme_id="mains-en-lair", seed=1)
-        harness.session = harness.manager.create(settings, start_line=5, resumed_from="old1")
+        harness.session = await harness.manager.create(settings, start_line=5, resumed_from="old1")
         async with harness as h:
             first = h.session.snapshot()
             assert first["line_index"] == 5 and first["line"]["pose_id"] == "hands_on_hips"
@@ -72,7 +72,7 @@ def test_a_start_line_outside_the_rhyme_is_refused() -> None:
             settings = SessionSettings(child_name="Léo", rhyme_id="mains-en-lair")
             for bad in (-1, 8):
                 with pytest.raises(ValueError, match="not a line"):
-                    h.manager.create(settings, start_line=bad)
+                    await h.manager.create(settings, start_line=bad)
             assert h.manager.list() == [h.session]
             assert h.session.start_line == 0 and h.session.resumed_from is None
 

@@ -70,16 +70,15 @@ class Game:
         self.trials = InMemoryTrialStore()
         self.manager = SessionManager(self.library, self.worker, self.trials, self.publish)
         self.states: list[dict[str, Any]] = []
-        self.session: GameSession = self.manager.create(
-            SessionSettings(
-                child_name="Léo",
-                rhyme_id=rhyme_id,
-                response_window_s=3.0,
-                hold_s=0.1,
-                between_lines_s=0.0,
-                seed=1,
-            )
+        self._settings = SessionSettings(
+            child_name="Léo",
+            rhyme_id=rhyme_id,
+            response_window_s=3.0,
+            hold_s=0.1,
+            between_lines_s=0.0,
+            seed=1,
         )
+        self.session: GameSession  # created on entering: creation awaits the session's row
         self._driver: asyncio.Task[None] | None = None
 
     def publish(self, topic: str, payload: dict[str, Any]) -> None:
@@ -87,6 +86,7 @@ class Game:
             self.states.append(payload)
 
     async def __aenter__(self) -> Game:
+        self.session = await self.manager.create(self._settings)
         self.worker.start(asyncio.get_running_loop())
         await self.until(lambda: self.session.robot_connected, 20.0)
         self._driver = asyncio.create_task(self._child())

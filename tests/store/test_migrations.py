@@ -26,6 +26,7 @@ TABLES = {
     "api_tokens",
     "login_sessions",
     "device_pairings",
+    "server_instances",
 }
 
 
