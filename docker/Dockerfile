@@ -15,13 +15,18 @@ RUN apt-get update \
     && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /app
+# The runtime lock first (its own layer, rebuilt only when the lock changes): the versions CI
+# tested, with the naoqi and postgres extras, each file checked against its hash.
+COPY requirements/runtime.txt ./requirements/
+RUN pip install --require-hashes --no-deps -r requirements/runtime.txt
 COPY pyproject.toml README.md ./
 COPY server ./server
 COPY rhymes ./rhymes
 COPY models ./models
 COPY web ./web
-# Editable, so the shipped rhymes, models and pages are found beside the package (server/paths.py).
-RUN pip install -e '.[naoqi]'
+# Editable, so the shipped rhymes, models and pages are found beside the package (server/paths.py);
+# its dependencies are the lock's, installed above.
+RUN pip install --no-deps --no-build-isolation -e '.[naoqi]' && pip check
 
 RUN useradd --create-home comptine && mkdir -p /data && chown comptine /data
 USER comptine

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
-from sqlalchemy import text
+from sqlalchemy import make_url, text
 
 from server.config import Settings, SimRobotConfig
 from server.main import create_app
@@ -33,15 +33,38 @@ def _empty(url: str) -> None:
         engine.dispose()
 
 
+def _worker_url(url: str) -> str:
+    """``url`` confined to a schema of this pytest-xdist worker's own, created if missing.
+
+    The workers share one PostgreSQL database (the CI user may not create databases), so each
+    gets a schema and puts it first on its connections' search path: tables, Alembic's version
+    table and the app's queries all land there, and two workers never see each other's rows.
+    """
+    schema = "test_" + os.environ.get("PYTEST_XDIST_WORKER", "main")
+    engine = make_engine(url)
+    try:
+        with engine.begin() as connection:
+            connection.execute(text(f'CREATE SCHEMA IF NOT EXISTS "{schema}"'))
+    finally:
+        engine.dispose()
+    return (
+        make_url(url)
+        .update_query_dict({"options": f"-csearch_path={schema}"})
+        .render_as_string(hide_password=False)
+    )
+
+
 @pytest.fixture(params=["sqlite", "postgresql"])
 def db_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str]:
-    """An empty database: a SQLite file in tmp_path, or the PostgreSQL one given by env."""
+    """An empty database: a SQLite file in tmp_path, or the PostgreSQL one given by env (in a
+    schema of this test worker's own)."""
     if request.param == "sqlite":
         yield f"sqlite:///{tmp_path / 'comptine.db'}"
         return
     url = os.environ.get(PG_ENV)
     if not url:
         pytest.skip(f"no PostgreSQL: set {PG_ENV} to a SQLAlchemy URL to run this case")
+    url = _worker_url(url)
     _empty(url)
     yield url
     _empty(url)

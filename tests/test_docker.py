@@ -42,6 +42,22 @@ def test_the_image_copies_what_exists_and_installs_the_robot_extra() -> None:
     assert "naoqi" in (REPO_ROOT / "pyproject.toml").read_text(encoding="utf-8")
 
 
+def test_the_image_installs_the_locked_versions_with_the_robot_extra() -> None:
+    text = dockerfile()
+    assert "pip install --require-hashes --no-deps -r requirements/runtime.txt" in text
+    assert "--no-deps --no-build-isolation -e '.[naoqi]'" in text
+    lock = (REPO_ROOT / "requirements" / "runtime.txt").read_text(encoding="utf-8")
+    pins = dict(re.findall(r"^([a-z0-9_.-]+)==([^\s;]+)", lock, re.MULTILINE))
+    # The robot's bindings, the server and the build backend the editable install needs.
+    assert {"qi", "uvicorn", "setuptools"} <= pins.keys()
+    assert "pytest" not in pins  # the image carries no test tools
+    dev = (REPO_ROOT / "requirements" / "dev.txt").read_text(encoding="utf-8")
+    dev_pins = dict(re.findall(r"^([a-z0-9_.-]+)==([^\s;]+)", dev, re.MULTILINE))
+    # Compiled against the dev lock (`make lock`): the image runs what the tests ran.
+    for name, version in pins.items():
+        assert dev_pins.get(name) == version, (name, version, dev_pins.get(name))
+
+
 def test_compose_serves_port_8000_keeps_data_and_points_at_the_robot(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

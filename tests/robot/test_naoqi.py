@@ -11,6 +11,8 @@ from typing import Any
 import pytest
 
 pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]') is not installed")
+# Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
+pytestmark = pytest.mark.qi_process
 
 from server.rhymes import Gesture, Keyframe  # noqa: E402
 from server.robot.base import Robot, RobotError  # noqa: E402

@@ -12,6 +12,8 @@ from typing import Any
 import pytest
 
 pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]') is not installed")
+# Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
+pytestmark = pytest.mark.qi_process
 
 from server.game.engine import GameSession, SessionSettings  # noqa: E402
 from server.game.manager import SessionManager  # noqa: E402

@@ -15,6 +15,8 @@ from collections.abc import Callable, Iterator
 import pytest
 
 pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]') is not installed")
+# Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
+pytestmark = pytest.mark.qi_process
 
 from server.game.getters import SOUND_URL  # noqa: E402
 from server.robot.base import MAX_TURN_RAD, MAX_TURN_SPEED_RAD_S, RobotError  # noqa: E402

@@ -20,6 +20,8 @@ from pathlib import Path
 import pytest
 
 pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]') is not installed")
+# Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
+pytestmark = pytest.mark.qi_process
 
 from server.rhymes import RhymeLibrary, load_library  # noqa: E402
 from server.robot.worker import RobotCallError, RobotWorker  # noqa: E402

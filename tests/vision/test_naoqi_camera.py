@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]') is not installed")
+# Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
+pytestmark = pytest.mark.qi_process
 
 from server.config import Settings  # noqa: E402
 from server.paths import SHARED_DATA_DIR  # noqa: E402

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from server.vision.one_euro import OneEuroFilter
 
@@ -10,10 +11,11 @@ FPS = 30.0
 SIZE = 300.0  # the person's size in pixels
 
 
-def still_with_jitter(frames: int, sigma: float = 2.0) -> np.ndarray:
+def still_with_jitter(frames: int, sigma: float = 2.0) -> npt.NDArray[np.float64]:
     rng = np.random.default_rng(0)
-    base = np.array([[320.0, 100.0], [300.0, 200.0], [340.0, 200.0]])
-    return base[None] + rng.normal(0.0, sigma, (frames, *base.shape))
+    base = np.array([[320.0, 100.0], [300.0, 200.0], [340.0, 200.0]], dtype=np.float64)
+    jitter: npt.NDArray[np.float64] = rng.normal(0.0, sigma, (frames, *base.shape))
+    return base[None] + jitter
 
 
 def test_a_held_pose_flickers_much_less() -> None:
