@@ -6,8 +6,10 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 LOCK := requirements/dev.txt
-# Parallel test workers (pytest-xdist); `make test PYTEST_WORKERS=0` runs in one process.
-PYTEST_WORKERS ?= auto
+# Parallel test workers (pytest-xdist): twice the cores (at most 8), since the suite waits on
+# servers, browsers and the robot's pace more than it computes. `PYTEST_WORKERS=0`: one process.
+PYTEST_WORKERS ?= $(shell $(PYTHON) -c "import os; print(min(8, 2 * (os.cpu_count() or 1)))")
+PYTEST := $(BIN)/pytest -n $(PYTEST_WORKERS) --dist worksteal
 # uv only compiles the lock (one lock valid on every supported Python); installing needs only pip.
 LOCK_TOOL := .venv-lock
 UV := $(LOCK_TOOL)/bin/uv
@@ -33,13 +35,13 @@ typecheck: $(STAMP)
 	$(BIN)/mypy
 
 unit: $(STAMP)
-	$(BIN)/pytest -n $(PYTEST_WORKERS)
+	$(PYTEST)
 
 test: lint typecheck unit
 
 # Leaves out the slow browser and qi-process tests (CI runs them all).
 test-quick: $(STAMP)
-	$(BIN)/pytest -n $(PYTEST_WORKERS) -m "not browser and not qi_process"
+	$(PYTEST) -m "not browser and not qi_process"
 
 $(UV): requirements/tools.txt
 	$(PYTHON) -m venv $(LOCK_TOOL)

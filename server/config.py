@@ -175,6 +175,15 @@ class Settings(BaseSettings):
         "its tablet while demonstrating, straight ahead otherwise (never while paused or "
         "stopped). false (COMPTINE_HEAD_FOLLOW=false) leaves the head at rest.",
     )
+    loop_watchdog_s: float = Field(
+        default=0.5,
+        ge=0.0,
+        le=60.0,
+        title="Watchdog (s)",
+        description="When the server's event loop has not answered for this long (frozen or "
+        "flooded), a thread of the robot's side latches the emergency stop by itself. 0 "
+        "turns the watchdog off (for debugging only).",
+    )
     camera_hfov_deg: float | None = Field(
         default=None,
         gt=0.0,

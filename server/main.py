@@ -27,6 +27,7 @@ from server.api import (
     reports,
     rhymes,
     sessions,
+    stop,
     tablet,
     ws,
 )
@@ -74,7 +75,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     )
     # Public: health, the login form, the tablet page, the sockets (each checks its own
     # credential: the tablet's pairing token, the dashboard's login) and the site's icon.
-    for module in (health, auth, tablet, ws, favicon):
+    # The emergency stop has a door of its own (any credential that was valid, no database).
+    for module in (health, auth, tablet, ws, favicon, stop):
         _summaries_from_docstrings(module.router)
         app.include_router(module.router)
     # Everything else needs a therapist: a login cookie or an API token.

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import secrets
 import socket
 from collections.abc import Callable
 from contextlib import AsyncExitStack
@@ -19,6 +20,7 @@ from typing import Any
 
 from server.auth.accounts import AccountStore
 from server.auth.bootstrap import open_accounts
+from server.auth.stop_pass import KEY_FILE, StopPasses, load_key
 from server.auth.throttle import LoginThrottle, Throttle
 from server.config import Settings
 from server.game.engine import GameSession, InvalidAction, SessionSettings
@@ -34,6 +36,7 @@ from server.rhymes import Recognisable, RhymeLibrary, load_library
 from server.robot.factory import make_robot
 from server.robot.head_follow import HeadFollower, camera_view
 from server.robot.naoqi_net import robot_target
+from server.robot.safety import LATCH_FILE, LoopWatchdog, StopLatch
 from server.robot.worker import RobotWorker
 from server.store import Store, open_store
 from server.vision.cameras import BrowserCamera
@@ -74,6 +77,7 @@ class Services:
         browser_camera_push: hands a page's JPEG frame to the camera, in ``browser`` mode.
         classifiers: switches the pipeline to the playing child's own classifier.
         gaze: points the robot's head at the child, the tablet or ahead.
+        stop_passes: who may press the emergency stop, decided without the database.
     """
 
     settings: Settings
@@ -90,6 +94,7 @@ class Services:
     accounts: AccountStore | None = None
     throttle: Throttle = field(default_factory=LoginThrottle)
     pairing_token: str = ""
+    stop_passes: StopPasses = field(default_factory=lambda: StopPasses(secrets.token_bytes(32)))
     _demo_started: bool = field(default=False, repr=False)
     _tasks: set[asyncio.Task[Any]] = field(default_factory=set, repr=False)
 
@@ -155,6 +160,19 @@ class Services:
         task = asyncio.get_running_loop().create_task(self.prepare_demo())
         self._tasks.add(task)
         task.add_done_callback(self._tasks.discard)
+
+    def watchdog_stopped(self, silence: float) -> None:
+        """The loop answers again after the watchdog stopped the robot: the playing session
+        pauses for the stop like any other, and the therapist is told why."""
+        if not self.robot.stop_latched:
+            return  # released meanwhile (or the silence did not reach the watchdog's limit)
+        logger.error("the server was frozen for %.1f s: the robot is stopped", silence)
+        task = asyncio.get_running_loop().create_task(
+            self.manager.emergency_stop(reason=self.robot.stop_reason)
+        )
+        self._tasks.add(task)
+        task.add_done_callback(self._tasks.discard)
+        task.add_done_callback(lambda _: self.publish_state())
 
     def pause_on_touch(self, sensor: str) -> None:
         """Pause the playing session: the child or therapist touched the robot's head."""
@@ -229,7 +247,9 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     backend = make_robot(
         settings.robot, hub.publish, server_port=settings.port, tablet_token=accounts.pairing
     )
-    robot = RobotWorker(backend, poll_s=ROBOT_POLL_S)
+    # The stop's latch is read before the robot is reached: a restart stays stopped.
+    latch = StopLatch(settings.data_dir / LATCH_FILE)
+    robot = RobotWorker(backend, latch=latch, poll_s=ROBOT_POLL_S)
     robot.start(loop)
     stack.callback(robot.stop)
 
@@ -258,7 +278,11 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
         accounts=accounts.store,
         throttle=accounts.throttle,
         pairing_token=accounts.pairing,
+        stop_passes=StopPasses(await asyncio.to_thread(load_key, settings.data_dir / KEY_FILE)),
     )
+    # The credentials that may act now may also stop the robot, database or not.
+    digests = await asyncio.to_thread(accounts.store.credential_digests)
+    services.stop_passes.remember_digests(digests)
     view = camera_view(settings.camera, settings.camera_hfov_deg)
     services.gaze = GazeDirector(robot, HeadFollower(view), enabled=settings.head_follow)
     followers.append(services.gaze.follow_state)
@@ -274,7 +298,24 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     if services.browser_camera_push is None:  # a browser camera waits for a page to open
         await _first_frame(services, CAMERA_WAIT_S)
     hub.bind(loop, services.state, services.on_page_connected)
+    if settings.loop_watchdog_s > 0:  # last: start-up's own work on the loop is not a freeze
+        watchdog = LoopWatchdog(
+            loop,
+            lambda silence: _watchdog_stop(robot, silence),
+            limit_s=settings.loop_watchdog_s,
+            on_back=lambda silence: services.watchdog_stopped(silence),
+        )
+        watchdog.start()
+        stack.callback(watchdog.stop)
     return services
+
+
+def _watchdog_stop(robot: RobotWorker, silence: float) -> None:
+    """The watchdog's stop (on its thread): latch and halt, unless already stopped."""
+    if not robot.stop_latched:
+        robot.stop_now(
+            f"the server did not answer for {silence:.1f} s: its watchdog stopped the robot"
+        )
 
 
 async def _pause_quietly(session: GameSession) -> None:

@@ -80,6 +80,10 @@ def fast_settings(tmp_path: Path, **overrides: object) -> Settings:
         "hold_s": 0.2,
         "between_lines_s": 0.0,
         "praise_s": 0.0,
+        # Wider than the default 0.5 s: a test machine running every core flat out may hold
+        # the test loop's thread that long without anything being wrong with the server.
+        # The default is what tests/robot/test_safety.py and the real-server tests use.
+        "loop_watchdog_s": 2.0,
         # The first account, made at start-up (no one-time password printed in tests).
         "admin_password": ADMIN_PASSWORD,
     }

@@ -14,6 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from server.api.params import Id
 from server.auth.accounts import AccountError, AccountStore, Principal
 from server.auth.guard import SESSION_COOKIE, TherapistDep, require_therapist
+from server.auth.stop_pass import PASS_DAYS, STOP_COOKIE, STOP_COOKIE_PATH
 from server.deps import ServicesDep
 from server.paths import WEB_DIR
 from server.services import Services
@@ -149,10 +150,21 @@ def _open_login(
 ) -> None:
     """Open a login for ``therapist_id`` and give this browser its cookie."""
     secret = _accounts(services).open_login(therapist_id)
+    services.stop_passes.remember(secret)
     response.set_cookie(
         SESSION_COOKIE,
         secret,
         max_age=int(services.settings.login_hours * 3600),
+        httponly=True,
+        samesite="strict",
+        secure=_secure(request, services),
+    )
+    # The stop outlives the login: this page may still stop the robot once it has ended.
+    response.set_cookie(
+        STOP_COOKIE,
+        services.stop_passes.issue(therapist_id),
+        max_age=PASS_DAYS * 86400,
+        path=STOP_COOKIE_PATH,
         httponly=True,
         samesite="strict",
         secure=_secure(request, services),

@@ -1,4 +1,5 @@
-"""The robot and the camera themselves: the emergency stop and its release, the preview."""
+"""The robot and the camera themselves: the emergency stop's release, the preview (the stop
+itself is in server/api/stop.py, behind a door of its own)."""
 
 from __future__ import annotations
 
@@ -9,25 +10,10 @@ from fastapi import APIRouter, HTTPException, Response
 from server.api.schemas import Stopped
 from server.deps import ServicesDep
 from server.game.settings import InvalidAction
-from server.robot.worker import StopReport
-from server.services import Services
 
 logger = logging.getLogger(__name__)
 
 router = APIRouter(prefix="/api", tags=["devices"])
-
-
-@router.post("/robot/emergency-stop", response_model=Stopped)
-async def robot_emergency_stop(services: ServicesDep) -> Stopped:
-    """Latch the emergency stop: the robot halts now and nothing moves until the release.
-
-    Never refused, session or not (the active session pauses until the release). The answer
-    says honestly whether the robot confirmed the stop: when ``acknowledged`` is false, the
-    robot may still be moving: stop it by hand.
-    """
-    report = await services.manager.emergency_stop()
-    services.publish_state()
-    return stopped(report, services)
 
 
 @router.post(
@@ -46,16 +32,6 @@ async def robot_release(services: ServicesDep) -> Stopped:
         stopped=False,
         acknowledged=True,
         message="released: the robot stays still until a session resumes",
-        latched=services.robot.stop_latched,
-    )
-
-
-def stopped(report: StopReport, services: Services) -> Stopped:
-    """The API's answer to an emergency stop."""
-    return Stopped(
-        stopped=report.acknowledged,
-        acknowledged=report.acknowledged,
-        message=report.message,
         latched=services.robot.stop_latched,
     )
 

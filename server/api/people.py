@@ -56,7 +56,11 @@ async def people(services: ServicesDep) -> PeopleView:
     return _view(_pipeline(services))
 
 
-@router.post("/child", response_model=PeopleView)
+@router.post(
+    "/child",
+    response_model=PeopleView,
+    responses={409: {"description": "Nobody with that id is in view (they may have just left)"}},
+)
 async def pick_child(pick: ChildPick, services: ServicesDep) -> PeopleView:
     """Make this person the child from the next frame on (409 when nobody with that id is in
     view: they may have just left)."""

@@ -10,8 +10,7 @@ from fastapi import APIRouter, HTTPException
 from pydantic import ValidationError
 
 from server.api.actions import run_action
-from server.api.devices import stopped
-from server.api.schemas import Override, SessionCreate, SessionState, SessionStopped
+from server.api.schemas import Override, SessionCreate, SessionState
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep, SessionDep
 from server.game.engine import GameSession, InvalidAction, SessionSettings
@@ -235,15 +234,3 @@ async def override(session: SessionDep, body: Override, me: TherapistDep) -> Any
 async def stop(session: SessionDep) -> Any:
     """End the session."""
     return await _act(session, "stop")
-
-
-@router.post("/{session_id}/emergency-stop", response_model=SessionStopped)
-async def emergency_stop(session: SessionDep, services: ServicesDep) -> Any:
-    """Latch the emergency stop: the robot halts, the session pauses until the release.
-
-    Never refused. The session stays paused until the release (POST /api/robot/release) and
-    then a resume; ``robot_stop`` says whether the robot confirmed the stop.
-    """
-    report = await services.manager.emergency_stop()  # the robot's, whichever session plays
-    services.publish_state()
-    return {**session.snapshot(), "robot_stop": stopped(report, services)}

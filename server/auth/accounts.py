@@ -188,6 +188,22 @@ class AccountStore:
             row = db.scalar(select(Therapist).where(Therapist.username == username.lower()))
             return None if row is None else _principal(row, "cli")
 
+    def credential_digests(self) -> list[str]:
+        """The digests of every login and API token that may act now (for the stop's door,
+        read once at start-up: server/auth/stop_pass.py)."""
+        with self._sessions() as db:
+            logins = db.scalars(
+                select(LoginSession.token_hash)
+                .join(Therapist, LoginSession.therapist_id == Therapist.id)
+                .where(Therapist.active)
+            )
+            tokens = db.scalars(
+                select(ApiToken.token_hash)
+                .join(Therapist, ApiToken.therapist_id == Therapist.id)
+                .where(Therapist.active, ApiToken.revoked_at.is_(None))
+            )
+            return [*logins, *tokens]
+
     # ----- dashboard logins -----
 
     def open_login(self, therapist_id: int) -> str:

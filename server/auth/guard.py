@@ -7,6 +7,7 @@ redirect to the login page for a page. The tablet presents its pairing token.
 
 from __future__ import annotations
 
+import asyncio
 import logging
 import secrets
 from typing import Annotated
@@ -17,6 +18,7 @@ from starlette.requests import HTTPConnection, Request
 
 from server.auth.accounts import Principal
 from server.auth.origin import from_own_page
+from server.auth.stop_pass import STOP_COOKIE
 from server.deps import ServicesDep
 from server.services import Services
 
@@ -24,6 +26,8 @@ logger = logging.getLogger(__name__)
 
 SESSION_COOKIE = "comptine_session"
 TABLET_COOKIE = "comptine_tablet"
+# How long the stop's door waits for the database about a credential it has never seen.
+STOP_LOOKUP_S = 2.0
 # Paths an account with a one-time password may still use: to change it, or to leave.
 PASSWORD_CHANGE_PATHS = frozenset(
     {"/account/password", "/api/auth/password", "/api/auth/me", "/logout"}
@@ -65,12 +69,59 @@ def principal_of(conn: HTTPConnection, services: Services) -> Principal | None:
     accounts = services.accounts
     if accounts is None:
         return None
+    secret = _credential(conn)
+    if secret is None:
+        return None
+    kind, value = secret
+    principal = (
+        accounts.token_principal(value) if kind == "token" else accounts.login_principal(value)
+    )
+    if principal is not None:
+        services.stop_passes.remember(value)  # it may stop the robot from now on
+    return principal
+
+
+def _credential(conn: HTTPConnection) -> tuple[str, str] | None:
+    """("token", an API token) or ("cookie", a login cookie), as the request presents it."""
     header = conn.headers.get("authorization", "")
     scheme, _, token = header.partition(" ")
-    if scheme.lower() == "bearer" and token:
-        return accounts.token_principal(token.strip())
+    if scheme.lower() == "bearer" and token.strip():
+        return "token", token.strip()
     cookie = conn.cookies.get(SESSION_COOKIE)
-    return accounts.login_principal(cookie) if cookie else None
+    return ("cookie", cookie) if cookie else None
+
+
+async def require_stopper(
+    request: Request,
+    services: ServicesDep,
+    token: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer_scheme)],
+    cookie: Annotated[str | None, Depends(cookie_scheme)],
+) -> None:
+    """The emergency stop's door: any credential that was valid, decided in memory on the
+    loop (no thread, no database: see server/auth/stop_pass.py).
+
+    A credential this server has not seen yet (made by another server on the database) is
+    looked up as usual, within :data:`STOP_LOOKUP_S`.
+
+    Raises:
+        LoginRequired: nothing that ever let a therapist in.
+    """
+    del token, cookie  # declared for the OpenAPI page; read below
+    passes = services.stop_passes
+    secret = _credential(request)
+    if secret is not None and passes.knows(secret[1]):
+        return
+    stop_pass = request.cookies.get(STOP_COOKIE)
+    if stop_pass and passes.valid_pass(stop_pass):
+        return
+    if secret is not None:
+        try:
+            lookup = asyncio.to_thread(principal_of, request, services)
+            if await asyncio.wait_for(lookup, STOP_LOOKUP_S) is not None:
+                return
+        except Exception as exc:  # the database is locked or failing: the door says no
+            logger.warning("emergency stop: credential lookup failed: %s", exc)
+    raise LoginRequired("log in first, or send an API token", path=request.url.path)
 
 
 def require_therapist(

@@ -21,6 +21,7 @@ from server.game.attention import AttentionEvent
 from server.game.events import alert_payload
 from server.game.getters import child_x
 from server.game.state import Device
+from server.robot.safety import stop_message
 from server.vision.classifier import PoseScores
 from server.vision.facing import Facing, facing
 from server.vision.skeleton import Skeleton
@@ -100,10 +101,7 @@ def emergency(owner: SessionOwner) -> None:
         return
     if state.status in ("running", "paused"):
         owner.pause("emergency")
-    ctx.set_alert(
-        "emergency_stop",
-        "Emergency stop: the robot is stopped and stays stopped until you release it.",
-    )
+    ctx.set_alert("emergency_stop", stop_message(ctx.robot.stop_reason))
 
 
 def observed(

@@ -36,6 +36,7 @@ from server.game.settings import InvalidAction, SessionSettings
 from server.game.state import Phase, Status, check_start_line
 from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
+from server.robot.safety import PRESSED
 from server.robot.worker import RobotWorker, StopReport
 from server.vision.observation import PoseObservation
 
@@ -248,17 +249,17 @@ class GameSession:
         session's last stop or pause asked for (before another session uses the robot)."""
         await self._owner.robot_settled()
 
-    async def emergency_stop(self) -> StopReport:
+    async def emergency_stop(self, reason: str = PRESSED) -> StopReport:
         """Latch the robot's emergency stop and pause the session until it is released.
 
-        The robot worker latches and halts the robot off the loop while the session pauses;
-        never refused. An unconfirmed stop raises the ``robot_unreachable`` alert.
+        The robot worker latches at once, on this line (no await before it), and halts the
+        robot on the stop's own thread while the session pauses; never refused. An
+        unconfirmed stop raises the ``robot_unreachable`` alert.
 
         Returns:
             Whether the robot acknowledged the stop.
         """
-        loop = asyncio.get_running_loop()
-        stopping = loop.run_in_executor(None, self._ctx.robot.emergency_stop)
+        stopping = asyncio.wrap_future(self._ctx.robot.stop_now(reason))
         await self._ask("emergency_stop")
         report = await stopping
         if not report.acknowledged:

@@ -18,6 +18,7 @@ from server.game.settings import InvalidAction, SessionSettings
 from server.game.state import check_start_line
 from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
+from server.robot.safety import PRESSED, stop_message
 from server.robot.worker import RobotWorker, StopReport
 from server.vision.observation import PoseObservation
 
@@ -303,8 +304,11 @@ class SessionManager:
         for session in self._sessions.values():
             session.set_robot_connected(connected)
 
-    async def emergency_stop(self) -> StopReport:
+    async def emergency_stop(self, reason: str = PRESSED) -> StopReport:
         """Latch the robot's emergency stop, session or not; the active session pauses.
+
+        Args:
+            reason: why (the first one stays while the stop is latched).
 
         Returns:
             Whether the robot acknowledged the stop (when not, an alert says to stop it by
@@ -316,12 +320,12 @@ class SessionManager:
         try:
             active = self.active
             if active is not None:
-                return await active.emergency_stop()
-            report = await loop.run_in_executor(None, self.robot.emergency_stop)
+                return await active.emergency_stop(reason)
+            # Latched on this line, before any await; the robot's answer comes from the
+            # stop's own thread.
+            report = await asyncio.wrap_future(self.robot.stop_now(reason))
             if report.acknowledged:
-                text = (
-                    "Emergency stop: the robot is stopped and stays stopped until you release it."
-                )
+                text = stop_message(self.robot.stop_reason)
                 self._publish("alert", alert_payload("emergency_stop", text))
             else:
                 text = f"Robot unreachable: stop it by hand ({report.message})."

@@ -2,14 +2,19 @@
 
 Robot SDKs block (a NAOqi ``say`` returns when the sentence is over) and are not safe to call
 from several threads at once, so calls queue here in order. Three actions skip the queue and
-act from the caller's thread: :meth:`RobotWorker.emergency_stop` (latches, drops what is
-waiting, halts the robot), :meth:`RobotWorker.release_stop` (the only way out of the latch)
-and :meth:`RobotWorker.interrupt` (pause, skip: drops what is waiting and cuts the call in
+act from the caller's thread: :meth:`RobotWorker.stop_now` (latches and drops what is waiting
+at once, under a lock and nothing else; the backend's stop runs on the stop's own thread,
+never a shared pool), :meth:`RobotWorker.release_stop` (the only way out of the latch) and
+:meth:`RobotWorker.interrupt` (pause, skip: drops what is waiting and cuts the call in
 progress; the backend's cut runs on a thread of its own, and no call starts before it is
 done). A head target (:meth:`RobotWorker.look_at`) queues like a call but never behind
 another head target: the latest replaces one still waiting. While idle the worker watches
-the connection and reconnects with a growing delay, without moving the robot while the stop
-is latched.
+the connection and reconnects with a growing delay.
+
+The latch is a :class:`~server.robot.safety.StopLatch`, kept on disk when the server gives it
+a file: a worker started on a latched file comes up stopped. Connecting never moves the robot
+(it is only reached; the next motion call wakes it), and a connection made while the stop is
+latched is sent the stop again, so a stop pressed during a reconnect reaches the robot.
 
 One lock guards the queue, the latch and the call in progress: the worker takes the next
 call, checks the latch and marks the call running under it, so a stop or an interrupt either
@@ -32,6 +37,7 @@ from typing import Any, Literal
 from server.rhymes import Gesture
 from server.robot.base import UNREACHABLE, Robot, StopReport
 from server.robot.head import check_look
+from server.robot.safety import PRESSED, StopLatch
 
 logger = logging.getLogger(__name__)
 
@@ -82,9 +88,18 @@ class _Call:
 class RobotWorker:
     """Serialises calls to one robot on its own thread; owns the emergency stop's latch."""
 
-    def __init__(self, robot: Robot, *, poll_s: float = 1.0, reconnect_max_s: float = 15.0) -> None:
+    def __init__(
+        self,
+        robot: Robot,
+        *,
+        latch: StopLatch | None = None,
+        poll_s: float = 1.0,
+        reconnect_max_s: float = 15.0,
+    ) -> None:
         """Args:
         robot: the backend.
+        latch: the emergency stop's latch (default: in memory only; the server gives one
+            kept in its data folder, so that a restart stays stopped).
         poll_s: how often the idle worker checks the connection.
         reconnect_max_s: the longest wait between two reconnection attempts.
         """
@@ -95,7 +110,9 @@ class RobotWorker:
         self._wakeup = threading.Condition(self._lock)
         self._queue: deque[_Call] = deque()
         self._running: _Call | None = None
-        self._latched = False
+        self._latch = latch if latch is not None else StopLatch()
+        # The stop's own thread: the backend's stop never waits behind other work.
+        self._stopper = concurrent.futures.ThreadPoolExecutor(1, "robot-stop")
         self._closing = False
         # Backend cuts under way (see interrupt): no call starts while one is, until the
         # deadline (a backend stuck in its cut must not hold every later call for ever).
@@ -123,7 +140,13 @@ class RobotWorker:
     def stop_latched(self) -> bool:
         """The emergency stop holds: nothing moves or sounds until :meth:`release_stop`."""
         with self._lock:
-            return self._latched
+            return self._latch.latched
+
+    @property
+    def stop_reason(self) -> str:
+        """Why the stop is latched ("" when it is not)."""
+        with self._lock:
+            return self._latch.reason
 
     def add_connection_listener(self, listener: ConnectionListener) -> None:
         """Call ``listener(connected)`` on the event loop whenever the connection changes."""
@@ -136,6 +159,9 @@ class RobotWorker:
         self._loop = loop or asyncio.get_running_loop()
         with self._lock:
             self._closing = False
+            latched = self._latch.latched
+        if latched:  # kept from before a restart: the backend's own flag is set too
+            self._stopper.submit(self._stop_backend)
         self._thread = threading.Thread(target=self._run, name="robot-worker", daemon=True)
         self._thread.start()
 
@@ -187,7 +213,7 @@ class RobotWorker:
             raise RobotCallError(f"robot {name}: the robot worker is not running")
         item = _Call(name, args, loop.create_future(), loop)
         with self._lock:
-            if self._latched and name not in SAFE_WHILE_STOPPED:
+            if self._latch.latched and name not in SAFE_WHILE_STOPPED:
                 raise RobotStopped(f"robot {name}: refused, the emergency stop is on")
             older = next((c for c in self._queue if c.name == name), None) if latest else None
             if older is not None:
@@ -249,24 +275,36 @@ class RobotWorker:
 
     # ----- around the queue -----
 
-    def emergency_stop(self) -> StopReport:
-        """Latch, drop every queued call, halt the robot now; never queued, any thread.
+    def stop_now(self, reason: str = PRESSED) -> concurrent.futures.Future[StopReport]:
+        """Latch, drop every queued call and mark the running one cut, now; any thread.
 
-        The latch is set first, under the lock the worker checks before every call, so no
-        call taken from the queue afterwards reaches the robot. Pressing again sends the stop
-        again. Blocks for as long as the backend waits for the robot's answer (about a
-        second at most for NAOqi): call it off the event loop when the robot may be away.
+        Takes the worker's lock and nothing else (no pool, no disk, no network), so it is
+        done when it returns, however busy the rest of the server is: no call taken from the
+        queue afterwards reaches the robot. The backend's stop (halt every motion and sound)
+        and the latch's file are done on the stop's own thread. Pressing again sends the
+        stop again; the first reason stays.
+
+        Args:
+            reason: why, for the therapist (e.g. the watchdog's "the server did not answer").
 
         Returns:
-            Whether the robot acknowledged the stop, with a sentence for the therapist.
+            Done when the backend has answered: whether the robot acknowledged the stop.
         """
         with self._lock:
-            self._latched = True
+            self._latch.set(reason)
             self._drop_queued(
                 lambda c: RobotStopped(f"robot {c.name}: dropped by the emergency stop")
             )
             if self._running is not None:
                 self._running.cut = "stopped"
+        return self._stopper.submit(self._stop_backend)
+
+    def emergency_stop(self, reason: str = PRESSED) -> StopReport:
+        """:meth:`stop_now`, then wait for the robot's answer (about a second at most for
+        NAOqi): for threads and scripts; the event loop awaits :meth:`stop_now`'s future."""
+        return self.stop_now(reason).result()
+
+    def _stop_backend(self) -> StopReport:
         try:
             report = self.robot.emergency_stop()
         except Exception as exc:
@@ -274,12 +312,13 @@ class RobotWorker:
             report = StopReport(False, f"{UNREACHABLE} ({exc})")
         log = logger.warning if report.acknowledged else logger.error
         log("emergency stop: %s", report.message)
+        self._latch.save()  # after the robot: the stop first, the disk next
         return report
 
     def release_stop(self) -> None:
         """Clear the latch: the only way out of an emergency stop. Moves nothing by itself."""
         with self._lock:
-            self._latched = False
+            self._latch.clear()
             self.robot.release_stop()
         logger.warning("emergency stop released")
 
@@ -356,15 +395,20 @@ class RobotWorker:
         with self._lock:
             if self._cutting():  # a cut under way would cut the connection's moves: next time
                 return
-            move = not self._latched
             # Like a call: an interrupt from before (a pause, then the loss) must not cut it.
             self.robot.clear_interrupt()
         try:
-            # A stop pressed meanwhile reaches the backend's own flag: it stops moving.
-            self.robot.connect(move=move)
+            # Never moves: after a start, a restart of either side or a release, the robot
+            # stays as it is until a therapist starts or resumes (the next motion wakes it).
+            self.robot.connect(move=False)
         except Exception as exc:
             logger.warning("robot connection failed: %s", exc)
-        self._set_connected(self.robot.is_connected)
+        connected = self.robot.is_connected
+        if connected and self.stop_latched:
+            # A stop pressed while the robot was away (or before a restart) may never have
+            # reached this connection: send it again.
+            self._stopper.submit(self._stop_backend)
+        self._set_connected(connected)
 
     def _take(self, timeout: float) -> _Call | None | Literal["closing"]:
         """The next call to run (marked running), None after ``timeout`` idle, or "closing"."""
@@ -373,7 +417,7 @@ class RobotWorker:
                 self._wakeup.wait(timeout)
             while not self._closing and self._queue and not self._cutting():
                 item = self._queue.popleft()
-                if self._latched and item.name not in SAFE_WHILE_STOPPED:
+                if self._latch.latched and item.name not in SAFE_WHILE_STOPPED:
                     self._settle(item, RobotStopped(f"robot {item.name}: refused, stop latched"))
                     continue
                 self._running = item

@@ -20,6 +20,14 @@ def _login(client: TestClient, username: str, password: str, next: str = "/dashb
     )
 
 
+def set_cookies(response: object) -> SimpleCookie:
+    """Every cookie an answer sets (one Set-Cookie header each), by name."""
+    jar: SimpleCookie = SimpleCookie()
+    for header in response.headers.get_list("set-cookie"):  # type: ignore[attr-defined]
+        jar.load(header)
+    return jar
+
+
 def test_logging_in_sets_a_safe_cookie_that_opens_the_dashboard(anonymous: TestClient) -> None:
     assert anonymous.get("/dashboard", follow_redirects=False).headers["location"] == (
         "/login?next=/dashboard"
@@ -30,9 +38,13 @@ def test_logging_in_sets_a_safe_cookie_that_opens_the_dashboard(anonymous: TestC
     response = _login(anonymous, "admin", ADMIN_PASSWORD, next="/children")
     assert response.status_code == 303  # type: ignore[attr-defined]
     assert response.headers["location"] == "/children"  # type: ignore[attr-defined]
-    cookie = SimpleCookie(response.headers["set-cookie"])["comptine_session"]  # type: ignore[attr-defined]
+    cookie = set_cookies(response)["comptine_session"]
     assert cookie["httponly"] and cookie["samesite"].lower() == "strict"
     assert not cookie["secure"]  # plain http here: "auto" marks it Secure over HTTPS only
+    # The stop pass: as safe, sent to the API only, and it outlives the login.
+    stop_pass = set_cookies(response)["comptine_stop"]
+    assert stop_pass["httponly"] and stop_pass["samesite"].lower() == "strict"
+    assert stop_pass["path"] == "/api" and int(stop_pass["max-age"]) > int(cookie["max-age"])
 
     assert anonymous.get("/dashboard").status_code == 200
     assert anonymous.get("/api/auth/me").json()["via"] == "cookie"
@@ -47,7 +59,7 @@ def test_the_cookie_is_secure_over_https(tmp_path: Path) -> None:
     with open_client(fast_settings(tmp_path), authenticated=False) as client:
         client.base_url = client.base_url.copy_with(scheme="https")
         response = _login(client, "admin", ADMIN_PASSWORD)
-        cookie = SimpleCookie(response.headers["set-cookie"])["comptine_session"]  # type: ignore[attr-defined]
+        cookie = set_cookies(response)["comptine_session"]
         assert cookie["secure"]
 
 

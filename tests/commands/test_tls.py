@@ -53,8 +53,12 @@ def test_the_server_speaks_https_and_marks_the_login_cookie_secure(https_server:
     with httpx.Client(base_url=https_server.url, verify=False, timeout=10) as client:
         login = client.post("/login", data={"username": "admin", "password": ADMIN_PASSWORD})
         assert login.status_code == 303, login.text
-        cookie = SimpleCookie(login.headers["set-cookie"])["comptine_session"]
+        jar: SimpleCookie = SimpleCookie()
+        for header in login.headers.get_list("set-cookie"):
+            jar.load(header)
+        cookie = jar["comptine_session"]
         assert cookie["secure"] and cookie["httponly"]
+        assert jar["comptine_stop"]["secure"]  # the stop pass too
         pairing = client.get("/api/auth/pairing").json()["tablet_url"]
         assert pairing.startswith(f"https://127.0.0.1:{https_server.port}/tablet?pair=")
     plain = https_server.url.replace("https://", "http://")

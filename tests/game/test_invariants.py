@@ -19,6 +19,7 @@ locally (300 random runs passed in 86 s).
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 from typing import Any
 
 from hypothesis import HealthCheck, settings
@@ -27,6 +28,8 @@ from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
 
 from server.game.engine import InvalidAction
 from server.game.records import OUTCOMES
+from server.robot.base import StopReport
+from server.robot.safety import PRESSED
 from tests.game.harness import Harness
 from tests.game.vtime import VirtualTimeLoop
 
@@ -54,18 +57,19 @@ class SessionMachine(RuleBasedStateMachine):
         """Note in the events when the worker's latch holds: from just after it is set (the
         stop has reached the robot) to just before it is cleared."""
         worker, events = self.h.worker, self.h.events
-        stop, release = worker.emergency_stop, worker.release_stop
+        stop, release = worker.stop_now, worker.release_stop
 
-        def emergency_stop() -> Any:
-            report = stop()
-            events.append(("test", {"action": "latched"}))
-            return report
+        def stop_now(reason: str = PRESSED) -> concurrent.futures.Future[StopReport]:
+            answer = stop(reason)
+            # Once the robot has had the stop (on the stop's own thread).
+            answer.add_done_callback(lambda _: events.append(("test", {"action": "latched"})))
+            return answer
 
         def release_stop() -> None:
             events.append(("test", {"action": "released"}))
             release()
 
-        worker.emergency_stop = emergency_stop  # type: ignore[method-assign]
+        worker.stop_now = stop_now  # type: ignore[method-assign]
         worker.release_stop = release_stop  # type: ignore[method-assign]
 
     def _policy(self, state: dict[str, Any], since: float | None) -> str | None:

@@ -259,9 +259,9 @@ def test_a_backend_stuck_in_its_cut_holds_later_calls_back_only_a_moment() -> No
 
     async def scenario(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
         try:
-            worker.interrupt()
             loop = asyncio.get_running_loop()
-            asked = loop.time()
+            asked = loop.time()  # before the interrupt: its deadline counts from inside it
+            worker.interrupt()
             speech = asyncio.ensure_future(worker.speak("still here", "en"))
             await until(lambda: "speak" in actions.names(), within=10.0)
             waited = loop.time() - asked  # until the call started

@@ -1,0 +1,255 @@
+"""The stop's own path: a latch kept on disk across restarts, set at once however busy the
+server is, and a watchdog that stops the robot when the event loop freezes."""
+
+from __future__ import annotations
+
+import asyncio
+import concurrent.futures
+import json
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from server.robot.base import StopReport
+from server.robot.safety import LATCH_FILE, PRESSED, LoopWatchdog, StopLatch
+from server.robot.sim import SimulatedRobot
+from server.robot.worker import RobotStopped, RobotWorker
+from tests.robot.gestures import hands_up
+from tests.robot.test_worker import Actions, until
+
+
+class HeldStop(SimulatedRobot):
+    """A robot whose stop takes as long as the test says (a robot far away on the network)."""
+
+    held = threading.Event()
+
+    def emergency_stop(self) -> StopReport:
+        self.held.wait(10)
+        return super().emergency_stop()
+
+
+def worker_on(
+    path: Path, actions: Actions, robot_class: type[SimulatedRobot] = SimulatedRobot
+) -> RobotWorker:
+    robot = robot_class(actions, time_scale=1.0)
+    return RobotWorker(robot, latch=StopLatch(path), poll_s=0.02, reconnect_max_s=0.05)
+
+
+def test_a_latch_survives_a_restart_until_released(tmp_path: Path) -> None:
+    path = tmp_path / LATCH_FILE
+    latch = StopLatch(path)
+    assert not latch.latched and not path.exists()
+    assert latch.set("the watchdog stopped it") and not latch.set("pressed again")
+    latch.save()
+    again = StopLatch(path)
+    assert again.latched and again.reason == "the watchdog stopped it"
+    assert again.since is not None
+    again.clear()
+    assert not path.exists() and not StopLatch(path).latched
+
+
+@pytest.mark.parametrize("text", ["{not json", "[1, 2]", '{"latched": "yes"}', ""])
+def test_a_damaged_latch_file_counts_as_latched(tmp_path: Path, text: str) -> None:
+    path = tmp_path / LATCH_FILE
+    path.write_text(text, encoding="utf-8")
+    latch = StopLatch(path)
+    assert latch.latched and "before the server restarted" in latch.reason
+
+
+def test_a_latch_that_cannot_be_written_still_holds_in_memory(tmp_path: Path) -> None:
+    blocker = tmp_path / "not-a-folder"
+    blocker.write_text("a file where the data folder should be", encoding="utf-8")
+    latch = StopLatch(blocker / LATCH_FILE)
+    latch.set(PRESSED)
+    latch.save()  # logged, never raised: the stop is not refused for a disk
+    assert latch.latched
+
+
+def test_a_worker_started_on_a_latched_file_connects_without_moving_and_refuses_motion(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / LATCH_FILE
+    path.write_text(json.dumps({"latched": True, "reason": "pressed yesterday"}), "utf-8")
+    actions = Actions()
+    worker = worker_on(path, actions)
+
+    async def main() -> None:
+        worker.start()
+        try:
+            await until(lambda: worker.is_connected)
+            assert worker.stop_latched and worker.stop_reason == "pressed yesterday"
+            for call in (worker.speak("hello", "en"), worker.perform_gesture(hands_up(), 1.0)):
+                with pytest.raises(RobotStopped, match="refused"):
+                    await call
+            await asyncio.sleep(0.1)
+            # Reached, sent the stop again, and nothing else: no wake-up, no rest, no word.
+            assert set(actions.names()) <= {"stop"}, actions.names()
+            worker.release_stop()
+            assert not path.exists()
+            await asyncio.sleep(0.1)
+            assert set(actions.names()) <= {"stop"}  # a release alone moves nothing
+            await worker.speak("hello", "en")  # and the robot obeys again
+            assert "speak" in actions.names()
+        finally:
+            await asyncio.to_thread(worker.stop)
+
+    asyncio.run(main())
+
+
+def test_the_stop_latches_at_once_while_the_robot_takes_its_time_to_answer(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / LATCH_FILE
+    actions = Actions()
+    worker = worker_on(path, actions, HeldStop)
+    HeldStop.held.clear()
+
+    async def main() -> None:
+        worker.start()
+        try:
+            await until(lambda: worker.is_connected)
+            speech = asyncio.ensure_future(worker.speak("a long sentence " * 8, "en"))
+            queued = asyncio.ensure_future(worker.perform_gesture(hands_up(), 1.0))
+            await until(lambda: "speak" in actions.names())
+            # The default pool is full (a slow database): the stop must not need it.
+            loop = asyncio.get_running_loop()
+            gate = threading.Event()
+            blockers = [loop.run_in_executor(None, gate.wait, 10) for _ in range(64)]
+            answer = worker.stop_now()
+            # Done on return: latched, the queue dropped, before the robot has answered.
+            assert worker.stop_latched and not answer.done()
+            with pytest.raises(RobotStopped, match="dropped"):
+                await queued
+            with pytest.raises(RobotStopped):
+                await worker.speak("after the stop", "en")
+            HeldStop.held.set()
+            report = await asyncio.wrap_future(answer)
+            assert report.acknowledged
+            with pytest.raises(RobotStopped):
+                await speech
+            assert StopLatch(path).latched  # on disk once the robot has answered
+            gate.set()
+            await asyncio.gather(*blockers)
+        finally:
+            HeldStop.held.set()
+            await asyncio.to_thread(worker.stop)
+
+    asyncio.run(main())
+
+
+def test_a_stop_pressed_while_the_robot_is_away_is_sent_again_when_it_comes_back(
+    tmp_path: Path,
+) -> None:
+    actions = Actions()
+    worker = worker_on(tmp_path / LATCH_FILE, actions)
+    robot = worker.robot
+    assert isinstance(robot, SimulatedRobot)
+
+    async def main() -> None:
+        worker.start()
+        try:
+            await until(lambda: worker.is_connected)
+            robot.set_reachable(False)
+            await until(lambda: not worker.is_connected)
+            report = await asyncio.wrap_future(worker.stop_now())
+            assert not report.acknowledged  # honest: it may still be moving
+            mark = len(actions.names())
+            robot.set_reachable(True)
+            await until(lambda: worker.is_connected)
+            await until(lambda: "stop" in actions.since(mark))
+            assert actions.moving_since(mark) == []
+        finally:
+            await asyncio.to_thread(worker.stop)
+
+    asyncio.run(main())
+
+
+def held_loop(hold_s: float, limit_s: float) -> dict[str, Any]:
+    """Run a loop with a watchdog, hold it for ``hold_s``, and say what the watchdog did."""
+    seen: dict[str, Any] = {}
+    fired = threading.Event()
+
+    def on_silent(silence: float) -> None:
+        seen["fired_at"] = time.monotonic()
+        seen["silence"] = silence
+        fired.set()
+
+    async def main() -> None:
+        loop = asyncio.get_running_loop()
+        back: asyncio.Future[float] = loop.create_future()
+        watchdog = LoopWatchdog(
+            loop, on_silent, limit_s=limit_s, on_back=lambda s: back.set_result(s)
+        )
+        watchdog.start()
+        try:
+            await asyncio.sleep(0.3)  # beating normally: nothing fires
+            assert not fired.is_set()
+            seen["held_at"] = time.monotonic()
+            time.sleep(hold_s)  # noqa: ASYNC251 -- the frozen loop under test
+            seen["back_after"] = await asyncio.wait_for(back, 2.0)
+        finally:
+            watchdog.stop()
+
+    asyncio.run(main())
+    return seen
+
+
+def test_a_loop_held_for_two_seconds_gets_the_robot_stopped_within_0_6_s() -> None:
+    seen = held_loop(2.0, 0.5)
+    assert seen["fired_at"] - seen["held_at"] <= 0.6, seen
+    assert seen["silence"] >= 0.5
+    assert seen["back_after"] >= 2.0  # told, once the loop is back, how long it was frozen
+
+
+def test_the_watchdog_stops_the_robot_through_the_worker(tmp_path: Path) -> None:
+    actions = Actions()
+    worker = worker_on(tmp_path / LATCH_FILE, actions)
+
+    async def main() -> None:
+        loop = asyncio.get_running_loop()
+        watchdog = LoopWatchdog(loop, lambda s: worker.stop_now(f"frozen for {s:.1f} s"))
+        worker.start()
+        watchdog.start()
+        try:
+            await until(lambda: worker.is_connected)
+            speech = asyncio.ensure_future(worker.speak("a long sentence " * 8, "en"))
+            await until(lambda: "speak" in actions.names())
+            time.sleep(1.0)  # noqa: ASYNC251 -- the frozen loop under test
+            with pytest.raises(RobotStopped, match="cut by the emergency stop"):
+                await speech
+            assert worker.stop_latched and worker.stop_reason.startswith("frozen for")
+        finally:
+            watchdog.stop()
+            await asyncio.to_thread(worker.stop)
+
+    asyncio.run(main())
+
+
+def test_the_watchdog_refuses_a_limit_that_cannot_work() -> None:
+    loop = asyncio.new_event_loop()
+    try:
+        with pytest.raises(ValueError, match="positive"):
+            LoopWatchdog(loop, lambda _silence: None, limit_s=0.0)
+    finally:
+        loop.close()
+
+
+def test_stop_now_is_safe_from_many_threads_at_once(tmp_path: Path) -> None:
+    actions = Actions()
+    worker = worker_on(tmp_path / LATCH_FILE, actions)
+
+    async def main() -> None:
+        worker.start()
+        try:
+            await until(lambda: worker.is_connected)
+            with concurrent.futures.ThreadPoolExecutor(8) as pool:
+                answers = list(pool.map(lambda _: worker.stop_now().result(5), range(16)))
+            assert all(a.acknowledged for a in answers)
+            assert worker.stop_reason == PRESSED
+        finally:
+            await asyncio.to_thread(worker.stop)
+
+    asyncio.run(main())
