@@ -12,7 +12,7 @@ import asyncio
 import logging
 import secrets
 import socket
-from collections.abc import Callable
+from collections.abc import Callable, Coroutine
 from contextlib import AsyncExitStack
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -161,18 +161,23 @@ class Services:
         self._tasks.add(task)
         task.add_done_callback(self._tasks.discard)
 
+    def spawn(self, work: Coroutine[Any, Any, Any]) -> None:
+        """Run ``work`` as a task the services keep until it is done (call on the loop)."""
+        task = asyncio.get_running_loop().create_task(work)
+        self._tasks.add(task)
+        task.add_done_callback(self._tasks.discard)
+
     def watchdog_stopped(self, silence: float) -> None:
         """The loop answers again after the watchdog stopped the robot: the playing session
         pauses for the stop like any other, and the therapist is told why."""
         if not self.robot.stop_latched:
             return  # released meanwhile (or the silence did not reach the watchdog's limit)
         logger.error("the server was frozen for %.1f s: the robot is stopped", silence)
-        task = asyncio.get_running_loop().create_task(
-            self.manager.emergency_stop(reason=self.robot.stop_reason)
-        )
-        self._tasks.add(task)
-        task.add_done_callback(self._tasks.discard)
-        task.add_done_callback(lambda _: self.publish_state())
+        self.spawn(self._stop_for(self.robot.stop_reason))
+
+    async def _stop_for(self, reason: str) -> None:
+        await self.manager.emergency_stop(reason=reason)
+        self.publish_state()
 
     def pause_on_touch(self, sensor: str) -> None:
         """Pause the playing session: the child or therapist touched the robot's head."""
@@ -304,6 +309,7 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
             lambda silence: _watchdog_stop(robot, silence),
             limit_s=settings.loop_watchdog_s,
             on_back=lambda silence: services.watchdog_stopped(silence),
+            armed=lambda: robot.may_be_moving,
         )
         watchdog.start()
         stack.callback(watchdog.stop)

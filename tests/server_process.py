@@ -67,11 +67,15 @@ class Server:
         self.proc: subprocess.Popen[bytes] | None = None
 
     def start(self) -> subprocess.Popen[bytes]:
+        # Every core of the test machine runs flat out (parallel workers, browsers): a loop
+        # held 0.5 s is no fault there. The watchdog's default is tested on its own
+        # (tests/robot/test_stop_latch.py); a test may still set its own.
+        env = {"COMPTINE_LOOP_WATCHDOG_S": "2", **self.env}
         with self.log.open("ab") as out:
             self.proc = proc = subprocess.Popen(
                 [*_comptine(), "serve", "--port", str(self.port), *self.args],
                 cwd=REPO_ROOT,
-                env=self.env,
+                env=env,
                 stdout=out,
                 stderr=subprocess.STDOUT,
             )

@@ -35,9 +35,8 @@ def _handler(services: Services) -> Any:
             return
         # topic == "command" (only dashboards may send it: the hub checked)
         action = payload.get("action")
-        if action in ("emergency-stop", "emergency_stop"):  # the robot's: session or not
-            await services.manager.emergency_stop()
-            services.publish_state()
+        if action in STOP_ACTIONS:  # taken ahead of the queue (_urgent): never here
+            await _stop_sessions(services)
             return
         if action == "release":  # the robot's too, never a session's alone
             try:
@@ -76,6 +75,29 @@ def _handler(services: Services) -> Any:
             hub.send_error(client, str(exc))
 
     return handle
+
+
+STOP_ACTIONS = frozenset({"emergency-stop", "emergency_stop"})
+
+
+def _urgent(services: Services) -> Any:
+    """The emergency stop, taken as soon as it is read: latched on this line, ahead of the
+    commands this page sent before it, whatever they are waiting for."""
+
+    def urgent(client: HubClient, topic: str, payload: dict[str, Any]) -> bool:
+        del client
+        if topic != "command" or payload.get("action") not in STOP_ACTIONS:
+            return False
+        services.robot.stop_now()  # latched now; the session is told next
+        services.spawn(_stop_sessions(services))
+        return True
+
+    return urgent
+
+
+async def _stop_sessions(services: Services) -> None:
+    await services.manager.emergency_stop()
+    services.publish_state()
 
 
 def _camera_frame(services: Services, payload: dict[str, Any]) -> str | None:
@@ -125,7 +147,7 @@ async def dashboard_socket(websocket: WebSocket, services: ServicesDep) -> None:
     if not await _therapist(websocket, services):
         await _refuse(websocket, "log in first, or send an API token")
         return
-    await services.hub.serve(websocket, "dashboard", _handler(services))
+    await services.hub.serve(websocket, "dashboard", _handler(services), _urgent(services))
 
 
 async def _therapist(websocket: WebSocket, services: Services) -> bool:

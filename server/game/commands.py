@@ -40,6 +40,12 @@ def apply(owner: SessionOwner, verb: str, args: dict[str, Any]) -> Any:
     return HANDLERS[verb](owner, **args)
 
 
+def _unlatched(owner: SessionOwner, verb: str) -> None:
+    """Refuse ``verb`` while the emergency stop is latched: the game does not move either."""
+    if owner.ctx.robot.stop_latched:
+        raise InvalidAction(f"cannot {verb}: the emergency stop is latched; {RELEASE_TAKES}")
+
+
 def _start(owner: SessionOwner) -> None:
     ctx, state = owner.ctx, owner.ctx.state
     owner.require("ready", verb="start")
@@ -70,8 +76,7 @@ def _resume(owner: SessionOwner) -> None:
     missing = sorted(state.reasons & DEVICE_REASONS)
     if missing:
         raise InvalidAction(
-            f"cannot resume: the {' and '.join(missing)} is disconnected; the game "
-            "resumes by itself when it is back"
+            f"cannot resume: the {' and '.join(missing)} is disconnected; resume once it is back"
         )
     state.reasons.clear()
     ctx.clear_alert()
@@ -103,6 +108,7 @@ def _in_outro(owner: SessionOwner, verb: str) -> None:
 def _repeat(owner: SessionOwner) -> None:
     state = owner.ctx.state
     owner.require("running", "paused", verb="repeat the line")
+    _unlatched(owner, "repeat the line")
     _in_outro(owner, "repeat the line")
     _navigate(owner, "repeat", lambda: state.goto(state.line_index))
 
@@ -110,6 +116,7 @@ def _repeat(owner: SessionOwner) -> None:
 def _skip(owner: SessionOwner) -> TrialRecord | None:
     ctx, state = owner.ctx, owner.ctx.state
     owner.require("running", "paused", verb="skip the line")
+    _unlatched(owner, "skip the line")
     _in_outro(owner, "skip the line")
     last = state.line_index + 1 >= len(ctx.rhyme.lines)
     if state.status == "paused" and last and state.line_done:
@@ -134,6 +141,7 @@ def _skip(owner: SessionOwner) -> TrialRecord | None:
 def _previous(owner: SessionOwner) -> None:
     state = owner.ctx.state
     owner.require("running", "paused", verb="go back a line")
+    _unlatched(owner, "go back a line")
     if state.line_index == 0:
         raise InvalidAction("cannot go back: this is the first line")
     _navigate(owner, "previous", lambda: state.goto(state.line_index - 1))
@@ -144,6 +152,7 @@ def _override(owner: SessionOwner, outcome: str, by: str) -> TrialRecord:
     if outcome not in OUTCOMES:
         raise InvalidAction(f"unknown outcome {outcome!r}: choose one of {', '.join(OUTCOMES)}")
     verdict: Outcome = outcome
+    _unlatched(owner, "override")
     in_progress = state.trial is not None and not state.line_done
     if in_progress and state.status in ("running", "paused"):
         if owner.halt():
@@ -161,8 +170,10 @@ def _override(owner: SessionOwner, outcome: str, by: str) -> TrialRecord:
     return ctx.amend_last(outcome=verdict, overridden_by=by, override_from=last.outcome)
 
 
-def _stop(owner: SessionOwner) -> None:
+def _stop(owner: SessionOwner, force: bool = False) -> None:
     owner.require("ready", "running", "paused", verb="stop")
+    if not force:  # the server's own stop (shutdown) ends a session whatever the latch
+        _unlatched(owner, "stop the session")
     owner.halt()
     owner.cut_robot()
     owner.ctx.end()

@@ -1,8 +1,10 @@
 """What the outside world does to a session, as handlers its owner runs (server/game/owner.py).
 
-A lost camera or robot pauses a running session and says so; when it is back the session
-resumes by itself unless something else (the therapist, the other device, a latched
-emergency stop) still holds it paused. A failing robot call pauses it too: for ``robot``
+A lost camera or robot pauses a running session and says so. When it is back, nothing moves
+by itself: a robot that comes back (it may have been restarted, or moved by someone) waits
+for the therapist's Resume, and so does a camera lost for longer than
+:data:`CAMERA_GRACE_S`; a camera back within that resumes the session, unless something else
+(the therapist, the robot, a latched emergency stop) still holds it. A failing robot call pauses it too: for ``robot``
 (it resumes the line from its start when the robot is back) when the robot is gone, for
 ``robot_error`` (the therapist resumes) when it still answers, unless the loss is noticed
 just after (then it is ``robot`` after all). A child out of view (or facing away) for
@@ -31,6 +33,9 @@ if TYPE_CHECKING:
 
 logger = logging.getLogger(__name__)
 
+# A camera back within this (a flicker, a cable jolt) lets the session go on by itself.
+CAMERA_GRACE_S = 3.0
+
 
 def device_changed(owner: SessionOwner, device: Device, connected: bool) -> None:
     """``device`` was lost (pause and alert) or is back (resume unless held otherwise)."""
@@ -38,9 +43,15 @@ def device_changed(owner: SessionOwner, device: Device, connected: bool) -> None
     if state.connected(device) == connected:
         return
     state.set_connected(device, connected)
+    now = ctx.clock.now()
+    # Lost while the session played or paused (one lost before the start is not a break in
+    # the game: the game begins when it is there).
+    lost_at = state.lost_at.pop(device, None)
     if state.status in ("ready", "ended"):
         ctx.publish_state()
         return
+    if not connected:
+        state.lost_at[device] = now
     if not connected:
         ctx.set_alert(
             f"{device}_lost", f"The {device} is lost: the game is paused until it is back."
@@ -56,10 +67,16 @@ def device_changed(owner: SessionOwner, device: Device, connected: bool) -> None
             ctx.publish_state()
         return
     ctx.clear_alert(f"{device}_lost")
-    ctx.publish("alert", alert_payload(f"{device}_back", f"The {device} is back."))
+    held = device in state.reasons
     state.reasons.discard(device)
     if state.status == "paused" and not state.reasons and ctx.robot.stop_latched:
         state.reasons.add("emergency")  # a latch the session missed still holds it
+    short = device == "camera" and (lost_at is None or now - lost_at <= CAMERA_GRACE_S)
+    if held and not short and "emergency" not in state.reasons:  # the release says it then
+        state.reasons.add("therapist")  # the therapist says when the game goes on
+        ctx.set_alert(f"{device}_back", f"The {device} is back: press Resume to go on.")
+    else:
+        ctx.publish("alert", alert_payload(f"{device}_back", f"The {device} is back."))
     if state.status == "paused" and not state.reasons:
         owner.resume()
     else:

@@ -236,13 +236,17 @@ class GameSession:
         await self._ctx.records_saved()
         return record
 
-    async def stop(self) -> None:
+    async def stop(self, *, force: bool = False) -> None:
         """End the session (an unfinished trial is not recorded); the robot rests.
 
+        Args:
+            force: end it even while the emergency stop is latched (the server shutting
+                down; a therapist's stop is refused then, like every control but Release).
+
         Raises:
-            InvalidAction: it has already ended.
+            InvalidAction: it has already ended, or the stop is latched (unless ``force``).
         """
-        await self._ask("stop")
+        await self._ask("stop", force=force)
 
     async def robot_settled(self) -> None:
         """Wait (a few seconds at most) until the robot has done the cut and the rest this

@@ -6,6 +6,10 @@ when its queue overflows or a send times out, that page alone is dropped (it rec
 itself and is resynced with the current state on connect). Each role has an allow-list of
 topics it may send and of topics it receives; anything else gets an ``error`` reply and the
 connection stays up.
+
+A page's messages are handled in the order they came, one at a time, by a task of their own,
+so the socket keeps being read while one is handled: an urgent message (the emergency stop)
+is seen and acted on at once, ahead of the messages still waiting, never behind a slow one.
 """
 
 from __future__ import annotations
@@ -55,6 +59,10 @@ def view(role: Role, topic: str, payload: dict[str, Any]) -> dict[str, Any]:
 
 
 MessageHandler = Callable[["HubClient", str, dict[str, Any]], Awaitable[None]]
+# Called as each message is read, before it waits its turn; True: it was handled (at once).
+UrgentHandler = Callable[["HubClient", str, dict[str, Any]], bool]
+# Messages of one page waiting for their turn; more is a page flooding the server.
+INBOX_SIZE = 64
 StateProvider = Callable[[], dict[str, Any]]
 
 
@@ -254,14 +262,23 @@ class Hub:
             self._ending.add(sender)
             sender.add_done_callback(self._ending.discard)
 
-    async def serve(self, websocket: WebSocket, role: Role, handler: MessageHandler) -> None:
+    async def serve(
+        self,
+        websocket: WebSocket,
+        role: Role,
+        handler: MessageHandler,
+        urgent: UrgentHandler | None = None,
+    ) -> None:
         """Run one page's connection until it closes or is dropped.
 
         Args:
             websocket: the page's socket, not yet accepted.
             role: which page it is; decides what it may send and receive.
-            handler: called for each allowed message other than "hello"; exceptions it
-                raises become an error reply, the connection stays.
+            handler: called for each allowed message other than "hello", in order, one at a
+                time; exceptions it raises become an error reply, the connection stays.
+            urgent: called for each allowed message as soon as it is read (on the loop, no
+                await); when it returns True the message is done and ``handler`` never sees
+                it.
         """
         await websocket.accept()
         client = HubClient(
@@ -283,7 +300,7 @@ class Hub:
         if self._on_connect is not None:
             self._on_connect(client)
         try:
-            await self._read_loop(client, handler)
+            await self._read_loop(client, handler, urgent)
         except asyncio.CancelledError:
             if not client.dropped:
                 raise  # the server is shutting down, not our drop
@@ -319,26 +336,54 @@ class Hub:
                 self._drop(client)
                 return
 
-    async def _read_loop(self, client: HubClient, handler: MessageHandler) -> None:
-        while not client.dropped:
-            client.waiting = True
-            try:
-                message = await client.websocket.receive()
-            finally:
-                client.waiting = False
-            if message["type"] == "websocket.disconnect":
-                return
-            text = message.get("text")
-            if text is None:
-                self.send_error(client, "messages are JSON text, not binary")
-                continue
-            parsed = self._parse(client, text)
-            if parsed is None:
-                continue
-            topic, payload = parsed
-            if topic == "hello":
-                self._hello(client, payload)
-                continue
+    async def _read_loop(
+        self, client: HubClient, handler: MessageHandler, urgent: UrgentHandler | None = None
+    ) -> None:
+        inbox: asyncio.Queue[tuple[str, dict[str, Any]]] = asyncio.Queue(INBOX_SIZE)
+        turns = asyncio.create_task(self._take_turns(client, handler, inbox))
+        try:
+            while not client.dropped and not turns.done():
+                client.waiting = True
+                try:
+                    message = await client.websocket.receive()
+                finally:
+                    client.waiting = False
+                if message["type"] == "websocket.disconnect":
+                    break
+                text = message.get("text")
+                if text is None:
+                    self.send_error(client, "messages are JSON text, not binary")
+                    continue
+                parsed = self._parse(client, text)
+                if parsed is None:
+                    continue
+                topic, payload = parsed
+                if topic == "hello":
+                    self._hello(client, payload)
+                elif urgent is not None and urgent(client, topic, payload):
+                    continue
+                elif inbox.full():
+                    self.send_error(client, f"{topic} refused: {INBOX_SIZE} messages still wait")
+                else:
+                    inbox.put_nowait((topic, payload))
+            # What the page sent before it left is still done, in order.
+            if not turns.done():
+                joined = asyncio.ensure_future(inbox.join())
+                await asyncio.wait({joined, turns}, return_when=asyncio.FIRST_COMPLETED)
+                joined.cancel()
+        finally:
+            turns.cancel()
+            with suppress(asyncio.CancelledError):
+                await turns
+
+    async def _take_turns(
+        self,
+        client: HubClient,
+        handler: MessageHandler,
+        inbox: asyncio.Queue[tuple[str, dict[str, Any]]],
+    ) -> None:
+        while True:
+            topic, payload = await inbox.get()
             try:
                 await handler(client, topic, payload)
             except WebSocketDisconnect:
@@ -346,6 +391,8 @@ class Hub:
             except Exception as exc:
                 logger.exception("%s page %s: %s failed", client.role, client.id, topic)
                 self.send_error(client, f"{topic} failed: {exc}")
+            finally:
+                inbox.task_done()
 
     def _parse(self, client: HubClient, text: str) -> tuple[str, dict[str, Any]] | None:
         try:

@@ -248,7 +248,7 @@ class SessionManager:
                 "session %s ends its goodbye: %s starts", active.session_id, session.session_id
             )
             with contextlib.suppress(InvalidAction):  # it ended meanwhile on its own
-                await active.stop()
+                await active.stop(force=True)
         # A session stopped or paused a moment ago may still be cutting and resting the robot:
         # the next child's greeting comes after that rest, not in the middle of it.
         for other in self.list():
@@ -357,6 +357,6 @@ class SessionManager:
         """Stop every session that has not ended, then finish the store writes."""
         for session in self._sessions.values():
             if session.status != "ended":
-                await session.stop()
+                await session.stop(force=True)
             await session.close()
         await self.writer.close()

@@ -80,6 +80,8 @@ class SessionState:
     resumed_from: str | None = None
     # How close the child is to the target while a window is open (server/game/likeness.py).
     likeness: dict[str, Any] | None = None
+    # When each device was lost (the session's clock), while it is.
+    lost_at: dict[str, float] = field(default_factory=dict)
 
     def goto(self, index: int) -> None:
         """Stand at the start of line ``index``: rung 0, no trial, nothing to praise."""

@@ -10,9 +10,11 @@ A file that cannot be read, or says anything but "released", counts as latched: 
 doubt, the robot stays still.
 
 The watchdog is a thread that expects a heartbeat from the event loop. When the loop has not
-answered for ``limit_s`` (it is frozen or flooded), the watchdog calls ``on_silent`` from its
-own thread, which latches the stop and halts the robot; once the loop answers again,
-``on_back`` runs on the loop with how long it was silent, to tell the therapist.
+answered for ``limit_s`` (it is frozen or flooded) while the robot may be moving (``armed``),
+the watchdog calls ``on_silent`` from its own thread, which latches the stop and halts the
+robot; once the loop answers again, ``on_back`` runs on the loop with how long it was silent,
+to tell the therapist. A robot that has done nothing for a while is not stopped for a loop
+that is merely slow (a busy laptop at start-up): there is nothing to stop.
 """
 
 from __future__ import annotations
@@ -141,6 +143,7 @@ class LoopWatchdog:
         *,
         limit_s: float = 0.5,
         on_back: Callable[[float], None] | None = None,
+        armed: Callable[[], bool] | None = None,
     ) -> None:
         """Args:
         loop: the loop to watch (running, or about to run).
@@ -148,6 +151,8 @@ class LoopWatchdog:
             has been silent; it must not need the loop.
         limit_s: how long the loop may stay silent.
         on_back: called on the loop, once it answers after a silence, with how long it was.
+        armed: whether a silence now needs the stop (default: always); called on the
+            watchdog's thread, it must not need the loop.
         """
         if limit_s <= 0:
             raise ValueError(f"the watchdog's limit must be positive, not {limit_s}")
@@ -155,6 +160,7 @@ class LoopWatchdog:
         self._loop = loop
         self._on_silent = on_silent
         self._on_back = on_back
+        self._armed = armed
         # The loop beats several times within the limit (one late beat is not a silence),
         # and the thread looks twice as often, so a freeze is caught at most a tenth late.
         self._period_s = limit_s / 5
@@ -205,6 +211,8 @@ class LoopWatchdog:
                 silence = time.monotonic() - last
                 if silence < self.limit_s or self._silent_since is not None:
                     continue
+                if self._armed is not None and not self._armed():
+                    continue  # nothing to stop; looked at again next time
                 self._silent_since = last
             if self._loop.is_closed():
                 return

@@ -49,6 +49,9 @@ ConnectionListener = Callable[[bool], None]
 SAFE_WHILE_STOPPED = frozenset({"stop_audio", "show_on_tablet"})
 # The longest the worker holds calls back for a backend's cut (NAOqi's returns at once).
 CUT_WAIT_S = 2.0
+# How long after its last call the robot may still be moving: a gesture's call returns once
+# it has started, and the longest gesture, slowed down for a prompt, lasts a few seconds.
+MOTION_TAIL_S = 10.0
 
 __all__ = [
     "SAFE_WHILE_STOPPED",
@@ -120,6 +123,7 @@ class RobotWorker:
         self._cut_deadline = 0.0
         self._cut_overdue = False
         self._cutter: concurrent.futures.ThreadPoolExecutor | None = None
+        self._last_call_end = -MOTION_TAIL_S  # monotonic: when the last call returned
         self._thread: threading.Thread | None = None
         self._loop: asyncio.AbstractEventLoop | None = None
         self._listeners: list[ConnectionListener] = []
@@ -135,6 +139,14 @@ class RobotWorker:
         """A call is queued or running, or the backend is cutting one."""
         with self._lock:
             return bool(self._queue) or self._running is not None or self._cuts > 0
+
+    @property
+    def may_be_moving(self) -> bool:
+        """A call is queued or running, or one ended less than :data:`MOTION_TAIL_S` ago
+        (the robot may still be moving or speaking): what the loop's watchdog guards."""
+        with self._lock:
+            busy = bool(self._queue) or self._running is not None
+            return busy or time.monotonic() - self._last_call_end < MOTION_TAIL_S
 
     @property
     def stop_latched(self) -> bool:
@@ -445,6 +457,7 @@ class RobotWorker:
             failure = exc
         with self._lock:
             self._running = None
+            self._last_call_end = time.monotonic()
             cut = item.cut
         error: RobotCallError | None = None
         if cut == "stopped":

@@ -274,3 +274,60 @@ def test_a_dashboard_connecting_gets_the_latest_alerts_again_and_the_tablet_none
         await asyncio.gather(*tasks)
 
     asyncio.run(main())
+
+
+def test_an_urgent_message_is_taken_at_once_while_the_page_s_earlier_commands_wait() -> None:
+    async def main() -> None:
+        hub = _hub()
+        page = FakeSocket()
+        slow_done = asyncio.Event()
+        handled: list[str] = []
+        urgent_seen: list[tuple[str, list[str]]] = []
+
+        async def handler(client: HubClient, topic: str, payload: dict[str, Any]) -> None:
+            del client, topic
+            if payload["action"] == "slow":
+                await slow_done.wait()  # a command waiting on something (a goodbye, a store)
+            handled.append(payload["action"])
+
+        def urgent(client: HubClient, topic: str, payload: dict[str, Any]) -> bool:
+            del client, topic
+            if payload["action"] != "stop":
+                return False
+            urgent_seen.append((payload["action"], list(handled)))
+            return True
+
+        task = asyncio.create_task(hub.serve(page, "dashboard", handler, urgent))  # type: ignore[arg-type]
+        for action in ("slow", "pause", "stop", "skip"):
+            page.say(json.dumps({"topic": "command", "payload": {"action": action}}))
+        await _settle()
+        # The stop was acted on while the slow command and those after it still waited.
+        assert urgent_seen == [("stop", [])] and handled == []
+        slow_done.set()
+        await _settle()
+        assert handled == ["slow", "pause", "skip"]  # the others in the order they came
+        page.hang_up()
+        await asyncio.wait_for(task, 2.0)
+
+    asyncio.run(main())
+
+
+def test_commands_sent_just_before_the_page_leaves_are_still_done() -> None:
+    async def main() -> None:
+        hub = _hub()
+        page = FakeSocket()
+        handled: list[str] = []
+
+        async def handler(client: HubClient, topic: str, payload: dict[str, Any]) -> None:
+            del client, topic
+            await asyncio.sleep(0.05)
+            handled.append(payload["action"])
+
+        task = asyncio.create_task(hub.serve(page, "dashboard", handler))  # type: ignore[arg-type]
+        for action in ("pause", "skip"):
+            page.say(json.dumps({"topic": "command", "payload": {"action": action}}))
+        page.hang_up()
+        await asyncio.wait_for(task, 2.0)
+        assert handled == ["pause", "skip"]
+
+    asyncio.run(main())

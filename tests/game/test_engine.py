@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 from typing import Any
 
 import pytest
@@ -310,7 +311,7 @@ def test_a_lost_camera_pauses_the_game_until_it_is_back() -> None:
     assert h.records()[0].outcome == "independent_correct"
 
 
-def test_a_lost_robot_pauses_the_game_until_it_is_back() -> None:
+def test_a_lost_robot_pauses_the_game_and_when_it_is_back_waits_for_the_therapist() -> None:
     async def scenario(h: Harness) -> None:
         await h.session.start()
         await h.until_phase("respond", 0)
@@ -319,7 +320,37 @@ def test_a_lost_robot_pauses_the_game_until_it_is_back() -> None:
         assert h.session.snapshot()["robot_connected"] is False
         assert h.session.snapshot()["paused_reasons"] == ["robot"]
         h.robot.set_reachable(True)
-        await h.real_wait(lambda: h.session.status == "running")
+        await h.real_wait(lambda: h.session.snapshot()["robot_connected"] is True)
+        mark = len(h.events)
+        await asyncio.sleep(30)
+        # Back, perhaps restarted or moved by someone: nothing plays before the therapist.
+        state = h.session.snapshot()
+        assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
+        assert "Resume" in state["alert"]["message"]
+        assert [p for t, p in h.events[mark:] if t == "robot"] == []
+        await h.session.resume()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    play(scenario)
+
+
+def test_a_camera_lost_for_long_waits_for_the_therapist_a_flicker_does_not() -> None:
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.until_phase("respond", 0)
+        h.manager.set_camera_connected(False)
+        await h.wait_for(lambda: h.session.status == "paused")
+        await asyncio.sleep(1.0)
+        h.manager.set_camera_connected(True)  # a flicker: the game goes on
+        await h.wait_for(lambda: h.session.status == "running")
+        h.manager.set_camera_connected(False)
+        await h.wait_for(lambda: h.session.status == "paused")
+        await asyncio.sleep(10.0)
+        h.manager.set_camera_connected(True)  # a long loss: the therapist looks first
+        await asyncio.sleep(5.0)
+        state = h.session.snapshot()
+        assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
+        await h.session.resume()
         await h.wait_for(lambda: len(h.records()) == 1)
 
     play(scenario)

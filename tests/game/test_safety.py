@@ -70,7 +70,11 @@ def test_repeat_then_emergency_stop_from_two_requests_makes_no_gesture_after_the
         await h.until_phase("respond", 0)
         repeat = asyncio.create_task(h.session.repeat_line())
         stop = asyncio.create_task(h.manager.emergency_stop())
-        await asyncio.gather(repeat, stop)
+        repeated, _ = await asyncio.gather(repeat, stop, return_exceptions=True)
+        # The stop latches the moment it is asked: a repeat the session takes after that is
+        # refused, one it took before is cut.
+        if repeated is not None:
+            assert isinstance(repeated, InvalidAction) and "latched" in str(repeated)
         stopped_at = max(
             i for i, (t, p) in enumerate(h.events) if t == "robot" and p["action"] == "stop"
         )
@@ -200,6 +204,14 @@ KILL_POINTS: dict[str, Callable[[], Callable[[str, tuple[Any, ...]], bool]]] = {
 }
 
 
+async def resumed_once_back(h: Harness) -> None:
+    """The robot is back: the session waits for the therapist, who resumes it."""
+    await h.real_wait(lambda: h.session.snapshot()["paused_reasons"] == ["therapist"])
+    assert h.session.status == "paused", "a robot coming back restarts nothing by itself"
+    await h.session.resume()
+    await h.real_wait(lambda: h.session.status == "running")
+
+
 @pytest.mark.parametrize("back_after_s", [1.0, 30.0])
 @pytest.mark.parametrize("point", sorted(KILL_POINTS))
 def test_a_robot_lost_inside_a_call_pauses_and_the_session_completes(
@@ -218,7 +230,7 @@ def test_a_robot_lost_inside_a_call_pauses_and_the_session_completes(
         assert h.session.status == "paused", "never a running session that plays nothing"
         await asyncio.sleep(back_after_s)
         robot["it"].set_reachable(True)
-        await h.real_wait(lambda: h.session.status == "running")
+        await resumed_once_back(h)
         await h.wait_for(lambda: h.session.status == "ended")
 
     h = play(scenario, imitate_after(1.0), make_robot=make)
@@ -239,7 +251,7 @@ def test_a_robot_lost_during_the_response_window_pauses_and_the_session_complete
         assert h.session.snapshot()["paused_reasons"] == ["robot"]
         await asyncio.sleep(back_after_s)
         h.robot.set_reachable(True)
-        await h.real_wait(lambda: h.session.status == "running")
+        await resumed_once_back(h)
         await h.wait_for(lambda: h.session.status == "ended")
 
     h = play(scenario, imitate_after(3.0))

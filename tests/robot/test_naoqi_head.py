@@ -78,6 +78,7 @@ def test_the_head_turns_to_the_child_within_limits_and_cap_and_the_stop_stops_it
         director = GazeDirector(worker, HeadFollower(camera_view("naoqi")))
         try:
             await until(lambda: worker.is_connected)
+            await worker.rest()  # awake and at rest, as a session's greeting leaves it
             director.follow_state(RESPOND)
             for _ in range(45):  # three seconds at 15 fps
                 director.observe(await asyncio.to_thread(frame, fake))

@@ -198,8 +198,13 @@ def test_a_robot_lost_after_a_pause_reconnects(fake: FakeNaoqi) -> None:
             await until(lambda: not worker.is_connected)
             await asyncio.to_thread(fake.restart)
             await until(lambda: worker.is_connected)
-            assert fake.calls("ALMotion.wakeUp")  # woken: the interrupt did not cut the wake-up
+            await asyncio.sleep(0.3)
+            # Back, perhaps restarted: reached, not woken (nothing moves by itself) ...
+            assert not fake.calls("ALMotion.wakeUp")
             await worker.speak("Encore ?", "fr")
+            # ... and the next motion wakes it: the old interrupt does not cut the wake-up.
+            await worker.rest()
+            assert fake.calls("ALMotion.wakeUp")
         finally:
             await asyncio.to_thread(worker.stop, 30.0)
 

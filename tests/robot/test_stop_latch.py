@@ -253,3 +253,44 @@ def test_stop_now_is_safe_from_many_threads_at_once(tmp_path: Path) -> None:
             await asyncio.to_thread(worker.stop)
 
     asyncio.run(main())
+
+
+def test_a_watchdog_with_nothing_to_stop_waits_and_fires_once_the_robot_may_move() -> None:
+    fired: list[float] = []
+    armed = {"now": False}
+
+    async def main() -> None:
+        loop = asyncio.get_running_loop()
+        watchdog = LoopWatchdog(loop, fired.append, limit_s=0.3, armed=lambda: armed["now"])
+        watchdog.start()
+        try:
+            time.sleep(0.8)  # noqa: ASYNC251 -- a slow start-up, the robot idle
+            await asyncio.sleep(0.1)
+            assert fired == []
+            armed["now"] = True
+            time.sleep(0.8)  # noqa: ASYNC251 -- frozen while the robot may be moving
+            await asyncio.sleep(0.1)
+            assert len(fired) == 1
+        finally:
+            watchdog.stop()
+
+    asyncio.run(main())
+
+
+def test_the_worker_may_be_moving_while_a_call_runs_and_for_a_while_after(
+    tmp_path: Path,
+) -> None:
+    actions = Actions()
+    worker = worker_on(tmp_path / LATCH_FILE, actions)
+
+    async def main() -> None:
+        worker.start()
+        try:
+            await until(lambda: worker.is_connected)
+            assert not worker.may_be_moving  # connected, asked nothing
+            await worker.perform_gesture(hands_up(), 1.0)  # returns once started
+            assert worker.may_be_moving  # the arms are still on their way
+        finally:
+            await asyncio.to_thread(worker.stop)
+
+    asyncio.run(main())

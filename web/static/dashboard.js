@@ -189,6 +189,12 @@ async function command(action, data) {
     showError("command-error", new Error("No session: start one first."));
     return;
   }
+  // While latched nothing but the release does anything (the keys included); the server
+  // refuses it too.
+  if (ui.state && ui.state.stop_latched && action !== "emergency-stop") {
+    showError("command-error", new Error("The emergency stop is on: release it first."));
+    return;
+  }
   const state = await feedback.run(action, ui.state, () => api("POST", `/api/sessions/${id}/${action}`, data));
   if (state && state.session_id) onState(state);
   if (state && state.robot_stop) showStop(state.robot_stop);
@@ -248,6 +254,12 @@ function showLatch(state) {
     : played ? "This session is already playing" : "";
   $("btn-pause").disabled = latched || feedback.busy;
   $("btn-pause").title = latched ? release : "";
+  // Every other control too: only the release (and the stop itself) stays.
+  document.querySelectorAll('#commands .buttons [data-action]:not([data-action="start"]):not(#btn-pause), #override button, #start-session, #start-demo')
+    .forEach((button) => {
+      button.disabled = latched || feedback.busy;
+      button.title = latched ? release : "";
+    });
   const why = $("paused-why");
   const reasons = state.paused_reasons || [];
   why.hidden = state.status !== "paused" || !reasons.length;
@@ -256,7 +268,7 @@ function showLatch(state) {
 
 const PAUSE_TEXT = {
   emergency: "emergency stop (release it, then resume)", therapist: "waiting for you to resume",
-  camera: "camera lost", robot: "robot lost (resumes when it is back)",
+  camera: "camera lost", robot: "robot lost (resume once it is back)",
   robot_error: "robot error (resume to play the line again)", absence: "child out of view",
   error: "internal error",
 };
@@ -721,9 +733,26 @@ function onMessage(topic, payload) {
   }
 }
 
+// A lost server is a full-width warning, not a small label: the page may look like a
+// running session while nothing it shows is true any more. Shown after a second, so a
+// reconnect in passing does not flash it.
+let lostTimer = null;
+function serverReachable(connected) {
+  setPill("pill-socket", connected);
+  clearTimeout(lostTimer);
+  if (connected) {
+    $("server-lost").hidden = true;
+    body.classList.remove("server-lost");
+    return;
+  }
+  lostTimer = setTimeout(() => {
+    $("server-lost").hidden = false;
+    body.classList.add("server-lost");
+  }, 1000);
+}
+
 const socket = new window.ComptineSocket(
-  body.dataset.ws, onMessage, () => ({ speech: !ui.muted }),
-  (connected) => setPill("pill-socket", connected),
+  body.dataset.ws, onMessage, () => ({ speech: !ui.muted }), serverReachable,
 );
 window.comptineDashboard = { ui, socket, command };
 
