@@ -18,7 +18,7 @@ from server.robot.safety import LATCH_FILE, PRESSED, LoopWatchdog, StopLatch
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import RobotStopped, RobotWorker
 from tests.robot.gestures import hands_up
-from tests.robot.test_worker import Actions, until
+from tests.robot.test_worker import Actions, run, until
 
 
 class HeldStop(SimulatedRobot):
@@ -29,13 +29,6 @@ class HeldStop(SimulatedRobot):
     def emergency_stop(self) -> StopReport:
         self.held.wait(10)
         return super().emergency_stop()
-
-
-def worker_on(
-    path: Path, actions: Actions, robot_class: type[SimulatedRobot] = SimulatedRobot
-) -> RobotWorker:
-    robot = robot_class(actions, time_scale=1.0)
-    return RobotWorker(robot, latch=StopLatch(path), poll_s=0.02, reconnect_max_s=0.05)
 
 
 def test_a_latch_survives_a_restart_until_released(tmp_path: Path) -> None:
@@ -73,44 +66,33 @@ def test_a_worker_started_on_a_latched_file_connects_without_moving_and_refuses_
 ) -> None:
     path = tmp_path / LATCH_FILE
     path.write_text(json.dumps({"latched": True, "reason": "pressed yesterday"}), "utf-8")
-    actions = Actions()
-    worker = worker_on(path, actions)
 
-    async def main() -> None:
-        worker.start()
-        try:
-            await until(lambda: worker.is_connected)
-            assert worker.stop_latched and worker.stop_reason == "pressed yesterday"
-            for call in (worker.speak("hello", "en"), worker.perform_gesture(hands_up(), 1.0)):
-                with pytest.raises(RobotStopped, match="refused"):
-                    await call
-            await asyncio.sleep(0.1)
-            # Reached, sent the stop again, and nothing else: no wake-up, no rest, no word.
-            assert set(actions.names()) <= {"stop"}, actions.names()
-            worker.release_stop()
-            assert not path.exists()
-            await asyncio.sleep(0.1)
-            assert set(actions.names()) <= {"stop"}  # a release alone moves nothing
-            await worker.speak("hello", "en")  # and the robot obeys again
-            assert "speak" in actions.names()
-        finally:
-            await asyncio.to_thread(worker.stop)
+    async def scenario(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
+        assert worker.stop_latched and worker.stop_reason == "pressed yesterday"
+        for call in (worker.speak("hello", "en"), worker.perform_gesture(hands_up(), 1.0)):
+            with pytest.raises(RobotStopped, match="refused"):
+                await call
+        await asyncio.sleep(0.1)
+        # Reached, sent the stop again, and nothing else: no wake-up, no rest, no word.
+        assert set(actions.names()) <= {"stop"}, actions.names()
+        worker.release_stop()
+        assert not path.exists()
+        await asyncio.sleep(0.1)
+        assert set(actions.names()) <= {"stop"}  # a release alone moves nothing
+        await worker.speak("hello", "en")  # and the robot obeys again
+        assert "speak" in actions.names()
 
-    asyncio.run(main())
+    run(scenario, latch=StopLatch(path))
 
 
 def test_the_stop_latches_at_once_while_the_robot_takes_its_time_to_answer(
     tmp_path: Path,
 ) -> None:
     path = tmp_path / LATCH_FILE
-    actions = Actions()
-    worker = worker_on(path, actions, HeldStop)
     HeldStop.held.clear()
 
-    async def main() -> None:
-        worker.start()
+    async def scenario(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
         try:
-            await until(lambda: worker.is_connected)
             speech = asyncio.ensure_future(worker.speak("a long sentence " * 8, "en"))
             queued = asyncio.ensure_future(worker.perform_gesture(hands_up(), 1.0))
             await until(lambda: "speak" in actions.names())
@@ -135,36 +117,25 @@ def test_the_stop_latches_at_once_while_the_robot_takes_its_time_to_answer(
             await asyncio.gather(*blockers)
         finally:
             HeldStop.held.set()
-            await asyncio.to_thread(worker.stop)
 
-    asyncio.run(main())
+    run(scenario, HeldStop, StopLatch(path))
 
 
 def test_a_stop_pressed_while_the_robot_is_away_is_sent_again_when_it_comes_back(
     tmp_path: Path,
 ) -> None:
-    actions = Actions()
-    worker = worker_on(tmp_path / LATCH_FILE, actions)
-    robot = worker.robot
-    assert isinstance(robot, SimulatedRobot)
+    async def scenario(worker: RobotWorker, robot: SimulatedRobot, actions: Actions) -> None:
+        robot.set_reachable(False)
+        await until(lambda: not worker.is_connected)
+        report = await asyncio.wrap_future(worker.stop_now())
+        assert not report.acknowledged  # honest: it may still be moving
+        mark = len(actions.names())
+        robot.set_reachable(True)
+        await until(lambda: worker.is_connected)
+        await until(lambda: "stop" in actions.since(mark))
+        assert actions.moving_since(mark) == []
 
-    async def main() -> None:
-        worker.start()
-        try:
-            await until(lambda: worker.is_connected)
-            robot.set_reachable(False)
-            await until(lambda: not worker.is_connected)
-            report = await asyncio.wrap_future(worker.stop_now())
-            assert not report.acknowledged  # honest: it may still be moving
-            mark = len(actions.names())
-            robot.set_reachable(True)
-            await until(lambda: worker.is_connected)
-            await until(lambda: "stop" in actions.since(mark))
-            assert actions.moving_since(mark) == []
-        finally:
-            await asyncio.to_thread(worker.stop)
-
-    asyncio.run(main())
+    run(scenario, latch=StopLatch(tmp_path / LATCH_FILE))
 
 
 def held_loop(hold_s: float, limit_s: float) -> dict[str, Any]:
@@ -204,17 +175,12 @@ def test_a_loop_held_for_two_seconds_gets_the_robot_stopped_within_0_6_s() -> No
     assert seen["back_after"] >= 2.0  # told, once the loop is back, how long it was frozen
 
 
-def test_the_watchdog_stops_the_robot_through_the_worker(tmp_path: Path) -> None:
-    actions = Actions()
-    worker = worker_on(tmp_path / LATCH_FILE, actions)
-
-    async def main() -> None:
+def test_the_watchdog_stops_the_robot_through_the_worker() -> None:
+    async def scenario(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
         loop = asyncio.get_running_loop()
         watchdog = LoopWatchdog(loop, lambda s: worker.stop_now(f"frozen for {s:.1f} s"))
-        worker.start()
         watchdog.start()
         try:
-            await until(lambda: worker.is_connected)
             speech = asyncio.ensure_future(worker.speak("a long sentence " * 8, "en"))
             await until(lambda: "speak" in actions.names())
             time.sleep(1.0)  # noqa: ASYNC251 -- the frozen loop under test
@@ -223,9 +189,8 @@ def test_the_watchdog_stops_the_robot_through_the_worker(tmp_path: Path) -> None
             assert worker.stop_latched and worker.stop_reason.startswith("frozen for")
         finally:
             watchdog.stop()
-            await asyncio.to_thread(worker.stop)
 
-    asyncio.run(main())
+    run(scenario)
 
 
 def test_the_watchdog_refuses_a_limit_that_cannot_work() -> None:
@@ -238,21 +203,13 @@ def test_the_watchdog_refuses_a_limit_that_cannot_work() -> None:
 
 
 def test_stop_now_is_safe_from_many_threads_at_once(tmp_path: Path) -> None:
-    actions = Actions()
-    worker = worker_on(tmp_path / LATCH_FILE, actions)
+    async def scenario(worker: RobotWorker, _robot: SimulatedRobot, _actions: Actions) -> None:
+        with concurrent.futures.ThreadPoolExecutor(8) as pool:
+            answers = list(pool.map(lambda _: worker.stop_now().result(5), range(16)))
+        assert all(a.acknowledged for a in answers)
+        assert worker.stop_reason == PRESSED
 
-    async def main() -> None:
-        worker.start()
-        try:
-            await until(lambda: worker.is_connected)
-            with concurrent.futures.ThreadPoolExecutor(8) as pool:
-                answers = list(pool.map(lambda _: worker.stop_now().result(5), range(16)))
-            assert all(a.acknowledged for a in answers)
-            assert worker.stop_reason == PRESSED
-        finally:
-            await asyncio.to_thread(worker.stop)
-
-    asyncio.run(main())
+    run(scenario, latch=StopLatch(tmp_path / LATCH_FILE))
 
 
 def test_a_watchdog_with_nothing_to_stop_waits_and_fires_once_the_robot_may_move() -> None:
@@ -280,17 +237,9 @@ def test_a_watchdog_with_nothing_to_stop_waits_and_fires_once_the_robot_may_move
 def test_the_worker_may_be_moving_while_a_call_runs_and_for_a_while_after(
     tmp_path: Path,
 ) -> None:
-    actions = Actions()
-    worker = worker_on(tmp_path / LATCH_FILE, actions)
+    async def scenario(worker: RobotWorker, _robot: SimulatedRobot, _actions: Actions) -> None:
+        assert not worker.may_be_moving  # connected, asked nothing
+        await worker.perform_gesture(hands_up(), 1.0)  # returns once started
+        assert worker.may_be_moving  # the arms are still on their way
 
-    async def main() -> None:
-        worker.start()
-        try:
-            await until(lambda: worker.is_connected)
-            assert not worker.may_be_moving  # connected, asked nothing
-            await worker.perform_gesture(hands_up(), 1.0)  # returns once started
-            assert worker.may_be_moving  # the arms are still on their way
-        finally:
-            await asyncio.to_thread(worker.stop)
-
-    asyncio.run(main())
+    run(scenario, latch=StopLatch(tmp_path / LATCH_FILE))

@@ -15,6 +15,7 @@ from typing import Any
 import pytest
 
 from server.robot.base import StopReport
+from server.robot.safety import StopLatch
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import CUT_WAIT_S, RobotInterrupted, RobotStopped, RobotWorker
 from tests.robot.gestures import hands_up
@@ -57,12 +58,13 @@ async def until(condition: Callable[[], bool], within: float = 5.0) -> None:
 def run(
     test: Callable[[RobotWorker, SimulatedRobot, Actions], Awaitable[None]],
     robot_class: type[SimulatedRobot] = SimulatedRobot,
+    latch: StopLatch | None = None,
 ) -> None:
     """Run ``test`` with a started worker on a simulated robot (of ``robot_class``) at real
-    pace."""
+    pace, with ``latch`` as its stop's latch (default: in memory)."""
     actions = Actions()
     robot = robot_class(actions, time_scale=1.0)
-    worker = RobotWorker(robot, poll_s=0.02, reconnect_max_s=0.05)
+    worker = RobotWorker(robot, latch=latch, poll_s=0.02, reconnect_max_s=0.05)
 
     async def main() -> None:
         worker.start()
