@@ -16,6 +16,7 @@ pytestmark = pytest.mark.qi_process
 
 from server.robot.base import RobotError  # noqa: E402
 from server.robot.naoqi import NaoqiRobot  # noqa: E402
+from server.robot.safety import LATCH_FILE, StopLatch  # noqa: E402
 from server.robot.sim import SimulatedRobot  # noqa: E402
 from server.robot.worker import RobotInterrupted, RobotStopped, RobotWorker  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
@@ -264,3 +265,44 @@ def test_a_stopped_worker_refuses_at_once_over_qi(fake: FakeNaoqi) -> None:
             await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
+
+
+def test_a_server_restarted_while_stopped_comes_back_stopped_and_moves_nothing(
+    fake: FakeNaoqi, tmp_path: Path
+) -> None:
+    latch_file = tmp_path / LATCH_FILE
+
+    async def serve_once(check: Callable[[RobotWorker], Any]) -> None:
+        """One server's life: a worker on the latch file, connected to the same Pepper."""
+        worker = RobotWorker(
+            robot_for(fake), latch=StopLatch(latch_file), poll_s=0.1, reconnect_max_s=0.3
+        )
+        worker.start()
+        try:
+            await until(lambda: worker.is_connected)
+            await check(worker)
+        finally:
+            await asyncio.to_thread(worker.stop, 30.0)
+
+    async def first(worker: RobotWorker) -> None:
+        await worker.rest()  # awake and standing, as a session leaves it
+        assert (await asyncio.wrap_future(worker.stop_now())).acknowledged
+
+    async def second(worker: RobotWorker) -> None:
+        mark = len(fake.calls())
+        assert worker.stop_latched  # read back before the robot was reached
+        await asyncio.sleep(0.5)
+        assert fake.calls("ALMotion.killAll")[-1:]  # the stop sent again on connecting
+        assert moving(fake.calls()[mark:]) == []  # no wake-up, no posture, no word
+        with pytest.raises(RobotStopped):
+            await worker.speak("Bonjour !", "fr")
+        worker.release_stop()
+        await asyncio.sleep(0.5)
+        assert moving(fake.calls()[mark:]) == []  # a release alone moves nothing
+        await worker.speak("Bonjour !", "fr")  # a session's next call: obeyed again
+        assert "ALTextToSpeech.say" in moving(fake.calls()[mark:])
+
+    asyncio.run(serve_once(first))
+    assert StopLatch(latch_file).latched
+    asyncio.run(serve_once(second))
+    assert not latch_file.exists()
