@@ -7,7 +7,8 @@ from pathlib import Path
 from typing import Any
 
 FPS = 15  # the replay camera's pace
-FACE = (0, 14, 15, 16, 17)  # nose, eyes and ears (COCO-18)
+# Nose and eyes (COCO-18): what turning away hides; the ears stay, as from behind.
+FACE = (0, 14, 15)
 BODY: dict[int, tuple[float, float]] = {
     0: (320, 100),
     1: (320, 150),

@@ -35,7 +35,7 @@ import numpy as np
 from server.game.records import Cause
 from server.rhymes import PoseSpec
 from server.vision.classifier import NONE_LABEL, PoseScores
-from server.vision.facing import Facing, facing
+from server.vision.facing import facing
 from server.vision.features import to_body_frame
 from server.vision.movement import RollingHandsRecogniser
 from server.vision.similarity import Likeness, PoseTarget, likeness, rolling_similarity
@@ -57,31 +57,8 @@ OTHER_POSE_S = 0.3
 MAX_FRAME_S = 0.5
 FIRST_FRAME_S = 0.1
 SMOOTH_FRAMES = 3
-# A wrist this close to what is seen of the face (shoulder widths) may hide its points.
-HAND_AT_FACE_SW = 0.6
 
 _LIMBS = (Joint.RIGHT_ELBOW, Joint.RIGHT_WRIST, Joint.LEFT_ELBOW, Joint.LEFT_WRIST)
-_FACE = (Joint.NOSE, Joint.RIGHT_EYE, Joint.LEFT_EYE, Joint.RIGHT_EAR, Joint.LEFT_EAR)
-
-
-def facing_seen(sk: Skeleton) -> Facing:
-    """:func:`server.vision.facing.facing`, but ``unknown`` when a hand at the face may be
-    what hides its points."""
-    where = facing(sk)
-    if where != "away":
-        return where
-    pts = to_body_frame(sk, (*_FACE, Joint.RIGHT_WRIST, Joint.LEFT_WRIST))
-    if pts is None:
-        return where
-    face, wrists = pts[: len(_FACE)], pts[len(_FACE) :]
-    face = face[~np.isnan(face).any(axis=1)]
-    wrists = wrists[~np.isnan(wrists).any(axis=1)]
-    if len(face) == 0 or len(wrists) == 0:
-        return where
-    centre = face.mean(axis=0)
-    if float(np.min(np.hypot(*(wrists - centre).T))) < HAND_AT_FACE_SW:
-        return "unknown"
-    return where
 
 
 @dataclass(frozen=True)
@@ -164,7 +141,7 @@ class WindowAnalysis:
         if skeleton is None:
             return
         self.skeleton_s += dt
-        where = facing_seen(skeleton)
+        where = facing(skeleton)
         if where != "unknown":
             self.facing_judged_s += dt
             if where == "away":

@@ -7,10 +7,11 @@ from typing import Any
 
 import numpy as np
 
-from server.game.causes import WindowAnalysis, facing_seen
+from server.game.causes import WindowAnalysis
 from server.game.likeness import LikenessFeed
 from server.paths import RHYMES_DIR
 from server.rhymes import load_library
+from server.vision.facing import facing
 from server.vision.similarity import Likeness
 from server.vision.skeleton import Joint, Skeleton
 from server.vision.synthetic.sequences import rolling_hands
@@ -205,7 +206,7 @@ def test_a_hand_hiding_the_nose_is_not_a_turned_head() -> None:
     kp[Joint.RIGHT_WRIST] = (318.0, 150.0, 0.9)  # at the lips, under the hidden nose
     shush = Skeleton(kp)
     turned = child(REST, REST, facing_away=True)
-    assert facing_seen(shush) == "unknown" and facing_seen(turned) == "away"
+    assert facing(shush) == "unknown" and facing(turned) == "away"
     analysis = WindowAnalysis("finger_on_lips", None, mirror_ok=True)
     for i in range(30):
         analysis.update(i * 0.1, scores_for("none"), shush)

@@ -29,7 +29,8 @@ LEFT_X = 0.1  # where the child stands across the picture before leaving (the ro
 
 
 def child(x: float = 0.5, *, face: bool = True, body: bool = True) -> Skeleton:
-    """A child at ``x`` across the picture: facing the robot, or (no face) turned away."""
+    """A child at ``x`` across the picture: facing the robot, or (no face) turned away (the
+    back of the head: the ears seen, no face point)."""
     kp = np.zeros((18, 3), np.float32)
     cx = x * CAMERA_SIZE[0]
     points = {
@@ -38,7 +39,7 @@ def child(x: float = 0.5, *, face: bool = True, body: bool = True) -> Skeleton:
         Joint.LEFT_EYE: (cx + 15, 90),
     }
     if not face:
-        points = {}
+        points = {Joint.RIGHT_EAR: (cx - 25, 95), Joint.LEFT_EAR: (cx + 25, 95)}
     if body:
         points |= {
             Joint.NECK: (cx, 150),

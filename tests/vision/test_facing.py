@@ -46,3 +46,27 @@ def test_no_body_is_unknown_not_inattentive() -> None:
     body = (Joint.NECK, Joint.RIGHT_SHOULDER, Joint.LEFT_SHOULDER)
     assert facing(person(hide=(*body, Joint.NOSE))) == "unknown"
     assert facing(person(hide=body)) == "toward"
+
+
+def test_missing_face_points_without_a_profile_or_a_back_are_unknown() -> None:
+    # A source with no face points at all (a Kinect: the head as a nose, no eyes, no ears).
+    assert (
+        facing(person(hide=(Joint.RIGHT_EYE, Joint.LEFT_EYE, Joint.RIGHT_EAR, Joint.LEFT_EAR)))
+        == "unknown"
+    )
+    assert (
+        facing(
+            person(
+                hide=(Joint.NOSE, Joint.RIGHT_EYE, Joint.LEFT_EYE, Joint.RIGHT_EAR, Joint.LEFT_EAR)
+            )
+        )
+        == "unknown"
+    )
+    # One eye missing, but the nose is not past the other one: a detector's miss, not a profile.
+    assert facing(person(nose_dx=-25, hide=(Joint.LEFT_EYE, Joint.LEFT_EAR))) == "unknown"
+
+
+def test_a_hand_hiding_the_eyes_is_unknown() -> None:
+    kp = person(hide=(Joint.RIGHT_EYE, Joint.LEFT_EYE)).keypoints.copy()
+    kp[Joint.RIGHT_WRIST] = (318.0, 92.0, 0.9)  # over the eyes
+    assert facing(Skeleton(kp)) == "unknown"

@@ -17,6 +17,7 @@ from server.commands.poses import load_labelled
 from server.paths import REPO_ROOT, SHARED_DATA_DIR
 from server.vision.classifier import PoseClassifier, load_classifier
 from server.vision.evaluation import evaluate_labelled
+from server.vision.facing import facing
 
 DEV = SHARED_DATA_DIR / "kinect-poses-dev"
 pytestmark = pytest.mark.skipif(
@@ -64,3 +65,12 @@ def test_hands_on_hips_holds_while_leaning_or_twisting() -> None:
     for row in leaning:
         assert row["recall"] >= POSE_FLOOR, row
     assert twisting[0]["recall"] >= TWIST_FLOOR, twisting[0]
+
+
+def test_real_skeletons_without_face_points_are_never_looking_away() -> None:
+    # Kinect gives no eyes or ears: nothing shows a profile or the back of a head, so the
+    # attention watch must not call these people (all facing the camera) inattentive.
+    seen = [sk for skeletons in load_labelled(DEV).values() for sk in skeletons]
+    assert len(seen) > 600
+    verdicts = {facing(sk) for sk in seen}
+    assert "away" not in verdicts, verdicts
