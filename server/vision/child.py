@@ -3,17 +3,26 @@
 Rules (the dashboard is told of each change by a :class:`ChildNotice`):
 
 - **Default**: with no child chosen yet, the first frame with anybody in view takes the
-  largest person (the nearest to the robot, i.e. the one in front of it). When a session
-  starts it chooses again this way, unless the therapist picked someone who is in view.
+  person in front of the robot: the one nearest the middle of the picture, among those not
+  far smaller than the largest (someone in the background). When a session starts it
+  chooses again this way, unless the therapist picked someone who is in view.
 - **Therapist's pick**: :meth:`ChildLock.pick` with a person id in view (a click on their
   skeleton in the dashboard's live view) makes them the child from the next frame on.
 - **Lost**: when the child's track vanishes the child is *not in view* (the game's attention
   pause applies), even if others are: their skeletons are never given as the child's.
 - **Re-acquired automatically** only when exactly one person has appeared since the child
-  was lost (a track id newer than every id seen before the loss) and they appeared within
-  one child-size of where the child was last seen: the child walking back in. Anybody
-  already in view when the child left (the therapist beside them) is never taken. In every
-  other case the child stays lost until the therapist picks.
+  was lost (a track id newer than every id seen before the loss), they appeared within
+  one child-size of where the child was last seen, and their body matches the child's
+  (server/vision/body_match.py: their size there): the child walking back in.
+  Anybody already in view when the child left (the therapist beside them) is never taken.
+- **The lock never transfers**: the tracker may give a lost id back to whoever turns up at
+  the same place; when the child's id comes back after more than :data:`GAP_FRAMES`
+  frames, it is the child again only if the body matches too. Otherwise (an adult stepping
+  in, the child's body not measurable) nobody is judged and the dashboard asks whether this
+  is the child; the therapist's pick settles it. In every other case the child stays lost
+  until the therapist picks.
+- **A pick that cannot be honoured** (the person left before the next frame) is said so
+  (``child_pick_failed``).
 """
 
 from __future__ import annotations
@@ -24,10 +33,15 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from server.vision.body_match import BodyMemory
 from server.vision.observation import Box, ChildState, Person, box_centre, box_size
 
 # Re-acquisition radius, in the child's last box size (its larger side).
 REACQUIRE_RADIUS = 1.0
+# The child's id missing for more than this many frames: who comes back is checked.
+GAP_FRAMES = 3
+# Someone less than this share of the largest person's size is in the background.
+BACKGROUND_SHARE = 0.5
 
 
 @dataclass(frozen=True, slots=True)
@@ -43,9 +57,20 @@ class ChildNotice:
     message: str
 
 
-def default_child(people: Sequence[Person]) -> Person | None:
-    """The person in front of the robot: the largest box (nearest), None when nobody."""
-    return max(people, key=lambda p: box_size(p.box), default=None)
+def default_child(people: Sequence[Person], image_width: float | None = None) -> Person | None:
+    """The person in front of the robot, None when nobody.
+
+    The one nearest the middle of the picture (the camera looks where the robot faces) among
+    those at least :data:`BACKGROUND_SHARE` of the largest's size; the largest when the
+    picture's width is not known.
+    """
+    if not people:
+        return None
+    largest = max(box_size(p.box) for p in people)
+    if image_width is None:
+        return max(people, key=lambda p: box_size(p.box))
+    near = [p for p in people if box_size(p.box) >= BACKGROUND_SHARE * largest]
+    return min(near, key=lambda p: abs(box_centre(p.box)[0] - image_width / 2))
 
 
 class ChildLock:
@@ -67,6 +92,9 @@ class ChildLock:
         self._newest_before_loss = 0
         self._newest_seen = 0
         self._in_view: frozenset[int] = frozenset()
+        self._body = BodyMemory()
+        self._missing = 0  # frames since the child was last in view
+        self._asked: int | None = None  # the candidate the dashboard was asked about
 
     @property
     def child_id(self) -> int | None:
@@ -101,14 +129,29 @@ class ChildLock:
                 self._session = str(session)
                 self._rechoose = True
 
-    def choose(self, people: Sequence[Person]) -> tuple[Person | None, list[ChildNotice]]:
-        """The child among this frame's people (None when not in view) and what changed."""
+    def choose(
+        self, people: Sequence[Person], image_width: float | None = None
+    ) -> tuple[Person | None, list[ChildNotice]]:
+        """The child among this frame's people (None when not in view) and what changed.
+
+        Args:
+            people: everyone in view on this frame.
+            image_width: the picture's width in pixels, for who is in front of the robot.
+        """
         by_id = {p.id: p for p in people}
         with self._lock:
             self._in_view = frozenset(by_id)
             pick, self._pending_pick = self._pending_pick, None
             rechoose, self._rechoose = self._rechoose, False
         notices: list[ChildNotice] = []
+        if pick is not None and pick not in by_id:
+            notices.append(
+                ChildNotice(
+                    "child_pick_failed",
+                    f"Person {pick} left the view before the pick took effect: pick again "
+                    "once they are back.",
+                )
+            )
         if pick is not None and pick in by_id:
             self._lock_on(by_id[pick], picked=True)
             notices.append(
@@ -120,7 +163,7 @@ class ChildLock:
             self._child_id, self._state, self._picked = None, "waiting", False
         child: Person | None = None
         if self._child_id is None:
-            child = default_child(people)
+            child = default_child(people, image_width)
             if child is not None:
                 self._lock_on(child, picked=False)
                 notices.append(
@@ -130,9 +173,12 @@ class ChildLock:
                         "click another skeleton on the live view to change.",
                     )
                 )
-        elif self._child_id in by_id:
+        elif self._child_id in by_id and self._missing <= GAP_FRAMES:
             child = by_id[self._child_id]
             self._state, self._last_box = "locked", child.box
+        elif self._child_id in by_id:
+            # The id is back after a gap: the tracker may have handed it to someone else.
+            child = self._confirm(by_id[self._child_id], notices)
         else:
             if self._state == "locked":
                 self._state = "lost"
@@ -145,7 +191,7 @@ class ChildLock:
                         "view if they are back under another number.",
                     )
                 )
-            child = self._reacquire(people)
+            child = self._reacquire(people, notices)
             if child is not None:
                 notices.append(
                     ChildNotice(
@@ -155,14 +201,47 @@ class ChildLock:
                     )
                 )
         self._newest_seen = max([self._newest_seen, *by_id])
+        if child is not None:
+            self._missing = 0
+            self._body.remember(child.skeleton)
+        else:
+            self._missing += 1
         return child, notices
 
-    def _lock_on(self, person: Person, *, picked: bool) -> None:
+    def _lock_on(self, person: Person, *, picked: bool, same_child: bool = False) -> None:
+        if not same_child:
+            self._body.clear()  # chosen or picked afresh: their size from now on
         self._child_id, self._state, self._picked = person.id, "locked", picked
         self._last_box = person.box
+        self._asked = None
+        self._missing = 0
 
-    def _reacquire(self, people: Sequence[Person]) -> Person | None:
-        """The only newcomer since the loss, if they appeared near the child's last place."""
+    def _confirm(self, person: Person, notices: list[ChildNotice]) -> Person | None:
+        """The child's id is back after a gap: the child if the body matches, else ask."""
+        if self._body.matches(person.skeleton):
+            self._state, self._last_box, self._asked = "locked", person.box, None
+            return person
+        self._state = "lost"
+        self._ask(person, notices)
+        return None
+
+    def _ask(self, person: Person, notices: list[ChildNotice]) -> None:
+        """Ask the therapist, once per candidate, whether ``person`` is the child."""
+        if self._asked == person.id:
+            return
+        self._asked = person.id
+        notices.append(
+            ChildNotice(
+                "child_unconfirmed",
+                f"Is person {person.id} the child? They are where the child left but do not "
+                "look like them (their size there): nobody is judged until you click the child's "
+                "skeleton on the live view.",
+            )
+        )
+
+    def _reacquire(self, people: Sequence[Person], notices: list[ChildNotice]) -> Person | None:
+        """The only newcomer since the loss, if they appeared near the child's last place and
+        their body matches the child's (else the therapist is asked)."""
         newcomers = [p for p in people if p.id > self._newest_before_loss]
         if len(newcomers) != 1 or self._last_box is None:
             return None
@@ -170,5 +249,9 @@ class ChildLock:
         (x0, y0), (x1, y1) = box_centre(self._last_box), box_centre(person.box)
         if math.hypot(x1 - x0, y1 - y0) > REACQUIRE_RADIUS * max(box_size(self._last_box), 1.0):
             return None
-        self._lock_on(person, picked=self._picked)
+        if not self._body.matches(person.skeleton):
+            self._ask(person, notices)
+            return None
+        # The same child under a new number: their print goes on.
+        self._lock_on(person, picked=self._picked, same_child=True)
         return person

@@ -249,7 +249,8 @@ class PosePipeline:
             self._last_seen = now
             self._set_connected(True)
             t, people = item
-            child, notices = self.children.choose(people)
+            width = self._image_size[0] if self._image_size is not None else None
+            child, notices = self.children.choose(people, width)
             if self.children.child_id != child_id:
                 child_id = self.children.child_id
                 reset = getattr(self._recogniser, "reset", None)

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import asyncio
+import csv
+import functools
 import threading
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import cv2
 import numpy as np
@@ -18,6 +21,7 @@ from server.vision.child import ChildLock
 from server.vision.classifier import load_classifier
 from server.vision.estimator import load_estimator
 from server.vision.observation import Person, PoseObservation
+from server.vision.openpose_json import read_openpose
 from server.vision.pipeline import PosePipeline
 from server.vision.recogniser import Recogniser
 from server.vision.skeleton import Skeleton
@@ -272,3 +276,106 @@ def test_an_estimator_that_keeps_raising_marks_the_camera_lost_until_frames_work
     asyncio.run(main())
     assert connection == [True, False, True], "lost while failing, back once frames work"
     assert got[-1].person_visible
+
+
+DEV = SHARED_DATA_DIR / "kinect-poses-dev"
+needs_dev = pytest.mark.skipif(not (DEV / "index.csv").is_file(), reason=f"{DEV} absent")
+
+
+@functools.cache
+def _files() -> dict[tuple[str, str], list[Path]]:
+    """kinect-poses-dev's files by (subject, label), from its index."""
+    found: dict[tuple[str, str], list[Path]] = {}
+    with (DEV / "index.csv").open(encoding="utf-8") as handle:
+        for row in csv.DictReader(handle):
+            found.setdefault((row["subject"], row["label"]), []).append(DEV / row["file"])
+    return found
+
+
+def real(subject: str, pose: str, index: int, *, scale: float = 1.0) -> Skeleton:
+    """A real person's skeleton (kinect-poses-dev) scaled about their feet and standing at
+    x=320: a scale of 0.6 is a young child at an adult's distance."""
+    sk = read_openpose(_files()[(subject, pose)][index])[0]
+    kp = sk.keypoints.copy()
+    seen = kp[:, 2] > 0
+    feet_y = float(kp[seen, 1].max())
+    centre_x = float(kp[seen, 0].mean())
+    kp[seen, 0] = 320.0 + (kp[seen, 0] - centre_x) * scale
+    kp[seen, 1] = feet_y + (kp[seen, 1] - feet_y) * scale
+    return Skeleton(kp)
+
+
+CHILD, ADULT = "565", "1"  # two of the real people: one made child-sized, one as they are
+
+
+@needs_dev
+def test_an_adult_stepping_into_the_child_s_place_is_never_judged_as_the_child() -> None:
+    lock = ChildLock()
+    child = real(CHILD, "none", 0, scale=0.6)
+    for _ in range(20):
+        seen, _ = lock.choose([Person.of(2, child)])
+        assert seen is not None and seen.id == 2
+    for _ in range(10):  # the child steps out for a third of a second
+        assert lock.choose([])[0] is None
+    # An adult steps into the same place holding the pose; the tracker gives them the id.
+    adult = real(ADULT, "arms_forward", 0)
+    seen, notices = lock.choose([Person.of(2, adult)])
+    assert seen is None, "the adult's pose is never the child's"
+    assert lock.state == "lost"
+    assert [n.kind for n in notices] == ["child_unconfirmed"]
+    for _ in range(30):
+        seen, notices = lock.choose([Person.of(2, adult)])
+        assert seen is None and notices == []  # asked once, nobody judged meanwhile
+    # A newcomer's id, the same: an adult where the child was is not taken back.
+    seen, notices = lock.choose([Person.of(7, adult)])
+    assert seen is None and [n.kind for n in notices] == ["child_unconfirmed"]
+    # The child walks back in under a new number: their body matches, they are taken back.
+    seen, notices = lock.choose([Person.of(8, real(CHILD, "hands_up", 0, scale=0.6))])
+    assert seen is not None and seen.id == 8
+    assert [n.kind for n in notices] == ["child_reacquired"]
+
+
+@needs_dev
+def test_the_child_given_their_id_back_after_a_gap_is_still_the_child() -> None:
+    lock = ChildLock()
+    for i in range(20):
+        lock.choose([Person.of(2, real(CHILD, "none", i % 3, scale=0.6))])
+    for _ in range(10):
+        lock.choose([])
+    seen, notices = lock.choose([Person.of(2, real(CHILD, "hands_up", 1, scale=0.6))])
+    assert seen is not None and seen.id == 2 and lock.state == "locked"
+    assert notices == []
+
+
+@needs_dev
+def test_the_therapist_confirms_who_the_child_is_when_asked() -> None:
+    lock = ChildLock()
+    for _ in range(10):
+        lock.choose([Person.of(2, real(CHILD, "none", 0, scale=0.6))])
+    lock.choose([])
+    lock.choose([])
+    lock.choose([])
+    lock.choose([])
+    other = real(CHILD, "none", 1, scale=0.6 * 1.6)  # the child seen much nearer: too big to tell
+    assert lock.choose([Person.of(2, other)])[0] is None
+    lock.pick(2)  # "yes, that is Alex"
+    seen, notices = lock.choose([Person.of(2, other)])
+    assert seen is not None and [n.kind for n in notices] == ["child_picked"]
+
+
+def test_a_pick_of_someone_who_left_is_said_to_have_failed() -> None:
+    lock = ChildLock()
+    lock.choose([person(1, 400.0, 150.0), person(2, 0.0, 300.0)])
+    lock.pick(1)
+    seen, notices = lock.choose([person(2, 0.0, 300.0)])  # person 1 left meanwhile
+    assert seen is not None and seen.id == 2
+    assert [n.kind for n in notices] == ["child_pick_failed"]
+
+
+def test_the_default_child_is_the_one_in_front_of_the_robot_not_the_biggest() -> None:
+    adult_aside, child_in_front = person(1, 20.0, 300.0), person(2, 300.0, 180.0)
+    seen, _ = ChildLock().choose([adult_aside, child_in_front], image_width=640.0)
+    assert seen is not None and seen.id == 2
+    far_behind = person(3, 300.0, 60.0)  # someone in the background, in the middle
+    seen, _ = ChildLock().choose([adult_aside, far_behind], image_width=640.0)
+    assert seen is not None and seen.id == 1

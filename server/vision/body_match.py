@@ -1,0 +1,64 @@
+"""Whether a skeleton may be the child who just left: their size there.
+
+Someone who comes back where the child left stands at about the child's distance from the
+camera, so the same person has about the same torso on the picture (neck to hips, in
+pixels: it barely changes with the arms' pose), and an adult there has one half as long
+again or more. The child's size is the median of their recent frames. A candidate whose
+torso cannot be measured is not a match: the lock then asks the therapist rather than guess.
+
+The build (head or thigh against torso) was measured and left out: on the real adults of
+kinect-poses-dev it changes with the pose held about as much as it differs between people
+(one person's head-to-torso ratio is 0.77 with the arms down and 0.51 with them up, the
+neck rising with the shoulders), so it would refuse the child as often as the stranger.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections import deque
+
+from server.vision.skeleton import Joint, Skeleton
+
+# How far a candidate's torso may differ from the child's and still be theirs (a ratio
+# either way): the same person varies by about a tenth from pose to pose (arms raised lift
+# the neck); an adult where a young child stood is 1.5 to 2 times as long.
+SIZE_TOLERANCE = 1.25
+# How many of the child's frames the size is the median of.
+PRINT_FRAMES = 30
+
+
+def torso_px(sk: Skeleton) -> float | None:
+    """The torso's length on the picture (neck to the hips' middle), None when unseen."""
+    neck = sk.point(Joint.NECK)
+    hips = [p for p in (sk.point(Joint.RIGHT_HIP), sk.point(Joint.LEFT_HIP)) if p is not None]
+    if neck is None or not hips:
+        return None
+    hip = (sum(p[0] for p in hips) / len(hips), sum(p[1] for p in hips) / len(hips))
+    length = math.dist(neck, hip)
+    return length if length > 0.0 else None
+
+
+class BodyMemory:
+    """The child's size over their recent frames, and whether another skeleton fits it."""
+
+    def __init__(self) -> None:
+        self._sizes: deque[float] = deque(maxlen=PRINT_FRAMES)
+
+    def clear(self) -> None:
+        """Forget (another person is the child now)."""
+        self._sizes.clear()
+
+    def remember(self, sk: Skeleton) -> None:
+        """One of the child's frames."""
+        size = torso_px(sk)
+        if size is not None:
+            self._sizes.append(size)
+
+    def matches(self, sk: Skeleton) -> bool:
+        """Whether ``sk`` may be the child: about the child's size there, both measured."""
+        size = torso_px(sk)
+        if size is None or not self._sizes:
+            return False
+        reference = statistics.median(self._sizes)
+        return reference / SIZE_TOLERANCE <= size <= reference * SIZE_TOLERANCE
