@@ -158,7 +158,7 @@ def test_a_whole_session_plays_on_the_robot(fake: FakeNaoqi) -> None:
     ]
 
 
-def test_losing_the_robot_pauses_within_a_second_and_the_session_goes_on(
+def test_losing_the_robot_pauses_within_a_second_and_the_session_goes_on_when_resumed(
     fake: FakeNaoqi, tmp_path: Path
 ) -> None:
     library = short_library(tmp_path)
@@ -180,8 +180,10 @@ def test_losing_the_robot_pauses_within_a_second_and_the_session_goes_on(
             records_when_lost = len(game.trials.list(session.session_id))
 
             await asyncio.to_thread(fake.restart)
-            await game.until(lambda: session.status == "running", 20.0)
+            await game.until(lambda: session.snapshot()["paused_reasons"] == ["therapist"], 20.0)
             assert session.snapshot()["robot_connected"]
+            assert session.status == "paused"  # back, but nothing plays before the therapist
+            await session.resume()
             assert session.line_index == line_when_lost  # where it stopped
             await game.until(lambda: session.status == "ended", 45.0)
             records = game.trials.list(session.session_id)

@@ -6,7 +6,7 @@ audio stream) or while nothing runs, and is restarted after a short delay (1 s) 
 timeout, so the worker fails several reconnections first; the issue's 30 s would only repeat
 those). Robot level: the call in progress raises within a bounded time, the worker
 reconnects and the next call plays. Session level (the current engine through
-``SessionManager``): the session pauses, resumes and completes with every line recorded
+``SessionManager``): the session pauses, is resumed and completes with every line recorded
 exactly once.
 """
 
@@ -241,7 +241,9 @@ def test_a_session_survives_the_robot_dying_and_completes_every_line_once(
             await game.until(lambda: "robot" in session.snapshot()["paused_reasons"], BOUND_S)
             await asyncio.sleep(delay_s)
             await asyncio.to_thread(fake.restart)
-            await game.until(lambda: session.status == "running", 30.0)
+            # Back: the session waits for the therapist, who resumes it.
+            await game.until(lambda: session.snapshot()["paused_reasons"] == ["therapist"], 30.0)
+            await session.resume()
             await game.until(lambda: session.status == "ended", 60.0)
             records = game.trials.list(session.session_id)
             assert [r.line_index for r in records] == list(range(len(rhyme.lines)))
