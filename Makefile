@@ -6,9 +6,9 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 LOCK := requirements/dev.txt
-# Parallel test workers (pytest-xdist): twice the cores (at most 8), since the suite waits on
+# Parallel test workers (pytest-xdist): three a core (at most 12), since the suite waits on
 # servers, browsers and the robot's pace more than it computes. `PYTEST_WORKERS=0`: one process.
-PYTEST_WORKERS ?= $(shell $(PYTHON) -c "import os; print(min(8, 2 * (os.cpu_count() or 1)))")
+PYTEST_WORKERS ?= $(shell $(PYTHON) -c "import os; print(min(12, 3 * (os.cpu_count() or 1)))")
 PYTEST := $(BIN)/pytest -n $(PYTEST_WORKERS) --dist worksteal
 # uv only compiles the lock (one lock valid on every supported Python); installing needs only pip.
 LOCK_TOOL := .venv-lock
@@ -37,7 +37,9 @@ typecheck: $(STAMP)
 unit: $(STAMP)
 	$(PYTEST)
 
-test: lint typecheck unit
+# The type check runs beside the tests (the suite waits more than it computes).
+test: lint
+	$(MAKE) --no-print-directory -j2 typecheck unit
 
 # Leaves out the slow browser and qi-process tests (CI runs them all).
 test-quick: $(STAMP)

@@ -18,9 +18,10 @@ from server.store import Store, open_store
 from server.store.instances import sweep
 from server.store.models import ServerInstance, SessionRow
 
-# Short, so the tests wait a second or two rather than half a minute.
+# Short, so the tests wait seconds rather than half a minute; 25 beats to the timeout, so a
+# test machine running every core flat out does not make a live server look dead.
 BEAT_S = 0.1
-DEAD_AFTER_S = 1.0
+DEAD_AFTER_S = 2.5
 
 
 @pytest.fixture(scope="module")
