@@ -6,9 +6,10 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 LOCK := requirements/dev.txt
-# Parallel test workers (pytest-xdist): three a core (at most 12), since the suite waits on
-# servers, browsers and the robot's pace more than it computes. `PYTEST_WORKERS=0`: one process.
-PYTEST_WORKERS ?= $(shell $(PYTHON) -c "import os; print(min(12, 3 * (os.cpu_count() or 1)))")
+# Parallel test workers (pytest-xdist): two a core (at most 8), since the suite waits on
+# servers, browsers and the robot's pace more than it computes (three a core was slower on 2
+# cores: 597 s against 481 s). `PYTEST_WORKERS=0`: one process.
+PYTEST_WORKERS ?= $(shell $(PYTHON) -c "import os; print(min(8, 2 * (os.cpu_count() or 1)))")
 PYTEST := $(BIN)/pytest -n $(PYTEST_WORKERS) --dist worksteal
 # uv only compiles the lock (one lock valid on every supported Python); installing needs only pip.
 LOCK_TOOL := .venv-lock

@@ -11,6 +11,7 @@ and the end screen. With COMPTINE_SCREENSHOT_DIR set, a screenshot of each phase
 from __future__ import annotations
 
 import json
+import shutil
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -20,6 +21,7 @@ from urllib.parse import urlsplit
 import httpx
 import pytest
 
+from server.paths import RHYMES_DIR
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
@@ -71,8 +73,10 @@ SAMPLER = """() => {
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    folder = tmp_path_factory.mktemp("tablet")
     with serve(
-        tmp_path_factory.mktemp("tablet"),
+        folder,
+        COMPTINE_RHYMES_DIR=str(_rhymes_with_a_short_one(folder)),
         COMPTINE_ROBOT__TIME_SCALE="0",
         COMPTINE_RESPONSE_WINDOW_S="2.5",
         COMPTINE_HOLD_S="0.2",
@@ -80,6 +84,31 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
         COMPTINE_BETWEEN_LINES_S="0",
     ) as url:
         yield url
+
+
+# The study's rhyme cut to three lines (a static pose each, one the child may well miss):
+# the whole session, praise and end included, in a third of the time.
+SHORT_RHYME = """title: Trois gestes
+language: fr
+intro: "Bonjour {name} ! On chante ensemble ? Regarde-moi bien."
+outro: "C'est fini, {name}. Au revoir !"
+lines:
+  - words: Mains en l'air
+    pose: hands_up
+  - words: Sur la tête
+    pose: hands_on_head
+  - words: Bras croisés
+    pose: arms_crossed
+"""
+
+
+def _rhymes_with_a_short_one(folder: Path) -> Path:
+    """A copy of the shipped rhymes with ``trois-gestes`` beside them."""
+    rhymes = folder / "rhymes"
+    shutil.copytree(RHYMES_DIR, rhymes)
+    (rhymes / "trois-gestes").mkdir()
+    (rhymes / "trois-gestes" / "rhyme.yaml").write_text(SHORT_RHYME, encoding="utf-8")
+    return rhymes
 
 
 @pytest.fixture
@@ -168,7 +197,7 @@ def test_the_child_sees_whose_turn_it_is_the_praise_and_the_end(
         tablet.evaluate(SAMPLER)
 
         session = client.post(
-            "/api/sessions", json={"child_name": "Maximilien", "rhyme_id": "mains-en-lair"}
+            "/api/sessions", json={"child_name": "Maximilien", "rhyme_id": "trois-gestes"}
         ).json()
         assert client.post(f"/api/sessions/{session['session_id']}/start").status_code == 200
         _shot_once_shown(tablet, "body[data-phase=demonstrate].playing", 20, 0.7, "demonstrate")
