@@ -97,7 +97,7 @@ class Bench:
         self._talk: threading.Thread | None = None
 
     def _child(self) -> int:
-        body = {"code": "BENCH1", "display_name": "Léo", "language": "fr"}
+        body = {"display_name": "Léo"}
         answer = self.client.post("/api/children", json=body, headers=self.auth())
         answer.raise_for_status()
         child_id: int = answer.json()["id"]
@@ -182,7 +182,7 @@ class Bench:
             ),
             lambda: self.client.get("/api/history", headers=self.auth()),
             lambda: self.client.post(
-                f"/api/children/{self.child_id}/classifier/train", headers=self.auth()
+                f"/api/children/{self.child_id}/classifiers/train", headers=self.auth()
             ),
         ]
 
