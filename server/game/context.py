@@ -27,6 +27,7 @@ from server.game.attention import AttentionWatch, TrialClock
 from server.game.clock import Clock
 from server.game.events import Publish, alert_payload
 from server.game.getters import RECALL_EVERY_S, GetterLadder
+from server.game.guided import Guided
 from server.game.praise import Praise, PraiseGiver
 from server.game.records import Outcome, TrialRecord, TrialStore
 from server.game.settings import SessionSettings
@@ -84,6 +85,7 @@ class SessionContext:
             recall_every_s=RECALL_EVERY_S, absence_pause_s=settings.absence_pause_s
         )
         self.getters = GetterLadder()  # the attention-getters (server/game/getters.py)
+        self.guided = Guided()  # when the robot moves nothing (server/game/guided.py)
         self.trial_clock = TrialClock()
         self.state = SessionState(robot_connected=robot.is_connected)
         self.timer = SessionTimer()

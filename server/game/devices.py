@@ -129,14 +129,19 @@ def observed(
     skeleton: Skeleton | None = None,
     *,
     image_size: tuple[int, int] | None = None,
+    someone_near: bool = False,
 ) -> None:
     """One observation: the child's attention, and the open response window's judge.
 
     ``skeleton`` is the child's, when in view (where they face, how close they came), in
-    the pixels of an ``image_size`` (width, height) image when known (where they stand).
+    the pixels of an ``image_size`` (width, height) image when known (where they stand);
+    ``someone_near``: another person is within reach of the child (the robot then moves
+    nothing: server/game/guided.py).
     """
     if owner.ctx.state.status != "running":
         return
+    if someone_near:
+        owner.ctx.guided.someone_seen(now)
     faces: Facing | None = None
     if visible and skeleton is not None:
         faces = facing(skeleton)

@@ -38,6 +38,7 @@ from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
 from server.robot.safety import PRESSED
 from server.robot.worker import RobotWorker, StopReport
+from server.vision.child import someone_near
 from server.vision.observation import PoseObservation
 
 __all__ = ["GameSession", "InvalidAction", "SessionSettings", "Status", "Phase"]
@@ -300,5 +301,6 @@ class GameSession:
                 obs.scores,
                 obs.skeleton,
                 obs.image_size,
+                someone_near(obs.people, obs.child_id),
             )
         )

@@ -117,18 +117,22 @@ class GetterLadder:
         if x is not None:
             self.last_seen_x = x
 
-    def next(self, now: float, *, can_wave: bool, turn: float | None) -> GetterKind | None:
+    def next(
+        self, now: float, *, can_wave: bool, turn: float | None, can_sound: bool = True
+    ) -> GetterKind | None:
         """The attempt to make now, or None (past the last rung, the name was just called).
 
         Args:
             now: the session clock.
-            can_wave: the wave gesture is loaded.
+            can_wave: the wave gesture is loaded (and may be made now).
             turn: the base turn to make, None when not allowed or not worth it.
+            can_sound: the chime may be played now.
         """
         while self.rung < len(RUNGS):
             kind = RUNGS[self.rung]
             self.rung += 1
-            if (kind == "wave" and not can_wave) or (kind == "turn" and turn is None):
+            skip = (kind == "wave" and not can_wave) or (kind == "turn" and turn is None)
+            if skip or (kind == "sound" and not can_sound):
                 continue
             if kind in ("name", "turn"):  # the turn ends with the name too
                 self._last_name = now
@@ -154,11 +158,14 @@ async def attract(ctx: SessionContext, now: float) -> None:
     """
     ladder, watch, settings = ctx.getters, ctx.attention, ctx.settings
     absent = watch.cause != "facing_away"
+    # An adult helping the child (server/game/guided.py): the name only, nothing that moves
+    # or startles beside them.
+    still = ctx.guided.words_only(now)
     turn = None
-    if settings.allow_base_turn:
+    if settings.allow_base_turn and not still:
         turn = turn_toward(ladder.last_seen_x, ladder.heading, absent=absent)
-    gesture = ctx.library.gestures.get(WAVE_GESTURE)
-    kind = ladder.next(now, can_wave=gesture is not None, turn=turn)
+    gesture = None if still else ctx.library.gestures.get(WAVE_GESTURE)
+    kind = ladder.next(now, can_wave=gesture is not None, turn=turn, can_sound=not still)
     if kind is None:
         return
     name = settings.child_name

@@ -128,6 +128,7 @@ class SessionOwner:
                 message.scores,
                 message.skeleton,
                 image_size=message.image_size,
+                someone_near=message.someone_near,
             )
         elif isinstance(message, Tick):
             devices.attend(self, message.now, None)

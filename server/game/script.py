@@ -198,6 +198,7 @@ class LineScript:
         label = ctx.library.poses[line.pose].label(ctx.language)
         state.highlight = step.highlight
         state.phase = "demonstrate" if step.rung == 0 else "prompt"
+        ctx.guided.therapist_rung = step.ask_therapist
         if step.ask_therapist:
             ctx.set_alert(
                 "prompt_request",
@@ -209,7 +210,10 @@ class LineScript:
             await ctx.say(step.coach)
         if step.say_before:
             await ctx.say(phrase(step.say_before, ctx.language, name=name))
-        if step.demonstrate:
+        if step.demonstrate and ctx.guided.words_only(ctx.clock.now()):
+            # An adult is at the child's side: the line is said, the arms stay still.
+            await ctx.say(line.words, ctx.rhyme.language)
+        elif step.demonstrate:
             await self._demonstrate(line, step.speed)
         await ctx.say(phrase(step.say_after, ctx.language, name=name, label=label))
 

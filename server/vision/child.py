@@ -57,6 +57,22 @@ class ChildNotice:
     message: str
 
 
+def someone_near(people: Sequence[Person], child_id: int | None) -> bool:
+    """Whether another person is within a child's size of the child (guiding their arms,
+    holding them): the robot then moves nothing near them (server/game/guided.py)."""
+    child = next((p for p in people if p.id == child_id), None)
+    if child is None:
+        return False
+    (cx, cy), reach = box_centre(child.box), max(box_size(child.box), 1.0)
+    for other in people:
+        if other.id == child_id:
+            continue
+        ox, oy = box_centre(other.box)
+        if math.hypot(ox - cx, oy - cy) <= reach:
+            return True
+    return False
+
+
 def default_child(people: Sequence[Person], image_width: float | None = None) -> Person | None:
     """The person in front of the robot, None when nobody.
 

@@ -239,3 +239,37 @@ def test_a_child_who_keeps_looking_away_pauses_the_session_and_the_alert_says_wh
     state = seen
     assert state["paused_reasons"] == ["absence"]
     assert "Léo has been looking away for over 15 s" in state["alert"]["message"]
+
+
+def test_on_the_therapist_s_rung_the_robot_only_calls_the_name() -> None:
+    def hidden_while_guided(state: dict[str, Any], since: float | None) -> str | None:
+        # The therapist kneels between the robot and the child to guide their arms.
+        if since is not None and state["prompt_level"] == 3 and 0.5 <= since < 16.0:
+            return None  # hidden long enough for the ladder's every rung
+        return "none"
+
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    h = play(scenario, hidden_while_guided, allow_base_turn=True)
+    record = h.records()[0]
+    assert record.prompt_level == 3 and record.attention, "the ladder was tried"
+    assert set(record.attention) == {"name"}, record.attention
+    robot = h.topics("robot")
+    asked = next(i for i, p in enumerate(robot) if p.get("text", "").startswith("On le fait"))
+    done = next(i for i, p in enumerate(robot) if "pas grave" in p.get("text", ""))
+    during = robot[asked:done]  # the therapist's rung, until the line is given up
+    moves = [p["action"] for p in during if p["action"] in ("gesture", "audio", "turn_base")]
+    assert moves == [], "no wave, chime or turn beside the adult helping"
+
+
+def test_someone_within_reach_of_the_child_keeps_the_robot_still() -> None:
+    from server.vision.child import someone_near
+    from server.vision.observation import Person
+
+    kid = Person(1, child(0.5), (290.0, 90.0, 350.0, 160.0))
+    beside = Person(2, child(0.5), (330.0, 60.0, 420.0, 200.0))
+    across = Person(3, child(0.5), (10.0, 60.0, 100.0, 200.0))
+    assert someone_near([kid, beside], 1) and not someone_near([kid, across], 1)
+    assert not someone_near([beside, across], 1), "no child in view: nothing to keep"
