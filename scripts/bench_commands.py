@@ -207,11 +207,16 @@ def report(results: dict[str, list[tuple[float, float]]], tries: int) -> None:
     print(f"{'command':8} {'to robot silent (ms)':>28} {'to dashboard state (ms)':>28}")
     print(f"{'':8} {'p50':>8} {'p95':>9} {'max':>9} {'p50':>9} {'p95':>9} {'max':>9}")
     for command, pairs in results.items():
-        row = []
-        for values in ([p[0] for p in pairs], [p[1] for p in pairs]):
-            ms = [v * 1000 for v in values]
-            row += [statistics.median(ms), percentile(ms, 0.95), max(ms)]
-        print(f"{command:8} " + " ".join(f"{v:9.1f}" for v in row))
+        print(f"{command:8} " + " ".join(f"{v:9.1f}" for v in summary_ms(pairs)))
+
+
+def summary_ms(pairs: list[tuple[float, float]]) -> list[float]:
+    """p50, p95 and max in milliseconds of the first, then the second, of each pair (s)."""
+    row: list[float] = []
+    for values in ([p[0] for p in pairs], [p[1] for p in pairs]):
+        ms = [v * 1000 for v in values]
+        row += [statistics.median(ms), percentile(ms, 0.95), max(ms)]
+    return row
 
 
 if __name__ == "__main__":

@@ -11,11 +11,14 @@ measures
 Conditions: ``idle``; ``pool`` (the event loop's default thread pool, which the store shares,
 held by 64 blocked jobs); ``load`` (other threads sending 20 requests a second to the
 heaviest routes: a child's report page, its CSV data sheet, the history, a training
-request); ``locked`` (another connection holds the SQLite file's exclusive lock).
+request); ``locked`` (another connection holds the SQLite file's exclusive lock);
+``restart`` (the server restarted on the same data, then the database locked: the cookie of a
+login made before, and a token, as a dashboard and a script left open would send them).
 
 Prints p50 / p95 / max in milliseconds per condition and credential, and the load average.
 
-    .venv/bin/python scripts/bench_stop.py [--tries 30] [--only idle,pool,load,locked]
+    .venv/bin/python scripts/bench_stop.py [--tries 30] [--restarts 10]
+        [--only idle,pool,load,locked,restart]
 """
 
 from __future__ import annotations
@@ -25,7 +28,6 @@ import asyncio
 import contextlib
 import os
 import sqlite3
-import statistics
 import tempfile
 import threading
 import time
@@ -34,6 +36,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from bench_commands import summary_ms  # scripts/: the same table as the command bench
 from fastapi.testclient import TestClient
 
 from server.config import Settings, SimRobotConfig
@@ -41,7 +44,7 @@ from server.main import create_app
 from server.services import Services
 
 PASSWORD = "bench bench bench"
-CONDITIONS = ("idle", "pool", "load", "locked")
+CONDITIONS = ("idle", "pool", "load", "locked", "restart")
 SENTENCE = "Une longue phrase que le robot dit lentement, mot après mot, pour les enfants. " * 3
 
 
@@ -80,11 +83,6 @@ class Probe:
 
     def reset(self) -> None:
         self.latched_at = self.silent_at = None
-
-
-def percentile(values: list[float], q: float) -> float:
-    ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
 
 
 class Bench:
@@ -220,8 +218,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--tries", type=int, default=30, help="tries per row (30)")
     parser.add_argument("--only", default=",".join(CONDITIONS), help="conditions, comma-separated")
+    parser.add_argument(
+        "--restarts", type=int, default=10, help="server restarts for 'restart' (10)"
+    )
     args = parser.parse_args()
-    conditions = [c for c in args.only.split(",") if c]
+    conditions = [c for c in args.only.split(",") if c and c != "restart"]
+    restarts = args.restarts if "restart" in args.only.split(",") else 0
     with tempfile.TemporaryDirectory() as tmp:
         settings = Settings(
             data_dir=Path(tmp),
@@ -254,22 +256,37 @@ def main() -> None:
                         with bench.condition(condition):
                             rows.append(bench.one(credential))
                         bench.release()
-            report(results, args.tries)
+            cookies = dict(client.cookies.items())
+            stop_pass = client.cookies.get("comptine_stop", path="/api")
+        # After a restart, the database locked: the credentials must be known without it
+        # (read at start-up, or the login's stop pass).
+        for _ in range(restarts):
+            with TestClient(create_app(settings)) as client:
+                services = client.app.state.services  # type: ignore[attr-defined]
+                client.cookies.set("comptine_session", cookies["comptine_session"])
+                if stop_pass:
+                    client.cookies.set("comptine_stop", stop_pass, path="/api")
+                again = Bench(client, services, token)
+                for credential in ("cookie", "token"):
+                    with again.database_locked():
+                        row = again.one(credential)
+                    results.setdefault(("restarted", credential), []).append(row)
+                    again.release()
+        report(results, args.tries)
 
 
 def report(results: dict[tuple[str, str], list[tuple[float, float]]], tries: int) -> None:
     """Print the table."""
     load = os.getloadavg()
-    print(f"{tries} tries each, robot speaking; load average {load[0]:.2f} {load[1]:.2f}")
+    print(
+        f"{tries} tries a row (restarted: one a restart), robot speaking; load average {load[0]:.2f} {load[1]:.2f}"
+    )
     print(
         f"{'condition':10} {'via':6} {'request -> latch (ms)':>28} {'request -> silent (ms)':>28}"
     )
     print(f"{'':17} {'p50':>8} {'p95':>9} {'max':>9} {'p50':>9} {'p95':>9} {'max':>9}")
     for (condition, credential), pairs in results.items():
-        row: list[float] = []
-        for values in ([p[0] for p in pairs], [p[1] for p in pairs]):
-            ms = [v * 1000 for v in values]
-            row += [statistics.median(ms), percentile(ms, 0.95), max(ms)]
+        row = summary_ms(pairs)
         print(f"{condition:10} {credential:6} " + " ".join(f"{v:9.1f}" for v in row))
 
 
