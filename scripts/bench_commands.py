@@ -170,25 +170,36 @@ class Bench:
         return silent, shown - t0
 
 
+def bench_settings(data_dir: Path, **overrides: Any) -> Settings:
+    """The benches' server: the simulated robot speaking at its pace, the simulated child."""
+    values: dict[str, Any] = {
+        "data_dir": data_dir,
+        "robot": SimRobotConfig(time_scale=1.0),
+        "camera": "sim-child",
+        "demo": False,
+        "admin_password": PASSWORD,
+    }
+    return Settings(**(values | overrides))
+
+
+def admin_token(services: Services) -> str:
+    """A new API token of the first account (made in the store directly)."""
+    accounts = services.accounts
+    assert accounts is not None
+    admin = accounts.find("admin")
+    assert admin is not None
+    return accounts.create_token(admin.therapist_id, "bench")[1]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--tries", type=int, default=30, help="tries per command (30)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        settings = Settings(
-            data_dir=Path(tmp),
-            robot=SimRobotConfig(time_scale=1.0),
-            camera="sim-child",
-            demo=False,
-            admin_password=PASSWORD,
-        )
+        settings = bench_settings(Path(tmp))
         with TestClient(create_app(settings)) as client:
             services: Services = client.app.state.services  # type: ignore[attr-defined]
-            accounts = services.accounts
-            assert accounts is not None
-            admin = accounts.find("admin")
-            assert admin is not None
-            token = accounts.create_token(admin.therapist_id, "bench")[1]
+            token = admin_token(services)
             client.headers["Authorization"] = f"Bearer {token}"
             bench = Bench(client, services)
             bench.new_session()

@@ -36,14 +36,17 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from bench_commands import summary_ms  # scripts/: the same table as the command bench
+from bench_commands import (  # scripts/: the command bench's server and table
+    PASSWORD,
+    admin_token,
+    bench_settings,
+    summary_ms,
+)
 from fastapi.testclient import TestClient
 
-from server.config import Settings, SimRobotConfig
 from server.main import create_app
 from server.services import Services
 
-PASSWORD = "bench bench bench"
 CONDITIONS = ("idle", "pool", "load", "locked", "restart")
 SENTENCE = "Une longue phrase que le robot dit lentement, mot après mot, pour les enfants. " * 3
 
@@ -225,21 +228,11 @@ def main() -> None:
     conditions = [c for c in args.only.split(",") if c and c != "restart"]
     restarts = args.restarts if "restart" in args.only.split(",") else 0
     with tempfile.TemporaryDirectory() as tmp:
-        settings = Settings(
-            data_dir=Path(tmp),
-            robot=SimRobotConfig(time_scale=1.0),
-            camera="sim-child",
-            demo=False,
-            admin_password=PASSWORD,
-            loop_watchdog_s=0.0,  # measured here: the stop's own path, not the watchdog's
-        )
+        # The stop's own path is measured here, not the watchdog's.
+        settings = bench_settings(Path(tmp), loop_watchdog_s=0.0)
         with TestClient(create_app(settings)) as client:
             services: Services = client.app.state.services  # type: ignore[attr-defined]
-            accounts = services.accounts
-            assert accounts is not None
-            admin = accounts.find("admin")
-            assert admin is not None
-            token = accounts.create_token(admin.therapist_id, "bench")[1]
+            token = admin_token(services)
             login = client.post(
                 "/login",
                 data={"username": "admin", "password": PASSWORD, "next": "/dashboard"},
