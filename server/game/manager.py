@@ -347,7 +347,7 @@ class SessionManager:
             await asyncio.wait(list(self._stops))
         if not self.robot.stop_latched:
             raise InvalidAction("nothing to release: the emergency stop is not latched")
-        self.robot.release_stop()
+        await asyncio.wrap_future(self.robot.release_now())
         logger.info("emergency stop released")
         for session in self._sessions.values():
             if session.status != "ended":

@@ -173,7 +173,7 @@ class RobotWorker:
             self._closing = False
             latched = self._latch.latched
         if latched:  # kept from before a restart: the backend's own flag is set too
-            self._stopper.submit(self._stop_backend)
+            self._stopper.submit(self._resend_stop)
         self._thread = threading.Thread(target=self._run, name="robot-worker", daemon=True)
         self._thread.start()
 
@@ -327,9 +327,26 @@ class RobotWorker:
         self._latch.save()  # after the robot: the stop first, the disk next
         return report
 
+    def _resend_stop(self) -> None:
+        """The stop again (on the stop's thread), unless it was released meanwhile.
+
+        The release runs on this thread too, so a stop sent again after a reconnect can never
+        land after the release and halt a robot the worker takes for free.
+        """
+        if self.stop_latched:
+            self._stop_backend()
+
+    def release_now(self) -> concurrent.futures.Future[None]:
+        """Clear the latch, on the stop's thread after every stop sent before (the event
+        loop awaits the future). The only way out of an emergency stop; moves nothing."""
+        return self._stopper.submit(self._release)
+
     def release_stop(self) -> None:
-        """Clear the latch: the only way out of an emergency stop. Moves nothing by itself."""
-        with self._lock:
+        """:meth:`release_now`, waited for (for threads and scripts)."""
+        self.release_now().result()
+
+    def _release(self) -> None:
+        with self._lock:  # the latch and the backend's own flag clear together
             self._latch.clear()
             self.robot.release_stop()
         logger.warning("emergency stop released")
@@ -419,7 +436,7 @@ class RobotWorker:
         if connected and self.stop_latched:
             # A stop pressed while the robot was away (or before a restart) may never have
             # reached this connection: send it again.
-            self._stopper.submit(self._stop_backend)
+            self._stopper.submit(self._resend_stop)
         self._set_connected(connected)
 
     def _take(self, timeout: float) -> _Call | None | Literal["closing"]:

@@ -57,7 +57,7 @@ class SessionMachine(RuleBasedStateMachine):
         """Note in the events when the worker's latch holds: from just after it is set (the
         stop has reached the robot) to just before it is cleared."""
         worker, events = self.h.worker, self.h.events
-        stop, release = worker.stop_now, worker.release_stop
+        stop, release = worker.stop_now, worker.release_now
 
         def stop_now(reason: str = PRESSED) -> concurrent.futures.Future[StopReport]:
             answer = stop(reason)
@@ -65,12 +65,12 @@ class SessionMachine(RuleBasedStateMachine):
             answer.add_done_callback(lambda _: events.append(("test", {"action": "latched"})))
             return answer
 
-        def release_stop() -> None:
+        def release_now() -> concurrent.futures.Future[None]:
             events.append(("test", {"action": "released"}))
-            release()
+            return release()
 
         worker.stop_now = stop_now  # type: ignore[method-assign]
-        worker.release_stop = release_stop  # type: ignore[method-assign]
+        worker.release_now = release_now  # type: ignore[method-assign]
 
     def _policy(self, state: dict[str, Any], since: float | None) -> str | None:
         if self.child == "nobody":

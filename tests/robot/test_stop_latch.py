@@ -243,3 +243,28 @@ def test_the_worker_may_be_moving_while_a_call_runs_and_for_a_while_after(
         assert worker.may_be_moving  # the arms are still on their way
 
     run(scenario, latch=StopLatch(tmp_path / LATCH_FILE))
+
+
+def test_a_stop_sent_again_on_reconnecting_never_lands_after_the_release(tmp_path: Path) -> None:
+    HeldStop.held.clear()
+
+    async def scenario(worker: RobotWorker, robot: SimulatedRobot, actions: Actions) -> None:
+        try:
+            stopping = worker.stop_now()  # the robot is slow to answer it
+            robot.set_reachable(False)
+            await until(lambda: not worker.is_connected)
+            robot.set_reachable(True)
+            await until(lambda: worker.is_connected)  # the stop is sent again, queued
+            released = worker.release_now()  # the therapist releases meanwhile
+            HeldStop.held.set()
+            await asyncio.wrap_future(stopping)
+            await asyncio.wrap_future(released)
+            await asyncio.sleep(0.2)
+            assert not worker.stop_latched
+            await worker.speak("hello", "en")  # the robot obeys: no stop landed after
+            await asyncio.sleep(0.2)
+            assert actions.names()[-1] == "speak", actions.names()
+        finally:
+            HeldStop.held.set()
+
+    run(scenario, HeldStop, StopLatch(tmp_path / LATCH_FILE))
