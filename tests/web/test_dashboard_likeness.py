@@ -40,14 +40,19 @@ def test_the_live_panel_shows_how_close_the_child_is_and_the_advice(paced_server
         assert meter.get_attribute("aria-valuenow") == value.removesuffix(" %")
         advice = page.locator("#likeness-advice").inner_text()
         assert advice in french or advice == "On target.", advice
-        page.wait_for_timeout(400)  # the bar's 0.15 s transition
-        fill = page.locator("#likeness-fill").bounding_box()
-        track = page.locator("#likeness-meter .track").bounding_box()
-        assert fill is not None and track is not None
-        shown = round(100 * fill["width"] / track["width"])
-        assert abs(shown - int(page.locator("#likeness-value").inner_text()[:-2])) <= 2, (
-            fill,
-            track,
+        # The bar eases over 0.15 s and the score moves with the child, so a value read
+        # now and a width read later can disagree mid-move; wait for a frame where the
+        # drawn bar and the printed figure agree, read both in that same frame.
+        page.wait_for_function(
+            """() => {
+              const fill = document.getElementById("likeness-fill").getBoundingClientRect();
+              const track = document.querySelector("#likeness-meter .track")
+                .getBoundingClientRect();
+              const value = parseInt(document.getElementById("likeness-value").textContent, 10);
+              return track.width > 0 && Math.abs(100 * fill.width / track.width - value) <= 2;
+            }""",
+            polling="raf",
+            timeout=10_000,
         )
         box = page.locator("#likeness").bounding_box()
         assert box is not None and box["y"] + box["height"] <= LAPTOP["height"] * 2
