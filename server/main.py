@@ -36,6 +36,7 @@ from server.api.health import package_version
 from server.api.openapi import document_errors
 from server.api.security import OriginCheck, SecurityHeaders
 from server.auth.guard import LoginRequired, PasswordChangeRequired, require_therapist
+from server.auth.renewal import LoginRenewal
 from server.config import Settings, get_settings
 from server.paths import WEB_DIR
 from server.services import open_services
@@ -104,6 +105,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(OriginCheck, public_base_url=settings.public_base_url)
     app.add_middleware(SecurityHeaders)
     app.add_middleware(FrameLimits)
+    app.add_middleware(LoginRenewal)
     return app
 
 

@@ -409,9 +409,19 @@ def _yaml_line(node: yaml.Node | None, loc: Loc) -> int | None:
     return node.start_mark.line + 1
 
 
+# libyaml's parser when PyYAML was built with it (its wheels are): the pure-Python one takes
+# a quarter of a second for the rhymes and poses, at every start-up.
+_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def _read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
-    text = path.read_text(encoding="utf-8")
-    return yaml.safe_load(text), yaml.compose(text, Loader=yaml.SafeLoader)
+    """The file's data and its node tree (for the line numbers of errors), parsed once."""
+    loader = _Loader(path.read_text(encoding="utf-8"))
+    try:
+        node = loader.get_single_node()
+        return (None if node is None else loader.construct_document(node)), node
+    finally:
+        loader.dispose()
 
 
 def _validation_errors(

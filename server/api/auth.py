@@ -13,7 +13,13 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from server.api.params import Id
 from server.auth.accounts import AccountError, AccountStore, Principal
-from server.auth.guard import SESSION_COOKIE, TherapistDep, require_therapist
+from server.auth.guard import (
+    SESSION_COOKIE,
+    TherapistDep,
+    give_login_cookie,
+    require_therapist,
+    secure_cookies,
+)
 from server.auth.stop_pass import PASS_DAYS, STOP_COOKIE, STOP_COOKIE_PATH
 from server.deps import ServicesDep
 from server.paths import WEB_DIR
@@ -92,11 +98,6 @@ def _safe_next(target: str) -> str:
     return target
 
 
-def _secure(request: Request, services: Services) -> bool:
-    mode = services.settings.secure_cookies
-    return mode == "always" or (mode == "auto" and request.url.scheme == "https")
-
-
 def _client_key(request: Request) -> str:
     return f"ip:{request.client.host if request.client else 'unknown'}"
 
@@ -151,14 +152,7 @@ def _open_login(
     """Open a login for ``therapist_id`` and give this browser its cookie."""
     secret = _accounts(services).open_login(therapist_id)
     services.stop_passes.remember(secret)
-    response.set_cookie(
-        SESSION_COOKIE,
-        secret,
-        max_age=int(services.settings.login_hours * 3600),
-        httponly=True,
-        samesite="strict",
-        secure=_secure(request, services),
-    )
+    give_login_cookie(request, services, secret, response)
     # The stop outlives the login: this page may still stop the robot once it has ended.
     response.set_cookie(
         STOP_COOKIE,
@@ -167,7 +161,7 @@ def _open_login(
         path=STOP_COOKIE_PATH,
         httponly=True,
         samesite="strict",
-        secure=_secure(request, services),
+        secure=secure_cookies(request, services),
     )
 
 

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import datetime, timedelta
 
-from sqlalchemy import delete, func, select
-from sqlalchemy.exc import IntegrityError
+from sqlalchemy import delete, func, select, update
+from sqlalchemy.exc import IntegrityError, SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
 from server.auth.passwords import (
@@ -43,6 +43,7 @@ class Principal:
         name: the name shown on records.
         via: "cookie" (a dashboard login) or "token" (an API token).
         must_change_password: the account still has a one-time password.
+        renewed: a login whose lifetime this request extended (its cookie is sent again).
     """
 
     therapist_id: int
@@ -50,6 +51,7 @@ class Principal:
     name: str
     via: str
     must_change_password: bool = False
+    renewed: bool = False
 
 
 @dataclass(frozen=True)
@@ -221,16 +223,36 @@ class AccountStore:
         return secret
 
     def login_principal(self, secret: str) -> Principal | None:
-        """The account a login cookie belongs to, when it has not expired."""
+        """The account a login cookie belongs to, when it has not expired.
+
+        A login in use lives on: once less than half its lifetime is left, it is extended
+        to a whole one again (one write per half lifetime, not one per request). A renewal
+        the database refuses (locked, read-only) is logged and the login still answers.
+        """
+        hashed = digest(secret)
+        now = utcnow()
         with self._sessions() as db:
             row = db.execute(
                 select(Therapist, LoginSession.expires_at)
                 .join(LoginSession, LoginSession.therapist_id == Therapist.id)
-                .where(LoginSession.token_hash == digest(secret))
+                .where(LoginSession.token_hash == hashed)
             ).first()
-            if row is None or row[1] < utcnow() or not row[0].active:
+            if row is None or row[1] < now or not row[0].active:
                 return None
-            return _principal(row[0], "cookie")
+            principal = _principal(row[0], "cookie")
+            if row[1] - now >= self._ttl / 2:
+                return principal
+        try:
+            with self._sessions.begin() as db:
+                db.execute(
+                    update(LoginSession)
+                    .where(LoginSession.token_hash == hashed)
+                    .values(expires_at=now + self._ttl)
+                )
+        except SQLAlchemyError as exc:
+            logger.warning("login of %s not renewed: %s", principal.username, exc)
+            return principal
+        return replace(principal, renewed=True)
 
     def close_login(self, secret: str) -> None:
         """End a login session (log out)."""

@@ -15,9 +15,11 @@ from typing import Annotated
 from fastapi import Depends, HTTPException
 from fastapi.security import APIKeyCookie, HTTPAuthorizationCredentials, HTTPBearer
 from starlette.requests import HTTPConnection, Request
+from starlette.responses import Response
 
 from server.auth.accounts import Principal
 from server.auth.origin import from_own_page
+from server.auth.renewal import RENEWED_COOKIE
 from server.auth.stop_pass import STOP_COOKIE
 from server.deps import ServicesDep
 from server.services import Services
@@ -132,6 +134,9 @@ def require_therapist(
 ) -> Principal:
     """The therapist the request acts for (a plain def: FastAPI runs the read in a thread).
 
+    A login this request renewed gets its cookie again, with a whole lifetime, on the
+    answer (server/auth/renewal.py).
+
     Raises:
         LoginRequired: no valid token or login cookie.
         PasswordChangeRequired: the account must change its one-time password first.
@@ -143,7 +148,31 @@ def require_therapist(
     if principal.must_change_password and request.url.path not in PASSWORD_CHANGE_PATHS:
         raise PasswordChangeRequired()
     request.state.principal = principal
+    if principal.renewed and principal.via == "cookie":
+        holder = Response()
+        give_login_cookie(request, services, request.cookies[SESSION_COOKIE], holder)
+        setattr(request.state, RENEWED_COOKIE, holder.headers["set-cookie"])
     return principal
+
+
+def secure_cookies(request: Request, services: Services) -> bool:
+    """Whether this server's cookies carry the Secure flag (always, or over HTTPS)."""
+    mode = services.settings.secure_cookies
+    return mode == "always" or (mode == "auto" and request.url.scheme == "https")
+
+
+def give_login_cookie(
+    request: Request, services: Services, secret: str, response: Response
+) -> None:
+    """Set the dashboard's login cookie on ``response``, for the login's whole lifetime."""
+    response.set_cookie(
+        SESSION_COOKIE,
+        secret,
+        max_age=int(services.settings.login_hours * 3600),
+        httponly=True,
+        samesite="strict",
+        secure=secure_cookies(request, services),
+    )
 
 
 TherapistDep = Annotated[Principal, Depends(require_therapist)]

@@ -52,6 +52,10 @@ CUT_WAIT_S = 2.0
 # How long after its last call the robot may still be moving: a gesture's call returns once
 # it has started, and the longest gesture, slowed down for a prompt, lasts a few seconds.
 MOTION_TAIL_S = 10.0
+# How long shutdown waits for the robot to be put at rest and let go: a real robot's rest
+# may take up to 20 s (server/robot/naoqi.py's disconnect), and a server that exits sooner
+# would leave the robot moving with nobody to stop it from here.
+SHUTDOWN_WAIT_S = 25.0
 
 __all__ = [
     "SAFE_WHILE_STOPPED",
@@ -177,15 +181,24 @@ class RobotWorker:
         self._thread = threading.Thread(target=self._run, name="robot-worker", daemon=True)
         self._thread.start()
 
-    def stop(self, timeout: float = 5.0) -> None:
-        """Finish the call in progress, drop the others, disconnect and join the thread."""
+    def stop(self, timeout: float = SHUTDOWN_WAIT_S) -> None:
+        """Shut down: halt what moves now, then put the robot at rest, disconnect, join.
+
+        The call in progress is cut first (a gesture or a turn halts where it is) and the
+        queued ones are dropped; the worker's thread then waits for that cut, asks the
+        backend to rest and disconnect, and this waits for it, at most ``timeout``.
+        """
         if self._thread is None:
             return
         with self._lock:
             self._closing = True
             self._drop_queued(lambda c: RobotCallError(f"robot {c.name}: the worker stopped"))
+            shutdown_cut = self._begin_cut()
             self._wakeup.notify_all()
+        shutdown_cut.submit(self._cut_backend)
         self._thread.join(timeout)
+        if self._thread.is_alive():
+            logger.error("the robot was not at rest %.0f s after shutdown began", timeout)
         self._thread = None
         with self._lock:
             cutter, self._cutter = self._cutter, None
@@ -367,16 +380,21 @@ class RobotWorker:
         """
         with self._lock:
             self._drop_queued(lambda c: RobotInterrupted(f"robot {c.name}: interrupted"))
-            running = self._running
-            if running is not None and running.cut is None:
-                running.cut = "interrupted"
-            self._cuts += 1
-            self._cut_deadline = time.monotonic() + CUT_WAIT_S
-            self._cut_overdue = False
-            if self._cutter is None:  # one thread: cuts reach the backend in order
-                self._cutter = concurrent.futures.ThreadPoolExecutor(1, "robot-cut")
-            cutter = self._cutter
+            cutter = self._begin_cut()
         return cutter.submit(self._cut_backend)
+
+    def _begin_cut(self) -> concurrent.futures.ThreadPoolExecutor:
+        """Mark the running call cut and hold calls back for the backend's cut; return the
+        thread the cut is to run on (the lock is held)."""
+        running = self._running
+        if running is not None and running.cut is None:
+            running.cut = "interrupted"
+        self._cuts += 1
+        self._cut_deadline = time.monotonic() + CUT_WAIT_S
+        self._cut_overdue = False
+        if self._cutter is None:  # one thread: cuts reach the backend in order
+            self._cutter = concurrent.futures.ThreadPoolExecutor(1, "robot-cut")
+        return self._cutter
 
     def _cut_backend(self) -> None:
         try:
@@ -506,6 +524,9 @@ class RobotWorker:
                 continue
             assert not isinstance(item, str)
             self._execute(item)
+        with self._lock:  # the shutdown's cut first: the rest must not be cut by it
+            while self._cutting():
+                self._wakeup.wait(0.05)
         try:
             self.robot.disconnect()
         except Exception:

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from datetime import datetime, timedelta
 from http.cookies import SimpleCookie
 from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
+from sqlalchemy import select, update
 
-from tests.conftest import ADMIN_PASSWORD, fast_settings, open_client
+from server.store.models import LoginSession, utcnow
+from tests.conftest import ADMIN_PASSWORD, fast_settings, open_client, services_of
 
 
 def _login(client: TestClient, username: str, password: str, next: str = "/dashboard") -> object:
@@ -145,3 +148,47 @@ def test_the_one_time_password_is_printed_only_once(
         assert "one-time password" in capfd.readouterr().err
     with open_client(settings, authenticated=False):
         assert "one-time password" not in capfd.readouterr().err
+
+
+def _expiry(client: TestClient) -> datetime:
+    store = services_of(client).store
+    assert store is not None
+    with store.sessions() as db:
+        return db.scalars(select(LoginSession.expires_at)).one()
+
+
+def _leave_an_hour(client: TestClient) -> None:
+    """The login was opened long ago: an hour of its lifetime is left."""
+    store = services_of(client).store
+    assert store is not None
+    with store.sessions.begin() as db:
+        db.execute(update(LoginSession).values(expires_at=utcnow() + timedelta(hours=1)))
+
+
+@pytest.mark.parametrize("path", ["/api/auth/me", "/dashboard"])
+def test_a_login_in_use_lives_on_and_its_cookie_with_it(anonymous: TestClient, path: str) -> None:
+    _login(anonymous, "admin", ADMIN_PASSWORD)
+    lifetime = timedelta(hours=services_of(anonymous).settings.login_hours)
+    fresh = anonymous.get(path)
+    assert fresh.status_code == 200
+    assert "comptine_session" not in set_cookies(fresh), "a young login is not rewritten"
+
+    _leave_an_hour(anonymous)
+    used = anonymous.get(path)
+    assert used.status_code == 200
+    cookie = set_cookies(used)["comptine_session"]
+    assert int(cookie["max-age"]) == int(lifetime.total_seconds())
+    assert cookie["httponly"] and cookie["samesite"].lower() == "strict"
+    assert _expiry(anonymous) - utcnow() > lifetime - timedelta(minutes=1)
+    # Renewed once: the next request writes nothing.
+    assert "comptine_session" not in set_cookies(anonymous.get(path))
+
+
+def test_an_unused_login_still_ends(anonymous: TestClient) -> None:
+    _login(anonymous, "admin", ADMIN_PASSWORD)
+    store = services_of(anonymous).store
+    assert store is not None
+    with store.sessions.begin() as db:
+        db.execute(update(LoginSession).values(expires_at=utcnow() - timedelta(seconds=1)))
+    assert anonymous.get("/api/auth/me").status_code == 401
+    assert anonymous.get("/dashboard", follow_redirects=False).status_code == 303

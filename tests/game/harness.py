@@ -13,6 +13,7 @@ from server.game.manager import SessionManager
 from server.game.records import InMemoryTrialStore, TrialRecord
 from server.paths import RHYMES_DIR
 from server.rhymes import load_library
+from server.robot.safety import StopLatch
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import RobotWorker
 from server.vision.classifier import PoseScores
@@ -59,12 +60,15 @@ class Harness:
     # The robot backend, given the harness's publish (a simulated robot speaking instantly).
     make_robot: Callable[[Publish], SimulatedRobot] | None = None
     body: Body | None = None  # the child's skeletons (none by default)
+    latch: StopLatch | None = None  # the stop's latch (default: in memory)
 
     def __post_init__(self) -> None:
         self.library = load_library(RHYMES_DIR)
         make = self.make_robot or (lambda publish: SimulatedRobot(publish, time_scale=0.0))
         self.robot = make(self.publish)
-        self.worker = RobotWorker(self.robot, poll_s=0.05, reconnect_max_s=0.2)
+        self.worker = RobotWorker(
+            self.robot, latch=self.latch, poll_s=0.05, reconnect_max_s=0.2
+        )
         # Real work on the robot's and the store's threads: virtual time waits for it.
         self.loop.busy = lambda: self.worker.busy or self.manager.writer.busy
         self.trials = self.store

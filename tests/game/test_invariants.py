@@ -1,10 +1,14 @@
-"""Property test of the session's invariants (issue 10): random interleavings of therapist
-commands, camera and robot losses and returns, and what the child does, on the real engine
-and robot worker with a virtual clock; the simulated robot is the backend.
+"""Property test of the session's invariants (issues 10 and 18): random interleavings of
+therapist commands, camera and robot losses and returns, server restarts and what the child
+does, on the real engine and robot worker with a virtual clock; the simulated robot is the
+backend, the stop's latch is kept on disk as the server keeps it.
 
 Checked after every step:
 - after an emergency stop (once it has answered) no motion or sound reaches the robot until
-  the release;
+  the release, a server restart included (the latch is read back before the robot is
+  reached);
+- after a server restart, the robot's return, the camera's return after its grace or a
+  release, nothing moves or sounds until the therapist says so (Start, Resume or Stop);
 - at most one trial per line visit (a second trial of a line needs a repeat or a previous in
   between), numbered in order, and none lost: every trial kept is stored and announced;
 - the session is ready, running (a script plays), ended, or paused with a stated reason;
@@ -20,16 +24,20 @@ from __future__ import annotations
 
 import asyncio
 import concurrent.futures
+import shutil
+import tempfile
+from pathlib import Path
 from typing import Any
 
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
 
+from server.game.devices import CAMERA_GRACE_S
 from server.game.engine import InvalidAction
-from server.game.records import OUTCOMES
+from server.game.records import OUTCOMES, InMemoryTrialStore
 from server.robot.base import StopReport
-from server.robot.safety import PRESSED
+from server.robot.safety import PRESSED, StopLatch
 from tests.game.harness import Harness
 from tests.game.vtime import VirtualTimeLoop
 
@@ -37,7 +45,47 @@ MAX_EXAMPLES = 60
 STEPS = 30
 # Every robot call that moves or sounds (the head and the base too).
 MOVES = frozenset({"speak", "audio", "gesture", "rest", "look", "turn_base"})
-VERBS = ("pause", "resume", "skip", "repeat", "previous", "emergency_stop", "release", "stop")
+VERBS = (
+    "start",
+    "pause",
+    "resume",
+    "skip",
+    "repeat",
+    "previous",
+    "emergency_stop",
+    "release",
+    "stop",
+)
+# The therapist's word that the robot may move again (after a restart, a return, a release).
+GO = frozenset({"start", "resume", "stop"})
+
+
+def marker(action: str) -> tuple[str, dict[str, Any]]:
+    """An event the test adds to the published ones (topic "test")."""
+    return ("test", {"action": action})
+
+
+def moves_out_of_turn(events: list[tuple[str, dict[str, Any]]], *, held: bool = True) -> str:
+    """The first robot action that moved or sounded while the stop was latched or (with
+    ``held``) before the therapist's go; "" when none did."""
+    stopped = waiting = False
+    for topic, payload in events:
+        action = payload.get("action")
+        if topic == "test":
+            if action == "latched":
+                stopped = True
+            elif action == "released":
+                stopped, waiting = False, True
+            elif action == "held":
+                waiting = True
+            elif action == "go":
+                waiting = False
+        elif topic == "robot" and action in MOVES:
+            if stopped:
+                return f"the robot did {action!r} while stopped"
+            if held and waiting:
+                return f"the robot did {action!r} before the therapist said so"
+    return ""
 
 
 class SessionMachine(RuleBasedStateMachine):
@@ -47,16 +95,32 @@ class SessionMachine(RuleBasedStateMachine):
         super().__init__()
         self.loop = VirtualTimeLoop()
         self.child = "correct"  # what the child does: correct, wrong, nobody
-        self.h = Harness(self.loop, policy=self._policy, settings={"between_lines_s": 1.0})
+        self.folder = Path(tempfile.mkdtemp(prefix="comptine-invariants-"))
+        self.h = self._server()
         self.new_visits: list[int] = []  # trials recorded when a repeat/previous was accepted
-        self._mark_the_latch()
+        self.camera_lost_at: float | None = None
         self._run(self.h.__aenter__())
-        self._run(self.h.session.start())
+        self._run(self._command("start"))
 
-    def _mark_the_latch(self) -> None:
+    def _server(self, store: InMemoryTrialStore | None = None) -> Harness:
+        """A server's session, its worker reading the stop's latch from the data folder."""
+        harness = Harness(
+            self.loop,
+            policy=self._policy,
+            settings={"between_lines_s": 1.0},
+            store=store or InMemoryTrialStore(),
+            latch=StopLatch(self.folder / "robot-stop.json"),
+        )
+        if harness.worker.stop_latched:
+            harness.events.append(marker("latched"))
+        self._mark_the_latch(harness)
+        return harness
+
+    @staticmethod
+    def _mark_the_latch(harness: Harness) -> None:
         """Note in the events when the worker's latch holds: from just after it is set (the
         stop has reached the robot) to just before it is cleared."""
-        worker, events = self.h.worker, self.h.events
+        worker, events = harness.worker, harness.events
         stop, release = worker.stop_now, worker.release_now
 
         def stop_now(reason: str = PRESSED) -> concurrent.futures.Future[StopReport]:
@@ -66,7 +130,8 @@ class SessionMachine(RuleBasedStateMachine):
             return answer
 
         def release_now() -> concurrent.futures.Future[None]:
-            events.append(("test", {"action": "released"}))
+            if worker.stop_latched:
+                events.append(marker("released"))
             return release()
 
         worker.stop_now = stop_now  # type: ignore[method-assign]
@@ -86,12 +151,15 @@ class SessionMachine(RuleBasedStateMachine):
     def teardown(self) -> None:
         self._run(self.h.__aexit__(None, None, None))
         self.loop.close()
+        shutil.rmtree(self.folder, ignore_errors=True)
 
     # ----- steps -----
 
     async def _command(self, verb: str, outcome: str = "incorrect") -> None:
         s, m = self.h.session, self.h.manager
         count = len(s._ctx.records)
+        if verb in GO:
+            self.h.events.append(marker("go"))
         try:
             if verb == "emergency_stop":
                 await m.emergency_stop()
@@ -131,14 +199,42 @@ class SessionMachine(RuleBasedStateMachine):
 
     @rule(connected=st.booleans(), wait=st.floats(0, 5))
     def camera(self, connected: bool, wait: float) -> None:
+        was = self.h.manager.camera_connected
         self.h.manager.set_camera_connected(connected)
+        if not connected and was:
+            self.camera_lost_at = self.loop.time()
+        elif connected and not was and self._lost_for() > CAMERA_GRACE_S + 0.5:
+            # Back after its grace (with a margin: the game reads its clock a little later):
+            # the therapist resumes.
+            self.h.events.append(marker("held"))
         self._run(self._then_wait(asyncio.sleep(0), wait))
+
+    def _lost_for(self) -> float:
+        lost = self.camera_lost_at
+        return 0.0 if lost is None else self.loop.time() - lost
 
     @rule(reachable=st.booleans())
     def robot(self, reachable: bool) -> None:
+        was = self.h.worker.is_connected
         self.h.robot.set_reachable(reachable)
         # The worker notices on its own thread, in real time.
         self._run(self.h.real_wait(lambda: self.h.worker.is_connected == reachable, 2.0))
+        if reachable and not was:
+            self.h.events.append(marker("held"))
+
+    @rule()
+    def restart_server(self) -> None:
+        """The server stops (its session interrupted) and starts again on the same data."""
+        old = self.h
+        self._run(old.__aexit__(None, None, None))
+        # Shutting down may put the robot at rest, never while it is stopped.
+        assert not (trouble := moves_out_of_turn(old.events, held=False)), trouble
+        self.h = self._server(old.store)
+        self.h.events.append(marker("held"))
+        self._run(self.h.__aenter__())  # the robot answers again (a new one: reachable)
+        self.new_visits = []
+        self.camera_lost_at = None
+        assert self.h.worker.stop_latched == old.worker.stop_latched, "the latch is kept"
 
     @rule(does=st.sampled_from(["correct", "wrong", "nobody"]), wait=st.floats(0, 30))
     def child_does(self, does: str, wait: float) -> None:
@@ -156,15 +252,8 @@ class SessionMachine(RuleBasedStateMachine):
     # ----- invariants -----
 
     @invariant()
-    def nothing_moves_between_a_stop_and_its_release(self) -> None:
-        latched = False
-        for topic, payload in self.h.events:
-            action = payload.get("action")
-            if topic == "test":
-                latched = action == "latched"
-                continue
-            elif latched and topic == "robot":
-                assert action not in MOVES, f"the robot did {action!r} while stopped"
+    def nothing_moves_while_stopped_nor_before_the_therapist_says_so(self) -> None:
+        assert not (trouble := moves_out_of_turn(self.h.events)), trouble
 
     @invariant()
     def one_trial_per_line_visit_and_none_lost(self) -> None:

@@ -22,11 +22,12 @@ from tests.robot.gestures import hands_up
 class Recorder:
     def __init__(self) -> None:
         self.events: list[tuple[str, dict[str, Any]]] = []
-        self.threads: set[str] = set()
+        self.threads: dict[str, set[str]] = {}  # by action: the threads that published it
 
     def __call__(self, topic: str, payload: dict[str, Any]) -> None:
         self.events.append((topic, payload))
-        self.threads.add(threading.current_thread().name)
+        action = str(payload.get("action", topic))
+        self.threads.setdefault(action, set()).add(threading.current_thread().name)
 
     def actions(self) -> list[str]:
         return [p["action"] for t, p in self.events if t == "robot"]
@@ -114,7 +115,9 @@ def test_the_worker_serialises_calls_on_one_thread_and_reports_failures() -> Non
             worker.stop()
 
     asyncio.run(main())
-    assert rec.threads == {"robot-worker"}
+    # Every call on the worker's thread; only the shutdown's cut on the cut's own thread.
+    assert rec.threads.pop("stop") == {"robot-cut_0"}
+    assert set().union(*rec.threads.values()) == {"robot-worker"}
 
 
 def test_the_emergency_stop_skips_the_queue() -> None:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import asyncio
 import threading
+import time
 from collections.abc import Awaitable, Callable
 from pathlib import Path
 from typing import Any
@@ -17,7 +18,13 @@ import pytest
 from server.robot.base import StopReport
 from server.robot.safety import StopLatch
 from server.robot.sim import SimulatedRobot
-from server.robot.worker import CUT_WAIT_S, RobotInterrupted, RobotStopped, RobotWorker
+from server.robot.worker import (
+    CUT_WAIT_S,
+    RobotCallError,
+    RobotInterrupted,
+    RobotStopped,
+    RobotWorker,
+)
 from tests.robot.gestures import hands_up
 
 LONG = "A long sentence that the robot says slowly, word after word, for the children."
@@ -309,3 +316,38 @@ def test_the_stop_cuts_a_base_turn_and_the_figure_keeps_its_heading() -> None:
         assert actions.events[-1]["heading_rad"] == 0.25
 
     run(scenario)
+
+
+class SlowToRest(SimulatedRobot):
+    """A robot whose rest at disconnect takes a while (a real one's may take 20 s)."""
+
+    def disconnect(self) -> None:
+        self._publish("robot", {"action": "disconnect_rest"})
+        time.sleep(0.8)
+        self._publish("robot", {"action": "at_rest"})
+        super().disconnect()
+
+
+def test_shutdown_halts_the_motion_first_then_waits_for_the_robot_to_be_at_rest() -> None:
+    actions = Actions()
+    robot = SlowToRest(actions, time_scale=1.0)
+    worker = RobotWorker(robot, poll_s=0.02, reconnect_max_s=0.05)
+
+    async def main() -> None:
+        worker.start()
+        await until(lambda: worker.is_connected)
+        speech = asyncio.ensure_future(worker.speak(LONG, "en"))  # several seconds
+        queued = asyncio.ensure_future(worker.perform_gesture(hands_up(), 1.0))
+        await until(lambda: "speak" in actions.names())
+        started = time.monotonic()
+        await asyncio.to_thread(worker.stop)
+        took = time.monotonic() - started
+        # Cut at once (not the speech waited out), then the rest, and stop() returned after it.
+        assert actions.names()[-3:] == ["stop", "disconnect_rest", "at_rest"], actions.names()
+        assert 0.8 <= took < 2.5, took
+        assert "gesture" not in actions.names()
+        for call in (speech, queued):
+            with pytest.raises(RobotCallError):
+                await call
+
+    asyncio.run(main())

@@ -33,3 +33,18 @@ function reason(json) {
   }
   return JSON.stringify(json.detail);
 }
+
+// A login in use lives on: the server renews it on a request once half its lifetime is
+// left. A dashboard driven over its socket sends no request for hours, so while someone
+// uses the page (a key, a click) it asks the server now and then, which renews the login
+// and its cookie; a page left alone lets its login end as it should.
+const KEEP_LOGIN_EVERY_MS = 5 * 60 * 1000;
+let usedSinceKept = false;
+for (const type of ["pointerdown", "keydown"]) {
+  addEventListener(type, () => { usedSinceKept = true; }, { capture: true, passive: true });
+}
+setInterval(() => {
+  if (!usedSinceKept) return;
+  usedSinceKept = false;
+  fetch("/api/auth/me", { cache: "no-store" }).catch(() => {}); // offline: the banner says so
+}, KEEP_LOGIN_EVERY_MS);
