@@ -66,9 +66,7 @@ class Harness:
         self.library = load_library(RHYMES_DIR)
         make = self.make_robot or (lambda publish: SimulatedRobot(publish, time_scale=0.0))
         self.robot = make(self.publish)
-        self.worker = RobotWorker(
-            self.robot, latch=self.latch, poll_s=0.05, reconnect_max_s=0.2
-        )
+        self.worker = RobotWorker(self.robot, latch=self.latch, poll_s=0.05, reconnect_max_s=0.2)
         # Real work on the robot's and the store's threads: virtual time waits for it.
         self.loop.busy = lambda: self.worker.busy or self.manager.writer.busy
         self.trials = self.store
