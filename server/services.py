@@ -35,6 +35,7 @@ from server.personal.switch import ClassifierSwitch
 from server.rhymes import Recognisable, RhymeLibrary, load_library
 from server.robot.factory import make_robot
 from server.robot.head_follow import HeadFollower, camera_view
+from server.robot.heading import HEADING_FILE, Heading
 from server.robot.naoqi_net import robot_target
 from server.robot.safety import LATCH_FILE, LoopWatchdog, StopLatch
 from server.robot.worker import RobotWorker
@@ -254,7 +255,8 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     )
     # The stop's latch is read before the robot is reached: a restart stays stopped.
     latch = StopLatch(settings.data_dir / LATCH_FILE)
-    robot = RobotWorker(backend, latch=latch, poll_s=ROBOT_POLL_S)
+    heading = Heading(settings.data_dir / HEADING_FILE)  # how far it stands turned, kept too
+    robot = RobotWorker(backend, latch=latch, heading=heading, poll_s=ROBOT_POLL_S)
     robot.start(loop)
     stack.callback(robot.stop)
 

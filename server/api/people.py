@@ -6,6 +6,7 @@ shows everyone in view; a click on a skeleton posts its person id here.
 
 from __future__ import annotations
 
+import asyncio
 import logging
 
 from fastapi import APIRouter, HTTPException, status
@@ -17,6 +18,8 @@ from server.vision.pipeline import PosePipeline
 logger = logging.getLogger(__name__)
 
 router = APIRouter(prefix="/api/people", tags=["people"])
+# How long a pick waits for the frame that applies it (the camera gives several a second).
+PICK_WAIT_S = 3.0
 
 
 class ChildPick(BaseModel):
@@ -59,18 +62,33 @@ async def people(services: ServicesDep) -> PeopleView:
 @router.post(
     "/child",
     response_model=PeopleView,
-    responses={409: {"description": "Nobody with that id is in view (they may have just left)"}},
+    responses={
+        409: {"description": "Nobody with that id is in view, or they left before the next frame"},
+        503: {"description": "No camera, or no frame came to apply the pick"},
+    },
 )
 async def pick_child(pick: ChildPick, services: ServicesDep) -> PeopleView:
-    """Make this person the child from the next frame on (409 when nobody with that id is in
-    view: they may have just left)."""
+    """Make this person the child, answered once the next frame has applied it (409 when
+    nobody with that id is in view or they left before that frame: pick again)."""
     pipeline = _pipeline(services)
     try:
-        pipeline.pick_child(pick.person_id)
+        applied = pipeline.pick_child(pick.person_id)
     except KeyError:
         raise HTTPException(
             status.HTTP_409_CONFLICT, f"person {pick.person_id} is not in view any more"
         ) from None
+    try:
+        taken = await asyncio.wait_for(asyncio.wrap_future(applied), PICK_WAIT_S)
+    except TimeoutError:
+        raise HTTPException(
+            status.HTTP_503_SERVICE_UNAVAILABLE,
+            f"no camera frame in {PICK_WAIT_S:.0f} s to apply the pick: check the camera",
+        ) from None
+    if not taken:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"person {pick.person_id} left the view before the pick took effect: "
+            "pick again once they are back",
+        )
     logger.info("therapist picked person %d as the child", pick.person_id)
-    view = _view(pipeline)
-    return view.model_copy(update={"child_id": pick.person_id, "child_state": "locked"})
+    return _view(pipeline)

@@ -177,7 +177,9 @@ def _stop(owner: SessionOwner, force: bool = False) -> None:
     owner.halt()
     owner.cut_robot()
     owner.ctx.end()
-    owner.rest_robot()
+    # Back to where it was set down, unless the server is shutting down: the heading is kept
+    # and the next session's end turns it back (a turn cut by the shutdown would miscount).
+    owner.rest_robot(home=not force)
 
 
 def _emergency_stop(owner: SessionOwner) -> None:

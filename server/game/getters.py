@@ -13,8 +13,9 @@ the name. Every attempt goes into the trial's ``attention`` list, out as an ``at
 alert (the dashboard's alert history) and into the ``state`` payload.
 
 The base turn is a rotation only, bounded per turn (:data:`server.robot.base.MAX_TURN_RAD`),
-in total from the session's start heading (:data:`MAX_TOTAL_TURN_RAD`) and in speed; it
-goes through the robot worker like every motion, so the emergency stop refuses or cuts it.
+in total from where the robot was set down (the robot's own heading, across sessions:
+server/robot/heading.py) and in speed; it goes through the robot worker like every motion,
+so the emergency stop refuses or cuts it, and the session's end turns the robot back.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from server.game.prompts import phrase
 from server.paths import WEB_DIR
 from server.robot.base import MAX_TURN_RAD
 from server.robot.head_follow import PEPPER_HFOV_DEG
+from server.robot.heading import MAX_TOTAL_TURN_RAD
 from server.vision.skeleton import Joint, Skeleton
 
 if TYPE_CHECKING:
@@ -47,7 +49,6 @@ SOUND_FILE = WEB_DIR / "static" / "sounds" / "chime.wav"
 # Only a side and a rough bearing are needed: Pepper's head camera's field of view (a
 # webcam's is near enough for that).
 CAMERA_HFOV_RAD = math.radians(PEPPER_HFOV_DEG)
-MAX_TOTAL_TURN_RAD = math.radians(45.0)  # from the session's start heading, either way
 MIN_TURN_RAD = math.radians(3.0)  # smaller is not worth moving for
 TURN_SPEED_RAD_S = math.radians(20.0)  # under the backends' cap: slow, never startling
 WAVE_HOLD_S = 0.3  # the hand stays up this long before going back to rest
@@ -67,22 +68,22 @@ def child_x(skeleton: Skeleton, width: int) -> float | None:
     return min(1.0, max(0.0, sum(xs) / len(xs) / width)) if xs else None
 
 
-def turn_toward(x: float | None, heading: float, *, absent: bool) -> float | None:
+def turn_toward(x: float | None, heading: float | None, *, absent: bool) -> float | None:
     """The base turn (radians, positive to the robot's left) toward a child last seen at ``x``.
 
     A child left of the image's centre is on the robot's left. One who left the picture is
     beyond its edge on that side; one in view is turned to directly. Bounded per turn and so
-    that the heading stays within :data:`MAX_TOTAL_TURN_RAD` of the session's start.
+    that the heading stays within :data:`MAX_TOTAL_TURN_RAD` of where the robot was set down.
 
     Args:
         x: the child's last position across the image (0..1), None if never seen.
-        heading: radians turned so far this session.
+        heading: the robot's heading, radians (None: unknown, no turn).
         absent: the child is out of view (else in view, facing away).
 
     Returns:
         The turn, or None when there is none worth making.
     """
-    if x is None:
+    if x is None or heading is None:
         return None
     bearing = (0.5 - x) * CAMERA_HFOV_RAD
     if absent:
@@ -96,7 +97,7 @@ def turn_toward(x: float | None, heading: float, *, absent: bool) -> float | Non
 
 
 class GetterLadder:
-    """Which attention-getter comes next, and what the session's base turns add up to."""
+    """Which attention-getter comes next."""
 
     def __init__(self, *, name_repeat_s: float = NAME_REPEAT_S) -> None:
         """Args:
@@ -104,12 +105,11 @@ class GetterLadder:
         """
         self.name_repeat_s = name_repeat_s
         self.rung = 0
-        self.heading = 0.0  # radians the base has been asked to turn this session
         self.last_seen_x: float | None = None
         self._last_name: float | None = None
 
     def restart(self) -> None:
-        """A new drop of attention: start again from the name (the heading stays)."""
+        """A new drop of attention: start again from the name."""
         self.rung = 0
 
     def saw(self, x: float | None) -> None:
@@ -163,7 +163,7 @@ async def attract(ctx: SessionContext, now: float) -> None:
     still = ctx.guided.words_only(now)
     turn = None
     if settings.allow_base_turn and not still:
-        turn = turn_toward(ladder.last_seen_x, ladder.heading, absent=absent)
+        turn = turn_toward(ladder.last_seen_x, ctx.robot.heading_rad, absent=absent)
     gesture = None if still else ctx.library.gestures.get(WAVE_GESTURE)
     kind = ladder.next(now, can_wave=gesture is not None, turn=turn, can_sound=not still)
     if kind is None:
@@ -174,7 +174,6 @@ async def attract(ctx: SessionContext, now: float) -> None:
     if kind == "turn" and turn is not None:
         side = "left" if turn > 0 else "right"
         _announce(ctx, kind, f"Turned {abs(math.degrees(turn)):.0f}° {side} toward {name} ({away})")
-        ladder.heading += turn  # counted before it moves: a cut turn never frees budget
         await ctx.robot.turn_base(turn, TURN_SPEED_RAD_S)
         await ctx.say(call)
     elif kind == "wave" and gesture is not None:

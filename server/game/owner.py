@@ -41,6 +41,7 @@ from typing import Any
 
 from server.game import commands, devices
 from server.game.context import SessionContext
+from server.game.getters import TURN_SPEED_RAD_S
 from server.game.inbox import (
     Alert,
     Command,
@@ -211,8 +212,9 @@ class SessionOwner:
         self._cancel_robot_task()
         self._cut = asyncio.wrap_future(self.ctx.robot.interrupt())
 
-    def rest_robot(self) -> None:
-        """After the cut, the robot goes back to rest (not while stopped or missing)."""
+    def rest_robot(self, *, home: bool = False) -> None:
+        """After the cut, the robot goes back to rest (not while stopped or missing) and,
+        with ``home`` (the session ends), turns back to where it was set down."""
         cut = self._cut
         ctx = self.ctx
 
@@ -222,6 +224,8 @@ class SessionOwner:
             if ctx.robot.is_connected and not ctx.robot.stop_latched:
                 with suppress(RobotCallError):  # a failing rest changes nothing for the game
                     await ctx.robot.rest()
+                    if home:
+                        await ctx.robot.turn_home(TURN_SPEED_RAD_S)
 
         self._cancel_robot_task()
         self._robot_task = asyncio.get_running_loop().create_task(rest())

@@ -26,7 +26,7 @@ from contextlib import suppress
 
 from server.game.causes import Finding, WindowAnalysis
 from server.game.context import SessionContext
-from server.game.getters import attract
+from server.game.getters import TURN_SPEED_RAD_S, attract
 from server.game.inbox import Message, Tick
 from server.game.judge import ResponseJudge, Verdict
 from server.game.likeness import LikenessFeed, likeness_payload
@@ -128,6 +128,7 @@ class LineScript:
         ctx.publish_state()
         await ctx.say(self._fill(ctx.rhyme.outro or phrase("outro", ctx.language)))
         await ctx.robot.rest()
+        await ctx.robot.turn_home(TURN_SPEED_RAD_S)  # facing where it was set down again
 
     async def _play_line(self) -> None:
         ctx, state = self._ctx, self._ctx.state

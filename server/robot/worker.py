@@ -35,8 +35,9 @@ from pathlib import Path
 from typing import Any, Literal
 
 from server.rhymes import Gesture
-from server.robot.base import UNREACHABLE, Robot, StopReport
+from server.robot.base import UNREACHABLE, Robot, StopReport, check_turn
 from server.robot.head import check_look
+from server.robot.heading import Heading
 from server.robot.safety import PRESSED, StopLatch
 
 logger = logging.getLogger(__name__)
@@ -100,6 +101,7 @@ class RobotWorker:
         robot: Robot,
         *,
         latch: StopLatch | None = None,
+        heading: Heading | None = None,
         poll_s: float = 1.0,
         reconnect_max_s: float = 15.0,
     ) -> None:
@@ -107,6 +109,8 @@ class RobotWorker:
         robot: the backend.
         latch: the emergency stop's latch (default: in memory only; the server gives one
             kept in its data folder, so that a restart stays stopped).
+        heading: the base's heading and its bound (default: in memory only; the server
+            keeps it in its data folder).
         poll_s: how often the idle worker checks the connection.
         reconnect_max_s: the longest wait between two reconnection attempts.
         """
@@ -118,6 +122,7 @@ class RobotWorker:
         self._queue: deque[_Call] = deque()
         self._running: _Call | None = None
         self._latch = latch if latch is not None else StopLatch()
+        self._heading = heading if heading is not None else Heading()
         # The stop's own thread: the backend's stop never waits behind other work.
         self._stopper = concurrent.futures.ThreadPoolExecutor(1, "robot-stop")
         self._closing = False
@@ -286,9 +291,34 @@ class RobotWorker:
         check_look(yaw, pitch, speed)
         return self._submit("look_at", (yaw, pitch, speed), latest=True).future
 
+    @property
+    def heading_rad(self) -> float | None:
+        """How far the base stands turned from where it was set down (None: unknown)."""
+        with self._lock:
+            return self._heading.rad
+
     async def turn_base(self, angle_rad: float, speed_rad_s: float) -> None:
-        """Rotate the base on the spot (refused and cut by the stop like every motion)."""
+        """Rotate the base on the spot (refused and cut by the stop like every motion),
+        within the robot's heading bound (server/robot/heading.py).
+
+        Raises:
+            ValueError: see :func:`server.robot.base.check_turn` (never queued).
+            RobotCallError: the turn would take the robot past its bound (never sent).
+        """
+        check_turn(angle_rad, speed_rad_s)  # before it is counted: a refused turn is not made
+        with self._lock:
+            allowed = self._heading.allows(angle_rad)
+        if not allowed:
+            raise RobotCallError("robot turn_base: refused, past the robot's heading bound")
         await self.call("turn_base", angle_rad, speed_rad_s)
+
+    async def turn_home(self, speed_rad_s: float) -> None:
+        """Turn the base back to where it was set down, in turns of one turn's bound at most
+        (nothing when it never turned)."""
+        with self._lock:
+            steps = self._heading.steps_home()
+        for step in steps:
+            await self.turn_base(step, speed_rad_s)
 
     async def play_sound(self, url_path: str, duration_s: float) -> None:
         """Play one of the server's own sounds; returns when it is over."""
@@ -487,6 +517,8 @@ class RobotWorker:
     def _execute(self, item: _Call) -> None:
         failure: Exception | None = None
         try:
+            if item.name == "turn_base":
+                self._count_turn(float(item.args[0]))
             getattr(self.robot, item.name)(*item.args)
         except Exception as exc:
             failure = exc
@@ -504,6 +536,15 @@ class RobotWorker:
             error = RobotCallError(f"robot {item.name} failed: {failure}")
         self._set_connected(self.robot.is_connected)
         self._settle(item, error)
+
+    def _count_turn(self, angle_rad: float) -> None:
+        """Count a turn as it is handed to the robot (its bound checked again: another turn
+        may have been counted since it was queued)."""
+        with self._lock:
+            if not self._heading.allows(angle_rad):
+                raise RobotCallError("past the robot's heading bound")
+            self._heading.turned(angle_rad)
+        self._heading.save()  # off the lock: a stop never waits for the disk
 
     def _run(self) -> None:
         self._try_connect()

@@ -27,6 +27,7 @@ Rules (the dashboard is told of each change by a :class:`ChildNotice`):
 
 from __future__ import annotations
 
+import concurrent.futures
 import math
 import threading
 from collections.abc import Mapping, Sequence
@@ -102,6 +103,7 @@ class ChildLock:
         self._state: ChildState = "waiting"
         self._picked = False
         self._pending_pick: int | None = None
+        self._pick_answer: concurrent.futures.Future[bool] | None = None
         self._rechoose = False
         self._session: str | None = None
         self._last_box: Box | None = None
@@ -126,16 +128,25 @@ class ChildLock:
         """The ids of the people on the latest frame."""
         return self._in_view
 
-    def pick(self, person_id: int) -> None:
+    def pick(self, person_id: int) -> concurrent.futures.Future[bool]:
         """The therapist says this person is the child (applied from the next frame).
+
+        Returns:
+            Settled on the next frame: True when the pick took effect, False when the
+            person had left by then (or a newer pick replaced this one).
 
         Raises:
             KeyError: nobody with this id is in view.
         """
+        answer: concurrent.futures.Future[bool] = concurrent.futures.Future()
         with self._lock:
             if person_id not in self._in_view:
                 raise KeyError(person_id)
             self._pending_pick = person_id
+            replaced, self._pick_answer = self._pick_answer, answer
+        if replaced is not None:
+            replaced.set_result(False)
+        return answer
 
     def follow_state(self, state: Mapping[str, Any]) -> None:
         """The game's state: a session that starts playing chooses its child (the default)."""
@@ -158,6 +169,7 @@ class ChildLock:
         with self._lock:
             self._in_view = frozenset(by_id)
             pick, self._pending_pick = self._pending_pick, None
+            answer, self._pick_answer = self._pick_answer, None
             rechoose, self._rechoose = self._rechoose, False
         notices: list[ChildNotice] = []
         if pick is not None and pick not in by_id:
@@ -175,6 +187,8 @@ class ChildLock:
                     "child_picked", f"Person {pick} is the child now (picked on the live view)."
                 )
             )
+        if answer is not None:  # after the lock: whoever reads the lock on the answer sees it
+            answer.set_result(pick in by_id)
         elif rechoose and not (self._picked and self._child_id in by_id):
             self._child_id, self._state, self._picked = None, "waiting", False
         child: Person | None = None

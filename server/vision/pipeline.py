@@ -15,6 +15,7 @@ disconnected (the game pauses); it reports it back when frames are processed aga
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import logging
 import threading
 import time
@@ -153,13 +154,16 @@ class PosePipeline:
             raise TypeError("this pipeline's recogniser cannot change its classifier")
         swap(classifier)
 
-    def pick_child(self, person_id: int) -> None:
+    def pick_child(self, person_id: int) -> concurrent.futures.Future[bool]:
         """The therapist's pick: this person in view is the child from the next frame on.
+
+        Returns:
+            True once a frame applied it; False when they had left by then.
 
         Raises:
             KeyError: nobody with this id is in view.
         """
-        self.children.pick(person_id)
+        return self.children.pick(person_id)
 
     def latest_person(self, max_age_s: float = 1.0) -> Skeleton | None:
         """The child on the latest frame, None when not in view or the frame is older."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 import asyncio
 from collections.abc import Callable, Coroutine
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from server.game.engine import GameSession, SessionSettings
@@ -13,6 +14,7 @@ from server.game.manager import SessionManager
 from server.game.records import InMemoryTrialStore, TrialRecord
 from server.paths import RHYMES_DIR
 from server.rhymes import load_library
+from server.robot.heading import Heading
 from server.robot.safety import StopLatch
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import RobotWorker
@@ -61,12 +63,19 @@ class Harness:
     make_robot: Callable[[Publish], SimulatedRobot] | None = None
     body: Body | None = None  # the child's skeletons (none by default)
     latch: StopLatch | None = None  # the stop's latch (default: in memory)
+    heading: Path | None = None  # where the robot's heading is kept (default: in memory)
 
     def __post_init__(self) -> None:
         self.library = load_library(RHYMES_DIR)
         make = self.make_robot or (lambda publish: SimulatedRobot(publish, time_scale=0.0))
         self.robot = make(self.publish)
-        self.worker = RobotWorker(self.robot, latch=self.latch, poll_s=0.05, reconnect_max_s=0.2)
+        self.worker = RobotWorker(
+            self.robot,
+            latch=self.latch,
+            heading=Heading(self.heading),
+            poll_s=0.05,
+            reconnect_max_s=0.2,
+        )
         # Real work on the robot's and the store's threads: virtual time waits for it.
         self.loop.busy = lambda: self.worker.busy or self.manager.writer.busy
         self.trials = self.store
@@ -192,12 +201,16 @@ def play(
     policy: Policy | None = None,
     make_robot: Callable[[Publish], SimulatedRobot] | None = None,
     body: Body | None = None,
+    heading: Path | None = None,
     **settings: Any,
 ) -> Harness:
-    """Run ``scenario`` against a fresh harness on virtual time; return the harness."""
+    """Run ``scenario`` against a fresh harness on virtual time; return the harness (the
+    robot's heading kept in ``heading``, when given)."""
 
     async def main(loop: VirtualTimeLoop) -> Harness:
-        harness = Harness(loop, settings=settings, make_robot=make_robot, body=body)
+        harness = Harness(
+            loop, settings=settings, make_robot=make_robot, body=body, heading=heading
+        )
         if policy is not None:
             harness.policy = policy
         async with harness:

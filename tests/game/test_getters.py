@@ -7,14 +7,15 @@ bounded, each attempt recorded in the trial, alerted and in the state.
 
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from server.game.attention import AttentionWatch
 from server.game.getters import (
-    MAX_TOTAL_TURN_RAD,
     SOUND_URL,
     GetterLadder,
     child_x,
@@ -22,6 +23,7 @@ from server.game.getters import (
     turn_toward,
 )
 from server.robot.base import MAX_TURN_RAD
+from server.robot.heading import MAX_TOTAL_TURN_RAD
 from server.vision.skeleton import Joint, Skeleton
 from tests.game.harness import CAMERA_SIZE, Harness, Policy, never, play
 
@@ -225,6 +227,43 @@ def test_base_turns_only_when_allowed_toward_the_child_and_bounded_in_total() ->
     refused = play(scenario, away_between(0.5, 18.0), body=look)
     assert turns(refused) == []
     assert all("turn" not in r.attention for r in refused.records())
+
+
+def test_the_bound_is_the_robots_and_each_session_ends_facing_where_the_robot_was_set_down(
+    tmp_path: Path,
+) -> None:
+    """Three sessions in a row once turned the robot 45°, 90°, 135° away: now each turns it
+    back at its end, and what one session turned counts for the next (the same robot)."""
+
+    def look(_state: dict[str, Any], _since: float | None, _label: str | None) -> Skeleton:
+        return child(LEFT_X)
+
+    async def to_the_end(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: h.session.status == "ended", 900)
+        await h.session.robot_settled()
+        await h.wait_for(lambda: abs(h.worker.heading_rad or 0.0) < 1e-6, 30)
+
+    kept = tmp_path / "robot-heading.json"
+    first = play(to_the_end, away_between(0.5, 18.0), body=look, allow_base_turn=True, heading=kept)
+    made = [round(math.degrees(t)) for t in turns(first)]
+    assert made == [20, 20, 5, -20, -20, -5], "out to the bound, then home at the end"
+    # The next session (a server restarted on the same data) starts from the robot's place.
+    again = play(to_the_end, away_between(0.5, 18.0), body=look, allow_base_turn=True, heading=kept)
+    assert [round(math.degrees(t)) for t in turns(again)] == made
+
+    # A session cut short (the server stopping) leaves the heading on disk: the next one
+    # knows the robot stands turned and gets only what is left of the bound.
+    kept.write_text(json.dumps({"heading_rad": math.radians(40)}), encoding="utf-8")
+
+    async def four_lines(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 4, 400)
+
+    turned = play(
+        four_lines, away_between(0.5, 18.0), body=look, allow_base_turn=True, heading=kept
+    )
+    assert [round(math.degrees(t)) for t in turns(turned)] == [5]
 
 
 def test_a_child_who_keeps_looking_away_pauses_the_session_and_the_alert_says_why() -> None:

@@ -15,7 +15,8 @@ from typing import Any
 
 import pytest
 
-from server.robot.base import StopReport
+from server.robot.base import MAX_TURN_RAD, StopReport
+from server.robot.heading import Heading
 from server.robot.safety import StopLatch
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import (
@@ -66,12 +67,14 @@ def run(
     test: Callable[[RobotWorker, SimulatedRobot, Actions], Awaitable[None]],
     robot_class: type[SimulatedRobot] = SimulatedRobot,
     latch: StopLatch | None = None,
+    heading: Heading | None = None,
 ) -> None:
     """Run ``test`` with a started worker on a simulated robot (of ``robot_class``) at real
-    pace, with ``latch`` as its stop's latch (default: in memory)."""
+    pace, with ``latch`` as its stop's latch and ``heading`` its heading (default: in
+    memory)."""
     actions = Actions()
     robot = robot_class(actions, time_scale=1.0)
-    worker = RobotWorker(robot, latch=latch, poll_s=0.02, reconnect_max_s=0.05)
+    worker = RobotWorker(robot, latch=latch, heading=heading, poll_s=0.02, reconnect_max_s=0.05)
 
     async def main() -> None:
         worker.start()
@@ -351,3 +354,46 @@ def test_shutdown_halts_the_motion_first_then_waits_for_the_robot_to_be_at_rest(
                 await call
 
     asyncio.run(main())
+
+
+def test_the_heading_counts_only_turns_made_and_the_bound_holds_across_restarts(
+    tmp_path: Path,
+) -> None:
+    kept = tmp_path / "robot-heading.json"
+
+    async def scenario(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
+        await worker.turn_base(0.3, 0.5)
+        worker.emergency_stop()
+        with pytest.raises(RobotStopped):
+            await worker.turn_base(0.2, 0.5)  # refused by the stop: never made, not counted
+        worker.release_stop()
+        assert worker.heading_rad == pytest.approx(0.3)
+        await worker.turn_base(0.3, 0.5)
+        with pytest.raises(RobotCallError, match="heading bound"):
+            await worker.turn_base(0.3, 0.5)  # 0.9 rad would pass 45°
+        assert actions.names().count("turn_base") == 2
+
+    run(scenario, heading=Heading(kept))
+    assert Heading(kept).rad == pytest.approx(0.6), "kept for the next server"
+
+    async def home(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
+        await worker.turn_home(0.5)
+        made = [e["angle_rad"] for e in actions.events if e["action"] == "turn_base"]
+        assert made == [
+            pytest.approx(-MAX_TURN_RAD, abs=1e-4),
+            pytest.approx(MAX_TURN_RAD - 0.6, abs=1e-4),
+        ]
+        assert worker.heading_rad == pytest.approx(0.0)
+
+    run(home, heading=Heading(kept))
+
+    kept.write_text("{not json", encoding="utf-8")  # damaged: where the robot faces is unknown
+
+    async def unknown(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
+        assert worker.heading_rad is None
+        with pytest.raises(RobotCallError, match="heading bound"):
+            await worker.turn_base(0.05, 0.5)
+        await worker.turn_home(0.5)  # nothing to go back by
+        assert "turn_base" not in actions.names()
+
+    run(unknown, heading=Heading(kept))

@@ -84,6 +84,23 @@ def test_two_newcomers_wait_for_the_therapist_who_can_pick_anyone_in_view() -> N
     assert [n.kind for n in notices] == ["child_picked"]
 
 
+def test_a_pick_says_whether_it_took_effect_on_the_next_frame() -> None:
+    lock = ChildLock()
+    both = [person(3, 0.0, 300.0), person(4, 60.0, 300.0)]
+    lock.choose(both)
+    gone = lock.pick(4)
+    assert not gone.done(), "answered by the frame that applies it"
+    child, notices = lock.choose([person(3, 0.0, 300.0)])  # 4 left before that frame
+    assert gone.result(0) is False
+    assert "child_pick_failed" in [n.kind for n in notices]
+    assert child is None or child.id != 4
+    replaced = lock.pick(3)
+    taken = lock.pick(3)  # pressed twice: the newer pick answers, the older says no
+    assert replaced.result(0) is False
+    child, _ = lock.choose(both)
+    assert taken.result(0) is True and child is not None and child.id == 3
+
+
 def test_a_new_session_takes_the_one_in_front_unless_the_therapist_picked() -> None:
     lock = ChildLock()
     people = [person(1, 400.0, 150.0), person(2, 0.0, 300.0)]

@@ -120,6 +120,17 @@ def test_commands_show_pending_then_their_effect_and_never_go_twice(paced_server
         press(page, "Space")
         _wait_text(page, "#command-status", r"^Playing again: line 1$")
         assert _texts_after(page, mark) == ["Resuming…", "Playing again: line 1"]
+        # At once the button offers Pause again, and Space pauses: the robot is still
+        # settling from the pause (the phase says so for seconds), the session runs.
+        assert page.locator("#btn-pause").inner_text().startswith("Pause")
+        assert page.locator("#phase").inner_text() != "paused"
+        mark = len(_seen(page))
+        press(page, "Space")
+        _wait_text(page, "#command-status", r"^Paused$")
+        assert _texts_after(page, mark) == ["Pausing…", "Paused"]
+        assert page.locator("#command-error").inner_text() == ""
+        press(page, "Space")
+        _wait_text(page, "#command-status", r"^Playing again: line 1$")
 
         # Repeat during the demonstration: the line's demonstration visibly starts again.
         press(page, "s")

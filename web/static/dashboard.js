@@ -284,9 +284,23 @@ $("release-dialog").addEventListener("close", () => {
   if ($("release-dialog").returnValue === "release") releaseStop();
 });
 
+/**
+ * Paused is the session's status: once resumed, the phase still says "paused" until the
+ * robot has rested and the script plays again (seconds), and the button must already offer
+ * Pause then.
+ */
+function isPaused(state) {
+  return Boolean(state) && state.status === "paused";
+}
+
+function phaseText(state) {
+  if (state.phase === "paused" && !isPaused(state)) return "resuming";
+  return PHASE_TEXT[state.phase] || state.phase || "—";
+}
+
 function pauseOrResume() {
   const s = ui.state;
-  command(s && (s.status === "paused" || s.phase === "paused") ? "resume" : "pause");
+  command(isPaused(s) ? "resume" : "pause");
 }
 
 function toggleOverride(open) {
@@ -371,7 +385,7 @@ function onState(state) {
   if (line && line.picture_url && pic.getAttribute("src") !== line.picture_url) pic.src = line.picture_url;
   pic.classList.toggle("highlight", Boolean(state.highlight));
   $("phase").textContent = finished(state) && state.status !== "ended"
-    ? "saying goodbye" : PHASE_TEXT[state.phase] || state.phase || "—";
+    ? "saying goodbye" : phaseText(state);
   const rungs = document.querySelectorAll("#rungs li");
   // Rungs past the last named level repeat it (server/game/prompts.py).
   const rung = Math.min(state.prompt_level || 0, rungs.length - 1);
@@ -385,7 +399,7 @@ function onState(state) {
   $("attention-tried").textContent = `Attention-getters on this line: ${tried.map((k) => ATTENTION_TEXT[k] || k).join(", ")}`;
   setPill("pill-robot", state.robot_connected);
   setPill("pill-camera", state.camera_connected);
-  $("btn-pause").firstChild.textContent = state.status === "paused" || state.phase === "paused" ? "Resume " : "Pause ";
+  $("btn-pause").firstChild.textContent = isPaused(state) ? "Resume " : "Pause ";
   showBanner(state);
   showLatch(state);
   renderScores(ui.lastScores || null);

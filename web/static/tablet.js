@@ -138,7 +138,8 @@
             setMode("ended");
             return;
         }
-        setMode(phase === "paused" || state.status === "paused" ? "paused" : "playing");
+        // The status, not the phase: once resumed, the phase says "paused" a few seconds more.
+        setMode(state.status === "paused" ? "paused" : "playing");
         var line = state.line || null;
         if (line) {
             showPicture(line.picture_url || "");
