@@ -289,3 +289,40 @@ def test_no_page_asks_another_site_for_anything_and_the_docs_work_offline(
 def _same_host(url: str, own: str, elsewhere: list[str]) -> None:
     if urlsplit(url).netloc != own:
         elsewhere.append(url)
+
+
+# The browser's speech synthesis, recorded (headless chromium has no voices to hear).
+FAKE_SPEECH = """(() => {
+  window.__speech = [];
+  const fake = {
+    speak: (u) => window.__speech.push("speak:" + u.text),
+    cancel: () => window.__speech.push("cancel"),
+  };
+  Object.defineProperty(window, "speechSynthesis", { get: () => fake });
+})()"""
+
+
+def test_the_simulated_voice_falls_silent_on_a_cut_and_when_the_server_is_gone(
+    server: str, client: httpx.Client
+) -> None:
+    """In simulated mode the page is the robot's voice: a stop_audio cuts its speech as the
+    robot's own does, and a page that lost its server stops talking (nobody could cut it)."""
+    pairing = client.get("/api/auth/pairing").json()["tablet_url"]
+    with chromium() as browser:
+        context = browser.new_context(viewport=TABLET)
+        context.add_init_script(FAKE_SPEECH)
+        tablet = context.new_page()
+        errors: list[str] = []
+        collect_errors(tablet, errors)
+        tablet.goto(f"{server}{urlsplit(pairing).path}?{urlsplit(pairing).query}")
+        tablet.wait_for_function("() => window.comptineTablet && window.comptineTablet.ws")
+        say = {"action": "speak", "speak": True, "text": "Mains en l'air", "language": "fr"}
+        tablet.evaluate("(e) => window.ComptineVoice.handle(e, false)", say)
+        tablet.evaluate("() => window.ComptineVoice.handle({ action: 'stop_audio' }, false)")
+        assert tablet.evaluate("window.__speech") == ["speak:Mains en l'air", "cancel"]
+        tablet.evaluate("(e) => window.ComptineVoice.handle(e, false)", say)
+        tablet.evaluate("() => window.comptineTablet.ws.close()")  # the server's socket gone
+        tablet.wait_for_function("() => window.__speech.length === 4")
+        assert tablet.evaluate("window.__speech")[2:] == ["speak:Mains en l'air", "cancel"]
+        context.close()
+    assert errors == []

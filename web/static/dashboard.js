@@ -754,6 +754,8 @@ let lostTimer = null;
 function serverReachable(connected) {
   setPill("pill-socket", connected);
   clearTimeout(lostTimer);
+  // The simulated robot's voice is this page's: with the server gone nobody could cut it.
+  if (!connected) window.ComptineVoice.silence();
   if (connected) {
     $("server-lost").hidden = true;
     body.classList.remove("server-lost");

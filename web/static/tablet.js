@@ -250,6 +250,12 @@
         body.getAttribute("data-ws"),
         onMessage,
         function () { return { speech: query("speech") !== "0" }; },
-        function (connected) { setClass(body, "offline", !connected); }
+        function (connected) {
+            setClass(body, "offline", !connected);
+            if (!connected && global.ComptineVoice) {
+                // The simulated robot's voice is this page's: nobody could cut it now.
+                global.ComptineVoice.silence();
+            }
+        }
     );
 }(this));

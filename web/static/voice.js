@@ -61,17 +61,22 @@
         s.speak(u);
     }
 
+    /** Cut the speech and the sound now (a stop, or the server gone). */
+    function silence() {
+        var s = synth();
+        stopAudio();
+        if (s) {
+            s.cancel();
+        }
+    }
+
     /** Speak or play one "robot" event if this page is the speaker. */
     function handle(event, muted) {
         if (!event) {
             return;
         }
-        var s = synth();
         if (event.action === "stop" || event.action === "stop_audio") {
-            stopAudio();
-            if (s && event.action === "stop") {
-                s.cancel();
-            }
+            silence(); // stop_audio cuts speech too, as the robot's own does
             return;
         }
         if (!event.speak || muted) {
@@ -94,5 +99,5 @@
         }
     }
 
-    global.ComptineVoice = { handle: handle, unlock: unlock, stopAudio: stopAudio };
+    global.ComptineVoice = { handle: handle, unlock: unlock, stopAudio: stopAudio, silence: silence };
 }(this));
