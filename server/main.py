@@ -31,8 +31,10 @@ from server.api import (
     tablet,
     ws,
 )
+from server.api.body_limit import BodyLimit
 from server.api.frames import FrameLimits
 from server.api.health import package_version
+from server.api.invalid import add_validation_handler
 from server.api.openapi import document_errors
 from server.api.security import OriginCheck, SecurityHeaders
 from server.auth.guard import LoginRequired, PasswordChangeRequired, require_therapist
@@ -97,11 +99,13 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         _summaries_from_docstrings(module.router)
         app.include_router(module.router, dependencies=[Depends(require_therapist)])
     _add_auth_handlers(app)
+    add_validation_handler(app)
     document_errors(app)
     docs.add_docs(app)  # before /static: its assets lie under /static/api-docs
     app.mount("/static", StaticFiles(directory=WEB_DIR / "static"), name="static")
     app.mount("/rhymes", StaticFiles(directory=settings.rhymes_dir, check_dir=False), name="rhymes")
     # The last added runs first: the headers go on every answer, refusals included.
+    app.add_middleware(BodyLimit)
     app.add_middleware(OriginCheck, public_base_url=settings.public_base_url)
     app.add_middleware(SecurityHeaders)
     app.add_middleware(FrameLimits)

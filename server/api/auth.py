@@ -46,7 +46,7 @@ class Me(BaseModel):
 class PasswordChange(BaseModel):
     """A new password for the account; the current one proves who asks."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     current_password: str = Field(min_length=1, max_length=200)
     new_password: str = Field(min_length=1, max_length=200)
@@ -55,7 +55,7 @@ class PasswordChange(BaseModel):
 class TokenCreate(BaseModel):
     """A new API token, named after what will use it."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     name: str = Field(min_length=1, max_length=80, examples=["weekly export script"])
 

@@ -51,7 +51,7 @@ Hold = Annotated[
 class ChildCreate(BaseModel):
     """A new child; the code is generated when left out."""
 
-    model_config = ConfigDict(extra="forbid", str_strip_whitespace=True)
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=True)
 
     code: Code | None = None
     display_name: DisplayName
@@ -65,7 +65,7 @@ class ChildCreate(BaseModel):
 class ChildUpdate(BaseModel):
     """Fields to change; those left out are kept, a null clears an optional one."""
 
-    model_config = ConfigDict(extra="forbid", str_strip_whitespace=True)
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=True)
 
     code: Code | None = Field(default=None, description="null or left out: unchanged")
     display_name: DisplayName | None = Field(default=None, description="null: unchanged")

@@ -26,18 +26,23 @@ MAX_FRAME_CHARS = 4 * (MAX_JPEG_BYTES // 3 + 1) + 64 * 1024
 MAX_DEPTH = 32
 # No message has this many arrays and objects: refused without measuring its depth.
 MAX_CONTAINERS = 4096
-_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+# Linear by construction: escapes go first (each match eats two characters), then a string
+# is a quote to the next quote. One pattern for both ('"(?:[^"\\]|\\.)*"') backtracks on
+# unterminated strings full of escaped quotes: 32 KB of them froze the loop for 7 s.
+_ESCAPE = re.compile(r"\\.", re.DOTALL)
+_STRING = re.compile(r'"[^"]*"')
 _NOT_BRACKET = re.compile(r"[^\[\]{}]+")
 
 
 def nesting_depth(text: str) -> int:
     """How deep arrays and objects nest in a JSON text (brackets in strings do not count).
 
-    Linear, without recursion; it does not validate the JSON (the parser does that next).
+    Linear, without recursion; it does not validate the JSON (the parser does that next:
+    an escape outside a string, dropped here, is an error there).
     """
     if text.count("[") + text.count("{") == 0:
         return 0
-    brackets = _NOT_BRACKET.sub("", _STRING.sub("", text))
+    brackets = _NOT_BRACKET.sub("", _STRING.sub("", _ESCAPE.sub("", text)))
     depth = deepest = 0
     for char in brackets:
         if char in "[{":
@@ -52,9 +57,11 @@ def refusal(text: str) -> str | None:
     """Why a text frame is refused before parsing, or None when it may be parsed."""
     if len(text) > MAX_FRAME_CHARS:
         return f"message over {MAX_FRAME_CHARS // 1024} KiB: refused unread"
-    if text.count("[") + text.count("{") > MAX_CONTAINERS:
+    opened = text.count("[") + text.count("{")
+    if opened > MAX_CONTAINERS:
         return f"message with over {MAX_CONTAINERS} arrays and objects: refused unread"
-    if nesting_depth(text) > MAX_DEPTH:
+    # No deeper than the brackets opened: most messages (a camera frame) need no measuring.
+    if opened > MAX_DEPTH and nesting_depth(text) > MAX_DEPTH:
         return f"message nested over {MAX_DEPTH} levels deep: refused unread"
     return None
 

@@ -25,7 +25,7 @@ PICK_WAIT_S = 3.0
 class ChildPick(BaseModel):
     """The person the therapist says is the child."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     person_id: int = Field(ge=1, description="A person id in view (the live view's label).")
 

@@ -53,7 +53,7 @@ NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "Unknown chil
 class PoseRequest(BaseModel):
     """A pose to capture or to ask the child for."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     pose_id: str = Field(min_length=1, max_length=40)
 
@@ -61,7 +61,7 @@ class PoseRequest(BaseModel):
 class SampleCreate(BaseModel):
     """A capture the therapist keeps."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     pose_id: str = Field(min_length=1, max_length=40)
     skeleton: dict[str, Any] = Field(description="OpenPose JSON, one person (what capture gave)")
@@ -102,7 +102,7 @@ class SampleList(BaseModel):
 class TrainRequest(BaseModel):
     """How to train (everything optional)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     name: str | None = Field(default=None, min_length=1, max_length=80)
     min_samples: int = Field(default=DEFAULT_MIN_SAMPLES, ge=MIN_SAMPLES_FLOOR, le=1000)

@@ -102,7 +102,7 @@ class SessionCreate(BaseModel):
     """A new session; timings left out take the child's settings (with ``child_id``), else
     the server's defaults."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     child_id: int | None = Field(
         default=None,
@@ -143,7 +143,7 @@ class SessionCreate(BaseModel):
 class Override(BaseModel):
     """The therapist's verdict replacing the recogniser's on the current trial."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     outcome: Outcome
     by: str = Field(

@@ -47,8 +47,20 @@ CSV_HEADER = (
 ATTENTION_SEPARATOR = ";"
 
 
+# A spreadsheet runs a cell that begins with one of these as a formula: a therapist's
+# display name "=HYPERLINK(...)" would become a link on whoever opens the export.
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
 def _number(value: float | None, digits: int) -> str:
     return "" if value is None else f"{value:.{digits}f}"
+
+
+def text_cell(value: str | None) -> str:
+    """A text cell a spreadsheet shows as text: one that could start a formula gets a
+    leading apostrophe (OWASP's advice for CSV injection)."""
+    text = value or ""
+    return f"'{text}" if text.startswith(FORMULA_STARTS) else text
 
 
 def _csv(
@@ -65,24 +77,24 @@ def _csv(
         writer.writerow(
             (
                 f"{trial.started_at:%Y-%m-%d %H:%M:%S}",
-                session.id,
-                codes.get(child_id, "") if child_id is not None else "",
-                session.rhyme_id,
+                text_cell(session.id),
+                text_cell(codes.get(child_id, "") if child_id is not None else ""),
+                text_cell(session.rhyme_id),
                 trial.index + 1,
                 trial.line_index + 1,
-                trial.pose_id,
-                labels.get(trial.pose_id, trial.pose_id),
+                text_cell(trial.pose_id),
+                text_cell(labels.get(trial.pose_id, trial.pose_id)),
                 trial.prompt_level,
                 prompt_level_name(trial.prompt_level, language),
                 OUTCOME_SYMBOLS.get(trial.outcome, trial.outcome),
                 trial.outcome,
                 _number(trial.latency_s, 2),
                 _number(trial.confidence, 3),
-                trial.overridden_by or "",
-                trial.cause or "",
+                text_cell(trial.overridden_by),
+                text_cell(trial.cause),
                 _number(trial.similarity, 3),
-                trial.fix or "",
-                ATTENTION_SEPARATOR.join(trial.attention or ()),
+                text_cell(trial.fix),
+                text_cell(ATTENTION_SEPARATOR.join(trial.attention or ())),
             )
         )
     return out.getvalue()

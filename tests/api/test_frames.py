@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import json
+import time
 
 import pytest
 from fastapi.testclient import TestClient
 
-from server.api.frames import MAX_DEPTH, MAX_FRAME_CHARS, nesting_depth
+from server.api.frames import MAX_DEPTH, MAX_FRAME_CHARS, nesting_depth, refusal
 from tests.api.helpers import receive_until
 
 DEEP = "[" * 100_000 + "]" * 100_000
@@ -34,3 +35,16 @@ def test_depth_ignores_brackets_in_strings() -> None:
     assert nesting_depth('{"topic": "[[[[[[", "payload": {"a": [1, [2]]}}') == 4
     assert nesting_depth('"\\"[[[["') == 0
     assert nesting_depth(DEEP) == 100_000
+
+
+def test_the_check_is_linear_on_strings_full_of_escaped_quotes() -> None:
+    """A 32 KB frame of this once froze the loop for 7 s (the check backtracked)."""
+    quotes = '{"topic":"hello","payload":{"x":"' + '\\"' * 16_000
+    biggest = '{"topic":"hello","payload":{"x":"' + '\\"[' * (MAX_FRAME_CHARS // 3 - 20)
+    for text in (quotes, biggest, biggest + '"}}'):
+        started = time.perf_counter()
+        assert refusal(text) is None or "refused unread" in str(refusal(text))
+        # Generous for a loaded machine; quadratic took seconds at 32 KB, hours at 2.8 MB.
+        assert time.perf_counter() - started < 1.0
+    assert nesting_depth('["a\\\\", ["b"]]') == 2, "an escaped backslash ends no string"
+    assert nesting_depth('["\\"]", [[1]]]') == 3

@@ -8,6 +8,7 @@ import io
 from datetime import timedelta
 
 import pytest
+from sqlalchemy import update
 
 from server.reports.charts import render_chart
 from server.reports.export import CSV_HEADER, child_trials_csv
@@ -15,7 +16,7 @@ from server.reports.stats import child_report, session_summary
 from server.reports.views import report_json, session_json
 from server.reports.words import fix_text
 from server.store import Store
-from server.store.models import SessionRow
+from server.store.models import SessionRow, TrialRow
 from tests.reports.helpers import PAUSED_A_S, seed, seed_analysed
 
 NO_CAUSE = {"absent": 0, "inattentive": 0, "attempted": 0, "no_movement": 0}
@@ -154,3 +155,17 @@ def test_a_pause_still_open_when_the_session_stopped_counts_as_paused(store: Sto
     with store.sessions() as db:
         summary = session_summary(db, "ana-b")
     assert (summary.paused_s, summary.duration_s) == (60.0, 4 * 60 - 60.0)
+
+
+def test_a_csv_cell_that_would_run_as_a_formula_is_kept_as_text(store: Store) -> None:
+    child_id = seed_analysed(store.sessions)
+    name = '=HYPERLINK("http://example.invalid","click")'
+    with store.sessions.begin() as db:
+        db.execute(update(TrialRow).values(overridden_by=name))
+        db.execute(update(TrialRow).where(TrialRow.index == 1).values(overridden_by="@Léa"))
+    with store.sessions() as db:
+        text = child_trials_csv(db, child_id, {})
+    rows = list(csv.DictReader(io.StringIO(text)))
+    assert rows[0]["overridden_by"] == "'" + name
+    assert rows[1]["overridden_by"] == "'@Léa"
+    assert rows[0]["latency_s"][0].isdigit(), "numbers stay numbers"
