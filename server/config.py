@@ -272,6 +272,30 @@ class Settings(BaseSettings):
         title="Login lifetime (h)",
         description="How long a dashboard login lasts before the therapist logs in again.",
     )
+    request_head_timeout_s: float = Field(
+        default=10.0,
+        gt=0,
+        le=300,
+        title="Request head timeout (s)",
+        description="A connection that has not sent a whole request head (line and headers) "
+        "this long after opening, or after its last answer, is closed: half-sent requests "
+        "cannot hold connections open.",
+    )
+    request_body_timeout_s: float = Field(
+        default=60.0,
+        gt=0,
+        le=3600,
+        title="Request body timeout (s)",
+        description="A request body not all received this long after its head gets a 408 "
+        "(32 MiB over Wi-Fi takes seconds; a body sent a byte at a time never arrives).",
+    )
+    max_connections: int = Field(
+        default=200,
+        ge=10,
+        title="Connection cap",
+        description="Connections and requests served at once; beyond, new ones get a 503. "
+        "Open dashboard and tablet sockets keep theirs (the stop works over them).",
+    )
     tls_certfile: Path | None = Field(
         default=None,
         title="TLS certificate",

@@ -105,7 +105,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.mount("/static", StaticFiles(directory=WEB_DIR / "static"), name="static")
     app.mount("/rhymes", StaticFiles(directory=settings.rhymes_dir, check_dir=False), name="rhymes")
     # The last added runs first: the headers go on every answer, refusals included.
-    app.add_middleware(BodyLimit)
+    app.add_middleware(BodyLimit, timeout_s=settings.request_body_timeout_s)
     app.add_middleware(OriginCheck, public_base_url=settings.public_base_url)
     app.add_middleware(SecurityHeaders)
     app.add_middleware(FrameLimits)

@@ -5,11 +5,14 @@ FastAPI reads and parses a JSON body before it runs the route's dependencies (th
 check among them), so without a limit anyone could make the server hold and parse 500 MB
 before answering 401. A body announced larger than its route's limit is refused at once,
 unread; one that grows past it as it arrives (chunked, or a lying Content-Length) is cut
-there. Either way the answer is a 413 that says the limit.
+there. Either way the answer is a 413 that says the limit. A body that is not all there
+``timeout_s`` after its request began (a client trickling it byte by byte) gets a 408: its
+connection is not held for ever.
 """
 
 from __future__ import annotations
 
+import asyncio
 import json
 import re
 
@@ -40,8 +43,13 @@ def _too_large(limit: int) -> str:
 class BodyLimit:
     """Answers 413 to a body over its route's limit, reading at most the limit."""
 
-    def __init__(self, app: ASGIApp) -> None:
+    def __init__(self, app: ASGIApp, *, timeout_s: float = 60.0) -> None:
+        """Args:
+        app: the application.
+        timeout_s: the whole body is in at the latest this long after the head.
+        """
         self.app = app
+        self.timeout_s = timeout_s
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -50,18 +58,26 @@ class BodyLimit:
         limit = limit_for(scope["method"], scope["path"])
         announced = Headers(scope=scope).get("content-length", "")
         if announced.isdigit() and int(announced) > limit:
-            await _refuse(send, limit)  # unread: the client may stop sending
+            await _refuse(send, 413, _too_large(limit))  # unread: the client may stop sending
             return
         received = 0
-        started = False
+        started = body_done = False
+        deadline = asyncio.get_running_loop().time() + self.timeout_s
 
         async def counted() -> Message:
-            nonlocal received
-            message = await receive()
+            nonlocal received, body_done
+            if body_done:  # afterwards the app only listens for the client leaving
+                return await receive()
+            left = deadline - asyncio.get_running_loop().time()
+            try:
+                message = await asyncio.wait_for(receive(), max(left, 0.0))
+            except TimeoutError:
+                raise HTTPException(408, _too_slow(self.timeout_s)) from None
             if message["type"] == "http.request":
                 received += len(message.get("body", b""))
                 if received > limit:
                     raise HTTPException(413, _too_large(limit))
+                body_done = not message.get("more_body", False)
             return message
 
         async def watched(message: Message) -> None:
@@ -72,17 +88,21 @@ class BodyLimit:
         try:
             await self.app(scope, counted, watched)
         except HTTPException as exc:  # raised while reading, outside FastAPI's handlers
-            if exc.status_code != 413 or started:
+            if exc.status_code not in (408, 413) or started:
                 raise
-            await _refuse(send, limit)
+            await _refuse(send, exc.status_code, str(exc.detail))
 
 
-async def _refuse(send: Send, limit: int) -> None:
-    body = json.dumps({"detail": _too_large(limit)}).encode()
+def _too_slow(timeout_s: float) -> str:
+    return f"request body not all sent within {timeout_s:g} s: refused"
+
+
+async def _refuse(send: Send, status: int, detail: str) -> None:
+    body = json.dumps({"detail": detail}).encode()
     await send(
         {
             "type": "http.response.start",
-            "status": 413,
+            "status": status,
             "headers": [
                 (b"content-type", b"application/json"),
                 (b"content-length", str(len(body)).encode()),

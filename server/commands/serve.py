@@ -75,6 +75,7 @@ def run(args: argparse.Namespace) -> int:
 
     from server import access_log
     from server.main import create_app
+    from server.slow_clients import guarded_protocol
 
     try:
         settings = settings_from_args(args)
@@ -109,5 +110,8 @@ def run(args: argparse.Namespace) -> int:
         forwarded_allow_ips=settings.trusted_proxies,
         ssl_certfile=settings.tls_certfile if tls else None,
         ssl_keyfile=settings.tls_keyfile if tls else None,
+        # Slow or endless clients: a deadline on each request head, a cap on connections.
+        http=guarded_protocol(settings.request_head_timeout_s),
+        limit_concurrency=settings.max_connections,
     )
     return 0

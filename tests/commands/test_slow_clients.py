@@ -1,0 +1,108 @@
+"""A real `comptine serve` closes connections that never finish their request head, keeps a
+WebSocket that is past its head, and refuses a body that trickles in too slowly."""
+
+from __future__ import annotations
+
+import socket
+import time
+from collections.abc import Iterator
+
+import httpx
+import pytest
+
+from tests.web.browser import PASSWORD, serve
+
+HEAD_TIMEOUT_S = 1.5
+BODY_TIMEOUT_S = 1.0
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    folder = tmp_path_factory.mktemp("slow")
+    with serve(
+        folder,
+        COMPTINE_REQUEST_HEAD_TIMEOUT_S=str(HEAD_TIMEOUT_S),
+        COMPTINE_REQUEST_BODY_TIMEOUT_S=str(BODY_TIMEOUT_S),
+    ) as url:
+        yield url
+
+
+def _connect(url: str) -> socket.socket:
+    host, port = url.removeprefix("http://").split(":")
+    conn = socket.create_connection((host, int(port)), timeout=10)
+    return conn
+
+
+def _closed_after(conn: socket.socket, trickle: bytes, every_s: float, within_s: float) -> float:
+    """Send ``trickle`` every ``every_s`` until the server closes; how long that took."""
+    started = time.monotonic()
+    conn.settimeout(every_s)
+    while time.monotonic() - started < within_s:
+        try:
+            conn.sendall(trickle)
+            if conn.recv(1024) == b"":
+                return time.monotonic() - started
+        except TimeoutError:
+            continue
+        except (BrokenPipeError, ConnectionResetError):
+            return time.monotonic() - started
+    raise AssertionError(f"still open after {within_s} s")
+
+
+def test_a_request_head_sent_a_line_at_a_time_is_cut_off(server: str) -> None:
+    with _connect(server) as conn:
+        conn.sendall(b"GET /api/health HTTP/1.1\r\nHost: x\r\n")
+        took = _closed_after(conn, b"X-Slow: 1\r\n", 0.3, 10 * HEAD_TIMEOUT_S)
+    assert took < 4 * HEAD_TIMEOUT_S, took
+
+
+def test_after_an_answer_the_next_head_has_its_own_deadline(server: str) -> None:
+    with _connect(server) as conn:
+        conn.sendall(b"GET /api/health HTTP/1.1\r\nHost: x\r\n\r\n")
+        assert conn.recv(4096).startswith(b"HTTP/1.1 200")
+        conn.sendall(b"GET /api/health HTTP/1.1\r\n")
+        took = _closed_after(conn, b"X-Slow: 1\r\n", 0.3, 10 * HEAD_TIMEOUT_S)
+    assert took < 4 * HEAD_TIMEOUT_S, took
+
+
+def test_a_socket_past_its_head_stays_open(server: str) -> None:
+    with httpx.Client(base_url=server) as web:
+        web.post("/login", data={"username": "admin", "password": PASSWORD, "next": "/"})
+        cookie = web.cookies["comptine_session"]
+    with _connect(server) as conn:
+        conn.sendall(
+            b"GET /ws/dashboard HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\n"
+            b"Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+            b"Sec-WebSocket-Version: 13\r\nCookie: comptine_session="
+            + cookie.encode()
+            + b"\r\n\r\n"
+        )
+        conn.settimeout(5)
+        head = conn.recv(4096)
+        assert head.startswith(b"HTTP/1.1 101"), head
+        time.sleep(2 * HEAD_TIMEOUT_S)
+        conn.settimeout(0.2)
+        try:
+            data = conn.recv(4096)  # frames from the server, or nothing yet: not a close
+        except TimeoutError:
+            data = b"still open"
+        assert data != b"", "the upgraded socket was closed by the head's deadline"
+
+
+def test_a_body_that_trickles_in_past_its_deadline_gets_a_408(server: str) -> None:
+    with _connect(server) as conn:
+        conn.sendall(
+            b"POST /api/sessions HTTP/1.1\r\nHost: x\r\n"
+            b"Content-Type: application/json\r\nContent-Length: 40\r\n\r\n{"
+        )
+        conn.settimeout(0.3)
+        answer = b""
+        end = time.monotonic() + 10 * BODY_TIMEOUT_S
+        while not answer and time.monotonic() < end:
+            try:
+                conn.sendall(b" ")
+                answer = conn.recv(4096)
+            except TimeoutError:
+                continue
+    assert answer.startswith(b"HTTP/1.1 408"), answer
+    assert b"not all sent within 1 s" in answer
