@@ -302,10 +302,13 @@ class RobotWorker:
         within the robot's heading bound (server/robot/heading.py).
 
         Raises:
-            ValueError: see :func:`server.robot.base.check_turn` (never queued).
-            RobotCallError: the turn would take the robot past its bound (never sent).
+            RobotCallError: too large or too fast (:func:`server.robot.base.check_turn`), or
+                past the robot's heading bound; never sent.
         """
-        check_turn(angle_rad, speed_rad_s)  # before it is counted: a refused turn is not made
+        try:  # before it is counted: a refused turn is never made
+            check_turn(angle_rad, speed_rad_s)
+        except ValueError as exc:
+            raise RobotCallError(f"robot turn_base: {exc}") from None
         with self._lock:
             allowed = self._heading.allows(angle_rad)
         if not allowed:

@@ -289,7 +289,11 @@ def test_on_the_therapist_s_rung_the_robot_only_calls_the_name() -> None:
 
     async def scenario(h: Harness) -> None:
         await h.session.start()
-        await h.wait_for(lambda: len(h.records()) == 1)
+        # The trial is stored on the writer's thread: it may land before the line is given
+        # up aloud, so wait for both.
+        await h.wait_for(
+            lambda: len(h.records()) == 1 and any("pas grave" in t for t in h.robot_said())
+        )
 
     h = play(scenario, hidden_while_guided, allow_base_turn=True)
     record = h.records()[0]
