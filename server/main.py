@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import logging
 from collections.abc import AsyncIterator
 from contextlib import AsyncExitStack, asynccontextmanager
@@ -37,6 +38,7 @@ from server.api.health import package_version
 from server.api.invalid import add_validation_handler
 from server.api.openapi import document_errors
 from server.api.security import OriginCheck, SecurityHeaders
+from server.auth import socket_logins
 from server.auth.guard import LoginRequired, PasswordChangeRequired, require_therapist
 from server.auth.renewal import LoginRenewal
 from server.config import Settings, get_settings
@@ -61,7 +63,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         # Services are torn down in reverse order of building by the exit stack.
         async with AsyncExitStack() as stack:
-            app.state.services = await open_services(settings, stack)
+            app.state.services = services = await open_services(settings, stack)
+            # Sockets end with their credential (a logout, an expiry, a new pairing).
+            sweeper = asyncio.get_running_loop().create_task(socket_logins.sweep(services))
+            stack.callback(sweeper.cancel)
             logger.info("ready: %s/dashboard", settings.base_url())
             yield
             logger.info("shutting down")

@@ -6,12 +6,14 @@ import logging
 from datetime import datetime
 from typing import Annotated, Any
 
+import anyio.from_thread
 from fastapi import APIRouter, Depends, Form, HTTPException, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from fastapi.templating import Jinja2Templates
 from pydantic import BaseModel, ConfigDict, Field
 
 from server.api.params import Id
+from server.auth import socket_logins
 from server.auth.accounts import AccountError, AccountStore, Principal
 from server.auth.guard import (
     SESSION_COOKIE,
@@ -174,6 +176,7 @@ def logout(request: Request, services: ServicesDep) -> RedirectResponse:
     secret = request.cookies.get(SESSION_COOKIE)
     if secret:
         _accounts(services).close_login(secret)
+        _end_ended_sockets(services)
     response = RedirectResponse("/login", status_code=303)
     response.delete_cookie(SESSION_COOKIE, httponly=True, samesite="strict")
     return response
@@ -276,6 +279,7 @@ def revoke_token(token_id: Id, principal: TherapistDep, services: ServicesDep) -
         _accounts(services).revoke_token(principal.therapist_id, token_id)
     except KeyError:
         raise HTTPException(404, f"you have no token {token_id}") from None
+    _end_ended_sockets(services)
 
 
 @protected.get("/api/auth/pairing", response_model=Pairing)
@@ -289,7 +293,13 @@ def rotate_pairing(principal: TherapistDep, services: ServicesDep) -> Pairing:
     """Make a new pairing token: tablets paired before must open the new address."""
     services.pairing_token = _accounts(services).rotate_pairing()
     logger.info("%s made a new tablet pairing token", principal.username)
+    _end_ended_sockets(services)  # the tablets paired with the old token
     return Pairing(tablet_url=_tablet_url(services))
+
+
+def _end_ended_sockets(services: Services) -> None:
+    """From a route's thread: close now the sockets whose credential just ended."""
+    anyio.from_thread.run_sync(services.spawn, socket_logins.end_ended(services))
 
 
 def _tablet_url(services: Services) -> str:

@@ -116,6 +116,8 @@ class HubClient:
     reader: asyncio.Task[Any] | None = field(default=None, repr=False)
     waiting: bool = field(default=False, repr=False)
     dropped: bool = field(default=False, repr=False)
+    # How the connection is closed when the server drops it (code, reason).
+    close_with: tuple[int, str] = field(default=(1000, ""), repr=False)
 
     def wants(self, topic: str) -> bool:
         """Whether this page receives ``topic``."""
@@ -242,6 +244,13 @@ class Hub:
             )
             self._drop(client)
 
+    def end(self, client: HubClient, code: int, reason: str) -> None:
+        """End a page's connection now, closing it with ``code`` and ``reason`` (e.g. its
+        login ended: the page asks the therapist to log in again)."""
+        client.close_with = (code, reason)
+        logger.info("ending %s page %s: %s", client.role, client.id, reason)
+        self._drop(client)
+
     def _drop(self, client: HubClient) -> None:
         """Forget a page now (it gets nothing more) and end its connection."""
         if client.dropped:
@@ -312,8 +321,9 @@ class Hub:
             logger.info("%s page %s disconnected", role, client.id)
             self._publish_now("clients", self.counts())
         if client.dropped:
+            code, reason = client.close_with
             with suppress(Exception):  # the page may be gone already
-                await websocket.close()
+                await websocket.close(code=code, reason=reason)
 
     async def close(self) -> None:
         """Drop every page (server shutdown)."""

@@ -94,3 +94,23 @@ def test_a_server_that_stops_answering_fills_the_top_of_the_page(tmp_path: Path)
         assert errors == []
     finally:
         server.stop()
+
+
+def test_a_page_whose_login_ended_says_so_and_still_stops_the_robot(paced_server: str) -> None:
+    with browser_page(LAPTOP) as (page, errors):
+        log_in(page, paced_server)
+        start_from_form(page, "Léa")
+        page.wait_for_selector("#phase:text-is('robot demonstrates')", timeout=60_000)
+        # The login ends elsewhere (a logout in another tab shares the cookie).
+        page.request.post(f"{paced_server}/logout", headers={"Origin": paced_server})
+        page.wait_for_selector("#login-ended:not([hidden])", timeout=10_000)
+        assert page.locator("#server-lost").is_hidden(), "the server answers: not that warning"
+        assert "log in again" in page.locator("#login-ended").inner_text()
+        box = page.locator("#login-ended").bounding_box()
+        assert box is not None and box["y"] < 300, "at the top, where it is seen"
+        screenshot(page, "dashboard-login-ended")
+        # The stop wins over the ended login: it goes through and the robot is latched.
+        press(page, "Escape")
+        page.wait_for_selector("#stop-banner:not([hidden])", timeout=10_000)
+        assert page.locator("#login-again").get_attribute("href") == "/login?next=/dashboard"
+    assert [e for e in errors if "401" not in e] == []

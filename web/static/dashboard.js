@@ -751,9 +751,17 @@ function onMessage(topic, payload) {
 // running session while nothing it shows is true any more. Shown after a second, so a
 // reconnect in passing does not flash it.
 let lostTimer = null;
-function serverReachable(connected) {
+function serverReachable(connected, why) {
   setPill("pill-socket", connected);
   clearTimeout(lostTimer);
+  if (why === "login_ended") {
+    // The server answers; this page's login does not: the stop still works (its own door),
+    // everything else asks to log in again. Not the lost-server warning.
+    window.ComptineVoice.silence();
+    $("login-ended").hidden = false;
+    body.classList.add("login-ended");
+    return;
+  }
   // The simulated robot's voice is this page's: with the server gone nobody could cut it.
   if (!connected) window.ComptineVoice.silence();
   if (connected) {

@@ -4,13 +4,15 @@
  * ES5 only (the tablet page loads it).
  */
 (function (global) {
+    var LOGIN_ENDED = 4401; // server/auth/socket_logins.py
     "use strict";
 
     /**
      * @param {string} path e.g. "/ws/tablet"
      * @param {function(string, Object)} onMessage called with (topic, payload)
      * @param {function(): Object} hello the payload of the "hello" sent on each connection
-     * @param {function(boolean)} onStatus called with true when connected, false when not
+     * @param {function(boolean, string)} onStatus called with true when connected, false when
+     *     not (and "login_ended" when the server closed it because the login ended)
      */
     function ComptineSocket(path, onMessage, hello, onStatus) {
         this.path = path;
@@ -56,11 +58,15 @@
                 self.onMessage(msg.topic, msg.payload || {});
             }
         };
-        ws.onclose = function () {
+        ws.onclose = function (event) {
             if (self.ws === ws) {
                 self.ws = null;
-                self.onStatus(false);
-                self.retry();
+                // The server ended this page's login (4401): no point in knocking again.
+                var ended = event && event.code === LOGIN_ENDED;
+                self.onStatus(false, ended ? "login_ended" : "");
+                if (!ended) {
+                    self.retry();
+                }
             }
         };
         ws.onerror = function () {
