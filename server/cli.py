@@ -147,7 +147,22 @@ def build_parser() -> argparse.ArgumentParser:
     token.add_argument("username")
     token.add_argument("--name", default="cli", help="what will use the token")
     token.set_defaults(handler="users:token")
-    for p in (add, reset, token):
+    listing = users.add_parser("tokens", help="list an account's API tokens (never the tokens)")
+    listing.add_argument("username")
+    listing.set_defaults(handler="users:tokens")
+    revoke = users.add_parser("revoke", help="revoke one of an account's API tokens")
+    revoke.add_argument("username")
+    revoke.add_argument("token_id", type=int, help="the token's id (see `comptine users tokens`)")
+    revoke.set_defaults(handler="users:revoke")
+    disable = users.add_parser(
+        "disable", help="disable an account: its logins end, its tokens are revoked"
+    )
+    disable.add_argument("username")
+    disable.set_defaults(handler="users:disable")
+    enable = users.add_parser("enable", help="let a disabled account log in again")
+    enable.add_argument("username")
+    enable.set_defaults(handler="users:enable")
+    for p in (add, reset, token, listing, revoke, disable, enable):
         p.add_argument(
             "--url",
             help="SQLAlchemy URL (default: COMPTINE_DATABASE_URL, else the data folder's file)",

@@ -264,9 +264,17 @@ def list_tokens(principal: TherapistDep, services: ServicesDep) -> list[Any]:
     return [TokenOut(**vars(t)) for t in _accounts(services).tokens(principal.therapist_id)]
 
 
-@protected.post("/api/auth/tokens", status_code=201, response_model=TokenCreated)
+@protected.post(
+    "/api/auth/tokens",
+    status_code=201,
+    response_model=TokenCreated,
+    responses={403: {"description": "Sent with an API token: only a login makes tokens"}},
+)
 def create_token(body: TokenCreate, principal: TherapistDep, services: ServicesDep) -> Any:
-    """Make an API token for a script; it is shown in this answer only."""
+    """Make an API token for a script; it is shown in this answer only. Only a logged-in
+    therapist makes tokens: a token cannot make more of itself (403)."""
+    if principal.via == "token":
+        raise HTTPException(403, "an API token cannot make tokens: log in on the dashboard")
     token_id, secret = _accounts(services).create_token(principal.therapist_id, body.name)
     logger.info("%s created API token %d (%s)", principal.username, token_id, body.name)
     return TokenCreated(id=token_id, name=body.name, token=secret)

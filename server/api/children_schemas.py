@@ -41,10 +41,13 @@ DisplayName = Annotated[
 ]
 Notes = Annotated[str, Field(max_length=4000)]
 Window = Annotated[
-    float | None, Field(gt=0, le=120, description="seconds; the server's default when null")
+    float | None,
+    # strict: a number, never a boolean taken for 0 or 1
+    Field(gt=0, le=120, strict=True, description="seconds; the server's default when null"),
 ]
 Hold = Annotated[
-    float | None, Field(ge=0, le=10, description="seconds; the server's default when null")
+    float | None,
+    Field(ge=0, le=10, strict=True, description="seconds; the server's default when null"),
 ]
 
 

@@ -118,9 +118,10 @@ class SessionCreate(BaseModel):
     )
     rhyme_id: str = Field(min_length=1)
     language: str | None = Field(default=None, description="default: the rhyme's language")
-    response_window_s: float | None = Field(default=None, gt=0, le=120)
-    hold_s: float | None = Field(default=None, ge=0, le=10)
-    confidence_threshold: float | None = Field(default=None, ge=0, le=1)
+    # strict: a number, never a boolean taken for 0 or 1
+    response_window_s: float | None = Field(default=None, gt=0, le=120, strict=True)
+    hold_s: float | None = Field(default=None, ge=0, le=10, strict=True)
+    confidence_threshold: float | None = Field(default=None, ge=0, le=1, strict=True)
     prompt_rungs: int | None = Field(
         default=None,
         ge=0,

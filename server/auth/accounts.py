@@ -166,7 +166,9 @@ class AccountStore:
             return row.username
 
     def reset_password(self, username: str) -> str:
-        """Give an account a new one-time password and end its logins.
+        """Give an account a new one-time password, end its logins and revoke its API
+        tokens (a reset is for a password that may be known to someone else: what was made
+        with it goes too).
 
         Returns:
             The password, to hand to its owner once.
@@ -182,7 +184,24 @@ class AccountStore:
             row.password_hash = hash_password(password)
             row.must_change_password = True
             db.execute(delete(LoginSession).where(LoginSession.therapist_id == row.id))
+            _revoke_all(db, row.id)
         return password
+
+    def set_active(self, username: str, active: bool) -> None:
+        """Disable an account (its logins end, its tokens stop working, it cannot log in)
+        or enable it again (with the same password; its tokens stay revoked).
+
+        Raises:
+            KeyError: no such account.
+        """
+        with self._sessions.begin() as db:
+            row = db.scalar(select(Therapist).where(Therapist.username == username.lower()))
+            if row is None:
+                raise KeyError(username)
+            row.active = active
+            if not active:
+                db.execute(delete(LoginSession).where(LoginSession.therapist_id == row.id))
+                _revoke_all(db, row.id)
 
     def find(self, username: str) -> Principal | None:
         """The account with this username, if any."""
@@ -344,6 +363,15 @@ class AccountStore:
             else:
                 row.token, row.created_at = token, utcnow()
             return token
+
+
+def _revoke_all(db: Session, therapist_id: int) -> None:
+    """Revoke every token of an account still in use."""
+    db.execute(
+        update(ApiToken)
+        .where(ApiToken.therapist_id == therapist_id, ApiToken.revoked_at.is_(None))
+        .values(revoked_at=utcnow())
+    )
 
 
 def _check_username(username: str) -> str:

@@ -71,7 +71,7 @@ def reset_password(args: argparse.Namespace) -> int:
         except KeyError:
             return _fail("reset-password", f"no account {args.username!r}")
     print(f"one-time password for {args.username}: {password}")
-    print("(it must be changed at the next login)")
+    print("(it must be changed at the next login; the account's API tokens are revoked)")
     return 0
 
 
@@ -87,4 +87,71 @@ def token(args: argparse.Namespace) -> int:
             return _fail("token", f"no account {args.username!r}")
         _, secret = accounts.create_token(found.therapist_id, args.name)
     print(secret)
+    return 0
+
+
+def tokens(args: argparse.Namespace) -> int:
+    """`comptine users tokens USERNAME`: list an account's API tokens (never the tokens).
+
+    Returns:
+        0; 1 for an unknown account.
+    """
+    with _accounts(args) as accounts:
+        found = accounts.find(args.username)
+        if found is None:
+            return _fail("tokens", f"no account {args.username!r}")
+        listed = accounts.tokens(found.therapist_id)
+    print("id\tname\tprefix\tcreated\tlast used\tstate")
+    for t in listed:
+        used = f"{t.last_used_at:%Y-%m-%d %H:%M}" if t.last_used_at else "never"
+        state = "revoked" if t.revoked else "active"
+        print(f"{t.id}\t{t.name}\t{t.prefix}…\t{t.created_at:%Y-%m-%d %H:%M}\t{used}\t{state}")
+    return 0
+
+
+def revoke(args: argparse.Namespace) -> int:
+    """`comptine users revoke USERNAME TOKEN_ID`: revoke one of an account's tokens.
+
+    Returns:
+        0 when revoked (or already); 1 for an unknown account or token.
+    """
+    with _accounts(args) as accounts:
+        found = accounts.find(args.username)
+        if found is None:
+            return _fail("revoke", f"no account {args.username!r}")
+        try:
+            accounts.revoke_token(found.therapist_id, args.token_id)
+        except KeyError:
+            return _fail("revoke", f"{args.username} has no token {args.token_id}")
+    print(f"token {args.token_id} of {args.username} revoked (open sockets end within 30 s)")
+    return 0
+
+
+def disable(args: argparse.Namespace) -> int:
+    """`comptine users disable USERNAME`: the account can no longer log in; its logins
+    end and its tokens are revoked.
+
+    Returns:
+        0; 1 for an unknown account.
+    """
+    return _set_active(args, False)
+
+
+def enable(args: argparse.Namespace) -> int:
+    """`comptine users enable USERNAME`: a disabled account may log in again.
+
+    Returns:
+        0; 1 for an unknown account.
+    """
+    return _set_active(args, True)
+
+
+def _set_active(args: argparse.Namespace, active: bool) -> int:
+    command = "enable" if active else "disable"
+    with _accounts(args) as accounts:
+        try:
+            accounts.set_active(args.username, active)
+        except KeyError:
+            return _fail(command, f"no account {args.username!r}")
+    print(f"account {args.username!r} {command}d")
     return 0

@@ -11,6 +11,7 @@ from fastapi.routing import APIRoute, APIWebSocketRoute, iter_route_contexts
 from fastapi.testclient import TestClient
 from starlette.websockets import WebSocketDisconnect
 
+from tests.auth.test_stop_door import log_in
 from tests.conftest import services_of
 
 # What a stranger on the clinic's network may reach: the health check, the login form, the
@@ -106,7 +107,9 @@ def test_every_socket_refuses_a_stranger(anonymous: TestClient) -> None:
         assert refused.value.code == 1008
 
 
-def test_a_revoked_or_made_up_token_is_refused(client: TestClient) -> None:
+def test_a_revoked_or_made_up_token_is_refused(anonymous: TestClient) -> None:
+    client = anonymous
+    log_in(client)  # tokens are made by a logged-in therapist, never by a token
     assert client.get("/api/sessions").status_code == 200
     made_up = client.get("/api/sessions", headers={"Authorization": "Bearer cpt_not-a-token"})
     assert made_up.status_code == 401
