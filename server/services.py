@@ -20,6 +20,7 @@ from typing import Any
 
 from server.auth.accounts import AccountStore
 from server.auth.bootstrap import open_accounts
+from server.auth.login_gate import LoginGate
 from server.auth.stop_pass import KEY_FILE, StopPasses, load_key
 from server.auth.throttle import LoginThrottle, Throttle
 from server.config import Settings
@@ -94,6 +95,7 @@ class Services:
     gaze: GazeDirector | None = None
     accounts: AccountStore | None = None
     throttle: Throttle = field(default_factory=LoginThrottle)
+    login_gate: LoginGate = field(default_factory=LoginGate)
     pairing_token: str = ""
     stop_passes: StopPasses = field(default_factory=lambda: StopPasses(secrets.token_bytes(32)))
     _demo_started: bool = field(default=False, repr=False)

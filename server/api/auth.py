@@ -124,21 +124,24 @@ def login(
 ) -> Response:
     """Check the password, then set the login cookie and go on to ``next``."""
     accounts = _accounts(services)
-    keys = (f"user:{username.strip().lower()}", _client_key(request))
+    address, account = _client_key(request), username.strip().lower()
+    # Locked per address, and per address and account: a stranger's failures never lock the
+    # account's owner out from another address (server/auth/login_gate.py bounds the rest).
+    keys = (f"pair:{address}:{account}", address)
     target = _safe_next(next)
-    wait = services.throttle.retry_after(*keys)
-    if wait > 0:
-        message = f"Too many failed logins: try again in {int(wait) + 1} s."
-        context = {"next": target, "error": message}
-        refused = templates.TemplateResponse(request, "login.html", context, status_code=429)
-        refused.headers["Retry-After"] = str(int(wait) + 1)
-        return refused
-    principal = accounts.authenticate(username, password)
-    if principal is None:
-        services.throttle.failed(*keys)
-        logger.info("failed login for %r from %s", username, keys[1])
-        context = {"next": target, "error": "Wrong username or password."}
-        return templates.TemplateResponse(request, "login.html", context, status_code=401)
+    with services.login_gate.attempt(address, account) as admitted:
+        if not admitted:
+            return _too_many(request, target, 1.0, "Another login is being checked: try again.")
+        wait = services.throttle.retry_after(*keys)
+        if wait > 0:
+            message = f"Too many failed logins: try again in {int(wait) + 1} s."
+            return _too_many(request, target, wait, message)
+        principal = accounts.authenticate(username, password)
+        if principal is None:
+            services.throttle.failed(*keys)
+            logger.info("failed login for %r from %s", username, address)
+            context = {"next": target, "error": "Wrong username or password."}
+            return templates.TemplateResponse(request, "login.html", context, status_code=401)
     services.throttle.succeeded(*keys)
     if principal.must_change_password:
         target = "/account/password"
@@ -146,6 +149,13 @@ def login(
     _open_login(request, services, principal.therapist_id, response)
     logger.info("%s logged in", principal.username)
     return response
+
+
+def _too_many(request: Request, target: str, wait: float, message: str) -> Response:
+    context = {"next": target, "error": message}
+    refused = templates.TemplateResponse(request, "login.html", context, status_code=429)
+    refused.headers["Retry-After"] = str(int(wait) + 1)
+    return refused
 
 
 def _open_login(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Iterator
 from datetime import datetime, timedelta
 from http.cookies import SimpleCookie
@@ -192,3 +193,32 @@ def test_an_unused_login_still_ends(anonymous: TestClient) -> None:
         db.execute(update(LoginSession).values(expires_at=utcnow() - timedelta(seconds=1)))
     assert anonymous.get("/api/auth/me").status_code == 401
     assert anonymous.get("/dashboard", follow_redirects=False).status_code == 303
+
+
+def test_a_strangers_failures_never_lock_the_owner_out_from_another_address(
+    anonymous: TestClient,
+) -> None:
+    for _ in range(8):
+        assert _login(anonymous, "admin", "guess").status_code in (401, 429)  # type: ignore[attr-defined]
+    assert _login(anonymous, "admin", ADMIN_PASSWORD).status_code == 429  # type: ignore[attr-defined]
+    # The owner, at their own desk (the same server: its services are already up).
+    owner = TestClient(anonymous.app, client=("192.0.2.10", 50000))
+    assert _login(owner, "admin", ADMIN_PASSWORD).status_code == 303  # type: ignore[attr-defined]
+
+
+def test_logins_sent_at_once_from_one_address_cannot_slip_past_the_limit(
+    anonymous: TestClient,
+) -> None:
+    answers: list[int] = []
+
+    def guess() -> None:
+        answers.append(_login(anonymous, "admin", "guess").status_code)  # type: ignore[attr-defined]
+
+    threads = [threading.Thread(target=guess) for _ in range(24)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(30)
+    assert len(answers) == 24
+    assert answers.count(401) <= 5, answers  # checked: at most the limit, the rest refused
+    assert set(answers) <= {401, 429}
