@@ -5,18 +5,24 @@ request head: a client trickling one header line every few seconds held its conn
 ever, and a thousand of them were all kept open. This HTTP protocol (uvicorn's own, picked as
 ``auto`` picks it) gives every request head a deadline from the moment the connection opens
 or its last answer went out; past it, the connection is closed. The body has its own
-deadline (server/api/body_limit.py), and ``max_connections`` caps how many are served at once.
+deadline (server/api/body_limit.py), and ``max_connections`` caps how many are served at once,
+except the emergency stop's requests: a flood of connections at the cap (a 503 for everyone
+else) must not refuse the stop (600 trickling connections once had 27 stops in 30 refused).
 """
 
 from __future__ import annotations
 
 import asyncio
 import logging
+import re
 from typing import Any
 
 from uvicorn.protocols.http.auto import AutoHTTPProtocol
 
 logger = logging.getLogger(__name__)
+
+# The stop's routes (server/api/stop.py, and a session's own stop): never over the cap.
+STOP_PATH = re.compile(rb"/api/(robot|sessions/[^/?]+)/emergency-stop")
 
 
 def guarded_protocol(head_timeout_s: float) -> type[asyncio.Protocol]:
@@ -26,6 +32,8 @@ def guarded_protocol(head_timeout_s: float) -> type[asyncio.Protocol]:
         """Closes a connection whose request head is not complete in time."""
 
         _head_timer: asyncio.TimerHandle | None = None
+        limit_concurrency: int | None  # uvicorn's, set from the config per connection
+        url: bytes  # httptools' protocol: the request's target, as it arrives
 
         def connection_made(self, transport: Any) -> None:
             super().connection_made(transport)
@@ -44,6 +52,20 @@ def guarded_protocol(head_timeout_s: float) -> type[asyncio.Protocol]:
         def connection_lost(self, exc: Exception | None) -> None:
             self._disarm()
             super().connection_lost(exc)
+
+        def on_headers_complete(self) -> None:
+            # httptools' protocol (the one `auto` picks when installed, as the lock does)
+            # checks the cap here: the stop is let past it.
+            path = self.url.split(b"?", 1)[0]
+            if not STOP_PATH.fullmatch(path):
+                super().on_headers_complete()
+                return
+            cap: int | None = self.limit_concurrency
+            self.limit_concurrency = None
+            try:
+                super().on_headers_complete()
+            finally:
+                self.limit_concurrency = cap
 
         def _waiting_for_a_head(self) -> bool:
             cycle = self.cycle

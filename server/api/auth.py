@@ -286,6 +286,7 @@ def create_token(body: TokenCreate, principal: TherapistDep, services: ServicesD
     if principal.via == "token":
         raise HTTPException(403, "an API token cannot make tokens: log in on the dashboard")
     token_id, secret = _accounts(services).create_token(principal.therapist_id, body.name)
+    services.stop_passes.remember(secret)  # it may stop the robot at once, database or not
     logger.info("%s created API token %d (%s)", principal.username, token_id, body.name)
     return TokenCreated(id=token_id, name=body.name, token=secret)
 

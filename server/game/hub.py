@@ -63,6 +63,12 @@ MessageHandler = Callable[["HubClient", str, dict[str, Any]], Awaitable[None]]
 UrgentHandler = Callable[["HubClient", str, dict[str, Any]], bool]
 # Messages of one page waiting for their turn; more is a page flooding the server.
 INBOX_SIZE = 64
+# A large message (a camera frame) costs the loop milliseconds to decode and check: a page
+# gets at most LARGE_PER_S of them a second, the socket read no faster (the page's own
+# sending slows down with it). A browser camera sends 8 a second. Four tablets flooding
+# 2.4 MB frames once held the loop, and the stop with it, for seconds, and 2 GB.
+LARGE_CHARS = 64 * 1024
+LARGE_PER_S = 12.0
 StateProvider = Callable[[], dict[str, Any]]
 
 
@@ -116,6 +122,7 @@ class HubClient:
     reader: asyncio.Task[Any] | None = field(default=None, repr=False)
     waiting: bool = field(default=False, repr=False)
     dropped: bool = field(default=False, repr=False)
+    next_large: float = field(default=0.0, repr=False)  # loop time a large message may come
     # How the connection is closed when the server drops it (code, reason).
     close_with: tuple[int, str] = field(default=(1000, ""), repr=False)
 
@@ -364,6 +371,8 @@ class Hub:
                 if text is None:
                     self.send_error(client, "messages are JSON text, not binary")
                     continue
+                if len(text) > LARGE_CHARS:
+                    await self._pace_large(client)
                 parsed = self._parse(client, text)
                 if parsed is None:
                     continue
@@ -385,6 +394,16 @@ class Hub:
             turns.cancel()
             with suppress(asyncio.CancelledError):
                 await turns
+
+    @staticmethod
+    async def _pace_large(client: HubClient) -> None:
+        """Hold this page's reading back so that its large messages come at most
+        :data:`LARGE_PER_S` a second."""
+        now = asyncio.get_running_loop().time()
+        if client.next_large > now:
+            await asyncio.sleep(client.next_large - now)
+            now = client.next_large
+        client.next_large = now + 1.0 / LARGE_PER_S
 
     async def _take_turns(
         self,

@@ -14,6 +14,7 @@ from tests.web.browser import PASSWORD, serve
 
 HEAD_TIMEOUT_S = 1.5
 BODY_TIMEOUT_S = 1.0
+CAP = 10
 
 
 @pytest.fixture(scope="module")
@@ -23,6 +24,7 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
         folder,
         COMPTINE_REQUEST_HEAD_TIMEOUT_S=str(HEAD_TIMEOUT_S),
         COMPTINE_REQUEST_BODY_TIMEOUT_S=str(BODY_TIMEOUT_S),
+        COMPTINE_MAX_CONNECTIONS=str(CAP),
     ) as url:
         yield url
 
@@ -106,3 +108,27 @@ def test_a_body_that_trickles_in_past_its_deadline_gets_a_408(server: str) -> No
                 continue
     assert answer.startswith(b"HTTP/1.1 408"), answer
     assert b"not all sent within 1 s" in answer
+
+
+def test_the_stop_goes_through_a_flood_of_connections_at_the_cap(server: str) -> None:
+    with httpx.Client(base_url=server, headers={"Origin": server}, timeout=10) as web:
+        web.post("/login", data={"username": "admin", "password": PASSWORD, "next": "/"})
+        token = web.post("/api/auth/tokens", json={"name": "stop"}).json()["token"]
+    flood = [_connect(server) for _ in range(CAP + 2)]
+    try:
+        for conn in flood:  # each has sent half a request: all held, the cap reached
+            conn.sendall(b"GET /api/health HTTP/1.1\r\nHost: x\r\n")
+        time.sleep(0.2)
+        with httpx.Client(base_url=server, timeout=10) as api:
+            assert api.get("/api/health").status_code == 503, "everyone else waits"
+            stop = api.post(
+                "/api/robot/emergency-stop", headers={"Authorization": f"Bearer {token}"}
+            )
+            assert stop.status_code == 200, stop.text
+    finally:
+        for conn in flood:
+            conn.close()
+    time.sleep(2 * HEAD_TIMEOUT_S)  # the flood gone: the server serves again
+    with httpx.Client(base_url=server, timeout=10) as api:
+        assert api.get("/api/health").status_code == 200
+        api.post("/api/robot/release", headers={"Authorization": f"Bearer {token}"})
