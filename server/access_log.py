@@ -16,8 +16,9 @@ import uvicorn.config
 
 logger = logging.getLogger(__name__)
 
-# Query parameters that carry a credential.
-SECRET_PARAMS = ("pair", "token", "password", "secret")
+# Query parameters that carry a credential, or a child's code (an erasure's confirmation:
+# the log would keep who was erased).
+SECRET_PARAMS = ("pair", "token", "password", "secret", "confirm")
 _SECRET = re.compile(r"([?&](?:" + "|".join(SECRET_PARAMS) + r")=)[^&\s\"']*", re.IGNORECASE)
 REDACTED = "[redacted]"
 

@@ -205,6 +205,7 @@ async def erase(
     if services.classifiers is not None:
         # The child's own classifier, loaded for their sessions, goes with their data.
         services.classifiers.set_model(child_id, None)
+    services.manager.forget_child(child_id)  # nor their ended sessions, held in memory
     return Response(status_code=204)
 
 

@@ -219,7 +219,9 @@ class SessionManager:
             if resumed_from is not None:
                 self._resuming.pop(resumed_from, None)
         self._sessions[session_id] = session
-        logger.info("session %s created: %s for %s", session_id, rhyme.id, settings.child_name)
+        # Ids, never names, in the log: it outlives an erasure.
+        who = f"child {settings.child_id}" if settings.child_id is not None else "a named child"
+        logger.info("session %s created: %s for %s", session_id, rhyme.id, who)
         session._publish_state()
         return session
 
@@ -270,6 +272,12 @@ class SessionManager:
             KeyError: no such session.
         """
         return self._sessions[session_id]
+
+    def forget_child(self, child_id: int) -> None:
+        """Drop the ended sessions of an erased child from memory (their rows are gone)."""
+        for session_id, session in list(self._sessions.items()):
+            if session.settings.child_id == child_id and session.status == "ended":
+                del self._sessions[session_id]
 
     def list(self) -> list[GameSession]:
         """Every session, oldest first."""

@@ -12,7 +12,8 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 
-from sqlalchemy import delete, func, select, update
+from sqlalchemy import delete, func, select, text, update
+from sqlalchemy.exc import SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
 from server.reports.stats import child_sessions_clause
@@ -94,4 +95,17 @@ def erase_child(sessions: sessionmaker[Session], child_id: int) -> Erased:
             classifier_models=models.rowcount,  # type: ignore[attr-defined]
         )
     logger.info("child %s erased: %s", child_id, erased)
+    _checkpoint(sessions)
     return erased
+
+
+def _checkpoint(sessions: sessionmaker[Session]) -> None:
+    """SQLite: fold the write-ahead log into the file and empty it, so that the erased rows'
+    old pages (the child's name among them) do not stay in ``comptine.db-wal``."""
+    with sessions() as db:
+        if db.get_bind().dialect.name != "sqlite":
+            return
+        try:
+            db.execute(text("PRAGMA wal_checkpoint(TRUNCATE)"))
+        except SQLAlchemyError as exc:  # a reader holds it: the next checkpoint folds it
+            logger.warning("after an erasure, the database log was not emptied: %s", exc)

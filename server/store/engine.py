@@ -38,12 +38,14 @@ def make_engine(url: str) -> Engine:
 
 def _sqlite_pragmas(dbapi_connection: Any, connection_record: Any) -> None:
     """WAL: readers never block the writer and a commit survives a killed process;
-    SQLite leaves foreign keys unenforced unless asked, per connection."""
+    SQLite leaves foreign keys unenforced unless asked, per connection; deleted rows are
+    overwritten, not left in free pages (an erased child's name must not stay in the file)."""
     del connection_record
     cursor = dbapi_connection.cursor()
     try:
         cursor.execute("PRAGMA journal_mode=WAL")
         cursor.execute("PRAGMA foreign_keys=ON")
+        cursor.execute("PRAGMA secure_delete=ON")
     finally:
         cursor.close()
 

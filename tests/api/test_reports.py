@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 from fastapi.testclient import TestClient
 from sqlalchemy import func, select
@@ -169,6 +170,13 @@ def test_erasure_needs_the_code_then_leaves_nothing(client: TestClient) -> None:
             == 0
         )
     assert client.get(f"/api/children/{seeded.child_id}/report").status_code == 404
+    # Nor in the files: the database and its write-ahead log hold no trace of the code.
+    url = services_of(client).settings.store_url()
+    if url.startswith("sqlite"):
+        database = Path(url.split("///", 1)[1])
+        for path in (database, database.with_name(database.name + "-wal")):
+            if path.exists():
+                assert b"C-017" not in path.read_bytes(), path
     assert client.get(f"/reports/children/{seeded.child_id}").status_code == 404
     assert client.get("/reports/sessions/sess-a").status_code == 404
     assert client.get(f"/api/children/{seeded.other_child_id}/report").status_code == 200
@@ -181,3 +189,5 @@ def test_erasure_waits_for_the_childs_live_session_to_end(client: TestClient) ->
     assert busy.status_code == 409 and sid in busy.json()["detail"]
     client.post(f"/api/sessions/{sid}/stop")
     assert client.delete(f"/api/children/{seeded.child_id}?confirm=C-017").status_code == 204
+    listed = [s["session_id"] for s in client.get("/api/sessions").json()]
+    assert sid not in listed, "the erased child's session is not kept in memory either"

@@ -67,6 +67,10 @@ def test_redact_blanks_every_secret_parameter() -> None:
     assert redact(line) == (
         f'GET /tablet?robot=1&pair={REDACTED}&x=1 "WebSocket /ws/tablet?pair={REDACTED}"'
     )
+    # An erasure's confirmation is the child's code: the log would keep who was erased.
+    assert redact("DELETE /api/children/2?confirm=C-017") == (
+        f"DELETE /api/children/2?confirm={REDACTED}"
+    )
 
 
 def _locked_after_forged_addresses(server: Server) -> int:
