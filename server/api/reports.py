@@ -22,7 +22,7 @@ from server.api.params import Id
 from server.deps import ServicesDep
 from server.paths import WEB_DIR
 from server.reports.charts import CHART_NAMES, render_chart
-from server.reports.erasure import erase_child
+from server.reports.erasure import ChildInPlay, erase_child
 from server.reports.export import child_document, child_trials_csv, session_trials_csv
 from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
 from server.reports.views import report_json, session_json
@@ -202,6 +202,8 @@ async def erase(
         await run_in_threadpool(erase_child, sessions, child_id)
     except KeyError:
         raise HTTPException(404, f"no child {child_id}") from None
+    except ChildInPlay as exc:  # on another server sharing the database
+        raise HTTPException(409, f"{exc}: stop it first") from None
     if services.classifiers is not None:
         # The child's own classifier, loaded for their sessions, goes with their data.
         services.classifiers.set_model(child_id, None)

@@ -11,19 +11,52 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
+from datetime import timedelta
 
 from sqlalchemy import delete, func, select, text, update
 from sqlalchemy.exc import SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
 from server.reports.stats import child_sessions_clause
-from server.store.models import Child, ClassifierModel, PoseSample, SessionRow, TrialRow
+from server.store.instances import DEAD_AFTER_S, UNFINISHED
+from server.store.models import (
+    Child,
+    ClassifierModel,
+    PoseSample,
+    ServerInstance,
+    SessionRow,
+    TrialRow,
+    utcnow,
+)
 
 logger = logging.getLogger(__name__)
 
 
 class ErasureIncomplete(RuntimeError):
     """Rows about the child remained after the deletes (nothing was erased)."""
+
+
+class ChildInPlay(RuntimeError):
+    """A server sharing the database plays with the child now (nothing was erased)."""
+
+    def __init__(self, session_ids: list[str]) -> None:
+        super().__init__(f"session {', '.join(session_ids)} of this child is being played")
+        self.session_ids = session_ids
+
+
+def in_play(db: Session, child_id: int) -> list[str]:
+    """The child's sessions running or paused on a live server, this one or another on
+    the same database (a row, not this server's memory)."""
+    alive = ServerInstance.heartbeat_at >= utcnow() - timedelta(seconds=DEAD_AFTER_S)
+    return list(
+        db.scalars(
+            select(SessionRow.id).where(
+                child_sessions_clause(child_id),
+                SessionRow.status.in_(UNFINISHED),
+                SessionRow.server_id.in_(select(ServerInstance.id).where(alive)),
+            )
+        )
+    )
 
 
 @dataclass(frozen=True)
@@ -64,11 +97,14 @@ def erase_child(sessions: sessionmaker[Session], child_id: int) -> Erased:
 
     Raises:
         KeyError: no such child.
+        ChildInPlay: a live server plays with the child; nothing was erased.
         ErasureIncomplete: a row still mentioned the child; nothing was erased.
     """
     with sessions.begin() as db:
         if db.get(Child, child_id) is None:
             raise KeyError(child_id)
+        if playing := in_play(db, child_id):
+            raise ChildInPlay(playing)
         session_ids = list(db.scalars(select(SessionRow.id).where(child_sessions_clause(child_id))))
         trials = db.execute(delete(TrialRow).where(TrialRow.session_id.in_(session_ids)))
         samples = db.execute(delete(PoseSample).where(PoseSample.child_id == child_id))

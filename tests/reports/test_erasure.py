@@ -2,12 +2,22 @@
 
 from __future__ import annotations
 
-import pytest
-from sqlalchemy import func, select
+from datetime import timedelta
 
-from server.reports.erasure import erase_child, remaining
+import pytest
+from sqlalchemy import func, select, update
+
+from server.reports.erasure import ChildInPlay, erase_child, remaining
 from server.store import Store
-from server.store.models import Child, ClassifierModel, PoseSample, SessionRow, TrialRow
+from server.store.models import (
+    Child,
+    ClassifierModel,
+    PoseSample,
+    ServerInstance,
+    SessionRow,
+    TrialRow,
+    utcnow,
+)
 from tests.reports.helpers import seed
 
 
@@ -35,3 +45,21 @@ def test_erasure_deletes_every_row_of_the_child_only(store: Store, filed: bool) 
 def test_erasing_an_unknown_child_raises_key_error(store: Store) -> None:
     with pytest.raises(KeyError):
         erase_child(store.sessions, 12345)
+
+
+def test_a_child_being_played_on_another_server_is_not_erased(store: Store) -> None:
+    """Two servers on one database: B erasing a child A plays with left A's trials failing."""
+    seeded = seed(store.sessions)
+    with store.sessions.begin() as db:
+        db.add(ServerInstance(id="server-a", name="robot-a:8000"))
+        session = db.get(SessionRow, "sess-a")
+        assert session is not None
+        session.status, session.server_id = "running", "server-a"
+    with pytest.raises(ChildInPlay, match="sess-a"):
+        erase_child(store.sessions, seeded.child_id)
+    with store.sessions() as db:
+        assert db.get(Child, seeded.child_id) is not None, "nothing was erased"
+    # Server A died long ago (no heartbeat): its row is a crash's leftover, not a game.
+    with store.sessions.begin() as db:
+        db.execute(update(ServerInstance).values(heartbeat_at=utcnow() - timedelta(seconds=600)))
+    assert erase_child(store.sessions, seeded.child_id).sessions == 2
