@@ -41,8 +41,10 @@ class FakeSocket:
     async def receive(self) -> dict[str, Any]:
         return await self.incoming.get()
 
-    async def close(self) -> None:
+    async def close(self, code: int = 1000, reason: str | None = None) -> None:
+        """As Starlette's WebSocket.close."""
         self.closed = True
+        self.close_code, self.close_reason = code, reason
 
     def say(self, text: str) -> None:
         self.incoming.put_nowait({"type": "websocket.receive", "text": text})
