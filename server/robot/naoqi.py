@@ -205,12 +205,17 @@ class NaoqiRobot:
         self._show_page(link)
 
     def disconnect(self) -> None:
-        """Hide the page, rest (crouch, arms limp; not while stopped), restore life, close."""
+        """Cut what moves or sounds, hide the page, rest (crouch, arms limp; not while
+        stopped), restore life, close."""
         with self._lock:
             link = self._link
             if link is None:
                 return
             if link.ready and not link.lost.is_set():
+                # The cut, awaited this time: one fired before (the worker's, at shutdown)
+                # could otherwise land on the rest below and kill it.
+                for service, method in INTERRUPT_CALLS:
+                    self._try(link, service, method)
                 self._try(link, "ALTabletService", "hideWebview")
                 self._try(link, "ALAudioPlayer", "stopAll")
                 if not self._halt.is_set():  # stopped: nothing moves, not even to rest

@@ -72,6 +72,10 @@ def test_connecting_quiets_autonomous_life_wakes_up_and_shows_the_tablet(fake: F
     robot.disconnect()
     assert not robot.is_connected
     assert names_of(fake.calls()) == [
+        # The cut first, awaited: nothing fired earlier lands on the rest.
+        "ALMotion.killAll",
+        "ALTextToSpeech.stopAll",
+        "ALAudioPlayer.stopAll",
         "ALTabletService.hideWebview",
         "ALAudioPlayer.stopAll",
         "ALMotion.rest",

@@ -149,19 +149,12 @@ def test_a_whole_session_plays_on_the_robot(fake: FakeNaoqi) -> None:
     # Autonomous life off during the session, back to what it was at the end.
     life = [c["args"] for c in fake.calls("ALAutonomousLife.setState")]
     assert life == [["disabled"], ["solitary"]]
-    # Shutting down: the motion is cut first (its calls are fired, not awaited: their order
-    # at the robot may vary), then the page hidden, the robot put at rest and life restored.
+    # Shutting down: the motion is cut first (the disconnect kills it again itself, awaited,
+    # so that no cut fired earlier lands on the rest), then the page hidden, the robot put at
+    # rest and life restored.
     calls = [f"{c['service']}.{c['method']}" for c in fake.calls()]
-    cut = {"ALMotion.killAll", "ALTextToSpeech.stopAll", "ALAudioPlayer.stopAll"}
-    tail = calls[-7:]
-    for call in cut:
-        tail.remove(call)  # each of the cut's calls is there
-    assert tail == [
-        "ALTabletService.hideWebview",
-        "ALAudioPlayer.stopAll",
-        "ALMotion.rest",
-        "ALAutonomousLife.setState",
-    ]
+    ending = ("ALTabletService.hideWebview", "ALMotion.rest", "ALAutonomousLife.setState")
+    assert [c for c in calls if c in ending][-3:] == list(ending)
     last_kill = len(calls) - 1 - calls[::-1].index("ALMotion.killAll")
     assert last_kill < calls.index("ALMotion.rest", last_kill), "cut before the rest"
 

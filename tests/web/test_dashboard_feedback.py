@@ -124,11 +124,13 @@ def test_commands_show_pending_then_their_effect_and_never_go_twice(paced_server
         # settling from the pause (the phase says so for seconds), the session runs.
         assert page.locator("#btn-pause").inner_text().startswith("Pause")
         assert page.locator("#phase").inner_text() != "paused"
+        page.wait_for_timeout(450)  # past the double-press guard (400 ms), well inside 3 s
         mark = len(_seen(page))
         press(page, "Space")
         _wait_text(page, "#command-status", r"^Paused$")
         assert _texts_after(page, mark) == ["Pausing…", "Paused"]
         assert page.locator("#command-error").inner_text() == ""
+        page.wait_for_timeout(450)
         press(page, "Space")
         _wait_text(page, "#command-status", r"^Playing again: line 1$")
 

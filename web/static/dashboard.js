@@ -302,9 +302,16 @@ function phaseText(state) {
   return PHASE_TEXT[state.phase] || state.phase || "—";
 }
 
+// A double press of Pause is one press: the second, landing after the first took effect,
+// would resume at once what the therapist just paused.
+const TOGGLE_AGAIN_MS = 400;
+let lastToggle = -Infinity;
+
 function pauseOrResume() {
-  const s = ui.state;
-  command(isPaused(s) ? "resume" : "pause");
+  const now = performance.now();
+  if (now - lastToggle < TOGGLE_AGAIN_MS) return;
+  lastToggle = now;
+  command(isPaused(ui.state) ? "resume" : "pause");
 }
 
 function toggleOverride(open) {
