@@ -106,6 +106,12 @@ def test_a_body_that_trickles_in_past_its_deadline_gets_a_408(server: str) -> No
                 answer = conn.recv(4096)
             except TimeoutError:
                 continue
+        conn.settimeout(2.0)
+        while b"\r\n\r\n" in answer and not answer.rstrip().endswith(b"}"):
+            more = conn.recv(4096)  # the body may follow the head in a packet of its own
+            if not more:
+                break
+            answer += more
     assert answer.startswith(b"HTTP/1.1 408"), answer
     assert b"not all sent within 1 s" in answer
 
