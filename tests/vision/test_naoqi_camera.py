@@ -143,6 +143,7 @@ def test_a_lost_robot_camera_comes_back(fake: FakeNaoqi) -> None:
         while camera.connected and time.monotonic() < end:
             time.sleep(0.02)
         assert not camera.connected
+        camera.wait_frame(0.0)  # a frame from before the kill, not yet taken: not the proof
         fake.restart()
         assert camera.wait_frame(15.0) is not None
         assert camera.connected
