@@ -16,6 +16,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from server.auth.roles import ROLES
+
 
 def _add_json(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="one JSON object per result line on stdout")
@@ -135,6 +137,13 @@ def build_parser() -> argparse.ArgumentParser:
     add.add_argument("username")
     add.add_argument("--name", help="the name shown on records (default: the username)")
     add.add_argument(
+        "--role",
+        choices=ROLES,
+        default="therapist",
+        help="admin: accounts, pairing, erasure, every child; therapist (default): the "
+        "children they add and those shared with them",
+    )
+    add.add_argument(
         "--password-stdin", action="store_true", help="read the password from stdin, not a prompt"
     )
     add.set_defaults(handler="users:add")
@@ -162,7 +171,13 @@ def build_parser() -> argparse.ArgumentParser:
     enable = users.add_parser("enable", help="let a disabled account log in again")
     enable.add_argument("username")
     enable.set_defaults(handler="users:enable")
-    for p in (add, reset, token, listing, revoke, disable, enable):
+    role = users.add_parser("role", help="make an account an admin or a therapist")
+    role.add_argument("username")
+    role.add_argument("role", choices=ROLES)
+    role.set_defaults(handler="users:set_role")
+    accounts = users.add_parser("list", help="list the accounts, their roles and states")
+    accounts.set_defaults(handler="users:list_accounts")
+    for p in (add, reset, token, listing, revoke, disable, enable, role, accounts):
         p.add_argument(
             "--url",
             help="SQLAlchemy URL (default: COMPTINE_DATABASE_URL, else the data folder's file)",

@@ -28,6 +28,7 @@ from server.api import (
     reports,
     rhymes,
     sessions,
+    sharing,
     stop,
     tablet,
     ws,
@@ -38,7 +39,8 @@ from server.api.health import package_version
 from server.api.invalid import add_validation_handler
 from server.api.openapi import document_errors
 from server.api.security import OriginCheck, SecurityHeaders
-from server.auth import socket_logins
+from server.auth import socket_access, socket_logins
+from server.auth.access import check_path_access
 from server.auth.guard import LoginRequired, PasswordChangeRequired, require_therapist
 from server.auth.renewal import LoginRenewal
 from server.config import Settings, get_settings
@@ -65,6 +67,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         async with AsyncExitStack() as stack:
             app.state.services = services = await open_services(settings, stack)
             # Sockets end with their credential (a logout, an expiry, a new pairing).
+            socket_access.install(services)
             sweeper = asyncio.get_running_loop().create_task(socket_logins.sweep(services))
             stack.callback(sweeper.cancel)
             logger.info("ready: %s/dashboard", settings.base_url())
@@ -93,6 +96,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         poses,
         sessions,
         children,
+        sharing,
         history,
         reports,
         personalise,
@@ -102,7 +106,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     )
     for module in protected:
         _summaries_from_docstrings(module.router)
-        app.include_router(module.router, dependencies=[Depends(require_therapist)])
+        # A child or session in the path must be one the account sees (its role decides).
+        access = [Depends(require_therapist), Depends(check_path_access)]
+        app.include_router(module.router, dependencies=access)
     _add_auth_handlers(app)
     add_validation_handler(app)
     document_errors(app)

@@ -14,6 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from server.api.params import Id
 from server.auth import socket_logins
+from server.auth.access import AdminDep
 from server.auth.accounts import AccountError, AccountStore, Principal
 from server.auth.guard import (
     SESSION_COOKIE,
@@ -43,6 +44,7 @@ class Me(BaseModel):
     name: str
     via: str = Field(description="cookie (dashboard login) or token (API token)")
     must_change_password: bool
+    role: str = Field(description="admin (accounts, pairing, erasure, every child) or therapist")
 
 
 class PasswordChange(BaseModel):
@@ -257,6 +259,7 @@ def me(principal: TherapistDep) -> Me:
         name=principal.name,
         via=principal.via,
         must_change_password=principal.must_change_password,
+        role=principal.role,
     )
 
 
@@ -307,9 +310,14 @@ def pairing(services: ServicesDep) -> Pairing:
     return Pairing(tablet_url=_tablet_url(services))
 
 
-@protected.post("/api/auth/pairing", response_model=Pairing)
-def rotate_pairing(principal: TherapistDep, services: ServicesDep) -> Pairing:
-    """Make a new pairing token: tablets paired before must open the new address."""
+@protected.post(
+    "/api/auth/pairing",
+    response_model=Pairing,
+    responses={403: {"description": "Only an admin makes a new pairing"}},
+)
+def rotate_pairing(principal: AdminDep, services: ServicesDep) -> Pairing:
+    """Make a new pairing token: tablets paired before must open the new address (an
+    admin only, 403 otherwise)."""
     services.pairing_token = _accounts(services).rotate_pairing()
     logger.info("%s made a new tablet pairing token", principal.username)
     _end_ended_sockets(services)  # the tablets paired with the old token

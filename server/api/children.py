@@ -14,6 +14,8 @@ from sqlalchemy.orm import Session, sessionmaker
 
 from server.api.children_schemas import ChildCreate, ChildOut, ChildUpdate
 from server.api.params import Id
+from server.auth.access import viewer_of
+from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.store.children import (
     ChildRecord,
@@ -53,18 +55,19 @@ def _child(db: sessionmaker[Session], child_id: int) -> ChildRecord:
 
 
 @router.post("", status_code=201, response_model=ChildOut, responses=CONFLICT)
-def create(body: ChildCreate, db: StoreDep) -> Any:
-    """Add a child (a code like C-7K2Q is generated when none is given)."""
+def create(body: ChildCreate, db: StoreDep, me: TherapistDep) -> Any:
+    """Add a child (a code like C-7K2Q is generated when none is given). The child is the
+    therapist's own: other therapists see it once it is shared with them."""
     try:
-        return create_child(db, body.model_dump())
+        return create_child(db, body.model_dump(), owner_id=me.therapist_id)
     except DuplicateCode as exc:
         raise HTTPException(409, f"{exc}: choose another code, or leave it out") from None
 
 
 @router.get("", response_model=list[ChildOut])
-def list_all(db: StoreDep) -> Any:
-    """List every child, by name."""
-    return list_children(db)
+def list_all(db: StoreDep, me: TherapistDep) -> Any:
+    """List the children you see (an admin: every child), by name."""
+    return list_children(db, viewer_of(me))
 
 
 @router.get("/{child_id}", response_model=ChildOut, responses=NOT_FOUND)

@@ -104,3 +104,6 @@ class ChildOut(BaseModel):
     created_at: datetime
     session_count: int
     last_session_at: datetime | None
+    owner_id: int | None = Field(
+        description="the therapist who added the child (null: shared by admins only)"
+    )

@@ -18,6 +18,7 @@ from server.api.children import StoreDep
 from server.api.params import MAX_ID, Offset
 from server.api.schemas import SessionState
 from server.api.sessions import check_child_classifier, create_or_refuse
+from server.auth.access import viewer_of
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.game.manager import AlreadyResumed
@@ -41,13 +42,17 @@ MAX_PAGE = 200
 def list_history(
     db: StoreDep,
     response: Response,
+    me: TherapistDep,
     child_id: Annotated[int | None, Query(ge=1, le=MAX_ID, description="only this child's")] = None,
     status: Annotated[StatusFilter | None, Query(description="only this status")] = None,
     limit: Annotated[int, Query(ge=1, le=MAX_PAGE)] = 50,
     offset: Offset = 0,
 ) -> Any:
-    """List stored sessions, newest first (X-Total-Count: how many match in all)."""
-    page = list_stored(db, child_id=child_id, status=status, limit=limit, offset=offset)
+    """List the stored sessions you see, newest first (X-Total-Count: how many match in
+    all)."""
+    page = list_stored(
+        db, child_id=child_id, status=status, limit=limit, offset=offset, viewer=viewer_of(me)
+    )
     response.headers["X-Total-Count"] = str(page.total)
     return page.sessions
 

@@ -12,6 +12,8 @@ import logging
 from fastapi import APIRouter, HTTPException, status
 from pydantic import BaseModel, ConfigDict, Field
 
+from server.auth.access import sees_settings
+from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.vision.pipeline import PosePipeline
 
@@ -63,14 +65,21 @@ async def people(services: ServicesDep) -> PeopleView:
     "/child",
     response_model=PeopleView,
     responses={
+        403: {"description": "The session playing is not one of yours"},
         409: {"description": "Nobody with that id is in view, or they left before the next frame"},
         503: {"description": "No camera, or no frame came to apply the pick"},
     },
 )
-async def pick_child(pick: ChildPick, services: ServicesDep) -> PeopleView:
+async def pick_child(pick: ChildPick, services: ServicesDep, me: TherapistDep) -> PeopleView:
     """Make this person the child, answered once the next frame has applied it (409 when
-    nobody with that id is in view or they left before that frame: pick again)."""
+    nobody with that id is in view or they left before that frame: pick again). Only for a
+    session you see (403 otherwise)."""
     pipeline = _pipeline(services)
+    playing = services.current_session()
+    if playing is not None and not await asyncio.to_thread(
+        sees_settings, services, me, playing.settings
+    ):
+        raise HTTPException(status.HTTP_403_FORBIDDEN, "the session playing is not one of yours")
     try:
         applied = pipeline.pick_child(pick.person_id)
     except KeyError:

@@ -19,6 +19,7 @@ from fastapi.templating import Jinja2Templates
 from sqlalchemy.orm import Session, sessionmaker
 
 from server.api.params import Id
+from server.auth.access import AdminDep
 from server.deps import ServicesDep
 from server.paths import WEB_DIR
 from server.reports.charts import CHART_NAMES, render_chart
@@ -170,15 +171,19 @@ def child_export(child_id: Id, services: ServicesDep) -> JSONResponse:
     response_class=Response,
     responses={
         **NOT_FOUND,
+        403: {"description": "Only an admin erases a child"},
         409: {"description": "Not confirmed, or a session of the child is not over"},
     },
 )
 async def erase(
     child_id: Id,
     services: ServicesDep,
+    admin: AdminDep,
     confirm: Annotated[str | None, Query(description="the child's code, to confirm")] = None,
 ) -> Response:
-    """Erase a child and everything recorded about them, for ever (confirm with their code)."""
+    """Erase a child and everything recorded about them, for ever (confirm with their code).
+    Only an admin erases (403 otherwise)."""
+    del admin  # the dependency is the check
     sessions = _db(services)
 
     def code_of() -> str:

@@ -11,6 +11,8 @@ from pydantic import ValidationError
 
 from server.api.actions import run_action
 from server.api.schemas import Override, SessionCreate, SessionState
+from server.auth.access import sees_child, sees_settings
+from server.auth.accounts import Principal
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep, SessionDep
 from server.game.engine import GameSession, InvalidAction, SessionSettings
@@ -56,16 +58,16 @@ async def create_or_refuse(
         raise HTTPException(503, f"no session created: {exc.message}") from None
 
 
-def _child(body: SessionCreate, services: ServicesDep) -> ChildRecord | None:
+def _child(body: SessionCreate, services: ServicesDep, me: Principal) -> ChildRecord | None:
     """The child the request names, if it names one (blocking: run it in a thread).
 
     Raises:
-        HTTPException: 422 when there is no such child.
+        HTTPException: 422 when there is no such child, or not one ``me`` sees.
     """
     if body.child_id is None:
         return None
     try:
-        if services.store is None:
+        if services.store is None or not sees_child(services, me, body.child_id):
             raise KeyError(body.child_id)
         return get_child(services.store.sessions, body.child_id)
     except KeyError:
@@ -154,7 +156,7 @@ async def _act(session: GameSession, action: str, body: dict[str, Any] | None = 
 async def create_session(body: SessionCreate, services: ServicesDep, me: TherapistDep) -> Any:
     """Create a session for a child and a rhyme (start it with POST .../start)."""
     # The child's row is read off the loop: this route is async (sessions live on the loop).
-    child = await asyncio.to_thread(_child, body, services)
+    child = await asyncio.to_thread(_child, body, services, me)
     settings = _settings(body, services, child)
     check_child_classifier(services, settings)
     mine = settings.model_copy(update={"therapist_id": me.therapist_id})
@@ -165,9 +167,12 @@ async def create_session(body: SessionCreate, services: ServicesDep, me: Therapi
 
 
 @router.get("", response_model=list[SessionState])
-async def list_sessions(services: ServicesDep) -> Any:
-    """List every session of this server run, oldest first."""
-    return [s.snapshot() for s in services.manager.list()]
+async def list_sessions(services: ServicesDep, me: TherapistDep) -> Any:
+    """List the sessions of this server run you see, oldest first."""
+    live = services.manager.list()
+    # Who sees what is read off the loop (a database read), the snapshots on it.
+    seen = await asyncio.to_thread(lambda: [sees_settings(services, me, s.settings) for s in live])
+    return [s.snapshot() for s, shown in zip(live, seen, strict=True) if shown]
 
 
 @router.get("/{session_id}", response_model=SessionState)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import base64
 import binascii
 import logging
@@ -11,9 +12,11 @@ from fastapi import APIRouter, WebSocket, status
 from fastapi.concurrency import run_in_threadpool
 
 from server.api.actions import ACTIONS, run_action
+from server.auth.access import sees_settings
 from server.auth.guard import principal_of, same_origin, tablet_paired
+from server.auth.socket_access import PRIVATE_COMMANDS, principal_on
 from server.deps import ServicesDep
-from server.game.engine import InvalidAction
+from server.game.engine import GameSession, InvalidAction
 from server.game.hub import HubClient
 from server.services import Services
 from server.vision.cameras import MAX_JPEG_BYTES, FrameRefused
@@ -61,6 +64,13 @@ def _handler(services: Services) -> Any:
         if session is None:
             hub.send_error(client, f"no session {session_id!r}" if session_id else "no session")
             return
+        if action not in PRIVATE_COMMANDS and not await _sees(services, client, session):
+            hub.send_error(
+                client,
+                f"{action} refused: this session is not one of yours (Pause and Stop still "
+                "work; ask its therapist or an admin to share the child)",
+            )
+            return
         # The command's own fields (e.g. an override's outcome), in the therapist's name.
         fields = {k: v for k, v in payload.items() if k not in ("action", "session_id")}
         principal = getattr(client.websocket.state, "principal", None)
@@ -78,6 +88,14 @@ def _handler(services: Services) -> Any:
 
 
 STOP_ACTIONS = frozenset({"emergency-stop", "emergency_stop"})
+
+
+async def _sees(services: Services, client: HubClient, session: GameSession) -> bool:
+    """Whether the page's account sees the session (a database read, off the loop)."""
+    principal = principal_on(client)
+    if principal is None or principal.is_admin:
+        return principal is not None
+    return await asyncio.to_thread(sees_settings, services, principal, session.settings)
 
 
 def _urgent(services: Services) -> Any:
@@ -147,7 +165,14 @@ async def dashboard_socket(websocket: WebSocket, services: ServicesDep) -> None:
     if not await _therapist(websocket, services):
         await _refuse(websocket, "log in first, or send an API token")
         return
-    await services.hub.serve(websocket, "dashboard", _handler(services), _urgent(services))
+    principal = websocket.state.principal
+    await services.hub.serve(
+        websocket,
+        "dashboard",
+        _handler(services),
+        _urgent(services),
+        trusted=principal.is_admin,
+    )
 
 
 async def _therapist(websocket: WebSocket, services: Services) -> bool:

@@ -19,6 +19,7 @@ from server.auth.passwords import (
     password_problem,
     verify_password,
 )
+from server.auth.roles import ROLES
 from server.store.models import ApiToken, DevicePairing, LoginSession, Therapist, utcnow
 
 logger = logging.getLogger(__name__)
@@ -44,6 +45,7 @@ class Principal:
         via: "cookie" (a dashboard login) or "token" (an API token).
         must_change_password: the account still has a one-time password.
         renewed: a login whose lifetime this request extended (its cookie is sent again).
+        role: "admin" or "therapist" (see :data:`server.store.models.ROLES`).
     """
 
     therapist_id: int
@@ -52,6 +54,24 @@ class Principal:
     via: str
     must_change_password: bool = False
     renewed: bool = False
+    role: str = "therapist"
+
+    @property
+    def is_admin(self) -> bool:
+        """Whether the account runs accounts, pairing and erasure, and sees every child."""
+        return self.role == "admin"
+
+
+@dataclass(frozen=True)
+class AccountInfo:
+    """An account as an admin lists it (never its password)."""
+
+    id: int
+    username: str
+    name: str
+    role: str
+    active: bool
+    last_login_at: datetime | None
 
 
 @dataclass(frozen=True)
@@ -67,7 +87,7 @@ class TokenInfo:
 
 
 def _principal(row: Therapist, via: str) -> Principal:
-    return Principal(row.id, row.username, row.name, via, row.must_change_password)
+    return Principal(row.id, row.username, row.name, via, row.must_change_password, role=row.role)
 
 
 class AccountStore:
@@ -89,7 +109,13 @@ class AccountStore:
             return int(db.scalar(select(func.count()).select_from(Therapist)) or 0)
 
     def create(
-        self, username: str, password: str, *, name: str | None = None, one_time: bool = False
+        self,
+        username: str,
+        password: str,
+        *,
+        name: str | None = None,
+        one_time: bool = False,
+        role: str = "therapist",
     ) -> Principal:
         """A new account.
 
@@ -98,9 +124,10 @@ class AccountStore:
             password: its password (checked by :func:`password_problem` unless ``one_time``).
             name: the name shown on records (the username by default).
             one_time: the password must be changed at the first login.
+            role: "therapist" (the default) or "admin".
 
         Raises:
-            AccountError: a bad or taken username, or a weak password.
+            AccountError: a bad or taken username, a weak password or an unknown role.
         """
         username = _check_username(username)
         if not one_time and (problem := password_problem(password)):
@@ -110,6 +137,7 @@ class AccountStore:
             name=(name or username).strip()[:120],
             password_hash=hash_password(password),
             must_change_password=one_time,
+            role=_check_role(role),
         )
         try:
             with self._sessions.begin() as db:
@@ -128,7 +156,7 @@ class AccountStore:
         if self.count():
             return None
         password = one_time_password()
-        self.create("admin", password, name="Administrator", one_time=True)
+        self.create("admin", password, name="Administrator", one_time=True, role="admin")
         return "admin", password
 
     def authenticate(self, username: str, password: str) -> Principal | None:
@@ -192,16 +220,49 @@ class AccountStore:
         or enable it again (with the same password; its tokens stay revoked).
 
         Raises:
-            KeyError: no such account.
+            KeyError: no such account; AccountError: the last active admin disabled.
         """
         with self._sessions.begin() as db:
             row = db.scalar(select(Therapist).where(Therapist.username == username.lower()))
             if row is None:
                 raise KeyError(username)
+            if not active and row.active and row.role == "admin" and self._admins(db) <= 1:
+                raise AccountError(f"{row.username} is the last admin: make another one first")
             row.active = active
             if not active:
                 db.execute(delete(LoginSession).where(LoginSession.therapist_id == row.id))
                 _revoke_all(db, row.id)
+
+    def set_role(self, username: str, role: str) -> None:
+        """Make an account an admin or a therapist (its open logins and sockets follow at
+        their next check).
+
+        Raises:
+            KeyError: no such account; AccountError: an unknown role, or the last active
+            admin made a therapist (nobody could run the accounts then).
+        """
+        role = _check_role(role)
+        with self._sessions.begin() as db:
+            row = db.scalar(select(Therapist).where(Therapist.username == username.lower()))
+            if row is None:
+                raise KeyError(username)
+            if row.role == "admin" and role != "admin" and self._admins(db) <= 1:
+                raise AccountError(f"{row.username} is the last admin: make another one first")
+            row.role = role
+
+    @staticmethod
+    def _admins(db: Session) -> int:
+        query = select(func.count()).where(Therapist.role == "admin", Therapist.active)
+        return int(db.scalar(query) or 0)
+
+    def list_accounts(self) -> list[AccountInfo]:
+        """Every account, by username."""
+        with self._sessions() as db:
+            rows = db.scalars(select(Therapist).order_by(Therapist.username))
+            return [
+                AccountInfo(r.id, r.username, r.name, r.role, r.active, r.last_login_at)
+                for r in rows
+            ]
 
     def find(self, username: str) -> Principal | None:
         """The account with this username, if any."""
@@ -372,6 +433,12 @@ def _revoke_all(db: Session, therapist_id: int) -> None:
         .where(ApiToken.therapist_id == therapist_id, ApiToken.revoked_at.is_(None))
         .values(revoked_at=utcnow())
     )
+
+
+def _check_role(role: str) -> str:
+    if role not in ROLES:
+        raise AccountError(f"a role is one of {', '.join(ROLES)}, not {role!r}")
+    return role
 
 
 def _check_username(username: str) -> str:

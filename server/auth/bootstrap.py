@@ -43,7 +43,9 @@ def open_accounts(settings: Settings, sessions: sessionmaker[Session]) -> Access
     if accounts.count():
         return access
     if settings.admin_password is not None:
-        accounts.create("admin", settings.admin_password.get_secret_value(), name="Administrator")
+        accounts.create(
+            "admin", settings.admin_password.get_secret_value(), name="Administrator", role="admin"
+        )
         logger.info("first account 'admin' made with the configured password")
         return access
     try:

@@ -14,6 +14,8 @@ from __future__ import annotations
 import asyncio
 import logging
 
+from server.auth import socket_access
+from server.auth.accounts import Principal
 from server.auth.guard import principal_of, tablet_paired
 from server.game.hub import HubClient
 from server.services import Services
@@ -25,13 +27,13 @@ LOGIN_ENDED = 4401  # an application close code: the credential no longer lets t
 ENDED_REASON = "your login has ended: log in again"
 
 
-def still_let_in(client: HubClient, services: Services) -> bool:
-    """Whether the page's handshake credential would open its socket now (a database read:
-    call it from a thread)."""
+def still_let_in(client: HubClient, services: Services) -> tuple[bool, Principal | None]:
+    """Whether the page's handshake credential would open its socket now, and the account
+    it acts for now (a database read: call it from a thread)."""
     if client.role == "tablet" and tablet_paired(client.websocket, services):
-        return True
+        return True, None
     principal = principal_of(client.websocket, services)
-    return principal is not None and not principal.must_change_password
+    return principal is not None and not principal.must_change_password, principal
 
 
 async def end_ended(services: Services) -> int:
@@ -41,15 +43,20 @@ async def end_ended(services: Services) -> int:
     checked again at the next sweep.
     """
     ended = 0
+    now: dict[int, Principal] = {}
     for client in services.hub.clients:
         try:
-            allowed = await asyncio.to_thread(still_let_in, client, services)
+            allowed, principal = await asyncio.to_thread(still_let_in, client, services)
         except Exception as exc:
             logger.warning("socket of %s page %s not checked: %s", client.role, client.id, exc)
             continue
         if not allowed:
             services.hub.end(client, LOGIN_ENDED, ENDED_REASON)
             ended += 1
+        elif principal is not None:
+            now[client.id] = principal
+    # A role changed, a child shared or no longer: what each dashboard sees follows.
+    socket_access.refresh(services, now)
     return ended
 
 

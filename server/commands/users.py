@@ -50,12 +50,12 @@ def add(args: argparse.Namespace) -> int:
             return _fail("add", "the two passwords differ")
     try:
         with _accounts(args) as accounts:
-            made = accounts.create(args.username, password, name=args.name)
+            made = accounts.create(args.username, password, name=args.name, role=args.role)
     except ValidationError as exc:
         return _fail("add", f"bad settings: {exc}", 2)
     except AccountError as exc:
         return _fail("add", str(exc))
-    print(f"account {made.username!r} made")
+    print(f"account {made.username!r} made ({made.role})")
     return 0
 
 
@@ -153,5 +153,40 @@ def _set_active(args: argparse.Namespace, active: bool) -> int:
             accounts.set_active(args.username, active)
         except KeyError:
             return _fail(command, f"no account {args.username!r}")
+        except AccountError as exc:
+            return _fail(command, str(exc))
     print(f"account {args.username!r} {command}d")
+    return 0
+
+
+def set_role(args: argparse.Namespace) -> int:
+    """`comptine users role USERNAME admin|therapist`.
+
+    Returns:
+        0; 1 for an unknown account or the last admin made a therapist.
+    """
+    with _accounts(args) as accounts:
+        try:
+            accounts.set_role(args.username, args.role)
+        except KeyError:
+            return _fail("role", f"no account {args.username!r}")
+        except AccountError as exc:
+            return _fail("role", str(exc))
+    print(f"account {args.username!r} is now {args.role} (open pages follow within 30 s)")
+    return 0
+
+
+def list_accounts(args: argparse.Namespace) -> int:
+    """`comptine users list`: every account, its role and whether it may log in.
+
+    Returns:
+        0.
+    """
+    with _accounts(args) as accounts:
+        listed = accounts.list_accounts()
+    print("username\tname\trole\tstate\tlast login")
+    for a in listed:
+        login = f"{a.last_login_at:%Y-%m-%d %H:%M}" if a.last_login_at else "never"
+        state = "active" if a.active else "disabled"
+        print(f"{a.username}\t{a.name}\t{a.role}\t{state}\t{login}")
     return 0

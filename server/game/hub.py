@@ -49,12 +49,41 @@ ALERT_HISTORY = 50
 # What the tablet sees of a session's state: the picture and words, the phase, the highlight
 # (not the child's name, settings, connections or alerts).
 TABLET_STATE_KEYS = frozenset({"session_id", "status", "phase", "line", "highlight", "language"})
+# What a dashboard gets while the session playing is not one its account sees (the child of
+# another therapist): that a session plays, where it stands, and the robot's safety state,
+# so that its Pause and Stop work; never the child, the line, scores or skeletons.
+PRIVATE_TOPICS = frozenset({"state", "clients", "error", "hello"})
+PRIVATE_STATE_KEYS = frozenset(
+    {
+        "session_id",
+        "status",
+        "phase",
+        "line_index",
+        "line_count",
+        "robot_connected",
+        "camera_connected",
+        "paused_reasons",
+        "stop_latched",
+        "timer",
+    }
+)
 
 
 def view(role: Role, topic: str, payload: dict[str, Any]) -> dict[str, Any]:
     """The part of an event's payload a page of ``role`` receives."""
     if role == "tablet" and topic == "state":
         return {k: v for k, v in payload.items() if k in TABLET_STATE_KEYS}
+    return payload
+
+
+def private_view(topic: str, payload: dict[str, Any]) -> dict[str, Any] | None:
+    """What a dashboard sees of an event of a session its account does not see (None:
+    nothing at all)."""
+    if topic not in PRIVATE_TOPICS:
+        return None
+    if topic == "state":
+        kept = {k: v for k, v in payload.items() if k in PRIVATE_STATE_KEYS}
+        return {**kept, "private": True, "child_name": None, "line": None}
     return payload
 
 
@@ -125,6 +154,10 @@ class HubClient:
     next_large: float = field(default=0.0, repr=False)  # loop time a large message may come
     # How the connection is closed when the server drops it (code, reason).
     close_with: tuple[int, str] = field(default=(1000, ""), repr=False)
+    # Sees every session (a tablet has its own view; an admin's dashboard); else the page
+    # is private (see private_view) until its account is found to see the session playing.
+    trusted: bool = True
+    private: bool = False
 
     def wants(self, topic: str) -> bool:
         """Whether this page receives ``topic``."""
@@ -161,6 +194,10 @@ class Hub:
         # reload does not lose the alert history.
         self._alerts: deque[dict[str, Any]] = deque(maxlen=ALERT_HISTORY)
         self._alert_ids = itertools.count(1)
+        # The session the pages follow (the last "state" published), and who judges again,
+        # when it changes, which pages see it.
+        self._session_id: str | None = None
+        self._judge: Callable[[list[HubClient]], None] | None = None
 
     def bind(
         self,
@@ -180,6 +217,12 @@ class Hub:
         self._loop_thread = threading.get_ident()
         self._state_provider = state_provider
         self._on_connect = on_connect
+
+    def judge_with(self, judge: Callable[[list[HubClient]], None]) -> None:
+        """Who decides which untrusted pages see the session they follow: called on the
+        loop with a page that connects, and with them all when the session changes; it
+        answers each with :meth:`set_private` (until then they stay private)."""
+        self._judge = judge
 
     @property
     def clients(self) -> list[HubClient]:
@@ -208,7 +251,19 @@ class Hub:
 
     def send(self, client: HubClient, topic: str, payload: dict[str, Any]) -> None:
         """Queue one message for one page (a reply)."""
-        self._offer(client, encode(topic, view(client.role, topic, payload)))
+        shown = (
+            private_view(topic, payload) if client.private else view(client.role, topic, payload)
+        )
+        if shown is not None:
+            self._offer(client, encode(topic, shown))
+
+    def set_private(self, client: HubClient, private: bool) -> None:
+        """Whether a page sees the session playing; one that now does is sent its state."""
+        if client.private and not private:
+            client.private = False
+            self.send(client, "state", self._state_provider())
+            return
+        client.private = private
 
     def send_error(self, client: HubClient, reason: str) -> None:
         """Tell one page its message was refused, and why."""
@@ -218,19 +273,42 @@ class Hub:
         if topic == "alert":
             payload = {**payload, "id": next(self._alert_ids), "at": time.time()}
             self._alerts.append(payload)
+        if topic == "state":
+            self._follow_session(payload.get("session_id"))
         targets = [c for c in self._clients if c.wants(topic)]
         if not targets:
             return
         if topic == "robot":
             speaker = self._speaker()
             for client in targets:
-                self._offer(client, encode(topic, {**payload, "speak": client is speaker}))
+                if not client.private:
+                    self._offer(client, encode(topic, {**payload, "speak": client is speaker}))
             return
-        texts: dict[Role, str] = {}
+        texts: dict[tuple[Role, bool], str | None] = {}
         for client in targets:
-            if client.role not in texts:
-                texts[client.role] = encode(topic, view(client.role, topic, payload))
-            self._offer(client, texts[client.role])
+            key = (client.role, client.private)
+            if key not in texts:
+                shown = (
+                    private_view(topic, payload)
+                    if client.private
+                    else view(client.role, topic, payload)
+                )
+                texts[key] = None if shown is None else encode(topic, shown)
+            text = texts[key]
+            if text is not None:
+                self._offer(client, text)
+
+    def _follow_session(self, session_id: object) -> None:
+        """A state of another session than the last: every page that does not see all goes
+        private at once (before this state is sent), and is judged again."""
+        if session_id == self._session_id:
+            return
+        self._session_id = session_id if isinstance(session_id, str) else None
+        untrusted = [c for c in self._clients if not c.trusted]
+        for client in untrusted:
+            client.private = self._session_id is not None
+        if self._judge is not None and self._session_id is not None and untrusted:
+            self._judge(untrusted)
 
     def _speaker(self) -> HubClient | None:
         """The one page that speaks the simulated robot: the oldest tablet, else dashboard."""
@@ -284,6 +362,8 @@ class Hub:
         role: Role,
         handler: MessageHandler,
         urgent: UrgentHandler | None = None,
+        *,
+        trusted: bool = True,
     ) -> None:
         """Run one page's connection until it closes or is dropped.
 
@@ -295,6 +375,8 @@ class Hub:
             urgent: called for each allowed message as soon as it is read (on the loop, no
                 await); when it returns True the message is done and ``handler`` never sees
                 it.
+            trusted: the page sees every session; an untrusted page is private until
+                ``on_connect`` (or ``on_session``) finds its account sees the session.
         """
         await websocket.accept()
         client = HubClient(
@@ -304,6 +386,8 @@ class Hub:
             queue=asyncio.Queue(maxsize=self._queue_size),
             speech=True,
             reader=asyncio.current_task(),
+            trusted=trusted,
+            private=not trusted,
         )
         self._clients.append(client)
         logger.info("%s page %s connected", role, client.id)
@@ -313,6 +397,8 @@ class Hub:
                 self.send(client, "alert", alert)
         self._publish_now("clients", self.counts())
         client.sender = asyncio.create_task(self._send_loop(client))
+        if not client.trusted and self._judge is not None:
+            self._judge([client])
         if self._on_connect is not None:
             self._on_connect(client)
         try:

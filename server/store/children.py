@@ -17,6 +17,7 @@ from sqlalchemy import func, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, sessionmaker
 
+from server.store.access import Viewer, sees_child
 from server.store.models import Child, SessionRow
 
 logger = logging.getLogger(__name__)
@@ -79,6 +80,7 @@ class ChildRecord:
     created_at: datetime
     session_count: int = 0
     last_session_at: datetime | None = None
+    owner_id: int | None = None
 
 
 def new_code() -> str:
@@ -99,6 +101,7 @@ def _record(child: Child, count: int = 0, last: datetime | None = None) -> Child
         created_at=child.created_at,
         session_count=count,
         last_session_at=last,
+        owner_id=child.owner_id,
     )
 
 
@@ -117,13 +120,16 @@ def _free_code(db: Session) -> str:
     return new_code() + "".join(secrets.choice(CODE_ALPHABET) for _ in range(CODE_LENGTH))
 
 
-def create_child(sessions: sessionmaker[Session], values: dict[str, Any]) -> ChildRecord:
+def create_child(
+    sessions: sessionmaker[Session], values: dict[str, Any], *, owner_id: int | None = None
+) -> ChildRecord:
     """Store a new child.
 
     Args:
         sessions: the store's session factory.
         values: ``code`` (generated when missing or None) and any of :data:`EDITABLE`;
             ``display_name`` is required.
+        owner_id: the therapist who adds the child (they see it; see server/store/access.py).
 
     Returns:
         The stored child.
@@ -140,7 +146,7 @@ def create_child(sessions: sessionmaker[Session], values: dict[str, Any]) -> Chi
                 code = _free_code(db)
             elif _code_taken(db, code):
                 raise DuplicateCode(code)
-            child = Child(code=code, **fields)
+            child = Child(code=code, owner_id=owner_id, **fields)
             db.add(child)
             db.flush()
             record = _record(child)
@@ -166,10 +172,12 @@ def _counts(db: Session, child_ids: list[int]) -> dict[int, tuple[int, datetime 
     return out
 
 
-def list_children(sessions: sessionmaker[Session]) -> list[ChildRecord]:
-    """Every child, by display name then code, with their session counts."""
+def list_children(sessions: sessionmaker[Session], viewer: Viewer = None) -> list[ChildRecord]:
+    """Every child ``viewer`` sees (all by default), by display name then code, with their
+    session counts."""
+    query = select(Child).where(sees_child(viewer)).order_by(Child.display_name, Child.code)
     with sessions() as db:
-        children = list(db.scalars(select(Child).order_by(Child.display_name, Child.code)))
+        children = list(db.scalars(query))
         counts = _counts(db, [c.id for c in children])
         return [_record(c, *counts.get(c.id, (0, None))) for c in children]
 

@@ -16,6 +16,7 @@ from sqlalchemy import func, select
 from sqlalchemy.orm import Session, sessionmaker
 
 from server.game.records import OUTCOMES, TrialRecord
+from server.store.access import Viewer, sees_session
 from server.store.models import Child, SessionRow, TrialRow
 from server.store.trials import row_to_record
 
@@ -125,6 +126,7 @@ def list_stored(
     status: str | None = None,
     limit: int = 50,
     offset: int = 0,
+    viewer: Viewer = None,
 ) -> Page:
     """Stored sessions, newest first.
 
@@ -134,11 +136,12 @@ def list_stored(
         status: only those with this status.
         limit: at most this many.
         offset: after skipping this many.
+        viewer: only those this therapist sees (None: every one; server/store/access.py).
 
     Returns:
         The page, and how many sessions match in all.
     """
-    where = []
+    where = [sees_session(viewer)]
     if child_id is not None:
         where.append(SessionRow.child_id == child_id)
     if status is not None:

@@ -29,6 +29,8 @@ from sqlalchemy import (
 from sqlalchemy.engine import Dialect
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
 
+from server.auth.roles import ROLES
+
 logger = logging.getLogger(__name__)
 
 # Named constraints: Alembic's batch mode (how SQLite alters a table) needs names to drop or
@@ -95,6 +97,7 @@ class Therapist(Base):
         Boolean, default=False, doc="set for a one-time password printed at first run"
     )
     active: Mapped[bool] = mapped_column(Boolean, default=True)
+    role: Mapped[str] = mapped_column(String(16), default="therapist", doc=f"one of {ROLES}")
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
     last_login_at: Mapped[datetime | None]
 
@@ -174,11 +177,31 @@ class Child(Base):
     hold_s: Mapped[float | None] = mapped_column(
         doc="how long this child must hold a pose; the server's default when null"
     )
+    owner_id: Mapped[int | None] = mapped_column(
+        ForeignKey("therapists.id", ondelete="SET NULL"),
+        index=True,
+        doc="the therapist who added the child (null: only admins and grants see it)",
+    )
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
 
     sessions: Mapped[list[SessionRow]] = relationship(
         back_populates="child", cascade="all, delete-orphan", passive_deletes=True
     )
+
+
+class ChildGrant(Base):
+    """A child shared with a therapist besides its owner (an explicit grant)."""
+
+    __tablename__ = "child_grants"
+
+    child_id: Mapped[int] = mapped_column(
+        ForeignKey("children.id", ondelete="CASCADE"), primary_key=True
+    )
+    therapist_id: Mapped[int] = mapped_column(
+        ForeignKey("therapists.id", ondelete="CASCADE"), primary_key=True, index=True
+    )
+    granted_by: Mapped[int | None] = mapped_column(ForeignKey("therapists.id", ondelete="SET NULL"))
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
 
 
 class SessionRow(Base):

@@ -28,6 +28,7 @@ TABLES = {
     "device_pairings",
     "server_instances",
     "login_failures",
+    "child_grants",
 }
 
 

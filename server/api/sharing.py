@@ -1,0 +1,82 @@
+"""Sharing a child with another therapist: list, share, stop sharing.
+
+A child is its owner's (the therapist who added it); its owner or an admin shares it with
+another account by username. The router's own access check (server/auth/access.py) has
+already answered 404 for a child the account does not see.
+"""
+
+from __future__ import annotations
+
+from datetime import datetime
+from typing import Annotated, Any
+
+from fastapi import APIRouter, HTTPException, Path
+from fastapi.concurrency import run_in_threadpool
+from pydantic import BaseModel
+
+from server.api.children import StoreDep
+from server.api.params import Id
+from server.auth import socket_logins
+from server.auth.access import viewer_of
+from server.auth.guard import TherapistDep
+from server.deps import ServicesDep
+from server.store.access import grants, may_share, share, unshare
+
+router = APIRouter(prefix="/api/children/{child_id}/shared-with", tags=["children"])
+ERRORS: dict[int | str, dict[str, Any]] = {
+    403: {"description": "Only the child's therapist or an admin shares the child"},
+    404: {"description": "No such child, or no such account"},
+}
+Username = Annotated[str, Path(min_length=2, max_length=60, pattern=r"^[A-Za-z0-9._-]+$")]
+
+
+class SharedWith(BaseModel):
+    """A therapist the child is shared with."""
+
+    therapist_id: int
+    username: str
+    name: str
+    created_at: datetime
+
+
+def _owner_or_admin(db: StoreDep, me: TherapistDep, child_id: int) -> None:
+    if not may_share(db, viewer_of(me), child_id):
+        raise HTTPException(403, "only the child's therapist or an admin shares this child")
+
+
+@router.get("", response_model=list[SharedWith], responses=ERRORS)
+def list_shares(child_id: Id, db: StoreDep) -> Any:
+    """The therapists the child is shared with, besides its own therapist."""
+    return [SharedWith(**vars(g)) for g in grants(db, child_id)]
+
+
+@router.put("/{username}", response_model=SharedWith, responses=ERRORS)
+async def add_share(
+    child_id: Id, username: Username, db: StoreDep, me: TherapistDep, services: ServicesDep
+) -> Any:
+    """Share the child with an account: it sees the child's record, sessions and reports,
+    and runs sessions with them."""
+    await run_in_threadpool(_owner_or_admin, db, me, child_id)
+    try:
+        made = await run_in_threadpool(share, db, child_id, username, by=me.therapist_id)
+    except KeyError:
+        raise HTTPException(404, f"no account {username!r}") from None
+    await socket_logins.end_ended(services)  # their open dashboards see the child now
+    return SharedWith(**vars(made))
+
+
+@router.delete("/{username}", status_code=204, responses=ERRORS)
+async def remove_share(
+    child_id: Id,
+    username: Username,
+    db: StoreDep,
+    me: TherapistDep,
+    services: ServicesDep,
+) -> None:
+    """Stop sharing the child with an account (its open dashboards stop showing them)."""
+    await run_in_threadpool(_owner_or_admin, db, me, child_id)
+    listed = await run_in_threadpool(grants, db, child_id)
+    found = next((g for g in listed if g.username == username.lower()), None)
+    if found is None or not await run_in_threadpool(unshare, db, child_id, found.therapist_id):
+        raise HTTPException(404, f"child {child_id} is not shared with {username!r}")
+    await socket_logins.end_ended(services)

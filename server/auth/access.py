@@ -1,0 +1,113 @@
+"""FastAPI dependencies that apply the roles (server/auth/roles.py) to requests.
+
+One check sits on every protected router: a child or a session named in the path must be
+one the account sees, else the answer is the 404 of a child or session that does not exist
+(a therapist learns nothing of the children of others, not even that they exist). Pausing
+and stopping a session are let through for anyone: a stop only makes things safer. Routes
+that take a child in their body, or list things, filter with :func:`viewer_of`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import Depends, HTTPException
+from starlette.requests import Request
+
+from server.auth.accounts import Principal
+from server.auth.guard import TherapistDep
+from server.deps import ServicesDep
+from server.game.settings import SessionSettings
+from server.services import Services
+from server.store.access import (
+    Viewer,
+    can_see_child,
+    can_see_session_of,
+    stored_session_owner,
+)
+
+# What anyone with a credential may do to a session they do not see.
+SAFE_SESSION_ACTIONS = frozenset({"pause", "stop"})
+
+
+def viewer_of(principal: Principal) -> Viewer:
+    """The viewer :mod:`server.store.access` filters with (None: an admin sees everything)."""
+    return None if principal.is_admin else principal.therapist_id
+
+
+def require_admin(me: TherapistDep) -> Principal:
+    """The account, when it is an admin.
+
+    Raises:
+        HTTPException: 403 for a therapist.
+    """
+    if not me.is_admin:
+        raise HTTPException(403, "only an admin may do this: ask one of your admins")
+    return me
+
+
+AdminDep = Annotated[Principal, Depends(require_admin)]
+
+
+def sees_child(services: Services, me: Principal, child_id: int) -> bool:
+    """Whether ``me`` sees the child (blocking: a database read unless an admin)."""
+    viewer = viewer_of(me)
+    if viewer is None:
+        return True
+    store = services.store
+    return store is not None and can_see_child(store.sessions, viewer, child_id)
+
+
+def sees_settings(services: Services, me: Principal, settings: SessionSettings) -> bool:
+    """Whether ``me`` sees a live session with these settings (blocking)."""
+    viewer = viewer_of(me)
+    if viewer is None:
+        return True
+    store = services.store
+    if store is None:  # no database, no records: nothing to keep apart
+        return True
+    return can_see_session_of(
+        store.sessions, viewer, child_id=settings.child_id, therapist_id=settings.therapist_id
+    )
+
+
+def sees_session(services: Services, me: Principal, session_id: str) -> bool | None:
+    """Whether ``me`` sees the session, live or stored; None when there is no such session
+    (the route answers its own 404). Blocking."""
+    try:
+        live = services.manager.get(session_id)
+    except KeyError:
+        live = None
+    if live is not None:
+        return sees_settings(services, me, live.settings)
+    store = services.store
+    viewer = viewer_of(me)
+    if store is None or viewer is None:
+        return None if store is None else True
+    owner = stored_session_owner(store.sessions, session_id)
+    if owner is None:
+        return None
+    child_id, therapist_id = owner
+    return can_see_session_of(store.sessions, viewer, child_id=child_id, therapist_id=therapist_id)
+
+
+def check_path_access(request: Request, services: ServicesDep, me: TherapistDep) -> None:
+    """A child or session in the path must be one ``me`` sees (a plain def: it may read
+    the database, so FastAPI runs it in its threadpool).
+
+    Raises:
+        HTTPException: 404, as for a child or session that does not exist.
+    """
+    params = request.path_params
+    child_id = params.get("child_id")
+    seen = not str(child_id).isdigit() or sees_child(services, me, int(str(child_id)))
+    if child_id is not None and not seen:
+        raise HTTPException(404, f"no child {child_id}")
+    session_id = params.get("session_id")
+    if isinstance(session_id, str):
+        action = request.url.path.rstrip("/").rsplit("/", 1)[-1]
+        live_control = request.url.path.startswith("/api/sessions/")
+        if live_control and action in SAFE_SESSION_ACTIONS and request.method == "POST":
+            return
+        if sees_session(services, me, session_id) is False:
+            raise HTTPException(404, f"no session {session_id!r}")
