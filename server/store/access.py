@@ -13,7 +13,7 @@ from datetime import datetime
 
 from sqlalchemy import ColumnElement, and_, delete, exists, or_, select, true
 from sqlalchemy.exc import IntegrityError
-from sqlalchemy.orm import Session, sessionmaker
+from sqlalchemy.orm import Session, aliased, sessionmaker
 
 from server.store.models import Child, ChildGrant, SessionRow, Therapist
 
@@ -37,19 +37,22 @@ class Grant:
     created_at: datetime
 
 
-def sees_child(viewer: Viewer) -> ColumnElement[bool]:
-    """A filter on :class:`Child` rows: those ``viewer`` sees."""
+def sees_child(viewer: Viewer, child: type[Child] = Child) -> ColumnElement[bool]:
+    """A filter on :class:`Child` rows (or an alias of them): those ``viewer`` sees."""
     if viewer is None:
         return true()
-    shared = exists().where(ChildGrant.child_id == Child.id, ChildGrant.therapist_id == viewer)
-    return or_(Child.owner_id == viewer, shared)
+    shared = exists().where(ChildGrant.child_id == child.id, ChildGrant.therapist_id == viewer)
+    return or_(child.owner_id == viewer, shared)
 
 
 def sees_session(viewer: Viewer) -> ColumnElement[bool]:
     """A filter on :class:`SessionRow` rows: those ``viewer`` sees."""
     if viewer is None:
         return true()
-    child_seen = exists().where(Child.id == SessionRow.child_id, sees_child(viewer))
+    # An alias: the query filtered may join Child itself, and would swallow a plain one.
+    child = aliased(Child)
+    seen = select(child.id).where(child.id == SessionRow.child_id, sees_child(viewer, child))
+    child_seen = seen.correlate(SessionRow).exists()
     nobodys = and_(SessionRow.child_id.is_(None), SessionRow.therapist_id.is_(None))
     return or_(SessionRow.therapist_id == viewer, child_seen, nobodys)
 

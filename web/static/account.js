@@ -45,7 +45,8 @@ document.getElementById("token-form").addEventListener("submit", async (event) =
   await loadTokens();
 });
 
-document.getElementById("rotate-pairing").addEventListener("click", async () => {
+// Only an admin's page has the button (server/auth/roles.py).
+document.getElementById("rotate-pairing")?.addEventListener("click", async () => {
   if (!confirm("The tablet paired now will stop showing the game until it opens the new address. Go on?")) {
     return;
   }

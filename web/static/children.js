@@ -74,8 +74,65 @@ function startEdit(child) {
   $("cancel-edit").hidden = false;
   $("form-error").textContent = "";
   render();
+  loadShares(child.id);
   form.elements.display_name.focus();
 }
+
+// ---------------------------------------------------------------- sharing
+
+const sharing = $("sharing");
+
+async function loadShares(childId) {
+  sharing.hidden = false;
+  sharing.dataset.child = childId;
+  $("share-error").textContent = "";
+  try {
+    renderShares(await api("GET", `/api/children/${childId}/shared-with`));
+  } catch (err) {
+    $("share-error").textContent = String(err.message || err);
+  }
+}
+
+function renderShares(grants) {
+  const childId = sharing.dataset.child;
+  if (!grants.length) {
+    const none = document.createElement("li");
+    none.className = "muted";
+    none.textContent = "Nobody else yet.";
+    $("shared-list").replaceChildren(none);
+    return;
+  }
+  $("shared-list").replaceChildren(...grants.map((grant) => {
+    const li = document.createElement("li");
+    li.textContent = `${grant.name} (${grant.username}) `;
+    const remove = document.createElement("button");
+    remove.type = "button";
+    remove.textContent = "Stop sharing";
+    remove.addEventListener("click", async () => {
+      try {
+        await api("DELETE", `/api/children/${childId}/shared-with/${encodeURIComponent(grant.username)}`);
+        await loadShares(childId);
+      } catch (err) {
+        $("share-error").textContent = String(err.message || err);
+      }
+    });
+    li.append(remove);
+    return li;
+  }));
+}
+
+sharing.addEventListener("submit", async (event) => {
+  event.preventDefault();
+  const childId = sharing.dataset.child;
+  const username = sharing.elements.username.value.trim();
+  try {
+    await api("PUT", `/api/children/${childId}/shared-with/${encodeURIComponent(username)}`);
+    sharing.elements.username.value = "";
+    await loadShares(childId);
+  } catch (err) {
+    $("share-error").textContent = String(err.message || err);
+  }
+});
 
 // A language set over the API that the page's list lacks stays choosable (and is kept).
 function keepLanguage(code) {
@@ -89,6 +146,7 @@ function stopEdit() {
   $("form-title").textContent = "Add a child";
   $("save-child").textContent = "Add child";
   $("cancel-edit").hidden = true;
+  sharing.hidden = true;
   render();
 }
 

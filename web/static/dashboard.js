@@ -384,11 +384,15 @@ function onState(state) {
   const status = statusText(state);
   $("session-status").textContent = status;
   $("bar-status").textContent = status;
-  $("session-who").textContent = active
-    ? `${state.child_name} — ${state.rhyme_id} (${state.language})` : "No session.";
+  // A session of a child not shared with this account: where it stands, never who plays.
+  const hidden = active && state.private === true;
+  const who = hidden ? "another therapist's child" : state.child_name;
+  $("session-who").textContent = !active ? "No session."
+    : hidden ? "A session with a child not shared with you: Pause and Stop still work."
+      : `${state.child_name} — ${state.rhyme_id} (${state.language})`;
   const line = state.line || null;
   $("line-counter").textContent = lineText(state);
-  $("bar-line").textContent = active ? `${state.child_name} · ${lineText(state, true)}` : "no session";
+  $("bar-line").textContent = active ? `${who} · ${lineText(state, true)}` : "no session";
   $("line-words").textContent = line ? line.words : "";
   $("line-pose").textContent = line ? poseLabel(line.pose_id) : "—";
   const pic = $("line-picture");
@@ -416,7 +420,7 @@ function onState(state) {
   renderScores(ui.lastScores || null);
   renderGlance();
   renderLikeness(state.likeness || null);
-  if (active && ui.trialsFor !== state.session_id) loadTrials(state.session_id);
+  if (active && !hidden && ui.trialsFor !== state.session_id) loadTrials(state.session_id);
   feedback.settle(state);
 }
 
