@@ -34,7 +34,7 @@ from server.api import (
     ws,
 )
 from server.api.body_limit import BodyLimit
-from server.api.frames import FrameLimits
+from server.api.frames import FrameLimits, frame_limit
 from server.api.health import package_version
 from server.api.invalid import add_validation_handler
 from server.api.openapi import document_errors
@@ -119,7 +119,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(BodyLimit, timeout_s=settings.request_body_timeout_s)
     app.add_middleware(OriginCheck, public_base_url=settings.public_base_url)
     app.add_middleware(SecurityHeaders)
-    app.add_middleware(FrameLimits)
+    app.add_middleware(FrameLimits, limit=frame_limit(settings.camera))
     app.add_middleware(LoginRenewal)
     return app
 

@@ -22,6 +22,10 @@ logger = logging.getLogger(__name__)
 # The largest message is a camera frame: its JPEG in base64 (4 characters per 3 bytes),
 # plus the envelope. The camera_frame handler gives its own, clearer reason up to there.
 MAX_FRAME_CHARS = 4 * (MAX_JPEG_BYTES // 3 + 1) + 64 * 1024
+# Without the browser's camera no page sends more than a command: a frame over this is
+# refused by the socket's own reader from its header, never read (four pages flooding
+# camera-sized frames at a server with no use for them held its loop for 400 ms at a time).
+SMALL_FRAME_CHARS = 64 * 1024
 # The pages' messages nest three or four levels; 32 is far above and far below recursion.
 MAX_DEPTH = 32
 # No message has this many arrays and objects: refused without measuring its depth.
@@ -53,10 +57,15 @@ def nesting_depth(text: str) -> int:
     return deepest
 
 
-def refusal(text: str) -> str | None:
+def frame_limit(camera: str) -> int:
+    """The largest socket frame a server with this camera spec reads, in characters."""
+    return MAX_FRAME_CHARS if camera.strip().partition(":")[0] == "browser" else SMALL_FRAME_CHARS
+
+
+def refusal(text: str, limit: int = MAX_FRAME_CHARS) -> str | None:
     """Why a text frame is refused before parsing, or None when it may be parsed."""
-    if len(text) > MAX_FRAME_CHARS:
-        return f"message over {MAX_FRAME_CHARS // 1024} KiB: refused unread"
+    if len(text) > limit:
+        return f"message over {limit // 1024} KiB: refused unread"
     opened = text.count("[") + text.count("{")
     if opened > MAX_CONTAINERS:
         return f"message with over {MAX_CONTAINERS} arrays and objects: refused unread"
@@ -69,8 +78,13 @@ def refusal(text: str) -> str | None:
 class FrameLimits:
     """Refuses over-large or over-nested WebSocket text frames with an ``error`` reply."""
 
-    def __init__(self, app: ASGIApp) -> None:
+    def __init__(self, app: ASGIApp, *, limit: int = MAX_FRAME_CHARS) -> None:
+        """Args:
+        app: the app behind.
+        limit: the largest frame, in characters (:func:`frame_limit`).
+        """
         self.app = app
+        self.limit = limit
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "websocket":
@@ -81,7 +95,7 @@ class FrameLimits:
             while True:
                 message = await receive()
                 text = message.get("text") if message["type"] == "websocket.receive" else None
-                reason = refusal(text) if isinstance(text, str) else None
+                reason = refusal(text, self.limit) if isinstance(text, str) else None
                 if reason is None:
                     return message
                 logger.info("socket %s: %s", scope.get("path"), reason)

@@ -14,6 +14,7 @@ from typing import Annotated
 from fastapi import Depends, HTTPException
 from starlette.requests import Request
 
+from server.api.params import MAX_ID
 from server.auth.accounts import Principal
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
@@ -100,7 +101,9 @@ def check_path_access(request: Request, services: ServicesDep, me: TherapistDep)
     """
     params = request.path_params
     child_id = params.get("child_id")
-    seen = not str(child_id).isdigit() or sees_child(services, me, int(str(child_id)))
+    # An id out of range is the route's 422 (its parameters are checked after this).
+    asked = str(child_id)
+    seen = not asked.isdigit() or int(asked) > MAX_ID or sees_child(services, me, int(asked))
     if child_id is not None and not seen:
         raise HTTPException(404, f"no child {child_id}")
     session_id = params.get("session_id")

@@ -11,8 +11,12 @@ from argon2.exceptions import InvalidHashError, VerificationError, VerifyMismatc
 
 logger = logging.getLogger(__name__)
 
-# argon2-cffi's defaults follow RFC 9106's second recommendation (64 MiB, 3 passes).
-_HASHER = PasswordHasher()
+# OWASP's password storage advice for argon2id: 19 MiB, 2 passes, 1 lane. argon2-cffi's
+# default (RFC 9106's 64 MiB, 4 lanes) made the two checks allowed at once (see
+# server/auth/login_gate.py) cost the server 130 MB under a flood of wrong logins. A hash
+# made with other parameters is remade at its account's next login (needs_rehash).
+MEMORY_KIB = 19 * 1024
+_HASHER = PasswordHasher(time_cost=2, memory_cost=MEMORY_KIB, parallelism=1)
 MIN_PASSWORD_LENGTH = 10
 
 

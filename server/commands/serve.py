@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
     import uvicorn
 
     from server import access_log
-    from server.api.frames import MAX_FRAME_CHARS
+    from server.api.frames import frame_limit
     from server.main import create_app
     from server.slow_clients import guarded_protocol
 
@@ -114,10 +114,11 @@ def run(args: argparse.Namespace) -> int:
         # Slow or endless clients: a deadline on each request head, a cap on connections.
         http=guarded_protocol(settings.request_head_timeout_s),
         limit_concurrency=settings.max_connections,
-        # A socket frame larger than the largest message (a camera frame) is never read
-        # whole, and a page gets few frames ahead of the hub: 4 camera frames, not 32
-        # (four sockets flooding 2.4 MB frames held 430 MB with uvicorn's defaults).
-        ws_max_size=MAX_FRAME_CHARS + 1024,
+        # A socket frame larger than the largest message (a camera frame with the browser's
+        # camera, else a command) is never read whole, and a page gets few frames ahead of
+        # the hub: 4, not 32 (four sockets flooding 2.4 MB frames held 430 MB with
+        # uvicorn's defaults).
+        ws_max_size=frame_limit(settings.camera) + 1024,
         ws_max_queue=4,
     )
     return 0

@@ -92,10 +92,11 @@ MessageHandler = Callable[["HubClient", str, dict[str, Any]], Awaitable[None]]
 UrgentHandler = Callable[["HubClient", str, dict[str, Any]], bool]
 # Messages of one page waiting for their turn; more is a page flooding the server.
 INBOX_SIZE = 64
-# A large message (a camera frame) costs the loop milliseconds to decode and check: a page
-# gets at most LARGE_PER_S of them a second, the socket read no faster (the page's own
-# sending slows down with it). A browser camera sends 8 a second. Four tablets flooding
-# 2.4 MB frames once held the loop, and the stop with it, for seconds, and 2 GB.
+# A large message (a camera frame) costs the loop milliseconds to unmask, decode and check:
+# the pages together get at most LARGE_PER_S of them a second, their sockets read no faster
+# (their own sending slows down with it). A browser camera sends 8 a second. Four tablets
+# flooding 2.4 MB frames once held the loop, and the stop with it, for seconds, and 2 GB;
+# paced per page, four pages still held it 400 ms at a time.
 LARGE_CHARS = 64 * 1024
 LARGE_PER_S = 12.0
 StateProvider = Callable[[], dict[str, Any]]
@@ -151,7 +152,6 @@ class HubClient:
     reader: asyncio.Task[Any] | None = field(default=None, repr=False)
     waiting: bool = field(default=False, repr=False)
     dropped: bool = field(default=False, repr=False)
-    next_large: float = field(default=0.0, repr=False)  # loop time a large message may come
     # How the connection is closed when the server drops it (code, reason).
     close_with: tuple[int, str] = field(default=(1000, ""), repr=False)
     # Sees every session (a tablet has its own view; an admin's dashboard); else the page
@@ -197,6 +197,7 @@ class Hub:
         # The session the pages follow (the last "state" published), and who judges again,
         # when it changes, which pages see it.
         self._session_id: str | None = None
+        self._next_large = 0.0  # loop time the next large message may be read, any page's
         self._judge: Callable[[list[HubClient]], None] | None = None
 
     def bind(
@@ -458,7 +459,7 @@ class Hub:
                     self.send_error(client, "messages are JSON text, not binary")
                     continue
                 if len(text) > LARGE_CHARS:
-                    await self._pace_large(client)
+                    await self._pace_large()
                 parsed = self._parse(client, text)
                 if parsed is None:
                     continue
@@ -481,15 +482,14 @@ class Hub:
             with suppress(asyncio.CancelledError):
                 await turns
 
-    @staticmethod
-    async def _pace_large(client: HubClient) -> None:
-        """Hold this page's reading back so that its large messages come at most
-        :data:`LARGE_PER_S` a second."""
+    async def _pace_large(self) -> None:
+        """Hold this page's reading back so that the large messages of every page together
+        come at most :data:`LARGE_PER_S` a second (each page takes the next free turn)."""
         now = asyncio.get_running_loop().time()
-        if client.next_large > now:
-            await asyncio.sleep(client.next_large - now)
-            now = client.next_large
-        client.next_large = now + 1.0 / LARGE_PER_S
+        turn = max(now, self._next_large)
+        self._next_large = turn + 1.0 / LARGE_PER_S
+        if turn > now:
+            await asyncio.sleep(turn - now)
 
     async def _take_turns(
         self,

@@ -1,8 +1,11 @@
 """Schemathesis against the real app (ASGI, a temporary database): every operation of the
-OpenAPI schema, a fixed seed and a bounded budget.
+OpenAPI schema, a fixed seed and a bounded budget, once per role and once without a
+credential.
 
-With an API token: no 5xx, every answer's status documented and its body what the schema
-says. Without a credential: every protected operation 401.
+With an admin's API token, and with a therapist's: no 5xx, every answer's status documented
+and its body what the schema says; the therapist's pass also never reaches a child of
+someone else nor does what only an admin does. Without a credential: every protected
+operation 401.
 
 Figures (operations, requests, failures): ``pytest tests/api/test_fuzz.py -s`` prints them.
 """
@@ -32,6 +35,7 @@ from schemathesis.specs.openapi.checks import (
 
 from server.main import create_app
 from server.services import Services
+from server.store.children import create_child, get_child
 from tests.conftest import fast_settings
 
 # Examples per operation in the fuzzing phase (the coverage phase adds its boundary cases:
@@ -77,7 +81,8 @@ def running_app() -> Iterator[Services]:
     shutil.rmtree(DATA_DIR, ignore_errors=True)
     if FIGURES:
         print(
-            f"\nfuzz: {len(OPERATIONS)} operations, {FIGURES['requests']} requests, "
+            f"\nfuzz: {len(OPERATIONS)} operations, {FIGURES['requests']} requests as "
+            f"an admin, {FIGURES['therapist requests']} as a therapist, "
             f"{FIGURES['failures']} failures (examples per operation: {EXAMPLES})"
         )
 
@@ -91,6 +96,22 @@ def token(running_app: Services) -> tuple[int, str]:
     assert admin is not None
     token_id, secret = accounts.create_token(admin.therapist_id, "fuzz")[:2]
     return token_id, secret
+
+
+@pytest.fixture(scope="module")
+def therapist(running_app: Services) -> tuple[str, int, int]:
+    """A therapist's API token, its id, and a child of the admin's they must never see or
+    change."""
+    accounts, store = running_app.accounts, running_app.store
+    assert accounts is not None and store is not None
+    made = accounts.create("fuzzed", "a long enough password")
+    admin = accounts.find("admin")
+    assert admin is not None
+    hidden = create_child(
+        store.sessions, {"display_name": "Hidden", "notes": "N"}, owner_id=admin.therapist_id
+    )
+    token_id, secret = accounts.create_token(made.therapist_id, "fuzz")
+    return secret, token_id, hidden.id
 
 
 FUZZ_SETTINGS = settings(
@@ -118,6 +139,31 @@ def test_every_operation_with_a_token(case: Any, token: tuple[int, str]) -> None
     except Exception:
         FIGURES["failures"] += 1
         raise
+
+
+@schema.parametrize()
+@settings(FUZZ_SETTINGS, max_examples=max(5, EXAMPLES // 3))
+def test_every_operation_as_a_therapist(
+    case: Any, therapist: tuple[str, int, int], running_app: Services
+) -> None:
+    secret, token_id, hidden = therapist
+    if case.path_parameters == {"token_id": token_id}:
+        case.path_parameters = {"token_id": token_id + 1}  # its own would end the run
+    asked = (case.path_parameters or {}).get("child_id")
+    if isinstance(asked, int) and asked % 2:  # half the children asked for: not theirs
+        case.path_parameters = {**case.path_parameters, "child_id": hidden}
+    OPERATIONS.add(case.operation.label)
+    FIGURES["therapist requests"] += 1
+    response = case.call_and_validate(headers={"Authorization": f"Bearer {secret}"}, checks=CHECKS)
+    if case.path_parameters and case.path_parameters.get("child_id") == hidden:
+        assert response.status_code in (400, 403, 404, 422), (case.method, case.path)
+    store = running_app.store
+    assert store is not None
+    kept = get_child(store.sessions, hidden)
+    assert (kept.display_name, kept.notes) == ("Hidden", "N"), "a therapist changed it"
+    assert (
+        running_app.manager.active is None or running_app.manager.active.settings.child_id != hidden
+    )
 
 
 @stranger_schema.parametrize()

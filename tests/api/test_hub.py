@@ -13,7 +13,7 @@ from typing import Any
 
 import pytest
 
-from server.game.hub import Hub, HubClient, Role
+from server.game.hub import LARGE_CHARS, LARGE_PER_S, Hub, HubClient, Role
 
 
 class FakeSocket:
@@ -331,5 +331,65 @@ def test_commands_sent_just_before_the_page_leaves_are_still_done() -> None:
         page.hang_up()
         await asyncio.wait_for(task, 2.0)
         assert handled == ["pause", "skip"]
+
+    asyncio.run(main())
+
+
+def test_large_messages_of_every_page_together_are_paced() -> None:
+    """Four pages flooding camera-sized frames get LARGE_PER_S a second between them, not
+    each: the loop (and the stop with it) keeps most of its time."""
+
+    async def main() -> None:
+        hub = _hub()
+        handled: list[float] = []
+
+        async def handler(client: HubClient, topic: str, payload: dict[str, Any]) -> None:
+            del client, topic, payload
+            handled.append(asyncio.get_running_loop().time())
+
+        big = json.dumps({"topic": "ready", "payload": {"x": "A" * (LARGE_CHARS + 1)}})
+        pages = [FakeSocket() for _ in range(4)]
+        tasks = [asyncio.create_task(hub.serve(p, "tablet", handler)) for p in pages]  # type: ignore[arg-type]
+        for page in pages:
+            for _ in range(6):
+                page.say(big)
+        await asyncio.sleep(1.0)
+        # Per page, this would be 4 pages x 6 messages within a second.
+        assert len(handled) <= LARGE_PER_S + 2, len(handled)
+        assert len(handled) >= LARGE_PER_S / 2, "paced, not stopped"
+        for page in pages:
+            page.hang_up()
+        await asyncio.wait_for(asyncio.gather(*tasks), 5)
+
+    asyncio.run(main())
+
+
+def test_an_untrusted_page_is_private_until_judged_and_when_the_session_changes() -> None:
+    async def main() -> None:
+        hub = _hub()
+        judged: list[list[HubClient]] = []
+        hub.judge_with(judged.append)
+        page = FakeSocket()
+        task = asyncio.create_task(hub.serve(page, "dashboard", _noop, trusted=False))  # type: ignore[arg-type]
+        await page.wait_for("state")
+        assert page.sent[0]["payload"]["private"] is True
+        (client,) = judged.pop()
+        hub.set_private(client, False)  # judged: its account sees the session
+        await _settle()
+        assert "private" not in page.sent[-1]["payload"]
+        hub.publish("trial", {"session_id": "a", "outcome": "independent_correct"})
+        await _settle()
+        assert page.topics()[-1] == "trial"
+        # Another session: private at once, before its first state is sent.
+        hub.publish("state", {"session_id": "b", "status": "ready", "child_name": "Lina"})
+        hub.publish("trial", {"session_id": "b", "outcome": "independent_correct"})
+        hub.publish("robot", {"say": "Bravo Lina"})
+        await _settle()
+        assert judged and judged[-1] == [client]
+        last = page.sent[-1]
+        assert last["topic"] == "state" and last["payload"]["child_name"] is None
+        assert "Lina" not in json.dumps(page.sent[-1])
+        page.hang_up()
+        await task
 
     asyncio.run(main())

@@ -222,3 +222,28 @@ def test_logins_sent_at_once_from_one_address_cannot_slip_past_the_limit(
     assert len(answers) == 24
     assert answers.count(401) <= 5, answers  # checked: at most the limit, the rest refused
     assert set(answers) <= {401, 429}
+
+
+def test_a_password_hashed_with_older_parameters_is_remade_at_the_next_login(
+    anonymous: TestClient,
+) -> None:
+    """Hashes of argon2-cffi's default (64 MiB) become OWASP's 19 MiB ones, and still log in."""
+    from argon2 import PasswordHasher
+
+    from server.store.models import Therapist
+
+    store = services_of(anonymous).store
+    assert store is not None
+    with store.sessions.begin() as db:
+        db.execute(
+            update(Therapist)
+            .where(Therapist.username == "admin")
+            .values(password_hash=PasswordHasher().hash(ADMIN_PASSWORD))
+        )
+    answer = anonymous.post(
+        "/login", data={"username": "admin", "password": ADMIN_PASSWORD}, follow_redirects=False
+    )
+    assert answer.status_code == 303
+    with store.sessions() as db:
+        stored = db.scalar(select(Therapist.password_hash).where(Therapist.username == "admin"))
+    assert stored is not None and "$m=19456,t=2,p=1$" in stored
