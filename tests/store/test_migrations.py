@@ -109,3 +109,51 @@ def test_a_database_url_setting_wins_over_the_data_folder(
     settings = Settings()
     assert settings.store_url() == "postgresql+psycopg://u:secret@db/comptine"
     assert "secret" not in repr(settings)
+
+
+def test_roles_come_to_a_database_made_before_them(db_url: str) -> None:
+    """The bootstrap admin stays an admin, every other account becomes a therapist, and a
+    child goes to the therapist of their first session (a child with none to no one)."""
+    engine = make_engine(db_url)
+    try:
+        command.upgrade(alembic_config(engine), "0006")
+        now = "2026-12-01 10:00:00+00:00"
+        later = "2026-12-02 10:00:00+00:00"
+        with engine.begin() as db:
+            for id_, username in ((1, "admin"), (2, "ana"), (3, "ben")):
+                db.execute(
+                    text(
+                        "INSERT INTO therapists (id, name, username, password_hash, "
+                        "must_change_password, active, created_at) "
+                        "VALUES (:id, :u, :u, '', false, true, :at)"
+                    ),
+                    {"id": id_, "u": username, "at": now},
+                )
+            for id_, code in ((1, "C-AAAA"), (2, "C-BBBB")):
+                db.execute(
+                    text(
+                        "INSERT INTO children (id, code, display_name, notes, created_at) "
+                        "VALUES (:id, :code, :code, '', :at)"
+                    ),
+                    {"id": id_, "code": code, "at": now},
+                )
+            for sid, therapist, at in (("s2", 3, later), ("s1", 2, now)):
+                db.execute(
+                    text(
+                        "INSERT INTO sessions (id, child_id, therapist_id, child_name, rhyme_id,"
+                        " language, settings, status, line_index, line_count, created_at, "
+                        "paused_s, start_line) VALUES (:id, 1, :t, 'x', 'r', 'fr', '{}', "
+                        "'ended', 0, 8, :at, 0, 0)"
+                    ),
+                    {"id": sid, "t": therapist, "at": at},
+                )
+        upgrade(engine)
+        with engine.connect() as db:
+            roles = dict(db.execute(text("SELECT username, role FROM therapists")).all())
+            owners = dict(db.execute(text("SELECT code, owner_id FROM children")).all())
+            kept = db.execute(text("SELECT count(*) FROM sessions")).scalar()
+        assert kept == 2, "the sessions outlive the children table's rebuild"
+        assert roles == {"admin": "admin", "ana": "therapist", "ben": "therapist"}
+        assert owners == {"C-AAAA": 2, "C-BBBB": None}
+    finally:
+        engine.dispose()
