@@ -289,6 +289,7 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
         pairing_token=accounts.pairing,
         stop_passes=StopPasses(await asyncio.to_thread(load_key, settings.data_dir / KEY_FILE)),
     )
+    stack.callback(services.login_gate.close)
     # The credentials that may act now may also stop the robot, database or not.
     digests = await asyncio.to_thread(accounts.store.credential_digests)
     services.stop_passes.remember_digests(digests)

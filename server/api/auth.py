@@ -138,7 +138,7 @@ def login(
         if wait > 0:
             message = f"Too many failed logins: try again in {int(wait) + 1} s."
             return _too_many(request, target, wait, message)
-        principal = accounts.authenticate(username, password)
+        principal = services.login_gate.check(accounts.authenticate, username, password)
         if principal is None:
             services.throttle.failed(*keys)
             logger.info("failed login for %r from %s", username, address)

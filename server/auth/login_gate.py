@@ -5,14 +5,24 @@ unbounded, 200 wrong logins from 40 addresses were all checked at once, and 32 s
 from one address were checked before any of their failures was counted, slipping past the
 lockout. Here an address has one login being checked at a time (a second one meanwhile is
 refused: 429), logins for one account wait their turn, and at most
-:data:`CONCURRENT_CHECKS` passwords are checked at once on the whole server.
+:data:`CONCURRENT_CHECKS` passwords are checked at once on the whole server, on threads of
+their own.
+
+Their own threads because of memory: argon2 takes its 19 MiB from the C allocator of the
+thread that hashes, and glibc keeps a freed block of that size in the thread's arena. Run
+on the request threads (up to 40), a flood of wrong logins left a block in every arena:
++150 MB. Two threads keep two blocks.
 """
 
 from __future__ import annotations
 
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
+from typing import TypeVar
+
+T = TypeVar("T")
 
 CONCURRENT_CHECKS = 2
 # How long a login waits for its account's turn before it is refused (429).
@@ -26,7 +36,7 @@ class LoginGate:
         """Args:
         concurrent: password checks at once on the whole server.
         """
-        self._checks = threading.BoundedSemaphore(concurrent)
+        self._checks = ThreadPoolExecutor(concurrent, thread_name_prefix="password-check")
         self._lock = threading.Lock()
         self._addresses: set[str] = set()
         self._accounts: dict[str, threading.Lock] = {}
@@ -54,8 +64,7 @@ class LoginGate:
                 yield False
                 return
             try:
-                with self._checks:
-                    yield True
+                yield True
             finally:
                 turn.release()
         finally:
@@ -63,3 +72,12 @@ class LoginGate:
                 self._addresses.discard(address)
                 if not turn.locked():
                     self._accounts.pop(account, None)
+
+    def check(self, work: Callable[..., T], *args: object) -> T:
+        """Run a password check (``work(*args)``) on the gate's threads, in turn with the
+        others, and wait for its answer."""
+        return self._checks.submit(work, *args).result()
+
+    def close(self) -> None:
+        """Let the gate's threads end (server shutdown)."""
+        self._checks.shutdown(wait=False, cancel_futures=True)
