@@ -8,6 +8,8 @@ import logging
 from fastapi import APIRouter, HTTPException, Response
 
 from server.api.schemas import Stopped
+from server.auth.access import check_camera
+from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.game.settings import InvalidAction
 
@@ -41,10 +43,12 @@ async def robot_release(services: ServicesDep) -> Stopped:
     response_class=Response,
     responses={200: {"content": {"image/jpeg": {}}}, 403: {}, 404: {}},
 )
-def camera_preview(services: ServicesDep) -> Response:
-    """The latest camera frame as JPEG, only when the settings allow images."""
+def camera_preview(services: ServicesDep, me: TherapistDep) -> Response:
+    """The latest camera frame as JPEG, only when the settings allow images (and not while
+    a session of a child not shared with you plays)."""
     if not services.settings.allow_images:
         raise HTTPException(403, "camera images are off (privacy): set COMPTINE_ALLOW_IMAGES=1")
+    check_camera(services, me)
     jpeg = services.pipeline.latest_preview_jpeg() if services.pipeline is not None else None
     if jpeg is None:
         raise HTTPException(404, "no camera frame yet")

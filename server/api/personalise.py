@@ -20,6 +20,7 @@ from fastapi.templating import Jinja2Templates
 from pydantic import BaseModel, ConfigDict, Field
 
 from server.api.params import Id
+from server.auth.access import check_camera
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.game.prompts import phrase
@@ -214,9 +215,11 @@ def _model_view(services: Services, info: ModelInfo) -> ModelView:
     response_model=Capture,
     responses={**NOT_FOUND, 409: {"description": "Nobody in view"}},
 )
-def capture(child_id: Id, body: PoseRequest, services: ServicesDep) -> Capture:
-    """Get the skeleton the camera sees now (the main person), as a preview: not stored."""
+def capture(child_id: Id, body: PoseRequest, services: ServicesDep, me: TherapistDep) -> Capture:
+    """Get the skeleton the camera sees now (the main person), as a preview: not stored.
+    Refused (403) while a session of a child not shared with you plays."""
     _child(services, child_id)
+    check_camera(services, me)
     _pose(services, body.pose_id)
     pipeline = services.pipeline
     sk = pipeline.latest_person() if pipeline is not None else None

@@ -16,6 +16,7 @@ from server.auth.accounts import Principal
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep, SessionDep
 from server.game.engine import GameSession, InvalidAction, SessionSettings
+from server.game.hub import private_view
 from server.game.manager import JournalUnavailable, OpenConflict, SessionManager
 from server.game.records import TrialRecord
 from server.store.children import ChildRecord, get_child
@@ -200,9 +201,10 @@ async def start(session: SessionDep, services: ServicesDep) -> Any:
 
 
 @router.post("/{session_id}/pause", response_model=SessionState, responses=CONFLICT)
-async def pause(session: SessionDep) -> Any:
-    """Pause: the robot stops and rests."""
-    return await _act(session, "pause")
+async def pause(session: SessionDep, services: ServicesDep, me: TherapistDep) -> Any:
+    """Pause: the robot stops and rests. Anyone may pause any session (a stop only makes
+    things safer); a session you do not see answers without its child."""
+    return await _safe_act(session, "pause", services, me)
 
 
 @router.post("/{session_id}/resume", response_model=SessionState, responses=CONFLICT)
@@ -236,6 +238,15 @@ async def override(session: SessionDep, body: Override, me: TherapistDep) -> Any
 
 
 @router.post("/{session_id}/stop", response_model=SessionState, responses=CONFLICT)
-async def stop(session: SessionDep) -> Any:
-    """End the session."""
-    return await _act(session, "stop")
+async def stop(session: SessionDep, services: ServicesDep, me: TherapistDep) -> Any:
+    """End the session. Anyone may stop any session; a session you do not see answers
+    without its child."""
+    return await _safe_act(session, "stop", services, me)
+
+
+async def _safe_act(session: GameSession, action: str, services: ServicesDep, me: Principal) -> Any:
+    """A stop anyone may give: done first, then answered as the account may see it."""
+    snapshot = await _act(session, action)
+    if await asyncio.to_thread(sees_settings, services, me, session.settings):
+        return snapshot
+    return private_view("state", snapshot)

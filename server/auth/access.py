@@ -72,6 +72,22 @@ def sees_settings(services: Services, me: Principal, settings: SessionSettings) 
     )
 
 
+def check_camera(services: Services, me: Principal) -> None:
+    """What the camera sees is the child of the session playing: only for an account that
+    sees that session (blocking).
+
+    Raises:
+        HTTPException: 403 while a session of a child not shared with ``me`` is live.
+    """
+    playing = services.current_session()
+    if playing is None or playing.status == "ended":
+        return
+    if not sees_settings(services, me, playing.settings):
+        raise HTTPException(
+            403, "the session playing is not one of yours: the camera is its child's"
+        )
+
+
 def sees_session(services: Services, me: Principal, session_id: str) -> bool | None:
     """Whether ``me`` sees the session, live or stored; None when there is no such session
     (the route answers its own 404). Blocking."""

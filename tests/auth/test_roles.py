@@ -121,6 +121,7 @@ def test_a_session_of_another_therapist_is_hidden_but_pause_and_stop_work(
     assert anonymous.post(f"/api/sessions/{sid}/skip", headers=ben).status_code == 404
     paused = anonymous.post(f"/api/sessions/{sid}/pause", headers=ben)
     assert paused.status_code == 200, paused.text
+    assert paused.json()["private"] is True and "Lina" not in paused.text
     anonymous.headers.update(ana)
     wait_state(anonymous, sid, lambda s: s["status"] == "paused")
     anonymous.headers.pop("Authorization")

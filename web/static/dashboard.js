@@ -264,6 +264,19 @@ function showLatch(state) {
       button.disabled = latched || feedback.busy;
       button.title = latched ? release : "";
     });
+  // A session of a child not shared with this account: Pause and Stop only (the server
+  // refuses the rest too); its own therapist resumes it.
+  if (state.private === true && state.session_id) {
+    const mine = "Not your session: only Pause and Stop";
+    for (const action of ["start", "repeat", "previous", "skip", "override-menu"]) {
+      const button = document.querySelector(`#commands [data-action="${action}"]`);
+      if (button) { button.disabled = true; button.title = mine; }
+    }
+    if (isPaused(state)) {
+      $("btn-pause").disabled = true;
+      $("btn-pause").title = "Not your session: its therapist resumes it";
+    }
+  }
   const why = $("paused-why");
   const reasons = state.paused_reasons || [];
   why.hidden = state.status !== "paused" || !reasons.length;
@@ -421,6 +434,7 @@ function onState(state) {
   renderGlance();
   renderLikeness(state.likeness || null);
   if (active && !hidden && ui.trialsFor !== state.session_id) loadTrials(state.session_id);
+  if (hidden) hideChild();
   feedback.settle(state);
 }
 
@@ -642,6 +656,20 @@ function renderTrial(trial) {
 // ---------------------------------------------------------------- skeleton and scores
 
 const skeletonCanvas = $("skeleton");
+
+// A session whose child is not shared with this account: the last skeleton, scores and
+// trial log seen before it are taken off the page, not left to look live.
+function hideChild() {
+  ui.lastObs = null;
+  ui.lastScores = null;
+  window.ComptineSkeleton.draw(skeletonCanvas, null, {
+    width: 640, height: 480, empty: "not shown: this child is not shared with you",
+  });
+  $("obs-child").textContent = "child: not shown";
+  $("obs-label").textContent = "—";
+  $("obs-conf").textContent = "";
+  renderScores(null);
+}
 
 function drawSkeleton(obs) {
   // Everyone in view, the child highlighted (people-view.js); older servers: the child only.
