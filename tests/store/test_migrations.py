@@ -149,8 +149,8 @@ def test_roles_come_to_a_database_made_before_them(db_url: str) -> None:
                 )
         upgrade(engine)
         with engine.connect() as db:
-            roles = dict(db.execute(text("SELECT username, role FROM therapists")).all())
-            owners = dict(db.execute(text("SELECT code, owner_id FROM children")).all())
+            roles = {r[0]: r[1] for r in db.execute(text("SELECT username, role FROM therapists"))}
+            owners = {r[0]: r[1] for r in db.execute(text("SELECT code, owner_id FROM children"))}
             kept = db.execute(text("SELECT count(*) FROM sessions")).scalar()
         assert kept == 2, "the sessions outlive the children table's rebuild"
         assert roles == {"admin": "admin", "ana": "therapist", "ben": "therapist"}
