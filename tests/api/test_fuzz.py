@@ -124,14 +124,23 @@ FUZZ_SETTINGS = settings(
 )
 
 
+def _spare(case: Any, token_id: int) -> None:
+    """Never revoke the token the run uses: it would end the run. Any spelling that names
+    it counts (a negative case sends "01", which the route reads as 1)."""
+    asked = (case.path_parameters or {}).get("token_id")
+    try:
+        names_it = int(str(asked).strip()) == token_id
+    except ValueError:
+        names_it = False
+    if case.path == "/api/auth/tokens/{token_id}" and names_it:
+        case.path_parameters = {"token_id": token_id + 1000}
+
+
 @schema.parametrize()
 @FUZZ_SETTINGS
 def test_every_operation_with_a_token(case: Any, token: tuple[int, str]) -> None:
     token_id, secret = token
-    if case.path == "/api/auth/tokens/{token_id}" and case.path_parameters == {
-        "token_id": token_id
-    }:
-        case.path_parameters = {"token_id": token_id + 1}  # revoking its own would end the run
+    _spare(case, token_id)
     OPERATIONS.add(case.operation.label)
     FIGURES["requests"] += 1
     try:
@@ -147,8 +156,7 @@ def test_every_operation_as_a_therapist(
     case: Any, therapist: tuple[str, int, int], running_app: Services
 ) -> None:
     secret, token_id, hidden = therapist
-    if case.path_parameters == {"token_id": token_id}:
-        case.path_parameters = {"token_id": token_id + 1}  # its own would end the run
+    _spare(case, token_id)
     asked = (case.path_parameters or {}).get("child_id")
     if isinstance(asked, int) and asked % 2:  # half the children asked for: not theirs
         case.path_parameters = {**case.path_parameters, "child_id": hidden}
