@@ -17,6 +17,7 @@ The pipeline is mediapipe's pose_landmark graph (0.10.14), re-done with OpenCV a
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -225,6 +226,11 @@ class BlazePoseEstimator(MultiPersonTracker[Roi]):
 
     def _region_box(self, region: Roi) -> Box:
         return roi_box(region)
+
+    def _shift(self, region: Roi, dx: float, dy: float) -> Roi:
+        return dataclasses.replace(
+            region, cx=region.cx + dx * region.size, cy=region.cy + dy * region.size
+        )
 
     def _follow(
         self, frame_bgr: NDArray[np.uint8], roi: Roi, timings: dict[str, float]

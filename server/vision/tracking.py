@@ -29,7 +29,23 @@ it is cropped at once. A confirmed candidate first resumes a person lost in the 
 one-frame dropout is not a new person, and in a hug the body found where the followed one
 slipped out of their crop is theirs), else it becomes a new person with a new id, unless
 its skeleton is one already followed. Ids are never reused, so a lost person's id is never
-handed to someone else. Two followed people that converge on the same body keep the older id.
+handed to someone else. Two followed people that converge on the same body: the one whose
+skeleton jumped there (or the one held at a searched region) is lost, and searched for.
+
+Two people who touch (a hug, a hand on the child's arm) defeat both halves: the detector,
+made for one prominent person, sees one body (on the real two-person clip not even at a
+score of 0.05), and the crop of the one whose body the other's enters drifts onto both and
+loses them. So a person just lost is also *searched for*: for up to ``keep_lost_frames``
+frames, the landmark model looks again where they were a few frames before the drift began
+(:data:`ANCHOR_FRAMES`), as it was and shifted away from the nearest person followed
+(:meth:`_shift`), in the batch with everyone followed; a body found there that is nobody
+else's is them again, with their id, followed from that region (not from their landmarks)
+while they touch someone. Two skeletons are the same body only when their heads coincide
+too: in a hug the torsos overlap, the heads never do. On the real two-person clip both men
+are followed on 110 of 144 frames of a loop of it (65 before the search): in the deepest part
+of the hug both crops still find the same man on some frames. Only someone lost close to
+another body is searched for (:func:`_touch`): the two extra crops cost a frame about as much
+as a second person, and someone who walked away in the open is the detector's to find.
 
 Each person's landmarks are smoothed by a One Euro filter (:mod:`server.vision.one_euro`),
 reset when they are lost.
@@ -39,7 +55,8 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from collections import deque
+from dataclasses import dataclass, field
 from typing import Generic, TypeVar
 
 import numpy as np
@@ -78,8 +95,19 @@ SAME_REGION_FIRST_LOOK = 0.9
 MIN_NEW_JOINTS = 6
 MAX_EXTRA_TRIES = 2
 # Two skeletons whose torso and head joints lie within this fraction of the person's size
-# (median) are the same body.
+# (median), and their heads too, are the same body.
 SAME_BODY = 0.08
+# A lost person is searched for where they were this many frames before: the crop that lost
+# them had drifted onto the other body for a frame or two already.
+ANCHOR_FRAMES = 4
+# ... shifted these fractions of its size away from the nearest person (the crop that found
+# the other body there sat too close to it).
+SEARCH_SHIFTS = (0.0, 0.1)
+# Lost people searched for on one frame (the most recently lost first): each costs two
+# landmark crops in the batch.
+SEARCHED_AT_ONCE = 1
+_HEAD_JOINTS = np.array([Joint.NOSE, Joint.NECK])
+TOUCH_MARGIN = 0.25
 _BODY_JOINTS = np.array(
     [
         Joint.NOSE,
@@ -119,10 +147,35 @@ def body_distance(a: Skeleton, b: Skeleton) -> float:
     return float(np.median(np.linalg.norm(a.keypoints[idx, :2] - b.keypoints[idx, :2], axis=1)))
 
 
+def head_distance(a: Skeleton, b: Skeleton) -> float:
+    """Pixel distance between the two heads (the nose, else the neck); inf when unknown."""
+    for joint in _HEAD_JOINTS:
+        if a.present[joint] and b.present[joint]:
+            return float(np.linalg.norm(a.keypoints[joint, :2] - b.keypoints[joint, :2]))
+    return math.inf
+
+
 def same_body(a: Skeleton, b: Skeleton) -> bool:
-    """Whether two skeletons are the same person (their head and torso joints coincide)."""
+    """Whether two skeletons are the same person: their head and torso joints coincide,
+    and so do their heads when both are seen (two people hugging share a torso's place,
+    never a head's)."""
     size = max(box_size(skeleton_box(a)), box_size(skeleton_box(b)), 1.0)
-    return body_distance(a, b) < SAME_BODY * size
+    if body_distance(a, b) >= SAME_BODY * size:
+        return False
+    heads = head_distance(a, b)
+    return heads == math.inf or heads < SAME_BODY * size
+
+
+def _touch(a: Skeleton, b: Skeleton) -> bool:
+    """Whether two people are close enough to touch: their skeleton boxes, each grown by
+    :data:`TOUCH_MARGIN` of its size on every side, overlap (the boxes of two men side by
+    side, arms around each other, do not overlap themselves)."""
+    return box_iou(_grown(skeleton_box(a)), _grown(skeleton_box(b))) > 0.0
+
+
+def _grown(box: Box) -> Box:
+    margin = TOUCH_MARGIN * box_size(box)
+    return (box[0] - margin, box[1] - margin, box[2] + margin, box[3] + margin)
 
 
 def _same_place(a: Box, b: Box, first_look: bool) -> bool:
@@ -172,6 +225,11 @@ class _Track(Generic[Region]):
     filter: OneEuroFilter
     lost_frames: int = 0
     jump: float = 0.0  # how far the skeleton moved on the last frame (body joints, median px)
+    # The regions that gave the last frames' skeletons, oldest first: where to search.
+    anchors: deque[Region] = field(default_factory=lambda: deque(maxlen=ANCHOR_FRAMES))
+    # Found again by a search: followed from that region, not from their landmarks, while
+    # they touch someone (the landmarks' next region is what drifted onto the other body).
+    held: bool = False
 
 
 class MultiPersonTracker(Generic[Region]):
@@ -188,6 +246,7 @@ class MultiPersonTracker(Generic[Region]):
         redetect_every: frames between detector runs while people are followed.
         keep_lost_frames: frames a lost person can still be found again with their id.
         smoothing: One Euro parameters, or None for raw landmarks.
+        search_lost: look for a person just lost where they were (module doc).
     """
 
     def __init__(
@@ -205,6 +264,7 @@ class MultiPersonTracker(Generic[Region]):
         self.redetect_every = redetect_every
         self.keep_lost_frames = keep_lost_frames
         self.smoothing = smoothing
+        self.search_lost = True
         self.last_timings: dict[str, float] = stage_timings()
         self._tracks: list[_Track[Region]] = []
         self._pending: list[Region] = []  # candidates, cropped with everyone on the next frame
@@ -241,21 +301,31 @@ class MultiPersonTracker(Generic[Region]):
         live: list[_Track[Region]] = []
         lost_now = False
         followed = [tr for tr in self._tracks if not tr.lost_frames]
-        # Everyone followed and the last detection's candidates: one batch of crops.
-        regions = [tr.region for tr in followed] + pending
+        searches = self._searches(followed)
+        # Everyone followed, the last detection's candidates and the search for someone
+        # just lost: one batch of crops.
+        regions = [tr.region for tr in followed] + pending + [r for _, r in searches]
         results = self._follow_all(frame_bgr, regions, timings)
-        for tr, got in zip(followed, results, strict=False):  # then the candidates
+        for tr, got in zip(followed, results, strict=False):  # then the others
             if got is None:
                 self._lose([tr])
                 lost_now = True
             else:
                 tr.jump = body_distance(tr.skeleton, got[0])
-                tr.skeleton, tr.region = got
+                tr.anchors.append(tr.region)
+                tr.skeleton = got[0]
+                if not tr.held:
+                    tr.region = got[1]
                 live.append(tr)
         self._dedupe(live)
-        self._confirm(pending, results[len(followed) :], live)
+        self._release(live)
+        found = results[len(followed) + len(pending) :]
+        self._take_back(searches, found, live)
+        self._confirm(pending, results[len(followed) : len(followed) + len(pending)], live)
         self._since_detect += 1
-        lost = lost_now or any(tr.lost_frames for tr in self._tracks)
+        # Someone lost is looked for by the detector more often, unless the search looks
+        # for them already (a frame with both would cost over 33 ms).
+        lost = not searches and (lost_now or any(tr.lost_frames for tr in self._tracks))
         due = self._since_detect >= (LOST_REDETECT_EVERY if lost else self.redetect_every)
         if not live or (due and len(live) < self.max_people):
             t0 = time.perf_counter()
@@ -279,21 +349,81 @@ class MultiPersonTracker(Generic[Region]):
         timings["postprocess"] += (time.perf_counter() - t1) * 1000.0
         return people
 
+    def _searches(self, followed: list[_Track[Region]]) -> list[tuple[_Track[Region], Region]]:
+        """Where to look for the people lost most recently (module doc): their anchor, as
+        it was and shifted away from the nearest person followed. Only while someone is
+        followed: with nobody, the detector runs on every frame anyway."""
+        if not followed or not self.search_lost:
+            return []
+        # Only someone lost against another body (a hug, a hand on an arm): one lost in the
+        # open walked away, and the detector finds them again if they come back.
+        lost = [
+            tr
+            for tr in self._tracks
+            if tr.lost_frames
+            and tr.anchors
+            and any(_touch(tr.skeleton, other.skeleton) for other in followed)
+        ]
+        searches: list[tuple[_Track[Region], Region]] = []
+        for tr in sorted(lost, key=lambda tr: tr.lost_frames)[:SEARCHED_AT_ONCE]:
+            anchor = tr.anchors[0]
+            ax, ay = box_centre(self._region_box(anchor))
+            nearest = min(
+                followed,
+                key=lambda o: math.dist((ax, ay), box_centre(self._region_box(o.region))),
+            )
+            ox, _ = box_centre(self._region_box(nearest.region))
+            away = 1.0 if ax >= ox else -1.0
+            for step in SEARCH_SHIFTS:
+                shifted = self._shift(anchor, away * step, 0.0) if step else anchor
+                if shifted is not None:
+                    searches.append((tr, shifted))
+        return searches
+
+    def _take_back(
+        self,
+        searches: list[tuple[_Track[Region], Region]],
+        results: list[tuple[Skeleton, Region] | None],
+        live: list[_Track[Region]],
+    ) -> None:
+        """A searched-for person found again (a body nobody followed has, with enough of
+        it seen): theirs again, with their id."""
+        for (tr, region), got in zip(searches, results, strict=True):
+            if tr in live or len(live) >= self.max_people or got is None:
+                continue
+            if int(got[0].present.sum()) < MIN_NEW_JOINTS:
+                continue
+            if any(same_body(got[0], other.skeleton) for other in live):
+                continue
+            tr.skeleton, tr.region, tr.lost_frames, tr.jump = got[0], region, 0, 0.0
+            tr.held = True
+            live.append(tr)
+
+    def _release(self, live: list[_Track[Region]]) -> None:
+        """A person held at a searched region who touches nobody any more is followed from
+        their landmarks again."""
+        for tr in live:
+            if tr.held and not any(_touch(tr.skeleton, o.skeleton) for o in live if o is not tr):
+                tr.held = False
+
     def _lose(self, tracks: list[_Track[Region]]) -> None:
         for tr in tracks:
             tr.lost_frames = max(tr.lost_frames, 1)
+            tr.held = False
             tr.filter.reset()
 
     def _dedupe(self, live: list[_Track[Region]]) -> None:
         """Two followed people on the same body (one hid the other, whose crop slid onto
-        them): the one whose skeleton jumped there is dropped; the body stays with the one
-        already on it (on a tie, the older id)."""
+        them): the one whose skeleton jumped there is lost (searched for where they were,
+        with their id); the body stays with the one already on it (on a tie, the older
+        id)."""
         for a in sorted(live, key=lambda tr: tr.id):
             for b in [tr for tr in live if tr.id > a.id]:
                 if a in live and same_body(a.skeleton, b.skeleton):
-                    gone = b if b.jump >= a.jump else a
+                    # One held at a searched region is the less sure of the two.
+                    gone = b if (b.held, b.jump) >= (a.held, a.jump) else a
                     live.remove(gone)
-                    self._tracks.remove(gone)
+                    self._lose([gone])
 
     def _add_detections(
         self,
@@ -398,6 +528,12 @@ class MultiPersonTracker(Generic[Region]):
     def _region_box(self, region: Region) -> Box:
         """The axis-aligned box of a region, frame pixels."""
         raise NotImplementedError
+
+    def _shift(self, region: Region, dx: float, dy: float) -> Region | None:
+        """The region moved by (dx, dy) times its size; None: this model does not search
+        (a lost person is then only found again by the detector)."""
+        del region, dx, dy
+        return None
 
 
 class SkeletonIds:

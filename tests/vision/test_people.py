@@ -151,6 +151,25 @@ def test_on_a_real_two_person_clip_the_child_keeps_their_id_and_is_the_only_one_
 
 
 @needs_clip
+def test_on_the_real_clip_both_people_are_followed_through_the_hug_with_their_ids() -> None:
+    """Two men walk up to each other and hug: both are in view on every frame. Both keep
+    their two ids through it and are both followed on most frames of a loop of it."""
+    estimator = load_estimator()
+    frames = _clip_frames()
+    both = 0
+    ids: set[int] = set()
+    for i, frame in enumerate(frames + frames):  # a loop of it: the hug ends, a new start
+        people = estimator.track(frame, i / 30.0)
+        both += len(people) == 2
+        if i < len(frames):  # the loop's jump back to the start is a new scene
+            ids |= {p.id for p in people}
+    assert len(ids) == 2, f"ids given through the clip: {sorted(ids)}"
+    # The goal is nine in ten; today the deepest part of the hug still loses one of them
+    # on some frames (see the tracker's module doc): 110 of 144, 65 before the search.
+    assert both >= 0.6 * 2 * len(frames), f"both followed on {both} of {2 * len(frames)}"
+
+
+@needs_clip
 def test_on_the_real_clip_a_picked_child_hidden_by_the_other_is_not_replaced() -> None:
     estimator = load_estimator()
     lock = ChildLock()

@@ -36,6 +36,8 @@ class Scene(MultiPersonTracker[Box]):
         self.hidden: set[str] = set()
         self.detections = 0
         self.duplicate_detections = False
+        self.undetectable: set[str] = set()  # the detector misses them (a hug)
+        self.slip: set[str] = set()  # their crop loses them once (drifted onto the other)
 
     def place(self, name: str, x: float) -> None:
         self.people[name] = (x, 100.0, x + 200.0, 300.0)
@@ -43,7 +45,8 @@ class Scene(MultiPersonTracker[Box]):
     def _detect(self, frame_bgr: NDArray[np.uint8], look: int | None) -> list[Box]:
         del frame_bgr, look
         self.detections += 1
-        boxes = [b for n, b in self.people.items() if n not in self.hidden]
+        seen = self.hidden | self.undetectable
+        boxes = [b for n, b in self.people.items() if n not in seen]
         return boxes * 2 if self.duplicate_detections else boxes
 
     def _follow(
@@ -52,8 +55,15 @@ class Scene(MultiPersonTracker[Box]):
         del frame_bgr, timings
         for name, b in self.people.items():
             if name not in self.hidden and box_iou(region, b) > 0.3:
+                if name in self.slip:
+                    self.slip.discard(name)
+                    return None
                 return body(b[0]), b
         return None
+
+    def _shift(self, region: Box, dx: float, dy: float) -> Box | None:
+        w, h = region[2] - region[0], region[3] - region[1]
+        return (region[0] + dx * w, region[1] + dy * h, region[2] + dx * w, region[3] + dy * h)
 
     def _region_box(self, region: Box) -> Box:
         return region
@@ -159,3 +169,26 @@ def test_in_a_hug_the_body_found_where_the_child_slipped_out_is_the_child() -> N
     scene.hidden = {"adult"}
     scene.place("child", 160.0)  # found again, overlapping the adult's last place more
     assert ids(scene) == {100.0: first[0.0]}, "the child keeps their id"
+
+
+@pytest.mark.parametrize("searching", [True, False])
+def test_in_a_hug_the_one_the_detector_cannot_see_is_searched_for_and_keeps_their_id(
+    searching: bool,
+) -> None:
+    """The detector sees one body in a hug; the one whose crop slipped is found again where
+    they were, with their id (without the search: lost, then forgotten)."""
+    scene = Scene(redetect_every=30, keep_lost_frames=15)
+    scene.search_lost = searching
+    scene.place("child", 0.0)
+    scene.place("adult", 150.0)
+    first = ids(scene)
+    for _ in range(5):
+        scene.track(FRAME)
+    scene.undetectable = {"adult"}
+    scene.slip = {"adult"}
+    scene.track(FRAME)  # the adult's crop loses them
+    after = [ids(scene) for _ in range(20)]
+    if searching:
+        assert all(seen == first for seen in after), after
+    else:
+        assert after[-1] == {0.0: first[0.0]}, "without the search the adult is gone"
