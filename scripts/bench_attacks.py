@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import multiprocessing
 import os
 import random
 import socket
@@ -54,8 +55,8 @@ def free_port() -> int:
 
 
 @contextlib.contextmanager
-def server(folder: Path) -> Iterator[tuple[subprocess.Popen[bytes], str]]:
-    """`comptine serve` on loopback; its process and URL."""
+def server(folder: Path, camera: str) -> Iterator[tuple[subprocess.Popen[bytes], str]]:
+    """`comptine serve --camera CAMERA` on loopback; its process and URL."""
     port = free_port()
     env = {
         **os.environ,
@@ -67,7 +68,10 @@ def server(folder: Path) -> Iterator[tuple[subprocess.Popen[bytes], str]]:
     comptine = Path(sys.executable).parent / "comptine"
     log = (folder / "server.log").open("wb")
     proc = subprocess.Popen(
-        [str(comptine), "serve", "--port", str(port)], env=env, stdout=log, stderr=log
+        [str(comptine), "serve", "--port", str(port), "--camera", camera],
+        env=env,
+        stdout=log,
+        stderr=log,
     )
     url = f"http://127.0.0.1:{port}"
     try:
@@ -211,13 +215,18 @@ def run(
     pair: str,
     args: argparse.Namespace,
 ) -> None:
-    stop = threading.Event()
-    threads = [
-        threading.Thread(target=w, daemon=True) for w in workers(attack, url, pair, args.slow, stop)
+    # The attackers run in processes of their own: as threads they shared this process's
+    # interpreter lock with the stop's timing, and their own work on 2.4 MB frames counted
+    # as the server's answer time.
+    forks = multiprocessing.get_context("fork")
+    stop = forks.Event()
+    attackers = [
+        forks.Process(target=w, daemon=True)
+        for w in workers(attack, url, pair, args.slow, stop)  # type: ignore[arg-type]
     ]
     before = peak = rss_mb(proc)
-    for thread in threads:
-        thread.start()
+    for attacker in attackers:
+        attacker.start()
     sampling = threading.Event()
 
     def sample() -> None:
@@ -232,8 +241,10 @@ def run(
     times = press(url, token, args.tries)
     stop.set()
     sampling.set()
-    for thread in threads:
-        thread.join(20)
+    for attacker in attackers:
+        attacker.join(20)
+        if attacker.is_alive():
+            attacker.terminate()
     sampler.join(2)
     ordered = sorted(times)
     p95 = ordered[min(len(ordered) - 1, round(0.95 * (len(ordered) - 1)))]
@@ -248,11 +259,19 @@ def main() -> None:
     parser.add_argument("--tries", type=int, default=30, help="stop presses per attack (30)")
     parser.add_argument("--slow", type=int, default=600, help="slowloris connections (600)")
     parser.add_argument("--only", default=",".join(ATTACKS), help="attacks to run, comma-separated")
+    parser.add_argument(
+        "--camera",
+        default="sim-child",
+        help="the server's camera (browser: camera-sized socket frames are read, paced)",
+    )
     args = parser.parse_args()
     chosen = [a for a in args.only.split(",") if a in ATTACKS]
-    with tempfile.TemporaryDirectory() as tmp, server(Path(tmp)) as (proc, url):
+    with tempfile.TemporaryDirectory() as tmp, server(Path(tmp), args.camera) as (proc, url):
         token, pair = credentials(url)
-        print(f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; stop answer time, ms")
+        print(
+            f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}, camera {args.camera}; "
+            "stop answer time, ms"
+        )
         print(f"{'attack':10} {'p50':>8} {'p95':>8} {'max':>8}   server memory")
         for attack in chosen:
             run(attack, proc, url, token, pair, args)

@@ -120,5 +120,9 @@ def run(args: argparse.Namespace) -> int:
         # uvicorn's defaults).
         ws_max_size=frame_limit(settings.camera) + 1024,
         ws_max_queue=4,
+        # No compression on the sockets: a camera frame (a JPEG) does not compress, and a
+        # frame that does (2.4 MB of one letter) was a few KB on the wire for 2.4 MB of the
+        # server's memory and time each.
+        ws_per_message_deflate=False,
     )
     return 0

@@ -138,3 +138,26 @@ def test_the_stop_goes_through_a_flood_of_connections_at_the_cap(server: str) ->
     with httpx.Client(base_url=server, timeout=10) as api:
         assert api.get("/api/health").status_code == 200
         api.post("/api/robot/release", headers={"Authorization": f"Bearer {token}"})
+
+
+def test_sockets_take_no_compression_and_no_frame_larger_than_a_command(server: str) -> None:
+    """A frame of one letter repeated compresses to almost nothing on the wire and costs the
+    server its whole size: the server offers no compression, and without the browser's
+    camera it closes a socket sending a frame over 64 KiB (1009) without reading it."""
+    from websockets.exceptions import ConnectionClosed
+    from websockets.sync.client import connect
+
+    with httpx.Client(base_url=server) as web:
+        web.post("/login", data={"username": "admin", "password": PASSWORD, "next": "/"})
+        cookie = web.cookies["comptine_session"]
+    ws_url = server.replace("http://", "ws://") + "/ws/dashboard"
+    headers = {"Cookie": f"comptine_session={cookie}"}
+    with connect(ws_url, additional_headers=headers, open_timeout=10) as ws:
+        assert ws.response is not None
+        assert "permessage-deflate" not in ws.response.headers.get("Sec-WebSocket-Extensions", "")
+        ws.recv(timeout=10)  # the state: the socket is open
+        ws.send('{"topic":"hello","payload":{"x":"' + "A" * 70_000 + '"}}')
+        with pytest.raises(ConnectionClosed) as closed:
+            for _ in range(100):
+                ws.recv(timeout=10)
+    assert closed.value.rcvd is not None and closed.value.rcvd.code == 1009
