@@ -113,7 +113,10 @@ def frames(url: str, pair: str, stop: threading.Event) -> None:
     camera = '{"topic":"camera_frame","payload":{"jpeg":"' + "A" * (2_400_000) + '"}}'
     ws_url = url.replace("http://", "ws://") + f"/ws/tablet?pair={pair}"
     while not stop.is_set():  # dropped by the server (a slow page): in again
-        with contextlib.suppress(OSError, ConnectionClosed), connect(ws_url, max_size=None) as ws:
+        with (
+            contextlib.suppress(OSError, EOFError, ConnectionClosed),
+            connect(ws_url, max_size=None) as ws,
+        ):
             while not stop.is_set():
                 for text in FRAMES_SENT or (quotes, camera):
                     ws.send(text)
