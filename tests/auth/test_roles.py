@@ -41,6 +41,16 @@ def _child(client: TestClient, who: dict[str, str], name: str = "Lina") -> dict[
     return child
 
 
+def _session_of_anas(client: TestClient, ana: dict[str, str]) -> tuple[dict[str, Any], str]:
+    """Ana's child Lina, and a session with her (not started); the session's id."""
+    lina = _child(client, ana)
+    made = client.post(
+        "/api/sessions", json={"child_id": lina["id"], "rhyme_id": "mains-en-lair"}, headers=ana
+    )
+    assert made.status_code == 201, made.text
+    return lina, str(made.json()["session_id"])
+
+
 def test_a_therapist_sees_only_their_own_children_until_one_is_shared(
     anonymous: TestClient, team: dict[str, dict[str, str]]
 ) -> None:
@@ -137,11 +147,7 @@ def test_a_dashboard_shows_nothing_of_a_child_it_does_not_see_and_follows_a_shar
     anonymous: TestClient, team: dict[str, dict[str, str]]
 ) -> None:
     ana, ben = team["ana"], team["ben"]
-    lina = _child(anonymous, ana)
-    made = anonymous.post(
-        "/api/sessions", json={"child_id": lina["id"], "rhyme_id": "mains-en-lair"}, headers=ana
-    )
-    sid = made.json()["session_id"]
+    lina, sid = _session_of_anas(anonymous, ana)
     with anonymous.websocket_connect("/ws/dashboard", headers=ben) as ws:
         state = receive_until(ws, "state", lambda p: p.get("session_id") == sid)
         assert state["private"] is True and state["child_name"] is None
@@ -162,11 +168,7 @@ def test_a_private_dashboard_still_pauses_the_session_playing(
     anonymous: TestClient, team: dict[str, dict[str, str]]
 ) -> None:
     ana, ben = team["ana"], team["ben"]
-    lina = _child(anonymous, ana)
-    made = anonymous.post(
-        "/api/sessions", json={"child_id": lina["id"], "rhyme_id": "mains-en-lair"}, headers=ana
-    )
-    sid = made.json()["session_id"]
+    _, sid = _session_of_anas(anonymous, ana)
     anonymous.post(f"/api/sessions/{sid}/start", headers=ana)
     with anonymous.websocket_connect("/ws/dashboard", headers=ben) as ws:
         first = receive_until(ws, "state")
