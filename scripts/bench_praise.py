@@ -4,7 +4,8 @@ Runs the real services in this process (the camera pipeline with its recogniser 
 lock, the game, the simulated robot on its worker, a temporary SQLite database) with a
 camera that gives recorded skeletons of real adults (``../shared/data/kinect-poses-dev``) at
 ``--fps``: a neutral pose (``none/``) until a line's response window has been open
-``--delay`` s, then that line's pose, held, until the line ends. Lines whose pose has no
+``--delay`` s, then that line's pose, held (one person's take of it, its frames in a loop),
+until the line ends. Lines whose pose has no
 recording are played without a response and left out of the figures.
 
 It prints, p50 / p95 / max over the trials, in milliseconds:
@@ -56,13 +57,17 @@ POSES_DIR = SHARED_DATA_DIR / "kinect-poses-dev"
 RHYME = "mains-en-lair"
 
 
-def recordings(folder: Path) -> dict[str, list[Skeleton]]:
-    """One skeleton per recorded frame, by pose (the folder's sub-folders)."""
-    found: dict[str, list[Skeleton]] = {}
+def recordings(folder: Path) -> dict[str, list[list[Skeleton]]]:
+    """The recorded takes of each pose (the folder's sub-folders), each take its frames in
+    order (files ``<take>_f<frame>_keypoints.json``): one person holding the pose."""
+    found: dict[str, list[list[Skeleton]]] = {}
     for pose_dir in sorted(p for p in folder.iterdir() if p.is_dir()):
-        bodies = [sk for path in iter_json_files([pose_dir]) for sk in read_openpose(path)[:1]]
-        if bodies:
-            found[pose_dir.name] = bodies
+        takes: dict[str, list[Skeleton]] = {}
+        for path in iter_json_files([pose_dir]):
+            take = path.name.rsplit("_f", 1)[0]
+            takes.setdefault(take, []).extend(read_openpose(path)[:1])
+        if any(takes.values()):
+            found[pose_dir.name] = [frames for frames in takes.values() if frames]
     return found
 
 
@@ -71,7 +76,7 @@ class ScriptedChild(SkeletonSource):
     """A camera of recorded skeletons: the line's pose once its window has been open a
     while, else a neutral one. ``frames`` keeps (capture time, pose shown)."""
 
-    poses: dict[str, list[Skeleton]]
+    poses: dict[str, list[list[Skeleton]]]
     fps: float
     delay_s: float
     target: str | None = None
@@ -79,7 +84,8 @@ class ScriptedChild(SkeletonSource):
     frames: list[tuple[float, str]] = field(default_factory=list)
     _stop: threading.Event = field(default_factory=threading.Event)
     _next: float = 0.0
-    _turns: dict[str, itertools.cycle[Skeleton]] = field(default_factory=dict)
+    _takes: dict[str, itertools.cycle[list[Skeleton]]] = field(default_factory=dict)
+    _playing: tuple[str, itertools.cycle[Skeleton]] | None = None
 
     def stop(self) -> None:
         """Wake a waiting reader."""
@@ -96,9 +102,11 @@ class ScriptedChild(SkeletonSource):
         opened = self.window_opened
         if self.target in self.poses and opened is not None and t - opened >= self.delay_s:
             shown = str(self.target)
-        turn = self._turns.setdefault(shown, itertools.cycle(self.poses[shown]))
+        if self._playing is None or self._playing[0] != shown:  # the next take of the pose
+            takes = self._takes.setdefault(shown, itertools.cycle(self.poses[shown]))
+            self._playing = shown, itertools.cycle(next(takes))
         self.frames.append((t, shown))
-        return t, [next(turn)]
+        return t, [next(self._playing[1])]
 
 
 @dataclass
