@@ -97,10 +97,11 @@ def sees_session(services: Services, me: Principal, session_id: str) -> bool | N
         live = None
     if live is not None:
         return sees_settings(services, me, live.settings)
-    store = services.store
-    viewer = viewer_of(me)
-    if store is None or viewer is None:
-        return None if store is None else True
+    store, viewer = services.store, viewer_of(me)
+    if viewer is None:
+        return True
+    if store is None:
+        return None
     owner = stored_session_owner(store.sessions, session_id)
     if owner is None:
         return None
