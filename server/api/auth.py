@@ -110,10 +110,18 @@ def _client_key(request: Request) -> str:
 
 
 @router.get("/login", response_class=HTMLResponse, include_in_schema=False)
-def login_page(request: Request, next: str = "/dashboard", error: str = "") -> HTMLResponse:
+def login_page(
+    request: Request, services: ServicesDep, next: str = "/dashboard", error: str = ""
+) -> HTMLResponse:
     """The login form."""
-    context = {"next": _safe_next(next), "error": error[:200]}
+    context = {"next": _safe_next(next), "error": error[:200], **_login_hints(services)}
     return templates.TemplateResponse(request, "login.html", context)
+
+
+def _login_hints(services: Services) -> dict[str, bool]:
+    """Whether the form speaks of the first run's one-time password: not when the first
+    account's password was set in the settings (COMPTINE_ADMIN_PASSWORD), none was printed."""
+    return {"one_time_hint": services.settings.admin_password is None}
 
 
 @router.post("/login", include_in_schema=False, response_model=None)
@@ -142,7 +150,13 @@ def login(
         if principal is None:
             services.throttle.failed(*keys)
             logger.info("failed login for %r from %s", username, address)
-            context = {"next": target, "error": "Wrong username or password."}
+            # The username stays typed: only the password was wrong (or the name).
+            context = {
+                "next": target,
+                "error": "Wrong username or password.",
+                "username": username,
+                **_login_hints(services),
+            }
             return templates.TemplateResponse(request, "login.html", context, status_code=401)
     services.throttle.succeeded(*keys)
     if principal.must_change_password:

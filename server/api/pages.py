@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import logging
+from datetime import date
 
 from fastapi import APIRouter, Request
 from fastapi.responses import HTMLResponse, RedirectResponse
 from fastapi.templating import Jinja2Templates
 
+from server.api.children_schemas import MAX_AGE_YEARS
 from server.deps import ServicesDep
 from server.game.prompts import LANGUAGE_NAMES, PROMPT_LEVELS
 from server.paths import WEB_DIR
@@ -43,9 +45,13 @@ def dashboard(request: Request, services: ServicesDep) -> HTMLResponse:
 def children_page(request: Request, services: ServicesDep) -> HTMLResponse:
     """The children's records: list, add, change a child's settings."""
     settings = services.settings
+    this_year = date.today().year
     context = {
         "response_window_s": settings.response_window_s,
         "hold_s": settings.hold_s,
         "languages": LANGUAGE_NAMES,
+        # The years the server takes (server/api/children_schemas.py), not the browser's own.
+        "birth_year_min": this_year - MAX_AGE_YEARS,
+        "birth_year_max": this_year,
     }
     return templates.TemplateResponse(request, "children.html", context)

@@ -145,6 +145,12 @@ def start_from_form(page: Page, name: str) -> None:
     page.click("#start-session")
 
 
+def stop_session(page: Page) -> None:
+    """Click Stop session and confirm it in the dialog the dashboard asks."""
+    page.once("dialog", lambda dialog: dialog.accept())
+    page.click("#commands [data-action=stop]")
+
+
 def press(page: Page, key: str) -> None:
     """Press a dashboard shortcut key, with no field focused (a field would take the key)."""
     page.evaluate("document.activeElement && document.activeElement.blur()")

@@ -25,6 +25,7 @@ from tests.web.browser import (
     screenshot,
     serve,
     start_from_form,
+    stop_session,
 )
 
 if TYPE_CHECKING:
@@ -150,7 +151,7 @@ def test_the_stop_stays_on_screen_and_the_next_session_starts_after_the_goodbye(
         _assert_stop_on_screen(page, "next-session")
 
         # Stopped, the session reads as ended; the controls are still there.
-        page.click("#commands [data-action=stop]")
+        stop_session(page)
         page.wait_for_selector("#session-status:text-is('ended')", timeout=10_000)
         assert page.locator("#line-counter").inner_text() == f"Ended at line 1 of {LINES}"
         assert start.is_disabled() and "from the form" in (start.get_attribute("title") or "")
@@ -171,7 +172,7 @@ def test_base_turns_are_off_unless_the_therapist_ticks_them_in_the_setup_form(
         state = "window.comptineDashboard.ui.state"
         assert page.evaluate(f"{state}.allow_base_turn") is False
         assert page.locator("#attention-tried").is_hidden(), "nothing tried yet"
-        page.click("#commands [data-action=stop]")
+        stop_session(page)
         page.wait_for_selector("#session-status:text-is('ended')", timeout=10_000)
 
         box.check()
@@ -192,5 +193,5 @@ def test_each_attention_getter_shows_in_the_alert_history_and_the_session_card(
         )
         page.wait_for_selector("#attention-tried:has-text('called the name')", timeout=10_000)
         screenshot(page, "dashboard-attention")
-        page.click("#commands [data-action=stop]")
+        stop_session(page)
     assert errors == []

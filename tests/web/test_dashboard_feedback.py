@@ -22,6 +22,7 @@ from tests.web.browser import (
     press,
     screenshot,
     start_from_form,
+    stop_session,
 )
 
 if TYPE_CHECKING:
@@ -164,7 +165,7 @@ def test_commands_show_pending_then_their_effect_and_never_go_twice(paced_server
         page.click("#confirm-release")
         _wait_text(page, "#command-status", r"^Stop released")
         mark = len(_seen(page))
-        page.click('#commands [data-action="stop"]')
+        stop_session(page)
         _wait_text(page, "#command-status", r"^Session stopped$")
         assert _texts_after(page, mark) == ["Stopping the session…", "Session stopped"]
         assert page.locator("#session-status").inner_text() == "ended"

@@ -92,3 +92,36 @@ def test_the_children_page_has_the_dashboards_nav_and_a_language_choice(
     assert '<option value="fr">Français (fr)</option>' in language
     assert '<option value="en">English (en)</option>' in language
     assert 'name="preferred_language" maxlength' not in html  # no free text any more
+
+
+def test_a_wrong_password_keeps_the_username_and_no_one_time_password_is_spoken_of(
+    anonymous: TestClient,
+) -> None:
+    """The tests' server sets the admin's password (COMPTINE_ADMIN_PASSWORD): none was
+    printed, so the form does not ask for one."""
+    form = anonymous.get("/login").text
+    assert "one-time password" not in form and "reset-password USERNAME" in form
+    refused = anonymous.post(
+        "/login", data={"username": "admin", "password": "not it at all"}, follow_redirects=False
+    )
+    assert refused.status_code == 401
+    assert 'name="username"' in refused.text and 'value="admin"' in refused.text
+    password = refused.text.split('name="password"', 1)[1].split(">", 1)[0]
+    assert "autofocus" in password, "the cursor waits in the password"
+
+
+def test_the_child_form_takes_the_birth_years_the_server_takes(client: TestClient) -> None:
+    import datetime
+
+    from server.api.children_schemas import MAX_AGE_YEARS
+
+    year = datetime.date.today().year
+    html = client.get("/children").text
+    field = html.split('name="birth_year"', 1)[1].split(">", 1)[0]
+    assert f'min="{year - MAX_AGE_YEARS}"' in field and f'max="{year}"' in field
+    assert (
+        client.post(
+            "/api/children", json={"display_name": "Old", "birth_year": year - MAX_AGE_YEARS - 1}
+        ).status_code
+        == 422
+    )

@@ -264,6 +264,18 @@ function showLatch(state) {
       button.disabled = latched || feedback.busy;
       button.title = latched ? release : "";
     });
+  // An ended session has nothing left to control: its report is what comes next.
+  const ended = state.status === "ended" && Boolean(state.session_id);
+  if (ended) {
+    for (const action of ["pause-resume", "repeat", "previous", "skip", "override-menu", "stop"]) {
+      const button = document.querySelector(`#commands [data-action="${action}"]`);
+      button.disabled = true;
+      button.title = "This session has ended: start the next one from the form";
+    }
+  }
+  const report = $("report-link");
+  report.hidden = !ended || state.private === true;
+  if (ended) report.href = `/reports/sessions/${encodeURIComponent(state.session_id)}`;
   // A session of a child not shared with this account: Pause and Stop only (the server
   // refuses the rest too); its own therapist resumes it.
   if (state.private === true && state.session_id) {
@@ -327,6 +339,17 @@ function pauseOrResume() {
   command(isPaused(ui.state) ? "resume" : "pause");
 }
 
+// Ending a session cannot be undone: the therapist says so first (an accidental click in
+// the row of controls used to end it at once).
+function stopSession() {
+  const s = ui.state;
+  const who = s && !s.private && s.child_name ? ` with ${s.child_name}` : "";
+  const left = s && typeof s.line_count === "number" && typeof s.line_index === "number"
+    ? s.line_count - s.line_index : 0;
+  const lines = left > 0 ? ` The ${left} line${left === 1 ? "" : "s"} not played yet will not be played.` : "";
+  if (window.confirm(`End the session${who} now?${lines} It cannot be resumed.`)) command("stop");
+}
+
 function toggleOverride(open) {
   ui.overrideOpen = open === undefined ? !ui.overrideOpen : open;
   $("override").hidden = !ui.overrideOpen;
@@ -342,6 +365,7 @@ document.querySelectorAll("#commands [data-action]").forEach((button) => {
     const action = button.dataset.action;
     if (action === "pause-resume") pauseOrResume();
     else if (action === "override-menu") toggleOverride();
+    else if (action === "stop") stopSession();
     else command(action);
   });
 });
@@ -435,6 +459,13 @@ function onState(state) {
   renderLikeness(state.likeness || null);
   if (active && !hidden && ui.trialsFor !== state.session_id) loadTrials(state.session_id);
   if (hidden) hideChild();
+  // The last command's word ("Playing again: line 5") is stale once the session is over.
+  const ended = state.status === "ended" && active;
+  // (A Stop the therapist gave says so itself: "Session stopped".)
+  if (ended && !ui.sawEnd && !feedback.busy) {
+    $("command-status").textContent = "The session has ended";
+  }
+  ui.sawEnd = ended;
   feedback.settle(state);
 }
 

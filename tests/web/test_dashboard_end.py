@@ -1,0 +1,103 @@
+"""The end of a session on the dashboard (issue 21, points 3, 4 and 9): ending asks first,
+an ended session offers its report and no controls, and the muted text is readable.
+
+A real server (simulated robot at its real pace) and Debian's chromium at 1366x768.
+"""
+
+from __future__ import annotations
+
+import httpx
+
+from tests.web.browser import (
+    LAPTOP,
+    NEEDS_CHROMIUM,
+    browser_page,
+    log_in,
+    screenshot,
+    start_from_form,
+    stop_session,
+)
+
+pytestmark = NEEDS_CHROMIUM
+
+DURING = ("pause-resume", "repeat", "previous", "skip", "override-menu", "stop")
+
+
+def _contrast(page: object, selector: str) -> float:
+    """WCAG contrast of an element's text colour against the page's white cards."""
+    return float(
+        page.evaluate(  # type: ignore[attr-defined]
+            """(selector) => {
+              const rgb = getComputedStyle(document.querySelector(selector)).color
+                .match(/\\d+/g).slice(0, 3).map(Number);
+              const lum = (c) => { c /= 255; return c <= 0.03928 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4; };
+              const l = 0.2126 * lum(rgb[0]) + 0.7152 * lum(rgb[1]) + 0.0722 * lum(rgb[2]);
+              return 1.05 / (l + 0.05);
+            }""",
+            selector,
+        )
+    )
+
+
+def test_ending_asks_first_and_an_ended_session_offers_its_report_not_its_controls(
+    paced_server: str,
+) -> None:
+    with browser_page(LAPTOP) as (page, errors):
+        log_in(page, paced_server)
+        start_from_form(page, "Léa")
+        page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+        # Point 9: the muted grey reads at 4.5:1 or more; the O of Override is a letter.
+        assert _contrast(page, "#bar-line") >= 4.5
+        kbd_font = page.evaluate(
+            "getComputedStyle(document.querySelector('[data-action=override-menu] kbd')).fontFamily"
+        )
+        assert "mono" not in kbd_font.lower(), kbd_font
+        # Point 4: one click is not enough; dismissing the question keeps the session.
+        asked: list[str] = []
+
+        def dismiss(dialog: object) -> None:
+            asked.append(dialog.message)  # type: ignore[attr-defined]
+            dialog.dismiss()  # type: ignore[attr-defined]
+
+        page.once("dialog", dismiss)
+        page.click("#commands [data-action=stop]")
+        page.wait_for_timeout(500)
+        assert asked and "End the session with Léa now?" in asked[0], asked
+        assert page.locator("#session-status").inner_text() == "running"
+        stop_session(page)
+        page.wait_for_selector("#session-status:text-is('ended')", timeout=15_000)
+        # Point 3: nothing left to control; the report is where the controls were.
+        for action in DURING:
+            button = page.locator(f'#commands [data-action="{action}"]')
+            assert button.is_disabled(), f"{action} is enabled on an ended session"
+        link = page.locator("#report-link")
+        assert link.is_visible()
+        href = link.get_attribute("href") or ""
+        session_id = page.evaluate("window.comptineDashboard.ui.state.session_id")
+        assert href == f"/reports/sessions/{session_id}"
+        screenshot(page, "dashboard-ended-report")
+        cookies = {c["name"]: c["value"] for c in page.context.cookies()}
+        report = httpx.get(f"{paced_server}{href}", cookies=cookies)
+        assert report.status_code == 200 and "Léa" in report.text
+    assert errors == []
+
+
+def test_the_controls_stay_on_one_row_at_1366_with_the_stop_apart(paced_server: str) -> None:
+    with browser_page(LAPTOP) as (page, errors):
+        log_in(page, paced_server)
+        start_from_form(page, "Léa")
+        page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+        tops = page.evaluate(
+            "[...document.querySelectorAll('#commands > .buttons > button')]"
+            ".map((b) => Math.round(b.getBoundingClientRect().top))"
+        )
+        assert len(set(tops)) == 1, f"the controls wrap: {tops}"
+        screenshot(page, "dashboard-running-controls")
+        stop_session(page)
+        page.wait_for_selector("#report-link:visible", timeout=15_000)
+        tops = page.evaluate(
+            "[...document.querySelectorAll('#commands > .buttons > button')]"
+            ".map((b) => Math.round(b.getBoundingClientRect().top))"
+        )
+        assert len(set(tops)) == 1, f"the controls wrap once ended: {tops}"
+    assert errors == []
