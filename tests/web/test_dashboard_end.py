@@ -46,6 +46,9 @@ def test_ending_asks_first_and_an_ended_session_offers_its_report_not_its_contro
         log_in(page, paced_server)
         start_from_form(page, "Léa")
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+        # Point 7, in part: an alert's kind in words, never the server's id.
+        page.wait_for_selector("#alerts li:has-text('Child chosen:')", timeout=20_000)
+        assert "child_chosen" not in page.locator("#alerts").inner_text()
         # Point 9: the muted grey reads at 4.5:1 or more; the O of Override is a letter.
         assert _contrast(page, "#bar-line") >= 4.5
         kbd_font = page.evaluate(

@@ -580,6 +580,23 @@ setInterval(tickCountdown, 200);
 // The server numbers its alerts and sends its latest ones again on (re)connect.
 ui.alertsSeen = new Set();
 
+// The alerts' kinds in the therapist's words (the kinds are the server's ids); a kind not
+// listed here reads as its words, never as an id.
+const ALERT_KIND_TEXT = {
+  child_chosen: "Child chosen", child_picked: "Child picked", child_lost: "Child out of view",
+  child_reacquired: "Child back in view", child_unconfirmed: "Who is the child?",
+  child_pick_failed: "Pick not applied", emergency_stop: "Emergency stop",
+  stop_released: "Stop released", robot_unreachable: "Robot unreachable",
+  prompt_request: "Your prompt", attention: "Attention", store_error: "Not saved",
+  error: "Error",
+};
+
+function alertKindText(kind) {
+  if (!kind) return "";
+  const words = String(kind).replace(/_/g, " ");
+  return ALERT_KIND_TEXT[kind] || words.charAt(0).toUpperCase() + words.slice(1);
+}
+
 function onAlert(alert) {
   if (alert.id !== undefined) {
     if (ui.alertsSeen.has(alert.id)) return;
@@ -589,7 +606,8 @@ function onAlert(alert) {
   const time = document.createElement("span");
   time.className = "time";
   time.textContent = (typeof alert.at === "number" ? new Date(alert.at * 1000) : new Date()).toLocaleTimeString();
-  li.append(time, `${alert.kind ? alert.kind + ": " : ""}${alert.message || ""}`);
+  const kind = alertKindText(alert.kind);
+  li.append(time, `${kind ? kind + ": " : ""}${alert.message || ""}`);
   $("alerts").prepend(li);
   while ($("alerts").children.length > 50) $("alerts").lastChild.remove();
 }
