@@ -46,6 +46,9 @@ def test_ending_asks_first_and_an_ended_session_offers_its_report_not_its_contro
         log_in(page, paced_server)
         start_from_form(page, "Léa")
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+        # Point 5, in part: nothing before the first line.
+        assert page.locator('#commands [data-action="previous"]').is_disabled()
+        assert page.locator('#commands [data-action="skip"]').is_enabled()
         # Point 7, in part: an alert's kind in words, never the server's id.
         page.wait_for_selector("#alerts li:has-text('Child chosen:')", timeout=20_000)
         assert "child_chosen" not in page.locator("#alerts").inner_text()
@@ -96,6 +99,9 @@ def test_the_controls_stay_on_one_row_at_1366_with_the_stop_apart(paced_server: 
         )
         assert len(set(tops)) == 1, f"the controls wrap: {tops}"
         screenshot(page, "dashboard-running-controls")
+        page.click('#commands [data-action="skip"]')
+        page.wait_for_function("window.comptineDashboard.ui.state.line_index === 1", timeout=20_000)
+        page.wait_for_selector('#commands [data-action="previous"]:enabled', timeout=5_000)
         stop_session(page)
         page.wait_for_selector("#report-link:visible", timeout=15_000)
         tops = page.evaluate(

@@ -273,6 +273,12 @@ function showLatch(state) {
       button.title = "This session has ended: start the next one from the form";
     }
   }
+  // Nothing before the first line (its key still answers why, as the server does).
+  const previous = document.querySelector('#commands [data-action="previous"]');
+  if (!latched && !ended && state.session_id && (state.line_index || 0) === 0) {
+    previous.disabled = true;
+    previous.title = "This is the first line";
+  }
   const report = $("report-link");
   report.hidden = !ended || state.private === true;
   if (ended) report.href = `/reports/sessions/${encodeURIComponent(state.session_id)}`;
