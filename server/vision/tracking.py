@@ -57,7 +57,7 @@ import math
 import time
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Generic, TypeVar
+from typing import Generic, TypeGuard, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -164,6 +164,16 @@ def same_body(a: Skeleton, b: Skeleton) -> bool:
         return False
     heads = head_distance(a, b)
     return heads == math.inf or heads < SAME_BODY * size
+
+
+def _another_body(
+    got: tuple[Skeleton, Region] | None, live: list[_Track[Region]]
+) -> TypeGuard[tuple[Skeleton, Region]]:
+    """Whether a crop found a body to follow: enough of one (not a bench or a tree), and
+    nobody's followed already."""
+    if got is None or int(got[0].present.sum()) < MIN_NEW_JOINTS:
+        return False
+    return not any(same_body(got[0], tr.skeleton) for tr in live)
 
 
 def _touch(a: Skeleton, b: Skeleton) -> bool:
@@ -389,11 +399,7 @@ class MultiPersonTracker(Generic[Region]):
         """A searched-for person found again (a body nobody followed has, with enough of
         it seen): theirs again, with their id."""
         for (tr, region), got in zip(searches, results, strict=True):
-            if tr in live or len(live) >= self.max_people or got is None:
-                continue
-            if int(got[0].present.sum()) < MIN_NEW_JOINTS:
-                continue
-            if any(same_body(got[0], other.skeleton) for other in live):
+            if tr in live or len(live) >= self.max_people or not _another_body(got, live):
                 continue
             tr.skeleton, tr.region, tr.lost_frames, tr.jump = got[0], region, 0, 0.0
             tr.held = True
@@ -471,9 +477,7 @@ class MultiPersonTracker(Generic[Region]):
         for region, got in zip(candidates, results, strict=True):
             if len(live) >= self.max_people:
                 break
-            if got is None or int(got[0].present.sum()) < MIN_NEW_JOINTS:
-                continue  # nobody there, or too little of a body to start following
-            if any(same_body(got[0], tr.skeleton) for tr in live):
+            if not _another_body(got, live):
                 continue
             track = self._lost_here(self._region_box(region))
             if track is None:
