@@ -23,6 +23,7 @@ from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.game.manager import AlreadyResumed
 from server.game.settings import SessionSettings
+from server.game.state import Resume
 from server.services import Services
 from server.store.history import StoredSession, StoredSessionDetail, get_stored, list_stored
 
@@ -70,6 +71,7 @@ def get_history(session_id: str, db: StoreDep) -> Any:
 class _Plan:
     stored: StoredSessionDetail
     next_line: int
+    resume: Resume
 
 
 def _plan(services: Services, session_id: str) -> _Plan:
@@ -90,29 +92,30 @@ def _plan(services: Services, session_id: str) -> _Plan:
         raise HTTPException(
             409, f"session {session_id} is {stored.status}: only an interrupted one resumes"
         )
-    if stored.resumed_by is not None:
+    if stored.resumed_by is not None:  # resumed as another session, before resumes kept the id
         raise HTTPException(409, f"session {session_id} was already resumed as {stored.resumed_by}")
     if point.next_line >= point.line_count:
         raise HTTPException(409, f"session {session_id} has every line done: nothing to resume")
-    return _Plan(stored, point.next_line)
+    resume = Resume(session_id, point.trial_count, point.played_s, point.paused_s)
+    return _Plan(stored, point.next_line, resume)
 
 
 @router.post(
     "/{session_id}/resume", status_code=201, response_model=SessionState, responses=RESUME_ERRORS
 )
 async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep) -> Any:
-    """Create a new session going on from an interrupted one, at its next line (start it
-    with POST /api/sessions/{id}/start)."""
+    """Make an interrupted session live again, at its next line: the same session (same
+    id, its trials and time kept), ready to start with POST /api/sessions/{id}/start."""
     plan = await asyncio.to_thread(_plan, services, session_id)
     manager = services.manager
-    # Checked on the loop; the manager claims the resume before it awaits the new row, and
-    # refuses a second claim (AlreadyResumed): two requests cannot both pass.
+    # Checked on the loop; the manager claims the resume before it awaits the row, and
+    # refuses a second claim (AlreadyResumed): two requests cannot both pass. Another
+    # server's claim is refused by the row itself (reopened only while interrupted).
     for live in manager.list():
         if live.session_id == session_id:
             raise HTTPException(409, f"session {session_id} is live in this server ({live.status})")
-    resumer = manager.resumed_by(session_id)
-    if resumer is not None:
-        raise HTTPException(409, f"session {session_id} was already resumed as {resumer}")
+    if manager.resuming(session_id):
+        raise HTTPException(409, f"session {session_id} was already resumed")
     stored = plan.stored
     rhyme = services.library.rhymes.get(stored.rhyme_id)
     if rhyme is None:
@@ -133,9 +136,9 @@ async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep
     check_child_classifier(services, settings)
     try:
         session = await create_or_refuse(
-            manager, settings, start_line=plan.next_line, resumed_from=session_id
+            manager, settings, start_line=plan.next_line, resume=plan.resume
         )
     except AlreadyResumed as exc:  # by a request that passed the checks meanwhile
         raise HTTPException(409, str(exc)) from None
-    logger.info("session %s resumes %s at line %s", session.session_id, session_id, plan.next_line)
+    logger.info("session %s resumes at line %s", session_id, plan.next_line)
     return session.snapshot()

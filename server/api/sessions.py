@@ -19,6 +19,7 @@ from server.game.engine import GameSession, InvalidAction, SessionSettings
 from server.game.hub import private_view
 from server.game.manager import JournalUnavailable, OpenConflict, SessionManager
 from server.game.records import TrialRecord
+from server.game.state import Resume
 from server.store.children import ChildRecord, get_child
 from server.vision.recogniser import Recogniser
 
@@ -44,7 +45,7 @@ async def create_or_refuse(
     settings: SessionSettings,
     *,
     start_line: int = 0,
-    resumed_from: str | None = None,
+    resume: Resume | None = None,
 ) -> GameSession:
     """Create a session; a row the database refused becomes an HTTP error.
 
@@ -52,7 +53,7 @@ async def create_or_refuse(
         HTTPException: 409 what it refers to was erased meanwhile; 503 the database failed.
     """
     try:
-        return await manager.create(settings, start_line=start_line, resumed_from=resumed_from)
+        return await manager.create(settings, start_line=start_line, resume=resume)
     except OpenConflict as exc:
         raise HTTPException(409, f"no session created: {exc.message}") from None
     except JournalUnavailable as exc:

@@ -33,7 +33,7 @@ from server.game.inbox import Command, DeviceChanged, Observed, Verb
 from server.game.owner import SessionOwner
 from server.game.records import TrialRecord, TrialStore
 from server.game.settings import InvalidAction, SessionSettings
-from server.game.state import Phase, Status, check_start_line
+from server.game.state import Phase, Resume, Status, check_start_line
 from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
 from server.robot.safety import PRESSED
@@ -62,7 +62,7 @@ class GameSession:
         library: RhymeLibrary,
         claim: Callable[[GameSession], None] | None = None,
         start_line: int = 0,
-        resumed_from: str | None = None,
+        resume: Resume | None = None,
         writer: StoreWriter | None = None,
         camera_connected: bool = True,
     ) -> None:
@@ -77,7 +77,8 @@ class GameSession:
         library: poses, gestures and pictures of the rhyme.
         claim: called by :meth:`start`; raises InvalidAction when another session plays.
         start_line: the line it begins at (a session resumed after a crash goes on there).
-        resumed_from: the interrupted session it goes on from, if any.
+        resume: the interrupted session it goes on with, if any (its ``session_id`` is
+            this one's).
         writer: the thread making the store's calls, off the loop (the manager's).
         camera_connected: whether the camera gives frames now.
 
@@ -103,7 +104,11 @@ class GameSession:
         )
         self.language = ctx.language
         ctx.state.goto(start_line)
-        ctx.state.start_line, ctx.state.resumed_from = start_line, resumed_from
+        ctx.state.start_line = start_line
+        if resume is not None:
+            ctx.state.resumed_from = resume.session_id
+            ctx.state.trial_count = resume.trial_count  # its trials go on being numbered
+            ctx.timer.played_s, ctx.timer.paused_s = resume.played_s, resume.paused_s
         ctx.state.camera_connected = camera_connected
         self._owner = SessionOwner(ctx, None if claim is None else lambda: claim(self))
 
@@ -131,7 +136,7 @@ class GameSession:
 
     @property
     def resumed_from(self) -> str | None:
-        """The interrupted session this one goes on from, if any."""
+        """The interrupted session this one goes on with (its own id), if any."""
         return self._ctx.state.resumed_from
 
     @property

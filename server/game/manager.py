@@ -15,7 +15,7 @@ from server.game.engine import GameSession
 from server.game.events import Publish, alert_payload
 from server.game.records import TrialStore
 from server.game.settings import InvalidAction, SessionSettings
-from server.game.state import check_start_line
+from server.game.state import Resume, check_start_line
 from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
 from server.robot.safety import PRESSED, stop_message
@@ -47,15 +47,14 @@ class JournalUnavailable(NotOpened):
 
 
 class AlreadyResumed(Exception):
-    """Another session goes on, or is being created to go on, from the same interrupted one."""
+    """The interrupted session goes on already, or is being resumed by another request."""
 
-    def __init__(self, resumed_from: str, by: str) -> None:
+    def __init__(self, session_id: str) -> None:
         """Args:
-        resumed_from: the interrupted session.
-        by: the session resuming it.
+        session_id: the interrupted session.
         """
-        super().__init__(f"session {resumed_from} was already resumed as {by}")
-        self.resumed_from, self.by = resumed_from, by
+        super().__init__(f"session {session_id} was already resumed")
+        self.session_id = session_id
 
 
 class SessionJournal(Protocol):
@@ -71,9 +70,9 @@ class SessionJournal(Protocol):
         start_line: int = 0,
         resumed_from: str | None = None,
     ) -> None:
-        """A session is being created, beginning at ``start_line`` and going on from the
-        interrupted session ``resumed_from``, if any (called on the manager's writer thread,
-        before its first ``state``; the session exists only once this returns).
+        """A session is being created, beginning at ``start_line``; or, with ``resumed_from``
+        (then ``session_id`` itself), the interrupted session goes on (called on the manager's
+        writer thread, before its first ``state``; the session exists only once this returns).
 
         Raises:
             NotOpened: it could not be recorded (the session is then not created).
@@ -129,9 +128,9 @@ class SessionManager:
         self._min_gap = 1.0 / observation_hz if observation_hz > 0 else 0.0
         self._last_obs_t = float("-inf")
         self._sessions: dict[str, GameSession] = {}
-        # Interrupted session -> the session being created to resume it (its row not yet
-        # written): claimed before the await, so two resumes of one session cannot both pass.
-        self._resuming: dict[str, str] = {}
+        # Interrupted sessions being resumed (their rows not yet reopened): claimed before the
+        # await, so two resumes of one session cannot both pass.
+        self._resuming: set[str] = set()
         self.camera_connected = True
         self._stops: set[asyncio.Future[None]] = set()  # emergency stops under way
         robot.add_connection_listener(self.set_robot_connected)
@@ -141,20 +140,21 @@ class SessionManager:
         settings: SessionSettings,
         *,
         start_line: int = 0,
-        resumed_from: str | None = None,
+        resume: Resume | None = None,
     ) -> GameSession:
         """A new session, ready to start: its row written (on the writer, off the loop), then
-        registered and its first ``state`` published.
+        registered and its first ``state`` published. With ``resume``, the interrupted session
+        goes on instead: same id, same row (reopened), its trials and clock going on.
 
         Args:
             settings: how it plays.
             start_line: the line it begins at (a resumed session goes on there).
-            resumed_from: the interrupted session it goes on from, if any.
+            resume: the interrupted session it goes on with, if any.
 
         Raises:
             ValueError: the rhyme is unknown or was refused, or ``start_line`` is not one
                 of its lines.
-            AlreadyResumed: another session of this server resumes ``resumed_from``.
+            AlreadyResumed: this server resumes that session already.
             NotOpened: the journal could not record it (nothing was created).
         """
         try:
@@ -162,7 +162,8 @@ class SessionManager:
         except KeyError:
             known = ", ".join(sorted(self.library.rhymes)) or "none"
             raise ValueError(f"unknown rhyme {settings.rhyme_id!r} (known: {known})") from None
-        session_id = uuid.uuid4().hex[:12]
+        resumed_from = None if resume is None else resume.session_id
+        session_id = resumed_from or uuid.uuid4().hex[:12]
 
         def publish(topic: str, payload: dict[str, Any]) -> None:
             self._publish(topic, payload)
@@ -177,10 +178,9 @@ class SessionManager:
         check_start_line(rhyme, start_line)
         language = settings.language or rhyme.language
         if resumed_from is not None:
-            holder = self.resumed_by(resumed_from)
-            if holder is not None:
-                raise AlreadyResumed(resumed_from, holder)
-            self._resuming[resumed_from] = session_id
+            if self.resuming(resumed_from):
+                raise AlreadyResumed(resumed_from)
+            self._resuming.add(resumed_from)
         try:
             if self._journal is not None:
                 opened = functools.partial(
@@ -211,13 +211,13 @@ class SessionManager:
                 library=self.library,
                 claim=self._claim,
                 start_line=start_line,
-                resumed_from=resumed_from,
+                resume=resume,
                 writer=self.writer,
                 camera_connected=self.camera_connected,
             )
         finally:
             if resumed_from is not None:
-                self._resuming.pop(resumed_from, None)
+                self._resuming.discard(resumed_from)
         self._sessions[session_id] = session
         # Ids, never names, in the log: it outlives an erasure.
         who = f"child {settings.child_id}" if settings.child_id is not None else "a named child"
@@ -225,16 +225,9 @@ class SessionManager:
         session._publish_state()
         return session
 
-    def resumed_by(self, session_id: str) -> str | None:
-        """The session of this server going on (or being created to go on) from the
-        interrupted session ``session_id``, if any."""
-        pending = self._resuming.get(session_id)
-        if pending is not None:
-            return pending
-        for live in self._sessions.values():
-            if live.resumed_from == session_id:
-                return live.session_id
-        return None
+    def resuming(self, session_id: str) -> bool:
+        """Whether this server has the session ``session_id`` live, or is resuming it."""
+        return session_id in self._resuming or session_id in self._sessions
 
     async def start(self, session: GameSession) -> None:
         """Start ``session``; a session that played its last line and is only saying goodbye

@@ -57,6 +57,24 @@ class TrialDraft:
     attention: list[str] = field(default_factory=list)
 
 
+@dataclass(frozen=True)
+class Resume:
+    """An interrupted session going on after its server stopped. It keeps its id: a resumed
+    session is one session, its trials numbered on from those it had, its clock going on.
+
+    Attributes:
+        session_id: the interrupted session (and the id of the one going on).
+        trial_count: trials it had recorded.
+        played_s: seconds it had played.
+        paused_s: seconds it had been paused.
+    """
+
+    session_id: str
+    trial_count: int = 0
+    played_s: float = 0.0
+    paused_s: float = 0.0
+
+
 @dataclass
 class SessionState:
     """The position in the script and everything the dashboard shows about a session."""
@@ -75,7 +93,7 @@ class SessionState:
     pending_praise: Praise | None = None
     highlight: bool = False
     alert: dict[str, Any] | None = None
-    # Where a session resumed after a crash began, and the session it goes on from.
+    # Where a session resumed after a crash began again, and its id when it is one.
     start_line: int = 0
     resumed_from: str | None = None
     # How close the child is to the target while a window is open (server/game/likeness.py).

@@ -35,6 +35,8 @@ class ResumePoint:
             (``line_count`` when every line is done).
         line_count: lines in the rhyme.
         trial_count: trials recorded.
+        played_s: seconds it played before it was interrupted.
+        paused_s: seconds it was paused before it was interrupted.
     """
 
     session_id: str
@@ -43,6 +45,20 @@ class ResumePoint:
     next_line: int
     line_count: int
     trial_count: int
+    played_s: float = 0.0
+    paused_s: float = 0.0
+
+
+def _played_paused(row: SessionRow) -> tuple[float, float]:
+    """Seconds ``row`` played and was paused, up to its end (or its interruption)."""
+    if row.started_at is None:
+        return 0.0, 0.0
+    end = row.ended_at or utcnow()
+    paused = row.paused_s or 0.0
+    if row.paused_at is not None:  # a pause still open when it stopped
+        paused += max(0.0, (end - row.paused_at).total_seconds())
+    total = max(0.0, (end - row.started_at).total_seconds())
+    return max(0.0, total - paused), paused
 
 
 def _follow_pause(row: SessionRow, status: str, now: datetime) -> None:
@@ -87,7 +103,8 @@ class SqlSessionLog:
         resumed_from: str | None = None,
     ) -> None:
         """Write the row of a session just created (status ``ready``), filed under its
-        child and therapist when the settings name them.
+        child and therapist when the settings name them; or, with ``resumed_from``, reopen
+        the interrupted session's row (``ready`` again, run by this server).
 
         Args:
             session_id: its id.
@@ -95,18 +112,21 @@ class SqlSessionLog:
             rhyme: the rhyme it plays.
             language: what the robot speaks.
             start_line: the line it begins at.
-            resumed_from: the interrupted session it goes on from, if any.
+            resumed_from: the interrupted session going on (``session_id`` itself), if any.
 
         Raises:
-            OpenConflict: its child (or the session it resumes) is no longer stored.
+            OpenConflict: its child is no longer stored, or the session it resumes is no
+                longer interrupted (another server resumed it first) or was erased.
             JournalUnavailable: any other database error.
         """
         try:
-            self._insert(session_id, settings, rhyme, language, start_line, resumed_from)
+            if resumed_from is None:
+                self._insert(session_id, settings, rhyme, language, start_line)
+            else:
+                self._reopen(session_id, settings, language)
         except IntegrityError as exc:
-            # A foreign key (what the row refers to was erased meanwhile), or the unique
-            # resumed_from (another server resumed the same session first).
-            raise OpenConflict(self._why_refused(settings, resumed_from)) from exc
+            # A foreign key: what the row refers to was erased meanwhile.
+            raise OpenConflict(self._why_refused(settings)) from exc
         except SQLAlchemyError as exc:
             logger.exception("session %s: row not written", session_id)
             raise JournalUnavailable(
@@ -122,7 +142,6 @@ class SqlSessionLog:
         rhyme: Rhyme,
         language: str,
         start_line: int,
-        resumed_from: str | None,
     ) -> None:
         with self._sessions.begin() as db:
             db.add(
@@ -138,26 +157,48 @@ class SqlSessionLog:
                     line_index=start_line,
                     line_count=len(rhyme.lines),
                     start_line=start_line,
-                    resumed_from=resumed_from,
                     server_id=None if self.server is None else self.server.id,
                 )
             )
 
-    def _why_refused(self, settings: SessionSettings, resumed_from: str | None) -> str:
+    def _reopen(self, session_id: str, settings: SessionSettings, language: str) -> None:
+        """Make the interrupted row ``session_id`` this server's, ``ready`` again.
+
+        One conditional update: of two servers resuming it, only the first finds it
+        interrupted. The time it spent interrupted counts as paused (from ``ended_at``, the
+        moment it was interrupted, or from the pause it was in), so the report's duration is
+        the time played.
+
+        Raises:
+            OpenConflict: it is no longer interrupted, or no longer stored.
+        """
+        with self._sessions.begin() as db:
+            reopened = db.execute(
+                update(SessionRow)
+                .where(SessionRow.id == session_id, SessionRow.status == "interrupted")
+                .values(
+                    status="ready",
+                    therapist_id=settings.therapist_id,
+                    settings=settings.model_dump(mode="json"),
+                    language=language,
+                    paused_at=func.coalesce(SessionRow.paused_at, SessionRow.ended_at),
+                    ended_at=None,
+                    server_id=None if self.server is None else self.server.id,
+                )
+            )
+            if reopened.rowcount == 1:  # type: ignore[attr-defined]
+                return
+            status = db.scalar(select(SessionRow.status).where(SessionRow.id == session_id))
+        if status is None:
+            raise OpenConflict(f"session {session_id} was erased meanwhile")
+        raise OpenConflict(f"session {session_id} was already resumed (it is {status} now)")
+
+    def _why_refused(self, settings: SessionSettings) -> str:
         """What an insert's integrity error most likely means, in words."""
         try:
             with self._sessions() as db:
                 if settings.child_id is not None and db.get(Child, settings.child_id) is None:
                     return f"child {settings.child_id} was erased meanwhile"
-                if resumed_from is not None and db.get(SessionRow, resumed_from) is None:
-                    return f"session {resumed_from} was erased meanwhile"
-                if resumed_from is not None:
-                    # The unique resumed_from: another server resumed it first.
-                    other = db.scalar(
-                        select(SessionRow.id).where(SessionRow.resumed_from == resumed_from)
-                    )
-                    if other is not None:
-                        return f"session {resumed_from} was already resumed as {other}"
         except SQLAlchemyError:
             logger.exception("could not tell why a session row was refused")
         return "the session refers to data that was deleted meanwhile"
@@ -241,6 +282,7 @@ class SqlSessionLog:
             row = db.get(SessionRow, session_id)
             if row is None:
                 raise KeyError(session_id)
+            # Trials are numbered from 0 without gaps: the next one's number is the count.
             count = db.scalar(
                 select(func.count()).select_from(TrialRow).where(TrialRow.session_id == row.id)
             )
@@ -251,6 +293,7 @@ class SqlSessionLog:
                 .limit(1)
             )
             next_line = row.line_index + 1 if last == row.line_index else row.line_index
+            played_s, paused_s = _played_paused(row)
             return ResumePoint(
                 session_id=row.id,
                 rhyme_id=row.rhyme_id,
@@ -258,4 +301,6 @@ class SqlSessionLog:
                 next_line=min(next_line, row.line_count),
                 line_count=row.line_count,
                 trial_count=int(count or 0),
+                played_s=played_s,
+                paused_s=paused_s,
             )

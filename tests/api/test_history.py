@@ -43,7 +43,11 @@ def _interrupted_session(settings: Settings, lines_done: int = 2) -> tuple[str, 
     return sid, child
 
 
-def test_an_interrupted_session_resumes_at_its_next_line(settings: Settings) -> None:
+def test_an_interrupted_session_resumes_at_its_next_line_as_the_same_session(
+    settings: Settings,
+) -> None:
+    """Issue 21 point 1: the card's "2 trial(s)" stay in the trial log, the history and the
+    child's report, which list one session, not two."""
     old, child = _interrupted_session(settings)
     with open_client(settings) as client:
         listed = client.get("/api/history", params={"status": "interrupted"}).json()
@@ -59,32 +63,34 @@ def test_an_interrupted_session_resumes_at_its_next_line(settings: Settings) -> 
         assert state["status"] == "ready"  # the therapist starts it
         assert state["line_index"] == 2 and state["line"]["pose_id"] == "hands_on_shoulders"
         assert state["resumed_from"] == old and state["child_name"] == "Mila"
-        new = state["session_id"]
-        assert client.post(f"/api/sessions/{new}/start").status_code == 200
-        client.post(f"/api/sessions/{new}/skip")
-        wait_state(client, new, lambda s: s["trial_count"] >= 1)
-        trials = client.get(f"/api/sessions/{new}/trials").json()
-        assert trials[0]["line_index"] == 2 and trials[0]["index"] == 0
+        assert state["session_id"] == old and state["trial_count"] == 2
+        assert client.post(f"/api/sessions/{old}/start").status_code == 200
+        client.post(f"/api/sessions/{old}/skip")
+        wait_state(client, old, lambda s: s["trial_count"] >= 3)
+        trials = client.get(f"/api/sessions/{old}/trials").json()
+        assert [(t["index"], t["line_index"]) for t in trials] == [(0, 0), (1, 1), (2, 2)]
 
-        row = client.get(f"/api/history/{new}").json()
-        assert row["resumed_from"] == old and row["start_line"] == 2
+        row = client.get(f"/api/history/{old}").json()
+        assert row["status"] == "running" and row["start_line"] == 0 and row["trial_count"] == 3
         assert row["child_id"] == child["id"] and row["settings"]["hold_s"] == 1.0
-        assert client.get(f"/api/history/{old}").json()["resumed_by"] == new
+        assert [s["session_id"] for s in client.get("/api/history").json()] == [old]
+        report = client.get(f"/api/children/{child['id']}/report").json()
+        assert [s["total"] for s in report["sessions"]] == [3]
 
         again = client.post(f"/api/history/{old}/resume")
-        assert again.status_code == 409
-        assert "already resumed" in again.json()["detail"] and new in again.json()["detail"]
+        assert again.status_code == 409 and "running" in again.json()["detail"]
 
 
 def test_a_resumed_session_can_itself_be_resumed_after_another_stop(settings: Settings) -> None:
     old, _ = _interrupted_session(settings, lines_done=1)
     with open_client(settings) as client:
-        middle = client.post(f"/api/history/{old}/resume").json()["session_id"]
-        client.post(f"/api/sessions/{middle}/start")
-        _skip_to(client, middle, 3)
+        assert client.post(f"/api/history/{old}/resume").json()["session_id"] == old
+        client.post(f"/api/sessions/{old}/start")
+        _skip_to(client, old, 3)
     with open_client(settings) as client:
-        state = client.post(f"/api/history/{middle}/resume").json()
-        assert state["line_index"] == 3 and state["resumed_from"] == middle
+        state = client.post(f"/api/history/{old}/resume").json()
+        assert state["line_index"] == 3 and state["session_id"] == old
+        assert state["trial_count"] == 3
 
 
 def test_only_an_interrupted_session_resumes(settings: Settings) -> None:

@@ -155,7 +155,6 @@ def _resume_twice(client: TestClient, slow: SlowInsert, old: str) -> None:
     finally:
         slow.release()
     assert [a.status_code for a in answers] == [201]
-    new = answers[0].json()["session_id"]
-    assert answers[0].json()["resumed_from"] == old
-    assert [s["session_id"] for s in client.get("/api/sessions").json()] == [new]
+    assert answers[0].json()["session_id"] == answers[0].json()["resumed_from"] == old
+    assert [s["session_id"] for s in client.get("/api/sessions").json()] == [old]
     assert client.post(f"/api/history/{old}/resume").status_code == 409

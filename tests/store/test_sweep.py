@@ -133,13 +133,16 @@ def test_rows_of_no_server_are_swept_and_ready_ones_are_left(db_url: str, rhyme:
 
 
 def test_two_servers_cannot_both_write_a_resume_of_one_session(db_url: str, rhyme: Rhyme) -> None:
-    """Both passed their checks (each saw the session interrupted, resumed by none): the
-    database's unique ``resumed_from`` lets only the first row in."""
+    """Both passed their checks (each saw the session interrupted): the row is reopened only
+    while it is interrupted, so only the first server gets it."""
     with server(db_url, "robot-a") as a, server(db_url, "robot-b") as b:
         play(a, rhyme, "old", status="paused")
+        with a.sessions.begin() as db:  # as a sweep leaves it (test_two_servers.py plays it)
+            db.get_one(SessionRow, "old").status = "interrupted"
         settings = SessionSettings(child_name="Léo", rhyme_id=rhyme.id)
-        a.session_log.opened("new-a", settings, rhyme, "fr", start_line=1, resumed_from="old")
-        with pytest.raises(OpenConflict, match="already resumed as new-a"):
-            b.session_log.opened("new-b", settings, rhyme, "fr", start_line=1, resumed_from="old")
+        a.session_log.opened("old", settings, rhyme, "fr", start_line=1, resumed_from="old")
+        with pytest.raises(OpenConflict, match="already resumed"):
+            b.session_log.opened("old", settings, rhyme, "fr", start_line=1, resumed_from="old")
         with b.sessions() as db:
-            assert db.get(SessionRow, "new-b") is None
+            row = db.get_one(SessionRow, "old")
+            assert row.status == "ready" and row.server_id == a.server.id

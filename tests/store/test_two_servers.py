@@ -78,8 +78,8 @@ def test_two_servers_share_sessions_and_a_session_resumes_once(
         assert stored["status"] == "interrupted"
 
         # Both servers resume it at the same moment: exactly one does. Which check refuses
-        # the other depends on timing (its read of the history, or the unique resumed_from
-        # row: test_sweep.py forces that case).
+        # the other depends on timing (its read of the history, or the row reopened only
+        # while interrupted: test_sweep.py forces that case).
         gate = threading.Barrier(2)
         statuses: list[int] = []
 
@@ -93,7 +93,9 @@ def test_two_servers_share_sessions_and_a_session_resumes_once(
         for thread in threads:
             thread.join(30)
         assert sorted(statuses) == [201, 409]
-        assert b.get(f"/api/history/{mine}").json()["resumed_by"] is not None
+        assert b.get(f"/api/history/{mine}").json()["status"] == "ready"
+        live = [s["session_id"] for c in (a, b) for s in c.get("/api/sessions").json()]
+        assert live.count(mine) == 1
     finally:
         a.close()
         b.close()

@@ -132,8 +132,8 @@ $("child-select").addEventListener("change", () => {
   }
 });
 
-// Sessions the server stopped mid-play: "Resume" makes a new session at the next line and
-// starts it.
+// Sessions the server stopped mid-play: "Resume" makes the same session live again at its
+// next line (its trials and time kept) and starts it.
 async function loadInterrupted() {
   try {
     const stored = await api("GET", "/api/history?status=interrupted&limit=10");

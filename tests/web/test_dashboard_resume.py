@@ -1,0 +1,69 @@
+"""A session resumed after a crash is one session on the dashboard (issue 21, point 1): the
+trials it had stay in the trial log and the score, and the history lists it once.
+
+A real server (simulated robot and child at their real pace), killed mid-session and started
+again on the same data folder, and Debian's chromium at 1366x768.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+from tests.server_process import Server
+from tests.web.browser import (
+    LAPTOP,
+    NEEDS_CHROMIUM,
+    PASSWORD,
+    browser_page,
+    log_in,
+    screenshot,
+    start_from_form,
+)
+
+pytestmark = NEEDS_CHROMIUM
+
+
+def test_a_session_resumed_after_a_crash_keeps_its_trials_and_score(tmp_path: Path) -> None:
+    env = {
+        **os.environ,
+        "COMPTINE_DATA_DIR": str(tmp_path / "var"),
+        "COMPTINE_ADMIN_PASSWORD": PASSWORD,
+        "COMPTINE_DEMO": "false",
+    }
+    server = Server(env, tmp_path / "server.log")
+    server.start()
+    try:
+        with browser_page(LAPTOP) as (page, errors):
+            log_in(page, server.url)
+            start_from_form(page, "Léa")
+            # Selectors, not wait_for_function: the page's CSP refuses the eval it needs.
+            page.locator("#trials tr").nth(1).wait_for(state="attached", timeout=60_000)
+            before = page.locator("#trials tr").count()
+            server.kill()  # a crash: nothing is told
+
+            server.start()  # on the same data folder: the session is found interrupted
+            page.reload()
+            page.wait_for_selector("#resumable:not([hidden])", timeout=20_000)
+            card = page.locator("#interrupted-list li").first.inner_text()
+            assert f"{before} trial(s)" in card, card
+            screenshot(page, "dashboard-interrupted-card")
+            page.click("#interrupted-list button[data-resume]")
+
+            # The trials it had are in the log and in the score at once, before any new one.
+            page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+            page.locator("#trials tr").nth(before - 1).wait_for(state="attached", timeout=10_000)
+            score = page.locator("#session-score").inner_text()
+            assert score != "no line scored yet", score
+            lines = re.search(r"of (\d+) line", score)
+            assert lines is not None and int(lines.group(1)) >= before, score
+            screenshot(page, "dashboard-resumed")
+
+            # One session in the history, holding every trial.
+            stored = page.request.get(f"{server.url}/api/history").json()
+            assert len(stored) == 1, stored
+            assert stored[0]["trial_count"] >= before
+        assert errors == []
+    finally:
+        server.stop()
