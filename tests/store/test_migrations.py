@@ -8,7 +8,7 @@ import pytest
 from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.runtime.migration import MigrationContext
-from sqlalchemy import inspect, text
+from sqlalchemy import Connection, inspect, text
 
 from server.cli import main
 from server.config import Settings
@@ -155,5 +155,92 @@ def test_roles_come_to_a_database_made_before_them(db_url: str) -> None:
         assert kept == 2, "the sessions outlive the children table's rebuild"
         assert roles == {"admin": "admin", "ana": "therapist", "ben": "therapist"}
         assert owners == {"C-AAAA": 2, "C-BBBB": None}
+    finally:
+        engine.dispose()
+
+
+def _old_session(db: Connection, sid: str, **row: object) -> None:
+    values = {
+        "resumed_from": None,
+        "status": "interrupted",
+        "line_index": 0,
+        "created_at": "2026-12-01 10:00:00+00:00",
+        "started_at": "2026-12-01 10:00:00+00:00",
+        "ended_at": None,
+        "paused_s": 0.0,
+        **row,
+    }
+    db.execute(
+        text(
+            "INSERT INTO sessions (id, child_name, rhyme_id, language, settings, status,"
+            " line_index, line_count, created_at, started_at, ended_at, paused_s, start_line,"
+            " resumed_from) VALUES (:id, 'x', 'r', 'fr', '{}', :status, :line_index, 8,"
+            " :created_at, :started_at, :ended_at, :paused_s, 0, :resumed_from)"
+        ),
+        {"id": sid, **values},
+    )
+
+
+def _old_trials(db: Connection, sid: str, lines: range) -> None:
+    for index, line in enumerate(lines):
+        db.execute(
+            text(
+                'INSERT INTO trials (session_id, "index", line_index, pose_id, prompt_level,'
+                " outcome, attention, started_at, ended_at) VALUES (:sid, :i, :line, 'p', 0,"
+                " 'independent_correct', '[]', '2026-12-01 10:00:00+00:00',"
+                " '2026-12-01 10:00:00+00:00')"
+            ),
+            {"sid": sid, "i": index, "line": line},
+        )
+
+
+def test_a_session_resumed_before_resumes_kept_the_id_becomes_one_session(db_url: str) -> None:
+    """Issue 21 point 1 for data stored before: a chain a -> b -> c (each resumed the one
+    before) is folded into a: every trial, numbered on; the last one's end; the hours it
+    stood interrupted counted as paused, so its duration is the time played."""
+    engine = make_engine(db_url)
+    try:
+        command.upgrade(alembic_config(engine), "0007")
+        with engine.begin() as db:
+            _old_session(db, "a", line_index=2, ended_at="2026-12-01 10:05:00+00:00")
+            _old_trials(db, "a", range(2))
+            _old_session(
+                db,
+                "b",
+                resumed_from="a",
+                line_index=5,
+                created_at="2026-12-01 12:00:00+00:00",
+                started_at="2026-12-01 12:00:00+00:00",
+                ended_at="2026-12-01 12:03:00+00:00",
+                paused_s=10.0,
+            )
+            _old_trials(db, "b", range(2, 5))
+            _old_session(
+                db,
+                "c",
+                resumed_from="b",
+                status="ended",
+                line_index=7,
+                created_at="2026-12-01 13:00:00+00:00",
+                started_at="2026-12-01 13:00:00+00:00",
+                ended_at="2026-12-01 13:02:00+00:00",
+            )
+            _old_trials(db, "c", range(5, 8))
+            _old_session(db, "alone", status="ended", created_at="2026-12-02 10:00:00+00:00")
+        upgrade(engine)
+        with engine.connect() as db:
+            sessions = db.execute(
+                text("SELECT id, status, line_index, paused_s FROM sessions ORDER BY id")
+            ).all()
+            trials = db.execute(
+                text('SELECT session_id, "index", line_index FROM trials ORDER BY "index"')
+            ).all()
+        # Interrupted 10:05 to 12:00 and 12:03 to 13:00, and b's own 10 s of pause: played
+        # 5 + 3 + 2 minutes less those 10 s, from 10:00 to 13:02.
+        assert [tuple(r) for r in sessions] == [
+            ("a", "ended", 7, 6900 + 10.0 + 3420),
+            ("alone", "ended", 0, 0.0),
+        ]
+        assert [tuple(r) for r in trials] == [("a", i, i) for i in range(8)]
     finally:
         engine.dispose()
