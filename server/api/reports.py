@@ -3,16 +3,20 @@ the therapist's pages (progress report, printable session summary).
 
 Every route reads the store; ``?lang=fr|en`` picks the words (default: the child's preferred
 language, else the server's). Database work runs in the thread pool; only the erasure, which
-must check the live sessions first, is ``async``.
+must check the live sessions first, is ``async``. matplotlib is warmed up on a thread of its
+own when the server starts (see :func:`server.reports.charts.warm_up`), never on the loop.
 """
 
 from __future__ import annotations
 
 import logging
+import threading
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from datetime import UTC, datetime
 from typing import Annotated, Any
 
-from fastapi import APIRouter, HTTPException, Query, Request, Response
+from fastapi import APIRouter, FastAPI, HTTPException, Query, Request, Response
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse, JSONResponse
 from fastapi.templating import Jinja2Templates
@@ -22,7 +26,7 @@ from server.api.params import Id
 from server.auth.access import AdminDep
 from server.deps import ServicesDep
 from server.paths import WEB_DIR
-from server.reports.charts import CHART_NAMES, render_chart
+from server.reports.charts import CHART_NAMES, forget_charts, render_chart, warm_up
 from server.reports.erasure import ChildInPlay, erase_child
 from server.reports.export import child_document, child_trials_csv, session_trials_csv
 from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
@@ -33,7 +37,25 @@ from server.store.models import Child
 
 logger = logging.getLogger(__name__)
 
-router = APIRouter()
+
+def _warm_charts() -> None:
+    try:
+        warm_up()
+    except Exception:  # a chart that fails will say so on its request; start-up goes on
+        logger.exception("warming up the charts failed")
+
+
+@asynccontextmanager
+async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    """Start warming the charts up, and go on at once: nothing waits for it (the first
+    chart asked for meanwhile waits for the drawing lock, not for the whole warm-up)."""
+    del app
+    threading.Thread(target=_warm_charts, name="chart-warm-up", daemon=True).start()
+    yield
+
+
+# The app includes this router: its lifespan runs within the app's, after the services.
+router = APIRouter(lifespan=_lifespan)
 templates = Jinja2Templates(directory=WEB_DIR / "templates")
 
 LangQuery = Annotated[
@@ -213,6 +235,7 @@ async def erase(
         # The child's own classifier, loaded for their sessions, goes with their data.
         services.classifiers.set_model(child_id, None)
     services.manager.forget_child(child_id)  # nor their ended sessions, held in memory
+    forget_charts()  # nor the charts drawn from their data
     return Response(status_code=204)
 
 

@@ -123,6 +123,7 @@ class SessionStats:
         trials: each trial in order.
         causes: failed trials per cause (every cause listed).
         similarity: per pose, the mean similarity of its trials that have one.
+        similarity_n: per pose, how many trials that mean is over (a chart says it).
     """
 
     session_id: str
@@ -140,6 +141,7 @@ class SessionStats:
     paused_s: float = 0.0
     causes: dict[str, int] = field(default_factory=dict)
     similarity: dict[str, float] = field(default_factory=dict)
+    similarity_n: dict[str, int] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -185,12 +187,13 @@ def count_causes(causes: Iterable[str | None]) -> dict[str, int]:
     return {name: found.get(name, 0) for name in CAUSES}
 
 
-def _mean_similarity(trials: Iterable[TrialRow]) -> dict[str, float]:
+def _similarities(trials: Iterable[TrialRow]) -> dict[str, list[float]]:
+    """Per pose, the similarities of its scored trials that have one."""
     by_pose: dict[str, list[float]] = {}
     for t in trials:
         if t.similarity is not None and t.outcome != "skipped":
             by_pose.setdefault(t.pose_id, []).append(t.similarity)
-    return {pose: statistics.fmean(values) for pose, values in by_pose.items()}
+    return by_pose
 
 
 def _paused_s(row: SessionRow) -> float:
@@ -238,6 +241,7 @@ def _session_stats(row: SessionRow, trials: list[TrialRow]) -> SessionStats:
     latencies = [t.latency_s for t in scored if t.latency_s is not None]
     duration = None
     paused = _paused_s(row)
+    similarities = _similarities(trials)
     if row.started_at is not None and row.ended_at is not None:
         duration = max(0.0, (row.ended_at - row.started_at).total_seconds() - paused)
     return SessionStats(
@@ -255,7 +259,8 @@ def _session_stats(row: SessionRow, trials: list[TrialRow]) -> SessionStats:
         trials=_trial_lines(trials),
         paused_s=paused,
         causes=count_causes(t.cause for t in trials),
-        similarity=_mean_similarity(trials),
+        similarity={pose: statistics.fmean(v) for pose, v in similarities.items()},
+        similarity_n={pose: len(v) for pose, v in similarities.items()},
     )
 
 
