@@ -21,6 +21,7 @@ from server.api.sessions import check_child_classifier, create_or_refuse
 from server.auth.access import viewer_of
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
+from server.game.ending import correct_lines
 from server.game.manager import AlreadyResumed
 from server.game.settings import SessionSettings
 from server.game.state import Resume
@@ -96,7 +97,13 @@ def _plan(services: Services, session_id: str) -> _Plan:
         raise HTTPException(409, f"session {session_id} was already resumed as {stored.resumed_by}")
     if point.next_line >= point.line_count:
         raise HTTPException(409, f"session {session_id} has every line done: nothing to resume")
-    resume = Resume(session_id, point.trial_count, point.played_s, point.paused_s)
+    resume = Resume(
+        session_id,
+        point.trial_count,
+        point.played_s,
+        point.paused_s,
+        frozenset(correct_lines(stored.trials)),
+    )
     return _Plan(stored, point.next_line, resume)
 
 

@@ -208,6 +208,12 @@ class SessionState(BaseModel):
         description="while a response window is open and the child can be judged: how close "
         "they are (updated at most twice a second, when it changes)",
     )
+    ending: Literal["complete", "tried", "stopped"] | None = Field(
+        default=None,
+        description="how it ended, once it has: complete (every line, most done right), tried "
+        "(every line, few right: the goodbye thanks the child instead of praising) or stopped "
+        "(before the last line)",
+    )
 
 
 class Stopped(BaseModel):

@@ -25,6 +25,7 @@ from typing import Any
 
 from server.game.attention import AttentionWatch, TrialClock
 from server.game.clock import Clock
+from server.game.ending import Ending, correct_lines, ending_of
 from server.game.events import Publish, alert_payload
 from server.game.getters import RECALL_EVERY_S, GetterLadder
 from server.game.guided import Guided
@@ -134,9 +135,27 @@ class SessionContext:
         if alert is not None and (not kinds or alert["kind"] in kinds):
             self.state.alert = None
 
+    def settle_ending(self) -> Ending:
+        """How the session ends (decided once: at the outro, or when it is stopped)."""
+        state = self.state
+        if state.ending is None:
+            last = len(self.rhyme.lines) - 1
+            played_all = state.line_index > last or (state.line_index == last and state.line_done)
+            state.ending = ending_of(
+                played_all=played_all,
+                correct=len(self.correct_lines()),
+                line_count=len(self.rhyme.lines),
+            )
+        return state.ending
+
+    def correct_lines(self) -> set[int]:
+        """The lines done right, before a resume too."""
+        return correct_lines(self.records) | self.state.correct_before
+
     def end(self) -> None:
         """Mark the session ended and say so."""
         state = self.state
+        self.settle_ending()
         state.status, state.phase, state.highlight = "ended", "ended", False
         self.clear_alert("prompt_request")
         self.publish_state()

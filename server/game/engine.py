@@ -108,6 +108,7 @@ class GameSession:
         if resume is not None:
             ctx.state.resumed_from = resume.session_id
             ctx.state.trial_count = resume.trial_count  # its trials go on being numbered
+            ctx.state.correct_before = resume.correct_lines
             ctx.timer.played_s, ctx.timer.paused_s = resume.played_s, resume.paused_s
         ctx.state.camera_connected = camera_connected
         self._owner = SessionOwner(ctx, None if claim is None else lambda: claim(self))

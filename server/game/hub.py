@@ -46,9 +46,12 @@ OUTGOING: dict[Role, frozenset[str] | None] = {
 }
 # How many of the latest alerts a connecting dashboard is sent again.
 ALERT_HISTORY = 50
-# What the tablet sees of a session's state: the picture and words, the phase, the highlight
-# (not the child's name, settings, connections or alerts).
-TABLET_STATE_KEYS = frozenset({"session_id", "status", "phase", "line", "highlight", "language"})
+# What the tablet sees of a session's state: the picture and words, the phase, the highlight,
+# how it ended (for the end screen's words); not the child's name, settings, connections or
+# alerts.
+TABLET_STATE_KEYS = frozenset(
+    {"session_id", "status", "phase", "line", "highlight", "language", "ending"}
+)
 # What a dashboard gets while the session playing is not one its account sees (the child of
 # another therapist): that a session plays, where it stands, and the robot's safety state,
 # so that its Pause and Stop work; never the child, the line, scores or skeletons.

@@ -26,6 +26,7 @@ from contextlib import suppress
 
 from server.game.causes import Finding, WindowAnalysis
 from server.game.context import SessionContext
+from server.game.ending import farewell
 from server.game.getters import TURN_SPEED_RAD_S, attract
 from server.game.inbox import Message, Tick
 from server.game.judge import ResponseJudge, Verdict
@@ -124,9 +125,13 @@ class LineScript:
                 await self._after_line()
             else:
                 await self._play_line()
+        ending = ctx.settle_ending()
         state.phase = "ended"
         ctx.publish_state()
-        await ctx.say(self._fill(ctx.rhyme.outro or phrase("outro", ctx.language)))
+        outro = ctx.rhyme.outro or phrase("outro", ctx.language)
+        name, correct = ctx.settings.child_name, len(ctx.correct_lines())
+        goodbye = farewell(ending, outro=outro, language=ctx.language, name=name, correct=correct)
+        await ctx.say(self._fill(goodbye))
         await ctx.robot.rest()
         await ctx.robot.turn_home(TURN_SPEED_RAD_S)  # facing where it was set down again
 

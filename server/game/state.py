@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from datetime import datetime
 from typing import Any, Literal
 
+from server.game.ending import Ending
 from server.game.praise import Praise
 from server.game.records import Cause
 from server.game.settings import SessionSettings
@@ -67,12 +68,14 @@ class Resume:
         trial_count: trials it had recorded.
         played_s: seconds it had played.
         paused_s: seconds it had been paused.
+        correct_lines: the lines it had done right (for the goodbye, server/game/ending.py).
     """
 
     session_id: str
     trial_count: int = 0
     played_s: float = 0.0
     paused_s: float = 0.0
+    correct_lines: frozenset[int] = frozenset()
 
 
 @dataclass
@@ -96,6 +99,9 @@ class SessionState:
     # Where a session resumed after a crash began again, and its id when it is one.
     start_line: int = 0
     resumed_from: str | None = None
+    # Lines done right before a resume, and how the session ended (server/game/ending.py).
+    correct_before: frozenset[int] = frozenset()
+    ending: Ending | None = None
     # How close the child is to the target while a window is open (server/game/likeness.py).
     likeness: dict[str, Any] | None = None
     # When each device was lost (the session's clock), while it is.
@@ -202,6 +208,8 @@ def snapshot_payload(
         "attention": list(state.trial.attention) if state.trial is not None else [],
         "start_line": state.start_line,
         "resumed_from": state.resumed_from,
+        # Once ended: "complete", "tried" (few lines right) or "stopped" (before the last).
+        "ending": state.ending,
         "timer": timer or {"played_s": 0.0, "paused_s": 0.0, "counting": None},
         "likeness": state.likeness,
     }

@@ -47,7 +47,15 @@ def test_the_pairing_address_pairs_the_tablet_for_its_page_and_socket(
         state = receive_until(ws, "state", lambda p: p.get("session_id") == sid)
         # What the child's screen needs, nothing about the child or the session's settings.
         assert "child_name" not in state and "alert" not in state
-        assert set(state) <= {"session_id", "status", "phase", "line", "highlight", "language"}
+        assert set(state) <= {
+            "session_id",
+            "status",
+            "phase",
+            "line",
+            "highlight",
+            "language",
+            "ending",
+        }
         ws.send_json({"topic": "command", "payload": {"action": "start", "session_id": sid}})
         assert "may not send" in receive_until(ws, "error")["reason"]
     assert client.get(f"/api/sessions/{sid}").json()["status"] == "ready"

@@ -463,7 +463,7 @@ def test_skipping_the_last_line_while_paused_stays_on_it_and_resuming_ends() -> 
 
     h = play(scenario, never)
     assert [r.outcome for r in h.records()] == ["skipped"] * 8
-    assert h.robot_said()[-1].startswith("C'est fini, Léo")
+    assert h.robot_said()[-1].startswith("C'est fini pour aujourd'hui, Léo")  # none right: thanks
 
 
 @pytest.mark.parametrize("after_rung", [0, 1])

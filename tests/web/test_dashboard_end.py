@@ -110,3 +110,19 @@ def test_the_controls_stay_on_one_row_at_1366_with_the_stop_apart(paced_server: 
         )
         assert len(set(tops)) == 1, f"the controls wrap once ended: {tops}"
     assert errors == []
+
+
+def test_the_demo_has_a_report_too(paced_server: str) -> None:
+    """Point 3: the demo child is no child record, and its session still has its report."""
+    with browser_page(LAPTOP) as (page, errors):
+        log_in(page, paced_server)
+        page.fill("input[name=child_name]", "")
+        page.click("#start-demo")
+        page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+        stop_session(page)
+        page.wait_for_selector("#report-link:visible", timeout=15_000)
+        page.click("#report-link")
+        page.wait_for_url("**/reports/sessions/*")
+        assert "Alex" in page.locator("body").inner_text()
+        screenshot(page, "report-demo-session")
+    assert errors == []

@@ -168,11 +168,15 @@ def _pictures_at_once(s: dict[str, Any]) -> int:
     return card + sum(1 for k in ("welcome", "done", "praise") if s[k] > 0.001)
 
 
-def _paired_tablet(browser: Browser, url: str, client: httpx.Client) -> Page:
+def _paired_tablet(
+    browser: Browser, url: str, client: httpx.Client, shows: str = "body.idle"
+) -> Page:
+    """A tablet paired with the server, once it shows ``shows`` (the last session's end, if
+    the module's server played one)."""
     pairing = client.get("/api/auth/pairing").json()["tablet_url"]
     tablet = browser.new_context(viewport=TABLET).new_page()
     tablet.goto(f"{url}{urlsplit(pairing).path}?{urlsplit(pairing).query}")
-    _wait_for(tablet, "body.idle", 10)
+    _wait_for(tablet, shows, 10)
     return tablet
 
 
@@ -206,10 +210,16 @@ def test_the_child_sees_whose_turn_it_is_the_praise_and_the_end(
         _shot_once_shown(tablet, "body.praising", 60, 0.8, "praise")
         _shot_once_shown(tablet, "body.ended", 150, 1.0, "ended")
         samples: list[dict[str, Any]] = tablet.evaluate("window.__samples")
-        assert tablet.locator("#done-text").inner_text() == "Bravo, c'est fini\u00a0!"
+        done_text = tablet.locator("#done-text").inner_text()
     assert errors == []
     trials = client.get(f"/api/sessions/{session['session_id']}/trials").json()
     successes = [t for t in trials if t["outcome"] in ("independent_correct", "prompted_correct")]
+    # "Bravo" only after most lines done right (server/game/ending.py); thanks otherwise.
+    right = len({t["line_index"] for t in successes})
+    praised = right * 2 >= len(trials)
+    assert done_text == (
+        "Bravo, c'est fini\u00a0!" if praised else "C'est fini, merci d'avoir joué\u00a0!"
+    )
 
     # The response window has its own cue, shown then only.
     respond = [s for s in samples if s["phase"] == "respond" and "your-turn" in s["classes"]]
@@ -234,6 +244,23 @@ def test_the_child_sees_whose_turn_it_is_the_praise_and_the_end(
     # The end: the reward screen, not the welcome sun.
     last = samples[-1]
     assert last["done"] == 1.0 and last["welcome"] == 0 and last["card"] == 0
+
+
+def test_a_session_stopped_after_one_line_says_goodbye_without_a_bravo(
+    server: str, client: httpx.Client
+) -> None:
+    """Issue 21, point 3: a session the therapist ends early is not praised as a success."""
+    with chromium() as browser:
+        tablet = _paired_tablet(browser, server, client, "body.idle, body.ended")
+        session = client.post(
+            "/api/sessions", json={"child_name": "Maximilien", "rhyme_id": "trois-gestes"}
+        ).json()
+        sid = session["session_id"]
+        assert client.post(f"/api/sessions/{sid}/start").status_code == 200
+        _wait_for(tablet, "body[data-phase=respond]", 30)
+        assert client.post(f"/api/sessions/{sid}/stop").json()["ending"] == "stopped"
+        _shot_once_shown(tablet, "body.ended", 10, 1.0, "stopped")
+        assert tablet.locator("#done-text").inner_text() == "À bientôt\u00a0!"
 
 
 def test_no_page_asks_another_site_for_anything_and_the_docs_work_offline(

@@ -24,11 +24,24 @@
     // The praise stays at least this long: 0.6 s of fades (tablet.css), then 2.6 s fully
     // visible, even when the server moves on at once (the server holds it 3.5 s too).
     var PRAISE_MIN_MS = 3200;
-    // The page's own words, in the session's language (English when it has none here).
+    // The page's own words, in the session's language (English when it has none here). The
+    // end praises only what was done (server/game/ending.py): "Bravo" after most lines right,
+    // thanks after few, a goodbye when the therapist stopped before the end.
     var WORDS = {
-        fr: { turn: "\u00c0 toi\u00a0!", done: "Bravo, c'est fini\u00a0!" },
-        en: { turn: "Your turn!", done: "All done, well done!" }
+        fr: {
+            turn: "\u00c0 toi\u00a0!",
+            complete: "Bravo, c'est fini\u00a0!",
+            tried: "C'est fini, merci d'avoir jou\u00e9\u00a0!",
+            stopped: "\u00c0 bient\u00f4t\u00a0!"
+        },
+        en: {
+            turn: "Your turn!",
+            complete: "All done, well done!",
+            tried: "All done, thank you for playing!",
+            stopped: "See you soon!"
+        }
     };
+    var ending = "complete";
 
     function query(name) {
         var match = new RegExp("[?&]" + name + "=([^&]*)").exec(global.location.search);
@@ -72,14 +85,15 @@
         fitText(el, maxPx, minPx);
     }
 
-    function setLanguage(lang) {
+    function setLanguage(lang, end) {
         var words = WORDS[lang] || WORDS.en;
-        if (lang === language) {
+        if (lang === language && end === ending) {
             return;
         }
         language = lang;
+        ending = end;
         setFitted("your-turn-text", words.turn, 52, 28);
-        setFitted("done-text", words.done, 84, 44);
+        setFitted("done-text", words[end] || words.complete, 84, 44);
     }
 
     /* Show a new picture once it has loaded (or failed: never stay stuck); tablet.css fades
@@ -125,7 +139,10 @@
     function onState(state) {
         var phase = state.phase || "idle";
         body.setAttribute("data-phase", phase);
-        setLanguage(state.language || doc.documentElement.getAttribute("lang") || "en");
+        setLanguage(
+            state.language || doc.documentElement.getAttribute("lang") || "en",
+            state.ending || "complete"
+        );
         setClass(body, "your-turn", phase === "respond");
         if (!state.session_id || state.status === "idle" || state.status === "ready") {
             endPraise();
