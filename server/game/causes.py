@@ -13,7 +13,9 @@ view or not, their skeleton, the recogniser's label) and asks it at the end:
 - ``attempted``: a wrong pose was held (the judge's verdict), another pose was seen for at
   least :data:`OTHER_POSE_S`, or the arms moved (a wrist or elbow strayed more than
   :data:`MOVED_SW` shoulder widths from where it mostly was);
-- ``no_movement``: in view, facing the robot, still.
+- ``no_movement``: in view, facing the robot, still: neither the arms moved nor the held pose
+  came more than :data:`STILL_CLOSENESS` of the way to the target (its "how close" then
+  reads as not moved, server/game/closeness.py).
 
 Without any skeleton in view (a recogniser that gives labels only) nothing but ``absent``
 and a wrong pose can be told: the cause is then None rather than a guess.
@@ -21,7 +23,8 @@ and a wrong pose can be told: the cause is then None rather than a guess.
 It also scores how close the child came (server/vision/similarity.py): each frame's
 likeness to the target, smoothed over :data:`SMOOTH_FRAMES` frames so one noisy frame
 cannot claim the best, or for the rolling movement the rolling's speed and regularity
-from a recogniser of its own fed the same frames.
+from a recogniser of its own fed the same frames; read through the recogniser and held
+for the verdict's hold time, so that it agrees with the outcome (server/game/closeness.py).
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from server.game.closeness import HeldCloseness
 from server.game.records import Cause
 from server.rhymes import PoseSpec
 from server.vision.classifier import NONE_LABEL, PoseScores
@@ -57,6 +61,9 @@ OTHER_POSE_S = 0.3
 MAX_FRAME_S = 0.5
 FIRST_FRAME_S = 0.1
 SMOOTH_FRAMES = 3
+# A held pose this far of the way to the target (from where the child stood) is an attempt,
+# however small the arms' movement: keypoint jitter alone stays under it.
+STILL_CLOSENESS = 0.15
 
 _LIMBS = (Joint.RIGHT_ELBOW, Joint.RIGHT_WRIST, Joint.LEFT_ELBOW, Joint.LEFT_WRIST)
 
@@ -92,12 +99,16 @@ class WindowAnalysis:
         *,
         mirror_ok: bool,
         rolling_hz: tuple[float, float] | None = None,
+        hold_s: float = 0.0,
+        threshold: float = 0.0,
     ) -> None:
         """Args:
         target_pose: the pose id the line asks for.
         target: its held target (None: a movement, or a pose without a target).
         mirror_ok: the mirror image counts.
         rolling_hz: the rolling's target speed, for a rolling line.
+        hold_s: how long the verdict needs a pose held (how close is held as long).
+        threshold: the recogniser's confidence the verdict needs.
         """
         self.target_pose = target_pose
         self._target = target
@@ -113,18 +124,34 @@ class WindowAnalysis:
         self._other_s: dict[str, float] = {}
         self._limbs: list[np.ndarray] = []
         self._recent: deque[Likeness] = deque(maxlen=SMOOTH_FRAMES)
-        self.best: Likeness | None = None
-        self.current: Likeness | None = None
+        self._close = HeldCloseness(
+            target_pose, hold_s=hold_s, threshold=threshold, mirror_ok=mirror_ok
+        )
+
+    @property
+    def current(self) -> Likeness | None:
+        """How close the child is now (the dashboard's live "How close")."""
+        return self._close.current
+
+    @property
+    def best(self) -> Likeness | None:
+        """How close the child came, held for the verdict's hold time (the trial's record)."""
+        return self._close.best
 
     @classmethod
-    def for_pose(cls, pose: PoseSpec) -> WindowAnalysis:
-        """The analysis of a window asking for ``pose`` (its target from the library)."""
+    def for_pose(
+        cls, pose: PoseSpec, *, hold_s: float = 0.0, threshold: float = 0.0
+    ) -> WindowAnalysis:
+        """The analysis of a window asking for ``pose`` (its target from the library), judged
+        with the verdict's ``hold_s`` and ``threshold``."""
         target = pose.target
         return cls(
             pose.id,
             target.pose_target() if target is not None else None,
             mirror_ok=pose.mirror_ok,
             rolling_hz=target.hz if target is not None and pose.kind == "movement" else None,
+            hold_s=hold_s,
+            threshold=threshold,
         )
 
     def update(self, t: float, scores: PoseScores | None, skeleton: Skeleton | None) -> None:
@@ -134,11 +161,12 @@ class WindowAnalysis:
         self.total_s += dt
         if scores is None and skeleton is None:
             self.absent_s += dt
-            self.current = None
+            self._close.update(t, None, None)
             return
         if scores is not None and scores.label not in (NONE_LABEL, self.target_pose):
             self._other_s[scores.label] = self._other_s.get(scores.label, 0.0) + dt
         if skeleton is None:
+            self._close.update(t, None, scores)
             return
         self.skeleton_s += dt
         where = facing(skeleton)
@@ -149,26 +177,22 @@ class WindowAnalysis:
         limbs = to_body_frame(skeleton, _LIMBS)
         if limbs is not None:
             self._limbs.append(limbs)
-        self._judge_likeness(t, skeleton)
+        self._close.update(t, self._likeness(t, skeleton), scores)
 
-    def _judge_likeness(self, t: float, skeleton: Skeleton) -> None:
+    def _likeness(self, t: float, skeleton: Skeleton) -> Likeness | None:
+        """The frame's likeness to the target (smoothed), None when it cannot be judged."""
         if self._rolling is not None and self._rolling_hz is not None:
             self._rolling.update(t, skeleton)
-            found = rolling_similarity(self._rolling.last_details, self._rolling_hz)
-            self.current = found
-        elif self._target is not None:
-            frame = likeness(skeleton, self._target, mirror_ok=self._mirror_ok)
-            if frame is None:
-                return
-            self._recent.append(frame)
-            # The median frame of the last few, with its own fix.
-            ranked = sorted(self._recent, key=lambda lk: lk.score)
-            found = ranked[len(ranked) // 2]
-            self.current = found
-        else:
-            return
-        if found is not None and (self.best is None or found.score > self.best.score):
-            self.best = found
+            return rolling_similarity(self._rolling.last_details, self._rolling_hz)
+        if self._target is None:
+            return None
+        frame = likeness(skeleton, self._target, mirror_ok=self._mirror_ok)
+        if frame is None:
+            return None
+        self._recent.append(frame)
+        # The median frame of the last few, with its own fix.
+        ranked = sorted(self._recent, key=lambda lk: lk.score)
+        return ranked[len(ranked) // 2]
 
     def moved(self) -> bool:
         """Whether a wrist or elbow strayed over :data:`MOVED_SW` from its usual place."""
@@ -207,7 +231,8 @@ class WindowAnalysis:
             return Finding("absent", None, self.best)
         if self.facing_judged_s > 0 and self.away_s >= AWAY_SHARE * self.facing_judged_s:
             return Finding("inattentive", other, self.best)
-        if other is not None or self.moved():
+        toward = self.best is not None and self.best.score > STILL_CLOSENESS
+        if other is not None or self.moved() or toward:
             return Finding("attempted", other, self.best)
         if self.skeleton_s <= 0.0:
             return Finding(None, None, self.best)  # labels only: stillness cannot be told

@@ -248,7 +248,9 @@ class LineScript:
             threshold=ctx.settings.confidence_threshold,
             mirror_ok=pose.mirror_ok,
         )
-        self._analysis = WindowAnalysis.for_pose(pose)
+        self._analysis = WindowAnalysis.for_pose(
+            pose, hold_s=ctx.settings.hold_s, threshold=ctx.settings.confidence_threshold
+        )
         self._feed.reset()
         state.likeness = None
         state.phase = "respond"

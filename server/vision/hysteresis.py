@@ -15,10 +15,16 @@ logger = logging.getLogger(__name__)
 NONE_LABEL = "none"
 
 
+# A dropout this short (a frame or two at 10 a second) does not break a hold.
+GRACE_S = 0.15
+
+
 class HoldTimer:
     """Reports a label once it has been held for ``hold_s`` seconds."""
 
-    def __init__(self, hold_s: float = 0.5, threshold: float = 0.5, grace_s: float = 0.15) -> None:
+    def __init__(
+        self, hold_s: float = 0.5, threshold: float = 0.5, grace_s: float = GRACE_S
+    ) -> None:
         """Args:
         hold_s: how long a label must be held, seconds (0 counts at once).
         threshold: the confidence a frame needs to count (strictly over it).

@@ -9,6 +9,7 @@ import numpy as np
 
 from server.game.causes import WindowAnalysis
 from server.game.likeness import LikenessFeed
+from server.game.settings import SessionSettings
 from server.paths import RHYMES_DIR
 from server.rhymes import load_library
 from server.vision.facing import facing
@@ -94,7 +95,10 @@ def test_a_child_raising_the_arms_halfway_attempted_and_hears_the_fix_with_a_slo
     assert record.outcome == "no_response" and record.cause == "attempted"
     assert record.response_pose is None  # they moved, but no other pose was recognised
     assert record.fix == "arms_higher"
-    assert record.similarity is not None and 0.6 < record.similarity < 0.9
+    # Half way up from hanging, held: partly there, and under the verdict's threshold (it was
+    # never recognised as the pose: server/game/closeness.py).
+    threshold = SessionSettings(child_name="x", rhyme_id="x").confidence_threshold
+    assert record.similarity is not None and 0.3 < record.similarity < threshold
     said = h.robot_said()
     fix = said.index("Lève les bras plus haut !")
     assert said.index("Allez Léo, fais comme moi : Mains en l'air !") > fix
@@ -181,7 +185,9 @@ def test_a_success_keeps_how_close_the_held_pose_was_and_no_cause() -> None:
     h = play(first_line, imitate_after(1.0), body=body, **SETTINGS)
     (record,) = h.records()
     assert record.outcome == "independent_correct" and record.cause is None
-    assert record.similarity == 1.0 and record.fix is None
+    # Held as long as the verdict needed: at least as close as the recogniser was sure (0.9),
+    # the target itself once the smoothing caught up.
+    assert record.similarity is not None and record.similarity >= 0.9 and record.fix is None
 
 
 def test_a_rolling_is_scored_on_its_speed_and_a_slow_one_is_told_to_go_faster() -> None:
