@@ -23,12 +23,16 @@ from server.auth.guard import (
     require_therapist,
     secure_cookies,
 )
+from server.auth.pairing_qr import qr_svg
 from server.auth.stop_pass import PASS_DAYS, STOP_COOKIE, STOP_COOKIE_PATH
+from server.auth.tablet_address import tablet_address
 from server.deps import ServicesDep
 from server.paths import WEB_DIR
 from server.services import Services
 
 logger = logging.getLogger(__name__)
+
+QR_PATH = "/api/auth/pairing/qr.svg"
 
 router = APIRouter(tags=["access"])
 # Everything but the login form itself needs a therapist.
@@ -87,6 +91,18 @@ class Pairing(BaseModel):
     """The address to open on the robot's tablet (it pairs the tablet to this server)."""
 
     tablet_url: str
+    reachable_from_tablet: bool = Field(
+        description="false when a tablet cannot reach the address (the server listens on "
+        "loopback only, or this computer has no LAN address)"
+    )
+    source: str = Field(
+        description="where the host comes from: setting (COMPTINE_PUBLIC_BASE_URL), lan (a "
+        "LAN address of this computer), listen (--host), loopback, none"
+    )
+    reason: str | None = Field(
+        default=None, description="why a tablet cannot reach it, and what to do"
+    )
+    qr_url: str = Field(default=QR_PATH, description="the address as a QR code (SVG)")
 
 
 def _accounts(services: Services) -> AccountStore:
@@ -211,14 +227,22 @@ def logout(request: Request, services: ServicesDep) -> RedirectResponse:
 @protected.get("/account", response_class=HTMLResponse, include_in_schema=False)
 def account_page(request: Request, me: TherapistDep, services: ServicesDep) -> HTMLResponse:
     """The account page: password, API tokens, the tablet's pairing link."""
-    context = {"me": me, "tablet_url": _tablet_url(services)}
+    context = {"me": me, "pairing": _pairing(services)}
     return templates.TemplateResponse(request, "account.html", context)
 
 
 @protected.get("/account/password", response_class=HTMLResponse, include_in_schema=False)
 def password_page(request: Request, me: TherapistDep) -> HTMLResponse:
     """The form to choose a new password (required after a one-time password)."""
-    return templates.TemplateResponse(request, "password.html", {"me": me, "error": ""})
+    context = {"me": me, "error": "", "invalid": ()}
+    return templates.TemplateResponse(request, "password.html", context)
+
+
+# The form's fields, as the page names them: an error says which of them to fix.
+CURRENT, NEW, REPEAT = "current_password", "new_password", "repeat_password"
+MISMATCH = (
+    "“New password” and “New password again” do not match: type the same new password in both."
+)
 
 
 @protected.post("/account/password", include_in_schema=False, response_model=None)
@@ -232,31 +256,34 @@ def change_password_form(
 ) -> Response:
     """Change the password from the form and go on to the dashboard: every other login of
     the account ends, this browser gets a new one (no second login with what was just
-    typed)."""
-    error = None
+    typed). The page's script checks the match first and sends the form itself, so a
+    refusal keeps what was typed; the passwords are never written back into the page."""
     if new_password != repeat_password:
-        error = "The two new passwords differ."
+        refused: tuple[str, tuple[str, ...]] | None = (MISMATCH, (NEW, REPEAT))
     else:
-        error = _change_password(services, me, current_password, new_password)
-    if error:
-        context = {"me": me, "error": error}
+        refused = _change_password(services, me, current_password, new_password)
+    if refused:
+        context = {"me": me, "error": refused[0], "invalid": refused[1]}
         return templates.TemplateResponse(request, "password.html", context, status_code=422)
     response = RedirectResponse("/dashboard", status_code=303)
     _open_login(request, services, me.therapist_id, response)
     return response
 
 
-def _change_password(services: Services, me: Principal, current: str, new: str) -> str | None:
-    """Why the change was refused, or None once it is done (every login of the account ends)."""
+def _change_password(
+    services: Services, me: Principal, current: str, new: str
+) -> tuple[str, tuple[str, ...]] | None:
+    """Why the change was refused and the fields to fix, or None once it is done (every
+    login of the account ends)."""
     accounts = _accounts(services)
     if accounts.authenticate(me.username, current) is None:
-        return "The current password is wrong."
+        return "The current password is wrong.", (CURRENT,)
     if current == new:
-        return "Choose a password different from the current one."
+        return "Choose a password different from the current one.", (NEW, REPEAT)
     try:
         accounts.set_password(me.therapist_id, new)
     except AccountError as exc:
-        return f"{str(exc).capitalize()}."
+        return f"{str(exc).capitalize()}.", (NEW, REPEAT)
     logger.info("%s changed their password", me.username)
     return None
 
@@ -280,9 +307,9 @@ def me(principal: TherapistDep) -> Me:
 @protected.post("/api/auth/password", status_code=204, responses={422: {"description": "Refused"}})
 def change_password(body: PasswordChange, principal: TherapistDep, services: ServicesDep) -> None:
     """Change the account's password (its dashboard logins end; tokens stay)."""
-    error = _change_password(services, principal, body.current_password, body.new_password)
-    if error:
-        raise HTTPException(422, error)
+    refused = _change_password(services, principal, body.current_password, body.new_password)
+    if refused:
+        raise HTTPException(422, refused[0])
 
 
 @protected.get("/api/auth/tokens", response_model=list[TokenOut])
@@ -320,8 +347,21 @@ def revoke_token(token_id: Id, principal: TherapistDep, services: ServicesDep) -
 
 @protected.get("/api/auth/pairing", response_model=Pairing)
 def pairing(services: ServicesDep) -> Pairing:
-    """The tablet page's address with this server's pairing token."""
-    return Pairing(tablet_url=_tablet_url(services))
+    """The tablet page's address with this server's pairing token, and whether a tablet can
+    reach it (not when the server listens on loopback only: ``reason`` says what to do)."""
+    return _pairing(services)
+
+
+@protected.get(
+    QR_PATH,
+    response_class=Response,
+    responses={200: {"content": {"image/svg+xml": {}}, "description": "A QR code (SVG)"}},
+)
+def pairing_qr(services: ServicesDep) -> Response:
+    """The tablet page's address as a QR code, to scan with the tablet. It holds the
+    pairing secret: never stored by a cache (no-store)."""
+    svg = qr_svg(_pairing(services).tablet_url, title="The tablet's pairing address")
+    return Response(svg, media_type="image/svg+xml", headers={"Cache-Control": "no-store"})
 
 
 @protected.post(
@@ -335,7 +375,7 @@ def rotate_pairing(principal: AdminDep, services: ServicesDep) -> Pairing:
     services.pairing_token = _accounts(services).rotate_pairing()
     logger.info("%s made a new tablet pairing token", principal.username)
     _end_ended_sockets(services)  # the tablets paired with the old token
-    return Pairing(tablet_url=_tablet_url(services))
+    return _pairing(services)
 
 
 def _end_ended_sockets(services: Services) -> None:
@@ -343,8 +383,16 @@ def _end_ended_sockets(services: Services) -> None:
     anyio.from_thread.run_sync(services.spawn, socket_logins.end_ended(services))
 
 
-def _tablet_url(services: Services) -> str:
-    return f"{services.settings.base_url()}/tablet?pair={services.pairing_token}"
+def _pairing(services: Services) -> Pairing:
+    """The pairing address a tablet can reach (a LAN address when the server listens on every
+    interface), with this server's pairing token."""
+    address = tablet_address(services.settings)
+    return Pairing(
+        tablet_url=f"{address.base_url}/tablet?pair={services.pairing_token}",
+        reachable_from_tablet=address.reachable,
+        source=address.source,
+        reason=address.reason,
+    )
 
 
 router.include_router(protected)

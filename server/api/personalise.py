@@ -137,6 +137,7 @@ class Asked(BaseModel):
     """What the robot did."""
 
     pose_id: str
+    label: str = Field(description="the pose's name in the clinic's language, as shown")
     said: str
 
 
@@ -298,14 +299,15 @@ async def ask(child_id: Id, body: PoseRequest, services: ServicesDep) -> Asked:
     if not services.robot.is_connected:
         raise HTTPException(409, "the robot is not connected")
     language = services.default_language()
-    said = phrase("verbal", language, name=name, label=pose.label(language))
+    label = pose.label(language)
+    said = phrase("verbal", language, name=name, label=label)
     try:
         await services.robot.perform_gesture(pose.gesture, 1.0)
         await services.robot.speak(said, language)
         await services.robot.rest()
     except RobotCallError as exc:
         raise HTTPException(409, f"the robot failed: {exc}") from None
-    return Asked(pose_id=body.pose_id, said=said)
+    return Asked(pose_id=body.pose_id, label=label, said=said)
 
 
 # ----- classifiers -----------------------------------------------------------------------

@@ -45,13 +45,62 @@ document.getElementById("token-form").addEventListener("submit", async (event) =
   await loadTokens();
 });
 
+// ---------------------------------------------------------------- the tablet's pairing
+
+function showPairing(pairing) {
+  const link = document.getElementById("tablet-url");
+  link.textContent = pairing.tablet_url;
+  link.href = pairing.tablet_url;
+  // A new query string: the browser fetches the new code (the answer is never cached).
+  document.getElementById("pairing-qr").src = `${pairing.qr_url}?t=${Date.now()}`;
+  document.getElementById("pairing-warning").hidden = pairing.reachable_from_tablet;
+  document.getElementById("pairing-reason").textContent = pairing.reason || "";
+}
+
+function sayCopied(text, kind) {
+  const status = document.getElementById("copy-status");
+  status.textContent = text;
+  status.dataset.kind = kind;
+}
+
+// navigator.clipboard exists on HTTPS and on localhost only: served over plain HTTP on the
+// LAN (the usual clinic set-up), the address is selected for Ctrl+C instead.
+async function copyPairing() {
+  const link = document.getElementById("tablet-url");
+  const url = link.textContent;
+  if (navigator.clipboard && window.isSecureContext) {
+    try {
+      await navigator.clipboard.writeText(url);
+      sayCopied("Copied", "done");
+      return;
+    } catch (err) {
+      // Refused (no permission, page not focused): fall back to the selection below.
+    }
+  }
+  const range = document.createRange();
+  range.selectNodeContents(link);
+  const selection = window.getSelection();
+  selection.removeAllRanges();
+  selection.addRange(range);
+  let copied = false;
+  try {
+    copied = document.execCommand("copy");
+  } catch (err) {
+    copied = false;
+  }
+  if (copied) sayCopied("Copied", "done");
+  else sayCopied("The address is selected: press Ctrl+C to copy it.", "fallback");
+}
+
+document.getElementById("copy-pairing").addEventListener("click", copyPairing);
+
 // Only an admin's page has the button (server/auth/roles.py).
 document.getElementById("rotate-pairing")?.addEventListener("click", async () => {
   if (!confirm("The tablet paired now will stop showing the game until it opens the new address. Go on?")) {
     return;
   }
-  const pairing = await api("POST", "/api/auth/pairing");
-  document.getElementById("tablet-url").textContent = pairing.tablet_url;
+  showPairing(await api("POST", "/api/auth/pairing"));
+  sayCopied("New address made: the old one no longer pairs.", "done");
 });
 
 loadTokens();

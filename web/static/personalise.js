@@ -24,23 +24,55 @@ async function refreshSamples() {
 
 // ---------------------------------------------------------------- capture
 
-async function poseAction(card, action) {
-  const poseId = card.dataset.poseId;
-  showError("sample-error", null);
+// What the last Ask or Capture did, in the camera panel's live region (always in view).
+function sayStatus(text, kind) {
+  const status = $("pose-status");
+  status.textContent = text;
+  status.dataset.kind = kind || "";
+}
+
+// The robot shows the pose and asks the child: seconds on a real Pepper, so the button says
+// it is working, every Ask waits (the robot does one thing at a time), then the outcome.
+async function askRobot(card, button) {
+  const label = card.querySelector("strong").textContent;
+  const asks = document.querySelectorAll("button[data-action=ask]");
+  for (const b of asks) b.disabled = true;
+  button.textContent = "Asking…";
+  button.setAttribute("aria-busy", "true");
+  sayStatus(`Asking the robot to show ${label}…`, "pending");
   try {
-    if (action === "ask") {
-      const asked = await api("POST", `${base}/samples/ask`, { pose_id: poseId });
-      $("captured-label").textContent = `robot: “${asked.said}”`;
-      return;
-    }
-    const capture = await api("POST", `${base}/samples/capture`, { pose_id: poseId });
+    const asked = await api("POST", `${base}/samples/ask`, { pose_id: card.dataset.poseId });
+    sayStatus(`The robot showed ${asked.label} and said “${asked.said}”`, "done");
+  } catch (err) {
+    sayStatus("", "");
+    showError("sample-error", `The robot did not show ${label}: ${err.message || err}`);
+  } finally {
+    for (const b of asks) b.disabled = false;
+    button.textContent = "Ask the robot";
+    button.removeAttribute("aria-busy");
+  }
+}
+
+async function poseAction(card, button) {
+  showError("sample-error", null);
+  if (button.dataset.action === "ask") {
+    await askRobot(card, button);
+    return;
+  }
+  const label = card.querySelector("strong").textContent;
+  try {
+    const capture = await api("POST", `${base}/samples/capture`, { pose_id: card.dataset.poseId });
     page.capture = capture;
     for (const c of document.querySelectorAll(".pose")) c.classList.toggle("selected", c === card);
     window.ComptineSkeleton.draw($("captured"), capture.joints);
-    $("captured-label").textContent = `captured: ${card.querySelector("strong").textContent}`;
+    $("captured-label").textContent = `captured: ${label}`;
     $("keep").disabled = false;
     $("discard").disabled = false;
+    sayStatus(`Captured ${label}: keep it only if the child really does the pose.`, "done");
+    // The panel is sticky beside the list; on a short window it may still be off screen.
+    $("capture-panel").scrollIntoView({ block: "nearest" });
   } catch (err) {
+    sayStatus("", "");
     showError("sample-error", err);
   }
 }
@@ -59,6 +91,7 @@ async function keep() {
   try {
     await api("POST", `${base}/samples`, { pose_id: capture.pose_id, skeleton: capture.skeleton });
     clearCapture();
+    sayStatus("Kept.", "done");
     await refreshSamples();
   } catch (err) {
     showError("sample-error", err);
@@ -156,10 +189,13 @@ async function train() {
 
 $("poses").addEventListener("click", (event) => {
   const button = event.target.closest("button[data-action]");
-  if (button) poseAction(button.closest(".pose"), button.dataset.action);
+  if (button) poseAction(button.closest(".pose"), button);
 });
 $("keep").onclick = keep;
-$("discard").onclick = clearCapture;
+$("discard").onclick = () => {
+  clearCapture();
+  sayStatus("Discarded.", "done");
+};
 $("train").onclick = train;
 $("revert").onclick = () => modelAction(() => api("POST", `${base}/classifiers/revert`));
 
