@@ -146,9 +146,9 @@ def fetch(client: httpx.Client, path: str) -> float:
     return time.perf_counter() - t0
 
 
-def page(clients: list[httpx.Client], child_id: int) -> float:
+def page(clients: list[httpx.Client], child_id: int, lang: str = "fr") -> float:
     """Seconds until the page's five charts have all arrived, fetched at once."""
-    paths = [f"/api/children/{child_id}/charts/{name}.svg?lang=fr" for name in CHART_NAMES]
+    paths = [f"/api/children/{child_id}/charts/{name}.svg?lang={lang}" for name in CHART_NAMES]
     t0 = time.perf_counter()
     with ThreadPoolExecutor(len(paths)) as pool:
         list(pool.map(fetch, clients, paths))
@@ -195,6 +195,29 @@ class Bench:
         finally:
             server.stop()
 
+    def after_sessions(self, tries: int, settle_s: float) -> list[float]:
+        """The page opened ``settle_s`` after a session of the child ended (played over REST:
+        started, one line skipped, stopped), in the interface's language, as the dashboard's
+        report link opens it."""
+        times: list[float] = []
+        server = self.server()
+        server.start()
+        try:
+            clients = self.clients(server.url)
+            api = clients[0]
+            for _ in range(tries):
+                body = {"child_id": self.child_id, "rhyme_id": "mains-en-lair"}
+                sid = api.post("/api/sessions", json=body).json()["session_id"]
+                api.post(f"/api/sessions/{sid}/start").raise_for_status()
+                api.post(f"/api/sessions/{sid}/skip").raise_for_status()
+                time.sleep(0.5)
+                api.post(f"/api/sessions/{sid}/stop").raise_for_status()
+                time.sleep(settle_s)
+                times.append(page(clients, self.child_id, lang="en"))
+        finally:
+            server.stop()
+        return times
+
     def running(self, tries: int) -> dict[str, list[float]]:
         """Per chart, first (new data) and later requests, and the page after new data."""
         times: dict[str, list[float]] = {"page": []}
@@ -223,13 +246,18 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--starts", type=int, default=3, help="fresh server starts (3)")
     parser.add_argument("--tries", type=int, default=20, help="requests per measure (20)")
+    parser.add_argument(
+        "--settle", type=float, default=3.0, help="seconds from a session's end to the report (3)"
+    )
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         bench = Bench(Path(tmp))
         fresh = [bench.fresh_page() for _ in range(args.starts)]
+        ended = bench.after_sessions(args.tries, args.settle)
         times = bench.running(args.tries)
     print(f"cores {os.cpu_count()}, load {os.getloadavg()[0]:.2f} (1 min)")
     print(f"{'page, fresh server':24} {summary(fresh)}")
+    print(f"{'page, session just ended':24} {summary(ended)}")
     print(f"{'page, new data':24} {summary(times.pop('page'))}")
     for what, values in times.items():
         print(f"{what:24} {summary(values)}")

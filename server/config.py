@@ -253,6 +253,14 @@ class Settings(BaseSettings):
         description="With the sim-child camera, prepare a demo session when the first page "
         "connects and no session exists yet: a newcomer presses Start to see the game play.",
     )
+    interface_language: Literal["en", "fr"] = Field(
+        default="en",
+        title="Interface language",
+        description="The language of the therapist's pages: the reports' words and dates, and on "
+        "the dashboard the names of the poses and the advice. Apart from each rhyme's language "
+        "(what the robot sings and says to the child, and the tablet's words), which a child "
+        "can change. The dashboard's own words are English.",
+    )
     demo_child_name: str = Field(
         default="Alex",
         title="Demo child name",

@@ -33,6 +33,7 @@ from server.game.records import TrialStore
 from server.paths import MODELS_DIR
 from server.personal.activation import load_active_models
 from server.personal.switch import ClassifierSwitch
+from server.reports.prerender import ChartPrerender
 from server.rhymes import Recognisable, RhymeLibrary, load_library
 from server.robot.factory import make_robot
 from server.robot.head_follow import HeadFollower, camera_view
@@ -296,6 +297,7 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     view = camera_view(settings.camera, settings.camera_hfov_deg)
     services.gaze = GazeDirector(robot, HeadFollower(view), enabled=settings.head_follow)
     followers.append(services.gaze.follow_state)
+    followers.append(_chart_prerender(services, store, stack).follow_state)
     # A robot with head sensors (Pepper) pauses the session when its head is touched.
     add_touch_listener = getattr(backend, "add_touch_listener", None)
     if add_touch_listener is not None:
@@ -334,6 +336,29 @@ async def _pause_quietly(session: GameSession) -> None:
         await session.pause()
     except InvalidAction as exc:  # it ended or paused meanwhile
         logger.info("no pause on touch: %s", exc)
+
+
+def _chart_prerender(services: Services, store: Store, stack: AsyncExitStack) -> ChartPrerender:
+    """Draws a child's report charts when their session ends (server/reports/prerender.py)."""
+    language = services.settings.interface_language
+    labels = {pose_id: spec.label(language) for pose_id, spec in services.library.poses.items()}
+    manager = services.manager
+
+    def child_of(session_id: str) -> int | None:
+        try:
+            return manager.get(session_id).settings.child_id
+        except KeyError:
+            return None
+
+    prerender = ChartPrerender(
+        store.sessions,
+        labels,
+        language,
+        child_of=child_of,
+        after_writes=manager.writer.post,
+    )
+    stack.callback(prerender.close)
+    return prerender
 
 
 def _tell(followers: list[Callable[[dict[str, Any]], None]], state: dict[str, Any]) -> None:

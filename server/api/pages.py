@@ -37,6 +37,7 @@ def dashboard(request: Request, services: ServicesDep) -> HTMLResponse:
         "response_window_s": settings.response_window_s,
         "hold_s": settings.hold_s,
         "prompt_levels": PROMPT_LEVELS,
+        "interface_language": settings.interface_language,
     }
     return templates.TemplateResponse(request, "dashboard.html", context)
 

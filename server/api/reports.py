@@ -59,7 +59,7 @@ router = APIRouter(lifespan=_lifespan)
 templates = Jinja2Templates(directory=WEB_DIR / "templates")
 
 LangQuery = Annotated[
-    str | None, Query(pattern=r"^[a-z]{2}$", description="fr or en; the child's by default")
+    str | None, Query(pattern=r"^[a-z]{2}$", description="fr or en; the interface's by default")
 ]
 NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such child or session"}}
 # Excel opens a UTF-8 CSV as UTF-8 only with a byte-order mark (accents in pose labels).
@@ -72,9 +72,10 @@ def _db(services: Services) -> sessionmaker[Session]:
     return services.store.sessions
 
 
-def _language(services: Services, child: Child | None, lang: str | None) -> str:
-    chosen = lang or (child.preferred_language if child is not None else None)
-    chosen = chosen or services.default_language()
+def _language(services: Services, lang: str | None) -> str:
+    """The report's language: ``?lang=``, else the interface's (a report is the therapist's
+    page; the child's and the rhyme's language are what the robot speaks)."""
+    chosen = lang or services.settings.interface_language
     return chosen if chosen in LANGUAGES else "en"
 
 
@@ -91,8 +92,8 @@ def _child(db: Session, child_id: int) -> Child:
 
 def _report(services: Services, child_id: int, lang: str | None) -> tuple[ChildReport, str]:
     with _db(services)() as db:
-        language = _language(services, _child(db, child_id), lang)
-        return child_report(db, child_id), language
+        _child(db, child_id)  # a 404 for an unknown child
+        return child_report(db, child_id), _language(services, lang)
 
 
 def _summary(services: Services, session_id: str, lang: str | None) -> tuple[SessionStats, str]:
@@ -101,8 +102,7 @@ def _summary(services: Services, session_id: str, lang: str | None) -> tuple[Ses
             stats = session_summary(db, session_id)
         except KeyError:
             raise HTTPException(404, f"no stored session {session_id!r}") from None
-        child = db.get(Child, stats.child_id) if stats.child_id is not None else None
-        return stats, _language(services, child, lang or stats.language)
+        return stats, _language(services, lang)
 
 
 def _csv_response(text: str, filename: str) -> Response:
@@ -154,7 +154,7 @@ def child_csv(child_id: Id, services: ServicesDep, lang: LangQuery = None) -> Re
     """Every trial of a child as an ABA data sheet: one row per trial, a header row."""
     with _db(services)() as db:
         child = _child(db, child_id)
-        language = _language(services, child, lang)
+        language = _language(services, lang)
         text = child_trials_csv(db, child_id, _labels(services, language), language)
         return _csv_response(text, f"comptine-{child.code}-trials.csv")
 

@@ -629,6 +629,13 @@ def _digest(
     return hashlib.blake2b(text.encode(), digest_size=20).digest()
 
 
+def is_drawn(
+    name: str, report: ChildReport, labels: Mapping[str, str], language: str, fmt: str = "svg"
+) -> bool:
+    """Whether that chart of ``report`` is kept drawn already (its request draws nothing)."""
+    return _DRAWN.get(_digest(name, report, labels, language, fmt)) is not None
+
+
 def forget_charts() -> None:
     """Drop every chart kept (a child erased: nothing drawn from their data stays)."""
     _DRAWN.clear()

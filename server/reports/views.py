@@ -61,7 +61,8 @@ def session_json(
         "rhyme_id": stats.rhyme_id,
         "language": stats.language,
         "status": stats.status,
-        "date": stats.date.isoformat(),
+        # In the server's time zone (the clinic's), as the pages write every moment.
+        "date": stats.date.astimezone().isoformat(),
         "duration_s": _rounded(stats.duration_s, 1),
         "paused_s": _rounded(stats.paused_s, 1),
         **tally_json(stats.tally),

@@ -64,6 +64,8 @@ _WORDS: dict[str, dict[str, str]] = {
         "recorded about them. It cannot be undone. Type the child's code to confirm.",
         "cancel": "Cancel",
         "erase_confirm": "Erase for ever",
+        "erase_mismatch": "That is not this child's code: type it exactly as it is written "
+        "above the report.",
         "overridden": "changed by",
         "back": "Back to the report",
         "legend": "+ independent, P prompted, - incorrect, NR no response, S skipped",
@@ -138,6 +140,8 @@ _WORDS: dict[str, dict[str, str]] = {
         "modèles. C'est définitif. Tapez le code de l'enfant pour confirmer.",
         "cancel": "Annuler",
         "erase_confirm": "Effacer définitivement",
+        "erase_mismatch": "Ce n'est pas le code de cet enfant : tapez-le exactement comme il est "
+        "écrit en haut du suivi.",
         "overridden": "modifié par",
         "back": "Retour au suivi",
         "legend": "+ seul, P avec aide, - incorrect, NR pas de réponse, S passé",

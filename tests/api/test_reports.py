@@ -10,9 +10,10 @@ from pathlib import Path
 from fastapi.testclient import TestClient
 from sqlalchemy import func, select
 
+from server.config import Settings
 from server.store.models import ClassifierModel, PoseSample, SessionRow, TrialRow
 from tests.api.helpers import create_session
-from tests.conftest import services_of
+from tests.conftest import open_client, services_of
 from tests.reports.helpers import Seeded, seed
 
 LABELS_FR = ["Mains en l'air", "Sur la tête", "Aux épaules", "Bras en avant", "Bras croisés"]
@@ -28,7 +29,9 @@ def test_the_json_report_gives_the_figures(client: TestClient) -> None:
     seeded = _seed(client)
     report = client.get(f"/api/children/{seeded.child_id}/report").json()
     assert report["child"] == {"id": seeded.child_id, "code": "C-017", "display_name": "Léa"}
-    assert report["language"] == "fr"  # the child's preferred language
+    # The interface's language (issue 21 point 7), not the child's French: a report is the
+    # therapist's page.
+    assert report["language"] == "en"
     a, b = report["sessions"]
     assert (a["session_id"], a["independent"], a["prompted"], a["mean_prompt_level"]) == (
         "sess-a",
@@ -38,10 +41,10 @@ def test_the_json_report_gives_the_figures(client: TestClient) -> None:
     )
     assert b["median_latency_s"] == 1.2 and b["counts"]["no_response"] == 1
     poses = {p["pose_id"]: p for p in report["poses"]}
-    assert poses["hands_on_head"]["label"] == "Sur la tête"
+    assert poses["hands_on_head"]["label"] == "Hands on head"
     assert poses["hands_on_shoulders"]["success"] == 0.5
-    english = client.get(f"/api/children/{seeded.child_id}/report?lang=en").json()
-    assert {p["label"] for p in english["poses"]} >= {"Hands up", "Hands on head"}
+    french = client.get(f"/api/children/{seeded.child_id}/report?lang=fr").json()
+    assert {p["label"] for p in french["poses"]} >= {"Mains en l'air", "Sur la tête"}
 
 
 def test_unknown_ids_are_404(client: TestClient) -> None:
@@ -84,7 +87,7 @@ def test_csv_sheets_per_child_and_per_session(client: TestClient) -> None:
     assert rows[0][:5] == ["date", "session", "child_code", "rhyme", "trial"]
     assert len(rows) == 1 + 9
     assert [r[10] for r in rows[1:6]] == ["+", "P", "-", "NR", "S"]
-    assert rows[2][7] == "Sur la tête" and rows[2][9] == "gestuelle"  # Léa's language
+    assert rows[2][7] == "Hands on head" and rows[2][9] == "gestural"  # the interface's
     one = client.get("/api/sessions/sess-b/trials.csv").content.decode("utf-8-sig")
     assert len(list(csv.reader(io.StringIO(one)))) == 1 + 4
 
@@ -102,7 +105,7 @@ def test_json_export_is_a_download_with_every_section(client: TestClient) -> Non
 
 def test_the_report_page_shows_the_child_charts_and_poses(client: TestClient) -> None:
     seeded = _seed(client)
-    response = client.get(f"/reports/children/{seeded.child_id}")
+    response = client.get(f"/reports/children/{seeded.child_id}?lang=fr")
     assert response.status_code == 200
     page = response.text
     assert "Léa" in page and "C-017" in page
@@ -113,7 +116,7 @@ def test_the_report_page_shows_the_child_charts_and_poses(client: TestClient) ->
     assert "/reports/sessions/sess-a" in page and "/reports/sessions/sess-b" in page
     assert f"/api/children/{seeded.child_id}/trials.csv" in page
     assert "Effacer cet enfant" in page
-    assert "Erase this child" in client.get(f"/reports/children/{seeded.child_id}?lang=en").text
+    assert "Erase this child" in client.get(f"/reports/children/{seeded.child_id}").text
 
 
 def test_the_session_summary_is_a_printable_page(client: TestClient) -> None:
@@ -191,3 +194,12 @@ def test_erasure_waits_for_the_childs_live_session_to_end(client: TestClient) ->
     assert client.delete(f"/api/children/{seeded.child_id}?confirm=C-017").status_code == 204
     listed = [s["session_id"] for s in client.get("/api/sessions").json()]
     assert sid not in listed, "the erased child's session is not kept in memory either"
+
+
+def test_the_reports_follow_the_interface_language_setting(settings: Settings) -> None:
+    with open_client(settings.model_copy(update={"interface_language": "fr"})) as client:
+        seeded = _seed(client)
+        report = client.get(f"/api/children/{seeded.child_id}/report").json()
+        assert report["language"] == "fr"
+        page = client.get(f"/reports/children/{seeded.child_id}").text
+        assert "Effacer cet enfant" in page

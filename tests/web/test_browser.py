@@ -109,8 +109,8 @@ def test_a_session_started_on_the_dashboard_plays_on_the_tablet(server: tuple[st
         # The dashboard followed: running, and the first trial is in the log.
         assert dashboard.locator("#session-status").inner_text() == "running"
         dashboard.wait_for_selector("#trials tr", timeout=10_000)
-        # The pose by its name in the session's language, not its id.
-        assert "Mains en l'air" in dashboard.locator("#trials tr").first.inner_text()
+        # The pose by its name in the interface's language, not its id.
+        assert "Hands up" in dashboard.locator("#trials tr").first.inner_text()
 
         # The emergency stop stays on screen on a 1440x900 laptop, scrolled down too.
         dashboard.evaluate("window.scrollTo(0, document.body.scrollHeight)")

@@ -99,10 +99,11 @@ def test_the_stop_stays_on_screen_and_the_next_session_starts_after_the_goodbye(
             })()"""
         )
         assert outside == []
-        # Poses by their names in the session's language, never a raw id.
-        assert page.locator("#line-pose").inner_text() == "Mains en l'air"
+        # Poses by their names in the interface's language, never a raw id (the line's
+        # words stay the rhyme's French).
+        assert page.locator("#line-pose").inner_text() == "Hands up"
         names = page.locator("#scores .bar .name").all_inner_texts()
-        assert "hands_up" not in names and "Mains en l'air" in names
+        assert "hands_up" not in names and "Hands up" in names
 
         press(page, "Space")
         page.wait_for_selector("#session-status:text-is('paused')", timeout=10_000)
@@ -116,9 +117,9 @@ def test_the_stop_stays_on_screen_and_the_next_session_starts_after_the_goodbye(
         page.wait_for_selector("#stop-banner", state="visible", timeout=10_000)
         page.wait_for_selector("#alerts li", timeout=10_000)
         names = page.locator("#scores .bar .name").all_inner_texts()
-        assert "hands_up" not in names and "Mains en l'air" in names
+        assert "hands_up" not in names and "Hands up" in names
         assert "emergency" in page.locator("#alerts").inner_text().lower()
-        assert page.locator("#line-pose").inner_text() == "Mains en l'air"
+        assert page.locator("#line-pose").inner_text() == "Hands up"
         _assert_stop_on_screen(page, "latched")
         page.click("#release-stop")
         page.click("#confirm-release")

@@ -6,6 +6,9 @@ A real server (simulated robot at its real pace) and Debian's chromium at 1366x7
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import httpx
 
 from tests.web.browser import (
@@ -14,6 +17,7 @@ from tests.web.browser import (
     browser_page,
     log_in,
     screenshot,
+    serve,
     start_from_form,
     stop_session,
 )
@@ -112,13 +116,25 @@ def test_the_controls_stay_on_one_row_at_1366_with_the_stop_apart(paced_server: 
     assert errors == []
 
 
-def test_the_demo_has_a_report_too(paced_server: str) -> None:
-    """Point 3: the demo child is no child record, and its session still has its report."""
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, paced_server)
-        page.fill("input[name=child_name]", "")
-        page.click("#start-demo")
+def test_the_demo_has_a_report_too_and_one_start(tmp_path: Path) -> None:
+    """Point 3: the demo child is no child record, and its session still has its report.
+    Point 5: the demo set up at start-up is started by the bar's Start, the one button that
+    starts a session already set up (the form has one button, for a new one)."""
+    with serve(tmp_path, COMPTINE_DEMO="true") as url, browser_page(LAPTOP) as (page, errors):
+        log_in(page, url)
+        page.wait_for_selector("body[data-moment=ready]", timeout=20_000)
+        starts = page.locator("button:visible", has_text=re.compile(r"^Start\b")).all_inner_texts()
+        assert [s.split()[0] for s in starts] == ["Start", "Start"], starts  # bar, form
+        assert page.locator("#ready-hint").is_visible()  # the session card is in sight
+        box = page.locator("#ready-hint").bounding_box()
+        assert box is not None and box["y"] + box["height"] <= LAPTOP["height"], box
+        screenshot(page, "dashboard-ready-demo")
+        page.click('#commands [data-action="start"]')
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+        # While it plays the session card leads and the form waits.
+        assert page.locator("#setup").is_hidden()
+        page.wait_for_selector("#command-status:text-matches('^Started')", timeout=5_000)
+        page.wait_for_selector("#command-status:text-is('')", state="attached", timeout=10_000)
         stop_session(page)
         page.wait_for_selector("#report-link:visible", timeout=15_000)
         page.click("#report-link")

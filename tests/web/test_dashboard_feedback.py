@@ -95,7 +95,8 @@ def test_commands_show_pending_then_their_effect_and_never_go_twice(paced_server
         # At a glance: the timer runs, nothing is scored yet, the next line is named.
         _wait_text(page, "#session-timer", r"^0:0[1-9] played$")
         assert page.locator("#session-score").inner_text() == "no line scored yet"
-        assert page.locator("#next-line").inner_text() == "Sur la tête"
+        # The rhyme's words, and the pose's name in the interface's language.
+        assert page.locator("#next-line").inner_text() == "Sur la tête (Hands on head)"
         assert "next: Sur la tête" in page.locator("#bar-glance").inner_text()
         page.wait_for_selector("#phase:text-is('waiting for the child')", timeout=60_000)
 

@@ -26,7 +26,8 @@ pytestmark = NEEDS_CHROMIUM
 
 
 def test_the_live_panel_shows_how_close_the_child_is_and_the_advice(paced_server: str) -> None:
-    french = {phrases["fr"] for phrases in load_library(RHYMES_DIR).fixes.values()}
+    # The advice in the interface's English, while the robot says it in the rhyme's French.
+    english = {phrases["en"] for phrases in load_library(RHYMES_DIR).fixes.values()}
     with browser_page(LAPTOP) as (page, errors):
         log_in(page, paced_server)
         assert page.locator("#likeness").is_hidden()  # no window open: nothing shown
@@ -39,7 +40,7 @@ def test_the_live_panel_shows_how_close_the_child_is_and_the_advice(paced_server
         assert re.fullmatch(r"\d{1,3} %", value), value
         assert meter.get_attribute("aria-valuenow") == value.removesuffix(" %")
         advice = page.locator("#likeness-advice").inner_text()
-        assert advice in french or advice == "On target.", advice
+        assert advice in english or advice == "On target.", advice
         # The bar eases over 0.15 s and the score moves with the child, so a value read
         # now and a width read later can disagree mid-move; wait for a frame where the
         # drawn bar and the printed figure agree, read both in that same frame.

@@ -28,7 +28,7 @@ def test_the_tablet_page_has_no_controls(client: TestClient) -> None:
 
 def test_the_dashboard_has_setup_commands_and_shortcuts(client: TestClient) -> None:
     html = client.get("/dashboard").text
-    assert 'id="setup"' in html and 'name="child_name"' in html and 'id="start-demo"' in html
+    assert 'id="setup"' in html and 'name="child_name"' in html and 'id="start-session"' in html
     for action in (
         "pause-resume",
         "repeat",

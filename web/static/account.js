@@ -14,7 +14,7 @@ async function loadTokens() {
   tokenTable.replaceChildren(
     ...tokens.map((t) => {
       const tr = document.createElement("tr");
-      const when = (iso) => (iso ? new Date(iso).toLocaleString() : "never");
+      const when = (iso) => (iso ? formatWhen(iso) : "never");
       tr.append(cell(t.name), cell(`${t.prefix}…`), cell(when(t.created_at)), cell(when(t.last_used_at)));
       const action = document.createElement("td");
       if (t.revoked) {

@@ -29,7 +29,7 @@ function render() {
     const tr = document.createElement("tr");
     tr.dataset.id = child.id;
     if (String(child.id) === editing) tr.className = "editing";
-    const last = child.last_session_at ? new Date(child.last_session_at).toLocaleDateString() : "";
+    const last = child.last_session_at ? formatWhen(child.last_session_at) : "";
     tr.append(
       cell(child.code), cell(child.display_name), cell(child.birth_year),
       cell(child.preferred_language), cell(child.response_window_s), cell(child.hold_s),

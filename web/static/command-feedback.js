@@ -64,6 +64,9 @@
 
   // How long an accepted command may wait for its state before the page says so.
   const EFFECT_TIMEOUT_MS = 8000;
+  // How long "Started: the robot greets the child" stays: long enough to be read, not for the
+  // whole session (the session card says where it stands from then on).
+  const DONE_SHOWN_MS = 6000;
 
   class Feedback {
     /**
@@ -134,6 +137,11 @@
       clearTimeout(this.timer);
       this.show(text, kind);
       this.onBusy(false, "");
+      if (kind === "done") {
+        this.timer = setTimeout(() => {
+          if (this.pending === null && this.status.textContent === text) this.show("", "");
+        }, DONE_SHOWN_MS);
+      }
     }
 
     show(text, kind) {

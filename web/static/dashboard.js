@@ -97,11 +97,6 @@ $("setup").addEventListener("submit", (event) => {
   });
 });
 
-$("start-demo").addEventListener("click", () => {
-  const form = $("setup");
-  if (!form.child_name.value.trim()) form.child_name.value = "Alex";
-  form.requestSubmit();
-});
 
 // Children's records: picking one fills the name and the child's own timings (the server's
 // defaults where the child has none); the session is then filed under the child.
@@ -142,7 +137,7 @@ async function loadInterrupted() {
     $("interrupted-list").replaceChildren(...open.map((s) => {
       const li = document.createElement("li");
       const who = s.child_code ? `${s.child_name} (${s.child_code})` : s.child_name;
-      const when = new Date(s.started_at || s.created_at).toLocaleString();
+      const when = formatWhen(s.started_at || s.created_at);
       li.append(`${who} — ${s.rhyme_id}, ${s.trial_count} trial(s), line ${s.line_index + 1}/${s.line_count}, ${when} `);
       const button = document.createElement("button");
       button.type = "button";
@@ -213,7 +208,7 @@ function buttonOf(action) {
 
 // While a command is pending the others wait; the emergency stop stays enabled.
 function setBusy(busy, action) {
-  document.querySelectorAll("#commands .buttons button, #release-stop, #start-session, #start-demo, #override button")
+  document.querySelectorAll("#commands .buttons button, #release-stop, #start-session, #override button")
     .forEach((button) => { button.disabled = busy; });
   document.querySelectorAll("button.pending").forEach((button) => button.classList.remove("pending"));
   const pressed = busy ? buttonOf(action) : null;
@@ -259,7 +254,7 @@ function showLatch(state) {
   $("btn-pause").disabled = latched || feedback.busy;
   $("btn-pause").title = latched ? release : "";
   // Every other control too: only the release (and the stop itself) stays.
-  document.querySelectorAll('#commands .buttons [data-action]:not([data-action="start"]):not(#btn-pause), #override button, #start-session, #start-demo')
+  document.querySelectorAll('#commands .buttons [data-action]:not([data-action="start"]):not(#btn-pause), #override button, #start-session')
     .forEach((button) => {
       button.disabled = latched || feedback.busy;
       button.title = latched ? release : "";
@@ -425,6 +420,11 @@ function onState(state) {
   ui.deadlineAt = typeof left === "number" ? Date.now() / 1000 + left : null;
   const active = Boolean(state.session_id);
   const status = statusText(state);
+  // The page is arranged by the moment (dashboard.css): before a session the form comes
+  // first; once one is set up, plays or has ended, the session card does, and while it
+  // plays the form for the next one waits out of the way.
+  document.body.dataset.moment = !active ? "before"
+    : state.status === "ready" ? "ready" : state.status === "ended" ? "after" : "during";
   $("session-status").textContent = status;
   $("bar-status").textContent = status;
   // A session of a child not shared with this account: where it stands, never who plays.
@@ -514,7 +514,9 @@ function renderLikeness(likeness) {
   $("likeness-fill").style.width = `${pct}%`;
   $("likeness-value").textContent = `${pct} %`;
   $("likeness-meter").setAttribute("aria-valuenow", String(pct));
-  $("likeness-advice").textContent = likeness.advice || (likeness.fix ? likeness.fix : "On target.");
+  // The advice in the therapist's language (the state's is the robot's, in the rhyme's).
+  const advice = likeness.fix ? window.TrialLog.fixText(likeness.fix, fixPhrases()) : "";
+  $("likeness-advice").textContent = advice || "On target.";
 }
 
 // Past the last line the session only says goodbye: no "Line 9 of 8", no "running".
@@ -609,9 +611,11 @@ function onAlert(alert) {
     ui.alertsSeen.add(alert.id);
   }
   const li = document.createElement("li");
-  const time = document.createElement("span");
+  const time = document.createElement("time");
   time.className = "time";
-  time.textContent = (typeof alert.at === "number" ? new Date(alert.at * 1000) : new Date()).toLocaleTimeString();
+  const at = typeof alert.at === "number" ? new Date(alert.at * 1000) : new Date();
+  time.dateTime = at.toISOString();
+  time.textContent = formatTime(at);
   const kind = alertKindText(alert.kind);
   li.append(time, `${kind ? kind + ": " : ""}${alert.message || ""}`);
   $("alerts").prepend(li);
@@ -636,12 +640,15 @@ async function loadTrials(id) {
   }
 }
 
-// A pose's label in the session's language (its id when the library does not know it).
+// The therapist's language (COMPTINE_INTERFACE_LANGUAGE): pose names and advice follow it;
+// the line's words stay in the rhyme's language (what the robot sings).
+const UI_LANGUAGE = document.body.dataset.interfaceLanguage || "en";
+
+// A pose's label in the interface's language (its id when the library does not know it).
 function poseLabel(id) {
   const pose = ui.poses.find((p) => p.id === id);
   const labels = (pose && pose.labels) || {};
-  const language = ui.state && ui.state.language;
-  return labels[language] || Object.values(labels)[0] || id;
+  return labels[UI_LANGUAGE] || labels.en || Object.values(labels)[0] || id;
 }
 
 // A prompt level as the ladder names it ("2 gestural"): the names come from the server's one
@@ -672,11 +679,11 @@ function onTrial(trial) {
   renderGlance();
 }
 
-// Each fix's sentence in the session's language (as the robot says it), English otherwise.
+// Each fix's sentence in the interface's language, English otherwise (the robot says it in
+// the session's; the therapist reads it in theirs).
 function fixPhrases() {
-  const language = (ui.state && ui.state.language) || "en";
   return Object.fromEntries(
-    Object.entries(ui.fixes).map(([key, table]) => [key, table[language] || table.en]),
+    Object.entries(ui.fixes).map(([key, table]) => [key, table[UI_LANGUAGE] || table.en]),
   );
 }
 
@@ -688,10 +695,10 @@ function renderTrial(trial) {
   const cells = [
     trial.index + 1, log.lineText(trial, [...trialRecords.values()]), poseLabel(trial.pose_id),
     promptLevelText(trial.prompt_level),
-    trial.outcome.replace("_", " ") + heldText(trial) + (cause ? ` — ${cause}` : ""),
+    trial.outcome.replace(/_/g, " ") + heldText(trial) + (cause ? ` — ${cause}` : ""),
     log.closeText(trial, fixPhrases()) || "—", fmt(trial.latency_s, 2), log.confidenceText(trial),
     log.attentionText(trial) || "—",
-    trial.overridden_by ? `${trial.override_from || "?"} → by ${trial.overridden_by}` : "",
+    log.overrideText(trial),
   ];
   let row = ui.trials.get(trial.index);
   if (!row) {
@@ -745,9 +752,8 @@ function renderScores(scores) {
   // A fixed order (the ids sorted), whatever order the library or the scores come in.
   const ids = (ui.poses.length ? ui.poses.map((p) => p.id) : Object.keys(scores || {})).sort();
   const box = $("scores");
-  const language = (ui.state && ui.state.language) || "";
   // Rebuilt when the rows or their names change (the library arrives after the first scores).
-  const key = `${language}|${ui.poses.length}|${ids.join(",")}`;
+  const key = `${ui.poses.length}|${ids.join(",")}`;
   if (box.dataset.key !== key) {
     box.dataset.key = key;
     box.replaceChildren(...ids.map((id) => {

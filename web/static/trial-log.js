@@ -48,6 +48,25 @@
     return `${Math.round(trial.similarity * 100)} % close${fix ? ` — ${fix}` : ""}`;
   }
 
+  const OUTCOME_WORDS = {
+    independent_correct: "independent correct",
+    prompted_correct: "prompted correct",
+    incorrect: "incorrect",
+    no_response: "no response",
+    skipped: "skipped",
+  };
+
+  /**
+   * Who changed the verdict and from what, in words: "was no response; changed by Ana", or
+   * "set by Ana while the line played" (an override before the robot's own verdict).
+   */
+  function overrideText(trial) {
+    if (!trial.overridden_by) return "";
+    const from = trial.override_from;
+    if (!from || from === "pending") return `set by ${trial.overridden_by} while the line played`;
+    return `was ${OUTCOME_WORDS[from] || from.replace(/_/g, " ")}; changed by ${trial.overridden_by}`;
+  }
+
   /** The attention-getters tried, in order: "called the name → waved". */
   function attentionText(trial) {
     return (trial.attention || []).map((kind) => ATTENTION[kind] || kind).join(" → ");
@@ -85,5 +104,7 @@
     return same.length > 1 ? `${number}, ${ordinal(visit)} visit` : String(number);
   }
 
-  global.TrialLog = { causeText, fixText, closeText, attentionText, confidenceText, lineText };
+  global.TrialLog = {
+    causeText, fixText, closeText, attentionText, confidenceText, lineText, overrideText,
+  };
 })(window);
