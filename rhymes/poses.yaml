@@ -97,8 +97,8 @@ poses:
       angles: {LShoulderPitch: 1.106, LShoulderRoll: 1.305, LElbowYaw: -2.086, LElbowRoll: -2.6, RShoulderPitch: 1.106, RShoulderRoll: -1.305, RElbowYaw: 2.086, RElbowRoll: 2.6}
   arms_forward:
     labels: {fr: "Bras en avant", en: "Arms forward"}
-    definition: "Both arms stretched forward toward the robot, within about 35 degrees of level and of straight ahead, elbows straight or a little bent, the hands apart or together; seen from the front the arms look short."
-    target: {arms: {shoulder: [20, 165], elbow: [0, 60], reach: [0, 1.3]}}
+    definition: "Both arms stretched forward toward the robot, within about 35 degrees of level and of straight ahead, elbows straight or a little bent (or the arms rounded, elbows out, as in a hug), the hands apart or together; seen from the front the arms look short."
+    target: {arms: {shoulder: [20, 165], elbow: [0, 90], reach: [0, 1.3]}}
     kind: static
     mirror_ok: true
     gesture:

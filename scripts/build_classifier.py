@@ -170,6 +170,16 @@ MODEL_CARD_PROSE = [
     "slide); hands on hips target the waist's side, not the hip joint (Kinect's hips are "
     "higher and narrower); wrists are wrist joints. Missing joints: wrists 4 %, hips out of "
     "view 15 %, hidden hands in crossed arms 20 %, foreshortened arms forward 8 %.",
+    "- **arms_forward**: straight (six in ten; from 30 degrees under to 35 over the trunk's "
+    "horizontal, straight ahead or a little out, the forearm turning in for the hands "
+    "together) or rounded (four in ten, about level: the elbow 10-40 degrees out, the "
+    "forearm turning back in, a little under or over the upper arm: a hug, holding a big "
+    "ball; the elbow bent up to about 60 degrees, which the definition's test allows). "
+    "Reaching forward protracts the shoulder blades: the shoulder points come forward and "
+    "in by up to 12 % of the shoulder width each, so arms held out in front have narrower "
+    "shoulders (the 2D scale then comes from the head). Arms held lower than the "
+    "definition (reaching down, swinging forward for balance) are the `none/low_forward` "
+    "family, so they no longer fall between the families and the pose.",
     "- **hands_on_shoulders** (no real recordings): the hand on its own shoulder or the top "
     "of the upper arm, the wrist up to 7 % of the height inside and 9 % in front of the "
     "shoulder; the elbow down, out or a little forward but never raised, because a raised "

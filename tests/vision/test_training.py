@@ -51,7 +51,8 @@ def test_paper_features_can_be_trained_too() -> None:
     )
     clf = fit_classifier(generate_pose_dataset(cfg), FitOptions(feature_kind="paper"))
     assert clf.feature_kind == "paper"
-    res = clf.classify_many(generate_pose("hands_up", 20, HELD_OUT))
+    # 100 held-out people: on 20 the recall moves by a tenth with the generator's draws.
+    res = clf.classify_many(generate_pose("hands_up", 100, HELD_OUT))
     assert np.mean([r.label == "hands_up" for r in res]) >= 0.6
 
 

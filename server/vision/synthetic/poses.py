@@ -108,17 +108,49 @@ def arm_on_shoulder(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec)
 
 
 def arm_forward(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
-    """Stretched forward, toward the camera: from 30 degrees under to 35 over the horizontal
-    of the trunk (bent forward in a squat, people hold the arms level with the floor, so
-    higher than level with the trunk), straight ahead or a little out, the elbow straight
-    or a little bent with the forearm turning in (a push, a hug, the hands together)."""
+    """Stretched forward, toward the camera, in two shapes. Straight (six in ten): from 30
+    degrees under to 35 over the horizontal of the trunk (bent forward in a squat, people
+    hold the arms level with the floor, so higher than level with the trunk), straight
+    ahead or a little out, the elbow straight or a little bent with the forearm turning in
+    (a push, the hands together). Rounded (four in ten), held about level (25 under to 22
+    over): the elbow out to the side, 10-40 degrees off straight ahead, the forearm turning
+    back in by 15-55 degrees and a little under or over the upper arm, so the hand is ahead
+    of the shoulder or nearer the midline (a hug, holding a big ball; the elbow bent up to
+    about 60 degrees). Seen from the front both are short arms, and reaching forward brings
+    the shoulder points forward and in (see ``_shoulder_follows_arm``)."""
     del hp
-    # Most people hold the arms level and straight ahead: the draws peak there.
-    e, a = float(rng.triangular(60, 95, 125)), float(rng.triangular(60, 90, 105))
+    a_len, f_len = _lengths(body)
+    shape = rng.random()
+    if shape < 0.6:  # straight, or a little bent with the forearm turning in (a push)
+        # Most people hold the arms level and straight ahead: the draws peak there.
+        e, a = float(rng.triangular(60, 95, 125)), float(rng.triangular(58, 90, 105))
+        return free_arm(
+            s,
+            direction(side, e, a),
+            direction(
+                side, e + _u(rng, -15, 15), min(125.0, a + float(rng.triangular(-10, 5, 40)))
+            ),
+            (a_len, f_len),
+        )
+    # Rounded: the elbow out, the forearm turning back in (a hug), held about level.
+    e, a = float(rng.triangular(65, 90, 112)), _u(rng, 50, 80)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(side, e + _u(rng, -12, 12), min(125.0, a + float(rng.triangular(-10, 5, 40)))),
+        direction(side, e + float(rng.triangular(-30, 0, 20)), min(130.0, a + _u(rng, 15, 55))),
+        (a_len, f_len),
+    )
+
+
+def arm_low_forward(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
+    """Held low in front, more than the definition's 35 degrees under level: reaching down,
+    holding something low, the arms swinging forward for balance (kicking a ball)."""
+    del hp
+    e, a = _u(rng, 10, 60), _u(rng, 35, 110)
+    return free_arm(
+        s,
+        direction(side, e, a),
+        direction(side, e + _u(rng, -10, 25), a + _u(rng, -15, 30)),
         _lengths(body),
     )
 
@@ -343,6 +375,7 @@ NEGATIVE_SPECS: dict[str, tuple[PoseSpec, float]] = {
     "one_arm_up": (PoseSpec(arm_up, arm_relaxed), 8),
     "one_arm_side": (PoseSpec(arm_t, arm_relaxed), 4),
     "one_arm_forward": (PoseSpec(arm_forward, arm_relaxed), 4),
+    "low_forward": (PoseSpec(arm_low_forward, arm_low_forward), 4),
     "up_and_side": (PoseSpec(arm_up, arm_t), 3),
     "salute": (PoseSpec(arm_salute, arm_relaxed), 5),
     "one_hand_on_head": (PoseSpec(arm_on_head, arm_relaxed), 3),
@@ -369,20 +402,26 @@ def _shoulder_follows_arm(
 
     Raising an arm lifts the shoulder, and overhead the estimator's shoulder point slides
     toward the neck: on real skeletons with both hands up the shoulder width is about a
-    quarter narrower than standing (measured on the pose-classification-kit).
+    quarter narrower than standing (measured on the pose-classification-kit). Reaching
+    forward brings the shoulder forward and in (the shoulder blade protracts).
     """
     a, b = body.upper_arm, body.forearm
     rise = float(np.clip((wrist[1] - shoulder[1]) / (a + b), 0.0, 1.0))
     upper = (elbow - shoulder) / a
     overhead = float(np.clip((upper[1] - 0.3) / 0.7, 0.0, 1.0))  # from ~20 deg over horizontal
+    # Reaching forward protracts the shoulder blade: the shoulder joint comes forward and
+    # in around the rib cage, so arms held out in front have narrower shoulders (up to
+    # about a quarter), from the wrist half an arm's length in front of the shoulder on.
+    forward = float(np.clip(((wrist[2] - shoulder[2]) / (a + b) - 0.5) / 0.4, 0.0, 1.0))
     shift = np.array(
         [
             # Kinect's shoulder joints do not slide in at all: the range starts at 0.
-            -side * overhead * _u(rng, 0.0, 0.22) * body.shoulder_width,
+            -side * overhead * _u(rng, 0.0, 0.22) * body.shoulder_width
+            - side * forward * _u(rng, 0.0, 0.12) * body.shoulder_width,
             # Shrugging while reaching up: up to a third of a shoulder width (Kinect-like
             # shoulder joints rise with the arm).
             rise * _u(rng, 0.0, 0.07) * body.height,
-            0.0,
+            forward * _u(rng, 0.0, 0.03) * body.height,
         ]
     )
     return shoulder + shift, (elbow + shift, wrist + shift)
