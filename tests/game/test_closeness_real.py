@@ -21,7 +21,7 @@ from server.game.judge import ResponseJudge, Verdict
 from server.game.settings import SessionSettings
 from server.paths import RHYMES_DIR, SHARED_DATA_DIR
 from server.rhymes import load_library
-from server.vision.classifier import PoseClassifier, load_classifier
+from server.vision.classifier import PoseClassifier, PoseScores, load_classifier
 from server.vision.openpose_json import read_openpose
 from server.vision.skeleton import Skeleton
 
@@ -58,15 +58,33 @@ def _takes() -> dict[tuple[str, str, str], list[Skeleton]]:
 Played = tuple[Verdict | None, str | None, float | None]
 
 
-def _play(frames: list[Skeleton], target: str, clf: PoseClassifier) -> Iterator[Played]:
-    pose = load_library(RHYMES_DIR).poses[target]
+class Scored:
+    """The shipped recogniser's scores of each recorded skeleton, worked out once (a take's
+    frames are played in a loop, against every target)."""
+
+    def __init__(self, clf: PoseClassifier) -> None:
+        self._clf = clf
+        self._scores: dict[int, PoseScores] = {}
+
+    def __call__(self, skeleton: Skeleton) -> PoseScores:
+        key = id(skeleton)
+        if key not in self._scores:
+            self._scores[key] = self._clf.classify(skeleton)
+        return self._scores[key]
+
+
+POSES = load_library(RHYMES_DIR).poses
+
+
+def _play(frames: list[Skeleton], target: str, clf: Scored) -> Iterator[Played]:
+    pose = POSES[target]
     judge = ResponseJudge(target, hold_s=HOLD_S, threshold=THRESHOLD, mirror_ok=pose.mirror_ok)
     analysis = WindowAnalysis.for_pose(pose, hold_s=HOLD_S, threshold=THRESHOLD)
     verdict = None
     for i in range(int(WINDOW_S * FPS)):
         t = i / FPS
         skeleton = frames[i % len(frames)]
-        scores = clf.classify(skeleton)
+        scores = clf(skeleton)
         analysis.update(t, scores, skeleton)
         verdict = judge.update(t, scores)
         if verdict is not None:
@@ -81,7 +99,7 @@ def _play(frames: list[Skeleton], target: str, clf: PoseClassifier) -> Iterator[
 
 @pytest.fixture(scope="module")
 def windows() -> list[Window]:
-    clf = load_classifier("mains-en-lair")
+    clf = Scored(load_classifier("mains-en-lair"))
     out = []
     for (subject, motion, label), frames in _takes().items():
         for target in TARGETS:

@@ -29,6 +29,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+import pytest
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
@@ -293,3 +294,7 @@ SessionMachine.TestCase.settings = settings(
     suppress_health_check=[HealthCheck.too_slow],
 )
 test_session_invariants = SessionMachine.TestCase
+# Every example runs real robot and store threads: 35 s alone, and past the suite's 180 s
+# limit when the machine is loaded (a timeout mid-example then reads as Hypothesis'
+# "inconsistent data generation"). No figure is asserted on time here.
+test_session_invariants = pytest.mark.timeout(900)(test_session_invariants)

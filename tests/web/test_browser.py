@@ -8,6 +8,7 @@ own browser download is never used: chromium comes from apt (see .ci/run).
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -110,7 +111,13 @@ def test_a_session_started_on_the_dashboard_plays_on_the_tablet(server: tuple[st
         assert dashboard.locator("#session-status").inner_text() == "running"
         dashboard.wait_for_selector("#trials tr", timeout=10_000)
         # The pose by its name in the interface's language, not its id.
-        assert "Hands up" in dashboard.locator("#trials tr").first.inner_text()
+        first_row = dashboard.locator("#trials tr").first.inner_text()
+        assert "Hands up" in first_row
+        # Issue 21 point 2: how close a failed trial came never reads as reached (under the
+        # recogniser's threshold of 0.5, server/game/closeness.py).
+        close = re.search(r"(\d+) % close", first_row)
+        if close is not None and ("no response" in first_row or "incorrect" in first_row):
+            assert int(close.group(1)) < 50, first_row
 
         # The emergency stop stays on screen on a 1440x900 laptop, scrolled down too.
         dashboard.evaluate("window.scrollTo(0, document.body.scrollHeight)")

@@ -54,3 +54,26 @@ def test_the_dashboard_speaks_english_while_the_robot_sings_french(paced_server:
         )
         assert said == "Birth year: must be between 1996 and 2026", said
     assert errors == []
+
+
+def test_a_wrong_code_at_erasure_is_told_in_the_therapists_words(paced_server: str) -> None:
+    with browser_page(LAPTOP) as (page, errors):
+        log_in(page, paced_server)
+        answer = page.request.post(
+            f"{paced_server}/api/children",
+            data={"display_name": "Noé"},
+            headers={"Origin": paced_server},
+        )
+        assert answer.status == 201, answer.text()
+        child = answer.json()
+        page.goto(f"{paced_server}/reports/children/{child['id']}")
+        page.click("#erase-open")
+        page.fill("#erase-form input[name=code]", "NOT-THE-CODE")
+        page.click("#erase-go")
+        page.wait_for_selector("#erase-error:not(:empty)", timeout=10_000)
+        said = page.locator("#erase-error").inner_text()
+        assert said.startswith("That is not this child's code"), said
+        assert "confirm=" not in said
+        screenshot(page, "report-erase-mismatch")
+        assert page.request.get(f"{paced_server}/api/children/{child['id']}").status == 200
+    assert errors == []

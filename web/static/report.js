@@ -34,7 +34,10 @@
         return;
       }
       const body = await response.json().catch(() => ({}));
-      error.textContent = body.detail || `error ${response.status}`;
+      // The server asks for the code in its API's words (?confirm=...): the page says it in
+      // the therapist's. Any other refusal (a session still playing) is its own sentence.
+      const mismatch = response.status === 409 && /confirm=/.test(String(body.detail || ""));
+      error.textContent = mismatch ? dialog.dataset.mismatch : body.detail || `error ${response.status}`;
     } catch (exc) {
       error.textContent = String(exc);
     }
