@@ -59,10 +59,16 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--frames", type=int, default=300, help="frames to time (default 300)")
     bench.add_argument("--warmup", type=int, default=10, help="untimed frames first (default 10)")
     bench.add_argument(
-        "--width", type=int, default=640, help="resize frames to this width (default 640)"
+        "--width",
+        type=int,
+        default=640,
+        help="fit frames within this width, their shape kept (default 640)",
     )
     bench.add_argument(
-        "--height", type=int, default=480, help="resize frames to this height (default 480)"
+        "--height",
+        type=int,
+        default=480,
+        help="fit frames within this height, their shape kept (default 480)",
     )
     bench.add_argument(
         "--model", help="pose estimator config name or ONNX path (default: blazepose)"

@@ -104,8 +104,17 @@ def _print_people(path: Path, people: list[Person]) -> None:
 # --- bench -----------------------------------------------------------------------------------
 
 
+def fitted(width: int, height: int, box: tuple[int, int]) -> tuple[int, int]:
+    """``width`` x ``height`` scaled to fit within ``box``, keeping its shape: a camera of
+    that size sees the scene smaller, never squeezed (a 16:9 clip squeezed to 4:3 makes
+    everyone a quarter thinner, and two people touching one blob)."""
+    scale = min(box[0] / width, box[1] / height)
+    return max(1, round(width * scale)), max(1, round(height * scale))
+
+
 class VideoFrames:
-    """Frames of a video file resized to the camera size, looping at the end.
+    """Frames of a video file scaled to fit the camera size (its shape kept), looping at
+    the end.
 
     Raises:
         OSError: the video cannot be opened or has no frame.
@@ -113,10 +122,14 @@ class VideoFrames:
 
     def __init__(self, path: Path, width: int, height: int) -> None:
         self.path = path
-        self.size = (width, height)
         self._cap = cv2.VideoCapture(str(path))
         if not self._cap.isOpened():
             raise OSError(f"cannot open video {path}")
+        native = (
+            int(self._cap.get(cv2.CAP_PROP_FRAME_WIDTH)),
+            int(self._cap.get(cv2.CAP_PROP_FRAME_HEIGHT)),
+        )
+        self.size = fitted(*native, (width, height)) if min(native) > 0 else (width, height)
         self.loops = 0
         self.last_rewind_ms = 0.0
 
@@ -327,7 +340,7 @@ def bench(args: argparse.Namespace) -> int:
         return 2
     finally:
         frames.close()
-    summary = _summary(args, estimator, result, decode_thread, classify is not None)
+    summary = _summary(args, estimator, result, decode_thread, classify is not None, frames.size)
     if args.json:
         print(json.dumps(summary), flush=True)
     else:
@@ -341,6 +354,7 @@ def _summary(
     result: BenchResult,
     decode_thread: bool,
     classified: bool,
+    frames_size: tuple[int, int],
 ) -> dict[str, Any]:
     # ru_maxrss is in kilobytes on Linux.
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
@@ -355,8 +369,9 @@ def _summary(
     return {
         "video": str(args.video),
         "estimator": estimator.name,
-        "width": args.width,
-        "height": args.height,
+        # The frames' size: the video's shape, fitted within --width x --height.
+        "width": frames_size[0],
+        "height": frames_size[1],
         "frames": len(result.total),
         "warmup": args.warmup,
         "decode_thread": decode_thread,

@@ -41,9 +41,10 @@ frames, the landmark model looks again where they were a few frames before the d
 (:meth:`_shift`), in the batch with everyone followed; a body found there that is nobody
 else's is them again, with their id, followed from that region (not from their landmarks)
 while they touch someone. Two skeletons are the same body only when their heads coincide
-too: in a hug the torsos overlap, the heads never do. On the real two-person clip both men
-are followed on 110 of 144 frames of a loop of it (65 before the search): in the deepest part
-of the hug both crops still find the same man on some frames. Only someone lost close to
+too: in a hug the torsos overlap, the heads never do. On the real two-person clip (at the
+robot camera's 640 wide, its 16:9 shape kept) both men are followed on 291 of 300 frames of a
+loop of it, with their two ids; squeezed to 4:3, as the benchmark used to, they were a quarter
+thinner and merged in the hug (212 of 300, four ids). Only someone lost close to
 another body is searched for (:func:`_touch`): the two extra crops cost a frame about as much
 as a second person, and someone who walked away in the open is the detector's to find.
 

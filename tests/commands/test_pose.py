@@ -57,7 +57,8 @@ def test_bench_reports_latency_fps_memory_and_stages(capsys: pytest.CaptureFixtu
     assert code == 0
     (line,) = out.splitlines()
     r = json.loads(line)
-    assert r["frames"] == 12 and r["width"] == 640 and r["height"] == 480
+    # The 16:9 clip fitted within 640x480, its shape kept (never squeezed to 4:3).
+    assert r["frames"] == 12 and (r["width"], r["height"]) == (640, 360)
     assert 0 < r["p50_ms"] <= r["p95_ms"] and r["fps"] > 0 and r["peak_rss_mb"] > 0
     assert r["frames_with_person"] == 12
     assert r["warmup_detector_runs"] >= 1 and r["detector_runs"] == 0
