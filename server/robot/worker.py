@@ -200,7 +200,7 @@ class RobotWorker:
             self._drop_queued(lambda c: RobotCallError(f"robot {c.name}: the worker stopped"))
             shutdown_cut = self._begin_cut()
             self._wakeup.notify_all()
-        shutdown_cut.submit(self._cut_backend)
+        shutdown_cut.submit(self._cut_backend, concurrent.futures.Future())
         self._thread.join(timeout)
         if self._thread.is_alive():
             logger.error("the robot was not at rest %.0f s after shutdown began", timeout)
@@ -414,7 +414,9 @@ class RobotWorker:
         with self._lock:
             self._drop_queued(lambda c: RobotInterrupted(f"robot {c.name}: interrupted"))
             cutter = self._begin_cut()
-        return cutter.submit(self._cut_backend)
+        done: concurrent.futures.Future[None] = concurrent.futures.Future()
+        cutter.submit(self._cut_backend, done)
+        return done
 
     def _begin_cut(self) -> concurrent.futures.ThreadPoolExecutor:
         """Mark the running call cut and hold calls back for the backend's cut; return the
@@ -429,12 +431,17 @@ class RobotWorker:
             self._cutter = concurrent.futures.ThreadPoolExecutor(1, "robot-cut")
         return self._cutter
 
-    def _cut_backend(self) -> None:
+    def _cut_backend(self, done: concurrent.futures.Future[None]) -> None:
         try:
             self.robot.interrupt()
         except Exception:
             logger.exception("robot interrupt failed")
         finally:
+            # Told before the worker may start the next call: whoever waits for the cut (the
+            # rest after a pause) is on its way before the worker looks idle. The other way
+            # round, a moment with no call queued, none running and the cut's news not yet
+            # delivered lets a virtual clock jump ahead of that rest (tests/game/vtime.py).
+            done.set_result(None)
             with self._lock:
                 self._cuts -= 1
                 self._wakeup.notify_all()  # the next call may start

@@ -8,6 +8,7 @@ Playwright is imported only when a browser starts, so collecting the tests needs
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -99,6 +100,18 @@ def screenshot(page: Page, name: str, *, full_page: bool = False) -> None:
         page.screenshot(path=str(Path(SCREENSHOT_DIR) / f"{name}.png"), full_page=full_page)
 
 
+def server_env(tmp_path: Path, **env: str) -> dict[str, str]:
+    """The environment of a test server on a data folder in ``tmp_path`` (``tmp_path``/var),
+    with the admin's PASSWORD and no demo session, and ``env``'s ``COMPTINE_*`` settings."""
+    return {
+        **os.environ,
+        "COMPTINE_DATA_DIR": str(tmp_path / "var"),
+        "COMPTINE_ADMIN_PASSWORD": PASSWORD,
+        "COMPTINE_DEMO": "false",
+        **env,
+    }
+
+
 @contextmanager
 def serve(tmp_path: Path, *, args: tuple[str, ...] = (), **env: str) -> Iterator[str]:
     """A real server on a data folder in ``tmp_path`` (``tmp_path``/var), logging to
@@ -110,14 +123,7 @@ def serve(tmp_path: Path, *, args: tuple[str, ...] = (), **env: str) -> Iterator
         args: more ``comptine serve`` flags.
         env: more ``COMPTINE_*`` settings.
     """
-    everything = {
-        **os.environ,
-        "COMPTINE_DATA_DIR": str(tmp_path / "var"),
-        "COMPTINE_ADMIN_PASSWORD": PASSWORD,
-        "COMPTINE_DEMO": "false",
-        **env,
-    }
-    proc = Server(everything, tmp_path / "server.log", args=args)
+    proc = Server(server_env(tmp_path, **env), tmp_path / "server.log", args=args)
     try:
         proc.start()
         yield proc.url
@@ -149,6 +155,25 @@ def stop_session(page: Page) -> None:
     """Click Stop session and confirm it in the dialog the dashboard asks."""
     page.once("dialog", lambda dialog: dialog.accept())
     page.click("#commands [data-action=stop]")
+
+
+def wait_until(page: Page, script: str, *, arg: object = None, timeout_ms: float = 30_000) -> None:
+    """Poll ``script`` (a JS function, given ``arg``) in ``page`` until it returns truthy.
+
+    Not Playwright's wait_for_function: past its first try, that builds its predicate with
+    eval inside the page, which the pages' Content-Security-Policy refuses (the first try
+    passing hides it). ``page.evaluate`` runs from outside the page's policy.
+
+    Raises:
+        AssertionError: still falsy after ``timeout_ms``.
+    """
+    deadline = time.monotonic() + timeout_ms / 1000.0
+    # JS truthiness, not Python's (an object crosses over as a dict, an empty one falsy).
+    truthy = f"(arg) => Boolean(({script})(arg))"
+    while not page.evaluate(truthy, arg):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"not true within {timeout_ms / 1000:.0f} s: {script}")
+        time.sleep(0.1)
 
 
 def press(page: Page, key: str) -> None:

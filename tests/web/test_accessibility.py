@@ -39,6 +39,7 @@ from tests.web.browser import (
     serve,
     start_from_form,
     stop_session,
+    wait_until,
 )
 
 if TYPE_CHECKING:
@@ -285,16 +286,13 @@ def test_the_tablet_paired_idle_and_during_a_line_and_unpaired(
     body = {"child_name": "Noé", "rhyme_id": "mains-en-lair", "response_window_s": 20}
     sid = client.post("/api/sessions", json=body).json()["session_id"]
     assert client.post(f"/api/sessions/{sid}/start").status_code == 200
-    tablet.wait_for_function(
+    wait_until(
+        tablet,
         "() => getComputedStyle(document.getElementById('your-turn')).opacity === '1'",
-        timeout=30_000,
     )
     _axe(tablet, "tablet-line", failing)
     assert client.post(f"/api/sessions/{sid}/stop").status_code == 200
-    tablet.wait_for_function(
-        "() => getComputedStyle(document.getElementById('done')).opacity === '1'",
-        timeout=30_000,
-    )
+    wait_until(tablet, "() => getComputedStyle(document.getElementById('done')).opacity === '1'")
     _axe(tablet, "tablet-ended", failing)
     context.close()
     stranger = browser.new_context(viewport=TABLET)

@@ -14,7 +14,15 @@ from typing import TYPE_CHECKING
 
 import pytest
 
-from tests.web.browser import LAPTOP, NEEDS_CHROMIUM, chromium, collect_errors, log_in, screenshot
+from tests.web.browser import (
+    LAPTOP,
+    NEEDS_CHROMIUM,
+    chromium,
+    collect_errors,
+    log_in,
+    screenshot,
+    wait_until,
+)
 from tests.web.browser import serve as serve_app
 
 if TYPE_CHECKING:
@@ -82,13 +90,12 @@ def test_the_qr_code_and_the_copy_button_give_the_pairing_address(
     page.click("#rotate-pairing")
     # Functions, not expressions: Playwright evaluates an expression with eval, which the
     # page's Content-Security-Policy refuses.
-    page.wait_for_function(
-        "(old) => document.getElementById('tablet-url').textContent !== old", arg=url
-    )
+    wait_until(page, "(old) => document.getElementById('tablet-url').textContent !== old", arg=url)
     new = page.locator("#tablet-url").inner_text()
-    page.wait_for_function(
+    wait_until(
+        page,
         "() => { const img = document.getElementById('pairing-qr'); "
-        "return img.complete && img.naturalWidth > 0; }"
+        "return img.complete && img.naturalWidth > 0; }",
     )
     assert _decoded_qr(page, tmp_path) == new != url
     page.context.close()
@@ -102,7 +109,7 @@ def test_without_the_clipboard_the_address_is_selected(browser: Browser, server:
     page.goto(f"{server}/account")
     page.click("#copy-pairing")
     status = page.locator("#copy-status")
-    page.wait_for_function("() => document.getElementById('copy-status').textContent !== ''")
+    wait_until(page, "() => document.getElementById('copy-status').textContent !== ''")
     assert status.inner_text() in ("Copied", "The address is selected: press Ctrl+C to copy it.")
     selected = page.evaluate("window.getSelection().toString()")
     assert selected == page.locator("#tablet-url").inner_text()

@@ -20,6 +20,7 @@ from tests.web.browser import (
     serve,
     start_from_form,
     stop_session,
+    wait_until,
 )
 
 pytestmark = NEEDS_CHROMIUM
@@ -104,7 +105,9 @@ def test_the_controls_stay_on_one_row_at_1366_with_the_stop_apart(paced_server: 
         assert len(set(tops)) == 1, f"the controls wrap: {tops}"
         screenshot(page, "dashboard-running-controls")
         page.click('#commands [data-action="skip"]')
-        page.wait_for_function("window.comptineDashboard.ui.state.line_index === 1", timeout=20_000)
+        wait_until(
+            page, "() => window.comptineDashboard.ui.state.line_index === 1", timeout_ms=20_000
+        )
         page.wait_for_selector('#commands [data-action="previous"]:enabled', timeout=5_000)
         stop_session(page)
         page.wait_for_selector("#report-link:visible", timeout=15_000)

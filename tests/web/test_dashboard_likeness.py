@@ -20,6 +20,7 @@ from tests.web.browser import (
     log_in,
     screenshot,
     start_from_form,
+    wait_until,
 )
 
 pytestmark = NEEDS_CHROMIUM
@@ -44,7 +45,8 @@ def test_the_live_panel_shows_how_close_the_child_is_and_the_advice(paced_server
         # The bar eases over 0.15 s and the score moves with the child, so a value read
         # now and a width read later can disagree mid-move; wait for a frame where the
         # drawn bar and the printed figure agree, read both in that same frame.
-        page.wait_for_function(
+        wait_until(
+            page,
             """() => {
               const fill = document.getElementById("likeness-fill").getBoundingClientRect();
               const track = document.querySelector("#likeness-meter .track")
@@ -52,8 +54,7 @@ def test_the_live_panel_shows_how_close_the_child_is_and_the_advice(paced_server
               const value = parseInt(document.getElementById("likeness-value").textContent, 10);
               return track.width > 0 && Math.abs(100 * fill.width / track.width - value) <= 2;
             }""",
-            polling="raf",
-            timeout=10_000,
+            timeout_ms=10_000,
         )
         box = page.locator("#likeness").bounding_box()
         assert box is not None and box["y"] + box["height"] <= LAPTOP["height"] * 2

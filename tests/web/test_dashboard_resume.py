@@ -7,7 +7,6 @@ again on the same data folder, and Debian's chromium at 1366x768.
 
 from __future__ import annotations
 
-import os
 import re
 from pathlib import Path
 
@@ -15,10 +14,10 @@ from tests.server_process import Server
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
-    PASSWORD,
     browser_page,
     log_in,
     screenshot,
+    server_env,
     start_from_form,
 )
 
@@ -26,13 +25,7 @@ pytestmark = NEEDS_CHROMIUM
 
 
 def test_a_session_resumed_after_a_crash_keeps_its_trials_and_score(tmp_path: Path) -> None:
-    env = {
-        **os.environ,
-        "COMPTINE_DATA_DIR": str(tmp_path / "var"),
-        "COMPTINE_ADMIN_PASSWORD": PASSWORD,
-        "COMPTINE_DEMO": "false",
-    }
-    server = Server(env, tmp_path / "server.log")
+    server = Server(server_env(tmp_path), tmp_path / "server.log")
     server.start()
     try:
         with browser_page(LAPTOP) as (page, errors):

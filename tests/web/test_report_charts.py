@@ -11,7 +11,15 @@ from pathlib import Path
 from server.store import open_store
 from server.store.models import Child
 from tests.reports.helpers import DAY_A, DAY_B, add_session
-from tests.web.browser import LAPTOP, NEEDS_CHROMIUM, browser_page, log_in, screenshot, serve
+from tests.web.browser import (
+    LAPTOP,
+    NEEDS_CHROMIUM,
+    browser_page,
+    log_in,
+    screenshot,
+    serve,
+    wait_until,
+)
 
 pytestmark = NEEDS_CHROMIUM
 
@@ -63,10 +71,10 @@ def test_the_report_page_shows_each_bar_s_count_and_marks_the_small_session(
     with serve(tmp_path) as url, browser_page(LAPTOP) as (page, errors):
         log_in(page, url, wait_for_rhymes=False)
         page.goto(f"{url}/reports/children/{child_id}?lang=en")
-        page.wait_for_function(
-            "[...document.querySelectorAll('.charts img')]"
+        wait_until(
+            page,
+            "() => [...document.querySelectorAll('.charts img')]"
             ".every((img) => img.complete && img.naturalWidth > 0)",
-            timeout=30_000,
         )
         assert page.locator(".charts img").count() == len(CHARTS)
         screenshot(page, "report-charts-top")

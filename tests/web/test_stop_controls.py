@@ -7,7 +7,6 @@ A real server (simulated robot at its real pace, simulated child) and Debian's c
 
 from __future__ import annotations
 
-import os
 import signal
 from pathlib import Path
 
@@ -15,11 +14,11 @@ from tests.server_process import Server
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
-    PASSWORD,
     browser_page,
     log_in,
     press,
     screenshot,
+    server_env,
     start_from_form,
 )
 
@@ -69,13 +68,7 @@ def test_while_latched_every_control_but_the_release_is_off_and_the_keys_do_noth
 
 
 def test_a_server_that_stops_answering_fills_the_top_of_the_page(tmp_path: Path) -> None:
-    env = {
-        **os.environ,
-        "COMPTINE_DATA_DIR": str(tmp_path / "var"),
-        "COMPTINE_ADMIN_PASSWORD": PASSWORD,
-        "COMPTINE_DEMO": "false",
-    }
-    server = Server(env, tmp_path / "server.log")
+    server = Server(server_env(tmp_path), tmp_path / "server.log")
     server.start()
     try:
         with browser_page(LAPTOP) as (page, errors):

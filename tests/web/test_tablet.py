@@ -33,6 +33,7 @@ from tests.web.browser import (
     log_in,
     screenshot,
     serve,
+    wait_until,
 )
 
 if TYPE_CHECKING:
@@ -342,14 +343,14 @@ def test_the_simulated_voice_falls_silent_on_a_cut_and_when_the_server_is_gone(
         errors: list[str] = []
         collect_errors(tablet, errors)
         tablet.goto(f"{server}{urlsplit(pairing).path}?{urlsplit(pairing).query}")
-        tablet.wait_for_function("() => window.comptineTablet && window.comptineTablet.ws")
+        wait_until(tablet, "() => window.comptineTablet && window.comptineTablet.ws")
         say = {"action": "speak", "speak": True, "text": "Mains en l'air", "language": "fr"}
         tablet.evaluate("(e) => window.ComptineVoice.handle(e, false)", say)
         tablet.evaluate("() => window.ComptineVoice.handle({ action: 'stop_audio' }, false)")
         assert tablet.evaluate("window.__speech") == ["speak:Mains en l'air", "cancel"]
         tablet.evaluate("(e) => window.ComptineVoice.handle(e, false)", say)
         tablet.evaluate("() => window.comptineTablet.ws.close()")  # the server's socket gone
-        tablet.wait_for_function("() => window.__speech.length === 4")
+        wait_until(tablet, "() => window.__speech.length === 4")
         assert tablet.evaluate("window.__speech")[2:] == ["speak:Mains en l'air", "cancel"]
         context.close()
     assert errors == []
