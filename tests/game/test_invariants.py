@@ -180,6 +180,11 @@ class SessionMachine(RuleBasedStateMachine):
                     # counted before the call, and at the latest after those counted once it
                     # returned (a command sent at the same moment may record one in between).
                     self.new_visits += [count, len(s._ctx.records)]
+            if verb in GO:
+                # The therapist's word counts from when it is sent (what it starts may move
+                # before the call returns) and again once applied: a Stop sent with a Release
+                # is applied after it, and the rest it asks for is the therapist's word too.
+                self.h.events.append(marker("go"))
         except InvalidAction as exc:
             assert exc.message, "a refusal says why"
 
