@@ -8,6 +8,7 @@ A real server (on 127.0.0.1, as ``serve`` starts it) and Debian's chromium at 13
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -97,7 +98,11 @@ def test_the_qr_code_and_the_copy_button_give_the_pairing_address(
         "() => { const img = document.getElementById('pairing-qr'); "
         "return img.complete && img.naturalWidth > 0; }",
     )
-    assert _decoded_qr(page, tmp_path) == new != url
+    # The new image may be decoded before it is painted: read it again for a few seconds.
+    deadline = time.monotonic() + 10
+    while (decoded := _decoded_qr(page, tmp_path)) != new and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert decoded == new != url
     page.context.close()
     assert errors == []
 
