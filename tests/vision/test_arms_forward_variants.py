@@ -24,21 +24,8 @@ from server.vision.synthetic.poses import (
     arm_forward,
     sample_pose,
 )
+from tests.vision.test_pose_definitions import ADULT  # the same measured adult
 
-ADULT = Body(
-    height=1.70,
-    age=1.0,
-    shoulder_width=0.34,
-    upper_arm=0.286,
-    forearm=0.255,
-    neck_to_nose=0.20,
-    head_width=0.153,
-    head_height=0.221,
-    torso=0.527,
-    hip_width=0.238,
-    thigh=0.416,
-    shin=0.408,
-)
 LENGTHS = (ADULT.upper_arm, ADULT.forearm)
 
 
