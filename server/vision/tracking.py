@@ -12,11 +12,12 @@ runs only when needed:
   are already followed).
 
 A detector may look at a frame in several ways (BlazePose: the whole frame, its left and its
-right half); with somebody followed each detection is one look, in turn, so a detection
-frame costs one detector run. With the default 25 frames (4 % of frames, so the detector stays
-out of the 95th percentile of the frame time) a full sweep takes 75 frames, 2.5 s at 30 fps:
-a person walking in beside someone already followed is found within that. With nobody
-followed every look runs on every frame (a still photo, an empty room).
+right half); with somebody followed each detection is one look, in turn, run on a thread
+of its own beside the next frames and its answer taken a fixed two frames later
+(:mod:`server.vision.detect_ahead`), so no frame waits for a whole detector run. With the
+default 25 frames a full sweep takes 75 frames, 2.5 s at 30 fps: a person walking in beside
+someone already followed is found within that. With nobody followed every look runs on every
+frame, in line (a still photo, an empty room).
 
 Every followed person's crop goes to the landmark model in one batch (:meth:`_follow_all`).
 Detections are matched to the followed people by the IoU of their regions (an optimal
@@ -38,15 +39,15 @@ score of 0.05), and the crop of the one whose body the other's enters drifts ont
 loses them. So a person just lost is also *searched for*: for up to ``keep_lost_frames``
 frames, the landmark model looks again where they were a few frames before the drift began
 (:data:`ANCHOR_FRAMES`), as it was and shifted away from the nearest person followed
-(:meth:`_shift`), in the batch with everyone followed; a body found there that is nobody
+(:meth:`_shift`), one of the two in turn on each frame, in the batch with everyone followed; a body found there that is nobody
 else's is them again, with their id, followed from that region (not from their landmarks)
 while they touch someone. Two skeletons are the same body only when their heads coincide
 too: in a hug the torsos overlap, the heads never do. On the real two-person clip (at the
 robot camera's 640 wide, its 16:9 shape kept) both men are followed on 291 of 300 frames of a
 loop of it, with their two ids; squeezed to 4:3, as the benchmark used to, they were a quarter
 thinner and merged in the hug (212 of 300, four ids). Only someone lost close to
-another body is searched for (:func:`_touch`): the two extra crops cost a frame about as much
-as a second person, and someone who walked away in the open is the detector's to find.
+another body is searched for (:func:`_touch`): the extra crop costs a frame as much as one
+more person, and someone who walked away in the open is the detector's to find.
 
 Each person's landmarks are smoothed by a One Euro filter (:mod:`server.vision.one_euro`),
 reset when they are lost.
@@ -63,6 +64,7 @@ from typing import Generic, TypeGuard, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
+from server.vision.detect_ahead import DetectAhead
 from server.vision.observation import (
     Box,
     Person,
@@ -282,11 +284,13 @@ class MultiPersonTracker(Generic[Region]):
         self._next_id = 1
         self._since_detect = 0
         self._looks = 0
+        self._ahead: DetectAhead[Region] = DetectAhead(self._detect)
 
     def reset(self) -> None:
         """Forget everyone followed: the next frame runs the detector (ids still not reused)."""
         self._tracks = []
         self._pending = []
+        self._ahead.drop()
 
     def estimate(self, frame_bgr: NDArray[np.uint8]) -> list[Skeleton]:
         """The skeletons of everyone in view, by id (see :meth:`track`)."""
@@ -338,7 +342,9 @@ class MultiPersonTracker(Generic[Region]):
         # for them already (a frame with both would cost over 33 ms).
         lost = not searches and (lost_now or any(tr.lost_frames for tr in self._tracks))
         due = self._since_detect >= (LOST_REDETECT_EVERY if lost else self.redetect_every)
-        if not live or (due and len(live) < self.max_people):
+        if not live:
+            # Nobody to follow: the detector's answer is wanted now, on this frame.
+            self._ahead.drop()
             t0 = time.perf_counter()
             # With nobody at all to follow, every look of the detector at once (a still
             # image, an empty room); else one look per detection, in turn (cheaper).
@@ -348,6 +354,18 @@ class MultiPersonTracker(Generic[Region]):
             timings["detector"] += (time.perf_counter() - t0) * 1000.0
             self._since_detect = 0
             self._add_detections(frame_bgr, regions, live, timings, first_look=thorough)
+        else:
+            # People followed: the detector looks for newcomers beside the next frames
+            # (server/vision/detect_ahead.py).
+            t0 = time.perf_counter()
+            ahead = self._ahead.due()
+            if ahead is not None:  # the wait for it, if it was not ready
+                timings["detector"] += (time.perf_counter() - t0) * 1000.0
+                self._add_detections(frame_bgr, ahead, live, timings, first_look=False)
+            elif due and len(live) < self.max_people and not self._ahead.busy:
+                self._ahead.start(frame_bgr, self._looks)
+                self._looks += 1
+                self._since_detect = 0
         for tr in self._tracks:
             if tr.lost_frames:
                 tr.lost_frames += 1
@@ -385,10 +403,12 @@ class MultiPersonTracker(Generic[Region]):
             )
             ox, _ = box_centre(self._region_box(nearest.region))
             away = 1.0 if ax >= ox else -1.0
-            for step in SEARCH_SHIFTS:
-                shifted = self._shift(anchor, away * step, 0.0) if step else anchor
-                if shifted is not None:
-                    searches.append((tr, shifted))
+            # One crop a frame, the shifts in turn: a search frame then costs what a frame
+            # with one more person does, not two more.
+            step = SEARCH_SHIFTS[tr.lost_frames % len(SEARCH_SHIFTS)]
+            shifted = self._shift(anchor, away * step, 0.0) if step else anchor
+            if shifted is not None:
+                searches.append((tr, shifted))
         return searches
 
     def _take_back(

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 from numpy.typing import NDArray
 
+from server.vision.detect_ahead import DETECT_LAG
 from server.vision.observation import Box, box_iou
 from server.vision.skeleton import Skeleton
 from server.vision.tracking import MultiPersonTracker, usable_frame
@@ -91,8 +94,28 @@ def test_the_detector_runs_periodically_and_finds_a_newcomer() -> None:
     scene.place("child", 0.0)
     assert len(scene.track(FRAME)) == 1
     scene.place("newcomer", 400.0)
-    counts = [len(scene.track(FRAME)) for _ in range(6)]
-    assert counts[-1] == 2 and scene.detections == 2
+    # The look after 5 frames, its answer DETECT_LAG frames later, confirmed on the next.
+    counts = [len(scene.track(FRAME)) for _ in range(6 + DETECT_LAG)]
+    assert counts[-2] == 1 and counts[-1] == 2 and scene.detections == 2
+
+
+class SlowScene(Scene):
+    """A detector that takes longer than several frames (a busy machine)."""
+
+    def _detect(self, frame_bgr: NDArray[np.uint8], look: int | None) -> list[Box]:
+        time.sleep(0.05)
+        return super()._detect(frame_bgr, look)
+
+
+def test_a_slow_detector_finds_the_newcomer_on_the_same_frame_as_a_fast_one() -> None:
+    counts = []
+    for scene in (Scene(redetect_every=5), SlowScene(redetect_every=5)):
+        scene.place("child", 0.0)
+        scene.track(FRAME)
+        scene.place("newcomer", 400.0)
+        counts.append([len(scene.track(FRAME)) for _ in range(6 + DETECT_LAG)])
+    assert counts[0] == counts[1]
+    assert counts[1][-1] == 2
 
 
 def test_a_person_who_leaves_loses_their_id_for_good() -> None:
@@ -118,7 +141,7 @@ def test_a_one_frame_dropout_keeps_the_id() -> None:
     scene.hidden = {"child"}
     assert list(ids(scene).values()) == [before[400.0]]
     scene.hidden = set()
-    for _ in range(5):  # looked for again within a few frames
+    for _ in range(5 + DETECT_LAG):  # looked for again within a few frames
         after = ids(scene)
     assert after == before
 
