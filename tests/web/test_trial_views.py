@@ -124,7 +124,8 @@ def test_the_trial_log_says_why_how_close_and_what_was_tried(
     assert attempted[column["Line"]] == "3, 2nd visit"
     assert success[column["Line"]] == "4"
     assert absent[column["Outcome"]] == "no response — not in view"
-    assert attempted[column["Outcome"]].endswith("— tried another pose")
+    # What was held is named as the interface names it, never by its id.
+    assert attempted[column["Outcome"]] == "incorrect (held: Hands up) — tried another pose"
     assert attempted[column["How close"]] == "72 % close — Raise your left arm higher!"
     assert absent[column["How close"]] == "—"
     # The confidence is the held pose's: shown for a success, not next to a no response.

@@ -665,8 +665,8 @@ function heldText(trial) {
   const held = trial.response_pose;
   if (!held || held === trial.pose_id) return "";
   if (held === "none") return " (held: no pose)";
-  const label = poseLabel(held);
-  return label === held ? ` (held: ${held})` : ` (held: ${label}, ${held})`;
+  // The pose's name in the interface's language, never its id.
+  return ` (held: ${poseLabel(held)})`;
 }
 
 function onTrial(trial) {
