@@ -39,15 +39,16 @@ score of 0.05), and the crop of the one whose body the other's enters drifts ont
 loses them. So a person just lost is also *searched for*: for up to ``keep_lost_frames``
 frames, the landmark model looks again where they were a few frames before the drift began
 (:data:`ANCHOR_FRAMES`), as it was and shifted away from the nearest person followed
-(:meth:`_shift`), one of the two in turn on each frame, in the batch with everyone followed; a body found there that is nobody
-else's is them again, with their id, followed from that region (not from their landmarks)
-while they touch someone. Two skeletons are the same body only when their heads coincide
-too: in a hug the torsos overlap, the heads never do. On the real two-person clip (at the
-robot camera's 640 wide, its 16:9 shape kept) both men are followed on 291 of 300 frames of a
-loop of it, with their two ids; squeezed to 4:3, as the benchmark used to, they were a quarter
-thinner and merged in the hug (212 of 300, four ids). Only someone lost close to
-another body is searched for (:func:`_touch`): the extra crop costs a frame as much as one
-more person, and someone who walked away in the open is the detector's to find.
+(:meth:`_shift`), one of the two in turn on each frame, in the batch with everyone followed;
+a body found there that is nobody else's is them again, with their id, followed from that
+region (not from their landmarks) while they touch someone. Two skeletons are the same
+body only when their heads coincide too: in a hug the torsos overlap, the heads never do. On
+the real two-person clip (at the robot camera's 640 wide, its 16:9 shape kept) both men are
+followed on 291 of 300 frames of a loop of it, with their two ids; squeezed to 4:3, as the
+benchmark used to, they were a quarter thinner and merged in the hug (212 of 300, four ids).
+Only someone lost close to another body is searched for (:func:`_touch`): the extra crop
+costs a frame as much as one more person, and someone who walked away in the open is the
+detector's to find.
 
 Each person's landmarks are smoothed by a One Euro filter (:mod:`server.vision.one_euro`),
 reset when they are lost.
