@@ -187,6 +187,11 @@ class BlazePoseEstimator(MultiPersonTracker[Roi]):
         self.detector = BlazePoseDetector(
             config.detector_path, threads=config.threads, min_score=config.min_detection_score
         )
+        # The looks for newcomers while people are followed: one thread, run on the
+        # low-priority thread of server/vision/detect_ahead.py (its own buffers, too).
+        self._ahead_detector = BlazePoseDetector(
+            config.detector_path, threads=1, min_score=config.min_detection_score
+        )
         path = config.landmark_path
         what = "BlazePose landmark"
         self._session = open_session(path, threads=config.threads, what=what)
@@ -209,6 +214,7 @@ class BlazePoseEstimator(MultiPersonTracker[Roi]):
             smoothing=OneEuroParams(config.min_cutoff, config.beta) if config.smoothing else None,
         )
         self.detector.warm_up()
+        self._ahead_detector.warm_up()
         self._session.run(self._outputs, {self._input: np.zeros_like(self._tensor[:1])})
         if self._batches:  # each batch size allocates its own buffers on its first run
             for n in range(2, slots + 1):
@@ -218,11 +224,14 @@ class BlazePoseEstimator(MultiPersonTracker[Roi]):
     @property
     def detector_runs(self) -> int:
         """Detector inferences since load (the warm-up is not counted)."""
-        return self.detector.runs
+        return self.detector.runs + self._ahead_detector.runs
 
     def _detect(self, frame_bgr: NDArray[np.uint8], look: int | None) -> list[Roi]:
         """The regions of the people the detector finds, most confident first."""
         return [detection_roi(d) for d in self.detector.detect_all(frame_bgr, look)]
+
+    def _detect_ahead(self, frame_bgr: NDArray[np.uint8], look: int | None) -> list[Roi]:
+        return [detection_roi(d) for d in self._ahead_detector.detect_all(frame_bgr, look)]
 
     def _region_box(self, region: Roi) -> Box:
         return roi_box(region)

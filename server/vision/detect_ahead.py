@@ -8,6 +8,14 @@ two people followed those frames were the slowest of all. On a thread of its own
 the gaps the landmark model leaves on the cores (decoding the frame, the classifier, the
 tracker's own work) and spreads the rest over the frames it overlaps.
 
+The worker thread runs at a low priority (a higher nice value, Linux) and a model that can
+gives it a one-thread detector of its own (:meth:`MultiPersonTracker._detect_ahead`): the
+look then yields the cores to the landmark model and runs in what it leaves, the gaps within
+a frame and, with a live camera, the wait for the next one. Interleaved in one process on
+the real two-person clip (800 frames each, twice), p95 / p99 of the frame time: detector in
+line 24.7 / 34.3 and 24.5 / 30.9 ms; beside, two threads 23.4 / 27.0 and 22.2 / 25.5 ms;
+beside, one thread, low priority 22.2 / 24.5 and 20.3 / 24.4 ms.
+
 The answer is taken exactly ``lag`` frames after the look, waiting for it if it is not
 ready, so what the tracker does never depends on how busy the machine is: the same frames
 give the same people and ids on any machine, only sooner or later.
@@ -15,6 +23,10 @@ give the same people and ids on any machine, only sooner or later.
 
 from __future__ import annotations
 
+import logging
+import os
+import sys
+import threading
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Generic, TypeVar
@@ -27,6 +39,21 @@ Region = TypeVar("Region")
 # Frames between a look and the use of its answer: one is often too soon for a detector run
 # competing with the landmark model for two cores; two leaves it time on the one after.
 DETECT_LAG = 2
+# The worker's nice value: the landmark model's threads (nice 0) come first.
+LOW_PRIORITY = 15
+
+logger = logging.getLogger(__name__)
+
+
+def lower_this_thread() -> None:
+    """Give the calling thread a low priority (Linux, where the nice value is per thread;
+    elsewhere it would be the whole process's, so nothing is done)."""
+    if sys.platform != "linux":
+        return
+    try:
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), LOW_PRIORITY)
+    except OSError as exc:  # a sandbox may refuse it: the look then only runs beside
+        logger.debug("detector thread keeps its priority: %s", exc)
 
 
 class DetectAhead(Generic[Region]):
@@ -40,7 +67,9 @@ class DetectAhead(Generic[Region]):
     """
 
     def __init__(
-        self, detect: Callable[[NDArray[np.uint8], int | None], list[Region]], lag: int = DETECT_LAG
+        self,
+        detect: Callable[[NDArray[np.uint8], int | None], list[Region]],
+        lag: int = DETECT_LAG,
     ) -> None:
         self._detect = detect
         self.lag = lag
@@ -62,7 +91,9 @@ class DetectAhead(Generic[Region]):
         if self._pending is not None:
             raise RuntimeError("a detector look is already in flight")
         if self._pool is None:
-            self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="detect-ahead")
+            self._pool = ThreadPoolExecutor(
+                max_workers=1, thread_name_prefix="detect-ahead", initializer=lower_this_thread
+            )
         # A copy: a camera may fill the same buffer with its next frame.
         self._pending = self._pool.submit(self._detect, frame_bgr.copy(), look)
         self._frames = 0

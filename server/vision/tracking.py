@@ -285,7 +285,7 @@ class MultiPersonTracker(Generic[Region]):
         self._next_id = 1
         self._since_detect = 0
         self._looks = 0
-        self._ahead: DetectAhead[Region] = DetectAhead(self._detect)
+        self._ahead: DetectAhead[Region] = DetectAhead(self._detect_ahead)
 
     def reset(self) -> None:
         """Forget everyone followed: the next frame runs the detector (ids still not reused)."""
@@ -537,6 +537,11 @@ class MultiPersonTracker(Generic[Region]):
                 only this one (modulo their number); every one when None.
         """
         raise NotImplementedError
+
+    def _detect_ahead(self, frame_bgr: NDArray[np.uint8], look: int | None) -> list[Region]:
+        """:meth:`_detect` on the detector's own thread, with people followed
+        (:mod:`server.vision.detect_ahead`); a model may give it a detector of its own."""
+        return self._detect(frame_bgr, look)
 
     def _follow(
         self, frame_bgr: NDArray[np.uint8], region: Region, timings: dict[str, float]
