@@ -19,6 +19,7 @@ from tests.web.browser import (
     screenshot,
     server_env,
     start_from_form,
+    wait_until,
 )
 
 pytestmark = NEEDS_CHROMIUM
@@ -39,8 +40,15 @@ def test_a_session_resumed_after_a_crash_keeps_its_trials_and_score(tmp_path: Pa
             server.start()  # on the same data folder: the session is found interrupted
             page.reload()
             page.wait_for_selector("#resumable:not([hidden])", timeout=20_000)
-            card = page.locator("#interrupted-list li").first.inner_text()
-            assert f"{before} trial(s)" in card, card
+            # In words: the rhyme's title, the trials counted, the line it stopped at.
+            wait_until(
+                page,
+                "(t) => document.querySelector('#interrupted-list li').textContent.includes(t)",
+                arg="Mains en l'air",
+            )
+            text = page.locator("#interrupted-list li").first.inner_text()
+            assert f"Mains en l'air, {before} trials, stopped at line " in text, text
+            assert " of 8, " in text and "(s)" not in text, text
             screenshot(page, "dashboard-interrupted-card")
             page.click("#interrupted-list button[data-resume]")
 

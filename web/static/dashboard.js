@@ -56,6 +56,7 @@ async function loadLibrary() {
       return li;
     }));
     renderScores(ui.lastScores || null);
+    renderInterrupted();
     // The pose names arrived after the first state and trials, maybe: show them by name.
     if (ui.state) onState(ui.state);
     if (ui.trialsFor) loadTrials(ui.trialsFor);
@@ -129,24 +130,32 @@ $("child-select").addEventListener("change", () => {
 
 // Sessions the server stopped mid-play: "Resume" makes the same session live again at its
 // next line (its trials and time kept) and starts it.
+function renderInterrupted() {
+  const open = ui.interrupted || [];
+  $("resumable").hidden = open.length === 0;
+  $("interrupted-list").replaceChildren(...open.map((s) => {
+    const li = document.createElement("li");
+    const who = s.child_code ? `${s.child_name} (${s.child_code})` : s.child_name;
+    const when = formatWhen(s.started_at || s.created_at);
+    // The rhyme by its title once the library has arrived (the two load side by side).
+    const rhyme = (ui.rhymes || []).find((r) => r.id === s.rhyme_id);
+    const trials = `${s.trial_count} ${s.trial_count === 1 ? "trial" : "trials"}`;
+    li.append(`${who} — ${rhyme ? rhyme.title : s.rhyme_id}, ${trials}, stopped at line ${s.line_index + 1} of ${s.line_count}, ${when} `);
+    const button = document.createElement("button");
+    button.type = "button";
+    button.textContent = "Resume";
+    button.dataset.resume = s.session_id;
+    button.addEventListener("click", () => resumeStored(s.session_id, button));
+    li.append(button);
+    return li;
+  }));
+}
+
 async function loadInterrupted() {
   try {
     const stored = await api("GET", "/api/history?status=interrupted&limit=10");
-    const open = stored.filter((s) => !s.resumed_by && s.line_index < s.line_count);
-    $("resumable").hidden = open.length === 0;
-    $("interrupted-list").replaceChildren(...open.map((s) => {
-      const li = document.createElement("li");
-      const who = s.child_code ? `${s.child_name} (${s.child_code})` : s.child_name;
-      const when = formatWhen(s.started_at || s.created_at);
-      li.append(`${who} — ${s.rhyme_id}, ${s.trial_count} trial(s), line ${s.line_index + 1}/${s.line_count}, ${when} `);
-      const button = document.createElement("button");
-      button.type = "button";
-      button.textContent = "Resume";
-      button.dataset.resume = s.session_id;
-      button.addEventListener("click", () => resumeStored(s.session_id, button));
-      li.append(button);
-      return li;
-    }));
+    ui.interrupted = stored.filter((s) => !s.resumed_by && s.line_index < s.line_count);
+    renderInterrupted();
   } catch (err) {
     showError("resume-error", err);
   }
