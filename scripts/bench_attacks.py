@@ -205,7 +205,9 @@ def press(url: str, token: str, tries: int) -> list[float]:
             times.append(1000 * (time.perf_counter() - t0))
             if answer.status_code != 200:
                 print(f"  the stop answered {answer.status_code}: {answer.text[:120]}")
-            api.post("/api/robot/release")
+            # The release names the stop it releases (its answer says which).
+            stop_id = answer.json().get("stop_id") if answer.status_code == 200 else None
+            api.post("/api/robot/release", json={"stop_id": stop_id})
             time.sleep(0.3)
     return times
 

@@ -164,7 +164,8 @@ class Bench:
             shown = self.dashboard.first(lambda s: s["status"] == "paused", t0)
         # Back to playing for the next try.
         if command == "e-stop":
-            self.post("/api/robot/release")
+            stop_id = self.client.get("/api/health").json()["stop_id"]  # the one it releases
+            self.client.post("/api/robot/release", json={"stop_id": stop_id}).raise_for_status()
         if command != "skip":
             self.post(f"/api/sessions/{self.sid}/resume")
         return silent, shown - t0

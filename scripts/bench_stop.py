@@ -138,7 +138,10 @@ class Bench:
 
     def release(self) -> None:
         """The therapist's release, once the trouble is over (it needs the database)."""
-        self.client.post("/api/robot/release", headers=self.auth()).raise_for_status()
+        stop_id = self.client.get("/api/health").json()["stop_id"]  # the one it releases
+        self.client.post(
+            "/api/robot/release", headers=self.auth(), json={"stop_id": stop_id}
+        ).raise_for_status()
 
     @contextmanager
     def condition(self, name: str) -> Iterator[None]:

@@ -39,6 +39,7 @@ from server.api.health import package_version
 from server.api.invalid import add_validation_handler
 from server.api.openapi import document_errors
 from server.api.security import OriginCheck, SecurityHeaders
+from server.api.stamp import StopStamp
 from server.auth import socket_access, socket_logins
 from server.auth.access import check_path_access
 from server.auth.guard import LoginRequired, PasswordChangeRequired, require_therapist
@@ -121,6 +122,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(SecurityHeaders)
     app.add_middleware(FrameLimits, limit=frame_limit(settings.camera))
     app.add_middleware(LoginRenewal)
+    app.add_middleware(StopStamp)  # first of all: a command's stamp is when it arrived
     return app
 
 

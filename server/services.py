@@ -144,6 +144,7 @@ class Services:
             "camera_connected": self.camera_connected(),
             "paused_reasons": [],
             "stop_latched": self.robot.stop_latched,
+            "stop_id": self.robot.stop_id,
             "alert": None,
         }
 

@@ -13,37 +13,42 @@ from server.game.engine import GameSession, InvalidAction
 
 logger = logging.getLogger(__name__)
 
-Action = Callable[[GameSession, dict[str, Any]], Awaitable[object]]
+# (session, the command's fields, the stop's generation when it came)
+Action = Callable[[GameSession, dict[str, Any], int | None], Awaitable[object]]
 
 
-async def _override(session: GameSession, body: dict[str, Any]) -> None:
+async def _override(session: GameSession, body: dict[str, Any], stamp: int | None) -> None:
     try:
         override = Override.model_validate(body)
     except ValidationError as exc:
         raise InvalidAction(f"override needs an outcome: {exc.errors()[0]['msg']}") from None
-    await session.override(override.outcome, override.by)
+    await session.override(override.outcome, override.by, stamp=stamp)
 
 
 ACTIONS: dict[str, Action] = {
-    "start": lambda s, _: s.start(),
-    "pause": lambda s, _: s.pause(),
-    "resume": lambda s, _: s.resume(),
-    "repeat": lambda s, _: s.repeat_line(),
-    "skip": lambda s, _: s.skip_line(),
-    "previous": lambda s, _: s.previous_line(),
-    "stop": lambda s, _: s.stop(),
-    "emergency-stop": lambda s, _: s.emergency_stop(),
+    "start": lambda s, _, stamp: s.start(stamp=stamp),
+    "pause": lambda s, _, _stamp: s.pause(),  # never refused: it only makes things safer
+    "resume": lambda s, _, stamp: s.resume(stamp=stamp),
+    "repeat": lambda s, _, stamp: s.repeat_line(stamp=stamp),
+    "skip": lambda s, _, stamp: s.skip_line(stamp=stamp),
+    "previous": lambda s, _, stamp: s.previous_line(stamp=stamp),
+    "stop": lambda s, _, stamp: s.stop(stamp=stamp),
+    "emergency-stop": lambda s, _, _stamp: s.emergency_stop(),
     "override": _override,
 }
 
 
-async def run_action(session: GameSession, action: str, body: dict[str, Any]) -> None:
+async def run_action(
+    session: GameSession, action: str, body: dict[str, Any], stamp: int | None = None
+) -> None:
     """Apply one therapist command.
 
     Args:
         session: the session it applies to.
         action: one of :data:`ACTIONS` ("emergency_stop" is accepted for "emergency-stop").
         body: the command's fields (override: ``outcome``, ``by``).
+        stamp: the stop's generation when the command arrived (default: now); a stop or
+            release since refuses it.
 
     Raises:
         KeyError: no such action.
@@ -51,4 +56,4 @@ async def run_action(session: GameSession, action: str, body: dict[str, Any]) ->
     """
     handler = ACTIONS[action.replace("_", "-")]
     logger.info("session %s: %s", session.session_id, action)
-    await handler(session, body)
+    await handler(session, body, stamp)

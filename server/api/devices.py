@@ -3,12 +3,13 @@ itself is in server/api/stop.py, behind a door of its own)."""
 
 from __future__ import annotations
 
+import asyncio
 import logging
 
 from fastapi import APIRouter, HTTPException, Response
 
-from server.api.schemas import Stopped
-from server.auth.access import check_camera
+from server.api.schemas import Release, Stopped
+from server.auth.access import check_camera, release_refusal
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.game.settings import InvalidAction
@@ -21,12 +22,31 @@ router = APIRouter(prefix="/api", tags=["devices"])
 @router.post(
     "/robot/release",
     response_model=Stopped,
-    responses={409: {"description": "The emergency stop is not latched"}},
+    responses={
+        403: {"description": "The session the stop paused is not one you see"},
+        422: {"description": 'No stop named (the body is {"stop_id": N})'},
+        409: {
+            "description": "Not released: no stop holds, a newer stop than the one named "
+            "holds, or the stop could not be kept on disk"
+        },
+    },
 )
-async def robot_release(services: ServicesDep) -> Stopped:
-    """Release the emergency stop; nothing moves: a paused session waits for its resume."""
+async def robot_release(
+    services: ServicesDep, me: TherapistDep, body: Release | None = None
+) -> Stopped:
+    """Release the emergency stop named by ``stop_id``; nothing moves: a paused session
+    waits for its resume. Only an account that sees the session it paused may release it."""
+    if body is None:  # a bare POST: a script's slip, or a button that did not ask first
+        raise HTTPException(
+            422,
+            'say which stop you release: {"stop_id": N}, N being stop_id in /api/health or '
+            "in the stop's answer",
+        )
+    refusal = await asyncio.to_thread(release_refusal, services, me)
+    if refusal:
+        raise HTTPException(403, refusal)
     try:
-        await services.manager.release_stop()
+        await services.manager.release_stop(body.stop_id)
     except InvalidAction as exc:
         raise HTTPException(409, exc.message) from None
     services.publish_state()
@@ -35,6 +55,7 @@ async def robot_release(services: ServicesDep) -> Stopped:
         acknowledged=True,
         message="released: the robot stays still until a session resumes",
         latched=services.robot.stop_latched,
+        stop_id=services.robot.stop_id,
     )
 
 

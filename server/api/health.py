@@ -50,4 +50,7 @@ async def health(request: Request, services: ServicesDep) -> Health:
         active_session=active.session_id if therapist and active is not None else None,
         rhymes=len(services.library.rhymes),
         refused_rhymes=len({e.path for e in services.library.errors}),
+        stop_latched=services.robot.stop_latched,
+        stop_id=services.robot.stop_id,
+        stop_kept=not services.robot.stop_unsaved,
     )

@@ -32,6 +32,16 @@ class Health(BaseModel):
     )
     rhymes: int
     refused_rhymes: int
+    stop_latched: bool = Field(
+        description="the robot's emergency stop holds (after a restart too) until released"
+    )
+    stop_id: int | None = Field(
+        description="the stop that holds, which a release names; null when none holds"
+    )
+    stop_kept: bool = Field(
+        description="false when the latched stop could not be written to disk: a restart "
+        "would lose it, and it is not released until the data folder can be written"
+    )
 
 
 class RhymeSummary(BaseModel):
@@ -197,6 +207,9 @@ class SessionState(BaseModel):
     stop_latched: bool = Field(
         default=False, description="the robot's emergency stop holds until it is released"
     )
+    stop_id: int | None = Field(
+        default=None, description="the stop that holds (a release names it); null when none"
+    )
     alert: Any = None
     timer: dict[str, Any] | None = Field(
         default=None,
@@ -225,6 +238,23 @@ class Stopped(BaseModel):
     )
     message: str
     latched: bool = Field(description="the stop holds: nothing moves until the release")
+    stop_id: int | None = Field(
+        default=None,
+        description="the stop that holds, which a release names (POST /api/robot/release); "
+        "null when none holds",
+    )
+
+
+class Release(BaseModel):
+    """A therapist's release of one emergency stop, named: the confirmation that they mean
+    the stop they saw, not a newer one pressed since."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    stop_id: int = Field(
+        description="the stop released: stop_id from /api/health, the session's state or the "
+        "stop's answer; a newer stop than the one named is not released (409)"
+    )
 
 
 class SessionStopped(SessionState):

@@ -11,6 +11,7 @@ from pydantic import ValidationError
 
 from server.api.actions import run_action
 from server.api.schemas import Override, SessionCreate, SessionState
+from server.api.stamp import StampDep
 from server.auth.access import sees_child, sees_settings
 from server.auth.accounts import Principal
 from server.auth.guard import TherapistDep
@@ -146,9 +147,11 @@ def check_child_classifier(services: ServicesDep, settings: SessionSettings) -> 
             )
 
 
-async def _act(session: GameSession, action: str, body: dict[str, Any] | None = None) -> Any:
+async def _act(
+    session: GameSession, action: str, stamp: int | None, body: dict[str, Any] | None = None
+) -> Any:
     try:
-        await run_action(session, action, body or {})
+        await run_action(session, action, body or {}, stamp)
     except InvalidAction as exc:
         raise HTTPException(409, exc.message) from None
     return session.snapshot()
@@ -191,11 +194,11 @@ def list_trials(session: SessionDep, services: ServicesDep) -> list[TrialRecord]
 
 
 @router.post("/{session_id}/start", response_model=SessionState, responses=CONFLICT)
-async def start(session: SessionDep, services: ServicesDep) -> Any:
+async def start(session: SessionDep, services: ServicesDep, stamp: StampDep) -> Any:
     """Start playing (the robot greets the child); a session only saying its goodbye after
     its last line is ended first."""
     try:
-        await services.manager.start(session)
+        await services.manager.start(session, stamp=stamp)
     except InvalidAction as exc:
         raise HTTPException(409, exc.message) from None
     return session.snapshot()
@@ -205,49 +208,53 @@ async def start(session: SessionDep, services: ServicesDep) -> Any:
 async def pause(session: SessionDep, services: ServicesDep, me: TherapistDep) -> Any:
     """Pause: the robot stops and rests. Anyone may pause any session (a stop only makes
     things safer); a session you do not see answers without its child."""
-    return await _safe_act(session, "pause", services, me)
+    return await _safe_act(session, "pause", services, me, None)
 
 
 @router.post("/{session_id}/resume", response_model=SessionState, responses=CONFLICT)
-async def resume(session: SessionDep) -> Any:
+async def resume(session: SessionDep, stamp: StampDep) -> Any:
     """Resume a paused session at the current line."""
-    return await _act(session, "resume")
+    return await _act(session, "resume", stamp)
 
 
 @router.post("/{session_id}/repeat", response_model=SessionState, responses=CONFLICT)
-async def repeat(session: SessionDep) -> Any:
+async def repeat(session: SessionDep, stamp: StampDep) -> Any:
     """Play the current line again from its first demonstration."""
-    return await _act(session, "repeat")
+    return await _act(session, "repeat", stamp)
 
 
 @router.post("/{session_id}/skip", response_model=SessionState, responses=CONFLICT)
-async def skip(session: SessionDep) -> Any:
+async def skip(session: SessionDep, stamp: StampDep) -> Any:
     """Record the current line as skipped and go to the next."""
-    return await _act(session, "skip")
+    return await _act(session, "skip", stamp)
 
 
 @router.post("/{session_id}/previous", response_model=SessionState, responses=CONFLICT)
-async def previous(session: SessionDep) -> Any:
+async def previous(session: SessionDep, stamp: StampDep) -> Any:
     """Go back one line."""
-    return await _act(session, "previous")
+    return await _act(session, "previous", stamp)
 
 
 @router.post("/{session_id}/override", response_model=SessionState, responses=CONFLICT)
-async def override(session: SessionDep, body: Override, me: TherapistDep) -> Any:
+async def override(session: SessionDep, body: Override, me: TherapistDep, stamp: StampDep) -> Any:
     """Replace the verdict of the current trial (or else the last one), in your name."""
-    return await _act(session, "override", {**body.model_dump(), "by": me.name})
+    return await _act(session, "override", stamp, {**body.model_dump(), "by": me.name})
 
 
 @router.post("/{session_id}/stop", response_model=SessionState, responses=CONFLICT)
-async def stop(session: SessionDep, services: ServicesDep, me: TherapistDep) -> Any:
+async def stop(
+    session: SessionDep, services: ServicesDep, me: TherapistDep, stamp: StampDep
+) -> Any:
     """End the session. Anyone may stop any session; a session you do not see answers
     without its child."""
-    return await _safe_act(session, "stop", services, me)
+    return await _safe_act(session, "stop", services, me, stamp)
 
 
-async def _safe_act(session: GameSession, action: str, services: ServicesDep, me: Principal) -> Any:
+async def _safe_act(
+    session: GameSession, action: str, services: ServicesDep, me: Principal, stamp: int | None
+) -> Any:
     """A stop anyone may give: done first, then answered as the account may see it."""
-    snapshot = await _act(session, action)
+    snapshot = await _act(session, action, stamp)
     if await asyncio.to_thread(sees_settings, services, me, session.settings):
         return snapshot
     return private_view("state", snapshot)

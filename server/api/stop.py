@@ -66,4 +66,5 @@ def stopped(report: StopReport, services: Services) -> Stopped:
         acknowledged=report.acknowledged,
         message=report.message,
         latched=services.robot.stop_latched,
+        stop_id=services.robot.stop_id,
     )

@@ -12,7 +12,8 @@ from fastapi import APIRouter, WebSocket, status
 from fastapi.concurrency import run_in_threadpool
 
 from server.api.actions import ACTIONS, run_action
-from server.auth.access import sees_settings
+from server.api.stamp import STAMP_KEY
+from server.auth.access import release_refusal, sees_settings
 from server.auth.guard import principal_of, same_origin, tablet_paired
 from server.auth.socket_access import PRIVATE_COMMANDS, principal_on
 from server.deps import ServicesDep
@@ -37,15 +38,15 @@ def _handler(services: Services) -> Any:
                 hub.send_error(client, reason)
             return
         # topic == "command" (only dashboards may send it: the hub checked)
+        stamp = payload.pop(STAMP_KEY, None)  # put there on arrival (_urgent)
         action = payload.get("action")
         if action in STOP_ACTIONS:  # taken ahead of the queue (_urgent): never here
             await _stop_sessions(services)
             return
         if action == "release":  # the robot's too, never a session's alone
-            try:
-                await services.manager.release_stop()
-            except InvalidAction as exc:
-                hub.send_error(client, exc.message)
+            reason = await _release(services, client, payload.get("stop_id"))
+            if reason:
+                hub.send_error(client, reason)
             services.publish_state()
             return
         if not isinstance(action, str) or action.replace("_", "-") not in ACTIONS:
@@ -78,9 +79,9 @@ def _handler(services: Services) -> Any:
             fields["by"] = principal.name
         try:
             if action == "start":  # through the manager: it ends a goodbye first, as REST does
-                await services.manager.start(session)
+                await services.manager.start(session, stamp=stamp)
             else:
-                await run_action(session, action, fields)
+                await run_action(session, action, fields, stamp)
         except InvalidAction as exc:
             hub.send_error(client, str(exc))
 
@@ -88,6 +89,23 @@ def _handler(services: Services) -> Any:
 
 
 STOP_ACTIONS = frozenset({"emergency-stop", "emergency_stop"})
+
+
+async def _release(services: Services, client: HubClient, stop_id: object) -> str:
+    """Release the stop ``stop_id`` for this page's account; "" once done, else why not."""
+    if not isinstance(stop_id, int) or isinstance(stop_id, bool):
+        return 'release needs "stop_id": the stop it releases (the state\'s stop_id)'
+    principal = principal_on(client)
+    if principal is None:
+        return "release refused: log in again"
+    refusal = await asyncio.to_thread(release_refusal, services, principal)
+    if refusal:
+        return refusal
+    try:
+        await services.manager.release_stop(stop_id)
+    except InvalidAction as exc:
+        return exc.message
+    return ""
 
 
 async def _sees(services: Services, client: HubClient, session: GameSession) -> bool:
@@ -100,11 +118,17 @@ async def _sees(services: Services, client: HubClient, session: GameSession) -> 
 
 def _urgent(services: Services) -> Any:
     """The emergency stop, taken as soon as it is read: latched on this line, ahead of the
-    commands this page sent before it, whatever they are waiting for."""
+    commands this page sent before it, whatever they are waiting for. Every other command is
+    stamped here with the stop's generation, as it arrives (whatever the page put under that
+    key is replaced): it waits its turn behind this page's others, and a stop or release
+    meanwhile refuses it."""
 
     def urgent(client: HubClient, topic: str, payload: dict[str, Any]) -> bool:
         del client
-        if topic != "command" or payload.get("action") not in STOP_ACTIONS:
+        if topic != "command":
+            return False
+        if payload.get("action") not in STOP_ACTIONS:
+            payload[STAMP_KEY] = services.robot.stop_generation
             return False
         services.robot.stop_now()  # latched now; the session is told next
         services.spawn(_stop_sessions(services))

@@ -72,6 +72,21 @@ def sees_settings(services: Services, me: Principal, settings: SessionSettings) 
     )
 
 
+def release_refusal(services: Services, me: Principal) -> str:
+    """Why ``me`` may not release the emergency stop ("" when they may; blocking).
+
+    A stop anyone may press; the release is for whoever sees the session it paused (its
+    therapist, one it is shared with, an admin): they are the ones who know the child is safe.
+    """
+    playing = services.manager.active
+    if playing is None or sees_settings(services, me, playing.settings):
+        return ""
+    return (
+        "release refused: the session the stop paused is not one of yours; its therapist or "
+        "an admin releases it"
+    )
+
+
 def check_camera(services: Services, me: Principal) -> None:
     """What the camera sees is the child of the session playing: only for an account that
     sees that session (blocking).

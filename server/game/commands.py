@@ -27,8 +27,19 @@ logger = logging.getLogger(__name__)
 RELEASE_TAKES = "release it first (the dashboard's Release button, or POST /api/robot/release)"
 
 
-def apply(owner: SessionOwner, verb: str, args: dict[str, Any]) -> Any:
+# What a command from before the latest stop or release may still do: make things safer.
+# Everything else it would do after the release, when nobody asked for it then.
+UNSTAMPED = frozenset({"pause", "emergency_stop", "unconfirmed_stop", "release"})
+
+
+def apply(owner: SessionOwner, verb: str, args: dict[str, Any], stamp: int | None = None) -> Any:
     """Run the command ``verb`` with ``args``.
+
+    Args:
+        owner: the session's owner.
+        verb: the command.
+        args: its fields.
+        stamp: the stop's generation when it arrived (None: now).
 
     Returns:
         The command's outcome (a trial record for skip and override, else None).
@@ -37,7 +48,19 @@ def apply(owner: SessionOwner, verb: str, args: dict[str, Any]) -> Any:
         InvalidAction: refused, with the reason.
         KeyError: no such command.
     """
-    return HANDLERS[verb](owner, **args)
+    handler = HANDLERS[verb]
+    if stamp is not None and verb not in UNSTAMPED and not args.get("force"):
+        _current(owner, verb, stamp)
+    return handler(owner, **args)
+
+
+def _current(owner: SessionOwner, verb: str, stamp: int) -> None:
+    """Refuse a command sent before the latest emergency stop or release."""
+    if stamp != owner.ctx.robot.stop_generation:
+        raise InvalidAction(
+            f"not done: this {verb} was sent before the emergency stop was pressed or "
+            "released, and is not done after it; send it again if you still mean it"
+        )
 
 
 def _unlatched(owner: SessionOwner, verb: str) -> None:

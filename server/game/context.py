@@ -113,6 +113,7 @@ class SessionContext:
             state=self.state,
             deadline=self.deadline(),
             stop_latched=self.robot.stop_latched,
+            stop_id=self.robot.stop_id,
             timer=self.timer.payload(self.clock.now()),
         )
 

@@ -165,17 +165,26 @@ class GameSession:
 
     # ----- therapist commands -----
 
-    async def _ask(self, verb: Verb, **args: object) -> object:
-        return await self._owner.ask(Command(verb, dict(args)))
+    async def _ask(self, verb: Verb, stamp: int | None = None, **args: object) -> object:
+        """Hand a command to the owner, stamped with the stop's generation when it came
+        (``stamp``, or now): one from before the latest stop or release is refused."""
+        if stamp is None:
+            stamp = self._ctx.robot.stop_generation
+        return await self._owner.ask(Command(verb, dict(args), stamp))
 
-    async def start(self) -> None:
+    async def start(self, *, stamp: int | None = None) -> None:
         """Start playing (it waits, paused, while the camera or robot is missing).
 
+        Args:
+            stamp: the stop's generation when the command came (default: now); every
+                command but pause takes one: sent before the latest emergency stop or
+                release, it is refused.
+
         Raises:
-            InvalidAction: already started, another session holds the robot, or the
-                emergency stop is latched.
+            InvalidAction: already started, another session holds the robot, the
+                emergency stop is latched, or it was sent before the latest stop or release.
         """
-        await self._ask("start")
+        await self._ask("start", stamp)
 
     async def pause(self) -> None:
         """Pause at once: the robot stops talking and moving, then rests; the current rung
@@ -186,24 +195,24 @@ class GameSession:
         """
         await self._ask("pause")
 
-    async def resume(self) -> None:
+    async def resume(self, *, stamp: int | None = None) -> None:
         """Resume after a pause: the current line's current rung plays again.
 
         Raises:
             InvalidAction: not paused, the camera or robot is still missing, or the
                 emergency stop is latched (release it first).
         """
-        await self._ask("resume")
+        await self._ask("resume", stamp)
 
-    async def repeat_line(self) -> None:
+    async def repeat_line(self, *, stamp: int | None = None) -> None:
         """Play the current line again from its first demonstration (rung 0).
 
         Raises:
             InvalidAction: the session is not running or paused, or every line is played.
         """
-        await self._ask("repeat")
+        await self._ask("repeat", stamp)
 
-    async def skip_line(self) -> None:
+    async def skip_line(self, *, stamp: int | None = None) -> None:
         """Record the current line as skipped (unless already recorded) and go to the next
         one at once; answers once the trial is stored.
 
@@ -214,18 +223,18 @@ class GameSession:
             InvalidAction: not running or paused, every line is played (the outro), or the
                 last line is recorded already while paused.
         """
-        await self._ask("skip")
+        await self._ask("skip", stamp)
         await self._ctx.records_saved()
 
-    async def previous_line(self) -> None:
+    async def previous_line(self, *, stamp: int | None = None) -> None:
         """Go back one line (the current trial, if unfinished, is dropped).
 
         Raises:
             InvalidAction: not running or paused, or already on the first line.
         """
-        await self._ask("previous")
+        await self._ask("previous", stamp)
 
-    async def override(self, outcome: str, by: str) -> TrialRecord:
+    async def override(self, outcome: str, by: str, *, stamp: int | None = None) -> TrialRecord:
         """Set the verdict of the current trial (ending it now) or else of the last one.
 
         Args:
@@ -238,12 +247,12 @@ class GameSession:
         Raises:
             InvalidAction: unknown outcome, or no trial to override yet.
         """
-        record = await self._ask("override", outcome=outcome, by=by)
+        record = await self._ask("override", stamp, outcome=outcome, by=by)
         assert isinstance(record, TrialRecord)
         await self._ctx.records_saved()
         return record
 
-    async def stop(self, *, force: bool = False) -> None:
+    async def stop(self, *, force: bool = False, stamp: int | None = None) -> None:
         """End the session (an unfinished trial is not recorded); the robot rests.
 
         Args:
@@ -253,7 +262,7 @@ class GameSession:
         Raises:
             InvalidAction: it has already ended, or the stop is latched (unless ``force``).
         """
-        await self._ask("stop", force=force)
+        await self._ask("stop", stamp, force=force)
 
     async def robot_settled(self) -> None:
         """Wait (a few seconds at most) until the robot has done the cut and the rest this

@@ -67,6 +67,7 @@ PRIVATE_STATE_KEYS = frozenset(
         "camera_connected",
         "paused_reasons",
         "stop_latched",
+        "stop_id",
         "timer",
     }
 )

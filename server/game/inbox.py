@@ -34,10 +34,16 @@ Verb = Literal[
 
 @dataclass
 class Command:
-    """A therapist's command; ``reply`` gets its outcome."""
+    """A therapist's command; ``reply`` gets its outcome.
+
+    ``stamp`` is the emergency stop's generation when the command arrived (the robot
+    worker's ``stop_generation``): one from before the latest stop or release is refused
+    (server/game/commands.py), however long it waited on its way.
+    """
 
     verb: Verb
     args: dict[str, Any] = field(default_factory=dict)
+    stamp: int | None = None
     reply: asyncio.Future[Any] = field(
         default_factory=lambda: asyncio.get_running_loop().create_future()
     )

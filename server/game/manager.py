@@ -229,14 +229,21 @@ class SessionManager:
         """Whether this server has the session ``session_id`` live, or is resuming it."""
         return session_id in self._resuming or session_id in self._sessions
 
-    async def start(self, session: GameSession) -> None:
+    async def start(self, session: GameSession, *, stamp: int | None = None) -> None:
         """Start ``session``; a session that played its last line and is only saying goodbye
         is ended first, so the next child's session starts from the form without a stop.
+
+        Args:
+            session: the session to start.
+            stamp: the stop's generation when the command came (default: now, before the
+                robot settles): a stop or release meanwhile refuses it.
 
         Raises:
             InvalidAction: another session is still playing its lines (or paused), or
                 ``session`` cannot start (see :meth:`GameSession.start`).
         """
+        if stamp is None:
+            stamp = self.robot.stop_generation
         active = self.active
         if active is not None and active is not session and active.phase == "ended":
             logger.info(
@@ -249,7 +256,7 @@ class SessionManager:
         for other in self.list():
             if other is not session:
                 await other.robot_settled()
-        await session.start()
+        await session.start(stamp=stamp)
 
     def _claim(self, session: GameSession) -> None:
         active = self.active
@@ -321,34 +328,47 @@ class SessionManager:
         try:
             active = self.active
             if active is not None:
-                return await active.emergency_stop(reason)
-            # Latched on this line, before any await; the robot's answer comes from the
-            # stop's own thread.
-            report = await asyncio.wrap_future(self.robot.stop_now(reason))
-            if report.acknowledged:
-                text = stop_message(self.robot.stop_reason)
-                self._publish("alert", alert_payload("emergency_stop", text))
+                report = await active.emergency_stop(reason)
             else:
-                text = f"Robot unreachable: stop it by hand ({report.message})."
-                self._publish("alert", alert_payload("robot_unreachable", text))
+                # Latched on this line, before any await; the robot's answer comes from the
+                # stop's own thread.
+                report = await asyncio.wrap_future(self.robot.stop_now(reason))
+                if report.acknowledged:
+                    text = stop_message(self.robot.stop_reason)
+                    self._publish("alert", alert_payload("emergency_stop", text))
+                else:
+                    text = f"Robot unreachable: stop it by hand ({report.message})."
+                    self._publish("alert", alert_payload("robot_unreachable", text))
+            unsaved = self.robot.stop_unsaved
+            if unsaved:
+                text = (
+                    f"The emergency stop could not be written to disk ({unsaved}): it holds now, "
+                    "but a restart would lose it, and it cannot be released until the data "
+                    "folder can be written. Keep the robot stopped and call for help."
+                )
+                self._publish("alert", alert_payload("stop_not_kept", text))
             return report
         finally:
             self._stops.discard(in_flight)
             in_flight.set_result(None)
 
-    async def release_stop(self) -> None:
-        """Release the robot's emergency stop. Nothing moves: a session it paused stays
-        paused for the therapist, who resumes it. A release pressed while a stop is still
-        being made waits for it, so the session and the robot never disagree.
+    async def release_stop(self, stop_id: int | None = None) -> None:
+        """Release the robot's emergency stop ``stop_id`` (default: the one that holds now).
+        Nothing moves: a session it paused stays paused for the therapist, who resumes it. A
+        release pressed while a stop is still being made waits for it, so the session and the
+        robot never disagree; a stop pressed after the one named is not released.
 
         Raises:
-            InvalidAction: the stop is not latched.
+            InvalidAction: not released (no stop holds, a newer one does, or it could not be
+                kept on disk), with the reason.
         """
+        if stop_id is None:
+            stop_id = self.robot.stop_id
         while self._stops:
             await asyncio.wait(list(self._stops))
-        if not self.robot.stop_latched:
-            raise InvalidAction("nothing to release: the emergency stop is not latched")
-        await asyncio.wrap_future(self.robot.release_now())
+        refusal = await asyncio.wrap_future(self.robot.release_now(stop_id))
+        if refusal:
+            raise InvalidAction(refusal)
         logger.info("emergency stop released")
         for session in self._sessions.values():
             if session.status != "ended":

@@ -114,7 +114,7 @@ class SessionOwner:
     def _handle(self, message: Message) -> None:
         if isinstance(message, Command):
             try:
-                result = commands.apply(self, message.verb, message.args)
+                result = commands.apply(self, message.verb, message.args, message.stamp)
             except InvalidAction as exc:
                 if not message.reply.done():
                     message.reply.set_exception(exc)

@@ -159,6 +159,7 @@ def snapshot_payload(
     state: SessionState,
     deadline: float | None,
     stop_latched: bool = False,
+    stop_id: int | None = None,
     timer: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The ``state`` topic payload (JSON-safe).
@@ -172,6 +173,7 @@ def snapshot_payload(
         state: where it stands.
         deadline: epoch seconds when the open response window closes, or None.
         stop_latched: the robot's emergency stop holds (until the therapist releases it).
+        stop_id: the stop that holds, which a release names (None when none does).
         timer: seconds played and paused (:meth:`server.game.timer.SessionTimer.payload`).
 
     Returns:
@@ -202,6 +204,7 @@ def snapshot_payload(
         "camera_connected": state.camera_connected,
         "paused_reasons": sorted(state.reasons),
         "stop_latched": stop_latched,
+        "stop_id": stop_id,
         "alert": state.alert,
         "trial_count": state.trial_count,
         # The attention-getters tried on the current line so far (server/game/getters.py).

@@ -1,10 +1,12 @@
 """The emergency stop's own parts: a latch kept on disk, and a watchdog on the event loop.
 
 The latch is the one truth about the stop (the worker, the game and the pages read it here).
-It is set in memory at once, under the worker's lock, by whoever stops; the file is written
-afterwards on the stop's own thread, so a stop never waits for a disk. At start-up the file
-is read before the robot is connected: a server restarted after a stop comes back stopped,
-and only a therapist's release clears it (the file goes with the release).
+It is set in memory at once, under the worker's lock, by whoever stops, so nothing queued
+afterwards reaches the robot; then, on the stop's own thread, it is written to disk (flushed
+to the device) before the robot is told: a server killed while the robot is slow to answer
+still comes back stopped. At start-up the file is read before the robot is connected, and
+only a therapist's release of that very stop clears it (the file then says released, and
+keeps the count of stops and releases, so stamps stay comparable across restarts).
 
 A file that cannot be read, or says anything but "released", counts as latched: when in
 doubt, the robot stays still.
@@ -45,9 +47,17 @@ def stop_message(reason: str) -> str:
 
 
 class StopLatch:
-    """The emergency stop's latch, kept on disk when given a path.
+    """The emergency stop's latch: a count of every stop and release, kept on disk when given
+    a path.
 
-    Not thread-safe by itself: the robot worker reads and sets it under its own lock.
+    ``generation`` grows by one at every stop (pressed again too) and every release, and is
+    kept across restarts: a command stamped with an older generation comes from before the
+    latest stop or release (server/game/commands.py refuses it). ``stop_id`` is the generation
+    of the latest stop while latched: a release names it, so it clears that stop and never a
+    newer one that came while it waited.
+
+    Not thread-safe by itself: the robot worker reads and sets it under its own lock, and
+    writes the :meth:`record` it took there off the lock, with :meth:`write`.
     """
 
     def __init__(self, path: Path | None = None) -> None:
@@ -55,51 +65,78 @@ class StopLatch:
         path: where the latch is kept across restarts (None: in memory only).
         """
         self.path = path
-        self.latched = False
+        self.generation = 0
+        self.stop_id: int | None = None
         self.reason = ""
         self.since: datetime | None = None
+        # Why the latest write of a latched stop failed ("" when it is on disk, or in memory
+        # only by design): the stop is then not kept across a restart, and is not released.
+        self.unsaved = ""
         if path is not None:
             self._load(path)
 
+    @property
+    def latched(self) -> bool:
+        """The stop holds."""
+        return self.stop_id is not None
+
     def set(self, reason: str) -> bool:
-        """Latch, in memory only (:meth:`save` writes it); True when it was not latched."""
+        """Latch, in memory only (:meth:`write` keeps it); True when it was not latched.
+
+        Every call is a new stop (its own ``stop_id``); the first reason stays.
+        """
         newly = not self.latched
+        self.generation += 1
+        self.stop_id = self.generation
         if newly:
-            self.latched = True
             self.reason = reason
             self.since = datetime.now(UTC)
         return newly
 
-    def clear(self) -> None:
-        """Release: in memory and on disk (a file that cannot be removed is logged)."""
-        self.latched = False
+    def clear(self, stop_id: int) -> bool:
+        """Release the stop ``stop_id``, in memory (:meth:`write` keeps it); False, and
+        nothing changes, when it is not the stop that holds (none holds, or a newer one)."""
+        if self.stop_id is None or stop_id != self.stop_id:
+            return False
+        self.generation += 1
+        self.stop_id = None
         self.reason = ""
         self.since = None
-        if self.path is None:
-            return
-        try:
-            self.path.unlink(missing_ok=True)
-        except OSError as exc:
-            # Safe side: the next start-up comes back latched and the therapist releases again.
-            logger.error("emergency stop released, but %s stays: %s", self.path, exc)
+        self.unsaved = ""
+        return True
 
-    def save(self) -> None:
-        """Write the latch to disk if it is set (atomically: a crash leaves old or new)."""
-        path = self.path
-        if path is None or not self.latched:
-            return
+    def record(self) -> dict[str, object]:
+        """What :meth:`write` keeps: the latch as it is now."""
+        if self.stop_id is None:
+            return {"latched": False, "generation": self.generation}
         since = self.since.isoformat() if self.since is not None else None
-        data = json.dumps({"latched": True, "reason": self.reason, "since": since})
+        return {
+            "latched": True,
+            "generation": self.generation,
+            "stop_id": self.stop_id,
+            "reason": self.reason,
+            "since": since,
+        }
+
+    def write(self, record: dict[str, object]) -> str:
+        """Keep ``record`` on disk, flushed to the device before it returns, atomically (a
+        crash leaves the old file or the new one); "" once written, else why not."""
+        path = self.path
+        if path is None:
+            return ""
         tmp = path.with_suffix(".tmp")
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             with open(tmp, "w", encoding="utf-8") as handle:
-                handle.write(data)
+                handle.write(json.dumps(record))
                 handle.flush()
                 os.fsync(handle.fileno())
             os.replace(tmp, path)
+            _sync_folder(path.parent)
         except OSError as exc:
-            logger.error("emergency stop latched but not kept on disk (%s): %s", path, exc)
+            logger.error("emergency stop record not kept on disk (%s): %s", path, exc)
+            return f"{path}: {exc.strerror or exc}"
+        return ""
 
     def _load(self, path: Path) -> None:
         try:
@@ -116,6 +153,9 @@ class StopLatch:
         except ValueError as exc:
             self._restore(f"{UNKNOWN_REASON} ({path} damaged: {exc})", None)
             return
+        generation = data.get("generation")
+        if isinstance(generation, int) and not isinstance(generation, bool) and generation > 0:
+            self.generation = generation
         if data.get("latched") is False:
             return
         reason = data.get("reason")
@@ -127,10 +167,26 @@ class StopLatch:
         self._restore(reason if isinstance(reason, str) and reason else UNKNOWN_REASON, when)
 
     def _restore(self, reason: str, since: datetime | None) -> None:
-        self.latched = True
+        # A stop of its own, newer than any command the pages may still hold.
+        self.generation += 1
+        self.stop_id = self.generation
         self.reason = reason
         self.since = since
         logger.warning("emergency stop still latched from before: %s", reason)
+
+
+def _sync_folder(folder: Path) -> None:
+    """Flush the folder's entry of a file just replaced (a rename is kept only then)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return  # not every system opens folders; the file itself is flushed
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
 
 
 class LoopWatchdog:

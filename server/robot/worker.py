@@ -93,6 +93,18 @@ class _Call:
     cut: Cut | None = None  # set (under the lock) when a stop or an interrupt hit it running
 
 
+def _release_refusal(latch: StopLatch, stop_id: int | None) -> str:
+    """Why ``stop_id`` cannot be released now ("" when it can)."""
+    if latch.stop_id is None:
+        return "nothing to release: the emergency stop is not latched"
+    if stop_id != latch.stop_id:
+        return (
+            "not released: the emergency stop was pressed again since; check the child and "
+            "the robot, then release the stop that holds now"
+        )
+    return ""
+
+
 class RobotWorker:
     """Serialises calls to one robot on its own thread; owns the emergency stop's latch."""
 
@@ -168,6 +180,26 @@ class RobotWorker:
         """Why the stop is latched ("" when it is not)."""
         with self._lock:
             return self._latch.reason
+
+    @property
+    def stop_id(self) -> int | None:
+        """The stop that holds, for a release to name (None when none holds)."""
+        with self._lock:
+            return self._latch.stop_id
+
+    @property
+    def stop_generation(self) -> int:
+        """How many stops and releases there have been: a command is stamped with it when
+        it arrives, and refused if it has changed by the time it is handled."""
+        with self._lock:
+            return self._latch.generation
+
+    @property
+    def stop_unsaved(self) -> str:
+        """Why the latched stop is not kept on disk ("" when it is, or none holds): a restart
+        would lose it, so it is not released until it is."""
+        with self._lock:
+            return self._latch.unsaved
 
     def add_connection_listener(self, listener: ConnectionListener) -> None:
         """Call ``listener(connected)`` on the event loop whenever the connection changes."""
@@ -338,9 +370,10 @@ class RobotWorker:
 
         Takes the worker's lock and nothing else (no pool, no disk, no network), so it is
         done when it returns, however busy the rest of the server is: no call taken from the
-        queue afterwards reaches the robot. The backend's stop (halt every motion and sound)
-        and the latch's file are done on the stop's own thread. Pressing again sends the
-        stop again; the first reason stays.
+        queue afterwards reaches the robot. Then, on the stop's own thread, the latch is
+        written to disk (flushed) and the backend's stop halts every motion and sound, in
+        that order. Pressing again is a new stop (a release must name it) and sends the stop
+        again; the first reason stays.
 
         Args:
             reason: why, for the therapist (e.g. the watchdog's "the server did not answer").
@@ -363,6 +396,9 @@ class RobotWorker:
         return self.stop_now(reason).result()
 
     def _stop_backend(self) -> StopReport:
+        # On disk before the robot is told: a robot slow to answer (a second, for a silent
+        # NAOqi) must not leave a window in which a killed server forgets the stop.
+        self._keep()
         try:
             report = self.robot.emergency_stop()
         except Exception as exc:
@@ -370,8 +406,18 @@ class RobotWorker:
             report = StopReport(False, f"{UNREACHABLE} ({exc})")
         log = logger.warning if report.acknowledged else logger.error
         log("emergency stop: %s", report.message)
-        self._latch.save()  # after the robot: the stop first, the disk next
         return report
+
+    def _keep(self) -> str:
+        """Write the latch as it is now (on the stop's thread, where every write is made, in
+        order); "" once on disk, else why not, which a latched stop remembers."""
+        with self._lock:
+            record = self._latch.record()
+        error = self._latch.write(record)  # off the lock: a stop never waits for the disk
+        with self._lock:
+            if self._latch.generation == record["generation"]:
+                self._latch.unsaved = error if self._latch.latched else ""
+        return error
 
     def _resend_stop(self) -> None:
         """The stop again (on the stop's thread), unless it was released meanwhile.
@@ -382,20 +428,51 @@ class RobotWorker:
         if self.stop_latched:
             self._stop_backend()
 
-    def release_now(self) -> concurrent.futures.Future[None]:
-        """Clear the latch, on the stop's thread after every stop sent before (the event
-        loop awaits the future). The only way out of an emergency stop; moves nothing."""
-        return self._stopper.submit(self._release)
+    def release_now(self, stop_id: int | None = None) -> concurrent.futures.Future[str]:
+        """Clear the stop ``stop_id`` (default: the one that holds now), on the stop's thread
+        after every stop sent before (the event loop awaits the future). The only way out of
+        an emergency stop; moves nothing.
 
-    def release_stop(self) -> None:
+        A stop pressed after the one named is not cleared: a release queued behind it can
+        never swallow it.
+
+        Returns:
+            Done with "" once released, or the reason it was not (for the therapist): no stop
+            holds, a newer stop holds, or the stop could not be kept on disk.
+        """
+        if stop_id is None:
+            stop_id = self.stop_id
+        return self._stopper.submit(self._release, stop_id)
+
+    def release_stop(self, stop_id: int | None = None) -> str:
         """:meth:`release_now`, waited for (for threads and scripts)."""
-        self.release_now().result()
+        return self.release_now(stop_id).result()
 
-    def _release(self) -> None:
+    def _release(self, stop_id: int | None) -> str:
+        with self._lock:
+            refusal = _release_refusal(self._latch, stop_id)
+            unsaved = self._latch.unsaved
+        if refusal:
+            return refusal
+        if unsaved and self._keep():
+            # Released now, a restart would find no stop on disk: that would be the first
+            # time anyone knew it was lost. The folder is mended first.
+            return (
+                f"the emergency stop could not be kept on disk ({self.stop_unsaved}); it stays "
+                "latched until the server's data folder can be written"
+            )
         with self._lock:  # the latch and the backend's own flag clear together
-            self._latch.clear()
+            refusal = _release_refusal(self._latch, stop_id)
+            if refusal:
+                return refusal
+            self._latch.clear(stop_id if stop_id is not None else -1)
             self.robot.release_stop()
-        logger.warning("emergency stop released")
+            record = self._latch.record()
+        # Written off the lock; a failed write leaves the latched file, so a restart comes
+        # back stopped and the therapist releases again: the safe side.
+        self._latch.write(record)
+        logger.warning("emergency stop %s released", stop_id)
+        return ""
 
     def interrupt(self) -> concurrent.futures.Future[None]:
         """Pause or skip: drop queued calls and cut the running one; does not latch.

@@ -110,7 +110,8 @@ def test_emergency_stop_is_never_refused_and_holds_until_released(client: TestCl
     assert stopped.json()["robot_stop"]["acknowledged"] is True
     refused = client.post(f"/api/sessions/{sid}/start")
     assert refused.status_code == 409 and "latched" in refused.json()["detail"]
-    assert client.post("/api/robot/release").json()["latched"] is False
+    first = stopped.json()["stop_id"]
+    assert client.post("/api/robot/release", json={"stop_id": first}).json()["latched"] is False
     client.post(f"/api/sessions/{sid}/start")
     state = client.post(f"/api/sessions/{sid}/emergency-stop").json()
     assert state["status"] == "paused" and state["paused_reasons"] == ["emergency"]
@@ -121,13 +122,30 @@ def test_emergency_stop_is_never_refused_and_holds_until_released(client: TestCl
         "acknowledged": True,
         "message": robot["message"],
         "latched": True,
+        "stop_id": robot["stop_id"],
     }
+    assert robot["stop_id"] > state["stop_id"]  # pressed again: a stop of its own
     assert client.post(f"/api/sessions/{sid}/resume").status_code == 409
     assert client.get(f"/api/sessions/{sid}").json()["stop_latched"] is True  # after a reload
-    assert client.post("/api/robot/release").status_code == 200
+    health = client.get("/api/health").json()
+    assert (health["stop_latched"], health["stop_id"], health["stop_kept"]) == (
+        True,
+        robot["stop_id"],
+        True,
+    )
+    # A release must say which stop it releases: none named, or one that no longer holds
+    # (the therapist saw the first press, not the second), releases nothing.
+    unnamed = client.post("/api/robot/release")
+    assert unnamed.status_code == 422 and "stop_id" in unnamed.text
+    older = client.post("/api/robot/release", json={"stop_id": state["stop_id"]})
+    assert older.status_code == 409 and "pressed again" in older.json()["detail"]
+    assert client.get(f"/api/sessions/{sid}").json()["stop_latched"] is True
+    released = client.post("/api/robot/release", json={"stop_id": robot["stop_id"]})
+    assert released.status_code == 200
     state = client.get(f"/api/sessions/{sid}").json()
     assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
-    again = client.post("/api/robot/release")
+    assert state["stop_id"] is None and client.get("/api/health").json()["stop_id"] is None
+    again = client.post("/api/robot/release", json={"stop_id": robot["stop_id"]})
     assert again.status_code == 409 and "not latched" in again.json()["detail"]
     assert client.post(f"/api/sessions/{sid}/resume").json()["status"] == "running"
 

@@ -161,8 +161,12 @@ def test_the_stop_latches_and_releases_over_the_socket_with_no_session(
         ws.send_json({"topic": "command", "payload": {"action": "emergency-stop"}})
         assert receive_until(ws, "state", lambda s: s["stop_latched"])["status"] == "idle"
         ws.send_json({"topic": "hello", "payload": {}})
-        assert receive_until(ws, "state")["stop_latched"] is True, "after a reload too"
+        stopped = receive_until(ws, "state")
+        assert stopped["stop_latched"] is True, "after a reload too"
         ws.send_json({"topic": "command", "payload": {"action": "release"}})
+        assert "stop_id" in receive_until(ws, "error")["reason"]  # which stop: it must say
+        release = {"action": "release", "stop_id": stopped["stop_id"]}
+        ws.send_json({"topic": "command", "payload": release})
         receive_until(ws, "state", lambda s: not s["stop_latched"])
-        ws.send_json({"topic": "command", "payload": {"action": "release"}})
+        ws.send_json({"topic": "command", "payload": release})
         assert "not latched" in receive_until(ws, "error")["reason"]

@@ -6,6 +6,7 @@ from __future__ import annotations
 import sqlite3
 import time
 from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -62,7 +63,11 @@ def assert_stopped(client: TestClient, **kwargs: object) -> None:
 
 def release(client: TestClient, token: str) -> None:
     """The therapist's release (a valid credential, the database answering)."""
-    answer = client.post("/api/robot/release", headers={"Authorization": f"Bearer {token}"})
+    answer = client.post(
+        "/api/robot/release",
+        headers={"Authorization": f"Bearer {token}"},
+        json={"stop_id": services_of(client).robot.stop_id},
+    )
     assert answer.status_code == 200, answer.text
     assert not services_of(client).robot.stop_latched
 
@@ -123,3 +128,39 @@ def test_after_a_restart_an_old_token_and_an_ended_login_still_stop_a_locked_ser
         with database_locked(settings.data_dir / "comptine.db"):
             assert_stopped(second)
         release(second, token)
+
+
+def test_a_resume_sent_before_a_stop_and_its_release_is_refused_once_the_database_frees(
+    tmp_path: Path,
+) -> None:
+    """Resume sent, held on its way by a locked database; the stop pressed and released
+    meanwhile: when the Resume is handled at last, it is refused, and nothing plays."""
+    settings = fast_settings(tmp_path)
+    with open_client(settings, authenticated=False) as client:
+        token = api_token(client)
+        auth = {"Authorization": f"Bearer {token}"}
+        sid = client.post(
+            "/api/sessions", headers=auth, json={"child_name": "Léo", "rhyme_id": "mains-en-lair"}
+        ).json()["session_id"]
+        assert client.post(f"/api/sessions/{sid}/start", headers=auth).is_success
+        assert client.post(f"/api/sessions/{sid}/pause", headers=auth).is_success
+        robot = services_of(client).robot
+        with ThreadPoolExecutor(2) as pool:
+            with database_locked(settings.data_dir / "comptine.db"):
+                resume = pool.submit(client.post, f"/api/sessions/{sid}/resume", headers=auth)
+                time.sleep(0.5)
+                assert not resume.done(), "the Resume was meant to wait for the database"
+                assert_stopped(client, headers=auth)
+                released = pool.submit(
+                    client.post, "/api/robot/release", headers=auth, json={"stop_id": robot.stop_id}
+                )
+                time.sleep(1.0)
+            assert released.result().status_code == 200, released.result().text
+            answer = resume.result()
+        assert answer.status_code == 409, answer.text
+        assert "before the emergency stop" in answer.json()["detail"]
+        state = client.get(f"/api/sessions/{sid}", headers=auth).json()
+        assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
+        # The therapist's own Resume, after the release, plays.
+        again = client.post(f"/api/sessions/{sid}/resume", headers=auth)
+        assert again.json()["status"] == "running"

@@ -137,7 +137,13 @@ def test_the_stop_goes_through_a_flood_of_connections_at_the_cap(server: str) ->
     time.sleep(2 * HEAD_TIMEOUT_S)  # the flood gone: the server serves again
     with httpx.Client(base_url=server, timeout=10) as api:
         assert api.get("/api/health").status_code == 200
-        api.post("/api/robot/release", headers={"Authorization": f"Bearer {token}"})
+        stop_id = api.get("/api/health").json()["stop_id"]
+        released = api.post(
+            "/api/robot/release",
+            headers={"Authorization": f"Bearer {token}"},
+            json={"stop_id": stop_id},
+        )
+        assert released.status_code == 200, released.text
 
 
 def test_sockets_take_no_compression_and_no_frame_larger_than_a_command(server: str) -> None:

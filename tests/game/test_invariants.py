@@ -57,6 +57,8 @@ VERBS = (
     "release",
     "stop",
 )
+# What a command from before a stop or a release may no longer do once handled after it.
+STAMPED = frozenset({"start", "resume", "skip", "repeat", "previous", "override", "stop"})
 # The therapist's word that the robot may move again (after a restart, a return, a release).
 GO = frozenset({"start", "resume", "stop"})
 
@@ -130,10 +132,15 @@ class SessionMachine(RuleBasedStateMachine):
             answer.add_done_callback(lambda _: events.append(("test", {"action": "latched"})))
             return answer
 
-        def release_now() -> concurrent.futures.Future[None]:
-            if worker.stop_latched:
-                events.append(marker("released"))
-            return release()
+        def release_now(stop_id: int | None = None) -> concurrent.futures.Future[str]:
+            answer = release(stop_id)
+
+            def released(done: concurrent.futures.Future[str]) -> None:
+                if done.result() == "":  # refused (a newer stop holds): still stopped
+                    events.append(marker("released"))
+
+            answer.add_done_callback(released)
+            return answer
 
         worker.stop_now = stop_now  # type: ignore[method-assign]
         worker.release_now = release_now  # type: ignore[method-assign]
@@ -156,10 +163,15 @@ class SessionMachine(RuleBasedStateMachine):
 
     # ----- steps -----
 
-    async def _command(self, verb: str, outcome: str = "incorrect") -> None:
+    async def _command(
+        self, verb: str, outcome: str = "incorrect", stamp: int | None = None
+    ) -> None:
+        """The therapist's ``verb``; with ``stamp``, one that arrived before a stop or a
+        release and is handled only now (it must be refused: no go of the therapist's)."""
         s, m = self.h.session, self.h.manager
         count = len(s._ctx.records)
-        if verb in GO:
+        stale = stamp is not None
+        if verb in GO and not stale:
             self.h.events.append(marker("go"))
         try:
             if verb == "emergency_stop":
@@ -167,20 +179,19 @@ class SessionMachine(RuleBasedStateMachine):
             elif verb == "release":
                 await m.release_stop()
             elif verb == "override":
-                await s.override(outcome, "therapist")
+                await s.override(outcome, "therapist", stamp=stamp)
+            elif verb == "pause":
+                await s.pause()
             else:
-                await getattr(
-                    s,
-                    {"skip": "skip_line", "repeat": "repeat_line"}.get(verb, verb)
-                    if verb not in ("previous",)
-                    else "previous_line",
-                )()
-                if verb in ("repeat", "previous"):
-                    # The visit begins when the owner applies the command: after the trials
-                    # counted before the call, and at the latest after those counted once it
-                    # returned (a command sent at the same moment may record one in between).
-                    self.new_visits += [count, len(s._ctx.records)]
-            if verb in GO:
+                method = {"skip": "skip_line", "repeat": "repeat_line", "previous": "previous_line"}
+                await getattr(s, method.get(verb, verb))(stamp=stamp)
+            assert not (stale and verb in STAMPED), f"a {verb} from before the stop was done"
+            if verb in ("repeat", "previous"):
+                # The visit begins when the owner applies the command: after the trials
+                # counted before the call, and at the latest after those counted once it
+                # returned (a command sent at the same moment may record one in between).
+                self.new_visits += [count, len(s._ctx.records)]
+            if verb in GO and not stale:
                 # The therapist's word counts from when it is sent (what it starts may move
                 # before the call returns) and again once applied: a Stop sent with a Release
                 # is applied after it, and the rest it asks for is the therapist's word too.
@@ -195,6 +206,39 @@ class SessionMachine(RuleBasedStateMachine):
     @rule(outcome=st.sampled_from([*OUTCOMES, "great"]))
     def override(self, outcome: str) -> None:
         self._run(self._command("override", outcome))
+
+    @rule(verb=st.sampled_from([*VERBS, "override"]), wait=st.floats(0, 3))
+    def command_from_before_a_stop_and_its_release(self, verb: str, wait: float) -> None:
+        """Sent, then held on its way (a locked database) while the stop is pressed and
+        released: handled only then, it is refused, and nothing moves."""
+
+        async def late() -> None:
+            stamp = self.h.worker.stop_generation
+            await self._command("emergency_stop")
+            await asyncio.sleep(wait)
+            await self._command("release")
+            await self._command(verb, stamp=stamp)
+
+        self._run(self._then_wait(late(), wait))
+
+    @rule()
+    def a_stop_behind_a_queued_release(self) -> None:
+        """Stop, release, stop, all at once: the release named the first stop, so the second
+        holds, in the worker, the robot and the session alike."""
+
+        async def three() -> None:
+            await asyncio.gather(
+                self._command("emergency_stop"),
+                self._command("release"),
+                self._command("emergency_stop"),
+            )
+
+        self._run(three())
+        assert self.h.worker.stop_latched, "a stop behind a release was swallowed"
+        assert self.h.robot._halted.is_set(), "the robot's own flag was cleared"
+        if self.h.session.status in ("running", "paused"):  # one it holds (not ready)
+            state = self._run(self._snapshot())
+            assert "emergency" in state["paused_reasons"], state["paused_reasons"]
 
     @rule(first=st.sampled_from(VERBS), second=st.sampled_from(VERBS))
     def two_requests_at_once(self, first: str, second: str) -> None:

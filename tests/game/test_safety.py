@@ -72,9 +72,11 @@ def test_repeat_then_emergency_stop_from_two_requests_makes_no_gesture_after_the
         stop = asyncio.create_task(h.manager.emergency_stop())
         repeated, _ = await asyncio.gather(repeat, stop, return_exceptions=True)
         # The stop latches the moment it is asked: a repeat the session takes after that is
-        # refused, one it took before is cut.
+        # refused (it came before the stop, or it finds the stop latched), one it took
+        # before is cut.
         if repeated is not None:
-            assert isinstance(repeated, InvalidAction) and "latched" in str(repeated)
+            assert isinstance(repeated, InvalidAction)
+            assert "latched" in str(repeated) or "before the emergency stop" in str(repeated)
         stopped_at = max(
             i for i, (t, p) in enumerate(h.events) if t == "robot" and p["action"] == "stop"
         )

@@ -305,4 +305,4 @@ def test_a_server_restarted_while_stopped_comes_back_stopped_and_moves_nothing(
     asyncio.run(serve_once(first))
     assert StopLatch(latch_file).latched
     asyncio.run(serve_once(second))
-    assert not latch_file.exists()
+    assert not StopLatch(latch_file).latched

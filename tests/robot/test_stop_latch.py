@@ -36,12 +36,29 @@ def test_a_latch_survives_a_restart_until_released(tmp_path: Path) -> None:
     latch = StopLatch(path)
     assert not latch.latched and not path.exists()
     assert latch.set("the watchdog stopped it") and not latch.set("pressed again")
-    latch.save()
+    assert latch.write(latch.record()) == ""
     again = StopLatch(path)
     assert again.latched and again.reason == "the watchdog stopped it"
     assert again.since is not None
-    again.clear()
-    assert not path.exists() and not StopLatch(path).latched
+    # Read back, it is a stop of its own: a release named before the restart is not it.
+    assert again.stop_id is not None and again.stop_id > latch.generation
+    assert not again.clear(latch.generation) and again.latched
+    assert again.clear(again.stop_id)
+    again.write(again.record())
+    back = StopLatch(path)
+    assert not back.latched
+    # The count goes on across the restart: a stamp from before it is still older.
+    assert back.generation == again.generation > latch.generation
+
+
+def test_a_release_clears_only_the_stop_it_names(tmp_path: Path) -> None:
+    latch = StopLatch(tmp_path / LATCH_FILE)
+    latch.set(PRESSED)
+    first = latch.stop_id
+    latch.set(PRESSED)  # pressed again: a newer stop
+    assert first is not None and not latch.clear(first) and latch.latched
+    assert latch.stop_id is not None and latch.clear(latch.stop_id)
+    assert not latch.latched and not latch.clear(first)
 
 
 @pytest.mark.parametrize("text", ["{not json", "[1, 2]", '{"latched": "yes"}', ""])
@@ -57,7 +74,8 @@ def test_a_latch_that_cannot_be_written_still_holds_in_memory(tmp_path: Path) ->
     blocker.write_text("a file where the data folder should be", encoding="utf-8")
     latch = StopLatch(blocker / LATCH_FILE)
     latch.set(PRESSED)
-    latch.save()  # logged, never raised: the stop is not refused for a disk
+    # Said, never raised: the stop is not refused for a disk.
+    assert "not-a-folder" in latch.write(latch.record())
     assert latch.latched
 
 
@@ -75,8 +93,8 @@ def test_a_worker_started_on_a_latched_file_connects_without_moving_and_refuses_
         await asyncio.sleep(0.1)
         # Reached, sent the stop again, and nothing else: no wake-up, no rest, no word.
         assert set(actions.names()) <= {"stop"}, actions.names()
-        worker.release_stop()
-        assert not path.exists()
+        assert worker.release_stop() == ""
+        assert not StopLatch(path).latched
         await asyncio.sleep(0.1)
         assert set(actions.names()) <= {"stop"}  # a release alone moves nothing
         await worker.speak("hello", "en")  # and the robot obeys again
@@ -103,6 +121,8 @@ def test_the_stop_latches_at_once_while_the_robot_takes_its_time_to_answer(
             answer = worker.stop_now()
             # Done on return: latched, the queue dropped, before the robot has answered.
             assert worker.stop_latched and not answer.done()
+            # On disk before the robot is told: a server killed now comes back stopped.
+            await until(lambda: StopLatch(path).latched)
             with pytest.raises(RobotStopped, match="dropped"):
                 await queued
             with pytest.raises(RobotStopped):
@@ -112,13 +132,63 @@ def test_the_stop_latches_at_once_while_the_robot_takes_its_time_to_answer(
             assert report.acknowledged
             with pytest.raises(RobotStopped):
                 await speech
-            assert StopLatch(path).latched  # on disk once the robot has answered
+            assert StopLatch(path).latched
             gate.set()
             await asyncio.gather(*blockers)
         finally:
             HeldStop.held.set()
 
     run(scenario, HeldStop, StopLatch(path))
+
+
+def test_a_stop_behind_a_queued_release_is_never_swallowed(tmp_path: Path) -> None:
+    """Stop, release, stop, with the robot slow to answer the first: the release waits on
+    the stop's thread behind the first stop, and by then a newer stop holds."""
+    path = tmp_path / LATCH_FILE
+    HeldStop.held.clear()
+
+    async def scenario(worker: RobotWorker, robot: SimulatedRobot, _actions: Actions) -> None:
+        try:
+            first = worker.stop_now()
+            release = worker.release_now()  # names the first stop, the one that holds now
+            second = worker.stop_now()
+            HeldStop.held.set()
+            await asyncio.wrap_future(first)
+            assert "pressed again" in await asyncio.wrap_future(release)
+            await asyncio.wrap_future(second)
+            # Worker, robot and disk agree: stopped.
+            assert worker.stop_latched and StopLatch(path).latched
+            with pytest.raises(RobotStopped):
+                await worker.speak("hello", "en")
+            assert robot._halted.is_set()
+            assert worker.release_stop() == ""  # the stop that holds now is released
+            assert not worker.stop_latched and not robot._halted.is_set()
+            assert "not latched" in worker.release_stop()
+        finally:
+            HeldStop.held.set()
+
+    run(scenario, HeldStop, StopLatch(path))
+
+
+def test_a_stop_that_cannot_be_kept_on_disk_is_said_and_not_released(tmp_path: Path) -> None:
+    folder = tmp_path / "data"
+    folder.mkdir()
+    path = folder / LATCH_FILE
+
+    async def scenario(worker: RobotWorker, _robot: SimulatedRobot, _actions: Actions) -> None:
+        folder.rmdir()  # the data folder is gone, a file in its place: nothing can be written
+        folder.write_text("not a folder", encoding="utf-8")
+        report = await asyncio.wrap_future(worker.stop_now())
+        assert report.acknowledged  # the robot stopped all the same
+        assert str(path) in worker.stop_unsaved
+        assert "could not be kept on disk" in worker.release_stop()
+        assert worker.stop_latched
+        folder.unlink()  # mended
+        folder.mkdir()
+        assert worker.release_stop() == ""  # written at last, then released
+        assert not worker.stop_latched and not worker.stop_unsaved
+
+    run(scenario, latch=StopLatch(path))
 
 
 def test_a_stop_pressed_while_the_robot_is_away_is_sent_again_when_it_comes_back(

@@ -312,15 +312,21 @@ const PAUSE_TEXT = {
   error: "internal error",
 };
 
-async function releaseStop() {
+// The release names the stop the therapist saw when they opened the dialog: a stop pressed
+// again since (another page, the watchdog) is not released by it.
+async function releaseStop(stopId) {
   if (feedback.busy) return;
-  const answer = await feedback.run("release", ui.state, () => api("POST", "/api/robot/release"));
+  const answer = await feedback.run("release", ui.state,
+    () => api("POST", "/api/robot/release", { stop_id: stopId }));
   if (answer) ui.stopAcknowledged = true;
 }
 
-$("release-stop").addEventListener("click", () => $("release-dialog").showModal());
+$("release-stop").addEventListener("click", () => {
+  ui.releasing = ui.state ? ui.state.stop_id : null;
+  $("release-dialog").showModal();
+});
 $("release-dialog").addEventListener("close", () => {
-  if ($("release-dialog").returnValue === "release") releaseStop();
+  if ($("release-dialog").returnValue === "release") releaseStop(ui.releasing);
 });
 
 /**
@@ -604,6 +610,7 @@ const ALERT_KIND_TEXT = {
   child_reacquired: "Child back in view", child_unconfirmed: "Who is the child?",
   child_pick_failed: "Pick not applied", emergency_stop: "Emergency stop",
   stop_released: "Stop released", robot_unreachable: "Robot unreachable",
+  stop_not_kept: "Stop not kept on disk",
   prompt_request: "Your prompt", attention: "Attention", store_error: "Not saved",
   error: "Error",
 };
