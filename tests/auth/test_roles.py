@@ -191,3 +191,22 @@ def test_the_last_admin_cannot_be_made_a_therapist_or_disabled(anonymous: TestCl
     accounts.set_role("admin", "therapist")
     found = accounts.find("admin")
     assert found is not None and found.role == "therapist"
+
+
+def test_anyone_stops_a_session_but_only_who_sees_it_releases_the_stop(
+    anonymous: TestClient, team: dict[str, dict[str, str]]
+) -> None:
+    ana, ben = team["ana"], team["ben"]
+    _, sid = _session_of_anas(anonymous, ana)
+    anonymous.post(f"/api/sessions/{sid}/start", headers=ana)
+    stopped = anonymous.post("/api/robot/emergency-stop", headers=ben)
+    assert stopped.status_code == 200 and stopped.json()["latched"] is True
+    stop_id = stopped.json()["stop_id"]
+    refused = anonymous.post("/api/robot/release", headers=ben, json={"stop_id": stop_id})
+    assert refused.status_code == 403 and "not one of yours" in refused.json()["detail"]
+    with anonymous.websocket_connect("/ws/dashboard", headers=ben) as ws:
+        ws.send_json({"topic": "command", "payload": {"action": "release", "stop_id": stop_id}})
+        assert "not one of yours" in receive_until(ws, "error")["reason"]
+    assert services_of(anonymous).robot.stop_latched
+    released = anonymous.post("/api/robot/release", headers=ana, json={"stop_id": stop_id})
+    assert released.status_code == 200 and released.json()["latched"] is False
