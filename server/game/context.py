@@ -28,7 +28,7 @@ from server.game.clock import Clock
 from server.game.ending import Ending, correct_lines, ending_of
 from server.game.events import Publish, alert_payload
 from server.game.getters import RECALL_EVERY_S, GetterLadder
-from server.game.guided import Guided
+from server.game.guided import Clearance, Guided
 from server.game.praise import Praise, PraiseGiver
 from server.game.records import Outcome, TrialRecord, TrialStore
 from server.game.settings import SessionSettings
@@ -56,6 +56,7 @@ class SessionContext:
         clock: Clock,
         library: RhymeLibrary,
         writer: StoreWriter | None = None,
+        clearance: Clearance | None = None,
     ) -> None:
         """Args:
         session_id: unique id.
@@ -68,6 +69,8 @@ class SessionContext:
         library: poses, gestures and pictures of the rhyme.
         writer: the thread that makes the store's calls (the manager's; one of its own
             by default).
+        clearance: whether the camera shows the child clear of everybody else (the
+            manager's; one of its own, never fed, by default).
         """
         self.session_id = session_id
         self.settings = settings
@@ -86,7 +89,8 @@ class SessionContext:
             recall_every_s=RECALL_EVERY_S, absence_pause_s=settings.absence_pause_s
         )
         self.getters = GetterLadder()  # the attention-getters (server/game/getters.py)
-        self.guided = Guided()  # when the robot moves nothing (server/game/guided.py)
+        # When the robot moves nothing (server/game/guided.py).
+        self.guided = Guided(clearance)
         self.trial_clock = TrialClock()
         self.state = SessionState(robot_connected=robot.is_connected)
         self.timer = SessionTimer()

@@ -44,14 +44,14 @@ def device_changed(owner: SessionOwner, device: Device, connected: bool) -> None
         return
     state.set_connected(device, connected)
     now = ctx.clock.now()
-    # Lost while the session played or paused (one lost before the start is not a break in
-    # the game: the game begins when it is there).
+    # When it was lost, before the start too: a camera missing since long before the Start
+    # is a long loss when it comes back, and the therapist looks first.
     lost_at = state.lost_at.pop(device, None)
+    if not connected and state.status != "ended":
+        state.lost_at[device] = now
     if state.status in ("ready", "ended"):
         ctx.publish_state()
         return
-    if not connected:
-        state.lost_at[device] = now
     if not connected:
         ctx.set_alert(
             f"{device}_lost", f"The {device} is lost: the game is paused until it is back."
@@ -71,7 +71,8 @@ def device_changed(owner: SessionOwner, device: Device, connected: bool) -> None
     state.reasons.discard(device)
     if state.status == "paused" and not state.reasons and ctx.robot.stop_latched:
         state.reasons.add("emergency")  # a latch the session missed still holds it
-    short = device == "camera" and (lost_at is None or now - lost_at <= CAMERA_GRACE_S)
+    # A loss of unknown length (missing since before the session) is not short.
+    short = device == "camera" and lost_at is not None and now - lost_at <= CAMERA_GRACE_S
     if held and not short and "emergency" not in state.reasons:  # the release says it then
         state.reasons.add("therapist")  # the therapist says when the game goes on
         ctx.set_alert(f"{device}_back", f"The {device} is back: press Resume to go on.")
@@ -129,19 +130,15 @@ def observed(
     skeleton: Skeleton | None = None,
     *,
     image_size: tuple[int, int] | None = None,
-    someone_near: bool = False,
 ) -> None:
     """One observation: the child's attention, and the open response window's judge.
 
     ``skeleton`` is the child's, when in view (where they face, how close they came), in
-    the pixels of an ``image_size`` (width, height) image when known (where they stand);
-    ``someone_near``: another person is within reach of the child (the robot then moves
-    nothing: server/game/guided.py).
+    the pixels of an ``image_size`` (width, height) image when known (where they stand).
+    Who else is near the child is the manager's clearance (server/game/guided.py).
     """
     if owner.ctx.state.status != "running":
         return
-    if someone_near:
-        owner.ctx.guided.someone_seen(now)
     faces: Facing | None = None
     if visible and skeleton is not None:
         faces = facing(skeleton)

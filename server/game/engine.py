@@ -23,12 +23,14 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import math
 from collections.abc import Callable
 from typing import Any
 
 from server.game.clock import Clock, LoopClock
 from server.game.context import SessionContext
 from server.game.events import Publish
+from server.game.guided import Clearance
 from server.game.inbox import Command, DeviceChanged, Observed, Verb
 from server.game.owner import SessionOwner
 from server.game.records import TrialRecord, TrialStore
@@ -38,7 +40,6 @@ from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
 from server.robot.safety import PRESSED
 from server.robot.worker import RobotWorker, StopReport
-from server.vision.child import someone_near
 from server.vision.observation import PoseObservation
 
 __all__ = ["GameSession", "InvalidAction", "SessionSettings", "Status", "Phase"]
@@ -65,6 +66,7 @@ class GameSession:
         resume: Resume | None = None,
         writer: StoreWriter | None = None,
         camera_connected: bool = True,
+        clearance: Clearance | None = None,
     ) -> None:
         """Args:
         session_id: unique id.
@@ -81,6 +83,8 @@ class GameSession:
             this one's).
         writer: the thread making the store's calls, off the loop (the manager's).
         camera_connected: whether the camera gives frames now.
+        clearance: whether the camera shows the child clear of everybody else (the
+            manager's, fed every observation; server/game/guided.py).
 
         Must be built on the running loop (the session's owner task starts at once).
 
@@ -101,6 +105,7 @@ class GameSession:
             clock=clock or LoopClock(),
             library=library,
             writer=writer,
+            clearance=clearance,
         )
         self.language = ctx.language
         ctx.state.goto(start_line)
@@ -111,6 +116,8 @@ class GameSession:
             ctx.state.correct_before = resume.correct_lines
             ctx.timer.played_s, ctx.timer.paused_s = resume.played_s, resume.paused_s
         ctx.state.camera_connected = camera_connected
+        if not camera_connected:  # missing since before this session: for how long, unknown
+            ctx.state.lost_at["camera"] = -math.inf
         self._owner = SessionOwner(ctx, None if claim is None else lambda: claim(self))
 
     # ----- state -----
@@ -316,6 +323,5 @@ class GameSession:
                 obs.scores,
                 obs.skeleton,
                 obs.image_size,
-                someone_near(obs.people, obs.child_id),
             )
         )

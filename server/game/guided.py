@@ -1,30 +1,71 @@
-"""When the robot keeps its arms and base still: an adult is helping the child.
+"""When the robot keeps its arms and base still: an adult is helping the child, or the child
+may be hidden beside someone.
 
-Two moments: the prompt ladder's therapist rung (the dashboard asks the therapist to guide
-the child's arms), and any time another person is within reach of the child on the camera
-(a hand on the child's arm, a parent holding them). Then the robot uses words only: no
-demonstration gesture, no wave, no chime, no base turn, so that nothing swings beside a
-head bent over the child. The person seen lasts :data:`NEAR_HOLD_S` after the last frame
-that showed them, so that a flicker of the tracker does not let a gesture through.
+Three moments:
+
+- the prompt ladder's therapist rung (the dashboard asks the therapist to guide the child's
+  arms);
+- another person within reach of the child on the camera (a hand on the child's arm, a
+  parent holding them);
+- the child not seen while someone else is in view: the child may be behind them (hidden
+  by the adult who stood beside them), and what is not seen cannot be kept clear of.
+
+Then the robot uses words only: no demonstration gesture, no wave, no chime, no base turn
+(the turn home at the end included), so that nothing swings beside a head bent over the
+child. Each sighting lasts :data:`NEAR_HOLD_S` after the last frame that showed it, so that a
+flicker of the tracker does not let a gesture through.
+
+:class:`Clearance` is the camera's side, one for the robot (the session manager feeds it every
+observation, whatever the session is doing, so a session's end knows it as well as its lines);
+:class:`Guided` is a session's, adding the therapist's rung.
 """
 
 from __future__ import annotations
 
-# How long another person seen near the child keeps the robot still after the last sighting.
+import math
+from collections.abc import Sequence
+
+from server.vision.child import someone_near
+from server.vision.observation import Person
+
+# How long a person seen near the child (or in view while the child is not) keeps the robot
+# still after the last sighting.
 NEAR_HOLD_S = 2.0
 
 
-class Guided:
-    """Whether an adult is helping now (the session's owner writes it, the script reads it)."""
+class Clearance:
+    """Whether the camera shows the child clear of everybody else (on the loop)."""
 
     def __init__(self) -> None:
-        self.therapist_rung = False  # the rung under way asks the therapist to help
-        self._near_until = float("-inf")
+        self._near_until = -math.inf  # someone within reach of the child
+        self._unseen_until = -math.inf  # the child not seen, someone else in view
 
-    def someone_seen(self, now: float) -> None:
-        """Another person was within reach of the child on this frame."""
-        self._near_until = now + NEAR_HOLD_S
+    def observed(
+        self, now: float, child_seen: bool, people: Sequence[Person], child_id: int | None
+    ) -> None:
+        """One camera observation at ``now``: whether the child is seen, and who is in view."""
+        if child_seen and someone_near(people, child_id):
+            self._near_until = now + NEAR_HOLD_S
+        others = any(p.id != child_id for p in people) if child_seen else bool(people)
+        if not child_seen and others:
+            self._unseen_until = now + NEAR_HOLD_S
+
+    def clear(self, now: float) -> bool:
+        """Nobody is near the child, and the child is not out of sight beside someone."""
+        return now >= self._near_until and now >= self._unseen_until
+
+
+class Guided:
+    """Whether the robot must use words only now (the session's owner writes the rung, the
+    camera the clearance; the script reads it)."""
+
+    def __init__(self, clearance: Clearance | None = None) -> None:
+        """Args:
+        clearance: what the camera says (default: a clearance of its own, never fed).
+        """
+        self.therapist_rung = False  # the rung under way asks the therapist to help
+        self.clearance = clearance if clearance is not None else Clearance()
 
     def words_only(self, now: float) -> bool:
-        """The robot says, and moves nothing: the therapist's rung, or someone by the child."""
-        return self.therapist_rung or now < self._near_until
+        """The robot says, and moves nothing: the therapist's rung, or the child not clear."""
+        return self.therapist_rung or not self.clearance.clear(now)

@@ -58,7 +58,6 @@ class Observed:
     scores: PoseScores | None
     skeleton: Skeleton | None = None  # the child's (where they face, how close they came)
     image_size: tuple[int, int] | None = None  # (width, height) the skeleton's pixels are in
-    someone_near: bool = False  # another person within reach of the child
 
 
 @dataclass(frozen=True)

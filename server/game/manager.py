@@ -10,9 +10,10 @@ import uuid
 from collections.abc import Callable
 from typing import Any, Protocol
 
-from server.game.clock import Clock
+from server.game.clock import Clock, LoopClock
 from server.game.engine import GameSession
 from server.game.events import Publish, alert_payload
+from server.game.guided import Clearance
 from server.game.records import TrialStore
 from server.game.settings import InvalidAction, SessionSettings
 from server.game.state import Resume, check_start_line
@@ -133,6 +134,9 @@ class SessionManager:
         self._resuming: set[str] = set()
         self.camera_connected = True
         self._stops: set[asyncio.Future[None]] = set()  # emergency stops under way
+        # Whether the child is clear of everybody else: one for the robot, fed every
+        # observation, so that every session (its end too) asks the same camera.
+        self.clearance = Clearance()
         robot.add_connection_listener(self.set_robot_connected)
 
     async def create(
@@ -214,6 +218,7 @@ class SessionManager:
                 resume=resume,
                 writer=self.writer,
                 camera_connected=self.camera_connected,
+                clearance=self.clearance,
             )
         finally:
             if resumed_from is not None:
@@ -297,6 +302,8 @@ class SessionManager:
         if obs.t - self._last_obs_t >= 0.9 * self._min_gap:
             self._last_obs_t = obs.t
             self._publish("observation", obs.to_payload())
+        now = (self._clock or LoopClock()).now()
+        self.clearance.observed(now, obs.person_visible, obs.people, obs.child_id)
         active = self.active
         if active is not None:
             active.observe(obs)

@@ -129,7 +129,6 @@ class SessionOwner:
                 message.scores,
                 message.skeleton,
                 image_size=message.image_size,
-                someone_near=message.someone_near,
             )
         elif isinstance(message, Tick):
             devices.attend(self, message.now, None)
@@ -224,7 +223,9 @@ class SessionOwner:
             if ctx.robot.is_connected and not ctx.robot.stop_latched:
                 with suppress(RobotCallError):  # a failing rest changes nothing for the game
                     await ctx.robot.rest()
-                    if home:
+                    # Not beside an adult or a hidden child (server/game/guided.py): the
+                    # heading is kept, and the next session's end turns it back.
+                    if home and ctx.guided.clearance.clear(ctx.clock.now()):
                         await ctx.robot.turn_home(TURN_SPEED_RAD_S)
 
         self._cancel_robot_task()

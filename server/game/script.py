@@ -133,7 +133,8 @@ class LineScript:
         goodbye = farewell(ending, outro=outro, language=ctx.language, name=name, correct=correct)
         await ctx.say(self._fill(goodbye))
         await ctx.robot.rest()
-        await ctx.robot.turn_home(TURN_SPEED_RAD_S)  # facing where it was set down again
+        if not ctx.guided.words_only(ctx.clock.now()):  # the base stays beside an adult
+            await ctx.robot.turn_home(TURN_SPEED_RAD_S)  # facing where it was set down again
 
     async def _play_line(self) -> None:
         ctx, state = self._ctx, self._ctx.state

@@ -367,6 +367,28 @@ def test_a_session_started_without_a_camera_waits_for_it() -> None:
     play(scenario)
 
 
+def test_a_camera_missing_since_long_before_the_start_waits_for_the_therapist() -> None:
+    """Lost ten minutes before the Start, back ten minutes after it: not a flicker. The game
+    stays paused, says nothing and moves nothing, until the therapist resumes."""
+
+    async def scenario(h: Harness) -> None:
+        h.manager.set_camera_connected(False)
+        await asyncio.sleep(600)
+        await h.session.start()
+        await asyncio.sleep(600)
+        mark = len(h.events)
+        h.manager.set_camera_connected(True)
+        await asyncio.sleep(10)
+        state = h.session.snapshot()
+        assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
+        assert "Resume" in state["alert"]["message"]
+        assert [p for t, p in h.events[mark:] if t == "robot"] == []
+        await h.session.resume()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    play(scenario)
+
+
 def test_a_failing_robot_call_pauses_the_session_and_resume_plays_the_line_again() -> None:
     async def scenario(h: Harness) -> None:
         working = h.robot.perform_gesture

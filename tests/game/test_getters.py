@@ -7,6 +7,8 @@ bounded, each attempt recorded in the trial, alerted and in the state.
 
 from __future__ import annotations
 
+import asyncio
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -24,6 +26,7 @@ from server.game.getters import (
 )
 from server.robot.base import MAX_TURN_RAD
 from server.robot.heading import MAX_TOTAL_TURN_RAD
+from server.vision.observation import PoseObservation
 from server.vision.skeleton import Joint, Skeleton
 from tests.game.harness import CAMERA_SIZE, Harness, Policy, never, play
 
@@ -316,3 +319,31 @@ def test_someone_within_reach_of_the_child_keeps_the_robot_still() -> None:
     across = Person(3, child(0.5), (10.0, 60.0, 100.0, 200.0))
     assert someone_near([kid, beside], 1) and not someone_near([kid, across], 1)
     assert not someone_near([beside, across], 1), "no child in view: nothing to keep"
+
+
+def test_a_child_hidden_behind_the_adult_beside_them_gets_words_only() -> None:
+    """Child and adult side by side, then the child hidden behind the adult from 0.5 s to 18 s
+    into each window: no demonstration gesture, wave or base turn, the turn home included (it used
+    to wave 17 s after the child was hidden, once the adult's 2 s hold ran out)."""
+    from server.vision.observation import Person
+
+    kid = Person(1, child(0.5), (290.0, 90.0, 350.0, 160.0))
+    adult = Person(2, child(0.5), (330.0, 60.0, 420.0, 200.0))
+
+    async def scenario(h: Harness) -> None:
+        observe = h.manager.observe
+
+        def with_the_adult(obs: PoseObservation) -> None:
+            people = (kid, adult) if obs.person_visible else (adult,)
+            observe(dataclasses.replace(obs, people=people, child_id=1))
+
+        h.manager.observe = with_the_adult  # type: ignore[method-assign]
+        await asyncio.sleep(0.5)  # the camera runs before the therapist's Start
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 2, 400)
+
+    h = play(scenario, away_between(0.5, 18.0), allow_base_turn=True)
+    actions = [p["action"] for p in h.topics("robot")]
+    assert "gesture" not in actions and "turn_base" not in actions, actions
+    assert all(r.attention and "wave" not in r.attention for r in h.records())
+    assert any("où es-tu" in s for s in h.robot_said()), "the name is still called"
