@@ -100,6 +100,13 @@ class NaoqiRobotConfig(BaseModel):
         description="Where copies of the rhymes' audio files sit on the robot's disk; lines "
         "that start mid-song need them (a stream cannot seek). Unset: audio is streamed.",
     )
+    restore_life: bool = Field(
+        default=False,
+        title="Give Pepper its own life back on exit",
+        description="When the server lets the robot go, switch its autonomous movements and "
+        "life back on. Off by default: in its 'solitary' state a Pepper turns its head, body "
+        "and base by itself, with nobody watching.",
+    )
 
 
 def _robot_type(value: Any) -> str:

@@ -63,4 +63,5 @@ def _make_naoqi(config: Any, server_port: int, tablet_token: str) -> Robot:
         server_port=server_port,
         robot_audio_dir=getattr(config, "robot_audio_dir", None),
         tablet_token=tablet_token,
+        restore_life=bool(getattr(config, "restore_life", False)),
     )

@@ -68,6 +68,12 @@ STOP_CALLS = (
     ("ALAudioPlayer", "stopAll"),
 )
 INTERRUPT_CALLS = tuple(c for c in STOP_CALLS if c != ("ALMotion", "stopMove"))
+# Pepper's own movements (ALAutonomousLife's autonomous abilities, NAOqi 2.5 and later):
+# turning toward sounds, faces and movement (BasicAwareness, which turns the base too), the
+# idle sway (BackgroundMovement), the gestures while listening or speaking. Switched off they
+# move nothing by themselves, and stay off until told otherwise; turning them off moves
+# nothing either (unlike ALAutonomousLife.setState("disabled"), which may crouch the robot).
+QUIET_ABILITIES = ("BasicAwareness", "BackgroundMovement", "ListeningMovement", "SpeakingMovement")
 STOP_MOVE = (("ALMotion", "stopMove"),)
 # A base turn may take this much longer than angle / speed (acceleration, deceleration)
 # before the backend gives up waiting and stops the base itself.
@@ -106,6 +112,7 @@ class NaoqiRobot:
         poll_s: float = 0.1,
         heartbeat_timeout_s: float = 2.0,
         stop_ack_timeout_s: float = 1.0,
+        restore_life: bool = False,
     ) -> None:
         """Args:
         target: the robot's URL (and NAOqi 2.9 login).
@@ -120,6 +127,8 @@ class NaoqiRobot:
         poll_s: how often the head's touch sensors are read (also the heartbeat).
         heartbeat_timeout_s: a robot silent this long is lost.
         stop_ack_timeout_s: how long the emergency stop waits for the robot's answer.
+        restore_life: on disconnect, give the robot its own movements and autonomous life
+            back (off by default: a Pepper in "solitary" moves by itself, nobody watching).
 
         Raises:
             BackendUnavailable: ``qi`` is not installed (the message says how to install it).
@@ -140,6 +149,7 @@ class NaoqiRobot:
         self._halt = threading.Event()  # the stop's defensive latch: only release_stop clears it
         self._cut = threading.Event()  # an interrupt: cleared by the worker before each call
         self._life_before: str | None = None
+        self._restore_life = restore_life
         self._touch_listeners: list[TouchListener] = []
         self.base_url: str | None = None
 
@@ -164,11 +174,13 @@ class NaoqiRobot:
         self._touch_listeners.append(listener)
 
     def connect(self, *, move: bool = True) -> None:
-        """Open a fresh session; when ``move``, quiet autonomous life, wake, stiffen, neutral.
+        """Open a fresh session and switch off Pepper's own movements (the autonomous
+        abilities, which moves nothing); when ``move``, also disable autonomous life, wake,
+        stiffen, neutral.
 
         Safe to call again (after a loss): the old session is closed first. With
         ``move=False``, or once the stop is latched (even midway), nothing that moves is
-        sent: quieting autonomous life can send Pepper to its rest posture and waking stands
+        sent: disabling autonomous life can send Pepper to its rest posture and waking stands
         it up, so both wait for the next motion call after the stop is released.
 
         Raises:
@@ -188,6 +200,8 @@ class NaoqiRobot:
             except Exception:
                 self._drop(link)
                 raise
+            # Whatever else: a robot this server holds does not move by itself.
+            self._quiet_life(link)
             if move and not self._halt.is_set():
                 try:
                     self._wake(link)
@@ -206,7 +220,9 @@ class NaoqiRobot:
 
     def disconnect(self) -> None:
         """Cut what moves or sounds, hide the page, rest (crouch, arms limp; not while
-        stopped), restore life, close."""
+        stopped), close. Autonomous life stays as the game left it (its own movements off),
+        unless the robot's ``restore_life`` setting asks for it back and the stop is not
+        latched: in "solitary" a Pepper turns its head, body and base by itself."""
         with self._lock:
             link = self._link
             if link is None:
@@ -220,9 +236,8 @@ class NaoqiRobot:
                 self._try(link, "ALAudioPlayer", "stopAll")
                 if not self._halt.is_set():  # stopped: nothing moves, not even to rest
                     self._try(link, "ALMotion", "rest", timeout_s=20.0)
-                if self._life_before is not None and not self._halt.is_set():
-                    self._try(link, "ALAutonomousLife", "setState", self._life_before)
-                    self._life_before = None
+                if self._restore_life and not self._halt.is_set():
+                    self._bring_life_back(link)
             self._drop(link)
         logger.info("disconnected from the robot at %s", self.target.url)
 
@@ -238,6 +253,21 @@ class NaoqiRobot:
                 logger.warning("the robot has no %s service: %s", name, exc)
                 continue
             link.services[name] = proxy
+
+    def _quiet_life(self, link: _Link) -> None:
+        """Switch Pepper's own movements off (a robot without them is logged, not refused)."""
+        if "ALAutonomousLife" not in link.services:
+            return
+        for ability in QUIET_ABILITIES:
+            self._try(link, "ALAutonomousLife", "setAutonomousAbilityEnabled", ability, False)
+
+    def _bring_life_back(self, link: _Link) -> None:
+        """The robot's own life as it was before the game (the ``restore_life`` setting)."""
+        for ability in QUIET_ABILITIES:
+            self._try(link, "ALAutonomousLife", "setAutonomousAbilityEnabled", ability, True)
+        if self._life_before is not None:
+            self._try(link, "ALAutonomousLife", "setState", self._life_before)
+            self._life_before = None
 
     def _wake(self, link: _Link) -> None:
         """Quiet autonomous life, wake up, stiffen, neutral posture (interruptible)."""
@@ -599,6 +629,14 @@ class NaoqiRobot:
         if link is None or link.closed.is_set():
             return StopReport(False, f"{UNREACHABLE} (not connected)")
         futures = self._fire(link, STOP_CALLS, "emergency stop")
+        # Pepper's own movements too (fired, not waited for: killAll is the acknowledgement).
+        life = link.services.get("ALAutonomousLife")
+        if life is not None:
+            for ability in QUIET_ABILITIES:
+                try:
+                    life.setAutonomousAbilityEnabled(ability, False, _async=True)
+                except Exception as exc:
+                    logger.warning("emergency stop: %s not switched off: %s", ability, exc)
         deadline = time.monotonic() + self._stop_ack_timeout_s
         answered: dict[str, bool] = {}
         for what, future in futures.items():

@@ -291,6 +291,10 @@ class AutonomousLife:
     def __init__(self, rec: Recorder) -> None:
         self.rec = rec
         self.state = "solitary"
+        # A Pepper as it boots: its own movements on.
+        self.abilities = dict.fromkeys(
+            ("BasicAwareness", "BackgroundMovement", "ListeningMovement", "SpeakingMovement"), True
+        )
 
     @bind(qi.String, [])
     def getState(self) -> str:  # noqa: N802
@@ -301,6 +305,11 @@ class AutonomousLife:
     def setState(self, state: str) -> None:  # noqa: N802
         self.rec.record("ALAutonomousLife", "setState", state)
         self.state = state
+
+    @bind(qi.Void, [qi.String, qi.Bool])
+    def setAutonomousAbilityEnabled(self, ability: str, enabled: bool) -> None:  # noqa: N802
+        self.rec.record("ALAutonomousLife", "setAutonomousAbilityEnabled", ability, enabled)
+        self.abilities[ability] = bool(enabled)
 
 
 @qi.multiThreaded()

@@ -53,7 +53,18 @@ def test_connecting_quiets_autonomous_life_wakes_up_and_shows_the_tablet(fake: F
     robot.connect()
     assert robot.is_connected
     sequence = names_of(fake.calls())
-    assert sequence[:4] == [
+    # Pepper's own movements off first (that moves nothing), then its life disabled.
+    quiet = ["ALAutonomousLife.setAutonomousAbilityEnabled"] * 4
+    assert sequence[:4] == quiet
+    assert {
+        tuple(c["args"]) for c in fake.calls("ALAutonomousLife.setAutonomousAbilityEnabled")
+    } == {
+        ("BasicAwareness", False),
+        ("BackgroundMovement", False),
+        ("ListeningMovement", False),
+        ("SpeakingMovement", False),
+    }
+    assert sequence[4:8] == [
         "ALAutonomousLife.getState",
         "ALAutonomousLife.setState",
         "ALMotion.wakeUp",
@@ -79,9 +90,23 @@ def test_connecting_quiets_autonomous_life_wakes_up_and_shows_the_tablet(fake: F
         "ALTabletService.hideWebview",
         "ALAudioPlayer.stopAll",
         "ALMotion.rest",
+    ]  # and its life left disabled: in "solitary" it would move by itself, nobody watching
+
+
+def test_the_setting_gives_pepper_its_own_life_back_on_disconnect(fake: FakeNaoqi) -> None:
+    robot = robot_for(fake, restore_life=True)
+    robot.connect()
+    fake.clear()
+    robot.disconnect()
+    names = names_of(fake.calls())
+    rest = names.index("ALMotion.rest")
+    assert names[rest + 1 :] == [
+        *["ALAutonomousLife.setAutonomousAbilityEnabled"] * 4,
         "ALAutonomousLife.setState",
-    ]
-    assert fake.calls("ALAutonomousLife.setState")[0]["args"] == ["solitary"]  # restored
+    ], "at rest first, then its own life back"
+    back = fake.calls("ALAutonomousLife.setAutonomousAbilityEnabled")
+    assert all(c["args"][1] for c in back) and len(back) == 4
+    assert fake.calls("ALAutonomousLife.setState")[-1]["args"] == ["solitary"]  # as it was
 
 
 def test_a_gesture_starts_at_once_within_limits_and_slower_when_asked(

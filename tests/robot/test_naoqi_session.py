@@ -146,15 +146,16 @@ def test_a_whole_session_plays_on_the_robot(fake: FakeNaoqi) -> None:
             low, high = JOINT_LIMITS[joint]
             assert all(low - TOL <= a <= high + TOL for a in keys)
             assert stamps == sorted(stamps) and stamps[0] > 0
-    # Autonomous life off during the session, back to what it was at the end.
+    # Autonomous life off during the session, and left off at the end (in "solitary" the
+    # robot would move by itself with nobody watching).
     life = [c["args"] for c in fake.calls("ALAutonomousLife.setState")]
-    assert life == [["disabled"], ["solitary"]]
+    assert life == [["disabled"]]
     # Shutting down: the motion is cut first (the disconnect kills it again itself, awaited,
     # so that no cut fired earlier lands on the rest), then the page hidden, the robot put at
-    # rest and life restored.
+    # rest.
     calls = [f"{c['service']}.{c['method']}" for c in fake.calls()]
-    ending = ("ALTabletService.hideWebview", "ALMotion.rest", "ALAutonomousLife.setState")
-    assert [c for c in calls if c in ending][-3:] == list(ending)
+    ending = ("ALTabletService.hideWebview", "ALMotion.rest")
+    assert [c for c in calls if c in ending][-2:] == list(ending)
     last_kill = len(calls) - 1 - calls[::-1].index("ALMotion.killAll")
     assert last_kill < calls.index("ALMotion.rest", last_kill), "cut before the rest"
 

@@ -306,3 +306,56 @@ def test_a_server_restarted_while_stopped_comes_back_stopped_and_moves_nothing(
     assert StopLatch(latch_file).latched
     asyncio.run(serve_once(second))
     assert not StopLatch(latch_file).latched
+
+
+ABILITIES = ("BasicAwareness", "BackgroundMovement", "ListeningMovement", "SpeakingMovement")
+
+
+def moves_by_itself(calls: list[dict[str, Any]]) -> list[str]:
+    """What the fake Pepper would move by itself after these calls: a Pepper boots in
+    "solitary" with its autonomous abilities on (NAOqi's own life), and each stays on until
+    switched off."""
+    state, on = "solitary", dict.fromkeys(ABILITIES, True)
+    for call in calls:
+        what = f"{call['service']}.{call['method']}"
+        if what == "ALAutonomousLife.setState":
+            state = call["args"][0]
+        elif what == "ALAutonomousLife.setAutonomousAbilityEnabled":
+            on[call["args"][0]] = bool(call["args"][1])
+    if state not in ("solitary", "interactive"):
+        return []
+    return sorted(a for a, enabled in on.items() if enabled)
+
+
+def test_pepper_s_own_life_is_quiet_from_the_connect_under_the_stop_and_after_the_server(
+    fake: FakeNaoqi,
+) -> None:
+    """A connect that moves nothing still switches Pepper's own movements off; the stop does
+    it again; shutting down (stopped or not) never hands the robot back to "solitary"."""
+    robot = robot_for(fake)
+
+    async def main() -> None:
+        worker = RobotWorker(robot, poll_s=0.1, reconnect_max_s=0.3)
+        worker.start()
+        try:
+            await until(lambda: worker.is_connected)
+            assert moves_by_itself(fake.calls()) == []
+            assert moving(fake.calls()) == []  # quieting moved nothing
+            mark = len(fake.calls())
+            assert worker.emergency_stop().acknowledged
+            await asyncio.to_thread(
+                fake.wait_call, "ALAutonomousLife.setAutonomousAbilityEnabled", 5.0, 8
+            )
+            switched = fake.calls("ALAutonomousLife.setAutonomousAbilityEnabled")
+            assert {c["args"][0] for c in switched if not c["args"][1]} == set(ABILITIES)
+            assert len(fake.calls()[mark:]) >= 4  # sent again by the stop
+            assert worker.release_stop() == ""
+            await worker.perform_gesture(hands_up(), 1.0)  # awake: life disabled by the game
+        finally:
+            await asyncio.to_thread(worker.stop, 30.0)
+
+    asyncio.run(main())
+    calls = fake.calls()
+    assert moves_by_itself(calls) == [], "left to move by itself after the server let it go"
+    assert fake.calls("ALMotion.rest"), "at rest once the server let it go"
+    assert ["solitary"] not in [c["args"] for c in fake.calls("ALAutonomousLife.setState")]
