@@ -26,6 +26,10 @@ from server.vision.skeleton import Joint, Skeleton
 SIZE_TOLERANCE = 1.25
 # How many of the child's frames the size is the median of.
 PRINT_FRAMES = 30
+# How many of the child's latest frames an id's next frame is compared with: no child grows
+# or shrinks by a quarter on the picture within a tenth of a second, but an adult stepping
+# into the child's place in the frame the child leaves does, keeping the child's track id.
+JUMP_FRAMES = 3
 
 
 def torso_px(sk: Skeleton) -> float | None:
@@ -54,6 +58,15 @@ class BodyMemory:
         size = torso_px(sk)
         if size is not None:
             self._sizes.append(size)
+
+    def jumped(self, sk: Skeleton) -> bool:
+        """Whether ``sk``, the child's id on the next frame, is of another size than the child
+        on their latest frames: another body took the id (False when either is unmeasured)."""
+        size = torso_px(sk)
+        if size is None or not self._sizes:
+            return False
+        latest = statistics.median(list(self._sizes)[-JUMP_FRAMES:])
+        return not latest / SIZE_TOLERANCE <= size <= latest * SIZE_TOLERANCE
 
     def matches(self, sk: Skeleton) -> bool:
         """Whether ``sk`` may be the child: about the child's size there, both measured."""

@@ -16,8 +16,10 @@ Rules (the dashboard is told of each change by a :class:`ChildNotice`):
   (server/vision/body_match.py: their size there): the child walking back in.
   Anybody already in view when the child left (the therapist beside them) is never taken.
 - **The lock never transfers**: the tracker may give a lost id back to whoever turns up at
-  the same place; when the child's id comes back after more than :data:`GAP_FRAMES`
-  frames, it is the child again only if the body matches too. Otherwise (an adult stepping
+  the same place, or keep it on whoever steps into the child's place in the frame the child
+  leaves. An id whose body changes size from one frame to the next (server/vision/
+  body_match.py) is someone else; when the child's id comes back after more than
+  :data:`GAP_FRAMES` frames, it is the child again only if the body matches too. Otherwise (an adult stepping
   in, the child's body not measurable) nobody is judged and the dashboard asks whether this
   is the child; the therapist's pick settles it. In every other case the child stays lost
   until the therapist picks.
@@ -43,6 +45,9 @@ REACQUIRE_RADIUS = 1.0
 GAP_FRAMES = 3
 # Someone less than this share of the largest person's size is in the background.
 BACKGROUND_SHARE = 0.5
+# Two bodies whose lowest points lie within this share of the largest person's size stand
+# about as near the camera.
+SAME_DEPTH = 0.1
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,16 +82,21 @@ def someone_near(people: Sequence[Person], child_id: int | None) -> bool:
 def default_child(people: Sequence[Person], image_width: float | None = None) -> Person | None:
     """The person in front of the robot, None when nobody.
 
-    The one nearest the middle of the picture (the camera looks where the robot faces) among
-    those at least :data:`BACKGROUND_SHARE` of the largest's size; the largest when the
-    picture's width is not known.
+    Among those at least :data:`BACKGROUND_SHARE` of the largest's size (the others are in the
+    background): the one nearest the middle of the picture (the camera looks where the robot
+    faces). When the picture's width is not known (skeletons replayed or simulated), the one
+    nearest the camera: whose body reaches lowest in the picture, where the floor is nearest,
+    not the largest (an adult beside a child is larger, not nearer); of two about as near,
+    the one in view first.
     """
     if not people:
         return None
     largest = max(box_size(p.box) for p in people)
-    if image_width is None:
-        return max(people, key=lambda p: box_size(p.box))
     near = [p for p in people if box_size(p.box) >= BACKGROUND_SHARE * largest]
+    if image_width is None:
+        lowest = max(p.box[3] for p in near)
+        level = [p for p in near if lowest - p.box[3] <= SAME_DEPTH * largest]
+        return min(level, key=lambda p: p.id)
     return min(near, key=lambda p: abs(box_centre(p.box)[0] - image_width / 2))
 
 
@@ -203,6 +213,11 @@ class ChildLock:
                         "click another skeleton on the live view to change.",
                     )
                 )
+        elif self._child_id in by_id and self._body.jumped(by_id[self._child_id].skeleton):
+            # The id went to a body of another size from one frame to the next: someone else
+            # took the child's place in the picture (and the tracker's id with it).
+            self._state = "lost"
+            self._ask(by_id[self._child_id], notices)
         elif self._child_id in by_id and self._missing <= GAP_FRAMES:
             child = by_id[self._child_id]
             self._state, self._last_box = "locked", child.box

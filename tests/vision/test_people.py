@@ -426,3 +426,55 @@ def test_the_default_child_is_the_one_in_front_of_the_robot_not_the_biggest() ->
     far_behind = person(3, 300.0, 60.0)  # someone in the background, in the middle
     seen, _ = ChildLock().choose([adult_aside, far_behind], image_width=640.0)
     assert seen is not None and seen.id == 1
+
+
+@needs_dev
+def test_an_adult_stepping_in_on_the_very_frame_the_child_leaves_does_not_inherit_the_lock() -> (
+    None
+):
+    """No frame missing: the tracker keeps the child's id on the adult who took their place.
+    The body changed size from one frame to the next: someone else, asked about, not judged,
+    and never learnt as the child's body."""
+    lock = ChildLock()
+    for i in range(20):
+        seen, _ = lock.choose([Person.of(2, real(CHILD, "none", i % 3, scale=0.6))])
+        assert seen is not None and seen.id == 2
+    adult = real(ADULT, "arms_forward", 0)
+    seen, notices = lock.choose([Person.of(2, adult)])
+    assert seen is None and lock.state == "lost"
+    assert [n.kind for n in notices] == ["child_unconfirmed"]
+    for _ in range(30):
+        seen, notices = lock.choose([Person.of(2, adult)])
+        assert seen is None and notices == []
+    # The child, back at their size, is still known by it.
+    seen, _ = lock.choose([Person.of(9, real(CHILD, "hands_up", 0, scale=0.6))])
+    assert seen is not None and seen.id == 9
+
+
+@needs_dev
+def test_a_child_walking_up_to_the_robot_keeps_the_lock() -> None:
+    """Growing on the picture as they come nearer (twice as big in 2 s at 30 frames a
+    second) is the same body, frame after frame."""
+    lock = ChildLock()
+    for i in range(61):
+        scale = 0.6 * 2 ** (i / 60)
+        seen, notices = lock.choose([Person.of(2, real(CHILD, "none", i % 3, scale=scale))])
+        assert seen is not None and seen.id == 2, i
+        assert [n.kind for n in notices] in ([], ["child_chosen"])
+
+
+def test_without_the_picture_s_width_the_default_child_is_the_one_nearest_not_the_biggest() -> None:
+    """Skeletons replayed or simulated carry no picture size: the one whose feet are lowest
+    in the picture stands nearest the camera; an adult a step behind is bigger, not nearer."""
+
+    def at(pid: int, x: float, size: float, feet_y: float) -> Person:
+        sk = standing(x, size)
+        sk.keypoints[:, 1] += feet_y - float(sk.keypoints[:, 1].max())
+        return Person.of(pid, sk)
+
+    adult_behind, child_in_front = at(1, 20.0, 300.0, 380.0), at(2, 300.0, 180.0, 460.0)
+    seen, _ = ChildLock().choose([adult_behind, child_in_front])
+    assert seen is not None and seen.id == 2
+    side_by_side = [at(3, 20.0, 300.0, 460.0), at(4, 300.0, 180.0, 460.0)]
+    seen, _ = ChildLock().choose(side_by_side)
+    assert seen is not None and seen.id == 3, "as near: the one in view first"
