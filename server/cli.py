@@ -134,6 +134,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     upgrade.set_defaults(handler="db:upgrade")
 
+    robot = sub.add_parser("robot", help="the robot's records").add_subparsers(
+        dest="robot_command", required=True, metavar="ACTION"
+    )
+    set_down = robot.add_parser(
+        "set-down",
+        help="say the robot stands facing its place again (its base's heading is zero)",
+    )
+    set_down.set_defaults(handler="robot:set_down")
+
     users = sub.add_parser("users", help="therapist accounts and API tokens").add_subparsers(
         dest="users_command", required=True, metavar="ACTION"
     )

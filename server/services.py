@@ -234,6 +234,8 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
         ValueError: a bad camera spec; BackendUnavailable: a robot this version cannot drive.
     """
     loop = asyncio.get_running_loop()
+    # A data folder used for the first time: the robot stands where it was set down.
+    first_use = not settings.data_dir.is_dir() or not any(settings.data_dir.iterdir())
     # A rhyme asking for a pose this classifier cannot tell is refused (it would score
     # `no_response` for ever), so the classifier is read before the rhymes.
     shipped = load_classifier(_classifier_ref(settings))
@@ -259,7 +261,8 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     )
     # The stop's latch is read before the robot is reached: a restart stays stopped.
     latch = StopLatch(settings.data_dir / LATCH_FILE)
-    heading = Heading(settings.data_dir / HEADING_FILE)  # how far it stands turned, kept too
+    # How far it stands turned, kept too (and shared with other servers on this folder).
+    heading = Heading(settings.data_dir / HEADING_FILE, first_use=first_use)
     robot = RobotWorker(backend, latch=latch, heading=heading, poll_s=ROBOT_POLL_S)
     robot.start(loop)
     stack.callback(robot.stop)

@@ -216,11 +216,14 @@ class SessionOwner:
         with ``home`` (the session ends), turns back to where it was set down."""
         cut = self._cut
         ctx = self.ctx
+        # Stamped like a command: a stop (and its release) while the cut is under way leaves
+        # the robot where the stop left it, for the therapist's word.
+        stamp = ctx.robot.stop_generation
 
         async def rest() -> None:
             if cut is not None:
                 await asyncio.wait([cut])
-            if ctx.robot.is_connected and not ctx.robot.stop_latched:
+            if ctx.robot.is_connected and ctx.robot.stop_generation == stamp:
                 with suppress(RobotCallError):  # a failing rest changes nothing for the game
                     await ctx.robot.rest()
                     # Not beside an adult or a hidden child (server/game/guided.py): the

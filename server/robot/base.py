@@ -120,6 +120,12 @@ class Robot(Protocol):
             RobotError: the robot refused, was stopped or lost.
         """
 
+    def base_heading(self) -> float | None:
+        """Where the base faces now, as the robot measures it (radians, its odometry's yaw,
+        positive to the left; any origin): read before and after each turn, so a turn counts
+        what the base did, not what was asked. None when the robot cannot say. Moves
+        nothing (allowed while the stop is latched)."""
+
     def play_sound(self, url_path: str, duration_s: float) -> None:
         """Play one of the server's own sounds (``/static/...``); returns when it is over."""
 

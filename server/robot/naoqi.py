@@ -14,6 +14,7 @@ with ``move=False`` it moves nothing, and the robot is woken by the next motion 
 from __future__ import annotations
 
 import logging
+import math
 import threading
 import time
 from collections.abc import Callable
@@ -567,6 +568,18 @@ class NaoqiRobot:
         if self._halt.is_set() or self._cut.is_set():
             # The interrupt's killAll may end the call before the base has stopped.
             self._fire(link, STOP_MOVE, "base turn cut")
+
+    def base_heading(self) -> float | None:
+        """The base's yaw by its odometry: ``ALMotion.getRobotPosition(True)``'s theta (moves
+        nothing; read while stopped too). None when the robot cannot say."""
+        try:
+            link = self._require(moves=False)
+            position = self._call(link, "ALMotion", "getRobotPosition", True, interruptible=False)
+            theta = float(position[2])
+        except (RobotError, TypeError, ValueError, IndexError) as exc:
+            logger.warning("where the base faces is unknown: %s", exc)
+            return None
+        return theta if math.isfinite(theta) else None
 
     def play_sound(self, url_path: str, duration_s: float) -> None:
         """Stream one of the server's sounds (``/static/...``) to the robot's speakers.

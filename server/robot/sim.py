@@ -181,18 +181,31 @@ class SimulatedRobot:
         check_turn(angle_rad, speed_rad_s)
         self._require()
         duration = abs(angle_rad) / speed_rad_s
-        self._heading += angle_rad
         self._publish(
             "robot",
             {
                 "action": "turn_base",
                 "angle_rad": round(angle_rad, 4),
                 "speed_rad_s": round(speed_rad_s, 4),
-                "heading_rad": round(self._heading, 4),
+                "heading_rad": round(self._heading + angle_rad, 4),
                 "duration_s": round(duration, 3),
             },
         )
-        self._wait(duration)
+        started = time.monotonic()
+        try:
+            self._wait(duration)
+        finally:
+            # What the base did: all of it, or the part made before a cut.
+            took = duration * self._time_scale
+            done = 1.0 if took <= 0 else min(1.0, (time.monotonic() - started) / took)
+            if self._interrupt.is_set() and took > 0:
+                self._heading += angle_rad * done
+            else:
+                self._heading += angle_rad
+
+    def base_heading(self) -> float | None:
+        """The heading the simulated base has turned to since connecting."""
+        return self._heading
 
     def play_sound(self, url_path: str, duration_s: float) -> None:
         """Publish the sound (the pages play it) and wait for its length."""

@@ -26,6 +26,7 @@ from __future__ import annotations
 import asyncio
 import concurrent.futures
 import logging
+import math
 import threading
 import time
 from collections import deque
@@ -53,6 +54,8 @@ CUT_WAIT_S = 2.0
 # How long after its last call the robot may still be moving: a gesture's call returns once
 # it has started, and the longest gesture, slowed down for a prompt, lasts a few seconds.
 MOTION_TAIL_S = 10.0
+# The most steps the way home takes (each measured, the next making up what it missed).
+HOME_STEPS = 4
 # How long shutdown waits for the robot to be put at rest and let go: a real robot's rest
 # may take up to 20 s (server/robot/naoqi.py's disconnect), and a server that exits sooner
 # would leave the robot moving with nobody to stop it from here.
@@ -103,6 +106,19 @@ def _release_refusal(latch: StopLatch, stop_id: int | None) -> str:
             "the robot, then release the stop that holds now"
         )
     return ""
+
+
+def _bound_refusal(heading: Heading) -> str:
+    """Why a turn is refused by the heading (past the bound, or where the base faces is
+    unknown)."""
+    if heading.rad is None:
+        return f"robot turn_base: refused, where the base faces is unknown ({heading.why_unknown})"
+    return "robot turn_base: refused, past the robot's heading bound"
+
+
+def _wrapped(angle_rad: float) -> float:
+    """An angle brought within (-pi, pi] (odometry's yaw wraps round)."""
+    return math.remainder(angle_rad, math.tau)
 
 
 class RobotWorker:
@@ -326,8 +342,17 @@ class RobotWorker:
     @property
     def heading_rad(self) -> float | None:
         """How far the base stands turned from where it was set down (None: unknown)."""
-        with self._lock:
-            return self._heading.rad
+        return self._heading.rad
+
+    @property
+    def heading_unknown(self) -> str:
+        """Why the heading is unknown ("" when it is known): no base turn until set down."""
+        return self._heading.why_unknown if self._heading.rad is None else ""
+
+    def set_down(self) -> None:
+        """The therapist has put the robot facing its place: the heading is zero (blocking:
+        a file under a lock)."""
+        self._heading.set_down()
 
     async def turn_base(self, angle_rad: float, speed_rad_s: float) -> None:
         """Rotate the base on the spot (refused and cut by the stop like every motion),
@@ -341,19 +366,19 @@ class RobotWorker:
             check_turn(angle_rad, speed_rad_s)
         except ValueError as exc:
             raise RobotCallError(f"robot turn_base: {exc}") from None
-        with self._lock:
-            allowed = self._heading.allows(angle_rad)
-        if not allowed:
-            raise RobotCallError("robot turn_base: refused, past the robot's heading bound")
+        if not self._heading.allows(angle_rad):
+            raise RobotCallError(_bound_refusal(self._heading))
         await self.call("turn_base", angle_rad, speed_rad_s)
 
     async def turn_home(self, speed_rad_s: float) -> None:
         """Turn the base back to where it was set down, in turns of one turn's bound at most
-        (nothing when it never turned)."""
-        with self._lock:
-            steps = self._heading.steps_home()
-        for step in steps:
-            await self.turn_base(step, speed_rad_s)
+        (nothing when it never turned or stands where it is unknown). Each step is measured,
+        so the next one makes up what the last one missed (a few at most)."""
+        for _ in range(HOME_STEPS):
+            steps = self._heading.steps_home()  # as last counted (each turn reads the record)
+            if not steps:
+                return
+            await self.turn_base(steps[0], speed_rad_s)
 
     async def play_sound(self, url_path: str, duration_s: float) -> None:
         """Play one of the server's own sounds; returns when it is over."""
@@ -605,8 +630,9 @@ class RobotWorker:
         failure: Exception | None = None
         try:
             if item.name == "turn_base":
-                self._count_turn(float(item.args[0]))
-            getattr(self.robot, item.name)(*item.args)
+                self._turn(float(item.args[0]), float(item.args[1]))
+            else:
+                getattr(self.robot, item.name)(*item.args)
         except Exception as exc:
             failure = exc
         with self._lock:
@@ -624,14 +650,24 @@ class RobotWorker:
         self._set_connected(self.robot.is_connected)
         self._settle(item, error)
 
-    def _count_turn(self, angle_rad: float) -> None:
-        """Count a turn as it is handed to the robot (its bound checked again: another turn
-        may have been counted since it was queued)."""
-        with self._lock:
-            if not self._heading.allows(angle_rad):
-                raise RobotCallError("past the robot's heading bound")
-            self._heading.turned(angle_rad)
-        self._heading.save()  # off the lock: a stop never waits for the disk
+    def _turn(self, angle_rad: float, speed_rad_s: float) -> None:
+        """Turn the base and count what it turned, as the robot measured it before and after
+        (its bound checked again on the kept record: another server may have turned it)."""
+        self._heading.refresh()  # off the worker's lock: a stop never waits for the disk
+        if not self._heading.allows(angle_rad):
+            raise RobotCallError(_bound_refusal(self._heading))
+        before = self.robot.base_heading()
+        if before is None:
+            self._heading.add(None, "the robot could not say where its base faced")
+            raise RobotCallError("the robot cannot say where its base faces: no turn")
+        try:
+            self.robot.turn_base(angle_rad, speed_rad_s)
+        finally:
+            after = self.robot.base_heading()
+            if after is None:
+                self._heading.add(None, "the robot could not say how far a turn went")
+            else:
+                self._heading.add(_wrapped(after - before))
 
     def _run(self) -> None:
         self._try_connect()

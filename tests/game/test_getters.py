@@ -25,7 +25,7 @@ from server.game.getters import (
     turn_toward,
 )
 from server.robot.base import MAX_TURN_RAD
-from server.robot.heading import MAX_TOTAL_TURN_RAD
+from server.robot.heading import MAX_TOTAL_TURN_RAD, Heading
 from server.vision.observation import PoseObservation
 from server.vision.skeleton import Joint, Skeleton
 from tests.game.harness import CAMERA_SIZE, Harness, Policy, never, play
@@ -248,6 +248,7 @@ def test_the_bound_is_the_robots_and_each_session_ends_facing_where_the_robot_wa
         await h.wait_for(lambda: abs(h.worker.heading_rad or 0.0) < 1e-6, 30)
 
     kept = tmp_path / "robot-heading.json"
+    Heading(kept, first_use=True)  # the robot set down facing its place
     first = play(to_the_end, away_between(0.5, 18.0), body=look, allow_base_turn=True, heading=kept)
     made = [round(math.degrees(t)) for t in turns(first)]
     assert made == [20, 20, 5, -20, -20, -5], "out to the bound, then home at the end"

@@ -115,6 +115,8 @@ class Motion(_Stoppable):
         self.angles: dict[str, float] = {}
         self.awake = False
         self.base_stop = threading.Event()  # set by stopMove and killAll: ends a move
+        self.theta = 0.0  # the base's yaw by odometry
+        self.turning: tuple[float, float, float] | None = None  # (start, seconds, angle)
 
     @bind(qi.Void, [])
     def wakeUp(self) -> None:  # noqa: N802
@@ -171,8 +173,30 @@ class Motion(_Stoppable):
             raise RuntimeError("ALMotion: the robot is not awake")
         speed = {str(k): float(v) for k, v in config}.get("MaxVelTheta", 0.5)
         self.base_stop.clear()
-        cut = self.base_stop.wait(abs(theta) / speed + (x * x + y * y) ** 0.5 / 0.35)
+        took = abs(theta) / speed + (x * x + y * y) ** 0.5 / 0.35
+        started = time.monotonic()
+        self.turning = (started, took, float(theta))
+        cut = self.base_stop.wait(took)
+        # The odometry: the part of the turn the base made before it was stopped.
+        self.theta += self._turned(time.monotonic())
+        self.turning = None
         self.rec.ended(self.name, "moveTo", cut=cut)
+
+    def _turned(self, now: float) -> float:
+        if self.turning is None:
+            return 0.0
+        started, took, theta = self.turning
+        return theta if took <= 0 else theta * min(1.0, (now - started) / took)
+
+    @bind(qi.List(qi.Float), [qi.Bool])
+    def getRobotPosition(self, use_sensors: bool) -> list[float]:  # noqa: N802
+        """[x, y, theta] by odometry: theta counts every turn made, mid-turn too."""
+        del use_sensors
+        with self.rec.lock:
+            failure = self.rec.failures.get("ALMotion.getRobotPosition")
+        if failure is not None:
+            raise RuntimeError(failure)
+        return [0.0, 0.0, self.theta + self._turned(time.monotonic())]
 
     @bind(qi.Void, [qi.Float, qi.Float, qi.Float])
     def moveToward(self, x: float, y: float, theta: float) -> None:  # noqa: N802

@@ -164,3 +164,36 @@ def test_the_attention_sound_is_streamed_from_the_server(fake: FakeNaoqi) -> Non
     finally:
         robot.release_stop()
         robot.disconnect()
+
+
+def test_the_heading_counts_what_the_base_did_by_its_odometry(fake: FakeNaoqi) -> None:
+    """Three 20° turns each paused a quarter of a second in, then a moveTo that fails: the
+    heading is what the robot measured (a few degrees each), never the 20° asked, and the
+    way home brings the base back to where it was set down."""
+
+    async def main() -> None:
+        worker = await started(robot_for(fake))
+        try:
+            await worker.rest()  # awake
+            for i in range(3):
+                turn = asyncio.ensure_future(worker.turn_base(-MAX_TURN_RAD, SLOW * 2))
+                await asyncio.to_thread(fake.wait_call, "ALMotion.moveTo", 10.0, i + 1)
+                await asyncio.sleep(0.25)
+                await asyncio.wrap_future(worker.interrupt())
+                with pytest.raises(RobotInterrupted):
+                    await turn
+            made = worker.heading_rad
+            assert made is not None
+            # 0.2 rad/s for about 0.25 s each time: some 3° each, nowhere near 3 x 20°.
+            assert math.radians(-15) < made < 0.0, math.degrees(made)
+            fake.fail("ALMotion.moveTo", "the base is blocked")
+            with pytest.raises(RobotCallError, match="blocked"):
+                await worker.turn_base(-MAX_TURN_RAD, SLOW * 2)
+            assert worker.heading_rad == pytest.approx(made, abs=1e-3), "nothing turned"
+            fake.fail("ALMotion.moveTo", "")
+            await worker.turn_home(MAX_TURN_SPEED_RAD_S)
+            assert worker.heading_rad == pytest.approx(0.0, abs=math.radians(1))
+        finally:
+            await asyncio.to_thread(worker.stop, 30.0)
+
+    asyncio.run(main())

@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from server.robot.base import MAX_TURN_RAD, StopReport
+from server.robot.base import MAX_TURN_RAD, RobotError, StopReport
 from server.robot.heading import Heading
 from server.robot.safety import StopLatch
 from server.robot.sim import SimulatedRobot
@@ -314,9 +314,13 @@ def test_the_stop_cuts_a_base_turn_and_the_figure_keeps_its_heading() -> None:
         with pytest.raises(RobotStopped, match="refused"):
             await worker.turn_base(0.1, 0.1)
         assert actions.names().count("turn_base") == 1
+        # Counted as made: the part of the 0.3 rad turned before the cut, not the 0.3 asked.
+        made = worker.heading_rad
+        assert made is not None and 0.0 < made < 0.1, made
         worker.release_stop()
         await worker.turn_base(-0.05, 0.5)
-        assert actions.events[-1]["heading_rad"] == 0.25
+        assert actions.events[-1]["heading_rad"] == pytest.approx(made - 0.05, abs=1e-4)
+        assert worker.heading_rad == pytest.approx(made - 0.05)
 
     run(scenario)
 
@@ -373,7 +377,7 @@ def test_the_heading_counts_only_turns_made_and_the_bound_holds_across_restarts(
             await worker.turn_base(0.3, 0.5)  # 0.9 rad would pass 45°
         assert actions.names().count("turn_base") == 2
 
-    run(scenario, heading=Heading(kept))
+    run(scenario, heading=Heading(kept, first_use=True))
     assert Heading(kept).rad == pytest.approx(0.6), "kept for the next server"
 
     async def home(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
@@ -383,7 +387,7 @@ def test_the_heading_counts_only_turns_made_and_the_bound_holds_across_restarts(
             pytest.approx(-MAX_TURN_RAD, abs=1e-4),
             pytest.approx(MAX_TURN_RAD - 0.6, abs=1e-4),
         ]
-        assert worker.heading_rad == pytest.approx(0.0)
+        assert worker.heading_rad == pytest.approx(0.0, abs=1e-6)
 
     run(home, heading=Heading(kept))
 
@@ -391,9 +395,60 @@ def test_the_heading_counts_only_turns_made_and_the_bound_holds_across_restarts(
 
     async def unknown(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
         assert worker.heading_rad is None
-        with pytest.raises(RobotCallError, match="heading bound"):
+        with pytest.raises(RobotCallError, match="unknown"):
             await worker.turn_base(0.05, 0.5)
         await worker.turn_home(0.5)  # nothing to go back by
         assert "turn_base" not in actions.names()
 
     run(unknown, heading=Heading(kept))
+
+
+class FailingTurn(SimulatedRobot):
+    """A robot whose base turns a third of the way, then the call fails (a bump, a fault)."""
+
+    def turn_base(self, angle_rad: float, speed_rad_s: float) -> None:
+        del speed_rad_s
+        self._heading += angle_rad / 3
+        raise RobotError("ALMotion.moveTo: the base was blocked")
+
+
+def test_a_turn_that_fails_counts_what_the_base_did_and_two_servers_count_together(
+    tmp_path: Path,
+) -> None:
+    kept = tmp_path / "robot-heading.json"
+
+    async def scenario(worker: RobotWorker, _robot: SimulatedRobot, _actions: Actions) -> None:
+        with pytest.raises(RobotCallError, match="blocked"):
+            await worker.turn_base(0.3, 0.5)
+        assert worker.heading_rad == pytest.approx(0.1), "a third made, a third counted"
+
+    run(scenario, FailingTurn, heading=Heading(kept, first_use=True))
+    # Two servers on one data folder: each reads the record before it turns, and adds to it.
+    first, second = Heading(kept), Heading(kept)
+    first.add(0.2)
+    second.add(0.2)
+    assert Heading(kept).rad == pytest.approx(0.5)
+    assert not second.allows(0.3), "the other server's turns count toward the bound"
+    # A record deleted is not a robot set down: no turns until the therapist says so.
+    kept.unlink()
+    lost = Heading(kept)
+    assert lost.rad is None and "missing" in lost.why_unknown and not lost.allows(0.05)
+    lost.set_down()
+    assert Heading(kept).rad == 0.0
+
+
+def test_a_turn_the_robot_cannot_measure_leaves_the_heading_unknown(tmp_path: Path) -> None:
+    class Blind(SimulatedRobot):
+        def base_heading(self) -> float | None:
+            return None
+
+    kept = tmp_path / "robot-heading.json"
+
+    async def scenario(worker: RobotWorker, _robot: SimulatedRobot, actions: Actions) -> None:
+        with pytest.raises(RobotCallError, match="cannot say"):
+            await worker.turn_base(0.1, 0.5)
+        assert "turn_base" not in actions.names() and worker.heading_rad is None
+        assert worker.heading_unknown
+
+    run(scenario, Blind, heading=Heading(kept, first_use=True))
+    assert Heading(kept).rad is None, "unknown for the next server too"
