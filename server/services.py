@@ -148,6 +148,14 @@ class Services:
             "alert": None,
         }
 
+    async def quiesce(self) -> None:
+        """Shutdown's first step, while the server still answers (the emergency stop's route
+        above all): every session ends and the robot's motion is cut, then the robot is put
+        at rest and let go. A stop pressed meanwhile latches and halts it where it is."""
+        logger.info("shutting down: ending the sessions and putting the robot at rest")
+        await self.manager.end_sessions()
+        await asyncio.to_thread(self.robot.stop)
+
     def publish_state(self) -> None:
         """Tell the pages the current "state" (e.g. the robot's stop latched, no session)."""
         self.hub.publish("state", self.state())

@@ -76,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
     from server import access_log
     from server.api.frames import frame_limit
     from server.main import create_app
+    from server.shutdown import QuiescingServer
     from server.slow_clients import guarded_protocol
 
     try:
@@ -100,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
     tls = settings.tls_certfile is not None
     for handler in logging.getLogger().handlers:  # the app's own lines, beside uvicorn's
         handler.addFilter(access_log.RedactSecrets())
-    uvicorn.run(
+    config = uvicorn.Config(
         create_app(settings),
         host=settings.host,
         port=settings.port,
@@ -125,4 +126,7 @@ def run(args: argparse.Namespace) -> int:
         # server's memory and time each.
         ws_per_message_deflate=False,
     )
-    return 0
+    # The first stop signal puts the robot at rest while the stop route still answers.
+    server = QuiescingServer(config)
+    server.run()
+    return 0 if server.started else 3  # 3: it never started (uvicorn's own code for it)

@@ -133,6 +133,7 @@ class SessionManager:
         # await, so two resumes of one session cannot both pass.
         self._resuming: set[str] = set()
         self.camera_connected = True
+        self.closing = False  # shutting down: no session starts (end_sessions)
         self._stops: set[asyncio.Future[None]] = set()  # emergency stops under way
         # Whether the child is clear of everybody else: one for the robot, fed every
         # observation, so that every session (its end too) asks the same camera.
@@ -249,6 +250,8 @@ class SessionManager:
         """
         if stamp is None:
             stamp = self.robot.stop_generation
+        if self.closing:
+            raise InvalidAction("cannot start: the server is shutting down")
         active = self.active
         if active is not None and active is not session and active.phase == "ended":
             logger.info(
@@ -381,10 +384,19 @@ class SessionManager:
             if session.status != "ended":
                 await session.released()
 
-    async def close(self) -> None:
-        """Stop every session that has not ended, then finish the store writes."""
-        for session in self._sessions.values():
+    async def end_sessions(self) -> None:
+        """The server is shutting down: no session starts any more, every one that has not
+        ended is stopped (its script halted, the robot cut), and the robot has settled."""
+        self.closing = True
+        for session in self.list():
             if session.status != "ended":
                 await session.stop(force=True)
+        for session in self.list():
+            await session.robot_settled()
+
+    async def close(self) -> None:
+        """Stop every session that has not ended, then finish the store writes."""
+        await self.end_sessions()
+        for session in self._sessions.values():
             await session.close()
         await self.writer.close()

@@ -110,8 +110,9 @@ class _Stoppable:
 
 @qi.multiThreaded()
 class Motion(_Stoppable):
-    def __init__(self, rec: Recorder) -> None:
+    def __init__(self, rec: Recorder, rest_s: float = 0.2) -> None:
         super().__init__(rec, "ALMotion")
+        self.rest_s = rest_s  # how long going to rest takes (a real Pepper's: seconds)
         self.angles: dict[str, float] = {}
         self.awake = False
         self.base_stop = threading.Event()  # set by stopMove and killAll: ends a move
@@ -126,8 +127,9 @@ class Motion(_Stoppable):
 
     @bind(qi.Void, [])
     def rest(self) -> None:
+        """Goes to rest for ``rest_s`` (a motion: killAll cuts it)."""
         self.rec.record(self.name, "rest")
-        time.sleep(0.2)
+        self._block(self.rest_s, "rest")
         self.awake = False
 
     @bind(qi.Void, [qi.Dynamic, qi.Dynamic])
@@ -475,7 +477,7 @@ class FakeControl:
             self.rec.deaths[method] = seconds
 
 
-def serve(port: int, video: str | None, speech_scale: float) -> None:
+def serve(port: int, video: str | None, speech_scale: float, rest_s: float = 0.2) -> None:
     """Serve the fake robot until stdin closes."""
     qi.logging.setLevel(qi.logging.LogLevel.Error)
     rec = Recorder()
@@ -483,7 +485,7 @@ def serve(port: int, video: str | None, speech_scale: float) -> None:
     session = qi.Session()
     session.listenStandalone(f"tcp://127.0.0.1:{port}")
     services: dict[str, Any] = {
-        "ALMotion": Motion(rec),
+        "ALMotion": Motion(rec, rest_s),
         "ALTextToSpeech": TextToSpeech(rec, speech_scale),
         "ALAudioPlayer": AudioPlayer(rec),
         "ALTabletService": TabletService(rec),
@@ -508,8 +510,9 @@ def main() -> None:
     parser.add_argument("--port", type=int, default=0)
     parser.add_argument("--video", default=None)
     parser.add_argument("--speech-scale", type=float, default=1.0)
+    parser.add_argument("--rest-s", type=float, default=0.2, help="how long ALMotion.rest takes")
     args = parser.parse_args()
-    serve(args.port, args.video, args.speech_scale)
+    serve(args.port, args.video, args.speech_scale, args.rest_s)
 
 
 if __name__ == "__main__":

@@ -24,9 +24,12 @@ START_TIMEOUT_S = 30.0  # a loaded CI machine imports cv2 and qi slowly
 class FakeNaoqi:
     """One fake robot process (restartable on the same port) and a control session to it."""
 
-    def __init__(self, *, video: Path | None = None, speech_scale: float = 0.02) -> None:
+    def __init__(
+        self, *, video: Path | None = None, speech_scale: float = 0.02, rest_s: float = 0.2
+    ) -> None:
         self.video = video
         self.speech_scale = speech_scale
+        self.rest_s = rest_s
         self.proc: subprocess.Popen[str] | None = None
         self.port = 0
         self.url = ""
@@ -36,7 +39,7 @@ class FakeNaoqi:
     def start(self, port: int = 0) -> str:
         """Start the process (on ``port``, 0 for any) and return its URL."""
         cmd = [sys.executable, str(FAKE_SCRIPT), "--port", str(port)]
-        cmd += ["--speech-scale", str(self.speech_scale)]
+        cmd += ["--speech-scale", str(self.speech_scale), "--rest-s", str(self.rest_s)]
         if self.video is not None:
             cmd += ["--video", str(self.video)]
         env = dict(os.environ, QI_LOG_LEVEL="error")
