@@ -36,6 +36,7 @@ from server.personal.switch import ClassifierSwitch
 from server.reports.prerender import ChartPrerender
 from server.rhymes import Recognisable, RhymeLibrary, load_library
 from server.robot.factory import make_robot
+from server.robot.guard_link import StopGuard
 from server.robot.head_follow import HeadFollower, camera_view
 from server.robot.heading import HEADING_FILE, Heading
 from server.robot.naoqi_net import robot_target
@@ -332,6 +333,17 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
         )
         watchdog.start()
         stack.callback(watchdog.stop)
+    if settings.loop_watchdog_s > 0 and settings.robot.type == "naoqi":
+        # The same watch from a process of its own, with its own line to the robot: a
+        # server frozen, suspended or killed still gets the robot stopped.
+        guard = StopGuard(
+            robot,
+            settings.data_dir / LATCH_FILE,
+            limit_s=settings.loop_watchdog_s,
+            on_stopped=lambda: services.watchdog_stopped(settings.loop_watchdog_s),
+        )
+        guard.start(loop)
+        stack.callback(guard.close)
     return services
 
 

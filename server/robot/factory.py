@@ -46,14 +46,23 @@ def make_robot(
     raise ValueError(f"unknown robot type {kind!r}: choose sim or naoqi")
 
 
-def _make_naoqi(config: Any, server_port: int, tablet_token: str) -> Robot:
+def naoqi_target(config: Any) -> Any:
+    """The NAOqi robot a config names (its URL checked, the password unwrapped).
+
+    Raises:
+        ValueError: a robot URL that is not a NAOqi address.
+    """
     from server.robot.naoqi_net import NaoqiTarget, check_naoqi_url
 
     url = check_naoqi_url(str(getattr(config, "url", None) or "tcp://127.0.0.1:9559"))
     password = getattr(config, "password", None)
     if password is not None and hasattr(password, "get_secret_value"):
         password = password.get_secret_value()  # pydantic SecretStr: never logged
-    target = NaoqiTarget(url, getattr(config, "user", None), password)
+    return NaoqiTarget(url, getattr(config, "user", None), password)
+
+
+def _make_naoqi(config: Any, server_port: int, tablet_token: str) -> Robot:
+    target = naoqi_target(config)
     # qi is imported here, not before: without it this raises BackendUnavailable.
     from server.robot.naoqi import NaoqiRobot
 

@@ -124,7 +124,8 @@ class StopLatch:
         path = self.path
         if path is None:
             return ""
-        tmp = path.with_suffix(".tmp")
+        # A name of its own: the stop guard (another process) may write the latch at once.
+        tmp = path.with_name(f"{path.name}.{os.getpid()}.{threading.get_ident()}.tmp")
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             with open(tmp, "w", encoding="utf-8") as handle:

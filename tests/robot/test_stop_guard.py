@@ -1,0 +1,161 @@
+"""The stop guard, a process of its own with its own line to the robot: a server frozen by
+a busy loop, suspended (SIGSTOP) or killed gets the fake Pepper stopped within 0.6 s."""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import signal
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import httpx
+import pytest
+
+pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]') is not installed")
+pytestmark = pytest.mark.qi_process
+
+from server.robot.guard_link import StopGuard  # noqa: E402
+from server.robot.safety import LATCH_FILE, StopLatch  # noqa: E402
+from server.robot.worker import RobotWorker  # noqa: E402
+from tests.commands.test_shutdown import token_for  # noqa: E402
+from tests.conftest import ADMIN_PASSWORD  # noqa: E402
+from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
+from tests.server_process import Server  # noqa: E402
+
+LIMIT_S = 0.4  # the guard's limit; it must have stopped the robot by 0.6 s
+LONG = "Une longue phrase que le robot dit très lentement, mot après mot, pour les enfants. " * 3
+
+
+@pytest.fixture
+def fake() -> Iterator[FakeNaoqi]:
+    with running_fake(speech_scale=1.0) as robot:
+        yield robot
+
+
+def first_kill_after(fake: FakeNaoqi, t0: float) -> float | None:
+    """Seconds from ``t0`` (epoch) to the first ALMotion.killAll after it."""
+    times = [c["t"] - t0 for c in fake.calls("ALMotion.killAll") if c["t"] >= t0]
+    return min(times) if times else None
+
+
+async def until(condition: Callable[[], bool], within: float = 20.0) -> None:
+    end = time.monotonic() + within
+    while not condition():
+        if time.monotonic() > end:
+            raise AssertionError("timed out")
+        await asyncio.sleep(0.02)
+
+
+def test_a_loop_held_by_pure_python_for_2_s_gets_the_robot_stopped_by_the_guard(
+    fake: FakeNaoqi, tmp_path: Path
+) -> None:
+    latch = tmp_path / LATCH_FILE
+
+    async def main() -> None:
+        worker = RobotWorker(robot_for(fake), latch=StopLatch(latch), poll_s=0.1)
+        worker.start()
+        robot_env = {"COMPTINE_ROBOT__TYPE": "naoqi", "COMPTINE_ROBOT__URL": fake.url}
+        guard = StopGuard(worker, latch, limit_s=LIMIT_S, env=robot_env)
+        try:
+            await until(lambda: worker.is_connected)
+            guard.start(asyncio.get_running_loop())
+            await asyncio.sleep(2.0)  # the guard up and reaching the robot
+            speech = asyncio.ensure_future(worker.speak(LONG, "fr"))
+            await asyncio.to_thread(fake.wait_call, "ALTextToSpeech.say")
+            t0 = time.time()
+            end = time.monotonic() + 2.0
+            spins = 0
+            while time.monotonic() < end:  # the loop held, in pure Python
+                spins += 1
+            took = first_kill_after(fake, t0)
+            print(f"loop held in pure Python: killAll {took} s after")
+            assert took is not None and took <= 0.6, took
+            await until(lambda: worker.stop_latched, 5.0)  # the server latched it too
+            assert "guard" in worker.stop_reason
+            await asyncio.gather(speech, return_exceptions=True)  # cut, by either side
+            assert StopLatch(latch).latched, "on disk: a server killed now comes back stopped"
+        finally:
+            guard.close()
+            await asyncio.to_thread(worker.stop, 30.0)
+
+    asyncio.run(main())
+
+
+@pytest.fixture
+def server(fake: FakeNaoqi, tmp_path: Path) -> Iterator[Server]:
+    env = {
+        **os.environ,
+        "COMPTINE_DATA_DIR": str(tmp_path / "var"),
+        "COMPTINE_ROBOT__TYPE": "naoqi",
+        "COMPTINE_ROBOT__URL": fake.url,
+        "COMPTINE_CAMERA": "sim-child",
+        "COMPTINE_DEMO": "false",
+        "COMPTINE_ADMIN_PASSWORD": ADMIN_PASSWORD,
+        "COMPTINE_LOOP_WATCHDOG_S": str(LIMIT_S),
+    }
+    running = Server(env, tmp_path / "server.log")
+    try:
+        yield running
+    finally:
+        if running.proc is not None and running.proc.poll() is None:
+            os.kill(running.proc.pid, signal.SIGCONT)
+        running.kill()
+
+
+def playing(server: Server, fake: FakeNaoqi, data: Path) -> httpx.Client:
+    """A session started on the server, the robot speaking; the client that started it."""
+    api = httpx.Client(base_url=server.url, headers=token_for(data), timeout=10)
+    sid = api.post("/api/sessions", json={"child_name": "Léo", "rhyme_id": "hands-up"}).json()[
+        "session_id"
+    ]
+    assert api.post(f"/api/sessions/{sid}/start").status_code == 200
+    fake.wait_call("ALTextToSpeech.say", 20.0)
+    time.sleep(1.0)  # the guard is up (it started with the server) and has the robot
+    return api
+
+
+@pytest.mark.timeout(150)
+def test_a_suspended_server_gets_the_robot_stopped_and_comes_back_stopped(
+    server: Server, fake: FakeNaoqi, tmp_path: Path
+) -> None:
+    proc = server.start()
+    api = playing(server, fake, tmp_path / "var")
+    try:
+        t0 = time.time()
+        os.kill(proc.pid, signal.SIGSTOP)
+        time.sleep(2.0)
+        took = first_kill_after(fake, t0)
+        os.kill(proc.pid, signal.SIGCONT)
+        print(f"SIGSTOP: killAll {took} s after")
+        assert took is not None and took <= 0.6, took
+
+        def latched() -> bool:
+            return bool(api.get("/api/health").json()["stop_latched"])
+
+        end = time.monotonic() + 10
+        while not latched() and time.monotonic() < end:
+            time.sleep(0.1)
+        assert latched(), "thawed, the server holds the guard's stop"
+    finally:
+        api.close()
+
+
+@pytest.mark.timeout(150)
+def test_a_killed_server_gets_the_robot_stopped_and_the_next_one_starts_stopped(
+    server: Server, fake: FakeNaoqi, tmp_path: Path
+) -> None:
+    proc = server.start()
+    playing(server, fake, tmp_path / "var").close()
+    t0 = time.time()
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(10)
+    time.sleep(1.0)
+    took = first_kill_after(fake, t0)
+    print(f"SIGKILL: killAll {took} s after")
+    assert took is not None and took <= 0.6, took
+    assert StopLatch(tmp_path / "var" / LATCH_FILE).latched
+    server.start()
+    health = httpx.get(f"{server.url}/api/health", timeout=10).json()
+    assert health["stop_latched"] is True
