@@ -8,6 +8,7 @@ redirect to the login page for a page. The tablet presents its pairing token.
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import logging
 import secrets
 from typing import Annotated
@@ -30,6 +31,9 @@ SESSION_COOKIE = "comptine_session"
 TABLET_COOKIE = "comptine_tablet"
 # How long the stop's door waits for the database about a credential it has never seen.
 STOP_LOOKUP_S = 2.0
+# The stop's own threads for a credential it has to look up: never queued behind the shared
+# pool (a slow database holding every thread of it would make the stop wait its turn).
+_STOP_LOOKUPS = concurrent.futures.ThreadPoolExecutor(2, "stop-lookup")
 # Paths an account with a one-time password may still use: to change it, or to leave.
 PASSWORD_CHANGE_PATHS = frozenset(
     {"/account/password", "/api/auth/password", "/api/auth/me", "/logout"}
@@ -103,7 +107,8 @@ async def require_stopper(
     loop (no thread, no database: see server/auth/stop_pass.py).
 
     A credential this server has not seen yet (made by another server on the database) is
-    looked up as usual, within :data:`STOP_LOOKUP_S`.
+    looked up on the stop's own threads (never behind the shared pool), within
+    :data:`STOP_LOOKUP_S`.
 
     Raises:
         LoginRequired: nothing that ever let a therapist in.
@@ -118,7 +123,8 @@ async def require_stopper(
         return
     if secret is not None:
         try:
-            lookup = asyncio.to_thread(principal_of, request, services)
+            loop = asyncio.get_running_loop()
+            lookup = loop.run_in_executor(_STOP_LOOKUPS, principal_of, request, services)
             if await asyncio.wait_for(lookup, STOP_LOOKUP_S) is not None:
                 return
         except Exception as exc:  # the database is locked or failing: the door says no

@@ -3,7 +3,9 @@ ended login, a locked database, a restart), always refused to a stranger."""
 
 from __future__ import annotations
 
+import asyncio
 import sqlite3
+import threading
 import time
 from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
@@ -164,3 +166,24 @@ def test_a_resume_sent_before_a_stop_and_its_release_is_refused_once_the_databas
         # The therapist's own Resume, after the release, plays.
         again = client.post(f"/api/sessions/{sid}/resume", headers=auth)
         assert again.json()["status"] == "running"
+
+
+def test_a_credential_never_seen_is_looked_up_beside_a_full_shared_pool(tmp_path: Path) -> None:
+    """Made by another server on the database, never used here: looked up on the stop's own
+    threads, so a shared pool held by slow work does not make the stop wait its turn."""
+    settings = fast_settings(tmp_path)
+    with open_client(settings, authenticated=False) as client:
+        token = api_token(client)  # in the database, never seen by this server
+        gate = threading.Event()
+
+        async def fill_the_pool() -> None:
+            loop = asyncio.get_running_loop()
+            for _ in range(64):
+                loop.run_in_executor(None, gate.wait, 10)
+
+        try:
+            client.portal.call(fill_the_pool)  # type: ignore[union-attr]
+            assert_stopped(client, headers={"Authorization": f"Bearer {token}"})
+        finally:
+            gate.set()
+        release(client, token)
