@@ -154,6 +154,10 @@ class Services:
         above all): every session ends and the robot's motion is cut, then the robot is put
         at rest and let go. A stop pressed meanwhile latches and halts it where it is."""
         logger.info("shutting down: ending the sessions and putting the robot at rest")
+        if self.store is not None:
+            # First, as the shutdown's teardown does: a session the server stops mid-play is
+            # interrupted (resumable), not ended.
+            await self.manager.writer.call(self.store.session_log.stop_following)
         await self.manager.end_sessions()
         await asyncio.to_thread(self.robot.stop)
 

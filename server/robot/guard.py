@@ -87,7 +87,7 @@ class RobotLink:
 
     def stop(self) -> bool:
         """The emergency stop's calls, fired at once; whether the robot answered killAll."""
-        from server.robot.naoqi import QUIET_ABILITIES, STOP_CALLS
+        from server.robot.naoqi import STOP_CALLS, fire_quiet_life
 
         with self._lock:
             services = dict(self._services)
@@ -99,13 +99,7 @@ class RobotLink:
                     futures[f"{service}.{method}"] = getattr(proxy, method)(_async=True)
                 except Exception as exc:
                     logger.warning("guard: %s.%s failed: %s", service, method, exc)
-        life = services.get("ALAutonomousLife")
-        if life is not None:
-            for ability in QUIET_ABILITIES:
-                try:
-                    life.setAutonomousAbilityEnabled(ability, False, _async=True)
-                except Exception as exc:
-                    logger.warning("guard: %s not switched off: %s", ability, exc)
+        fire_quiet_life(services.get("ALAutonomousLife"), "guard")
         killed = futures.get("ALMotion.killAll")
         if killed is None:
             return False

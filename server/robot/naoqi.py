@@ -83,6 +83,18 @@ TURN_SLACK = 1.5
 TouchListener = Callable[[str], None]
 
 
+def fire_quiet_life(life: Any, why: str) -> None:
+    """Switch Pepper's own movements off through an ALAutonomousLife proxy (None: the robot
+    has none), without waiting for the answers."""
+    if life is None:
+        return
+    for ability in QUIET_ABILITIES:
+        try:
+            life.setAutonomousAbilityEnabled(ability, False, _async=True)
+        except Exception as exc:
+            logger.warning("%s: %s not switched off: %s", why, ability, exc)
+
+
 @dataclass
 class _Link:
     """One connection: the session, its service proxies and its own stop flags."""
@@ -643,13 +655,7 @@ class NaoqiRobot:
             return StopReport(False, f"{UNREACHABLE} (not connected)")
         futures = self._fire(link, STOP_CALLS, "emergency stop")
         # Pepper's own movements too (fired, not waited for: killAll is the acknowledgement).
-        life = link.services.get("ALAutonomousLife")
-        if life is not None:
-            for ability in QUIET_ABILITIES:
-                try:
-                    life.setAutonomousAbilityEnabled(ability, False, _async=True)
-                except Exception as exc:
-                    logger.warning("emergency stop: %s not switched off: %s", ability, exc)
+        fire_quiet_life(link.services.get("ALAutonomousLife"), "emergency stop")
         deadline = time.monotonic() + self._stop_ack_timeout_s
         answered: dict[str, bool] = {}
         for what, future in futures.items():

@@ -29,6 +29,8 @@ PRINT_FRAMES = 30
 # How many of the child's latest frames an id's next frame is compared with: no child grows
 # or shrinks by a quarter on the picture within a tenth of a second, but an adult stepping
 # into the child's place in the frame the child leaves does, keeping the child's track id.
+# Both the torso and the shoulders must jump, the same way: a bow shortens the torso on the
+# picture in a moment (the shoulders stay), a turn narrows the shoulders (the torso stays).
 JUMP_FRAMES = 3
 
 
@@ -43,30 +45,47 @@ def torso_px(sk: Skeleton) -> float | None:
     return length if length > 0.0 else None
 
 
+def shoulders_px(sk: Skeleton) -> float | None:
+    """The shoulders' width on the picture, None when either is unseen."""
+    right, left = sk.point(Joint.RIGHT_SHOULDER), sk.point(Joint.LEFT_SHOULDER)
+    if right is None or left is None:
+        return None
+    width = math.dist(right, left)
+    return width if width > 0.0 else None
+
+
 class BodyMemory:
     """The child's size over their recent frames, and whether another skeleton fits it."""
 
     def __init__(self) -> None:
         self._sizes: deque[float] = deque(maxlen=PRINT_FRAMES)
+        self._latest: deque[tuple[float, float]] = deque(maxlen=JUMP_FRAMES)
 
     def clear(self) -> None:
         """Forget (another person is the child now)."""
         self._sizes.clear()
+        self._latest.clear()
 
     def remember(self, sk: Skeleton) -> None:
         """One of the child's frames."""
-        size = torso_px(sk)
+        size, shoulders = torso_px(sk), shoulders_px(sk)
         if size is not None:
             self._sizes.append(size)
+            if shoulders is not None:
+                self._latest.append((size, shoulders))
 
     def jumped(self, sk: Skeleton) -> bool:
         """Whether ``sk``, the child's id on the next frame, is of another size than the child
-        on their latest frames: another body took the id (False when either is unmeasured)."""
-        size = torso_px(sk)
-        if size is None or not self._sizes:
+        on their latest frames, torso and shoulders alike: another body took the id (False
+        when anything is unmeasured)."""
+        size, shoulders = torso_px(sk), shoulders_px(sk)
+        if size is None or shoulders is None or not self._latest:
             return False
-        latest = statistics.median(list(self._sizes)[-JUMP_FRAMES:])
-        return not latest / SIZE_TOLERANCE <= size <= latest * SIZE_TOLERANCE
+        torso_ratio = size / statistics.median(t for t, _ in self._latest)
+        shoulder_ratio = shoulders / statistics.median(s for _, s in self._latest)
+        bigger = torso_ratio > SIZE_TOLERANCE and shoulder_ratio > SIZE_TOLERANCE
+        smaller = torso_ratio < 1 / SIZE_TOLERANCE and shoulder_ratio < 1 / SIZE_TOLERANCE
+        return bigger or smaller
 
     def matches(self, sk: Skeleton) -> bool:
         """Whether ``sk`` may be the child: about the child's size there, both measured."""

@@ -17,8 +17,8 @@ Rules (the dashboard is told of each change by a :class:`ChildNotice`):
   Anybody already in view when the child left (the therapist beside them) is never taken.
 - **The lock never transfers**: the tracker may give a lost id back to whoever turns up at
   the same place, or keep it on whoever steps into the child's place in the frame the child
-  leaves. An id whose body changes size from one frame to the next (server/vision/
-  body_match.py) is someone else; when the child's id comes back after more than
+  leaves. An id whose body changes size from one frame to the next, torso and shoulders
+  alike (server/vision/body_match.py), is someone else; when the child's id comes back after more than
   :data:`GAP_FRAMES` frames, it is the child again only if the body matches too. Otherwise (an adult stepping
   in, the child's body not measurable) nobody is judged and the dashboard asks whether this
   is the child; the therapist's pick settles it. In every other case the child stays lost

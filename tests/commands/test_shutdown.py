@@ -7,7 +7,6 @@ import os
 import signal
 import time
 from collections.abc import Iterator
-from datetime import timedelta
 from pathlib import Path
 
 import httpx
@@ -16,11 +15,10 @@ import pytest
 pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]') is not installed")
 pytestmark = pytest.mark.qi_process
 
-from server.auth.accounts import AccountStore  # noqa: E402
-from server.store.engine import make_engine, make_session_factory  # noqa: E402
 from tests.conftest import ADMIN_PASSWORD  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, running_fake  # noqa: E402
 from tests.server_process import Server  # noqa: E402
+from tests.store.test_persistence import _token_header  # noqa: E402
 
 
 @pytest.fixture
@@ -30,14 +28,8 @@ def fake() -> Iterator[FakeNaoqi]:
 
 
 def token_for(data: Path) -> dict[str, str]:
-    engine = make_engine(f"sqlite:///{data / 'comptine.db'}")
-    try:
-        accounts = AccountStore(make_session_factory(engine), login_ttl=timedelta(hours=1))
-        admin = accounts.find("admin")
-        assert admin is not None
-        return {"Authorization": f"Bearer {accounts.create_token(admin.therapist_id, 'test')[1]}"}
-    finally:
-        engine.dispose()
+    """An API token header of the first account, in the data folder's database."""
+    return _token_header(f"sqlite:///{data / 'comptine.db'}")
 
 
 @pytest.mark.timeout(120)

@@ -182,6 +182,8 @@ def test_the_heading_counts_what_the_base_did_by_its_odometry(fake: FakeNaoqi) -
                 await asyncio.wrap_future(worker.interrupt())
                 with pytest.raises(RobotInterrupted):
                     await turn
+                # The cut's own stopMove is in before the next turn (late, it would end it).
+                await asyncio.to_thread(fake.wait_call, "ALMotion.stopMove", 10.0, i + 1)
             made = worker.heading_rad
             assert made is not None
             # 0.2 rad/s for about 0.25 s each time: some 3° each, nowhere near 3 x 20°.

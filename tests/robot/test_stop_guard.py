@@ -7,7 +7,7 @@ import asyncio
 import os
 import signal
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 
 import httpx
@@ -22,6 +22,7 @@ from server.robot.worker import RobotWorker  # noqa: E402
 from tests.commands.test_shutdown import token_for  # noqa: E402
 from tests.conftest import ADMIN_PASSWORD  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
+from tests.robot.test_naoqi_stop import until  # noqa: E402
 from tests.server_process import Server  # noqa: E402
 
 LIMIT_S = 0.4  # the guard's limit; it must have stopped the robot by 0.6 s
@@ -38,14 +39,6 @@ def first_kill_after(fake: FakeNaoqi, t0: float) -> float | None:
     """Seconds from ``t0`` (epoch) to the first ALMotion.killAll after it."""
     times = [c["t"] - t0 for c in fake.calls("ALMotion.killAll") if c["t"] >= t0]
     return min(times) if times else None
-
-
-async def until(condition: Callable[[], bool], within: float = 20.0) -> None:
-    end = time.monotonic() + within
-    while not condition():
-        if time.monotonic() > end:
-            raise AssertionError("timed out")
-        await asyncio.sleep(0.02)
 
 
 def test_a_loop_held_by_pure_python_for_2_s_gets_the_robot_stopped_by_the_guard(

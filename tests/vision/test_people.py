@@ -478,3 +478,17 @@ def test_without_the_picture_s_width_the_default_child_is_the_one_nearest_not_th
     side_by_side = [at(3, 20.0, 300.0, 460.0), at(4, 300.0, 180.0, 460.0)]
     seen, _ = ChildLock().choose(side_by_side)
     assert seen is not None and seen.id == 3, "as near: the one in view first"
+
+
+@needs_dev
+def test_a_child_who_bows_or_turns_in_a_moment_keeps_the_lock() -> None:
+    """A bow shortens the torso on the picture at once, a turn narrows the shoulders: one
+    part changes, not the body. The simulated child (a new posture, shoulders kept) too."""
+    lock = ChildLock()
+    for i in range(10):
+        lock.choose([Person.of(2, real(CHILD, "none", i % 3, scale=0.6))])
+    bow = real(CHILD, "none", 0, scale=0.6)
+    neck, hip = bow.keypoints[1, 1], bow.keypoints[[8, 11], 1].mean()
+    bow.keypoints[[8, 11], 1] = neck + (hip - neck) * 0.5  # the torso half as long
+    seen, notices = lock.choose([Person.of(2, bow)])
+    assert seen is not None and notices == [] and lock.state == "locked"
