@@ -219,11 +219,14 @@ class SessionOwner:
         # Stamped like a command: a stop (and its release) while the cut is under way leaves
         # the robot where the stop left it, for the therapist's word.
         stamp = ctx.robot.stop_generation
+        # And a robot lost meanwhile, back now, stays as it came back, for the therapist too.
+        epoch = ctx.robot.connection_epoch
 
         async def rest() -> None:
             if cut is not None:
                 await asyncio.wait([cut])
-            if ctx.robot.is_connected and ctx.robot.stop_generation == stamp:
+            same = ctx.robot.stop_generation == stamp and ctx.robot.connection_epoch == epoch
+            if ctx.robot.is_connected and same:
                 with suppress(RobotCallError):  # a failing rest changes nothing for the game
                     await ctx.robot.rest()
                     # Not beside an adult or a hidden child (server/game/guided.py): the

@@ -165,11 +165,18 @@ class RobotWorker:
         self._loop: asyncio.AbstractEventLoop | None = None
         self._listeners: list[ConnectionListener] = []
         self._connected = False
+        self._connections = 0  # how many times the connection changed (see connection_epoch)
 
     @property
     def is_connected(self) -> bool:
         """The robot was connected at the last check."""
         return self._connected
+
+    @property
+    def connection_epoch(self) -> int:
+        """Changes whenever the robot is lost or back: work planned before a loss (a rest
+        after a pause) is not done on a robot that came back (it waits for the therapist)."""
+        return self._connections
 
     @property
     def busy(self) -> bool:
@@ -569,6 +576,7 @@ class RobotWorker:
         if connected == self._connected:
             return
         self._connected = connected
+        self._connections += 1
         logger.info("robot %s", "connected" if connected else "disconnected")
         loop = self._loop
         for listener in self._listeners:

@@ -10,6 +10,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
+
 from tests.server_process import Server
 from tests.web.browser import (
     LAPTOP,
@@ -25,6 +27,7 @@ from tests.web.browser import (
 pytestmark = NEEDS_CHROMIUM
 
 
+@pytest.mark.timeout(420)  # the simulated child at its own pace, twice, on a loaded machine
 def test_a_session_resumed_after_a_crash_keeps_its_trials_and_score(tmp_path: Path) -> None:
     server = Server(server_env(tmp_path), tmp_path / "server.log")
     server.start()
@@ -32,8 +35,10 @@ def test_a_session_resumed_after_a_crash_keeps_its_trials_and_score(tmp_path: Pa
         with browser_page(LAPTOP) as (page, errors):
             log_in(page, server.url)
             start_from_form(page, "Léa")
-            # Selectors, not wait_for_function: the page's CSP refuses the eval it needs.
-            page.locator("#trials tr").nth(1).wait_for(state="attached", timeout=60_000)
+            # Selectors, not wait_for_function: the page's CSP refuses the eval it needs. Two
+            # trials take as long as the simulated child takes (a line given up after every
+            # rung is most of a minute, longer on a loaded machine): the wait is for them.
+            page.locator("#trials tr").nth(1).wait_for(state="attached", timeout=180_000)
             before = page.locator("#trials tr").count()
             server.kill()  # a crash: nothing is told
 
