@@ -14,7 +14,8 @@ closes without ``Q`` (the server died), the guard sends the robot the emergency 
 and writes the stop's latch on disk, so a server killed now comes back stopped; it writes
 ``S`` on its stdout for the server, and sends the stop again every
 :data:`REPEAT_S` until the server answers ``L`` (a server thawed by SIGCONT may have a
-motion call in flight before it has read the ``S``).
+motion call in flight before it has read the ``S``). It writes ``R`` once it first has the
+robot.
 
 Run by the server: ``python -m server.robot.guard --latch PATH --limit S`` with the
 server's environment (the robot's settings are read as the server reads them).
@@ -82,7 +83,9 @@ class RobotLink:
                     time.sleep(1.0)
                     continue
                 with self._lock:
-                    self._session, self._services = session, services
+                    first, self._session, self._services = self._session is None, session, services
+                if first:
+                    _tell("R")  # the server may say so: the guard has the robot
             time.sleep(1.0)
 
     def stop(self) -> bool:

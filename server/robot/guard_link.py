@@ -60,6 +60,7 @@ class StopGuard:
         self._timer: asyncio.TimerHandle | None = None
         self._write_lock = threading.Lock()
         self._listener: threading.Thread | None = None
+        self.ready = threading.Event()  # the guard has reached the robot
         self._env = {**os.environ, "QI_LOG_LEVEL": "error", **(env or {})}
 
     def start(self, loop: asyncio.AbstractEventLoop) -> None:
@@ -119,6 +120,9 @@ class StopGuard:
         if proc is None or proc.stdout is None:
             return
         for line in proc.stdout:
+            if line.strip() == b"R":
+                self.ready.set()
+                logger.info("the stop guard has the robot")
             if line.strip() != b"S":
                 continue
             reason = REASON_SILENT.format(silence=self.limit_s)
