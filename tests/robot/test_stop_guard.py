@@ -98,7 +98,10 @@ def server(fake: FakeNaoqi, tmp_path: Path) -> Iterator[Server]:
         "COMPTINE_CAMERA": "sim-child",
         "COMPTINE_DEMO": "false",
         "COMPTINE_ADMIN_PASSWORD": ADMIN_PASSWORD,
-        "COMPTINE_LOOP_WATCHDOG_S": str(LIMIT_S),
+        # The server's own watchdog shares the limit: 0.4 s held a loaded CI machine's loop
+        # for a stop before the session had spoken; the guard's figure at 0.4 s is the first
+        # test's, the limit here only has to be within the freeze.
+        "COMPTINE_LOOP_WATCHDOG_S": "1.0",
     }
     running = Server(env, tmp_path / "server.log")
     try:
@@ -112,15 +115,17 @@ def server(fake: FakeNaoqi, tmp_path: Path) -> Iterator[Server]:
 def playing(server: Server, fake: FakeNaoqi, data: Path) -> httpx.Client:
     """A session started on the server, the robot speaking; the client that started it."""
     api = httpx.Client(base_url=server.url, headers=token_for(data), timeout=10)
-    sid = api.post("/api/sessions", json={"child_name": "Léo", "rhyme_id": "hands-up"}).json()[
-        "session_id"
-    ]
-    assert api.post(f"/api/sessions/{sid}/start").status_code == 200
-    fake.wait_call("ALTextToSpeech.say", 20.0)
-    end = time.monotonic() + 60.0  # the guard started with the server: it has the robot
-    while "the stop guard has the robot" not in server.log.read_text(errors="replace"):
-        assert time.monotonic() < end, "the stop guard never reached the robot"
-        time.sleep(0.1)
+    try:
+        made = api.post("/api/sessions", json={"child_name": "Léo", "rhyme_id": "hands-up"})
+        assert api.post(f"/api/sessions/{made.json()['session_id']}/start").status_code == 200
+        fake.wait_call("ALTextToSpeech.say", 60.0)
+        end = time.monotonic() + 60.0  # the guard started with the server: it has the robot
+        while "the stop guard has the robot" not in server.log.read_text(errors="replace"):
+            assert time.monotonic() < end, "the stop guard never reached the robot"
+            time.sleep(0.1)
+    except BaseException:
+        api.close()
+        raise
     return api
 
 
