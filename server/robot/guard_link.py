@@ -1,8 +1,10 @@
 """The server's side of the stop guard (server/robot/guard.py): start it, beat, hear it.
 
-The event loop beats (:data:`BEATS_PER_LIMIT` times per limit): a loop that is frozen,
-flooded, suspended or killed stops beating, and the guard, a process of its own, stops the
-robot. When the guard says it did (``S``), a thread of this process latches the worker's
+The event loop beats (:data:`BEATS_PER_LIMIT` times per limit), and once more as each robot
+call is queued (the call is queued on the loop, so the guard knows the robot may move before
+the loop can freeze; a beat of "idle" just before would otherwise be the guard's last word):
+a loop that is frozen, flooded, suspended or killed stops beating, and the guard, a process
+of its own, stops the robot. When the guard says it did (``S``), a thread of this process latches the worker's
 stop at once (so nothing the server still has in flight moves the robot again), tells the
 guard (``L``) and hands the news to the loop (the session pauses for the stop, the
 therapist is told why). Shutting down in order says ``Q`` first: the guard leaves quietly.
@@ -75,6 +77,7 @@ class StopGuard:
         )
         self._listener = threading.Thread(target=self._listen, name="stop-guard", daemon=True)
         self._listener.start()
+        self._robot.add_submit_listener(self._moving)
         self._beat()
 
     def close(self) -> None:
@@ -103,6 +106,11 @@ class StopGuard:
             return
         self._send(b"M" if self._robot.may_be_moving else b".", proc)
         self._timer = self._loop.call_later(self.limit_s / BEATS_PER_LIMIT, self._beat)
+
+    def _moving(self) -> None:
+        proc = self._proc
+        if proc is not None:
+            self._send(b"M", proc)
 
     def _send(self, word: bytes, proc: subprocess.Popen[bytes]) -> None:
         stdin = proc.stdin

@@ -164,6 +164,7 @@ class RobotWorker:
         self._thread: threading.Thread | None = None
         self._loop: asyncio.AbstractEventLoop | None = None
         self._listeners: list[ConnectionListener] = []
+        self._submit_listeners: list[Callable[[], None]] = []
         self._connected = False
         self._connections = 0  # how many times the connection changed (see connection_epoch)
 
@@ -227,6 +228,11 @@ class RobotWorker:
     def add_connection_listener(self, listener: ConnectionListener) -> None:
         """Call ``listener(connected)`` on the event loop whenever the connection changes."""
         self._listeners.append(listener)
+
+    def add_submit_listener(self, listener: Callable[[], None]) -> None:
+        """Call ``listener()`` on the loop right after each call is queued: the stop guard
+        hears that the robot may move before the loop can freeze, not at its next beat."""
+        self._submit_listeners.append(listener)
 
     def start(self, loop: asyncio.AbstractEventLoop | None = None) -> None:
         """Connect and start the thread; listeners are called on ``loop`` (default: running)."""
@@ -307,6 +313,8 @@ class RobotWorker:
             else:
                 self._queue.append(item)
             self._wakeup.notify_all()
+        for listener in self._submit_listeners:
+            listener()
         return item
 
     async def speak(self, text: str, language: str) -> None:

@@ -53,9 +53,11 @@ def first_kill_after(fake: FakeNaoqi, t0: float, within: float = 10.0) -> float 
 FROZEN_S = 2.0
 
 
-def test_a_loop_held_by_pure_python_for_2_s_gets_the_robot_stopped_by_the_guard(
+def test_a_loop_that_freezes_right_after_queueing_speech_gets_the_robot_stopped_by_the_guard(
     fake: FakeNaoqi, tmp_path: Path
 ) -> None:
+    """The loop queues the speech and at once holds itself in pure Python for 2 s: its last
+    timed beat said "idle", the worker's thread speaks meanwhile, and the guard stops it."""
     latch = tmp_path / LATCH_FILE
 
     async def main() -> None:
@@ -67,13 +69,16 @@ def test_a_loop_held_by_pure_python_for_2_s_gets_the_robot_stopped_by_the_guard(
             await until(lambda: worker.is_connected)
             guard.start(asyncio.get_running_loop())
             assert await asyncio.to_thread(guard.ready.wait, 60.0), "the guard has the robot"
+            await until(lambda: not worker.may_be_moving, 10.0)  # the beats say "idle"
+            await asyncio.sleep(LIMIT_S)
             speech = asyncio.ensure_future(worker.speak(LONG, "fr"))
-            await asyncio.to_thread(fake.wait_call, "ALTextToSpeech.say")
+            await asyncio.sleep(0)  # the speech is queued, no timed beat since
             t0 = time.time()
             end = time.monotonic() + FROZEN_S
             spins = 0
             while time.monotonic() < end:  # the loop held, in pure Python
                 spins += 1
+            assert fake.calls("ALTextToSpeech.say"), "the robot spoke while the loop was held"
             took = first_kill_after(fake, t0)
             print(f"loop held in pure Python: killAll {took} s after")
             assert took is not None and took < FROZEN_S, took
