@@ -84,7 +84,8 @@ class GameSession:
         writer: the thread making the store's calls, off the loop (the manager's).
         camera_connected: whether the camera gives frames now.
         clearance: whether the camera shows the child clear of everybody else (the
-            manager's, fed every observation; server/game/guided.py).
+            manager's, fed every observation; server/game/guided.py). Without one, the
+            session has its own, fed by :meth:`observe`.
 
         Must be built on the running loop (the session's owner task starts at once).
 
@@ -118,6 +119,7 @@ class GameSession:
         ctx.state.camera_connected = camera_connected
         if not camera_connected:  # missing since before this session: for how long, unknown
             ctx.state.lost_at["camera"] = -math.inf
+        self._feeds_clearance = clearance is None
         self._owner = SessionOwner(ctx, None if claim is None else lambda: claim(self))
 
     # ----- state -----
@@ -314,6 +316,9 @@ class GameSession:
 
     def observe(self, obs: PoseObservation) -> None:
         """One observation from the camera pipeline (on the loop; never blocks)."""
+        if self._feeds_clearance:
+            now = self._ctx.clock.now()
+            self._ctx.guided.clearance.observed(now, obs.person_visible, obs.people, obs.child_id)
         if self._ctx.state.status != "running":
             return
         self._owner.post(

@@ -5,7 +5,9 @@ facing away: server/game/attention.py), each "recall" of the attention watch tri
 rung, least intrusive first: 1 call the child's name, 2 wave (the library's ``wave`` gesture,
 rhymes/gestures.yaml) and say hello, 3 a short friendly sound (web/static/sounds/chime.wav,
 scripts/make_chime.py), 4 only when the session's settings allow it, a small turn of the
-base toward where the child was last seen, then the name. Then it stops escalating: the name
+base toward the child, then the name. Rungs 2 to 4 are for a child in view, facing away, with
+nobody else near: a child out of view may be beside an adult the camera does not see, so they
+hear their name only (server/game/guided.py). Then it stops escalating: the name
 again, at most every :data:`NAME_REPEAT_S`, until the child is back or the long-absence pause
 (server/game/devices.py) stops the session. A rung that cannot be done (no wave gesture, no
 side to turn to, the session's turn budget spent) is skipped; a new drop starts again from
@@ -68,17 +70,16 @@ def child_x(skeleton: Skeleton, width: int) -> float | None:
     return min(1.0, max(0.0, sum(xs) / len(xs) / width)) if xs else None
 
 
-def turn_toward(x: float | None, heading: float | None, *, absent: bool) -> float | None:
-    """The base turn (radians, positive to the robot's left) toward a child last seen at ``x``.
+def turn_toward(x: float | None, heading: float | None) -> float | None:
+    """The base turn (radians, positive to the robot's left) toward a child in view at ``x``.
 
-    A child left of the image's centre is on the robot's left. One who left the picture is
-    beyond its edge on that side; one in view is turned to directly. Bounded per turn and so
-    that the heading stays within :data:`MAX_TOTAL_TURN_RAD` of where the robot was set down.
+    A child left of the image's centre is on the robot's left; the turn brings them to the
+    middle. Bounded per turn and so that the heading stays within :data:`MAX_TOTAL_TURN_RAD`
+    of where the robot was set down.
 
     Args:
-        x: the child's last position across the image (0..1), None if never seen.
+        x: the child's position across the image (0..1), None if never seen.
         heading: the robot's heading, radians (None: unknown, no turn).
-        absent: the child is out of view (else in view, facing away).
 
     Returns:
         The turn, or None when there is none worth making.
@@ -86,10 +87,6 @@ def turn_toward(x: float | None, heading: float | None, *, absent: bool) -> floa
     if x is None or heading is None:
         return None
     bearing = (0.5 - x) * CAMERA_HFOV_RAD
-    if absent:
-        if abs(x - 0.5) < 0.1:
-            return None  # gone from the middle of the picture: no side to turn to
-        bearing = math.copysign(CAMERA_HFOV_RAD / 2, bearing)
     step = max(-MAX_TURN_RAD, min(MAX_TURN_RAD, bearing))
     target = max(-MAX_TOTAL_TURN_RAD, min(MAX_TOTAL_TURN_RAD, heading + step))
     angle = target - heading
@@ -158,12 +155,12 @@ async def attract(ctx: SessionContext, now: float) -> None:
     """
     ladder, watch, settings = ctx.getters, ctx.attention, ctx.settings
     absent = watch.cause != "facing_away"
-    # An adult helping the child (server/game/guided.py): the name only, nothing that moves
-    # or startles beside them.
-    still = ctx.guided.words_only(now)
+    # An adult helping the child, or a child not seen (server/game/guided.py): the name only,
+    # nothing that moves or startles beside them.
+    still = absent or ctx.guided.words_only(now)
     turn = None
     if settings.allow_base_turn and not still:
-        turn = turn_toward(ladder.last_seen_x, ctx.robot.heading_rad, absent=absent)
+        turn = turn_toward(ladder.last_seen_x, ctx.robot.heading_rad)
     gesture = None if still else ctx.library.gestures.get(WAVE_GESTURE)
     kind = ladder.next(now, can_wave=gesture is not None, turn=turn, can_sound=not still)
     if kind is None:

@@ -7,8 +7,10 @@ Three moments:
   arms);
 - another person within reach of the child on the camera (a hand on the child's arm, a
   parent holding them);
-- the child not seen while someone else is in view: the child may be behind them (hidden
-  by the adult who stood beside them), and what is not seen cannot be kept clear of.
+- the child not seen, whoever else is in view or not: the child may be behind an adult
+  (hidden by the one who stood beside them), or beside one out of the picture, and what is
+  not seen cannot be kept clear of. Before the camera's first sight of the child, the child
+  is not seen.
 
 Then the robot uses words only: no demonstration gesture, no wave, no chime, no base turn
 (the turn home at the end included), so that nothing swings beside a head bent over the
@@ -28,8 +30,8 @@ from collections.abc import Sequence
 from server.vision.child import someone_near
 from server.vision.observation import Person
 
-# How long a person seen near the child (or in view while the child is not) keeps the robot
-# still after the last sighting.
+# How long a person seen near the child (or the child unseen) keeps the robot still after the
+# last frame that showed it.
 NEAR_HOLD_S = 2.0
 
 
@@ -38,20 +40,22 @@ class Clearance:
 
     def __init__(self) -> None:
         self._near_until = -math.inf  # someone within reach of the child
-        self._unseen_until = -math.inf  # the child not seen, someone else in view
+        self._unseen_until = math.inf  # the child not seen (never seen yet: until first seen)
 
     def observed(
         self, now: float, child_seen: bool, people: Sequence[Person], child_id: int | None
     ) -> None:
         """One camera observation at ``now``: whether the child is seen, and who is in view."""
-        if child_seen and someone_near(people, child_id):
-            self._near_until = now + NEAR_HOLD_S
-        others = any(p.id != child_id for p in people) if child_seen else bool(people)
-        if not child_seen and others:
+        if not child_seen:
             self._unseen_until = now + NEAR_HOLD_S
+            return
+        if self._unseen_until == math.inf:
+            self._unseen_until = now  # the first sight: nothing was hidden before it
+        if someone_near(people, child_id):
+            self._near_until = now + NEAR_HOLD_S
 
     def clear(self, now: float) -> bool:
-        """Nobody is near the child, and the child is not out of sight beside someone."""
+        """The child is seen, and nobody is near them."""
         return now >= self._near_until and now >= self._unseen_until
 
 

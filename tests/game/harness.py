@@ -130,8 +130,9 @@ class Harness:
         self.worker.stop()
 
     async def _drive(self) -> None:
+        # The camera watched before the session started (its first frame before any line):
+        # a session starts knowing whether the child is seen.
         while True:
-            await asyncio.sleep(0.1)
             now = self.loop.time()
             state = self.session.snapshot()
             since = None if self._respond_since is None else now - self._respond_since
@@ -147,6 +148,7 @@ class Harness:
                 image_size=CAMERA_SIZE,
             )
             self.manager.observe(obs)
+            await asyncio.sleep(0.1)
 
     async def real_wait(self, condition: Callable[[], bool], within: float = 5.0) -> None:
         """Wait in real time (virtual time stands still) for the robot worker's thread."""

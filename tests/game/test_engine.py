@@ -153,10 +153,11 @@ def test_a_long_absence_pauses_the_session_and_alerts_the_therapist() -> None:
         state = h.session.snapshot()
         assert state["paused_reasons"] == ["absence"]
         assert state["alert"]["kind"] == "absence" and "Léo" in state["alert"]["message"]
-        # The attention-getters climbed (no base turn: not allowed), then the name again.
-        assert state["attention"] == ["name", "wave", "sound", "name"]
+        # Out of view, the name only (nothing that moves or sounds beside an adult the
+        # camera may not see), at most every 10 s.
+        assert state["attention"] == ["name", "name"]
         recalls = [s for s in h.robot_said() if s.startswith("Léo, où es-tu")]
-        assert len(recalls) == 2, "called by name, then again once the ladder was done"
+        assert len(recalls) == 2, "called by name, then again 10 s later"
         assert h.records() == [], "the trial is not recorded while paused"
         gone["flag"] = False
         await h.session.resume()

@@ -28,7 +28,7 @@ from server.robot.base import MAX_TURN_RAD
 from server.robot.heading import MAX_TOTAL_TURN_RAD, Heading
 from server.vision.observation import PoseObservation
 from server.vision.skeleton import Joint, Skeleton
-from tests.game.harness import CAMERA_SIZE, Harness, Policy, never, play
+from tests.game.harness import CAMERA_SIZE, Body, Harness, Policy, never, play
 
 LEFT_X = 0.1  # where the child stands across the picture before leaving (the robot's left)
 
@@ -71,6 +71,24 @@ def away_between(start: float, end: float) -> Policy:
     return policy
 
 
+def facing_away_between(start: float, end: float, x: float = 0.5) -> tuple[Policy, Body]:
+    """In view at ``x``, facing away from ``start`` to ``end`` s into each window, then the
+    target pose (facing the robot)."""
+
+    def policy(state: dict[str, Any], since: float | None) -> str | None:
+        return str(state["line"]["pose_id"]) if since is not None and since >= end else "none"
+
+    def look(_state: dict[str, Any], since: float | None, _label: str | None) -> Skeleton:
+        return child(x, face=not (since is not None and start <= since < end))
+
+    return policy, look
+
+
+# A window long enough for the whole ladder (name, wave, sound, turn: one every 5 s) while
+# the child, in view, looks away: looking away does not stop the window's clock.
+LONG_WINDOW_S = 30.0
+
+
 def attention_alerts(h: Harness) -> list[str]:
     return [str(a["message"]) for a in h.topics("alert") if a["kind"] == "attention"]
 
@@ -91,21 +109,21 @@ def test_the_ladder_climbs_once_then_only_repeats_the_name_now_and_then() -> Non
     assert ladder.next(36, can_wave=False, turn=None) == "sound", "no wave, no turn: skipped"
 
 
-def test_a_turn_goes_toward_the_side_the_child_was_last_seen_and_stays_bounded() -> None:
-    left = turn_toward(LEFT_X, 0.0, absent=True)
-    right = turn_toward(0.9, 0.0, absent=True)
+def test_a_turn_goes_toward_the_child_in_view_and_stays_bounded() -> None:
+    left, right = turn_toward(LEFT_X, 0.0), turn_toward(0.9, 0.0)
     assert left is not None and right is not None
-    assert left == MAX_TURN_RAD and right == -MAX_TURN_RAD
-    assert turn_toward(0.5, 0.0, absent=True) is None, "gone from the middle: which side?"
-    assert turn_toward(None, 0.0, absent=True) is None, "never seen: no turn"
-    in_view = turn_toward(0.3, 0.0, absent=False)
-    assert in_view is not None and 0 < in_view < MAX_TURN_RAD  # straight to them, no further
+    assert left == MAX_TURN_RAD and right == -MAX_TURN_RAD, "far to one side: one step"
+    assert turn_toward(0.5, 0.0) is None, "in the middle already"
+    assert turn_toward(None, 0.0) is None, "never seen: no turn"
+    assert turn_toward(LEFT_X, None) is None, "heading unknown: no turn"
+    near = turn_toward(0.3, 0.0)
+    assert near is not None and 0 < near < MAX_TURN_RAD  # straight to them, no further
     heading, made = 0.0, []
-    while (turn := turn_toward(LEFT_X, heading, absent=True)) is not None:
+    while (turn := turn_toward(LEFT_X, heading)) is not None:
         made.append(turn)
         heading += turn
     assert len(made) == 3 and heading <= MAX_TOTAL_TURN_RAD + 1e-9
-    assert turn_toward(0.9, heading, absent=True) == -MAX_TURN_RAD, "turning back is allowed"
+    assert turn_toward(0.9, heading) == -MAX_TURN_RAD, "turning back is allowed"
 
 
 def test_where_the_child_stands_and_which_way_they_face_drop_attention() -> None:
@@ -119,6 +137,20 @@ def test_where_the_child_stands_and_which_way_they_face_drop_attention() -> None
     assert str(watch.cause) == "absent"  # str(): mypy kept the narrowing from above
 
 
+def test_the_robot_is_clear_to_move_only_while_the_child_is_seen_with_nobody_near() -> None:
+    from server.game.guided import NEAR_HOLD_S, Clearance
+
+    clearance = Clearance()
+    assert not clearance.clear(0.0), "before the camera's first sight of the child"
+    clearance.observed(1.0, True, [], None)
+    assert clearance.clear(1.0)
+    clearance.observed(2.0, False, [], None)  # gone, and nobody else in view either
+    assert not clearance.clear(2.0 + NEAR_HOLD_S - 0.1)
+    clearance.observed(2.5, True, [], None)
+    assert not clearance.clear(2.6), "a flicker back does not cut the hold short"
+    assert clearance.clear(2.0 + NEAR_HOLD_S)
+
+
 def test_the_shipped_chime_is_short() -> None:
     assert 0.3 <= sound_duration_s() <= 1.0
 
@@ -126,34 +158,54 @@ def test_the_shipped_chime_is_short() -> None:
 # ----- on the engine -----
 
 
-def test_a_child_out_of_view_gets_name_wave_sound_then_the_name_in_order() -> None:
+def test_a_child_out_of_view_hears_only_the_name_and_the_clock_stands_still() -> None:
+    """What is not seen cannot be kept clear of: the child may be beside an adult out of the
+    picture (server/game/guided.py), so no wave, chime or turn, even when turns are allowed."""
+
     async def scenario(h: Harness) -> None:
         await h.session.start()
         await h.wait_for(lambda: len(h.records()) == 1)
 
-    h = play(scenario, away_between(0.5, 18.0))
+    h = play(scenario, away_between(0.5, 18.0), allow_base_turn=True)
     record = h.records()[0]
     assert record.outcome == "independent_correct", "the clock stood still while away"
-    assert record.attention == ["name", "wave", "sound", "name"]
+    assert record.attention == ["name", "name"]  # once, then at most every 10 s
     alerts = attention_alerts(h)
-    assert [a.split(" ")[0] for a in alerts] == ["Called", "Waved", "Played", "Called"]
+    assert [a.split(" ")[0] for a in alerts] == ["Called", "Called"]
     assert alerts[0].startswith("Called Léo's name (out of view 1 s")
-    assert all("out of view" in a for a in alerts)
-    # What the robot did, in order, between the first call and the child's return.
     robot = h.topics("robot")
     first = next(i for i, p in enumerate(robot) if "où es-tu" in p.get("text", ""))
+    praised = next(i for i, p in enumerate(robot) if p.get("text", "").startswith("Super"))
+    assert [p["action"] for p in robot[first:praised]] == ["speak", "speak"]
+    assert turns(h) == []
+    shown = [s["attention"] for s in h.topics("state") if s["attention"]]
+    assert shown[-1] == ["name", "name"]
+    assert h.topics("state")[-1]["attention"] == [], "a new line starts with none"
+
+
+def test_a_child_in_view_looking_away_gets_name_wave_sound_in_order() -> None:
+    async def scenario(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 1)
+
+    policy, look = facing_away_between(0.5, 18.0)
+    h = play(scenario, policy, body=look, response_window_s=LONG_WINDOW_S)
+    record = h.records()[0]
+    assert record.outcome == "independent_correct"
+    assert record.attention[:3] == ["name", "wave", "sound"]
+    alerts = attention_alerts(h)
+    assert [a.split(" ")[0] for a in alerts][:3] == ["Called", "Waved", "Played"]
+    assert all("looking away" in a for a in alerts)
+    robot = h.topics("robot")
+    first = next(i for i, p in enumerate(robot) if "regarde-moi" in p.get("text", ""))
     acts = [p["action"] for p in robot[first:] if p["action"] != "rest"]
-    wave = h.library.gestures["wave"].to_payload()
-    assert acts[:5] == ["speak", "gesture", "speak", "audio", "speak"]
+    assert acts[:4] == ["speak", "gesture", "speak", "audio"]
     gestures = [p for p in robot[first:] if p["action"] == "gesture"]
-    assert gestures[0]["gesture"] == wave and gestures[0]["speed"] == 1.0
+    assert gestures[0]["gesture"] == h.library.gestures["wave"].to_payload()
+    assert gestures[0]["speed"] == 1.0
     assert [p["url"] for p in robot if p["action"] == "audio"] == [SOUND_URL]
     assert "Coucou Léo !" in h.robot_said()
     assert turns(h) == [], "no base turn unless the therapist allowed it"
-    # The state showed the attempts of the line as they came.
-    shown = [s["attention"] for s in h.topics("state") if s["attention"]]
-    assert shown[-1] == ["name", "wave", "sound", "name"]
-    assert h.topics("state")[-1]["attention"] == [], "a new line starts with none"
 
 
 def test_a_child_in_view_but_facing_away_is_called_to_look_and_the_clock_runs_on() -> None:
@@ -202,32 +254,30 @@ def test_the_ladder_is_bounded_while_the_child_stays_away() -> None:
     state = seen
     assert state["paused_reasons"] == ["absence"]
     attempts = state["attention"]
-    assert attempts[:3] == ["name", "wave", "sound"]
-    # 45 s past the ladder's top, the name alone and at most every 10 s.
-    assert set(attempts[3:]) == {"name"} and 3 <= len(attempts[3:]) <= 5
+    # 60 s out of view: the name alone, at most every 10 s.
+    assert set(attempts) == {"name"} and 5 <= len(attempts) <= 7, attempts
 
 
 def test_base_turns_only_when_allowed_toward_the_child_and_bounded_in_total() -> None:
-    def look(_state: dict[str, Any], _since: float | None, _label: str | None) -> Skeleton:
-        return child(LEFT_X)
-
     async def scenario(h: Harness) -> None:
         await h.session.start()
-        await h.wait_for(lambda: len(h.records()) == 4, 400)
+        await h.wait_for(lambda: len(h.records()) == 4, 600)
 
-    allowed = play(scenario, away_between(0.5, 18.0), body=look, allow_base_turn=True)
+    policy, look = facing_away_between(0.5, 18.0, LEFT_X)
+    window: dict[str, Any] = {"response_window_s": LONG_WINDOW_S}
+    allowed = play(scenario, policy, body=look, allow_base_turn=True, **window)
     made = turns(allowed)
     # 20° on each of the first two lines, the 5° left to reach 45°, then no more.
     assert [round(math.degrees(t)) for t in made] == [20, 20, 5]
     assert all(0 < t <= MAX_TURN_RAD + 1e-4 for t in made), "toward the child's side, bounded"
     assert sum(made) <= MAX_TOTAL_TURN_RAD + 1e-3  # published to 4 decimals
     assert [r.attention.count("turn") for r in allowed.records()] == [1, 1, 1, 0]
-    assert allowed.records()[0].attention == ["name", "wave", "sound", "turn"]
+    assert allowed.records()[0].attention[:4] == ["name", "wave", "sound", "turn"]
     speeds = [p["speed_rad_s"] for p in allowed.topics("robot") if p["action"] == "turn_base"]
     assert max(speeds) <= math.radians(30)
     assert any(a.startswith("Turned 20° left toward Léo") for a in attention_alerts(allowed))
 
-    refused = play(scenario, away_between(0.5, 18.0), body=look)
+    refused = play(scenario, policy, body=look, **window)
     assert turns(refused) == []
     assert all("turn" not in r.attention for r in refused.records())
 
@@ -238,8 +288,8 @@ def test_the_bound_is_the_robots_and_each_session_ends_facing_where_the_robot_wa
     """Three sessions in a row once turned the robot 45°, 90°, 135° away: now each turns it
     back at its end, and what one session turned counts for the next (the same robot)."""
 
-    def look(_state: dict[str, Any], _since: float | None, _label: str | None) -> Skeleton:
-        return child(LEFT_X)
+    policy, look = facing_away_between(0.5, 18.0, LEFT_X)
+    turning: dict[str, Any] = {"allow_base_turn": True, "response_window_s": LONG_WINDOW_S}
 
     async def to_the_end(h: Harness) -> None:
         await h.session.start()
@@ -249,11 +299,11 @@ def test_the_bound_is_the_robots_and_each_session_ends_facing_where_the_robot_wa
 
     kept = tmp_path / "robot-heading.json"
     Heading(kept, first_use=True)  # the robot set down facing its place
-    first = play(to_the_end, away_between(0.5, 18.0), body=look, allow_base_turn=True, heading=kept)
+    first = play(to_the_end, policy, body=look, heading=kept, **turning)
     made = [round(math.degrees(t)) for t in turns(first)]
     assert made == [20, 20, 5, -20, -20, -5], "out to the bound, then home at the end"
     # The next session (a server restarted on the same data) starts from the robot's place.
-    again = play(to_the_end, away_between(0.5, 18.0), body=look, allow_base_turn=True, heading=kept)
+    again = play(to_the_end, policy, body=look, heading=kept, **turning)
     assert [round(math.degrees(t)) for t in turns(again)] == made
 
     # A session cut short (the server stopping) leaves the heading on disk: the next one
@@ -264,9 +314,7 @@ def test_the_bound_is_the_robots_and_each_session_ends_facing_where_the_robot_wa
         await h.session.start()
         await h.wait_for(lambda: len(h.records()) == 4, 400)
 
-    turned = play(
-        four_lines, away_between(0.5, 18.0), body=look, allow_base_turn=True, heading=kept
-    )
+    turned = play(four_lines, policy, body=look, heading=kept, **turning)
     assert [round(math.degrees(t)) for t in turns(turned)] == [5]
 
 
