@@ -10,9 +10,11 @@ ends a wait at once; a latched stop refuses every moving or sounding call.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import threading
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from urllib.parse import quote
 
@@ -49,6 +51,9 @@ class SimulatedRobot:
         self._awake = False  # posture known (set by a moving connect or the next motion)
         self._interrupt = threading.Event()  # ends a wait: set by interrupt() and the stop
         self._halted = threading.Event()  # the stop's defensive latch
+        # Held from a call's check to its send, and by the stop to latch: a stop never lands
+        # between the two (on Pepper the send is undone at once instead; server/robot/naoqi.py).
+        self._gate = threading.Lock()
         # Where the drawn head is going, so a new target's duration keeps the speed cap from
         # where the head really is (mid-way through the last motion, maybe).
         self._head = HeadGlide.still(NEUTRAL_HEAD)
@@ -75,8 +80,9 @@ class SimulatedRobot:
             raise RobotError("the simulated robot is unreachable")
         self._connected = True
         self._awake = False
-        if move and not self._halted.is_set():
-            self._wake()
+        with self._gate:
+            if move and not self._halted.is_set():
+                self._wake()
 
     def disconnect(self) -> None:
         """Disconnect."""
@@ -101,36 +107,41 @@ class SimulatedRobot:
         if self._interrupt.is_set():
             raise RobotError("interrupted")
 
+    @contextlib.contextmanager
+    def _acting(self) -> Iterator[None]:
+        """Check that a moving or sounding call may go ahead, and send it, under the gate."""
+        with self._gate:
+            self._require()
+            yield
+
     def _wait(self, seconds: float) -> None:
         if seconds * self._time_scale > 0:
             self._interrupt.wait(seconds * self._time_scale)
 
     def speak(self, text: str, language: str) -> None:
         """Publish the speech and wait as long as it takes to say."""
-        self._require()
         duration = speech_duration_s(text)
-        self._publish(
-            "robot",
-            {"action": "speak", "text": text, "language": language, "duration_s": duration},
-        )
+        with self._acting():
+            self._publish(
+                "robot",
+                {"action": "speak", "text": text, "language": language, "duration_s": duration},
+            )
         self._wait(duration)
 
     def play_audio(self, path: Path, start_s: float | None, end_s: float | None) -> None:
         """Publish the sound to play and wait for its length (3 s when unknown)."""
-        self._require()
         duration = end_s - (start_s or 0.0) if end_s is not None else UNKNOWN_AUDIO_S
-        self._publish(
-            "robot",
-            {
-                "action": "audio",
-                "file": path.name,
-                # The web app serves each rhyme's folder at /rhymes/<id>/.
-                "url": f"/rhymes/{quote(rhyme_audio_name(path))}",
-                "start_s": start_s,
-                "end_s": end_s,
-                "duration_s": duration,
-            },
-        )
+        payload = {
+            "action": "audio",
+            "file": path.name,
+            # The web app serves each rhyme's folder at /rhymes/<id>/.
+            "url": f"/rhymes/{quote(rhyme_audio_name(path))}",
+            "start_s": start_s,
+            "end_s": end_s,
+            "duration_s": duration,
+        }
+        with self._acting():
+            self._publish("robot", payload)
         self._wait(duration)
 
     def stop_audio(self) -> None:
@@ -140,18 +151,20 @@ class SimulatedRobot:
 
     def perform_gesture(self, gesture: Gesture, speed: float) -> None:
         """Publish the gesture; the pages animate it (returns at once)."""
-        self._require()
-        if not self._awake:
-            self._wake()
-        self._publish(
-            "robot",
-            {"action": "gesture", "gesture": gesture.to_payload(), "speed": check_speed(speed)},
-        )
+        payload = {
+            "action": "gesture",
+            "gesture": gesture.to_payload(),
+            "speed": check_speed(speed),
+        }
+        with self._acting():
+            if not self._awake:
+                self._wake()
+            self._publish("robot", payload)
 
     def rest(self) -> None:
         """Back to the neutral posture."""
-        self._require()
-        self._wake()
+        with self._acting():
+            self._wake()
 
     def look_at(self, yaw: float, pitch: float, speed: float) -> None:
         """Publish a head motion from where the head is; the pages animate it (returns at once).
@@ -160,37 +173,37 @@ class SimulatedRobot:
         eased motion's peak speed to stay at ``speed`` (capped).
         """
         target = check_pose(yaw, pitch)
-        self._require()
-        if not self._awake:
-            self._wake()
-        now = time.monotonic()
-        glide = HeadGlide.towards(self._head.at(now), target, now, speed)
-        self._head = glide
-        self._publish(
-            "robot",
-            {
-                "action": "look",
-                "yaw": round(target.yaw, 4),
-                "pitch": round(target.pitch, 4),
-                "duration_s": glide.duration_s,
-            },
-        )
+        with self._acting():
+            if not self._awake:
+                self._wake()
+            now = time.monotonic()
+            glide = HeadGlide.towards(self._head.at(now), target, now, speed)
+            self._head = glide
+            self._publish(
+                "robot",
+                {
+                    "action": "look",
+                    "yaw": round(target.yaw, 4),
+                    "pitch": round(target.pitch, 4),
+                    "duration_s": glide.duration_s,
+                },
+            )
 
     def turn_base(self, angle_rad: float, speed_rad_s: float) -> None:
         """Publish the turn (the figure shows its heading) and wait as long as it lasts."""
         check_turn(angle_rad, speed_rad_s)
-        self._require()
         duration = abs(angle_rad) / speed_rad_s
-        self._publish(
-            "robot",
-            {
-                "action": "turn_base",
-                "angle_rad": round(angle_rad, 4),
-                "speed_rad_s": round(speed_rad_s, 4),
-                "heading_rad": round(self._heading + angle_rad, 4),
-                "duration_s": round(duration, 3),
-            },
-        )
+        with self._acting():
+            self._publish(
+                "robot",
+                {
+                    "action": "turn_base",
+                    "angle_rad": round(angle_rad, 4),
+                    "speed_rad_s": round(speed_rad_s, 4),
+                    "heading_rad": round(self._heading + angle_rad, 4),
+                    "duration_s": round(duration, 3),
+                },
+            )
         started = time.monotonic()
         try:
             self._wait(duration)
@@ -209,18 +222,16 @@ class SimulatedRobot:
 
     def play_sound(self, url_path: str, duration_s: float) -> None:
         """Publish the sound (the pages play it) and wait for its length."""
-        self._require()
-        self._publish(
-            "robot",
-            {
-                "action": "audio",
-                "file": url_path.rsplit("/", 1)[-1],
-                "url": url_path,
-                "start_s": None,
-                "end_s": None,
-                "duration_s": duration_s,
-            },
-        )
+        payload = {
+            "action": "audio",
+            "file": url_path.rsplit("/", 1)[-1],
+            "url": url_path,
+            "start_s": None,
+            "end_s": None,
+            "duration_s": duration_s,
+        }
+        with self._acting():
+            self._publish("robot", payload)
         self._wait(duration_s)
 
     def show_on_tablet(self, url: str) -> None:
@@ -229,7 +240,8 @@ class SimulatedRobot:
 
     def interrupt(self) -> None:
         """Cut the speech or sound and freeze the figure (any thread)."""
-        self._interrupt.set()
+        with self._gate:
+            self._interrupt.set()
         self._freeze_head()
         self._publish("robot", {"action": "stop", "cause": "interrupt"})
 
@@ -240,8 +252,9 @@ class SimulatedRobot:
 
     def emergency_stop(self) -> StopReport:
         """Stop all at once and latch (any thread); unacknowledged while unreachable."""
-        self._halted.set()
-        self._interrupt.set()
+        with self._gate:  # a call checked before this is sent before it, not after
+            self._halted.set()
+            self._interrupt.set()
         self._freeze_head()
         if not self._reachable:
             return StopReport(False, UNREACHABLE)

@@ -1,6 +1,6 @@
 """Property test of the session's invariants (issues 10 and 18): random interleavings of
-therapist commands, camera and robot losses and returns, server restarts and what the child
-does, on the real engine and robot worker with a virtual clock; the simulated robot is the
+therapist commands, camera and robot losses and returns, server restarts (after a shutdown in
+order, a command arriving meanwhile) and what the child does, on the real engine and robot worker with a virtual clock; the simulated robot is the
 backend, the stop's latch is kept on disk as the server keeps it.
 
 Checked after every step:
@@ -72,7 +72,7 @@ def moves_out_of_turn(events: list[tuple[str, dict[str, Any]]], *, held: bool = 
     """The first robot action that moved or sounded while the stop was latched or (with
     ``held``) before the therapist's go; "" when none did."""
     stopped = waiting = False
-    for topic, payload in events:
+    for i, (topic, payload) in enumerate(events):
         action = payload.get("action")
         if topic == "test":
             if action == "latched":
@@ -85,10 +85,23 @@ def moves_out_of_turn(events: list[tuple[str, dict[str, Any]]], *, held: bool = 
                 waiting = False
         elif topic == "robot" and action in MOVES:
             if stopped:
-                return f"the robot did {action!r} while stopped"
+                return f"the robot did {action!r} while stopped{_leading_to(events, i)}"
             if held and waiting:
-                return f"the robot did {action!r} before the therapist said so"
+                return f"the robot did {action!r} before the therapist said so" + _leading_to(
+                    events, i
+                )
     return ""
+
+
+def _leading_to(events: list[tuple[str, dict[str, Any]]], i: int) -> str:
+    """The markers and robot events up to the ``i``-th (a flaky failure cannot be shrunk by
+    Hypothesis: the message has to say what happened)."""
+    shown = [
+        f"{topic}:{payload.get('action')}"
+        for topic, payload in events[: i + 1]
+        if topic in ("test", "robot")
+    ]
+    return "; after " + ", ".join(shown[-16:])
 
 
 class SessionMachine(RuleBasedStateMachine):
@@ -121,10 +134,11 @@ class SessionMachine(RuleBasedStateMachine):
 
     @staticmethod
     def _mark_the_latch(harness: Harness) -> None:
-        """Note in the events when the worker's latch holds: from just after it is set (the
-        stop has reached the robot) to just before it is cleared."""
-        worker, events = harness.worker, harness.events
-        stop, release = worker.stop_now, worker.release_now
+        """Note in the events when the stop holds: from just after the robot has had it to
+        just before the robot's own flag is cleared (a release refused clears nothing; one
+        done lets the robot move from that instant, before the release has answered)."""
+        worker, robot, events = harness.worker, harness.robot, harness.events
+        stop, unhalt = worker.stop_now, robot.release_stop
 
         def stop_now(reason: str = PRESSED) -> concurrent.futures.Future[StopReport]:
             answer = stop(reason)
@@ -132,18 +146,12 @@ class SessionMachine(RuleBasedStateMachine):
             answer.add_done_callback(lambda _: events.append(("test", {"action": "latched"})))
             return answer
 
-        def release_now(stop_id: int | None = None) -> concurrent.futures.Future[str]:
-            answer = release(stop_id)
-
-            def released(done: concurrent.futures.Future[str]) -> None:
-                if done.result() == "":  # refused (a newer stop holds): still stopped
-                    events.append(marker("released"))
-
-            answer.add_done_callback(released)
-            return answer
+        def release_stop() -> None:
+            events.append(marker("released"))
+            unhalt()
 
         worker.stop_now = stop_now  # type: ignore[method-assign]
-        worker.release_now = release_now  # type: ignore[method-assign]
+        robot.release_stop = release_stop  # type: ignore[method-assign]
 
     def _policy(self, state: dict[str, Any], since: float | None) -> str | None:
         if self.child == "nobody":
@@ -171,6 +179,7 @@ class SessionMachine(RuleBasedStateMachine):
         s, m = self.h.session, self.h.manager
         count = len(s._ctx.records)
         stale = stamp is not None
+        self.h.events.append(marker(f"sent {verb}" + (" (stale)" if stale else "")))
         if verb in GO and not stale:
             self.h.events.append(marker("go"))
         try:
@@ -283,6 +292,20 @@ class SessionMachine(RuleBasedStateMachine):
         self.new_visits = []
         self.camera_lost_at = None
         assert self.h.worker.stop_latched == old.worker.stop_latched, "the latch is kept"
+
+    @rule(verb=st.sampled_from(VERBS))
+    def shutdown_while_a_command_arrives(self, verb: str) -> None:
+        """The server shuts down in order (server/services.py::Services.quiesce: every
+        session ended, the robot settled) while a command arrives, then starts again."""
+
+        async def both() -> None:
+            await asyncio.gather(self.h.manager.end_sessions(), self._command(verb))
+
+        self._run(both())
+        assert self.h.session.status == "ended", (
+            f"{verb} during a shutdown left it {self.h.session.status}"
+        )
+        self.restart_server()
 
     @rule(does=st.sampled_from(["correct", "wrong", "nobody"]), wait=st.floats(0, 30))
     def child_does(self, does: str, wait: float) -> None:

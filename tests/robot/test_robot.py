@@ -93,6 +93,28 @@ class SlowRobot(SimulatedRobot):
         raise RobotError("motor overheated")
 
 
+def test_a_stop_pressed_while_the_simulated_robot_sends_a_rest_comes_after_it() -> None:
+    """The stop never lands between a call's check and its send: what the pages (and the
+    invariants' test) see is the rest then the stop, never a rest after the stop."""
+    events: list[str] = []
+    stopper: list[threading.Thread] = []
+
+    def publish(_topic: str, payload: dict[str, Any]) -> None:
+        if payload["action"] == "rest" and not stopper:  # the send under way: stop now
+            stopper.append(threading.Thread(target=robot.emergency_stop))
+            stopper[0].start()
+            time.sleep(0.2)  # the stop's thread has all the time it needs to land
+        events.append(payload["action"])
+
+    robot = SimulatedRobot(publish, time_scale=0.0)
+    robot.connect(move=False)
+    robot.rest()
+    stopper[0].join(5.0)
+    assert events == ["rest", "stop"]
+    with pytest.raises(RobotError, match="emergency stop"):
+        robot.rest()
+
+
 def test_the_worker_serialises_calls_on_one_thread_and_reports_failures() -> None:
     rec = Recorder()
 
