@@ -5,10 +5,11 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import math
 
 from fastapi import APIRouter, HTTPException, Response
 
-from server.api.schemas import Release, Stopped
+from server.api.schemas import Release, SetDown, Stopped
 from server.auth.access import check_camera, release_refusal
 from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
@@ -57,6 +58,27 @@ async def robot_release(
         latched=services.robot.stop_latched,
         stop_id=services.robot.stop_id,
     )
+
+
+@router.post(
+    "/robot/set-down",
+    response_model=SetDown,
+    responses={409: {"description": "A session is playing, or the robot is busy"}},
+)
+async def robot_set_down(services: ServicesDep, me: TherapistDep) -> SetDown:
+    """Say that the robot stands facing its place (put back there by hand): its heading is
+    zero and known again, so base turns (where a session allows them) may resume. Refused
+    while a session plays or the robot moves (a turn under way would count from the wrong
+    place)."""
+    active = services.manager.active
+    if active is not None and active.status == "running":
+        raise HTTPException(409, "a session is playing: pause or end it first")
+    if services.robot.busy:  # a turn's call lasts as long as the turn
+        raise HTTPException(409, "the robot is moving: wait until it is still")
+    was = services.robot.heading_rad
+    await asyncio.to_thread(services.robot.set_down)
+    logger.info("%s set the robot down facing its place", me.username)
+    return SetDown(heading_deg=0.0, was_deg=None if was is None else round(math.degrees(was), 1))
 
 
 @router.get(

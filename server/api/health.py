@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import math
 from importlib.metadata import PackageNotFoundError, version
 
 from fastapi import APIRouter, Request
@@ -40,6 +41,7 @@ async def health(request: Request, services: ServicesDep) -> Health:
     robot_ok = services.robot_connected()
     camera_ok = services.camera_connected()
     active = services.manager.active
+    heading = services.robot.heading_rad
     return Health(
         status="ok" if robot_ok and camera_ok else "degraded",
         version=package_version(),
@@ -53,4 +55,6 @@ async def health(request: Request, services: ServicesDep) -> Health:
         stop_latched=services.robot.stop_latched,
         stop_id=services.robot.stop_id,
         stop_kept=not services.robot.stop_unsaved,
+        heading_known=heading is not None,
+        heading_deg=None if heading is None else round(math.degrees(heading), 1),
     )

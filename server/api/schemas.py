@@ -42,6 +42,21 @@ class Health(BaseModel):
         description="false when the latched stop could not be written to disk: a restart "
         "would lose it, and it is not released until the data folder can be written"
     )
+    heading_known: bool = Field(
+        description="where the base faces is known; false: no base turn until a therapist "
+        "has put the robot back facing its place and said so (POST /api/robot/set-down)"
+    )
+    heading_deg: float | None = Field(
+        description="how far the base stands turned from where it was set down, degrees "
+        "(positive: to its left); null when unknown"
+    )
+
+
+class SetDown(BaseModel):
+    """The robot set down facing its place."""
+
+    heading_deg: float = Field(description="where the base faces now: 0, its place")
+    was_deg: float | None = Field(description="what the server counted before (null: unknown)")
 
 
 class RhymeSummary(BaseModel):

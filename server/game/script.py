@@ -110,6 +110,14 @@ class LineScript:
     async def play(self) -> None:
         """Play from the current position through the outro (the caller then ends it)."""
         ctx, state = self._ctx, self._ctx.state
+        unknown = ctx.robot.heading_unknown
+        if ctx.settings.allow_base_turn and unknown:
+            ctx.set_alert(
+                "heading_unknown",
+                f"The robot will not turn its base this session: where it faces is unknown "
+                f"({unknown}). Put it back facing its place, then say so (POST "
+                "/api/robot/set-down, or `comptine robot set-down`).",
+            )
         if not state.intro_done:
             state.phase = "intro"
             ctx.publish_state()

@@ -364,6 +364,11 @@ class RobotWorker:
         """Why the heading is unknown ("" when it is known): no base turn until set down."""
         return self._heading.why_unknown if self._heading.rad is None else ""
 
+    def set_down(self) -> None:
+        """The therapist has put the robot back facing its place: its heading is zero and
+        known again (blocks on the record's file lock: call it off the loop)."""
+        self._heading.set_down()
+
     async def turn_base(self, angle_rad: float, speed_rad_s: float) -> None:
         """Rotate the base on the spot (refused and cut by the stop like every motion),
         within the robot's heading bound (server/robot/heading.py).

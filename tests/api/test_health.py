@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 from fastapi.testclient import TestClient
@@ -37,3 +38,33 @@ def test_a_stranger_never_sees_the_camera_s_address_or_credentials(tmp_path: Pat
         assert answer.status_code == 200
         assert answer.json()["camera"] == "url"
         assert "password" not in answer.text and "10.0.0.9" not in answer.text
+
+
+def test_a_heading_lost_with_its_record_allows_no_turn_until_a_therapist_sets_the_robot_down(
+    tmp_path: Path,
+) -> None:
+    from server.robot.heading import HEADING_FILE
+
+    data = tmp_path / "var"
+    data.mkdir()
+    (data / "notes.txt").write_text("used before", encoding="utf-8")  # not a new folder
+    settings = fast_settings(tmp_path)
+    with open_client(settings) as client:
+        health = client.get("/api/health").json()
+        assert (health["heading_known"], health["heading_deg"]) == (False, None)
+        sid = create_session(client)["session_id"]
+        client.post(f"/api/sessions/{sid}/start")
+        refused = client.post("/api/robot/set-down")
+        assert refused.status_code == 409 and "pause or end it" in refused.json()["detail"]
+        client.post(f"/api/sessions/{sid}/stop")
+        end = time.monotonic() + 10.0
+        while (done := client.post("/api/robot/set-down")).status_code == 409:
+            assert "moving" in done.json()["detail"] and time.monotonic() < end, done.text
+            time.sleep(0.1)  # the session's end puts the robot at rest first
+        assert done.status_code == 200, done.text
+        assert done.json() == {"heading_deg": 0.0, "was_deg": None}
+        health = client.get("/api/health").json()
+        assert (health["heading_known"], health["heading_deg"]) == (True, 0.0)
+    assert (data / HEADING_FILE).exists(), "kept for the next server"
+    stranger = TestClient(client.app)
+    assert stranger.post("/api/robot/set-down").status_code == 401

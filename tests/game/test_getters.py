@@ -396,3 +396,21 @@ def test_a_child_hidden_behind_the_adult_beside_them_gets_words_only() -> None:
     assert "gesture" not in actions and "turn_base" not in actions, actions
     assert all(r.attention and "wave" not in r.attention for r in h.records())
     assert any("où es-tu" in s for s in h.robot_said()), "the name is still called"
+
+
+def test_a_heading_not_known_turns_nothing_and_the_therapist_is_told_at_start(
+    tmp_path: Path,
+) -> None:
+    kept = tmp_path / "robot-heading.json"
+    kept.write_text("{not json", encoding="utf-8")  # a damaged record: where it faces, unknown
+
+    async def four_lines(h: Harness) -> None:
+        await h.session.start()
+        await h.wait_for(lambda: len(h.records()) == 4, 600)
+
+    policy, look = facing_away_between(0.5, 18.0, LEFT_X)
+    turning: dict[str, Any] = {"allow_base_turn": True, "response_window_s": LONG_WINDOW_S}
+    h = play(four_lines, policy, body=look, heading=kept, **turning)
+    assert turns(h) == []
+    told = [a for a in h.topics("alert") if a["kind"] == "heading_unknown"]
+    assert len(told) == 1 and "set-down" in told[0]["message"], told

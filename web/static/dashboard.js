@@ -610,7 +610,7 @@ const ALERT_KIND_TEXT = {
   child_reacquired: "Child back in view", child_unconfirmed: "Who is the child?",
   child_pick_failed: "Pick not applied", emergency_stop: "Emergency stop",
   stop_released: "Stop released", robot_unreachable: "Robot unreachable",
-  stop_not_kept: "Stop not kept on disk",
+  stop_not_kept: "Stop not kept on disk", heading_unknown: "Base turns off",
   prompt_request: "Your prompt", attention: "Attention", store_error: "Not saved",
   error: "Error",
 };
