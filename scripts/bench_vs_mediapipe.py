@@ -23,7 +23,8 @@ import mediapipe as mp
 import numpy as np
 
 from server.vision.blazepose import BLAZEPOSE_TO_COCO18
-from server.vision.estimator import BlazePoseConfig, load_estimator
+from server.vision.estimator import BlazePoseConfig
+from server.vision.estimators import load_estimator
 
 UPPER = {
     "right_shoulder": 2,

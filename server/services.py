@@ -45,7 +45,8 @@ from server.robot.worker import RobotWorker
 from server.store import Store, open_store
 from server.vision.cameras import BrowserCamera
 from server.vision.classifier import PoseClassifier, load_classifier
-from server.vision.estimator import config_from_spec, load_estimator
+from server.vision.estimator import config_from_spec
+from server.vision.estimators import load_estimator
 from server.vision.observation import PoseObservation
 from server.vision.pipeline import PosePipeline, open_pipeline
 from server.vision.recogniser import Recogniser

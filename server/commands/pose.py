@@ -27,7 +27,8 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from server.vision.estimator import ModelLoadError, PoseEstimator, config_from_spec, load_estimator
+from server.vision.estimator import ModelLoadError, PoseEstimator, config_from_spec
+from server.vision.estimators import load_estimator
 from server.vision.observation import Person
 from server.vision.skeleton import Skeleton
 

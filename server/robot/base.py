@@ -22,6 +22,10 @@ from server.rhymes import Gesture
 logger = logging.getLogger(__name__)
 
 
+class BackendUnavailable(RuntimeError):
+    """A backend that cannot run here; the message tells the user what to do."""
+
+
 class RobotError(RuntimeError):
     """A robot call that failed; the message says what, for the therapist."""
 

@@ -11,10 +11,6 @@ from server.robot.base import Robot
 logger = logging.getLogger(__name__)
 
 
-class BackendUnavailable(RuntimeError):
-    """A backend that cannot run here; the message tells the user what to do."""
-
-
 def make_robot(
     config: Any, publish: Publish, *, server_port: int = 8000, tablet_token: str = ""
 ) -> Robot:

@@ -17,7 +17,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from server.robot.base import RobotError
+from server.robot.base import BackendUnavailable, RobotError
 from server.robot.naoqi_net import NaoqiTarget
 
 logger = logging.getLogger(__name__)
@@ -37,14 +37,12 @@ def import_qi() -> Any:
     """The ``qi`` module, quiet (errors only) and with the exit hook installed.
 
     Raises:
-        server.robot.factory.BackendUnavailable: ``qi`` is not installed (how to install it).
+        server.robot.base.BackendUnavailable: ``qi`` is not installed (how to install it).
     """
     global _ready
     try:
         import qi
     except ImportError as exc:
-        from server.robot.factory import BackendUnavailable
-
         raise BackendUnavailable(INSTALL_HINT) from exc
     with _lock:
         if not _ready:
@@ -85,7 +83,7 @@ def open_session(target: NaoqiTarget, timeout_s: float) -> Any:
 
     Raises:
         RobotError: the robot cannot be reached or refused the login.
-        server.robot.factory.BackendUnavailable: ``qi`` is not installed.
+        server.robot.base.BackendUnavailable: ``qi`` is not installed.
     """
     qi = import_qi()
     session = qi.Session()

@@ -16,7 +16,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal, NamedTuple
+from typing import TYPE_CHECKING, Literal
 
 import cv2
 import numpy as np
@@ -25,6 +25,7 @@ from PIL import JpegImagePlugin
 
 from server.vision.openpose_json import iter_json_files, read_openpose
 from server.vision.skeleton import Skeleton
+from server.vision.sources import Frame, FrameSource, SkeletonSource, ThreadedFrameSource
 
 if TYPE_CHECKING:
     from server.robot.naoqi_net import NaoqiTarget
@@ -93,100 +94,6 @@ def parse_camera_spec(spec: str) -> CameraConfig:
             raise ValueError(f"camera {spec!r}: url needs a stream address, e.g. url:rtsp://host/s")
         return CameraConfig("url", url=arg, spec=text)
     raise ValueError(f"unknown camera {spec!r}: use {SPEC_HELP}")
-
-
-class Frame(NamedTuple):
-    """One camera image: when it was read (``time.monotonic``), its number, BGR pixels."""
-
-    t: float
-    seq: int
-    image: NDArray[np.uint8]
-
-
-class FrameSource:
-    """Images from a camera; subclasses fill in :meth:`_offer` from their own thread."""
-
-    def __init__(self) -> None:
-        self._cond = threading.Condition()
-        self._latest: Frame | None = None
-        self._taken = -1
-        self._seq = 0
-        self._connected = False
-        self._stop = threading.Event()
-
-    @property
-    def connected(self) -> bool:
-        """Frames are arriving."""
-        return self._connected
-
-    def start(self) -> None:
-        """Start reading (no-op for push sources)."""
-
-    def stop(self) -> None:
-        """Stop reading and wake any waiter."""
-        self._stop.set()
-        with self._cond:
-            self._cond.notify_all()
-
-    def _offer(self, image: NDArray[np.uint8]) -> None:
-        with self._cond:
-            self._seq += 1
-            self._latest = Frame(time.monotonic(), self._seq, image)
-            self._connected = True
-            self._cond.notify_all()
-
-    def _set_connected(self, connected: bool) -> None:
-        if connected != self._connected:
-            logger.info("camera %s", "connected" if connected else "disconnected")
-        self._connected = connected
-
-    def wait_frame(self, timeout: float) -> Frame | None:
-        """The next frame not returned before, waiting up to ``timeout`` s (None if none)."""
-        with self._cond:
-            self._cond.wait_for(
-                lambda: (
-                    self._stop.is_set()
-                    or (self._latest is not None and self._latest.seq > self._taken)
-                ),
-                timeout,
-            )
-            frame = self._latest
-            if frame is None or frame.seq <= self._taken:
-                return None
-            self._taken = frame.seq
-            return frame
-
-    def latest(self) -> Frame | None:
-        """The most recent frame, never waiting (None before the first)."""
-        return self._latest
-
-
-class ThreadedFrameSource(FrameSource):
-    """A frame source that reads on a thread of its own: subclasses write :meth:`_run`,
-    which loops until ``self._stop`` is set."""
-
-    thread_name = "camera"
-
-    def __init__(self) -> None:
-        super().__init__()
-        self._thread: threading.Thread | None = None
-
-    def start(self) -> None:
-        """Start the reading thread."""
-        if self._thread is None:
-            self._stop.clear()
-            self._thread = threading.Thread(target=self._run, name=self.thread_name, daemon=True)
-            self._thread.start()
-
-    def stop(self) -> None:
-        """Stop and join the reading thread."""
-        super().stop()
-        if self._thread is not None:
-            self._thread.join(5.0)
-            self._thread = None
-
-    def _run(self) -> None:
-        raise NotImplementedError
 
 
 class CaptureCamera(ThreadedFrameSource):
@@ -400,25 +307,6 @@ def _decode_jpeg(data: bytes) -> NDArray[np.uint8] | None:
     except cv2.error:
         return None
     return None if image is None else np.asarray(image, dtype=np.uint8)
-
-
-class SkeletonSource:
-    """Skeletons straight from a source, no estimator (replay files, the simulated child)."""
-
-    @property
-    def connected(self) -> bool:
-        """The source is giving skeletons."""
-        return True
-
-    def start(self) -> None:
-        """Start (no-op by default)."""
-
-    def stop(self) -> None:
-        """Stop (no-op by default)."""
-
-    def wait_skeletons(self, timeout: float) -> tuple[float, list[Skeleton]] | None:
-        """The next (time, skeletons), waiting up to ``timeout`` s; None when none came."""
-        raise NotImplementedError
 
 
 class ReplaySource(SkeletonSource):

@@ -1,4 +1,5 @@
-"""The pose-estimator interface, its configuration models and the factory.
+"""The pose-estimator interface and its configuration models (the factory that builds one
+is server/vision/estimators.py).
 
 An estimator turns one BGR camera frame into COCO-18 skeletons in source-image pixels. The
 backend is chosen by configuration (a pydantic discriminated union on ``type``), so another
@@ -27,7 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from server.paths import MODELS_DIR
 from server.vision.observation import Person
 from server.vision.one_euro import BETA, MIN_CUTOFF_HZ
-from server.vision.skeleton import DEFAULT_CONFIDENCE_THRESHOLD, Skeleton
+from server.vision.skeleton import Skeleton
 from server.vision.tracking import MAX_PEOPLE, REDETECT_EVERY
 
 logger = logging.getLogger(__name__)
@@ -252,34 +253,6 @@ class PoseEstimator(Protocol):
     def reset(self) -> None:
         """Forget everyone followed: the next frame runs the detector (ids are not reused)."""
         ...
-
-
-def load_estimator(
-    config: BlazePoseConfig | OnnxTopDownConfig | None = None,
-    *,
-    threshold: float = DEFAULT_CONFIDENCE_THRESHOLD,
-) -> PoseEstimator:
-    """Build the configured estimator, opening and warming up its models.
-
-    Args:
-        config: which backend and model files; BlazePose with the shipped models by default.
-        threshold: joint confidence under which a joint is missing in the skeletons.
-
-    Returns:
-        A ready estimator.
-
-    Raises:
-        ModelLoadError: a model file is missing, unreadable or has the wrong inputs/outputs.
-    """
-    config = config or BlazePoseConfig()
-    # Backends are imported only when chosen, so importing this module stays light.
-    if isinstance(config, BlazePoseConfig):
-        from server.vision.blazepose import BlazePoseEstimator
-
-        return BlazePoseEstimator(config, threshold=threshold)
-    from server.vision.onnx_topdown import OnnxTopDownEstimator
-
-    return OnnxTopDownEstimator(config, threshold=threshold)
 
 
 def config_from_spec(spec: str | None) -> BlazePoseConfig | OnnxTopDownConfig:

@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from server.robot.base import RobotError
 from server.robot.naoqi_net import NaoqiTarget
 from server.robot.naoqi_session import close_session, open_session, wait_future
-from server.vision.cameras import ThreadedFrameSource
+from server.vision.sources import ThreadedFrameSource
 
 logger = logging.getLogger(__name__)
 
@@ -228,7 +228,7 @@ def open_robot_camera(
         ValueError: no robot to take the camera of, a bad URL, or ``qi`` not installed
             (each with a sentence saying what to do).
     """
-    from server.robot.factory import BackendUnavailable
+    from server.robot.base import BackendUnavailable
     from server.robot.naoqi_net import check_naoqi_url
     from server.robot.naoqi_session import import_qi
 

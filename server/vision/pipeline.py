@@ -26,17 +26,12 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from server.vision.cameras import (
-    BrowserCamera,
-    FrameSource,
-    SkeletonSource,
-    open_camera,
-    parse_camera_spec,
-)
+from server.vision.cameras import BrowserCamera, open_camera, parse_camera_spec
 from server.vision.child import ChildLock
 from server.vision.classifier import PoseClassifier, PoseScores
 from server.vision.observation import Person, PoseObservation
 from server.vision.skeleton import Skeleton
+from server.vision.sources import FrameSource, SkeletonSource
 from server.vision.tracking import SkeletonIds
 
 if TYPE_CHECKING:

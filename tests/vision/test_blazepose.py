@@ -14,12 +14,8 @@ from server.paths import SHARED_DATA_DIR
 from server.vision.blazepose import BlazePoseEstimator, refine_from_heatmap
 from server.vision.blazepose_decode import NUM_ANCHORS, anchors
 from server.vision.crop import Roi, crop_matrix, crop_to_image, roi_from_points
-from server.vision.estimator import (
-    BlazePoseConfig,
-    ModelLoadError,
-    PoseEstimator,
-    load_estimator,
-)
+from server.vision.estimator import BlazePoseConfig, ModelLoadError, PoseEstimator
+from server.vision.estimators import load_estimator
 from server.vision.evidence import ruled_out
 from server.vision.skeleton import Joint
 

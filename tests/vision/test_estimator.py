@@ -18,8 +18,8 @@ from server.vision.estimator import (
     OnnxTopDownConfig,
     PoseEstimator,
     config_from_spec,
-    load_estimator,
 )
+from server.vision.estimators import load_estimator
 from server.vision.onnx_topdown import decode_heatmaps, decode_simcc
 from server.vision.skeleton import Joint
 

@@ -19,7 +19,7 @@ from server.paths import SHARED_DATA_DIR  # noqa: E402
 from server.robot.naoqi_net import NaoqiTarget  # noqa: E402
 from server.vision.cameras import CameraConfig, open_camera, parse_camera_spec  # noqa: E402
 from server.vision.classifier import load_classifier  # noqa: E402
-from server.vision.estimator import load_estimator  # noqa: E402
+from server.vision.estimators import load_estimator  # noqa: E402
 from server.vision.naoqi_camera import (  # noqa: E402
     DEFAULT_FORMAT,
     K_BGR,

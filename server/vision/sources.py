@@ -1,0 +1,134 @@
+"""What every camera source is: frames (read on a thread of their own, or pushed) or
+skeletons (no estimator needed). The sources themselves (OpenCV, the browser, the robot's
+head, replays, the simulated child) build on these; server/vision/cameras.py picks one by
+its spec.
+
+Privacy: a frame source holds only the latest frame, in memory; nothing is written.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from server.vision.skeleton import Skeleton
+
+logger = logging.getLogger(__name__)
+
+
+class Frame(NamedTuple):
+    """One camera image: when it was read (``time.monotonic``), its number, BGR pixels."""
+
+    t: float
+    seq: int
+    image: NDArray[np.uint8]
+
+
+class FrameSource:
+    """Images from a camera; subclasses fill in :meth:`_offer` from their own thread."""
+
+    def __init__(self) -> None:
+        self._cond = threading.Condition()
+        self._latest: Frame | None = None
+        self._taken = -1
+        self._seq = 0
+        self._connected = False
+        self._stop = threading.Event()
+
+    @property
+    def connected(self) -> bool:
+        """Frames are arriving."""
+        return self._connected
+
+    def start(self) -> None:
+        """Start reading (no-op for push sources)."""
+
+    def stop(self) -> None:
+        """Stop reading and wake any waiter."""
+        self._stop.set()
+        with self._cond:
+            self._cond.notify_all()
+
+    def _offer(self, image: NDArray[np.uint8]) -> None:
+        with self._cond:
+            self._seq += 1
+            self._latest = Frame(time.monotonic(), self._seq, image)
+            self._connected = True
+            self._cond.notify_all()
+
+    def _set_connected(self, connected: bool) -> None:
+        if connected != self._connected:
+            logger.info("camera %s", "connected" if connected else "disconnected")
+        self._connected = connected
+
+    def wait_frame(self, timeout: float) -> Frame | None:
+        """The next frame not returned before, waiting up to ``timeout`` s (None if none)."""
+        with self._cond:
+            self._cond.wait_for(
+                lambda: (
+                    self._stop.is_set()
+                    or (self._latest is not None and self._latest.seq > self._taken)
+                ),
+                timeout,
+            )
+            frame = self._latest
+            if frame is None or frame.seq <= self._taken:
+                return None
+            self._taken = frame.seq
+            return frame
+
+    def latest(self) -> Frame | None:
+        """The most recent frame, never waiting (None before the first)."""
+        return self._latest
+
+
+class ThreadedFrameSource(FrameSource):
+    """A frame source that reads on a thread of its own: subclasses write :meth:`_run`,
+    which loops until ``self._stop`` is set."""
+
+    thread_name = "camera"
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._thread: threading.Thread | None = None
+
+    def start(self) -> None:
+        """Start the reading thread."""
+        if self._thread is None:
+            self._stop.clear()
+            self._thread = threading.Thread(target=self._run, name=self.thread_name, daemon=True)
+            self._thread.start()
+
+    def stop(self) -> None:
+        """Stop and join the reading thread."""
+        super().stop()
+        if self._thread is not None:
+            self._thread.join(5.0)
+            self._thread = None
+
+    def _run(self) -> None:
+        raise NotImplementedError
+
+
+class SkeletonSource:
+    """Skeletons straight from a source, no estimator (replay files, the simulated child)."""
+
+    @property
+    def connected(self) -> bool:
+        """The source is giving skeletons."""
+        return True
+
+    def start(self) -> None:
+        """Start (no-op by default)."""
+
+    def stop(self) -> None:
+        """Stop (no-op by default)."""
+
+    def wait_skeletons(self, timeout: float) -> tuple[float, list[Skeleton]] | None:
+        """The next (time, skeletons), waiting up to ``timeout`` s; None when none came."""
+        raise NotImplementedError
