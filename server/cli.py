@@ -1,4 +1,4 @@
-"""The `comptine` command line (contract in DESIGN.md, "CLI").
+"""The `comptine` command line (contract in docs/design.md, "Contracts").
 
 Each subcommand lives in ``server.commands.<module>`` and is imported only when it is
 chosen, so `comptine classify` never loads onnxruntime and `--help` stays fast. With

@@ -24,8 +24,8 @@ from server.auth.login_gate import LoginGate
 from server.auth.stop_pass import KEY_FILE, StopPasses, load_key
 from server.auth.throttle import LoginThrottle, Throttle
 from server.config import Settings
+from server.events import alert_payload
 from server.game.engine import GameSession, InvalidAction, SessionSettings
-from server.game.events import alert_payload
 from server.game.gaze import GazeDirector
 from server.game.hub import Hub, HubClient
 from server.game.manager import NotOpened, SessionManager

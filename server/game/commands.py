@@ -13,8 +13,8 @@ import logging
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+from server.events import alert_payload
 from server.game.devices import emergency
-from server.game.events import alert_payload
 from server.game.records import OUTCOMES, Outcome, TrialRecord
 from server.game.settings import InvalidAction
 from server.game.state import DEVICE_REASONS

@@ -23,10 +23,10 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from server.events import Publish, alert_payload
 from server.game.attention import AttentionWatch, TrialClock
 from server.game.clock import Clock
 from server.game.ending import Ending, correct_lines, ending_of
-from server.game.events import Publish, alert_payload
 from server.game.getters import RECALL_EVERY_S, GetterLadder
 from server.game.guided import Clearance, Guided
 from server.game.praise import Praise, PraiseGiver

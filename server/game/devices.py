@@ -19,8 +19,8 @@ from __future__ import annotations
 import logging
 from typing import TYPE_CHECKING
 
+from server.events import alert_payload
 from server.game.attention import AttentionEvent
-from server.game.events import alert_payload
 from server.game.getters import child_x
 from server.game.state import Device
 from server.robot.safety import stop_message

@@ -27,9 +27,9 @@ import math
 from collections.abc import Callable
 from typing import Any
 
+from server.events import Publish
 from server.game.clock import Clock, LoopClock
 from server.game.context import SessionContext
-from server.game.events import Publish
 from server.game.guided import Clearance
 from server.game.inbox import Command, DeviceChanged, Observed, Verb
 from server.game.owner import SessionOwner

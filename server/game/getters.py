@@ -28,7 +28,7 @@ import math
 import wave
 from typing import TYPE_CHECKING, Literal
 
-from server.game.events import alert_payload
+from server.events import alert_payload
 from server.game.prompts import phrase
 from server.paths import WEB_DIR
 from server.robot.base import MAX_TURN_RAD

@@ -10,9 +10,9 @@ import uuid
 from collections.abc import Callable
 from typing import Any, Protocol
 
+from server.events import Publish, alert_payload
 from server.game.clock import Clock, LoopClock
 from server.game.engine import GameSession
-from server.game.events import Publish, alert_payload
 from server.game.guided import Clearance
 from server.game.records import TrialStore
 from server.game.settings import InvalidAction, SessionSettings

@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 from typing import Any
 
-from server.game.events import Publish
+from server.events import Publish
 from server.robot.base import Robot
 
 logger = logging.getLogger(__name__)

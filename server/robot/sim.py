@@ -18,7 +18,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from urllib.parse import quote
 
-from server.game.events import Publish
+from server.events import Publish
 from server.rhymes import Gesture
 from server.robot.base import (
     UNREACHABLE,

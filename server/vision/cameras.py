@@ -1,6 +1,6 @@
 """Camera sources: specs, frame sources (OpenCV, browser) and skeleton sources (replay).
 
-Spec strings (DESIGN.md): ``sim-child`` (``sim-child:SEED`` for another child), ``webcam:N``,
+Spec strings (docs/design.md, "Contracts"): ``sim-child`` (``sim-child:SEED`` for another child), ``webcam:N``,
 ``file:PATH`` (a video, looped), ``url:URL`` (RTSP/HTTP), ``browser`` (the page's own camera), ``naoqi`` (the robot's) and
 ``replay:PATH`` (OpenPose JSON frames). A frame source reads on its own thread and offers
 both "wait for the next fresh frame" (for the recogniser) and "the latest, never block" (for

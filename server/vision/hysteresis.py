@@ -2,7 +2,7 @@
 
 A recogniser's label flickers from frame to frame; the game wants "the child made the
 pose": the same label, with confidence over a threshold, continuously for ``hold_s``
-(DESIGN.md: 0.5 s by default). A dropout shorter than ``grace_s`` (one or two bad frames)
+(docs/design.md: 0.5 s by default). A dropout shorter than ``grace_s`` (one or two bad frames)
 does not break the hold.
 """
 

@@ -16,7 +16,7 @@ DEFAULT_CONFIDENCE_THRESHOLD = 0.5
 
 
 class Joint(IntEnum):
-    """OpenPose COCO-18 joint indices (DESIGN.md, "Skeleton")."""
+    """OpenPose COCO-18 joint indices (docs/design.md, "Contracts")."""
 
     NOSE = 0
     NECK = 1
@@ -101,7 +101,7 @@ class Skeleton:
             keypoints: x, y, confidence per COCO-18 joint.
             threshold: confidence under which a joint is missing.
             fill_neck: when the neck is missing and both shoulders are present, put it at
-                their midpoint with the lower of their confidences (DESIGN.md).
+                their midpoint with the lower of their confidences (docs/design.md).
         """
         kp = np.array(keypoints, dtype=np.float32).reshape(NUM_JOINTS, 3)
         if fill_neck and kp[Joint.NECK, 2] < threshold:

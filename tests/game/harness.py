@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from server.events import Publish
 from server.game.engine import GameSession, SessionSettings
-from server.game.events import Publish
 from server.game.manager import SessionManager
 from server.game.records import InMemoryTrialStore, TrialRecord
 from server.paths import RHYMES_DIR

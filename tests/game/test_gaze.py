@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from server.game.events import Publish
+from server.events import Publish
 from server.game.gaze import TABLET_POSE, GazeDirector, gaze_for
 from server.game.manager import SessionManager
 from server.paths import SHARED_DATA_DIR

@@ -6,8 +6,8 @@ from typing import Any
 
 import pytest
 
+from server.events import Publish
 from server.game.engine import InvalidAction, SessionSettings
-from server.game.events import Publish
 from server.robot.sim import SimulatedRobot
 from server.vision.observation import PoseObservation
 from tests.game.harness import Harness, never, play, scores_for

@@ -10,8 +10,8 @@ from typing import Any
 
 import pytest
 
+from server.events import Publish
 from server.game.engine import InvalidAction
-from server.game.events import Publish
 from server.robot.base import RobotError
 from server.robot.sim import SimulatedRobot
 from tests.game.harness import Harness, imitate_after, never, play

@@ -288,7 +288,7 @@ def test_the_factory_builds_the_naoqi_backend_without_connecting(fake: FakeNaoqi
     from pydantic import SecretStr
 
     from server.config import NaoqiRobotConfig
-    from server.game.events import null_publish
+    from server.events import null_publish
 
     config = NaoqiRobotConfig(url=fake.url, user="nao", password=SecretStr("secret"))
     robot = make_robot(config, null_publish, server_port=8000)

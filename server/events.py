@@ -1,5 +1,6 @@
-"""What flows out of a game session: published events (observations come in as
-:class:`server.vision.observation.PoseObservation`, the vision package's own type).
+"""What flows out of the game and the devices: published events (observations come in as
+:class:`server.vision.observation.PoseObservation`, the vision package's own type). At the
+bottom of the layers (docs/design.md): the game, the robot and the web side all speak it.
 
 The engine never knows who listens: it calls ``publish(topic, payload)`` with JSON-safe
 payloads (the WebSocket hub fans them out). Topics: ``state`` (the session snapshot, sent on
