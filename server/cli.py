@@ -16,7 +16,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from server.auth.roles import ROLES
+from server.roles import ROLES
 
 
 def _add_json(p: argparse.ArgumentParser) -> None:

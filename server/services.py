@@ -27,6 +27,7 @@ from server.config import Settings
 from server.events import alert_payload
 from server.game.engine import GameSession, InvalidAction, SessionSettings
 from server.game.gaze import GazeDirector
+from server.game.head_follow import HeadFollower, camera_view
 from server.game.hub import Hub, HubClient
 from server.game.manager import NotOpened, SessionManager
 from server.game.records import TrialStore
@@ -37,7 +38,6 @@ from server.reports.prerender import ChartPrerender
 from server.rhymes import Recognisable, RhymeLibrary, load_library
 from server.robot.factory import make_robot
 from server.robot.guard_link import StopGuard
-from server.robot.head_follow import HeadFollower, camera_view
 from server.robot.heading import HEADING_FILE, Heading
 from server.robot.naoqi_net import robot_target
 from server.robot.safety import LATCH_FILE, LoopWatchdog, StopLatch

@@ -1,4 +1,4 @@
-"""FastAPI dependencies that apply the roles (server/auth/roles.py) to requests.
+"""FastAPI dependencies that apply the roles (server/roles.py) to requests.
 
 One check sits on every protected router: a child or a session named in the path must be
 one the account sees, else the answer is the 404 of a child or session that does not exist

@@ -19,7 +19,7 @@ from server.auth.passwords import (
     password_problem,
     verify_password,
 )
-from server.auth.roles import ROLES
+from server.roles import ROLES
 from server.store.models import ApiToken, DevicePairing, LoginSession, Therapist, utcnow
 
 logger = logging.getLogger(__name__)

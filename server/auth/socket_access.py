@@ -1,4 +1,4 @@
-"""Which dashboards see the session playing (the roles of server/auth/roles.py, on sockets).
+"""Which dashboards see the session playing (the roles of server/roles.py, on sockets).
 
 An admin's dashboard sees every session. A therapist's dashboard is *private* while the
 session the pages follow is not one its account sees: it is told that a session plays and

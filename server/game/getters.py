@@ -29,10 +29,10 @@ import wave
 from typing import TYPE_CHECKING, Literal
 
 from server.events import alert_payload
+from server.game.head_follow import PEPPER_HFOV_DEG
 from server.game.prompts import phrase
 from server.paths import WEB_DIR
 from server.robot.base import MAX_TURN_RAD
-from server.robot.head_follow import PEPPER_HFOV_DEG
 from server.robot.heading import MAX_TOTAL_TURN_RAD
 from server.vision.skeleton import Joint, Skeleton
 

@@ -29,7 +29,7 @@ from sqlalchemy import (
 from sqlalchemy.engine import Dialect
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
 
-from server.auth.roles import ROLES
+from server.roles import ROLES
 
 logger = logging.getLogger(__name__)
 

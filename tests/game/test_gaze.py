@@ -23,10 +23,10 @@ import pytest
 
 from server.events import Publish
 from server.game.gaze import TABLET_POSE, GazeDirector, gaze_for
+from server.game.head_follow import CameraView, HeadFollower, face_point
 from server.game.manager import SessionManager
 from server.paths import SHARED_DATA_DIR
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, HeadPose
-from server.robot.head_follow import CameraView, HeadFollower, face_point
 from server.robot.joints import JOINT_LIMITS, MAX_JOINT_SPEED
 from server.robot.naoqi_motion import PEAK_TO_MEAN
 from server.robot.sim import SimulatedRobot

@@ -19,9 +19,9 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 pytestmark = pytest.mark.qi_process
 
 from server.game.gaze import GazeDirector  # noqa: E402
+from server.game.head_follow import HeadFollower, camera_view  # noqa: E402
 from server.robot.base import RobotError  # noqa: E402
 from server.robot.head import HEAD_MOTOR_SPEED  # noqa: E402
-from server.robot.head_follow import HeadFollower, camera_view  # noqa: E402
 from server.robot.joints import JOINT_LIMITS, MAX_JOINT_SPEED  # noqa: E402
 from server.robot.worker import RobotStopped, RobotWorker  # noqa: E402
 from server.vision.observation import PoseObservation  # noqa: E402
