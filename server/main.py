@@ -35,14 +35,14 @@ from server.api import (
 )
 from server.api.body_limit import BodyLimit
 from server.api.frames import FrameLimits, frame_limit
+from server.api.guards import socket_access, socket_logins
+from server.api.guards.access import check_path_access
+from server.api.guards.credentials import LoginRequired, PasswordChangeRequired, require_therapist
 from server.api.health import package_version
 from server.api.invalid import add_validation_handler
 from server.api.openapi import document_errors
 from server.api.security import OriginCheck, SecurityHeaders
 from server.api.stamp import StopStamp
-from server.auth import socket_access, socket_logins
-from server.auth.access import check_path_access
-from server.auth.guard import LoginRequired, PasswordChangeRequired, require_therapist
 from server.auth.renewal import LoginRenewal
 from server.config import Settings, get_settings
 from server.paths import WEB_DIR

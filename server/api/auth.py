@@ -12,17 +12,17 @@ from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from fastapi.templating import Jinja2Templates
 from pydantic import BaseModel, ConfigDict, Field
 
-from server.api.params import Id
-from server.auth import socket_logins
-from server.auth.access import AdminDep
-from server.auth.accounts import AccountError, AccountStore, Principal
-from server.auth.guard import (
+from server.api.guards import socket_logins
+from server.api.guards.access import AdminDep
+from server.api.guards.credentials import (
     SESSION_COOKIE,
     TherapistDep,
     give_login_cookie,
     require_therapist,
     secure_cookies,
 )
+from server.api.params import Id
+from server.auth.accounts import AccountError, AccountStore, Principal
 from server.auth.pairing_qr import qr_svg
 from server.auth.stop_pass import PASS_DAYS, STOP_COOKIE, STOP_COOKIE_PATH
 from server.auth.tablet_address import tablet_address

@@ -13,9 +13,9 @@ from fastapi import APIRouter, Depends, HTTPException
 from sqlalchemy.orm import Session, sessionmaker
 
 from server.api.children_schemas import ChildCreate, ChildOut, ChildUpdate
+from server.api.guards.access import viewer_of
+from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
-from server.auth.access import viewer_of
-from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.store.children import (
     ChildRecord,

@@ -9,9 +9,9 @@ import math
 
 from fastapi import APIRouter, HTTPException, Response
 
+from server.api.guards.access import check_camera, release_refusal
+from server.api.guards.credentials import TherapistDep
 from server.api.schemas import Release, SetDown, Stopped
-from server.auth.access import check_camera, release_refusal
-from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.game.settings import InvalidAction
 

@@ -9,8 +9,8 @@ from importlib.metadata import PackageNotFoundError, version
 from fastapi import APIRouter, Request
 from fastapi.concurrency import run_in_threadpool
 
+from server.api.guards.credentials import principal_of
 from server.api.schemas import Health
-from server.auth.guard import principal_of
 from server.deps import ServicesDep
 
 logger = logging.getLogger(__name__)

@@ -15,11 +15,11 @@ from fastapi import APIRouter, HTTPException, Query, Response
 from pydantic import ValidationError
 
 from server.api.children import StoreDep
+from server.api.guards.access import viewer_of
+from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID, Offset
 from server.api.schemas import SessionState
 from server.api.sessions import check_child_classifier, create_or_refuse
-from server.auth.access import viewer_of
-from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.game.ending import correct_lines
 from server.game.manager import AlreadyResumed

@@ -12,8 +12,8 @@ import logging
 from fastapi import APIRouter, HTTPException, status
 from pydantic import BaseModel, ConfigDict, Field
 
-from server.auth.access import sees_settings
-from server.auth.guard import TherapistDep
+from server.api.guards.access import sees_settings
+from server.api.guards.credentials import TherapistDep
 from server.deps import ServicesDep
 from server.vision.pipeline import PosePipeline
 

@@ -19,9 +19,9 @@ from fastapi.responses import HTMLResponse
 from fastapi.templating import Jinja2Templates
 from pydantic import BaseModel, ConfigDict, Field
 
+from server.api.guards.access import check_camera
+from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
-from server.auth.access import check_camera
-from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.game.prompts import phrase
 from server.paths import WEB_DIR

@@ -22,8 +22,8 @@ from fastapi.responses import HTMLResponse, JSONResponse
 from fastapi.templating import Jinja2Templates
 from sqlalchemy.orm import Session, sessionmaker
 
+from server.api.guards.access import AdminDep
 from server.api.params import Id
-from server.auth.access import AdminDep
 from server.deps import ServicesDep
 from server.paths import WEB_DIR
 from server.reports.charts import CHART_NAMES, forget_charts, render_chart, warm_up

@@ -13,7 +13,7 @@ from starlette.datastructures import Headers, MutableHeaders
 from starlette.responses import JSONResponse
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from server.auth.guard import SESSION_COOKIE
+from server.api.guards.credentials import SESSION_COOKIE
 from server.auth.origin import from_own_page
 
 logger = logging.getLogger(__name__)

@@ -10,11 +10,11 @@ from fastapi import APIRouter, HTTPException
 from pydantic import ValidationError
 
 from server.api.actions import run_action
+from server.api.guards.access import sees_child, sees_settings
+from server.api.guards.credentials import TherapistDep
 from server.api.schemas import Override, SessionCreate, SessionState
 from server.api.stamp import StampDep
-from server.auth.access import sees_child, sees_settings
 from server.auth.accounts import Principal
-from server.auth.guard import TherapistDep
 from server.deps import ServicesDep, SessionDep
 from server.game.engine import GameSession, InvalidAction, SessionSettings
 from server.game.hub import private_view

@@ -1,7 +1,7 @@
 """Sharing a child with another therapist: list, share, stop sharing.
 
 A child is its owner's (the therapist who added it); its owner or an admin shares it with
-another account by username. The router's own access check (server/auth/access.py) has
+another account by username. The router's own access check (server/api/guards/access.py) has
 already answered 404 for a child the account does not see.
 """
 
@@ -15,10 +15,10 @@ from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel
 
 from server.api.children import StoreDep
+from server.api.guards import socket_logins
+from server.api.guards.access import viewer_of
+from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
-from server.auth import socket_logins
-from server.auth.access import viewer_of
-from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.store.access import grants, may_share, share, unshare
 

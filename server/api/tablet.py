@@ -9,7 +9,7 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from fastapi.templating import Jinja2Templates
 
-from server.auth.guard import TABLET_COOKIE, principal_of, tablet_paired
+from server.api.guards.credentials import TABLET_COOKIE, principal_of, tablet_paired
 from server.deps import ServicesDep
 from server.paths import WEB_DIR
 

@@ -12,10 +12,10 @@ from fastapi import APIRouter, WebSocket, status
 from fastapi.concurrency import run_in_threadpool
 
 from server.api.actions import ACTIONS, run_action
+from server.api.guards.access import release_refusal, sees_settings
+from server.api.guards.credentials import principal_of, same_origin, tablet_paired
+from server.api.guards.socket_access import PRIVATE_COMMANDS, principal_on
 from server.api.stamp import STAMP_KEY
-from server.auth.access import release_refusal, sees_settings
-from server.auth.guard import principal_of, same_origin, tablet_paired
-from server.auth.socket_access import PRIVATE_COMMANDS, principal_on
 from server.deps import ServicesDep
 from server.game.engine import GameSession, InvalidAction
 from server.game.hub import HubClient

@@ -8,7 +8,7 @@ from fastapi.testclient import TestClient
 from sqlalchemy import update
 from starlette.websockets import WebSocketDisconnect
 
-from server.auth.socket_logins import LOGIN_ENDED, end_ended
+from server.api.guards.socket_logins import LOGIN_ENDED, end_ended
 from server.store.models import LoginSession, utcnow
 from tests.api.helpers import receive_until
 from tests.auth.test_stop_door import log_in

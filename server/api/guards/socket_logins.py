@@ -14,9 +14,9 @@ from __future__ import annotations
 import asyncio
 import logging
 
-from server.auth import socket_access
+from server.api.guards import socket_access
+from server.api.guards.credentials import principal_of, tablet_paired
 from server.auth.accounts import Principal
-from server.auth.guard import principal_of, tablet_paired
 from server.game.hub import HubClient
 from server.services import Services
 

@@ -13,7 +13,7 @@ import asyncio
 import logging
 from typing import Any
 
-from server.auth.access import sees_settings
+from server.api.guards.access import sees_settings
 from server.auth.accounts import Principal
 from server.game.hub import HubClient
 from server.services import Services

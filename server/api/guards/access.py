@@ -14,9 +14,9 @@ from typing import Annotated
 from fastapi import Depends, HTTPException
 from starlette.requests import Request
 
+from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID
 from server.auth.accounts import Principal
-from server.auth.guard import TherapistDep
 from server.deps import ServicesDep
 from server.game.settings import SessionSettings
 from server.services import Services
