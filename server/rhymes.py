@@ -18,7 +18,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from server.robot.joints import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
+from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
 from server.vision.similarity import FIX_KEYS, ArmTarget, PoseTarget
 
 logger = logging.getLogger(__name__)

@@ -38,10 +38,10 @@ from server.reports.prerender import ChartPrerender
 from server.rhymes import Recognisable, RhymeLibrary, load_library
 from server.robot.factory import make_robot
 from server.robot.guard_link import StopGuard
-from server.robot.heading import HEADING_FILE, Heading
 from server.robot.naoqi_net import robot_target
-from server.robot.safety import LATCH_FILE, LoopWatchdog, StopLatch
 from server.robot.worker import RobotWorker
+from server.safety.heading import HEADING_FILE, Heading
+from server.safety.stop import LATCH_FILE, LoopWatchdog, StopLatch
 from server.store import Store, open_store
 from server.vision.cameras import BrowserCamera
 from server.vision.classifier import PoseClassifier, load_classifier

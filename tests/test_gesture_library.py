@@ -8,8 +8,8 @@ from pathlib import Path
 from server.game.getters import SOUND_FILE, WAVE_GESTURE
 from server.paths import REPO_ROOT, RHYMES_DIR
 from server.rhymes import load_gestures, load_library
-from server.robot.joints import JOINT_LIMITS
 from server.robot.naoqi_motion import plan_gesture
+from server.safety.envelope import JOINT_LIMITS
 
 
 def test_the_shipped_wave_loads_within_limits_and_under_the_speed_cap() -> None:

@@ -13,8 +13,8 @@ import pytest
 from server.commands.rhymes import validate
 from server.paths import REPO_ROOT, RHYMES_DIR, WEB_DIR
 from server.rhymes import Recognisable, load_library
-from server.robot.joints import JOINT_LIMITS
 from server.robot.kinematics import arm_points
+from server.safety.envelope import JOINT_LIMITS
 from server.vision.classifier import load_classifier
 from server.vision.recogniser import Recogniser
 

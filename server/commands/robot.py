@@ -10,7 +10,7 @@ import sys
 from pydantic import ValidationError
 
 from server.config import Settings
-from server.robot.heading import HEADING_FILE, Heading
+from server.safety.heading import HEADING_FILE, Heading
 
 logger = logging.getLogger(__name__)
 

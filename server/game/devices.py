@@ -23,7 +23,7 @@ from server.events import alert_payload
 from server.game.attention import AttentionEvent
 from server.game.getters import child_x
 from server.game.state import Device
-from server.robot.safety import stop_message
+from server.safety.stop import stop_message
 from server.vision.classifier import PoseScores
 from server.vision.facing import Facing, facing
 from server.vision.skeleton import Skeleton

@@ -38,8 +38,8 @@ from server.game.settings import InvalidAction, SessionSettings
 from server.game.state import Phase, Resume, Status, check_start_line
 from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
-from server.robot.safety import PRESSED
 from server.robot.worker import RobotWorker, StopReport
+from server.safety.stop import PRESSED
 from server.vision.observation import PoseObservation
 
 __all__ = ["GameSession", "InvalidAction", "SessionSettings", "Status", "Phase"]

@@ -16,7 +16,7 @@ alert (the dashboard's alert history) and into the ``state`` payload.
 
 The base turn is a rotation only, bounded per turn (:data:`server.robot.base.MAX_TURN_RAD`),
 in total from where the robot was set down (the robot's own heading, across sessions:
-server/robot/heading.py) and in speed; it goes through the robot worker like every motion,
+server/safety/heading.py) and in speed; it goes through the robot worker like every motion,
 so the emergency stop refuses or cuts it, and the session's end turns the robot back.
 """
 
@@ -32,8 +32,8 @@ from server.events import alert_payload
 from server.game.head_follow import PEPPER_HFOV_DEG
 from server.game.prompts import phrase
 from server.paths import WEB_DIR
-from server.robot.base import MAX_TURN_RAD
-from server.robot.heading import MAX_TOTAL_TURN_RAD
+from server.safety.envelope import MAX_TURN_RAD
+from server.safety.heading import MAX_TOTAL_TURN_RAD
 from server.vision.skeleton import Joint, Skeleton
 
 if TYPE_CHECKING:

@@ -19,8 +19,8 @@ from server.game.settings import InvalidAction, SessionSettings
 from server.game.state import Resume, check_start_line
 from server.game.writer import StoreWriter
 from server.rhymes import Rhyme, RhymeLibrary
-from server.robot.safety import PRESSED, stop_message
 from server.robot.worker import RobotWorker, StopReport
+from server.safety.stop import PRESSED, stop_message
 from server.vision.observation import PoseObservation
 
 logger = logging.getLogger(__name__)

@@ -12,7 +12,6 @@ that slipped past the worker's check a moment before the stop still does nothing
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol, runtime_checkable
@@ -44,11 +43,6 @@ class StopReport:
 
 
 UNREACHABLE = "robot unreachable: stop it by hand"
-
-# A base turn is a rotation on the spot (never a translation), small and slow: the robot
-# stands close to a child. The game also bounds the session's total (server/game/getters.py).
-MAX_TURN_RAD = math.radians(20.0)
-MAX_TURN_SPEED_RAD_S = math.radians(30.0)
 
 
 @runtime_checkable
@@ -164,24 +158,6 @@ def check_speed(speed: float) -> float:
     if not 0.0 < speed <= 1.0:
         raise ValueError(f"gesture speed must be in (0, 1], not {speed}")
     return speed
-
-
-def check_turn(angle_rad: float, speed_rad_s: float) -> None:
-    """Refuse a base turn larger than :data:`MAX_TURN_RAD` or faster than the speed cap.
-
-    Raises:
-        ValueError: no angle, too large an angle, or a speed outside (0, cap].
-    """
-    if not 0.0 < abs(angle_rad) <= MAX_TURN_RAD + 1e-9:
-        raise ValueError(
-            f"a base turn must be within ±{math.degrees(MAX_TURN_RAD):.0f}° and not zero, "
-            f"not {math.degrees(angle_rad):.1f}°"
-        )
-    if not 0.0 < speed_rad_s <= MAX_TURN_SPEED_RAD_S + 1e-9:
-        raise ValueError(
-            f"a base turn's speed must be in (0, {math.degrees(MAX_TURN_SPEED_RAD_S):.0f}°/s], "
-            f"not {math.degrees(speed_rad_s):.1f}°/s"
-        )
 
 
 def speech_duration_s(text: str, chars_per_s: float = 12.0) -> float:

@@ -1,6 +1,6 @@
 """The stop guard: a process of its own that stops the robot when the server goes silent.
 
-The server's own watchdog (server/robot/safety.py) is a thread of the server: a freeze that
+The server's own watchdog (server/safety/stop.py) is a thread of the server: a freeze that
 holds the interpreter, a suspended process (SIGSTOP) or a killed one silences it with the
 rest. The guard is another process, with its own connection to the robot (NAOqi), fed beats
 on its stdin by the server's event loop (:class:`server.robot.guard_link.StopGuard`):
@@ -34,7 +34,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from server.robot.safety import StopLatch
+from server.safety.stop import StopLatch
 
 logger = logging.getLogger("server.robot.guard")
 

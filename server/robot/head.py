@@ -1,8 +1,8 @@
 """The robot's head as a target: limits, the speed asked of a head motion, its time course.
 
 ``look_at(yaw, pitch, speed)`` (server/robot/base.py) takes radians and a peak speed in rad/s.
-Every backend brings the target inside the head's joint limits (server/robot/joints.py) and
-the speed under :data:`~server.robot.joints.MAX_JOINT_SPEED`, with the helpers here:
+Every backend brings the target inside the head's joint limits (server/safety/envelope.py) and
+the speed under :data:`~server.safety.envelope.MAX_JOINT_SPEED`, with the helpers here:
 
 - NAOqi's ``ALMotion.setAngles`` limits each joint to ``fractionMaxSpeed`` times that joint's
   own top speed (its velocity limit, :data:`HEAD_MOTOR_SPEED`), so one fraction computed
@@ -21,8 +21,8 @@ import logging
 import math
 from dataclasses import dataclass
 
-from server.robot.joints import MAX_JOINT_SPEED, NEUTRAL_POSTURE
 from server.robot.naoqi_motion import PEAK_TO_MEAN, clamp, eased
+from server.safety.envelope import MAX_JOINT_SPEED, NEUTRAL_POSTURE
 
 logger = logging.getLogger(__name__)
 

@@ -13,7 +13,7 @@ import logging
 import math
 from collections.abc import Mapping
 
-from server.robot.joints import NEUTRAL_POSTURE
+from server.safety.envelope import NEUTRAL_POSTURE
 
 logger = logging.getLogger(__name__)
 

@@ -28,12 +28,10 @@ from server.robot.base import (
     UNREACHABLE,
     RobotError,
     StopReport,
-    check_turn,
     rhyme_audio_name,
     speech_duration_s,
 )
 from server.robot.head import HEAD_JOINTS, check_pose, fraction_max_speed
-from server.robot.joints import NEUTRAL_POSTURE
 from server.robot.naoqi_motion import MotionPlan, plan_gesture, plan_move
 from server.robot.naoqi_net import NaoqiTarget, tablet_base_url
 from server.robot.naoqi_session import (
@@ -43,6 +41,7 @@ from server.robot.naoqi_session import (
     open_session,
     wait_future,
 )
+from server.safety.envelope import NEUTRAL_POSTURE, check_turn
 
 logger = logging.getLogger(__name__)
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from server.rhymes import Gesture
 from server.robot.base import check_speed
-from server.robot.joints import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
+from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
 
 logger = logging.getLogger(__name__)
 

@@ -25,11 +25,11 @@ from server.robot.base import (
     RobotError,
     StopReport,
     check_speed,
-    check_turn,
     rhyme_audio_name,
     speech_duration_s,
 )
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, check_pose
+from server.safety.envelope import check_turn
 
 logger = logging.getLogger(__name__)
 

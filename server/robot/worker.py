@@ -11,7 +11,7 @@ done). A head target (:meth:`RobotWorker.look_at`) queues like a call but never 
 another head target: the latest replaces one still waiting. While idle the worker watches
 the connection and reconnects with a growing delay.
 
-The latch is a :class:`~server.robot.safety.StopLatch`, kept on disk when the server gives it
+The latch is a :class:`~server.safety.stop.StopLatch`, kept on disk when the server gives it
 a file: a worker started on a latched file comes up stopped. Connecting never moves the robot
 (it is only reached; the next motion call wakes it), and a connection made while the stop is
 latched is sent the stop again, so a stop pressed during a reconnect reaches the robot.
@@ -36,10 +36,11 @@ from pathlib import Path
 from typing import Any, Literal
 
 from server.rhymes import Gesture
-from server.robot.base import UNREACHABLE, Robot, StopReport, check_turn
+from server.robot.base import UNREACHABLE, Robot, StopReport
 from server.robot.head import check_look
-from server.robot.heading import Heading
-from server.robot.safety import PRESSED, StopLatch
+from server.safety.envelope import check_turn
+from server.safety.heading import Heading
+from server.safety.stop import PRESSED, StopLatch
 
 logger = logging.getLogger(__name__)
 
@@ -371,7 +372,7 @@ class RobotWorker:
 
     async def turn_base(self, angle_rad: float, speed_rad_s: float) -> None:
         """Rotate the base on the spot (refused and cut by the stop like every motion),
-        within the robot's heading bound (server/robot/heading.py).
+        within the robot's heading bound (server/safety/heading.py).
 
         Raises:
             RobotCallError: too large or too fast (:func:`server.robot.base.check_turn`), or

@@ -43,7 +43,7 @@ def test_a_stranger_never_sees_the_camera_s_address_or_credentials(tmp_path: Pat
 def test_a_heading_lost_with_its_record_allows_no_turn_until_a_therapist_sets_the_robot_down(
     tmp_path: Path,
 ) -> None:
-    from server.robot.heading import HEADING_FILE
+    from server.safety.heading import HEADING_FILE
 
     data = tmp_path / "var"
     data.mkdir()

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from server.paths import REPO_ROOT
-from server.robot.heading import HEADING_FILE, Heading
+from server.safety.heading import HEADING_FILE, Heading
 
 ENTRY = "import sys; from server.cli import main; sys.exit(main())"
 

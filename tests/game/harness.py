@@ -14,10 +14,10 @@ from server.game.manager import SessionManager
 from server.game.records import InMemoryTrialStore, TrialRecord
 from server.paths import RHYMES_DIR
 from server.rhymes import load_library
-from server.robot.heading import Heading
-from server.robot.safety import StopLatch
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import RobotWorker
+from server.safety.heading import Heading
+from server.safety.stop import StopLatch
 from server.vision.classifier import PoseScores
 from server.vision.observation import PoseObservation
 from server.vision.skeleton import Skeleton

@@ -24,8 +24,8 @@ from server.game.getters import (
     sound_duration_s,
     turn_toward,
 )
-from server.robot.base import MAX_TURN_RAD
-from server.robot.heading import MAX_TOTAL_TURN_RAD, Heading
+from server.safety.envelope import MAX_TURN_RAD
+from server.safety.heading import MAX_TOTAL_TURN_RAD, Heading
 from server.vision.observation import PoseObservation
 from server.vision.skeleton import Joint, Skeleton
 from tests.game.harness import CAMERA_SIZE, Body, Harness, Policy, never, play

@@ -13,7 +13,7 @@ import pytest
 
 from server.game.head_follow import FOLLOW_SPEED, HeadFollower, camera_view, face_point
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, HeadPose
-from server.robot.joints import JOINT_LIMITS
+from server.safety.envelope import JOINT_LIMITS
 from server.vision.skeleton import Joint, Skeleton
 from tests.robot.faces import SIZE, face_at, seen_from
 

@@ -38,7 +38,7 @@ from server.game.devices import CAMERA_GRACE_S
 from server.game.engine import InvalidAction
 from server.game.records import OUTCOMES, InMemoryTrialStore
 from server.robot.base import StopReport
-from server.robot.safety import PRESSED, StopLatch
+from server.safety.stop import PRESSED, StopLatch
 from tests.game.harness import Harness
 from tests.game.vtime import VirtualTimeLoop
 

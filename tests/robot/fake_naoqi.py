@@ -31,7 +31,7 @@ import numpy as np
 import qi
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # run as a script: find `server`
-from server.robot.joints import NEUTRAL_POSTURE  # noqa: E402
+from server.safety.envelope import NEUTRAL_POSTURE  # noqa: E402
 
 logger = logging.getLogger(__name__)
 

@@ -11,8 +11,8 @@ import pytest
 
 from server.paths import RHYMES_DIR
 from server.rhymes import Gesture, Keyframe, load_library
-from server.robot.joints import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
 from server.robot.naoqi_motion import MotionPlan, eased, plan_gesture
+from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
 
 TOL = 1e-6
 

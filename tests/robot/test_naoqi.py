@@ -17,10 +17,10 @@ pytestmark = pytest.mark.qi_process
 from server.rhymes import Gesture, Keyframe  # noqa: E402
 from server.robot.base import Robot, RobotError  # noqa: E402
 from server.robot.factory import make_robot  # noqa: E402
-from server.robot.joints import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap  # noqa: E402
 from server.robot.naoqi import NaoqiRobot  # noqa: E402
 from server.robot.naoqi_net import check_naoqi_url, robot_target  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
+from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
 from tests.robot.gestures import hands_up  # noqa: E402
 

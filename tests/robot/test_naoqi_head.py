@@ -22,8 +22,8 @@ from server.game.gaze import GazeDirector  # noqa: E402
 from server.game.head_follow import HeadFollower, camera_view  # noqa: E402
 from server.robot.base import RobotError  # noqa: E402
 from server.robot.head import HEAD_MOTOR_SPEED  # noqa: E402
-from server.robot.joints import JOINT_LIMITS, MAX_JOINT_SPEED  # noqa: E402
 from server.robot.worker import RobotStopped, RobotWorker  # noqa: E402
+from server.safety.envelope import JOINT_LIMITS, MAX_JOINT_SPEED  # noqa: E402
 from server.vision.observation import PoseObservation  # noqa: E402
 from tests.robot.faces import SIZE, face_at, seen_from  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402

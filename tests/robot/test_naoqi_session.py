@@ -20,9 +20,9 @@ from server.game.manager import SessionManager  # noqa: E402
 from server.game.records import InMemoryTrialStore  # noqa: E402
 from server.paths import RHYMES_DIR  # noqa: E402
 from server.rhymes import RhymeLibrary, load_library  # noqa: E402
-from server.robot.joints import JOINT_LIMITS  # noqa: E402
 from server.robot.naoqi import NaoqiRobot  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
+from server.safety.envelope import JOINT_LIMITS  # noqa: E402
 from server.vision.classifier import PoseScores  # noqa: E402
 from server.vision.observation import PoseObservation  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402

@@ -16,9 +16,9 @@ pytestmark = pytest.mark.qi_process
 
 from server.robot.base import RobotError  # noqa: E402
 from server.robot.naoqi import NaoqiRobot  # noqa: E402
-from server.robot.safety import LATCH_FILE, StopLatch  # noqa: E402
 from server.robot.sim import SimulatedRobot  # noqa: E402
 from server.robot.worker import RobotInterrupted, RobotStopped, RobotWorker  # noqa: E402
+from server.safety.stop import LATCH_FILE, StopLatch  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
 from tests.robot.gestures import hands_up  # noqa: E402
 

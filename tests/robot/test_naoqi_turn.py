@@ -19,7 +19,7 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 pytestmark = pytest.mark.qi_process
 
 from server.game.getters import SOUND_URL  # noqa: E402
-from server.robot.base import MAX_TURN_RAD, MAX_TURN_SPEED_RAD_S, RobotError  # noqa: E402
+from server.robot.base import RobotError  # noqa: E402
 from server.robot.naoqi import NaoqiRobot  # noqa: E402
 from server.robot.worker import (  # noqa: E402
     RobotCallError,
@@ -27,6 +27,7 @@ from server.robot.worker import (  # noqa: E402
     RobotStopped,
     RobotWorker,
 )
+from server.safety.envelope import MAX_TURN_RAD, MAX_TURN_SPEED_RAD_S  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
 
 SLOW = 0.1  # rad/s: a turn long enough to be cut in the middle

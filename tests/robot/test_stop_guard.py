@@ -17,8 +17,8 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 pytestmark = pytest.mark.qi_process
 
 from server.robot.guard_link import StopGuard  # noqa: E402
-from server.robot.safety import LATCH_FILE, StopLatch  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
+from server.safety.stop import LATCH_FILE, StopLatch  # noqa: E402
 from tests.commands.test_shutdown import token_for  # noqa: E402
 from tests.conftest import ADMIN_PASSWORD  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402

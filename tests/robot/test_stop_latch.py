@@ -14,9 +14,9 @@ from typing import Any
 import pytest
 
 from server.robot.base import StopReport
-from server.robot.safety import LATCH_FILE, PRESSED, LoopWatchdog, StopLatch
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import RobotStopped, RobotWorker
+from server.safety.stop import LATCH_FILE, PRESSED, LoopWatchdog, StopLatch
 from tests.robot.gestures import hands_up
 from tests.robot.test_worker import Actions, run, until
 

@@ -15,9 +15,7 @@ from typing import Any
 
 import pytest
 
-from server.robot.base import MAX_TURN_RAD, RobotError, StopReport
-from server.robot.heading import Heading
-from server.robot.safety import StopLatch
+from server.robot.base import RobotError, StopReport
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import (
     CUT_WAIT_S,
@@ -26,6 +24,9 @@ from server.robot.worker import (
     RobotStopped,
     RobotWorker,
 )
+from server.safety.envelope import MAX_TURN_RAD
+from server.safety.heading import Heading
+from server.safety.stop import StopLatch
 from tests.robot.gestures import hands_up
 
 LONG = "A long sentence that the robot says slowly, word after word, for the children."

@@ -34,7 +34,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
-from server.robot.base import MAX_TURN_RAD
+from server.safety.envelope import MAX_TURN_RAD
 
 logger = logging.getLogger(__name__)
 

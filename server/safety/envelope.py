@@ -1,4 +1,5 @@
-"""Pepper's arm and head joints: limits, the neutral posture and the gesture speed cap.
+"""The robot's envelope: Pepper's arm and head joints (limits, the neutral posture, the
+gesture speed cap) and the bounds of a base turn.
 
 Limits are the robot's URDF values (../shared/notes/naoqi.md), in radians (hands: 0 closed,
 1 open). Every gesture a rhyme ships is checked against them before it can reach a robot.
@@ -7,6 +8,7 @@ Limits are the robot's URDF values (../shared/notes/naoqi.md), in radians (hands
 from __future__ import annotations
 
 import logging
+import math
 
 logger = logging.getLogger(__name__)
 
@@ -60,3 +62,28 @@ MAX_HAND_SPEED = 2.0
 def speed_cap(joint: str) -> float:
     """The speed cap of one joint (rad/s, or open-fraction/s for a hand)."""
     return MAX_HAND_SPEED if joint.endswith("Hand") else MAX_JOINT_SPEED
+
+
+# A base turn is a rotation on the spot (never a translation), small and slow: the robot
+# stands close to a child. The game also bounds the session's total (server/game/getters.py,
+# server/safety/heading.py).
+MAX_TURN_RAD = math.radians(20.0)
+MAX_TURN_SPEED_RAD_S = math.radians(30.0)
+
+
+def check_turn(angle_rad: float, speed_rad_s: float) -> None:
+    """Refuse a base turn larger than :data:`MAX_TURN_RAD` or faster than the speed cap.
+
+    Raises:
+        ValueError: no angle, too large an angle, or a speed outside (0, cap].
+    """
+    if not 0.0 < abs(angle_rad) <= MAX_TURN_RAD + 1e-9:
+        raise ValueError(
+            f"a base turn must be within ±{math.degrees(MAX_TURN_RAD):.0f}° and not zero, "
+            f"not {math.degrees(angle_rad):.1f}°"
+        )
+    if not 0.0 < speed_rad_s <= MAX_TURN_SPEED_RAD_S + 1e-9:
+        raise ValueError(
+            f"a base turn's speed must be in (0, {math.degrees(MAX_TURN_SPEED_RAD_S):.0f}°/s], "
+            f"not {math.degrees(speed_rad_s):.1f}°/s"
+        )
