@@ -18,7 +18,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
+from server.safety.envelope import check_keyframes
 from server.vision.similarity import FIX_KEYS, ArmTarget, PoseTarget
 
 logger = logging.getLogger(__name__)
@@ -29,7 +29,6 @@ RHYME_FILE = "rhyme.yaml"
 REQUIRED_LANGUAGES = ("fr", "en")
 PICTOGRAM_URL = "/static/pictograms/{pose_id}.svg"
 REWARD_PICTURE_URL = "/static/pictograms/reward.svg"
-ANGLE_TOLERANCE = 1e-6
 # A definition is read by therapists in the model card: one or two sentences.
 DEFINITION_MAX_CHARS = 300
 BUILD_COMMAND = "python scripts/build_classifier.py"
@@ -55,30 +54,7 @@ class Gesture(_Strict):
 
     @model_validator(mode="after")
     def _check(self) -> Gesture:
-        names = set(self.keyframes[0].angles)
-        unknown = sorted(names - set(JOINT_LIMITS))
-        if unknown:
-            raise ValueError(f"unknown joint(s) {', '.join(unknown)}")
-        prev_t, prev = 0.0, dict(NEUTRAL_POSTURE)
-        for i, kf in enumerate(self.keyframes):
-            if set(kf.angles) != names:
-                raise ValueError(f"keyframes[{i}] names other joints than keyframes[0]")
-            if kf.t <= prev_t:
-                raise ValueError(f"keyframes[{i}].t must come after the previous keyframe")
-            for joint, value in kf.angles.items():
-                low, high = JOINT_LIMITS[joint]
-                if not low - ANGLE_TOLERANCE <= value <= high + ANGLE_TOLERANCE:
-                    raise ValueError(
-                        f"keyframes[{i}]: {joint} = {value} is outside Pepper's limits "
-                        f"[{low}, {high}]"
-                    )
-                speed = abs(value - prev[joint]) / (kf.t - prev_t)
-                if speed > speed_cap(joint) + ANGLE_TOLERANCE:
-                    raise ValueError(
-                        f"keyframes[{i}]: {joint} would move at {speed:.2f}/s, over the "
-                        f"speed cap {speed_cap(joint)}/s; give it more time"
-                    )
-            prev_t, prev = kf.t, {**prev, **kf.angles}
+        check_keyframes([(kf.t, kf.angles) for kf in self.keyframes])  # Pepper's envelope
         return self
 
     @property

@@ -36,9 +36,9 @@ from pathlib import Path
 from typing import Any, Literal
 
 from server.rhymes import Gesture
-from server.robot.base import UNREACHABLE, Robot, StopReport
+from server.robot.base import UNREACHABLE, Robot, StopReport, check_speed
 from server.robot.head import check_look
-from server.safety.envelope import check_turn
+from server.safety.envelope import check_keyframes, check_turn
 from server.safety.heading import Heading
 from server.safety.stop import PRESSED, StopLatch
 
@@ -331,7 +331,20 @@ class RobotWorker:
         await self.call("stop_audio")
 
     async def perform_gesture(self, gesture: Gesture, speed: float) -> None:
-        """Start a gesture (returns once it has started)."""
+        """Start a gesture (returns once it has started).
+
+        Checked here against the robot's envelope (server/safety/envelope.py), whatever the
+        backend, and never queued when outside it: a gesture built or changed after its
+        rhyme was loaded is held to the same limits.
+
+        Raises:
+            RobotCallError: the gesture leaves the envelope, or the speed is not in (0, 1].
+        """
+        try:
+            check_keyframes([(kf.t, kf.angles) for kf in gesture.keyframes])
+            check_speed(speed)
+        except ValueError as exc:
+            raise RobotCallError(f"robot perform_gesture: refused, {exc}") from None
         await self.call("perform_gesture", gesture, speed)
 
     async def rest(self) -> None:

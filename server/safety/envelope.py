@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Mapping, Sequence
 
 logger = logging.getLogger(__name__)
 
@@ -62,6 +63,46 @@ MAX_HAND_SPEED = 2.0
 def speed_cap(joint: str) -> float:
     """The speed cap of one joint (rad/s, or open-fraction/s for a hand)."""
     return MAX_HAND_SPEED if joint.endswith("Hand") else MAX_JOINT_SPEED
+
+
+# Rounding in a gesture file (or a conversion to radians) may put a limit a hair over.
+ANGLE_TOLERANCE = 1e-6
+
+
+def check_keyframes(keyframes: Sequence[tuple[float, Mapping[str, float]]]) -> None:
+    """Refuse keyframes (``(t, {joint: angle})``, from the neutral posture) that name a joint
+    Pepper does not have, leave its limits or move a joint faster than its speed cap: what a
+    rhyme's gesture is checked against when it is loaded, and every gesture the worker is
+    given, whatever the backend.
+
+    Raises:
+        ValueError: the first fault, naming the keyframe and the joint.
+    """
+    if not keyframes:
+        raise ValueError("a gesture needs at least one keyframe")
+    names = set(keyframes[0][1])
+    unknown = sorted(names - set(JOINT_LIMITS))
+    if unknown:
+        raise ValueError(f"unknown joint(s) {', '.join(unknown)}")
+    prev_t, prev = 0.0, dict(NEUTRAL_POSTURE)
+    for i, (t, angles) in enumerate(keyframes):
+        if set(angles) != names:
+            raise ValueError(f"keyframes[{i}] names other joints than keyframes[0]")
+        if not (math.isfinite(t) and t > prev_t):
+            raise ValueError(f"keyframes[{i}].t must come after the previous keyframe")
+        for joint, value in angles.items():
+            low, high = JOINT_LIMITS[joint]
+            if not low - ANGLE_TOLERANCE <= value <= high + ANGLE_TOLERANCE:
+                raise ValueError(
+                    f"keyframes[{i}]: {joint} = {value} is outside Pepper's limits [{low}, {high}]"
+                )
+            speed = abs(value - prev[joint]) / (t - prev_t)
+            if speed > speed_cap(joint) + ANGLE_TOLERANCE:
+                raise ValueError(
+                    f"keyframes[{i}]: {joint} would move at {speed:.2f}/s, over the "
+                    f"speed cap {speed_cap(joint)}/s; give it more time"
+                )
+        prev_t, prev = t, {**prev, **angles}
 
 
 # A base turn is a rotation on the spot (never a translation), small and slow: the robot

@@ -142,6 +142,39 @@ def test_the_worker_serialises_calls_on_one_thread_and_reports_failures() -> Non
     assert set().union(*rec.threads.values()) == {"robot-worker"}
 
 
+def test_the_worker_holds_every_gesture_to_the_envelope_whatever_the_backend() -> None:
+    """A gesture that skipped the library's check (built, or changed, after loading) is
+    refused by the worker before any backend sees it: past a joint's limit, or too fast."""
+    from server.rhymes import Keyframe
+
+    events: list[dict[str, Any]] = []
+    shipped = hands_up()
+    first = shipped.keyframes[0]
+    joint = next(iter(first.angles))
+    too_far = Keyframe.model_construct(t=first.t, angles={**first.angles, joint: 9.0})
+    beyond = Gesture.model_construct(keyframes=[too_far, *shipped.keyframes[1:]])
+    hurried = [Keyframe.model_construct(t=kf.t / 50, angles=kf.angles) for kf in shipped.keyframes]
+    rushed = Gesture.model_construct(keyframes=hurried)
+
+    async def main() -> None:
+        worker = RobotWorker(SimulatedRobot(lambda _t, p: events.append(p), time_scale=0.0))
+        worker.start()
+        try:
+            with pytest.raises(RobotCallError, match="outside Pepper's limits"):
+                await worker.perform_gesture(beyond, 1.0)
+            with pytest.raises(RobotCallError, match="over the speed cap"):
+                await worker.perform_gesture(rushed, 1.0)
+            with pytest.raises(RobotCallError, match="speed must be in"):
+                await worker.perform_gesture(shipped, 1.5)
+            assert not [e for e in events if e["action"] == "gesture"], "none reached the robot"
+            await worker.perform_gesture(shipped, 1.0)
+            assert [e["action"] for e in events].count("gesture") == 1
+        finally:
+            worker.stop()
+
+    asyncio.run(main())
+
+
 def test_the_emergency_stop_skips_the_queue() -> None:
     rec = Recorder()
 

@@ -116,6 +116,8 @@ def test_the_stop_stays_on_screen_and_the_next_session_starts_after_the_goodbye(
         page.reload()
         page.wait_for_selector("#stop-banner", state="visible", timeout=10_000)
         page.wait_for_selector("#alerts li", timeout=10_000)
+        # The rows come with the pose library (fetched after the reload), by name only.
+        page.wait_for_selector("#scores .bar .name:text-is('Hands up')", timeout=10_000)
         names = page.locator("#scores .bar .name").all_inner_texts()
         assert "hands_up" not in names and "Hands up" in names
         assert "emergency" in page.locator("#alerts").inner_text().lower()

@@ -765,8 +765,9 @@ function drawSkeleton(obs) {
 function renderScores(scores) {
   const target = ui.state && ui.state.line ? ui.state.line.pose_id : null;
   const seen = ui.lastLabel || null;
-  // A fixed order (the ids sorted), whatever order the library or the scores come in.
-  const ids = (ui.poses.length ? ui.poses.map((p) => p.id) : Object.keys(scores || {})).sort();
+  // A fixed order (the ids sorted), whatever order the library or the scores come in; no
+  // rows until the library has come (a pose is shown by its name, never its id).
+  const ids = ui.poses.map((p) => p.id).sort();
   const box = $("scores");
   // Rebuilt when the rows or their names change (the library arrives after the first scores).
   const key = `${ui.poses.length}|${ids.join(",")}`;
