@@ -16,6 +16,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from server.camera_spec import SPEC_HELP
 from server.roles import ROLES
 
 
@@ -36,7 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
     serve.add_argument("--robot-url", help="NAOqi URL, e.g. tcp://192.168.1.10:9559")
     serve.add_argument(
         "--camera",
-        help="camera SPEC: sim-child[:SEED], webcam:N, file:PATH, url:URL, browser, naoqi, replay:PATH",
+        help=f"camera SPEC: {SPEC_HELP}",
     )
     serve.add_argument("--host", help="address to listen on (default 127.0.0.1)")
     serve.add_argument("--port", type=int, help="port to listen on (default 8000)")

@@ -2,7 +2,7 @@
 
 Nested fields use ``__``: ``COMPTINE_ROBOT__TYPE=naoqi COMPTINE_ROBOT__URL=tcp://...``. The robot
 backend is a discriminated union on ``type`` (one small config class per backend), the camera a
-spec string parsed by :func:`server.vision.cameras.parse_camera_spec` when the server starts.
+spec string parsed by :func:`server.camera_spec.parse_camera_spec` when the server starts.
 Nothing here is built at import time: :func:`get_settings` reads the environment on first use.
 """
 
@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 from pydantic import BaseModel, Discriminator, Field, SecretStr, Tag, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from server.camera_spec import camera_kind
 from server.paths import MODELS_DIR, REPO_ROOT, RHYMES_DIR
 
 if TYPE_CHECKING:
@@ -373,7 +374,7 @@ class Settings(BaseSettings):
 
     def simulated_child(self) -> bool:
         """Whether the camera is the simulated child (``sim-child`` or ``sim-child:SEED``)."""
-        return self.camera.split(":", 1)[0].strip() == "sim-child"
+        return camera_kind(self.camera) == "sim-child"
 
     def store_url(self) -> str:
         """The database to use: ``database_url``, else ``sqlite:///<data_dir>/comptine.db``."""

@@ -14,6 +14,7 @@ import re
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from server.camera_spec import camera_kind
 from server.game.hub import encode
 from server.vision.cameras import MAX_JPEG_BYTES
 
@@ -59,7 +60,7 @@ def nesting_depth(text: str) -> int:
 
 def frame_limit(camera: str) -> int:
     """The largest socket frame a server with this camera spec reads, in characters."""
-    return MAX_FRAME_CHARS if camera.strip().partition(":")[0] == "browser" else SMALL_FRAME_CHARS
+    return MAX_FRAME_CHARS if camera_kind(camera) == "browser" else SMALL_FRAME_CHARS
 
 
 def refusal(text: str, limit: int = MAX_FRAME_CHARS) -> str | None:

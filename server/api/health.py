@@ -11,6 +11,7 @@ from fastapi.concurrency import run_in_threadpool
 
 from server.api.guards.credentials import principal_of
 from server.api.schemas import Health
+from server.camera_spec import camera_kind
 from server.deps import ServicesDep
 
 logger = logging.getLogger(__name__)
@@ -23,11 +24,6 @@ def package_version() -> str:
         return version("comptine")
     except PackageNotFoundError:  # running from a plain checkout
         return "0+unknown"
-
-
-def camera_kind(spec: str) -> str:
-    """A camera spec's kind (``url:rtsp://user:password@host/`` is ``url``): safe to show."""
-    return spec.split(":", 1)[0].strip().lower() or "unknown"
 
 
 @router.get("/health", response_model=Health)
@@ -47,7 +43,7 @@ async def health(request: Request, services: ServicesDep) -> Health:
         version=package_version(),
         robot=services.settings.robot.type,
         robot_connected=robot_ok,
-        camera=camera_kind(services.settings.camera),
+        camera=camera_kind(services.settings.camera) or "unknown",
         camera_connected=camera_ok,
         active_session=active.session_id if therapist and active is not None else None,
         rhymes=len(services.library.rhymes),

@@ -45,10 +45,10 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
 
 def check(settings: Settings) -> str | None:
     """A sentence saying why these settings cannot start, or None when they can."""
+    from server.camera_spec import parse_camera_spec
     from server.events import null_publish
     from server.robot.base import BackendUnavailable
     from server.robot.factory import make_robot
-    from server.vision.cameras import parse_camera_spec
 
     try:
         camera = parse_camera_spec(settings.camera)

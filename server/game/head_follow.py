@@ -34,6 +34,7 @@ import math
 from collections import deque
 from dataclasses import dataclass
 
+from server.camera_spec import camera_kind
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, HeadPose
 from server.robot.naoqi_motion import clamp
 from server.vision.skeleton import Joint, Skeleton
@@ -81,7 +82,7 @@ def camera_view(camera_spec: str, hfov_deg: float | None = None) -> CameraView:
         camera_spec: the server's camera spec (``naoqi``, ``webcam:0``, ...).
         hfov_deg: the horizontal field of view, when known better than the default.
     """
-    moving = camera_spec.split(":", 1)[0].strip() == "naoqi"
+    moving = camera_kind(camera_spec) == "naoqi"
     default = PEPPER_HFOV_DEG if moving else DEFAULT_HFOV_DEG
     return CameraView(math.radians(hfov_deg or default), moving)
 

@@ -1,8 +1,6 @@
-"""Camera sources: specs, frame sources (OpenCV, browser) and skeleton sources (replay).
-
-Spec strings (docs/design.md, "Contracts"): ``sim-child`` (``sim-child:SEED`` for another child), ``webcam:N``,
-``file:PATH`` (a video, looped), ``url:URL`` (RTSP/HTTP), ``browser`` (the page's own camera), ``naoqi`` (the robot's) and
-``replay:PATH`` (OpenPose JSON frames). A frame source reads on its own thread and offers
+"""Camera sources opened by their spec (server/camera_spec.py): frame sources (OpenCV, the
+browser) and skeleton sources (replay; the robot's camera and the simulated child are opened
+here too, from their own modules). A frame source reads on its own thread and offers
 both "wait for the next fresh frame" (for the recogniser) and "the latest, never block" (for
 a preview). Privacy: only the latest frame is held, in memory; nothing is written.
 """
@@ -14,15 +12,15 @@ import logging
 import threading
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
 from numpy.typing import NDArray
 from PIL import JpegImagePlugin
 
+from server.camera_spec import CameraConfig
 from server.vision.openpose_json import iter_json_files, read_openpose
 from server.vision.skeleton import Skeleton
 from server.vision.sources import Frame, FrameSource, SkeletonSource, ThreadedFrameSource
@@ -32,68 +30,6 @@ if TYPE_CHECKING:
     from server.vision.naoqi_camera import RobotCameraFormat
 
 logger = logging.getLogger(__name__)
-
-CameraKind = Literal["sim-child", "webcam", "file", "url", "browser", "naoqi", "replay"]
-SPEC_HELP = "sim-child[:SEED], webcam:N, file:PATH, url:URL, browser, naoqi or replay:PATH"
-
-
-@dataclass(frozen=True)
-class CameraConfig:
-    """A parsed camera spec.
-
-    Attributes:
-        kind: which source.
-        index: webcam number.
-        path: video file, or replay folder/file.
-        url: stream address.
-        spec: the original spec string.
-        seed: the simulated child's random seed (``sim-child:SEED``), when given.
-    """
-
-    kind: CameraKind
-    index: int | None = None
-    path: Path | None = None
-    url: str | None = None
-    spec: str = ""
-    seed: int | None = None
-
-    @property
-    def gives_skeletons(self) -> bool:
-        """The source gives skeletons directly (no pose estimator needed)."""
-        return self.kind in ("sim-child", "replay")
-
-
-def parse_camera_spec(spec: str) -> CameraConfig:
-    """Parse a camera spec string.
-
-    Raises:
-        ValueError: with a sentence saying what is wrong and what is accepted.
-    """
-    text = spec.strip()
-    kind, _, arg = text.partition(":")
-    if kind in ("sim-child", "browser", "naoqi") and not arg:
-        return CameraConfig(kind, spec=text)  # type: ignore[arg-type]  # literal checked
-    if kind == "sim-child":
-        if not arg.isdigit():
-            raise ValueError(f"camera {spec!r}: sim-child takes a seed number, e.g. sim-child:3")
-        return CameraConfig("sim-child", seed=int(arg), spec=text)
-    if kind == "webcam":
-        arg = arg or "0"
-        if not arg.isdigit():
-            raise ValueError(f"camera {spec!r}: webcam needs a device number, e.g. webcam:0")
-        return CameraConfig("webcam", index=int(arg), spec=text)
-    if kind in ("file", "replay"):
-        if not arg:
-            raise ValueError(f"camera {spec!r}: {kind} needs a path, e.g. {kind}:/path/to/it")
-        path = Path(arg).expanduser()
-        if not path.exists():
-            raise ValueError(f"camera {spec!r}: there is no file or folder at {path}")
-        return CameraConfig(kind, path=path, spec=text)  # type: ignore[arg-type]
-    if kind == "url":
-        if "://" not in arg:
-            raise ValueError(f"camera {spec!r}: url needs a stream address, e.g. url:rtsp://host/s")
-        return CameraConfig("url", url=arg, spec=text)
-    raise ValueError(f"unknown camera {spec!r}: use {SPEC_HELP}")
 
 
 class CaptureCamera(ThreadedFrameSource):

@@ -26,7 +26,8 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from server.vision.cameras import BrowserCamera, open_camera, parse_camera_spec
+from server.camera_spec import parse_camera_spec
+from server.vision.cameras import BrowserCamera, open_camera
 from server.vision.child import ChildLock
 from server.vision.classifier import PoseClassifier, PoseScores
 from server.vision.observation import Person, PoseObservation
@@ -294,7 +295,7 @@ def open_pipeline(
     """Build the pipeline of a camera spec (not started: call ``start()``).
 
     Args:
-        spec: the camera spec (see :func:`server.vision.cameras.parse_camera_spec`).
+        spec: the camera spec (see :func:`server.camera_spec.parse_camera_spec`).
         recogniser: e.g. ``Recogniser(load_classifier("mains-en-lair"))``.
         on_observation: called on ``loop`` per observation (``SessionManager.observe``).
         loop: the server's event loop.

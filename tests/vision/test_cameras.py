@@ -9,6 +9,7 @@ import cv2
 import numpy as np
 import pytest
 
+from server.camera_spec import parse_camera_spec
 from server.paths import SHARED_DATA_DIR
 from server.vision.cameras import (
     BrowserCamera,
@@ -16,7 +17,6 @@ from server.vision.cameras import (
     ReplaySource,
     open_camera,
     open_frame_capture,
-    parse_camera_spec,
 )
 from server.vision.openpose_json import write_openpose
 from server.vision.sim_child import SimChildSource

@@ -14,10 +14,11 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 # Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
 pytestmark = pytest.mark.qi_process
 
+from server.camera_spec import CameraConfig, parse_camera_spec  # noqa: E402
 from server.config import Settings  # noqa: E402
 from server.paths import SHARED_DATA_DIR  # noqa: E402
 from server.robot.naoqi_net import NaoqiTarget  # noqa: E402
-from server.vision.cameras import CameraConfig, open_camera, parse_camera_spec  # noqa: E402
+from server.vision.cameras import open_camera  # noqa: E402
 from server.vision.classifier import load_classifier  # noqa: E402
 from server.vision.estimators import load_estimator  # noqa: E402
 from server.vision.naoqi_camera import (  # noqa: E402
