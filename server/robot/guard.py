@@ -86,6 +86,12 @@ class RobotLink:
                     first, self._session, self._services = self._session is None, session, services
                 if first:
                     _tell("R")  # the server may say so: the guard has the robot
+            elif "ALAutonomousLife" not in self._services:
+                # A NAOqi still starting registers its services one by one: look again.
+                with contextlib.suppress(RuntimeError):
+                    life = session.service("ALAutonomousLife")
+                    with self._lock:
+                        self._services = {**self._services, "ALAutonomousLife": life}
             time.sleep(1.0)
 
     def stop(self) -> bool:

@@ -266,6 +266,24 @@ class NaoqiRobot:
                 continue
             link.services[name] = proxy
 
+    def _find_late_life(self, link: _Link) -> None:
+        """Look again for ALAutonomousLife when the connect did not find it: a NAOqi still
+        starting registers its services one by one, and a robot whose life is not quieted
+        moves by itself. Looked for before each wake-up (once a connection: it wakes once)."""
+        if "ALAutonomousLife" in link.services:
+            return
+        try:
+            proxy = wait_future(
+                link.session.service("ALAutonomousLife", _async=True),
+                self._call_timeout_s,
+                "ALAutonomousLife",
+            )
+        except RobotError:
+            return  # a robot without it (a simulator): nothing of its own to quiet
+        link.services["ALAutonomousLife"] = proxy
+        logger.info("the robot's ALAutonomousLife is there now: its own movements go quiet")
+        self._quiet_life(link)
+
     def _quiet_life(self, link: _Link) -> None:
         """Switch Pepper's own movements off (a robot without them is logged, not refused)."""
         if "ALAutonomousLife" not in link.services:
@@ -283,6 +301,7 @@ class NaoqiRobot:
 
     def _wake(self, link: _Link) -> None:
         """Quiet autonomous life, wake up, stiffen, neutral posture (interruptible)."""
+        self._find_late_life(link)
         if "ALAutonomousLife" in link.services:
             state = str(self._call(link, "ALAutonomousLife", "getState"))
             if state != "disabled":

@@ -477,8 +477,10 @@ class FakeControl:
             self.rec.deaths[method] = seconds
 
 
-def serve(port: int, video: str | None, speech_scale: float, rest_s: float = 0.2) -> None:
-    """Serve the fake robot until stdin closes."""
+def serve(
+    port: int, video: str | None, speech_scale: float, rest_s: float = 0.2, life_after: float = 0.0
+) -> None:
+    """Serve the fake robot until stdin closes (ALAutonomousLife ``life_after`` s late)."""
     qi.logging.setLevel(qi.logging.LogLevel.Error)
     rec = Recorder()
     memory = Memory(rec)
@@ -494,8 +496,13 @@ def serve(port: int, video: str | None, speech_scale: float, rest_s: float = 0.2
         "ALVideoDevice": VideoDevice(rec, video),
         "FakeControl": FakeControl(rec, memory),
     }
+    life = services.pop("ALAutonomousLife")
     for name, service in services.items():
         session.registerService(name, service)
+    if life_after > 0:  # a NAOqi still starting: this one comes later
+        threading.Timer(life_after, session.registerService, ("ALAutonomousLife", life)).start()
+    else:
+        session.registerService("ALAutonomousLife", life)
     url = next(e for e in session.endpoints() if e.startswith("tcp://127.0.0.1"))
     print(f"URL {url}", flush=True)
     try:
@@ -511,8 +518,9 @@ def main() -> None:
     parser.add_argument("--video", default=None)
     parser.add_argument("--speech-scale", type=float, default=1.0)
     parser.add_argument("--rest-s", type=float, default=0.2, help="how long ALMotion.rest takes")
+    parser.add_argument("--life-after", type=float, default=0.0, help="ALAutonomousLife late, s")
     args = parser.parse_args()
-    serve(args.port, args.video, args.speech_scale, args.rest_s)
+    serve(args.port, args.video, args.speech_scale, args.rest_s, args.life_after)
 
 
 if __name__ == "__main__":

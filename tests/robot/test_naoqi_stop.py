@@ -181,6 +181,31 @@ def test_a_reconnect_while_stopped_moves_nothing_until_asked_after_release(
     asyncio.run(main())
 
 
+def test_a_robot_whose_own_life_registers_late_has_it_quieted_before_it_moves() -> None:
+    """Connected while NAOqi is still starting (ALAutonomousLife not there yet): the first
+    motion looks for it again and disables it before waking, instead of leaving Pepper's
+    own movements on for the whole connection."""
+    with running_fake(life_after_s=1.5) as fake:
+        robot = robot_for(fake)
+
+        async def main() -> None:
+            worker = RobotWorker(robot, poll_s=0.1, reconnect_max_s=0.3)
+            worker.start()
+            try:
+                await until(lambda: worker.is_connected)
+                assert not fake.calls("ALAutonomousLife.setAutonomousAbilityEnabled")
+                await asyncio.sleep(2.0)  # now it is there
+                await worker.perform_gesture(hands_up(), 1.0)
+                await asyncio.to_thread(fake.wait_call, "ALMotion.angleInterpolation", 10.0, 2)
+                sequence = moving(fake.calls())
+                assert sequence[:2] == ["ALAutonomousLife.setState", "ALMotion.wakeUp"], sequence
+                assert fake.calls("ALAutonomousLife.setAutonomousAbilityEnabled")
+            finally:
+                await asyncio.to_thread(worker.stop, 30.0)
+
+        asyncio.run(main())
+
+
 def test_a_robot_lost_after_a_pause_reconnects(fake: FakeNaoqi) -> None:
     robot = robot_for(fake)
 

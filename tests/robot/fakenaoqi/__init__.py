@@ -25,11 +25,24 @@ class FakeNaoqi:
     """One fake robot process (restartable on the same port) and a control session to it."""
 
     def __init__(
-        self, *, video: Path | None = None, speech_scale: float = 0.02, rest_s: float = 0.2
+        self,
+        *,
+        video: Path | None = None,
+        speech_scale: float = 0.02,
+        rest_s: float = 0.2,
+        life_after_s: float = 0.0,
     ) -> None:
+        """Args:
+        video: what ALVideoDevice serves (none: no camera frames).
+        speech_scale: how long ALTextToSpeech.say takes, as a part of real speech.
+        rest_s: how long ALMotion.rest takes.
+        life_after_s: ALAutonomousLife is registered this long after the others (a NAOqi
+            still starting registers its services one by one).
+        """
         self.video = video
         self.speech_scale = speech_scale
         self.rest_s = rest_s
+        self.life_after_s = life_after_s
         self.proc: subprocess.Popen[str] | None = None
         self.port = 0
         self.url = ""
@@ -40,6 +53,7 @@ class FakeNaoqi:
         """Start the process (on ``port``, 0 for any) and return its URL."""
         cmd = [sys.executable, str(FAKE_SCRIPT), "--port", str(port)]
         cmd += ["--speech-scale", str(self.speech_scale), "--rest-s", str(self.rest_s)]
+        cmd += ["--life-after", str(self.life_after_s)]
         if self.video is not None:
             cmd += ["--video", str(self.video)]
         env = dict(os.environ, QI_LOG_LEVEL="error")
