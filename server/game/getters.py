@@ -9,12 +9,12 @@ base toward the child, then the name. Rungs 2 to 4 are for a child in view, faci
 nobody else near: a child out of view may be beside an adult the camera does not see, so they
 hear their name only (server/game/guided.py). Then it stops escalating: the name
 again, at most every :data:`NAME_REPEAT_S`, until the child is back or the long-absence pause
-(server/game/devices.py) stops the session. A rung that cannot be done (no wave gesture, no
-side to turn to, the session's turn budget spent) is skipped; a new drop starts again from
+(server/game/devices.py) stops the session. A rung that cannot be done (no wave gesture, the
+child already in the middle of the picture, the turn budget spent) is skipped; a new drop starts again from
 the name. Every attempt goes into the trial's ``attention`` list, out as an ``attention``
 alert (the dashboard's alert history) and into the ``state`` payload.
 
-The base turn is a rotation only, bounded per turn (:data:`server.robot.base.MAX_TURN_RAD`),
+The base turn is a rotation only, bounded per turn (:data:`server.safety.envelope.MAX_TURN_RAD`),
 in total from where the robot was set down (the robot's own heading, across sessions:
 server/safety/heading.py) and in speed; it goes through the robot worker like every motion,
 so the emergency stop refuses or cuts it, and the session's end turns the robot back.

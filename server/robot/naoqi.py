@@ -581,7 +581,7 @@ class NaoqiRobot:
         deadline is ended with ``stopMove`` (the emergency stop also sends it).
 
         Raises:
-            ValueError: see :func:`server.robot.base.check_turn`.
+            ValueError: see :func:`server.safety.envelope.check_turn`.
             RobotError: the robot refused, was stopped or lost.
         """
         check_turn(angle_rad, speed_rad_s)

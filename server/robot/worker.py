@@ -388,7 +388,7 @@ class RobotWorker:
         within the robot's heading bound (server/safety/heading.py).
 
         Raises:
-            RobotCallError: too large or too fast (:func:`server.robot.base.check_turn`), or
+            RobotCallError: too large or too fast (:func:`server.safety.envelope.check_turn`), or
                 past the robot's heading bound; never sent.
         """
         try:  # before it is counted: a refused turn is never made
