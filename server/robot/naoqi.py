@@ -256,15 +256,17 @@ class NaoqiRobot:
     def _open_services(self, link: _Link) -> None:
         for name in REQUIRED + OPTIONAL:
             try:
-                proxy = wait_future(
-                    link.session.service(name, _async=True), self._call_timeout_s, name
-                )
+                proxy = self._service(link, name)
             except RobotError as exc:
                 if name in REQUIRED:
                     raise RobotError(f"the robot has no {name} service ({exc})") from exc
                 logger.warning("the robot has no %s service: %s", name, exc)
                 continue
             link.services[name] = proxy
+
+    def _service(self, link: _Link, name: str) -> Any:
+        """The proxy of the robot's ``name`` service (RobotError: not there, or no answer)."""
+        return wait_future(link.session.service(name, _async=True), self._call_timeout_s, name)
 
     def _find_late_life(self, link: _Link) -> None:
         """Look again for ALAutonomousLife when the connect did not find it: a NAOqi still
@@ -273,11 +275,7 @@ class NaoqiRobot:
         if "ALAutonomousLife" in link.services:
             return
         try:
-            proxy = wait_future(
-                link.session.service("ALAutonomousLife", _async=True),
-                self._call_timeout_s,
-                "ALAutonomousLife",
-            )
+            proxy = self._service(link, "ALAutonomousLife")
         except RobotError:
             return  # a robot without it (a simulator): nothing of its own to quiet
         link.services["ALAutonomousLife"] = proxy
