@@ -33,7 +33,7 @@ from server.game.head_follow import PEPPER_HFOV_DEG
 from server.game.prompts import phrase
 from server.paths import WEB_DIR
 from server.safety.envelope import MAX_TURN_RAD
-from server.safety.heading import MAX_TOTAL_TURN_RAD
+from server.safety.heading import within_bound
 from server.vision.skeleton import Joint, Skeleton
 
 if TYPE_CHECKING:
@@ -74,7 +74,8 @@ def turn_toward(x: float | None, heading: float | None) -> float | None:
     """The base turn (radians, positive to the robot's left) toward a child in view at ``x``.
 
     A child left of the image's centre is on the robot's left; the turn brings them to the
-    middle. Bounded per turn and so that the heading stays within :data:`MAX_TOTAL_TURN_RAD`
+    middle. Bounded per turn and so that the heading stays within
+    :data:`server.safety.heading.MAX_TOTAL_TURN_RAD`
     of where the robot was set down.
 
     Args:
@@ -87,9 +88,7 @@ def turn_toward(x: float | None, heading: float | None) -> float | None:
     if x is None or heading is None:
         return None
     bearing = (0.5 - x) * CAMERA_HFOV_RAD
-    step = max(-MAX_TURN_RAD, min(MAX_TURN_RAD, bearing))
-    target = max(-MAX_TOTAL_TURN_RAD, min(MAX_TOTAL_TURN_RAD, heading + step))
-    angle = target - heading
+    angle = within_bound(heading, max(-MAX_TURN_RAD, min(MAX_TURN_RAD, bearing)))
     return angle if abs(angle) >= MIN_TURN_RAD else None
 
 

@@ -45,6 +45,14 @@ EPSILON_RAD = math.radians(0.5)
 SET_DOWN = "set the robot down facing its place, then say so (comptine robot set-down)"
 
 
+def within_bound(heading_rad: float, angle_rad: float) -> float:
+    """The part of a turn by ``angle_rad`` from ``heading_rad`` that keeps the robot within
+    :data:`MAX_TOTAL_TURN_RAD` of where it was set down (the bound's one definition: the
+    game plans its turns with it, the worker refuses any turn that needs more)."""
+    target = max(-MAX_TOTAL_TURN_RAD, min(MAX_TOTAL_TURN_RAD, heading_rad + angle_rad))
+    return target - heading_rad
+
+
 class Heading:
     """The base's heading in radians (positive: turned to the robot's left), None unknown.
 
@@ -79,7 +87,7 @@ class Heading:
         rad = self.rad
         if rad is None:
             return False
-        return abs(rad + angle_rad) <= MAX_TOTAL_TURN_RAD + EPSILON_RAD
+        return abs(within_bound(rad, angle_rad) - angle_rad) <= EPSILON_RAD
 
     def add(self, turned_rad: float | None, why: str = "") -> None:
         """Count what the base turned (None: it could not be measured, ``why``; the heading
