@@ -74,9 +74,8 @@ def turn_toward(x: float | None, heading: float | None) -> float | None:
     """The base turn (radians, positive to the robot's left) toward a child in view at ``x``.
 
     A child left of the image's centre is on the robot's left; the turn brings them to the
-    middle. Bounded per turn and so that the heading stays within
-    :data:`server.safety.heading.MAX_TOTAL_TURN_RAD`
-    of where the robot was set down.
+    middle. Bounded per turn and so that the heading stays within the bound of
+    :func:`server.safety.heading.within_bound` from where the robot was set down.
 
     Args:
         x: the child's position across the image (0..1), None if never seen.
