@@ -175,10 +175,14 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="guard %(levelname)s %(message)s")
     os.environ.setdefault("QI_LOG_LEVEL", "error")
-    from server.config import Settings
+    from server.config import NaoqiRobotConfig, Settings
     from server.robot.factory import naoqi_target
 
-    link = RobotLink(naoqi_target(Settings().robot))
+    robot = Settings().robot
+    if not isinstance(robot, NaoqiRobotConfig):
+        logger.error("the stop guard drives a NAOqi robot only, not %r", robot.type)
+        return 2
+    link = RobotLink(naoqi_target(robot))
     return watch(link, args.latch, args.limit)
 
 

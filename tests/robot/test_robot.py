@@ -6,11 +6,11 @@ import asyncio
 import threading
 import time
 from pathlib import Path
-from types import SimpleNamespace
 from typing import Any
 
 import pytest
 
+from server.config import NaoqiRobotConfig
 from server.rhymes import Gesture
 from server.robot.base import Robot, RobotError
 from server.robot.factory import make_robot
@@ -231,6 +231,6 @@ def test_the_worker_notices_a_lost_robot_and_reconnects() -> None:
 def test_the_factory_builds_the_sim_robot_and_refuses_bad_ones() -> None:
     assert isinstance(make_robot("sim", Recorder()), SimulatedRobot)
     with pytest.raises(ValueError, match="not a NAOqi address"):
-        make_robot(SimpleNamespace(type="naoqi", url="http://x"), Recorder())
+        make_robot(NaoqiRobotConfig(url="http://x"), Recorder())
     with pytest.raises(ValueError, match="unknown robot type"):
         make_robot("nao6", Recorder())
