@@ -75,8 +75,7 @@ async def robot_set_down(services: ServicesDep, me: TherapistDep) -> SetDown:
         raise HTTPException(409, "a session is playing: pause or end it first")
     if services.robot.busy:  # a turn's call lasts as long as the turn
         raise HTTPException(409, "the robot is moving: wait until it is still")
-    was = services.robot.heading_rad
-    await asyncio.to_thread(services.robot.set_down)
+    was = await services.manager.set_robot_down()
     logger.info("%s set the robot down facing its place", me.username)
     return SetDown(heading_deg=0.0, was_deg=None if was is None else round(math.degrees(was), 1))
 

@@ -168,6 +168,13 @@ class GameSession:
         """The ``state`` payload: everything the pages show about this session."""
         return self._ctx.snapshot()
 
+    def clear_alert(self, kind: str) -> None:
+        """Drop the current alert if it is of ``kind`` (what it said is no longer true), and
+        tell the pages."""
+        if self._ctx.state.alert is not None and self._ctx.state.alert["kind"] == kind:
+            self._ctx.clear_alert(kind)
+            self._ctx.publish_state()
+
     def _publish_state(self) -> None:
         # The manager announces a new session with it.
         self._ctx.publish_state()

@@ -362,6 +362,19 @@ class SessionManager:
             self._stops.discard(in_flight)
             in_flight.set_result(None)
 
+    async def set_robot_down(self) -> float | None:
+        """The therapist has put the robot back facing its place: its heading is zero and
+        known again (written off the loop), and no session says it is unknown any more.
+
+        Returns:
+            The heading counted before, radians (None: it was unknown).
+        """
+        was = self.robot.heading_rad
+        await asyncio.to_thread(self.robot.set_down)
+        for session in self._sessions.values():
+            session.clear_alert("heading_unknown")
+        return was
+
     async def release_stop(self, stop_id: int | None = None) -> None:
         """Release the robot's emergency stop ``stop_id`` (default: the one that holds now).
         Nothing moves: a session it paused stays paused for the therapist, who resumes it. A

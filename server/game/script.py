@@ -115,8 +115,8 @@ class LineScript:
             ctx.set_alert(
                 "heading_unknown",
                 f"The robot will not turn its base this session: where it faces is unknown "
-                f"({unknown}). Put it back facing its place, then say so (POST "
-                "/api/robot/set-down, or `comptine robot set-down`).",
+                f"({unknown}). Put it back facing its place, then say so: the dashboard's "
+                "button, POST /api/robot/set-down or `comptine robot set-down`.",
             )
         if not state.intro_done:
             state.phase = "intro"

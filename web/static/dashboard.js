@@ -576,6 +576,27 @@ function showBanner(state) {
   banner.hidden = !text;
   banner.textContent = text;
   banner.classList.toggle("prompt", prompt);
+  if (state.alert && state.alert.kind === "heading_unknown") banner.append(setDownButton(banner));
+}
+
+// Where the base faces is unknown: the therapist puts the robot back facing its place and
+// says so here (refused while a session plays: the answer says to pause first).
+function setDownButton(banner) {
+  const button = document.createElement("button");
+  button.type = "button";
+  button.id = "set-down";
+  button.textContent = "The robot is back in its place";
+  button.addEventListener("click", async () => {
+    button.disabled = true;
+    try {
+      await api("POST", "/api/robot/set-down");
+      banner.textContent = "Thank you: the robot faces its place again, base turns are allowed.";
+    } catch (err) {
+      button.disabled = false;
+      showError("command-error", err);
+    }
+  });
+  return button;
 }
 
 function setPill(id, ok) {
