@@ -70,6 +70,15 @@ def db_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str]:
     _empty(url)
 
 
+def used_data_folder(tmp_path: Path) -> Path:
+    """``tmp_path``/var as a data folder a server used before (not new), without the robot's
+    heading record: where the robot faces is unknown there (server/safety/heading.py)."""
+    data = tmp_path / "var"
+    data.mkdir(exist_ok=True)
+    (data / "notes.txt").write_text("used before", encoding="utf-8")
+    return data
+
+
 def fast_settings(tmp_path: Path, **overrides: object) -> Settings:
     """Settings for tests: no demo autostart, the simulated robot speaking instantly."""
     values: dict[str, object] = {

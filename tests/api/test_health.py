@@ -8,7 +8,7 @@ from pathlib import Path
 from fastapi.testclient import TestClient
 
 from tests.api.helpers import create_session
-from tests.conftest import fast_settings, open_client
+from tests.conftest import fast_settings, open_client, used_data_folder
 
 
 def test_health_reports_the_simulated_robot_and_child(client: TestClient) -> None:
@@ -45,9 +45,7 @@ def test_a_heading_lost_with_its_record_allows_no_turn_until_a_therapist_sets_th
 ) -> None:
     from server.safety.heading import HEADING_FILE
 
-    data = tmp_path / "var"
-    data.mkdir()
-    (data / "notes.txt").write_text("used before", encoding="utf-8")  # not a new folder
+    data = used_data_folder(tmp_path)
     settings = fast_settings(tmp_path)
     with open_client(settings) as client:
         health = client.get("/api/health").json()

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import httpx
 
+from tests.conftest import used_data_folder
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
@@ -24,9 +25,7 @@ pytestmark = NEEDS_CHROMIUM
 def test_a_heading_not_known_is_said_and_the_therapist_says_the_robot_is_back(
     tmp_path: Path,
 ) -> None:
-    data = tmp_path / "var"
-    data.mkdir()
-    (data / "notes.txt").write_text("used before", encoding="utf-8")  # its record is gone
+    used_data_folder(tmp_path)  # its heading's record is gone
     with (
         serve(tmp_path, COMPTINE_CAMERA="sim-child") as url,
         browser_page(LAPTOP) as (
