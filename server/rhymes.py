@@ -18,8 +18,8 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from server.library.targets import FIX_KEYS, ArmTarget, PoseTarget
 from server.safety.envelope import check_keyframes
-from server.vision.similarity import FIX_KEYS, ArmTarget, PoseTarget
 
 logger = logging.getLogger(__name__)
 

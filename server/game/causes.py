@@ -37,12 +37,13 @@ import numpy as np
 
 from server.game.closeness import HeldCloseness
 from server.game.records import Cause
+from server.library.targets import PoseTarget
 from server.rhymes import PoseSpec
 from server.vision.classifier import NONE_LABEL, PoseScores
 from server.vision.facing import facing
 from server.vision.features import to_body_frame
 from server.vision.movement import RollingHandsRecogniser
-from server.vision.similarity import Likeness, PoseTarget, likeness, rolling_similarity
+from server.vision.similarity import Likeness, likeness, rolling_similarity
 from server.vision.skeleton import Joint, Skeleton
 
 logger = logging.getLogger(__name__)

@@ -36,20 +36,24 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
+from server.library.targets import (
+    FIX_WORDS,
+    MEASURES,
+    SIDES,
+    ArmTarget,
+    Measure,
+    PoseTarget,
+    Range,
+    Side,
+)
 from server.vision.features import to_body_frame
 from server.vision.skeleton import Joint, Skeleton
 
 logger = logging.getLogger(__name__)
 
-Measure = Literal["shoulder", "elbow", "reach", "across"]
-MEASURES: tuple[Measure, ...] = ("shoulder", "elbow", "reach", "across")
-Side = Literal["right", "left"]
-SIDES: tuple[Side, ...] = ("right", "left")
-Range = tuple[float, float]
 
 # How far outside its range a measure scores 0: a quarter turn for an angle (an arm level
 # when it should be up), a whole arm's apparent length for the reach.
@@ -57,63 +61,6 @@ TOLERANCE: dict[Measure, float] = {"shoulder": 90.0, "elbow": 90.0, "reach": 1.2
 # The other arm counts as off "the same way" (a plural fix: "both arms higher") when its
 # miss on the same measure is at least this share of the worst one.
 PLURAL_SHARE = 0.5
-
-# Fix keys, by measure and direction ("low": under the range): the phrase table in the
-# pose library has a sentence for each (server/rhymes.py checks it).
-_FIX_WORDS: dict[tuple[Measure, str], tuple[str, str]] = {
-    # (measure, direction) -> (one arm, both arms)
-    ("shoulder", "low"): ("arm_higher", "arms_higher"),
-    ("shoulder", "high"): ("arm_lower", "arms_lower"),
-    ("elbow", "low"): ("elbow_bend", "elbows_bend"),
-    ("elbow", "high"): ("elbow_straighten", "elbows_straighten"),
-    ("reach", "low"): ("arm_stretch", "arms_stretch"),
-    ("reach", "high"): ("arm_forward_more", "arms_forward_more"),
-    ("across", "low"): ("arm_across", "arms_across"),
-    ("across", "high"): ("arm_out", "arms_out"),
-}
-ROLLING_FIXES: tuple[str, ...] = ("roll_faster", "roll_slower", "roll_steady", "roll_round")
-FIX_KEYS: tuple[str, ...] = tuple(
-    sorted(
-        {f"{side}_{one}" for one, _ in _FIX_WORDS.values() for side in ("right", "left")}
-        | {both for _, both in _FIX_WORDS.values()}
-        | set(ROLLING_FIXES)
-    )
-)
-
-
-@dataclass(frozen=True)
-class ArmTarget:
-    """The ranges one arm must be in (None: that measure does not matter)."""
-
-    shoulder: Range | None = None
-    elbow: Range | None = None
-    reach: Range | None = None
-    across: Range | None = None
-
-    def range_of(self, measure: Measure) -> Range | None:
-        """The range of ``measure``, if it matters."""
-        ranges: dict[Measure, Range | None] = {
-            "shoulder": self.shoulder,
-            "elbow": self.elbow,
-            "reach": self.reach,
-            "across": self.across,
-        }
-        return ranges[measure]
-
-
-@dataclass(frozen=True)
-class PoseTarget:
-    """A pose's target: the (right arm, left arm) assignments that count, any one of them.
-
-    A symmetric pose has one assignment; "either hand" poses have two (each arm in turn).
-    """
-
-    assignments: tuple[tuple[ArmTarget, ArmTarget], ...]
-
-    def allowing_mirror(self) -> PoseTarget:
-        """The same target with every assignment's arms swapped as well."""
-        swapped = tuple((left, right) for right, left in self.assignments)
-        return PoseTarget(tuple(dict.fromkeys(self.assignments + swapped)))
 
 
 @dataclass(frozen=True)
@@ -208,7 +155,7 @@ def _fix(misses: list[_Miss]) -> str | None:
     worst = max(misses, key=lambda m: m.share)
     if worst.share <= 0.0:
         return None
-    one, both = _FIX_WORDS[(worst.measure, worst.direction)]
+    one, both = FIX_WORDS[(worst.measure, worst.direction)]
     other = [
         m
         for m in misses

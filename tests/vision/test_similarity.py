@@ -6,10 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from server.library.targets import ArmTarget, PoseTarget
 from server.paths import RHYMES_DIR
 from server.rhymes import load_library
 from server.vision.movement import RollingHandsRecogniser
-from server.vision.similarity import ArmTarget, Likeness, PoseTarget, likeness, rolling_similarity
+from server.vision.similarity import Likeness, likeness, rolling_similarity
 from server.vision.skeleton import Joint, Skeleton
 from server.vision.synthetic import STATIC_POSE_IDS, SyntheticConfig, generate_pose
 from server.vision.synthetic.sequences import rolling_hands, still
