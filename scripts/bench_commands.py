@@ -30,8 +30,9 @@ from typing import Any
 
 from fastapi.testclient import TestClient
 
-from server.config import Settings, SimRobotConfig
+from server.config import Settings
 from server.main import create_app
+from server.robot.backends.sim.config import SimRobotConfig
 from server.services import Services
 
 PASSWORD = "bench bench bench"

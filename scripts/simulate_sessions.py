@@ -29,10 +29,11 @@ from typing import Any
 from fastapi.testclient import TestClient
 from sqlalchemy import select
 
-from server.config import Settings, SimRobotConfig
+from server.config import Settings
 from server.main import create_app
 from server.paths import WEB_DIR
 from server.reports.charts import CHART_NAMES
+from server.robot.backends.sim.config import SimRobotConfig
 from server.services import Services
 from server.store.models import SessionRow, TrialRow
 

@@ -13,11 +13,27 @@ import importlib
 import logging
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 from server.camera_spec import SPEC_HELP
 from server.roles import ROLES
+
+
+class _RobotTypes:
+    """The robot backends' names, read from their registry only when ``--robot`` is given or
+    the help printed (the registry brings pydantic: most commands never need it)."""
+
+    def _names(self) -> tuple[str, ...]:
+        from server.robot.backends.registry import ROBOT_TYPES
+
+        return ROBOT_TYPES
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._names()
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names())
 
 
 def _add_json(p: argparse.ArgumentParser) -> None:
@@ -33,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
     serve = sub.add_parser(
         "serve", help="run the game server (simulated robot and child by default)"
     )
-    serve.add_argument("--robot", choices=["sim", "naoqi"], help="robot backend (default: sim)")
+    serve.add_argument("--robot", choices=_RobotTypes(), help="robot backend (default: sim)")
     serve.add_argument("--robot-url", help="NAOqi URL, e.g. tcp://192.168.1.10:9559")
     serve.add_argument(
         "--camera",

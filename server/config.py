@@ -1,8 +1,9 @@
 """Server settings: pydantic-settings read from ``COMPTINE_*`` environment variables.
 
 Nested fields use ``__``: ``COMPTINE_ROBOT__TYPE=naoqi COMPTINE_ROBOT__URL=tcp://...``. The robot
-backend is a discriminated union on ``type`` (one small config class per backend), the camera a
-spec string parsed by :func:`server.camera_spec.parse_camera_spec` when the server starts.
+backend is a discriminated union on ``type`` (one config class per backend, beside its code:
+server/robot/backends/registry.py), the camera a spec string parsed by
+:func:`server.camera_spec.parse_camera_spec` when the server starts.
 Nothing here is built at import time: :func:`get_settings` reads the environment on first use.
 """
 
@@ -11,117 +12,18 @@ from __future__ import annotations
 import logging
 from functools import lru_cache
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Literal
+from typing import Literal
 
-from pydantic import BaseModel, Discriminator, Field, SecretStr, Tag, model_validator
+from pydantic import Field, SecretStr, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from server.camera_spec import camera_kind
+from server.devices.pepper.camera_format import NaoqiCameraConfig
 from server.paths import MODELS_DIR, REPO_ROOT, RHYMES_DIR
-
-if TYPE_CHECKING:
-    from server.vision.naoqi_camera import RobotCameraFormat
+from server.robot.backends.registry import RobotConfig
+from server.robot.backends.sim.config import SimRobotConfig
 
 logger = logging.getLogger(__name__)
-
-
-class NaoqiCameraConfig(BaseModel):
-    """What ``--camera naoqi`` asks of Pepper's head camera (raw frames over the Wi-Fi).
-
-    The default, 320x240 YUV422 at 15 fps, is about 18 Mbit/s; 640x480 BGR at 15 fps would
-    be 110 (docs/pepper.md).
-    """
-
-    resolution: Literal["qqvga", "qvga", "vga"] = Field(
-        default="qvga",
-        title="Resolution",
-        description="qqvga (160x120), qvga (320x240) or vga (640x480).",
-    )
-    color_space: Literal["yuv422", "bgr"] = Field(
-        default="yuv422",
-        title="Colour space",
-        description="yuv422 (2 bytes a pixel, the camera's own) or bgr (3 bytes).",
-    )
-    fps: float = Field(
-        default=15.0,
-        gt=0.0,
-        le=30.0,
-        title="Frames per second",
-        description="Frames per second asked of the robot (up to 30).",
-    )
-
-    def image_format(self) -> RobotCameraFormat:
-        """The camera's :class:`server.vision.naoqi_camera.RobotCameraFormat`."""
-        from server.vision.naoqi_camera import RobotCameraFormat
-
-        return RobotCameraFormat(self.resolution, self.color_space, self.fps)
-
-
-class SimRobotConfig(BaseModel):
-    """The simulated robot: the pages draw it and speak with the browser's voice."""
-
-    type: Literal["sim"] = Field(
-        default="sim", title="Backend", description="The simulated, on-screen robot."
-    )
-    time_scale: float = Field(
-        default=1.0,
-        ge=0.0,
-        title="Time scale",
-        description="Multiplies how long the simulated robot takes to speak (1 real pace, "
-        "0 instant: for tests).",
-    )
-
-
-class NaoqiRobotConfig(BaseModel):
-    """A real Pepper reached over NAOqi (2.5 on tcp://IP:9559, 2.9 on tcps://IP:9503 with a login)."""
-
-    type: Literal["naoqi"] = Field(
-        default="naoqi", title="Backend", description="A Pepper robot over NAOqi."
-    )
-    url: str = Field(
-        default="tcp://127.0.0.1:9559",
-        title="NAOqi URL",
-        description="Where the robot's NAOqi session listens, e.g. tcp://192.168.1.10:9559.",
-    )
-    user: str | None = Field(
-        default=None, title="User", description="NAOqi 2.9 login, when the robot asks for one."
-    )
-    password: SecretStr | None = Field(
-        default=None, title="Password", description="NAOqi 2.9 password, never logged."
-    )
-    tablet_base_url: str | None = Field(
-        default=None,
-        title="Tablet base URL",
-        description="The server address as the robot's tablet reaches it, e.g. "
-        "http://192.168.1.20:8000; guessed from the host and port when unset.",
-    )
-    robot_audio_dir: str | None = Field(
-        default=None,
-        title="Audio folder on the robot",
-        description="Where copies of the rhymes' audio files sit on the robot's disk; lines "
-        "that start mid-song need them (a stream cannot seek). Unset: audio is streamed.",
-    )
-    restore_life: bool = Field(
-        default=False,
-        title="Give Pepper its own life back on exit",
-        description="When the server lets the robot go, switch its autonomous movements and "
-        "life back on. Off by default: in its 'solitary' state a Pepper turns its head, body "
-        "and base by itself, with nobody watching.",
-    )
-
-
-def _robot_type(value: Any) -> str:
-    """The robot union's tag; a robot given without a type is the simulated one, so
-    ``COMPTINE_ROBOT__TIME_SCALE=0`` alone works."""
-    if isinstance(value, dict):
-        return str(value.get("type", "sim"))
-    return str(getattr(value, "type", "sim"))
-
-
-RobotConfig = Annotated[
-    Annotated[SimRobotConfig, Tag("sim")] | Annotated[NaoqiRobotConfig, Tag("naoqi")],
-    Discriminator(_robot_type),
-]
 
 
 class Settings(BaseSettings):

@@ -36,9 +36,9 @@ from server.personal.activation import load_active_models
 from server.personal.switch import ClassifierSwitch
 from server.reports.prerender import ChartPrerender
 from server.rhymes import Recognisable, RhymeLibrary, load_library
-from server.robot.factory import make_robot
+from server.robot.backends.base import ReachedOverNaoqi, SensesTouch
+from server.robot.backends.registry import make_robot
 from server.robot.guard_link import StopGuard
-from server.robot.naoqi_net import robot_target
 from server.robot.worker import RobotWorker
 from server.safety.heading import HEADING_FILE, Heading
 from server.safety.stop import LATCH_FILE, LoopWatchdog, StopLatch
@@ -258,7 +258,7 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     for error in library.errors:
         logger.warning("refused: %s", error)
 
-    hub = Hub(queue_size=settings.ws_queue_size, speech=settings.robot.type == "sim")
+    hub = Hub(queue_size=settings.ws_queue_size, speech=settings.robot.pages_speak)
     stack.push_async_callback(hub.close)
 
     # Migrations block: start-up, fine on a thread. The engine outlives the sessions' end.
@@ -317,9 +317,8 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     followers.append(services.gaze.follow_state)
     followers.append(_chart_prerender(services, store, stack).follow_state)
     # A robot with head sensors (Pepper) pauses the session when its head is touched.
-    add_touch_listener = getattr(backend, "add_touch_listener", None)
-    if add_touch_listener is not None:
-        add_touch_listener(
+    if isinstance(backend, SensesTouch):
+        backend.add_touch_listener(
             lambda sensor: loop.call_soon_threadsafe(services.pause_on_touch, sensor)
         )
     _open_camera(services, shipped, stack, followers, loop)
@@ -338,7 +337,7 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
         )
         watchdog.start()
         stack.callback(watchdog.stop)
-    if settings.loop_watchdog_s > 0 and settings.robot.type == "naoqi":
+    if settings.loop_watchdog_s > 0 and settings.robot.guarded:
         # The same watch from a process of its own, with its own line to the robot: a
         # server frozen, suspended or killed still gets the robot stopped.
         guard = StopGuard(
@@ -404,6 +403,7 @@ def _open_camera(
 ) -> None:
     """Start the camera pipeline on its thread and plug it into the sessions."""
     settings, manager = services.settings, services.manager
+    backend = services.robot.robot
     recogniser = Recogniser(shipped)
     pipeline = open_pipeline(
         settings.camera,
@@ -416,8 +416,8 @@ def _open_camera(
         on_alert=lambda kind, message: services.hub.publish("alert", alert_payload(kind, message)),
         allow_images=settings.allow_images,
         # The robot's camera (``naoqi``) is the driven robot's: handed over, not looked up.
-        robot_target=robot_target(services.robot.robot),
-        robot_camera=settings.naoqi_camera.image_format(),
+        robot_target=backend.target if isinstance(backend, ReachedOverNaoqi) else None,
+        robot_camera=settings.naoqi_camera,
     )
     # No frame yet: a session waits (paused) until the first one rather than play blind.
     manager.set_camera_connected(False)

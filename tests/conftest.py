@@ -11,8 +11,9 @@ import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import make_url, text
 
-from server.config import Settings, SimRobotConfig
+from server.config import Settings
 from server.main import create_app
+from server.robot.backends.sim.config import SimRobotConfig
 from server.services import Services
 from server.store.engine import make_engine
 from server.store.models import Base

@@ -5,7 +5,9 @@ from __future__ import annotations
 import pytest
 from pydantic import ValidationError
 
-from server.config import NaoqiRobotConfig, Settings, SimRobotConfig, get_settings
+from server.config import Settings, get_settings
+from server.robot.backends.naoqi.config import NaoqiRobotConfig
+from server.robot.backends.sim.config import SimRobotConfig
 
 
 def test_the_defaults_are_the_embedded_demo_and_private(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -11,8 +11,9 @@ import yaml
 
 from server.cli import build_parser
 from server.commands.serve import settings_from_args
-from server.config import NaoqiRobotConfig, Settings
+from server.config import Settings
 from server.paths import REPO_ROOT
+from server.robot.backends.naoqi.config import NaoqiRobotConfig
 
 DOCKER = REPO_ROOT / "docker"
 

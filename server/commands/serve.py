@@ -46,9 +46,9 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
 def check(settings: Settings) -> str | None:
     """A sentence saying why these settings cannot start, or None when they can."""
     from server.camera_spec import parse_camera_spec
+    from server.devices.errors import BackendUnavailable
     from server.events import null_publish
-    from server.robot.base import BackendUnavailable
-    from server.robot.factory import make_robot
+    from server.robot.backends.registry import make_robot
 
     try:
         camera = parse_camera_spec(settings.camera)

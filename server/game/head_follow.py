@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 from server.camera_spec import camera_kind
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, HeadPose
-from server.robot.naoqi_motion import clamp
+from server.safety.envelope import clamp
 from server.vision.skeleton import Joint, Skeleton
 
 logger = logging.getLogger(__name__)

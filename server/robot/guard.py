@@ -53,7 +53,7 @@ class RobotLink:
 
     def __init__(self, target: Any) -> None:
         """Args:
-        target: the robot's :class:`server.robot.naoqi_net.NaoqiTarget`.
+        target: the robot's :class:`server.devices.pepper.net.NaoqiTarget`.
         """
         self._target = target
         self._services: dict[str, Any] = {}
@@ -62,7 +62,7 @@ class RobotLink:
         threading.Thread(target=self._keep_open, name="guard-link", daemon=True).start()
 
     def _keep_open(self) -> None:
-        from server.robot.naoqi_session import close_session, open_session
+        from server.devices.pepper.session import close_session, open_session
 
         while True:
             with self._lock:
@@ -96,7 +96,7 @@ class RobotLink:
 
     def stop(self) -> bool:
         """The emergency stop's calls, fired at once; whether the robot answered killAll."""
-        from server.robot.naoqi import STOP_CALLS, fire_quiet_life
+        from server.robot.backends.naoqi.robot import STOP_CALLS, fire_quiet_life
 
         with self._lock:
             services = dict(self._services)
@@ -175,14 +175,14 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="guard %(levelname)s %(message)s")
     os.environ.setdefault("QI_LOG_LEVEL", "error")
-    from server.config import NaoqiRobotConfig, Settings
-    from server.robot.factory import naoqi_target
+    from server.robot.backends.naoqi.config import NaoqiRobotConfig
+    from server.robot.backends.registry import RobotSettings
 
-    robot = Settings().robot
+    robot = RobotSettings().robot
     if not isinstance(robot, NaoqiRobotConfig):
         logger.error("the stop guard drives a NAOqi robot only, not %r", robot.type)
         return 2
-    link = RobotLink(naoqi_target(robot))
+    link = RobotLink(robot.target())
     return watch(link, args.latch, args.limit)
 
 

@@ -1,6 +1,6 @@
 """The robot's head as a target: limits, the speed asked of a head motion, its time course.
 
-``look_at(yaw, pitch, speed)`` (server/robot/base.py) takes radians and a peak speed in rad/s.
+``look_at(yaw, pitch, speed)`` (server/robot/backends/base.py) takes radians and a peak speed in rad/s.
 Every backend brings the target inside the head's joint limits (server/safety/envelope.py) and
 the speed under :data:`~server.safety.envelope.MAX_JOINT_SPEED`, with the helpers here:
 
@@ -10,8 +10,8 @@ the speed under :data:`~server.safety.envelope.MAX_JOINT_SPEED`, with the helper
   (:func:`fraction_max_speed`). It is a reactive call: a new target replaces the old one
   smoothly, which is what a follower sending a target several times a second needs.
 - The simulated robot and the follower model the motion as :class:`HeadGlide`: the eased
-  profile the pages draw (pepper.js and server/robot/naoqi_motion.py share it), lasting long
-  enough that its peak speed (:data:`~server.robot.naoqi_motion.PEAK_TO_MEAN` times the mean)
+  profile the pages draw (pepper.js and server/robot/backends/naoqi/motion.py share it), lasting long
+  enough that its peak speed (:data:`~server.robot.backends.naoqi.motion.PEAK_TO_MEAN` times the mean)
   stays at the asked speed.
 """
 
@@ -21,8 +21,7 @@ import logging
 import math
 from dataclasses import dataclass
 
-from server.robot.naoqi_motion import PEAK_TO_MEAN, clamp, eased
-from server.safety.envelope import MAX_JOINT_SPEED, NEUTRAL_POSTURE
+from server.safety.envelope import MAX_JOINT_SPEED, NEUTRAL_POSTURE, PEAK_TO_MEAN, clamp, eased
 
 logger = logging.getLogger(__name__)
 

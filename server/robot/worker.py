@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from server.rhymes import Gesture
-from server.robot.base import UNREACHABLE, Robot, StopReport, check_speed
+from server.robot.backends.base import UNREACHABLE, Robot, StopReport, check_speed
 from server.robot.head import check_look
 from server.safety.envelope import check_keyframes, check_turn
 from server.safety.heading import Heading
@@ -58,7 +58,7 @@ MOTION_TAIL_S = 10.0
 # The most steps the way home takes (each measured, the next making up what it missed).
 HOME_STEPS = 4
 # How long shutdown waits for the robot to be put at rest and let go: a real robot's rest
-# may take up to 20 s (server/robot/naoqi.py's disconnect), and a server that exits sooner
+# may take up to 20 s (server/robot/backends/naoqi/robot.py's disconnect), and a server that exits sooner
 # would leave the robot moving with nobody to stop it from here.
 SHUTDOWN_WAIT_S = 25.0
 

@@ -128,3 +128,36 @@ def check_turn(angle_rad: float, speed_rad_s: float) -> None:
             f"a base turn's speed must be in (0, {math.degrees(MAX_TURN_SPEED_RAD_S):.0f}°/s], "
             f"not {math.degrees(speed_rad_s):.1f}°/s"
         )
+
+
+# The speed cap bounds the PEAK joint speed, not a segment's mean. ``angleInterpolation`` is
+# timed and smooth, but NAOqi's documentation does not name its velocity profile: the Joint
+# control page says only that these APIs "provide interpolation to have more smooth
+# behavior" (doc.aldebaran.com/2-1/naoqi/motion/control-joint.html; the NAO6 developer
+# guide's Joint control page says the same). We plan for an eased cubic between keyframes,
+# s(u) = 3u^2 - 2u^3 (at rest at each keyframe): its speed 6u(1 - u) peaks at u = 1/2 at 1.5
+# times the mean, the ~1.5x the issue measured. A minimum-jerk quintic would peak at 1.875x:
+# raise this if a robot is seen to move like one.
+PEAK_TO_MEAN = 1.5
+
+
+def eased(u: float) -> float:
+    """The fraction of a segment done at time fraction ``u`` (the profile planned for)."""
+    return 3 * u * u - 2 * u * u * u
+
+
+def clamp(joint: str, value: float, *, warn: bool = True) -> float:
+    """``value`` brought inside the joint's limits (a warning when a target had to be).
+
+    Args:
+        joint: the joint's name.
+        value: radians (hands 0..1).
+        warn: log a clamped value (not for sensor readings, which stray a little).
+    """
+    low, high = JOINT_LIMITS[joint]
+    clamped = min(max(value, low), high)
+    if warn and clamped != value:
+        logger.warning(
+            "%s = %.3f is outside Pepper's limits: clamped to %.3f", joint, value, clamped
+        )
+    return clamped

@@ -26,8 +26,8 @@ from server.vision.skeleton import Skeleton
 from server.vision.sources import Frame, FrameSource, SkeletonSource, ThreadedFrameSource
 
 if TYPE_CHECKING:
-    from server.robot.naoqi_net import NaoqiTarget
-    from server.vision.naoqi_camera import RobotCameraFormat
+    from server.devices.pepper.camera_format import NaoqiCameraConfig
+    from server.devices.pepper.net import NaoqiTarget
 
 logger = logging.getLogger(__name__)
 
@@ -330,7 +330,7 @@ def open_camera(
     fps: float = 15.0,
     seed: int = 0,
     robot_target: NaoqiTarget | None = None,
-    robot_camera: RobotCameraFormat | None = None,
+    robot_camera: NaoqiCameraConfig | None = None,
 ) -> FrameSource | SkeletonSource:
     """The source for a parsed spec (not started).
 
@@ -348,7 +348,8 @@ def open_camera(
     """
     if config.kind == "naoqi":
         # The robot's head camera: of the robot the NAOqi backend drives, unless a URL says.
-        from server.vision.naoqi_camera import DEFAULT_FORMAT, open_robot_camera
+        from server.devices.pepper.camera_format import DEFAULT_FORMAT
+        from server.vision.naoqi_camera import open_robot_camera
 
         return open_robot_camera(
             config.url, robot_target=robot_target, image_format=robot_camera or DEFAULT_FORMAT

@@ -3,7 +3,7 @@
 Subscribed once per connection (a subscriber name may be used only 6 times on the robot, so
 stale subscriptions of ours are dropped first) and unsubscribed on stop. Images arrive as
 one raw buffer, uncompressed: its size is the Wi-Fi's load. The default,
-:data:`DEFAULT_FORMAT`, is QVGA (320x240) in YUV422 (2 bytes a pixel, the camera's own
+``DEFAULT_FORMAT`` (server/devices/pepper/camera_format.py), is QVGA (320x240) in YUV422 (2 bytes a pixel, the camera's own
 format) at 15 fps: 153.6 kB a frame, 2.3 MB/s, about 18 Mbit/s, against 110 Mbit/s for
 VGA in BGR (docs/pepper.md has the arithmetic). BGR frames are a view of the buffer (no
 copy); YUV422 ones are converted once, on the camera's thread. A lost robot is reported
@@ -16,72 +16,27 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from server.robot.base import RobotError
-from server.robot.naoqi_net import NaoqiTarget
-from server.robot.naoqi_session import close_session, open_session, wait_future
+from server.devices.errors import RobotError
+from server.devices.pepper.camera_format import (
+    DEFAULT_FORMAT,
+    K_RGB,
+    K_YUV422,
+    NaoqiCameraConfig,
+)
+from server.devices.pepper.net import NaoqiTarget
+from server.devices.pepper.session import close_session, open_session, wait_future
 from server.vision.sources import ThreadedFrameSource
 
 logger = logging.getLogger(__name__)
 
 TOP_CAMERA = 0
-# ALVideoDevice's resolution and colour space codes (alvisiondefinitions.h).
-K_QQVGA = 0  # 160x120
-K_QVGA = 1  # 320x240
-K_VGA = 2  # 640x480
-K_YUV422 = 9  # Y0 U Y1 V: 2 bytes a pixel, the camera's native format
-K_RGB = 11
-K_BGR = 13
 FRAME_TIMEOUT_S = 3.0
-
-Resolution = Literal["qqvga", "qvga", "vga"]
-ColorSpace = Literal["yuv422", "bgr"]
-RESOLUTIONS: dict[str, tuple[int, tuple[int, int]]] = {
-    "qqvga": (K_QQVGA, (160, 120)),
-    "qvga": (K_QVGA, (320, 240)),
-    "vga": (K_VGA, (640, 480)),
-}
-COLOR_SPACES: dict[str, tuple[int, int]] = {"yuv422": (K_YUV422, 2), "bgr": (K_BGR, 3)}
-
-
-@dataclass(frozen=True)
-class RobotCameraFormat:
-    """What the head camera sends: resolution, colour space and frame rate.
-
-    Attributes:
-        resolution: qqvga (160x120), qvga (320x240) or vga (640x480).
-        color_space: yuv422 (2 bytes a pixel) or bgr (3).
-        fps: frames per second asked of the robot.
-    """
-
-    resolution: Resolution = "qvga"
-    color_space: ColorSpace = "yuv422"
-    fps: float = 15.0
-
-    @property
-    def size(self) -> tuple[int, int]:
-        """Width and height in pixels."""
-        return RESOLUTIONS[self.resolution][1]
-
-    @property
-    def frame_bytes(self) -> int:
-        """Bytes of one raw frame."""
-        width, height = self.size
-        return width * height * COLOR_SPACES[self.color_space][1]
-
-    @property
-    def mbit_per_s(self) -> float:
-        """The stream's load on the network, pixels only (qi adds a little)."""
-        return self.frame_bytes * self.fps * 8 / 1e6
-
-
-DEFAULT_FORMAT = RobotCameraFormat()
 
 
 def image_from_remote(result: Sequence[Any]) -> NDArray[np.uint8]:
@@ -121,7 +76,7 @@ class NaoqiCamera(ThreadedFrameSource):
         self,
         target: NaoqiTarget,
         *,
-        image_format: RobotCameraFormat = DEFAULT_FORMAT,
+        image_format: NaoqiCameraConfig = DEFAULT_FORMAT,
         name: str = "comptine",
         connect_timeout_s: float = 5.0,
         reconnect_max_s: float = 10.0,
@@ -138,8 +93,8 @@ class NaoqiCamera(ThreadedFrameSource):
         self.target = target
         self.image_format = image_format
         self._fps = image_format.fps
-        self._resolution = RESOLUTIONS[image_format.resolution][0]
-        self._space = COLOR_SPACES[image_format.color_space][0]
+        self._resolution = image_format.resolution_code
+        self._space = image_format.color_space_code
         self._name = name
         self._connect_timeout_s = connect_timeout_s
         self._reconnect_max_s = reconnect_max_s
@@ -214,7 +169,7 @@ def open_robot_camera(
     url: str | None,
     *,
     robot_target: NaoqiTarget | None = None,
-    image_format: RobotCameraFormat = DEFAULT_FORMAT,
+    image_format: NaoqiCameraConfig = DEFAULT_FORMAT,
 ) -> NaoqiCamera:
     """The head camera of the robot at ``url``, or of the robot the server drives.
 
@@ -228,9 +183,9 @@ def open_robot_camera(
         ValueError: no robot to take the camera of, a bad URL, or ``qi`` not installed
             (each with a sentence saying what to do).
     """
-    from server.robot.base import BackendUnavailable
-    from server.robot.naoqi_net import check_naoqi_url
-    from server.robot.naoqi_session import import_qi
+    from server.devices.errors import BackendUnavailable
+    from server.devices.pepper.net import check_naoqi_url
+    from server.devices.pepper.session import import_qi
 
     try:
         import_qi()

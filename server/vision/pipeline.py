@@ -36,8 +36,8 @@ from server.vision.sources import FrameSource, SkeletonSource
 from server.vision.tracking import SkeletonIds
 
 if TYPE_CHECKING:
-    from server.robot.naoqi_net import NaoqiTarget
-    from server.vision.naoqi_camera import RobotCameraFormat
+    from server.devices.pepper.camera_format import NaoqiCameraConfig
+    from server.devices.pepper.net import NaoqiTarget
 
 logger = logging.getLogger(__name__)
 
@@ -290,7 +290,7 @@ def open_pipeline(
     fps: float = 15.0,
     seed: int = 0,
     robot_target: NaoqiTarget | None = None,
-    robot_camera: RobotCameraFormat | None = None,
+    robot_camera: NaoqiCameraConfig | None = None,
 ) -> PosePipeline:
     """Build the pipeline of a camera spec (not started: call ``start()``).
 

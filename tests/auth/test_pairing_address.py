@@ -11,7 +11,7 @@ from fastapi.testclient import TestClient
 
 from server.auth.pairing_qr import qr_svg
 from server.auth.tablet_address import is_loopback, lan_ipv4, tablet_address, usable
-from server.config import NaoqiRobotConfig
+from server.robot.backends.naoqi.config import NaoqiRobotConfig
 from tests.conftest import fast_settings, open_client, services_of
 
 LAN = "192.168.1.20"

@@ -8,7 +8,7 @@ import pytest
 
 from server.cli import build_parser
 from server.commands.serve import check, run, settings_from_args
-from server.config import NaoqiRobotConfig
+from server.robot.backends.naoqi.config import NaoqiRobotConfig
 
 
 def _args(*argv: str) -> argparse.Namespace:

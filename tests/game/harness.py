@@ -14,7 +14,7 @@ from server.game.manager import SessionManager
 from server.game.records import InMemoryTrialStore, TrialRecord
 from server.paths import RHYMES_DIR
 from server.rhymes import load_library
-from server.robot.sim import SimulatedRobot
+from server.robot.backends.sim.robot import SimulatedRobot
 from server.robot.worker import RobotWorker
 from server.safety.heading import Heading
 from server.safety.stop import StopLatch

@@ -7,9 +7,9 @@ from typing import Any
 
 import pytest
 
+from server.devices.errors import RobotError
 from server.game.engine import InvalidAction, SessionSettings
 from server.rhymes import Gesture
-from server.robot.base import RobotError
 from tests.game.harness import Harness, imitate_after, never, play
 
 

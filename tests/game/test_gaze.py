@@ -26,10 +26,9 @@ from server.game.gaze import TABLET_POSE, GazeDirector, gaze_for
 from server.game.head_follow import CameraView, HeadFollower, face_point
 from server.game.manager import SessionManager
 from server.paths import SHARED_DATA_DIR
+from server.robot.backends.sim.robot import SimulatedRobot
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, HeadPose
-from server.robot.naoqi_motion import PEAK_TO_MEAN
-from server.robot.sim import SimulatedRobot
-from server.safety.envelope import JOINT_LIMITS, MAX_JOINT_SPEED
+from server.safety.envelope import JOINT_LIMITS, MAX_JOINT_SPEED, PEAK_TO_MEAN
 from server.vision.child import ChildLock
 from server.vision.observation import Person, PoseObservation
 from server.vision.openpose_json import read_openpose

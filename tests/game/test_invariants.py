@@ -37,7 +37,7 @@ from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
 from server.game.devices import CAMERA_GRACE_S
 from server.game.engine import InvalidAction
 from server.game.records import OUTCOMES, InMemoryTrialStore
-from server.robot.base import StopReport
+from server.robot.backends.base import StopReport
 from server.safety.stop import PRESSED, StopLatch
 from tests.game.harness import Harness
 from tests.game.vtime import VirtualTimeLoop

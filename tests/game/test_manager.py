@@ -8,7 +8,7 @@ import pytest
 
 from server.events import Publish
 from server.game.engine import InvalidAction, SessionSettings
-from server.robot.sim import SimulatedRobot
+from server.robot.backends.sim.robot import SimulatedRobot
 from server.vision.observation import PoseObservation
 from tests.game.harness import Harness, never, play, scores_for
 from tests.game.vtime import VirtualTimeLoop, run_virtual

@@ -10,10 +10,10 @@ from typing import Any
 
 import pytest
 
+from server.devices.errors import RobotError
 from server.events import Publish
 from server.game.engine import InvalidAction
-from server.robot.base import RobotError
-from server.robot.sim import SimulatedRobot
+from server.robot.backends.sim.robot import SimulatedRobot
 from tests.game.harness import Harness, imitate_after, never, play
 
 MOVES = frozenset({"speak", "audio", "gesture", "rest"})  # what the robot does, on "robot"

@@ -2,7 +2,7 @@
 
 The cap bounds the peak joint speed on the robot: the plan sent to ``angleInterpolation``
 stretches any segment whose eased peak (1.5x its mean, see
-:data:`server.robot.naoqi_motion.PEAK_TO_MEAN`) would pass it.
+:data:`server.robot.backends.naoqi.motion.PEAK_TO_MEAN`) would pass it.
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import pytest
 
 from server.paths import RHYMES_DIR
 from server.rhymes import Gesture, Keyframe, load_library
-from server.robot.naoqi_motion import MotionPlan, eased, plan_gesture
-from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
+from server.robot.backends.naoqi.motion import MotionPlan, plan_gesture
+from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, eased, speed_cap
 
 TOL = 1e-6
 

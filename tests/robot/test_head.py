@@ -10,11 +10,10 @@ import asyncio
 
 import pytest
 
+from server.robot.backends.sim.robot import SimulatedRobot
 from server.robot.head import HeadPose, fraction_max_speed
-from server.robot.naoqi_motion import PEAK_TO_MEAN
-from server.robot.sim import SimulatedRobot
 from server.robot.worker import RobotInterrupted, RobotStopped, RobotWorker
-from server.safety.envelope import JOINT_LIMITS, MAX_JOINT_SPEED
+from server.safety.envelope import JOINT_LIMITS, MAX_JOINT_SPEED, PEAK_TO_MEAN
 from tests.robot.test_worker import LONG, Actions, run, until
 
 

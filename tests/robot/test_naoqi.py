@@ -14,11 +14,12 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 # Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
 pytestmark = pytest.mark.qi_process
 
+from server.devices.errors import RobotError  # noqa: E402
+from server.devices.pepper.net import check_naoqi_url  # noqa: E402
 from server.rhymes import Gesture, Keyframe  # noqa: E402
-from server.robot.base import Robot, RobotError  # noqa: E402
-from server.robot.factory import make_robot  # noqa: E402
-from server.robot.naoqi import NaoqiRobot  # noqa: E402
-from server.robot.naoqi_net import check_naoqi_url, robot_target  # noqa: E402
+from server.robot.backends.base import ReachedOverNaoqi, Robot  # noqa: E402
+from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
+from server.robot.backends.registry import make_robot  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
 from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
@@ -287,16 +288,18 @@ def test_a_silent_robot_is_lost_by_the_heartbeat(fake: FakeNaoqi) -> None:
 def test_the_factory_builds_the_naoqi_backend_without_connecting(fake: FakeNaoqi) -> None:
     from pydantic import SecretStr
 
-    from server.config import NaoqiRobotConfig
     from server.events import null_publish
+    from server.robot.backends.naoqi.config import NaoqiRobotConfig
 
     config = NaoqiRobotConfig(url=fake.url, user="nao", password=SecretStr("secret"))
     robot = make_robot(config, null_publish, server_port=8000)
     assert isinstance(robot, NaoqiRobot) and not robot.is_connected
-    target = robot_target(robot)  # what the services hand to the robot's camera
-    assert target is robot.target and target.url == fake.url and target.user == "nao"
+    # What the services hand to the robot's camera: the capability, checked once at wiring.
+    assert isinstance(robot, ReachedOverNaoqi)
+    target = robot.target
+    assert target.url == fake.url and target.user == "nao"
     assert "secret" not in repr(target)
-    assert robot_target(make_robot("sim", null_publish)) is None
+    assert not isinstance(make_robot("sim", null_publish), ReachedOverNaoqi)
     assert fake.calls() == []
     with pytest.raises(ValueError, match="not a NAOqi address"):
         make_robot(NaoqiRobotConfig(url="http://pepper.local"), null_publish)

@@ -18,9 +18,9 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 # Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
 pytestmark = pytest.mark.qi_process
 
+from server.devices.errors import RobotError  # noqa: E402
 from server.game.gaze import GazeDirector  # noqa: E402
 from server.game.head_follow import HeadFollower, camera_view  # noqa: E402
-from server.robot.base import RobotError  # noqa: E402
 from server.robot.head import HEAD_MOTOR_SPEED  # noqa: E402
 from server.robot.worker import RobotStopped, RobotWorker  # noqa: E402
 from server.safety.envelope import JOINT_LIMITS, MAX_JOINT_SPEED  # noqa: E402

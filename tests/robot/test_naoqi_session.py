@@ -20,7 +20,7 @@ from server.game.manager import SessionManager  # noqa: E402
 from server.game.records import InMemoryTrialStore  # noqa: E402
 from server.paths import RHYMES_DIR  # noqa: E402
 from server.rhymes import RhymeLibrary, load_library  # noqa: E402
-from server.robot.naoqi import NaoqiRobot  # noqa: E402
+from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
 from server.safety.envelope import JOINT_LIMITS  # noqa: E402
 from server.vision.classifier import PoseScores  # noqa: E402

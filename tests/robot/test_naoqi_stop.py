@@ -14,9 +14,9 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 # Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
 pytestmark = pytest.mark.qi_process
 
-from server.robot.base import RobotError  # noqa: E402
-from server.robot.naoqi import NaoqiRobot  # noqa: E402
-from server.robot.sim import SimulatedRobot  # noqa: E402
+from server.devices.errors import RobotError  # noqa: E402
+from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
+from server.robot.backends.sim.robot import SimulatedRobot  # noqa: E402
 from server.robot.worker import RobotInterrupted, RobotStopped, RobotWorker  # noqa: E402
 from server.safety.stop import LATCH_FILE, StopLatch  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402

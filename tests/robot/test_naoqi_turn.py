@@ -18,9 +18,9 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 # Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
 pytestmark = pytest.mark.qi_process
 
+from server.devices.errors import RobotError  # noqa: E402
 from server.game.getters import SOUND_URL  # noqa: E402
-from server.robot.base import RobotError  # noqa: E402
-from server.robot.naoqi import NaoqiRobot  # noqa: E402
+from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.worker import (  # noqa: E402
     RobotCallError,
     RobotInterrupted,

@@ -10,11 +10,12 @@ from typing import Any
 
 import pytest
 
-from server.config import NaoqiRobotConfig
+from server.devices.errors import RobotError
 from server.rhymes import Gesture
-from server.robot.base import Robot, RobotError
-from server.robot.factory import make_robot
-from server.robot.sim import SimulatedRobot
+from server.robot.backends.base import Robot
+from server.robot.backends.naoqi.config import NaoqiRobotConfig
+from server.robot.backends.registry import make_robot
+from server.robot.backends.sim.robot import SimulatedRobot
 from server.robot.worker import RobotCallError, RobotStopped, RobotWorker
 from tests.robot.gestures import hands_up
 

@@ -13,8 +13,8 @@ from typing import Any
 
 import pytest
 
-from server.robot.base import StopReport
-from server.robot.sim import SimulatedRobot
+from server.robot.backends.base import StopReport
+from server.robot.backends.sim.robot import SimulatedRobot
 from server.robot.worker import RobotStopped, RobotWorker
 from server.safety.stop import LATCH_FILE, PRESSED, LoopWatchdog, StopLatch
 from tests.robot.gestures import hands_up

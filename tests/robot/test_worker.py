@@ -15,8 +15,9 @@ from typing import Any
 
 import pytest
 
-from server.robot.base import RobotError, StopReport
-from server.robot.sim import SimulatedRobot
+from server.devices.errors import RobotError
+from server.robot.backends.base import StopReport
+from server.robot.backends.sim.robot import SimulatedRobot
 from server.robot.worker import (
     CUT_WAIT_S,
     RobotCallError,

@@ -16,20 +16,19 @@ pytestmark = pytest.mark.qi_process
 
 from server.camera_spec import CameraConfig, parse_camera_spec  # noqa: E402
 from server.config import Settings  # noqa: E402
-from server.paths import SHARED_DATA_DIR  # noqa: E402
-from server.robot.naoqi_net import NaoqiTarget  # noqa: E402
-from server.vision.cameras import open_camera  # noqa: E402
-from server.vision.classifier import load_classifier  # noqa: E402
-from server.vision.estimators import load_estimator  # noqa: E402
-from server.vision.naoqi_camera import (  # noqa: E402
+from server.devices.pepper.camera_format import (  # noqa: E402
     DEFAULT_FORMAT,
     K_BGR,
     K_RGB,
     K_YUV422,
-    NaoqiCamera,
-    RobotCameraFormat,
-    image_from_remote,
+    NaoqiCameraConfig,
 )
+from server.devices.pepper.net import NaoqiTarget  # noqa: E402
+from server.paths import SHARED_DATA_DIR  # noqa: E402
+from server.vision.cameras import open_camera  # noqa: E402
+from server.vision.classifier import load_classifier  # noqa: E402
+from server.vision.estimators import load_estimator  # noqa: E402
+from server.vision.naoqi_camera import NaoqiCamera, image_from_remote  # noqa: E402
 from server.vision.observation import PoseObservation  # noqa: E402
 from server.vision.pipeline import open_pipeline  # noqa: E402
 from server.vision.recogniser import Recogniser  # noqa: E402
@@ -75,14 +74,16 @@ def test_a_yuv422_image_becomes_bgr() -> None:
 def test_the_default_format_fits_a_clinic_wifi_and_can_be_changed(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    assert RobotCameraFormat("qvga", "yuv422", 15.0) == DEFAULT_FORMAT
-    assert Settings().naoqi_camera.image_format() == DEFAULT_FORMAT
+    assert NaoqiCameraConfig(resolution="qvga", color_space="yuv422", fps=15.0) == DEFAULT_FORMAT
+    assert Settings().naoqi_camera == DEFAULT_FORMAT
     assert DEFAULT_FORMAT.frame_bytes == 320 * 240 * 2
     assert 18 < DEFAULT_FORMAT.mbit_per_s < 19  # VGA BGR at 15 fps: 110 Mbit/s
-    assert round(RobotCameraFormat("vga", "bgr", 15.0).mbit_per_s) == 111
+    assert round(NaoqiCameraConfig(resolution="vga", color_space="bgr", fps=15.0).mbit_per_s) == 111
     monkeypatch.setenv("COMPTINE_NAOQI_CAMERA__RESOLUTION", "vga")
     monkeypatch.setenv("COMPTINE_NAOQI_CAMERA__FPS", "10")
-    assert Settings().naoqi_camera.image_format() == RobotCameraFormat("vga", "yuv422", 10.0)
+    assert Settings().naoqi_camera == NaoqiCameraConfig(
+        resolution="vga", color_space="yuv422", fps=10.0
+    )
 
 
 def test_the_camera_is_of_the_robot_it_is_handed() -> None:
@@ -123,7 +124,10 @@ def test_the_head_camera_gives_real_qvga_frames_and_unsubscribes(fake: FakeNaoqi
 
 @pytest.mark.shared_data
 def test_vga_bgr_can_still_be_asked_for(fake: FakeNaoqi) -> None:
-    camera = NaoqiCamera(NaoqiTarget(fake.url), image_format=RobotCameraFormat("vga", "bgr", 10))
+    camera = NaoqiCamera(
+        NaoqiTarget(fake.url),
+        image_format=NaoqiCameraConfig(resolution="vga", color_space="bgr", fps=10),
+    )
     camera.start()
     try:
         first = camera.wait_frame(10.0)

@@ -14,8 +14,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from server.robot.naoqi_net import NaoqiTarget
-from server.robot.naoqi_session import close_session, open_session
+from server.devices.pepper.net import NaoqiTarget
+from server.devices.pepper.session import close_session, open_session
 
 FAKE_SCRIPT = Path(__file__).resolve().parent.parent / "fake_naoqi.py"
 START_TIMEOUT_S = 30.0  # a loaded CI machine imports cv2 and qi slowly
@@ -209,7 +209,7 @@ def running_fake(**options: Any) -> Iterator[FakeNaoqi]:
 
 def robot_for(fake: FakeNaoqi, **kwargs: Any) -> Any:
     """A NaoqiRobot aimed at the fake (quick heartbeat, short deadlines)."""
-    from server.robot.naoqi import NaoqiRobot
+    from server.robot.backends.naoqi.robot import NaoqiRobot
 
     options: dict[str, Any] = {
         "server_port": 8123,

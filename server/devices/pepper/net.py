@@ -1,9 +1,8 @@
 """Addresses for a Pepper on the LAN: its NAOqi URL, and the server as its tablet reaches it.
 
 No ``qi`` here: these are plain checks and socket look-ups, usable (and testable) without the
-optional extra. :func:`robot_target` tells the robot backend's target, which the services
-hand to the robot's camera (``--camera naoqi``): it reaches the same robot without a second
-set of flags.
+optional extra. The robot backend's :class:`NaoqiTarget` is also what the services hand the
+robot's camera (``--camera naoqi``): it reaches the same robot without a second set of flags.
 """
 
 from __future__ import annotations
@@ -104,9 +103,3 @@ def tablet_base_url(configured: str | None, robot_host: str, server_port: int) -
     if ":" in address:
         address = f"[{address}]"
     return f"http://{address}:{server_port}"
-
-
-def robot_target(robot: object) -> NaoqiTarget | None:
-    """How to reach the robot a backend drives: a NAOqi backend's target, else None."""
-    target = getattr(robot, "target", None)
-    return target if isinstance(target, NaoqiTarget) else None

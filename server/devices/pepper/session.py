@@ -1,6 +1,6 @@
 """The ``qi`` plumbing the NAOqi backend and the robot camera share.
 
-``qi`` is imported here (and in :mod:`server.robot.naoqi`) only, and only when a NAOqi
+``qi`` is imported here (and in :mod:`server.robot.backends.naoqi.robot`) only, and only when a NAOqi
 backend is chosen. Three traps are handled once (../shared/notes/naoqi.md): qi logs to
 stdout (silenced before the first session), a session left open at exit can abort the
 interpreter (every session opened here is closed by an ``atexit`` hook), and a blocking call
@@ -17,8 +17,8 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from server.robot.base import BackendUnavailable, RobotError
-from server.robot.naoqi_net import NaoqiTarget
+from server.devices.errors import BackendUnavailable, RobotError
+from server.devices.pepper.net import NaoqiTarget
 
 logger = logging.getLogger(__name__)
 
@@ -37,7 +37,7 @@ def import_qi() -> Any:
     """The ``qi`` module, quiet (errors only) and with the exit hook installed.
 
     Raises:
-        server.robot.base.BackendUnavailable: ``qi`` is not installed (how to install it).
+        server.robot.backends.base.BackendUnavailable: ``qi`` is not installed (how to install it).
     """
     global _ready
     try:
@@ -83,7 +83,7 @@ def open_session(target: NaoqiTarget, timeout_s: float) -> Any:
 
     Raises:
         RobotError: the robot cannot be reached or refused the login.
-        server.robot.base.BackendUnavailable: ``qi`` is not installed.
+        server.robot.backends.base.BackendUnavailable: ``qi`` is not installed.
     """
     qi = import_qi()
     session = qi.Session()

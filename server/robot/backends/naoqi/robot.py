@@ -23,24 +23,24 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import quote
 
-from server.rhymes import Gesture
-from server.robot.base import (
-    UNREACHABLE,
-    RobotError,
-    StopReport,
-    rhyme_audio_name,
-    speech_duration_s,
-)
-from server.robot.head import HEAD_JOINTS, check_pose, fraction_max_speed
-from server.robot.naoqi_motion import MotionPlan, plan_gesture, plan_move
-from server.robot.naoqi_net import NaoqiTarget, tablet_base_url
-from server.robot.naoqi_session import (
+from server.devices.errors import RobotError
+from server.devices.pepper.net import NaoqiTarget, tablet_base_url
+from server.devices.pepper.session import (
     CallTimeout,
     close_session,
     import_qi,
     open_session,
     wait_future,
 )
+from server.rhymes import Gesture
+from server.robot.backends.base import (
+    UNREACHABLE,
+    StopReport,
+    rhyme_audio_name,
+    speech_duration_s,
+)
+from server.robot.backends.naoqi.motion import MotionPlan, plan_gesture, plan_move
+from server.robot.head import HEAD_JOINTS, check_pose, fraction_max_speed
 from server.safety.envelope import NEUTRAL_POSTURE, check_turn
 
 logger = logging.getLogger(__name__)
@@ -79,7 +79,7 @@ STOP_MOVE = (("ALMotion", "stopMove"),)
 # before the backend gives up waiting and stops the base itself.
 TURN_SLACK = 1.5
 
-TouchListener = Callable[[str], None]
+TouchListener = Callable[[str], object]
 
 
 def fire_quiet_life(life: Any, why: str) -> None:
@@ -109,7 +109,7 @@ class _Link:
 
 
 class NaoqiRobot:
-    """The :class:`server.robot.base.Robot` of a Pepper (NAOqi 2.5 or 2.9)."""
+    """The :class:`server.robot.backends.base.Robot` of a Pepper (NAOqi 2.5 or 2.9)."""
 
     def __init__(
         self,

@@ -12,21 +12,18 @@ that slipped past the worker's check a moment before the stop still does nothing
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, ClassVar, Protocol, runtime_checkable
 
+from server.events import Publish
 from server.rhymes import Gesture
 
+if TYPE_CHECKING:
+    from server.devices.pepper.net import NaoqiTarget
+
 logger = logging.getLogger(__name__)
-
-
-class BackendUnavailable(RuntimeError):
-    """A backend that cannot run here; the message tells the user what to do."""
-
-
-class RobotError(RuntimeError):
-    """A robot call that failed; the message says what, for the therapist."""
 
 
 @dataclass(frozen=True)
@@ -147,6 +144,71 @@ class Robot(Protocol):
 
     def release_stop(self) -> None:
         """Clear the stop flag (the therapist's explicit action). Moves nothing."""
+
+
+@dataclass(frozen=True)
+class RobotWiring:
+    """What the server hands a backend as it is built.
+
+    Attributes:
+        publish: where a backend drawn by the pages (the simulated robot) publishes its
+            "robot" events.
+        server_port: the server's port, to guess the address the robot's tablet uses.
+        tablet_token: the pairing token the robot's tablet opens the page with.
+    """
+
+    publish: Publish
+    server_port: int = 8000
+    tablet_token: str = ""
+
+
+class BackendConfig(Protocol):
+    """What a backend's config class gives the registry (server/robot/backends/registry.py).
+
+    Attributes:
+        type: the backend's name, the settings' ``robot.type`` (a pydantic ``Literal``).
+        pages_speak: the pages say the robot's words (a robot with no voice of its own).
+        guarded: the robot is real: while it may move, a stop guard in a process of its own
+            (server/robot/guard.py) watches the server's loop over its own connection.
+    """
+
+    pages_speak: ClassVar[bool]
+    guarded: ClassVar[bool]
+
+    @property
+    def type(self) -> str:  # a read-only member: each class narrows it to its Literal
+        """The backend's name."""
+        ...
+
+    def build(self, wiring: RobotWiring) -> Robot:
+        """The backend, not connected (connecting is the worker's job, on its thread).
+
+        Raises:
+            BackendUnavailable: the backend cannot run here (the message says why).
+            ValueError: the config names a robot that cannot be (a bad address).
+        """
+        ...
+
+
+# Optional capabilities: checked once, where the server is wired (server/services.py).
+
+
+@runtime_checkable
+class SensesTouch(Protocol):
+    """A robot with touch sensors (Pepper's head): a touch pauses the session."""
+
+    def add_touch_listener(self, listener: Callable[[str], object]) -> None:
+        """Call ``listener(sensor name)`` on each touch, from the robot's own thread."""
+
+
+@runtime_checkable
+class ReachedOverNaoqi(Protocol):
+    """A robot reached over NAOqi: its head camera is reached the same way, login included."""
+
+    @property
+    def target(self) -> NaoqiTarget:
+        """The robot's address and login."""
+        ...
 
 
 def check_speed(speed: float) -> float:

@@ -18,11 +18,11 @@ from collections.abc import Iterator
 from pathlib import Path
 from urllib.parse import quote
 
+from server.devices.errors import RobotError
 from server.events import Publish
 from server.rhymes import Gesture
-from server.robot.base import (
+from server.robot.backends.base import (
     UNREACHABLE,
-    RobotError,
     StopReport,
     check_speed,
     rhyme_audio_name,
@@ -52,7 +52,7 @@ class SimulatedRobot:
         self._interrupt = threading.Event()  # ends a wait: set by interrupt() and the stop
         self._halted = threading.Event()  # the stop's defensive latch
         # Held from a call's check to its send, and by the stop to latch: a stop never lands
-        # between the two (on Pepper the send is undone at once instead; server/robot/naoqi.py).
+        # between the two (on Pepper the send is undone at once instead; server/robot/backends/naoqi/robot.py).
         self._gate = threading.Lock()
         # Where the drawn head is going, so a new target's duration keeps the speed cap from
         # where the head really is (mid-way through the last motion, maybe).

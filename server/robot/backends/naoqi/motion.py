@@ -3,38 +3,20 @@
 No ``qi`` here. A gesture is authored from the neutral posture, but the robot may be
 elsewhere (a gesture cut short, a stop), so each plan starts from where the arms really are
 and stretches any segment whose peak joint speed (on the eased profile of
-:data:`PEAK_TO_MEAN`) would pass its cap. A slower speed (the prompt ladder) stretches the
-whole gesture.
+:data:`server.safety.envelope.PEAK_TO_MEAN`) would pass its cap. A slower speed (the prompt
+ladder) stretches the whole gesture.
 """
 
 from __future__ import annotations
 
-import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 from server.rhymes import Gesture
-from server.robot.base import check_speed
-from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
-
-logger = logging.getLogger(__name__)
+from server.robot.backends.base import check_speed
+from server.safety.envelope import NEUTRAL_POSTURE, PEAK_TO_MEAN, clamp, speed_cap
 
 MIN_MOVE_S = 0.4  # shortest move to a posture: no snap even for a tiny distance
-
-# The speed cap bounds the PEAK joint speed, not a segment's mean. ``angleInterpolation`` is
-# timed and smooth, but NAOqi's documentation does not name its velocity profile: the Joint
-# control page says only that these APIs "provide interpolation to have more smooth
-# behavior" (doc.aldebaran.com/2-1/naoqi/motion/control-joint.html; the NAO6 developer
-# guide's Joint control page says the same). We plan for an eased cubic between keyframes,
-# s(u) = 3u^2 - 2u^3 (at rest at each keyframe): its speed 6u(1 - u) peaks at u = 1/2 at 1.5
-# times the mean, the ~1.5x the issue measured. A minimum-jerk quintic would peak at 1.875x:
-# raise this if a robot is seen to move like one.
-PEAK_TO_MEAN = 1.5
-
-
-def eased(u: float) -> float:
-    """The fraction of a segment done at time fraction ``u`` (the profile planned for)."""
-    return 3 * u * u - 2 * u * u * u
 
 
 @dataclass(frozen=True)
@@ -55,23 +37,6 @@ class MotionPlan:
     def duration_s(self) -> float:
         """How long the motion takes."""
         return max((t[-1] for t in self.times if t), default=0.0)
-
-
-def clamp(joint: str, value: float, *, warn: bool = True) -> float:
-    """``value`` brought inside the joint's limits (a warning when a target had to be).
-
-    Args:
-        joint: the joint's name.
-        value: radians (hands 0..1).
-        warn: log a clamped value (not for sensor readings, which stray a little).
-    """
-    low, high = JOINT_LIMITS[joint]
-    clamped = min(max(value, low), high)
-    if warn and clamped != value:
-        logger.warning(
-            "%s = %.3f is outside Pepper's limits: clamped to %.3f", joint, value, clamped
-        )
-    return clamped
 
 
 def _segment_s(start: Mapping[str, float], end: Mapping[str, float], wanted_s: float) -> float:
