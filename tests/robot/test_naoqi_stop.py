@@ -64,22 +64,18 @@ def moving(calls: list[dict[str, Any]]) -> list[str]:
     return [n for n in names if n in MOVING]
 
 
-def test_the_backend_stop_holds_until_released(fake: FakeNaoqi, pepper: NaoqiRobot) -> None:
+def test_the_backend_stop_kills_motion_and_speech_on_pepper(
+    fake: FakeNaoqi, pepper: NaoqiRobot
+) -> None:
+    """Pepper's part of the stop (that it then holds until the release is the contract's:
+    tests/robot/contract/test_backends.py)."""
     fake.clear()
     report = pepper.emergency_stop()
     assert report.acknowledged, report.message
     assert fake.calls("ALMotion.killAll") and fake.calls("ALTextToSpeech.stopAll")
-    # A call that slipped past the worker's latch: the backend refuses it too.
     with pytest.raises(RobotError, match="emergency stop"):
         pepper.speak("Encore ?", "fr")
-    with pytest.raises(RobotError, match="emergency stop"):
-        pepper.perform_gesture(hands_up(), 1.0)
-    with pytest.raises(RobotError, match="emergency stop"):
-        pepper.rest()
     assert moving(fake.calls()) == []
-    pepper.release_stop()
-    pepper.speak("Encore ?", "fr")
-    assert moving(fake.calls()) == ["ALTextToSpeech.say"]
 
 
 def test_the_stop_is_sent_when_the_heartbeat_gave_up_and_reported_unanswered(

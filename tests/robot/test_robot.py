@@ -70,16 +70,6 @@ def test_simulated_speech_takes_as_long_as_saying_it() -> None:
     assert 0.05 * 2.5 < took < 0.05 * 3.5 + 0.1  # ~3 s of speech, scaled
 
 
-def test_an_unreachable_simulated_robot_refuses_calls() -> None:
-    robot = SimulatedRobot(Recorder(), time_scale=0.0)
-    robot.set_reachable(False)
-    with pytest.raises(RobotError):
-        robot.connect()
-    assert not robot.is_connected
-    with pytest.raises(RobotError):
-        robot.speak("x", "en")
-
-
 class SlowRobot(SimulatedRobot):
     """A robot whose speech lasts ``speak_s`` and that fails on a gesture."""
 

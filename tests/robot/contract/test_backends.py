@@ -1,0 +1,166 @@
+"""What every robot backend promises the game (server/robot/backends/base.py), checked on each
+one: the simulated robot, and Pepper over NAOqi against the fake Pepper over qi on loopback.
+
+A backend added to the registry runs these too once it has a rig (tests/robot/contract/rigs.py);
+docs/backends.md says how, and tests/test_guides.py follows it with a dummy backend.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterator
+
+import pytest
+
+from server.devices.errors import RobotError
+from server.robot.backends.base import Robot
+from server.robot.backends.registry import ROBOT_TYPES
+from server.safety.envelope import MAX_TURN_RAD
+from tests.robot.contract.rigs import RIGS, Rig, has_qi
+from tests.robot.gestures import hands_up
+
+
+def _backends() -> list[object]:
+    params: list[object] = []
+    for name in ROBOT_TYPES:
+        marks = []
+        if name == "naoqi":
+            # A fake Pepper in a process of its own (`make test-quick` leaves them out).
+            marks = [
+                pytest.mark.qi_process,
+                pytest.mark.skipif(not has_qi(), reason="the qi package is not installed"),
+            ]
+        params.append(pytest.param(name, marks=marks, id=name))
+    return params
+
+
+@pytest.fixture(params=_backends())
+def rig(request: pytest.FixtureRequest) -> Iterator[Rig]:
+    name: str = request.param
+    with RIGS[name]() as made:
+        yield made
+
+
+def grows(actions: Callable[[], list[str]], since: int, within: float = 5.0) -> bool:
+    """Whether more actions than ``since`` reach the robot within ``within`` s (a call that
+    returns at once, a gesture, reaches a real robot a moment later)."""
+    end = time.monotonic() + within
+    while time.monotonic() < end:
+        if len(actions()) > since:
+            return True
+        time.sleep(0.02)
+    return len(actions()) > since
+
+
+def test_every_registered_backend_has_a_rig() -> None:
+    missing = [name for name in ROBOT_TYPES if name not in RIGS]
+    assert not missing, (
+        f"robot backend(s) {missing} have no rig in tests/robot/contract/rigs.py, so the "
+        "contract suite cannot run them (docs/backends.md, step 4)"
+    )
+
+
+def test_building_reaches_nothing_and_connect_without_moving_moves_nothing(rig: Rig) -> None:
+    assert isinstance(rig.robot, Robot)
+    assert not rig.robot.is_connected
+    rig.robot.connect(move=False)  # how the worker reconnects under a latched stop
+    assert rig.robot.is_connected
+    time.sleep(0.3)
+    assert rig.actions() == []
+    rig.robot.disconnect()
+    assert not rig.robot.is_connected
+
+
+def test_each_call_that_moves_or_sounds_reaches_the_robot(rig: Rig) -> None:
+    robot = rig.robot
+    robot.connect()
+    calls: list[tuple[str, Callable[[], object]]] = [
+        ("speak", lambda: robot.speak("Bonjour !", "fr")),
+        ("gesture", lambda: robot.perform_gesture(hands_up(), 1.0)),
+        ("rest", robot.rest),
+        ("look", lambda: robot.look_at(0.2, 0.0, 1.0)),
+        ("turn", lambda: robot.turn_base(0.1, 0.5)),
+        ("sound", lambda: robot.play_sound("/static/sounds/chime.wav", 0.05)),
+    ]
+    for what, call in calls:
+        before = len(rig.actions())
+        call()
+        assert grows(rig.actions, before), f"{what} did not reach the robot"
+
+
+def test_the_stop_holds_every_moving_call_until_the_release(rig: Rig) -> None:
+    robot = rig.robot
+    robot.connect()
+    report = robot.emergency_stop()
+    assert report.acknowledged, report.message
+    time.sleep(0.3)
+    stopped_at = len(rig.actions())
+    refused: list[tuple[str, Callable[[], object]]] = [
+        ("speak", lambda: robot.speak("Bonjour !", "fr")),
+        ("gesture", lambda: robot.perform_gesture(hands_up(), 1.0)),
+        ("rest", robot.rest),
+        ("look", lambda: robot.look_at(0.2, 0.0, 1.0)),
+        ("turn", lambda: robot.turn_base(0.1, 0.5)),
+        ("sound", lambda: robot.play_sound("/static/sounds/chime.wav", 0.05)),
+    ]
+    for what, call in refused:
+        robot.clear_interrupt()  # as the worker does before each call: the stop outlasts it
+        with pytest.raises(RobotError):
+            call()
+        assert len(rig.actions()) == stopped_at, f"{what} reached the robot under the stop"
+    robot.stop_audio()  # cutting sound is always allowed
+    heading = robot.base_heading()  # reading the odometry moves nothing
+    assert heading is None or math.isfinite(heading)
+    assert robot.emergency_stop().acknowledged  # pressing again is harmless
+    time.sleep(0.3)
+    assert len(rig.actions()) == stopped_at
+    robot.release_stop()
+    time.sleep(0.3)
+    assert len(rig.actions()) == stopped_at, "the release moved the robot by itself"
+    robot.speak("On reprend.", "fr")
+    assert grows(rig.actions, stopped_at)
+
+
+def test_an_interrupt_refuses_calls_until_cleared(rig: Rig) -> None:
+    robot = rig.robot
+    robot.connect()
+    robot.interrupt()
+    with pytest.raises(RobotError):
+        robot.speak("Bonjour !", "fr")
+    robot.clear_interrupt()
+    before = len(rig.actions())
+    robot.speak("Bonjour !", "fr")
+    assert grows(rig.actions, before)
+
+
+def test_out_of_bounds_arguments_are_refused_before_the_robot(rig: Rig) -> None:
+    robot = rig.robot
+    robot.connect()
+    time.sleep(0.3)
+    before = len(rig.actions())
+    with pytest.raises(ValueError):
+        robot.perform_gesture(hands_up(), 1.5)  # faster than authored
+    with pytest.raises(ValueError):
+        robot.perform_gesture(hands_up(), 0.0)
+    with pytest.raises(ValueError):
+        robot.look_at(math.nan, 0.0, 1.0)
+    with pytest.raises(ValueError):
+        robot.look_at(0.0, 0.0, 0.0)
+    with pytest.raises(ValueError):
+        robot.turn_base(MAX_TURN_RAD * 2, 0.5)
+    time.sleep(0.3)
+    assert len(rig.actions()) == before
+
+
+def test_a_robot_that_vanishes_raises_a_robot_error(rig: Rig) -> None:
+    robot = rig.robot
+    robot.connect()
+    rig.cut_off()
+    with pytest.raises(RobotError):
+        for _ in range(50):  # a real robot is found gone by the next call or its heartbeat
+            robot.speak("Bonjour !", "fr")
+            time.sleep(0.1)
+    with pytest.raises(RobotError):
+        robot.connect()
+    assert not robot.is_connected
