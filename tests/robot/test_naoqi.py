@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -22,26 +21,10 @@ from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.backends.registry import make_robot  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
 from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap  # noqa: E402
-from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
+from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
 from tests.robot.gestures import hands_up  # noqa: E402
 
 TOL = 1e-4  # qi.Float is 32-bit
-
-
-@pytest.fixture
-def fake() -> Iterator[FakeNaoqi]:
-    with running_fake() as robot:
-        yield robot
-
-
-@pytest.fixture
-def pepper(fake: FakeNaoqi) -> Iterator[NaoqiRobot]:
-    robot = robot_for(fake)
-    robot.connect()
-    try:
-        yield robot
-    finally:
-        robot.disconnect()
 
 
 def names_of(calls: list[dict[str, Any]]) -> list[str]:

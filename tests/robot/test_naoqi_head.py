@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import asyncio
 import time
-from collections.abc import Iterator
 from typing import Any
 
 import pytest
@@ -26,18 +25,12 @@ from server.robot.worker import RobotStopped, RobotWorker  # noqa: E402
 from server.safety.envelope import JOINT_LIMITS, MAX_JOINT_SPEED  # noqa: E402
 from server.vision.observation import PoseObservation  # noqa: E402
 from tests.robot.faces import SIZE, face_at, seen_from  # noqa: E402
-from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
-from tests.robot.test_naoqi_stop import until  # noqa: E402
+from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
+from tests.robot.workers import until  # noqa: E402
 
 TOL = 1e-4  # qi.Float is 32-bit
 CHILD = (0.5, 0.15)  # where the child is from the robot: to its left, a little below
 RESPOND = {"status": "running", "phase": "respond", "stop_latched": False}
-
-
-@pytest.fixture
-def fake() -> Iterator[FakeNaoqi]:
-    with running_fake() as robot:
-        yield robot
 
 
 def head_moves(fake: FakeNaoqi) -> list[list[Any]]:

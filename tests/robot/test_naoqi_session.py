@@ -5,7 +5,7 @@ from __future__ import annotations
 import asyncio
 import shutil
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +25,7 @@ from server.robot.worker import RobotWorker  # noqa: E402
 from server.safety.envelope import JOINT_LIMITS  # noqa: E402
 from server.vision.classifier import PoseScores  # noqa: E402
 from server.vision.observation import PoseObservation  # noqa: E402
-from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
+from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
 
 TOL = 1e-4
 RHYME = "hands-up"
@@ -50,12 +50,6 @@ def short_library(tmp: Path) -> RhymeLibrary:
     library = load_library(tmp)
     assert not library.errors, library.errors
     return library
-
-
-@pytest.fixture
-def fake() -> Iterator[FakeNaoqi]:
-    with running_fake(speech_scale=0.02) as robot:
-        yield robot
 
 
 class Game:

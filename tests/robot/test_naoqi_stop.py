@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import asyncio
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +21,7 @@ from server.robot.worker import RobotInterrupted, RobotStopped, RobotWorker  # n
 from server.safety.stop import LATCH_FILE, StopLatch  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
 from tests.robot.gestures import hands_up  # noqa: E402
+from tests.robot.workers import running_worker, until  # noqa: E402
 
 LONG = "Une longue phrase que le robot dit très lentement, mot après mot, pour les enfants."
 MOVING = {
@@ -35,28 +36,7 @@ MOVING = {
 }
 
 
-@pytest.fixture
-def fake() -> Iterator[FakeNaoqi]:
-    with running_fake(speech_scale=1.0) as robot:
-        yield robot
-
-
-@pytest.fixture
-def pepper(fake: FakeNaoqi) -> Iterator[NaoqiRobot]:
-    robot = robot_for(fake)
-    robot.connect()
-    try:
-        yield robot
-    finally:
-        robot.disconnect()
-
-
-async def until(condition: Callable[[], bool], within: float = 20.0) -> None:
-    end = time.monotonic() + within
-    while not condition():
-        if time.monotonic() > end:
-            raise AssertionError("timed out")
-        await asyncio.sleep(0.02)
+FAKE_SPEECH_SCALE = 1.0  # the fake speaks at the real pace: speech long enough to be cut
 
 
 def moving(calls: list[dict[str, Any]]) -> list[str]:
@@ -112,10 +92,7 @@ def test_interrupt_silences_a_blocking_say_and_the_worker_goes_on(fake: FakeNaoq
     robot = robot_for(fake)
 
     async def main() -> None:
-        worker = RobotWorker(robot, poll_s=0.1)
-        worker.start()
-        try:
-            await until(lambda: worker.is_connected)
+        async with running_worker(robot) as worker:
             speech = asyncio.ensure_future(worker.speak(LONG, "fr"))
             queued = asyncio.ensure_future(worker.perform_gesture(hands_up(), 1.0))
             await asyncio.to_thread(fake.wait_call, "ALTextToSpeech.say")
@@ -135,8 +112,6 @@ def test_interrupt_silences_a_blocking_say_and_the_worker_goes_on(fake: FakeNaoq
             assert not worker.stop_latched
             await worker.speak("Encore ?", "fr")
             assert fake.calls("ALTextToSpeech.say")[-1]["args"] == ["Encore ?"]
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
 
@@ -147,10 +122,7 @@ def test_a_reconnect_while_stopped_moves_nothing_until_asked_after_release(
     robot = robot_for(fake)
 
     async def main() -> None:
-        worker = RobotWorker(robot, poll_s=0.1, reconnect_max_s=0.3)
-        worker.start()
-        try:
-            await until(lambda: worker.is_connected)
+        async with running_worker(robot, reconnect_max_s=0.3) as worker:
             assert worker.emergency_stop().acknowledged
             fake.kill()
             await until(lambda: not worker.is_connected)
@@ -171,8 +143,6 @@ def test_a_reconnect_while_stopped_moves_nothing_until_asked_after_release(
             ]
             neutral, gesture = fake.calls("ALMotion.angleInterpolation")[:2]
             assert len(neutral["args"][0]) > len(gesture["args"][0])
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
 
@@ -185,10 +155,7 @@ def test_a_robot_whose_own_life_registers_late_has_it_quieted_before_it_moves() 
         robot = robot_for(fake)
 
         async def main() -> None:
-            worker = RobotWorker(robot, poll_s=0.1, reconnect_max_s=0.3)
-            worker.start()
-            try:
-                await until(lambda: worker.is_connected)
+            async with running_worker(robot, reconnect_max_s=0.3) as worker:
                 assert not fake.calls("ALAutonomousLife.setAutonomousAbilityEnabled")
                 await asyncio.sleep(2.0)  # now it is there
                 await worker.perform_gesture(hands_up(), 1.0)
@@ -196,8 +163,6 @@ def test_a_robot_whose_own_life_registers_late_has_it_quieted_before_it_moves() 
                 sequence = moving(fake.calls())
                 assert sequence[:2] == ["ALAutonomousLife.setState", "ALMotion.wakeUp"], sequence
                 assert fake.calls("ALAutonomousLife.setAutonomousAbilityEnabled")
-            finally:
-                await asyncio.to_thread(worker.stop, 30.0)
 
         asyncio.run(main())
 
@@ -206,10 +171,7 @@ def test_a_robot_lost_after_a_pause_reconnects(fake: FakeNaoqi) -> None:
     robot = robot_for(fake)
 
     async def main() -> None:
-        worker = RobotWorker(robot, poll_s=0.1, reconnect_max_s=0.3)
-        worker.start()
-        try:
-            await until(lambda: worker.is_connected)
+        async with running_worker(robot, reconnect_max_s=0.3) as worker:
             speech = asyncio.ensure_future(worker.speak(LONG, "fr"))
             await asyncio.to_thread(fake.wait_call, "ALTextToSpeech.say")
             cut = worker.interrupt()  # the pause; nothing is asked of the robot afterwards
@@ -227,8 +189,6 @@ def test_a_robot_lost_after_a_pause_reconnects(fake: FakeNaoqi) -> None:
             # ... and the next motion wakes it: the old interrupt does not cut the wake-up.
             await worker.rest()
             assert fake.calls("ALMotion.wakeUp")
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
 
@@ -271,10 +231,7 @@ def test_a_stopped_worker_refuses_at_once_over_qi(fake: FakeNaoqi) -> None:
     robot = robot_for(fake)
 
     async def main() -> None:
-        worker = RobotWorker(robot, poll_s=0.1)
-        worker.start()
-        try:
-            await until(lambda: worker.is_connected)
+        async with running_worker(robot) as worker:
             worker.emergency_stop()
             fake.clear()
             with pytest.raises(RobotStopped):
@@ -282,8 +239,6 @@ def test_a_stopped_worker_refuses_at_once_over_qi(fake: FakeNaoqi) -> None:
             with pytest.raises(RobotStopped):
                 await worker.rest()
             assert moving(fake.calls()) == []
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
 
@@ -356,10 +311,7 @@ def test_pepper_s_own_life_is_quiet_from_the_connect_under_the_stop_and_after_th
     robot = robot_for(fake)
 
     async def main() -> None:
-        worker = RobotWorker(robot, poll_s=0.1, reconnect_max_s=0.3)
-        worker.start()
-        try:
-            await until(lambda: worker.is_connected)
+        async with running_worker(robot, reconnect_max_s=0.3) as worker:
             assert moves_by_itself(fake.calls()) == []
             assert moving(fake.calls()) == []  # quieting moved nothing
             mark = len(fake.calls())
@@ -372,8 +324,6 @@ def test_pepper_s_own_life_is_quiet_from_the_connect_under_the_stop_and_after_th
             assert len(fake.calls()[mark:]) >= 4  # sent again by the stop
             assert worker.release_stop() == ""
             await worker.perform_gesture(hands_up(), 1.0)  # awake: life disabled by the game
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
     calls = fake.calls()

@@ -10,7 +10,6 @@ from __future__ import annotations
 import asyncio
 import math
 import time
-from collections.abc import Callable, Iterator
 
 import pytest
 
@@ -20,44 +19,21 @@ pytestmark = pytest.mark.qi_process
 
 from server.devices.errors import RobotError  # noqa: E402
 from server.game.getters import SOUND_URL  # noqa: E402
-from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.worker import (  # noqa: E402
     RobotCallError,
     RobotInterrupted,
     RobotStopped,
-    RobotWorker,
 )
 from server.safety.envelope import MAX_TURN_RAD, MAX_TURN_SPEED_RAD_S  # noqa: E402
-from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
+from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
+from tests.robot.workers import running_worker  # noqa: E402
 
 SLOW = 0.1  # rad/s: a turn long enough to be cut in the middle
 
 
-@pytest.fixture
-def fake() -> Iterator[FakeNaoqi]:
-    with running_fake() as robot:
-        yield robot
-
-
-async def until(condition: Callable[[], bool], within: float = 20.0) -> None:
-    end = time.monotonic() + within
-    while not condition():
-        if time.monotonic() > end:
-            raise AssertionError("timed out")
-        await asyncio.sleep(0.02)
-
-
-async def started(robot: NaoqiRobot) -> RobotWorker:
-    worker = RobotWorker(robot, poll_s=0.1)
-    worker.start()
-    await until(lambda: worker.is_connected)
-    return worker
-
-
 def test_a_turn_is_a_rotation_on_the_spot_within_its_bounds(fake: FakeNaoqi) -> None:
     async def main() -> None:
-        worker = await started(robot_for(fake))
-        try:
+        async with running_worker(robot_for(fake)) as worker:
             fake.clear()
             begun = time.monotonic()
             await worker.turn_base(math.radians(15), math.radians(20))
@@ -70,8 +46,6 @@ def test_a_turn_is_a_rotation_on_the_spot_within_its_bounds(fake: FakeNaoqi) -> 
             assert fake.ends("ALMotion.moveTo")[-1]["cut"] is False
             assert took >= 0.7, "it waited for the turn (15° at 20°/s)"
             assert not fake.calls("ALMotion.moveToward")
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
 
@@ -80,16 +54,13 @@ def test_a_turn_too_large_or_too_fast_is_refused_before_it_reaches_the_robot(
     fake: FakeNaoqi,
 ) -> None:
     async def main() -> None:
-        worker = await started(robot_for(fake))
-        try:
+        async with running_worker(robot_for(fake)) as worker:
             fake.clear()
             with pytest.raises(RobotCallError, match="within ±20°"):
                 await worker.turn_base(MAX_TURN_RAD + 0.01, 0.2)
             with pytest.raises(RobotCallError, match="speed"):
                 await worker.turn_base(0.2, MAX_TURN_SPEED_RAD_S + 0.01)
             assert fake.calls("ALMotion.moveTo") == []
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
 
@@ -100,8 +71,7 @@ def test_the_emergency_stop_cuts_a_turn_and_none_starts_until_the_release(
     robot = robot_for(fake)
 
     async def main() -> None:
-        worker = await started(robot)
-        try:
+        async with running_worker(robot) as worker:
             fake.clear()
             turn = asyncio.ensure_future(worker.turn_base(MAX_TURN_RAD, SLOW))  # 3.5 s
             (move,) = await asyncio.to_thread(fake.wait_call, "ALMotion.moveTo")
@@ -124,16 +94,13 @@ def test_the_emergency_stop_cuts_a_turn_and_none_starts_until_the_release(
             assert len(fake.calls("ALMotion.moveTo")) == 1, "the release moves nothing"
             await worker.turn_base(-0.1, 0.3)
             assert fake.calls("ALMotion.moveTo")[-1]["args"][2] == pytest.approx(-0.1, abs=1e-5)
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
 
 
 def test_a_pause_cuts_a_turn_too(fake: FakeNaoqi) -> None:
     async def main() -> None:
-        worker = await started(robot_for(fake))
-        try:
+        async with running_worker(robot_for(fake)) as worker:
             fake.clear()
             turn = asyncio.ensure_future(worker.turn_base(MAX_TURN_RAD, SLOW))
             await asyncio.to_thread(fake.wait_call, "ALMotion.moveTo")
@@ -145,8 +112,6 @@ def test_a_pause_cuts_a_turn_too(fake: FakeNaoqi) -> None:
             ends = await asyncio.to_thread(fake.ends, "ALMotion.moveTo")
             assert ends and ends[-1]["cut"] is True
             assert not worker.stop_latched
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())
 
@@ -173,8 +138,7 @@ def test_the_heading_counts_what_the_base_did_by_its_odometry(fake: FakeNaoqi) -
     way home brings the base back to where it was set down."""
 
     async def main() -> None:
-        worker = await started(robot_for(fake))
-        try:
+        async with running_worker(robot_for(fake)) as worker:
             await worker.rest()  # awake
             for i in range(3):
                 turn = asyncio.ensure_future(worker.turn_base(-MAX_TURN_RAD, SLOW * 2))
@@ -196,7 +160,5 @@ def test_the_heading_counts_what_the_base_did_by_its_odometry(fake: FakeNaoqi) -
             fake.fail("ALMotion.moveTo", "")
             await worker.turn_home(MAX_TURN_SPEED_RAD_S)
             assert worker.heading_rad == pytest.approx(0.0, abs=math.radians(1))
-        finally:
-            await asyncio.to_thread(worker.stop, 30.0)
 
     asyncio.run(main())

@@ -25,7 +25,7 @@ pytestmark = pytest.mark.qi_process
 
 from server.rhymes import RhymeLibrary, load_library  # noqa: E402
 from server.robot.worker import RobotCallError, RobotWorker  # noqa: E402
-from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
+from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
 from tests.robot.gestures import hands_up  # noqa: E402
 from tests.robot.test_naoqi_session import Game, short_library  # noqa: E402
 
@@ -38,10 +38,7 @@ LONG = "Une longue phrase que le robot dit lentement, mot après mot, pour les e
 SONG = Path("rhymes/hands-up/song.ogg")
 
 
-@pytest.fixture
-def fake() -> Iterator[FakeNaoqi]:
-    with running_fake(speech_scale=1.0) as robot:
-        yield robot
+FAKE_SPEECH_SCALE = 1.0  # the fake speaks at the real pace: speech long enough to be cut
 
 
 async def until(condition: Callable[[], bool], within: float, what: str) -> None:

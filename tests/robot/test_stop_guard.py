@@ -21,18 +21,15 @@ from server.robot.worker import RobotWorker  # noqa: E402
 from server.safety.stop import LATCH_FILE, StopLatch  # noqa: E402
 from tests.commands.test_shutdown import token_for  # noqa: E402
 from tests.conftest import ADMIN_PASSWORD  # noqa: E402
-from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
-from tests.robot.test_naoqi_stop import until  # noqa: E402
+from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
+from tests.robot.workers import until  # noqa: E402
 from tests.server_process import Server  # noqa: E402
 
 LIMIT_S = 0.4  # the guard's limit; it must have stopped the robot by 0.6 s
 LONG = "Une longue phrase que le robot dit très lentement, mot après mot, pour les enfants. " * 3
 
 
-@pytest.fixture
-def fake() -> Iterator[FakeNaoqi]:
-    with running_fake(speech_scale=1.0) as robot:
-        yield robot
+FAKE_SPEECH_SCALE = 1.0  # the fake speaks at the real pace: speech long enough to be cut
 
 
 def first_kill_after(fake: FakeNaoqi, t0: float, within: float = 10.0) -> float | None:

@@ -53,6 +53,18 @@ def grows(actions: Callable[[], list[str]], since: int, within: float = 5.0) -> 
     return len(actions()) > since
 
 
+def moving_calls(robot: Robot) -> list[tuple[str, Callable[[], object]]]:
+    """Each call that moves the robot or makes it sound, with harmless arguments."""
+    return [
+        ("speak", lambda: robot.speak("Bonjour !", "fr")),
+        ("gesture", lambda: robot.perform_gesture(hands_up(), 1.0)),
+        ("rest", robot.rest),
+        ("look", lambda: robot.look_at(0.2, 0.0, 1.0)),
+        ("turn", lambda: robot.turn_base(0.1, 0.5)),
+        ("sound", lambda: robot.play_sound("/static/sounds/chime.wav", 0.05)),
+    ]
+
+
 def test_every_registered_backend_has_a_rig() -> None:
     missing = [name for name in ROBOT_TYPES if name not in RIGS]
     assert not missing, (
@@ -75,15 +87,7 @@ def test_building_reaches_nothing_and_connect_without_moving_moves_nothing(rig: 
 def test_each_call_that_moves_or_sounds_reaches_the_robot(rig: Rig) -> None:
     robot = rig.robot
     robot.connect()
-    calls: list[tuple[str, Callable[[], object]]] = [
-        ("speak", lambda: robot.speak("Bonjour !", "fr")),
-        ("gesture", lambda: robot.perform_gesture(hands_up(), 1.0)),
-        ("rest", robot.rest),
-        ("look", lambda: robot.look_at(0.2, 0.0, 1.0)),
-        ("turn", lambda: robot.turn_base(0.1, 0.5)),
-        ("sound", lambda: robot.play_sound("/static/sounds/chime.wav", 0.05)),
-    ]
-    for what, call in calls:
+    for what, call in moving_calls(robot):
         before = len(rig.actions())
         call()
         assert grows(rig.actions, before), f"{what} did not reach the robot"
@@ -96,15 +100,7 @@ def test_the_stop_holds_every_moving_call_until_the_release(rig: Rig) -> None:
     assert report.acknowledged, report.message
     time.sleep(0.3)
     stopped_at = len(rig.actions())
-    refused: list[tuple[str, Callable[[], object]]] = [
-        ("speak", lambda: robot.speak("Bonjour !", "fr")),
-        ("gesture", lambda: robot.perform_gesture(hands_up(), 1.0)),
-        ("rest", robot.rest),
-        ("look", lambda: robot.look_at(0.2, 0.0, 1.0)),
-        ("turn", lambda: robot.turn_base(0.1, 0.5)),
-        ("sound", lambda: robot.play_sound("/static/sounds/chime.wav", 0.05)),
-    ]
-    for what, call in refused:
+    for what, call in moving_calls(robot):
         robot.clear_interrupt()  # as the worker does before each call: the stop outlasts it
         with pytest.raises(RobotError):
             call()
