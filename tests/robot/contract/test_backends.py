@@ -7,18 +7,21 @@ docs/backends.md says how, and tests/test_guides.py follows it with a dummy back
 
 from __future__ import annotations
 
+import asyncio
 import math
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Awaitable, Callable, Iterator
 
 import pytest
 
 from server.devices.errors import RobotError
 from server.robot.backends.base import Robot
 from server.robot.backends.registry import ROBOT_TYPES
+from server.robot.worker import RobotCallError
 from server.safety.envelope import MAX_TURN_RAD
 from tests.robot.contract.rigs import RIGS, Rig, has_qi
 from tests.robot.gestures import hands_up
+from tests.robot.workers import running_worker
 
 
 def _backends() -> list[object]:
@@ -130,23 +133,32 @@ def test_an_interrupt_refuses_calls_until_cleared(rig: Rig) -> None:
     assert grows(rig.actions, before)
 
 
-def test_out_of_bounds_arguments_are_refused_before_the_robot(rig: Rig) -> None:
-    robot = rig.robot
-    robot.connect()
-    time.sleep(0.3)
-    before = len(rig.actions())
-    with pytest.raises(ValueError):
-        robot.perform_gesture(hands_up(), 1.5)  # faster than authored
-    with pytest.raises(ValueError):
-        robot.perform_gesture(hands_up(), 0.0)
-    with pytest.raises(ValueError):
-        robot.look_at(math.nan, 0.0, 1.0)
-    with pytest.raises(ValueError):
-        robot.look_at(0.0, 0.0, 0.0)
-    with pytest.raises(ValueError):
-        robot.turn_base(MAX_TURN_RAD * 2, 0.5)
-    time.sleep(0.3)
-    assert len(rig.actions()) == before
+def test_the_worker_holds_every_backend_to_the_envelope(rig: Rig) -> None:
+    """A backend needs no safety code for the envelope: the worker refuses a motion out of
+    it before the backend is called."""
+
+    async def main() -> None:
+        async with running_worker(rig.robot) as worker:
+            await worker.rest()
+            await asyncio.sleep(0.3)
+            before = len(rig.actions())
+            refused: list[Callable[[], Awaitable[None]]] = [
+                lambda: worker.perform_gesture(hands_up(), 1.5),  # faster than authored
+                lambda: worker.perform_gesture(hands_up(), 0.0),
+                lambda: worker.turn_base(MAX_TURN_RAD * 2, 0.5),
+            ]
+            for call in refused:
+                with pytest.raises(RobotCallError):
+                    await call()
+            # A head target is queued without a coroutine: a bad one is refused at once.
+            with pytest.raises(ValueError):
+                worker.look_at(math.nan, 0.0, 1.0)
+            with pytest.raises(ValueError):
+                worker.look_at(0.0, 0.0, 0.0)
+            await asyncio.sleep(0.3)
+            assert len(rig.actions()) == before
+
+    asyncio.run(main())
 
 
 def test_a_robot_that_vanishes_raises_a_robot_error(rig: Rig) -> None:
