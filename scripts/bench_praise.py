@@ -49,10 +49,10 @@ from server.game.settings import SessionSettings
 from server.paths import SHARED_DATA_DIR
 from server.robot.backends.sim.config import SimRobotConfig
 from server.services import open_services
+from server.vision.cameras.base import SkeletonSource
 from server.vision.openpose_json import iter_json_files, read_openpose
 from server.vision.pipeline import PosePipeline
 from server.vision.skeleton import Skeleton
-from server.vision.sources import SkeletonSource
 
 POSES_DIR = SHARED_DATA_DIR / "kinect-poses-dev"
 RHYME = "mains-en-lair"

@@ -17,7 +17,7 @@ joint as wrong. Unlabelled joints (v = 0) are not scored.
 ``--max-side N`` (or ``--scale F``) first shrinks each photo (area averaging, as a camera's
 lower resolution bins pixels) so that its longer side is at most N pixels, with the
 ground truth and the person's box scaled alike: ``--max-side 320`` puts a 640x480 photo at
-the robot camera's default 320x240 (server/vision/naoqi_camera.py).
+the robot camera's default 320x240 (server/vision/cameras/naoqi/source.py).
 
 Usage: .venv/bin/python scripts/pck.py [--data DIR] [--alpha 0.2] [--max-side N | --scale F]
 [--json]

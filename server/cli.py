@@ -16,8 +16,8 @@ import sys
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
-from server.camera_spec import SPEC_HELP
 from server.roles import ROLES
+from server.vision.cameras.registry import SPEC_HELP
 
 
 class _RobotTypes:

@@ -2,8 +2,8 @@
 
 Nested fields use ``__``: ``COMPTINE_ROBOT__TYPE=naoqi COMPTINE_ROBOT__URL=tcp://...``. The robot
 backend is a discriminated union on ``type`` (one config class per backend, beside its code:
-server/robot/backends/registry.py), the camera a spec string parsed by
-:func:`server.camera_spec.parse_camera_spec` when the server starts.
+server/robot/backends/registry.py), the camera one on ``kind`` (server/vision/cameras/
+registry.py) whose shorthand, a spec string, is parsed as the settings are read.
 Nothing here is built at import time: :func:`get_settings` reads the environment on first use.
 """
 
@@ -12,16 +12,17 @@ from __future__ import annotations
 import logging
 from functools import lru_cache
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import Field, SecretStr, model_validator
-from pydantic_settings import BaseSettings, SettingsConfigDict
+from pydantic import BeforeValidator, Field, SecretStr, model_validator
+from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
-from server.camera_spec import camera_kind
-from server.devices.pepper.camera_format import NaoqiCameraConfig
+from server.devices.pepper.head_camera import HeadCameraFormat
 from server.paths import MODELS_DIR, REPO_ROOT, RHYMES_DIR
 from server.robot.backends.registry import RobotConfig
 from server.robot.backends.sim.config import SimRobotConfig
+from server.vision.cameras.registry import SPEC_HELP, CameraConfig, camera_from_setting
+from server.vision.cameras.sim_child.config import SimChildCameraConfig
 
 logger = logging.getLogger(__name__)
 
@@ -66,14 +67,15 @@ class Settings(BaseSettings):
         title="Robot",
         description="Which robot plays: the simulated one (sim) or a Pepper (naoqi).",
     )
-    camera: str = Field(
-        default="sim-child",
+    # A spec string is the camera's shorthand (COMPTINE_CAMERA=webcam:0, --camera): parsed
+    # here, once, not decoded as JSON first; COMPTINE_CAMERA__KIND=... gives the fields.
+    camera: Annotated[CameraConfig, NoDecode, BeforeValidator(camera_from_setting)] = Field(
+        default_factory=SimChildCameraConfig,
         title="Camera",
-        description="Camera spec: sim-child, webcam:N, file:PATH, url:URL, browser, naoqi, "
-        "replay:PATH.",
+        description=f"Camera spec: {SPEC_HELP}.",
     )
-    naoqi_camera: NaoqiCameraConfig = Field(
-        default_factory=NaoqiCameraConfig,
+    naoqi_camera: HeadCameraFormat = Field(
+        default_factory=HeadCameraFormat,
         title="Robot camera",
         description="Resolution, colour space and rate of the naoqi camera, e.g. "
         "COMPTINE_NAOQI_CAMERA__RESOLUTION=vga.",
@@ -276,7 +278,7 @@ class Settings(BaseSettings):
 
     def simulated_child(self) -> bool:
         """Whether the camera is the simulated child (``sim-child`` or ``sim-child:SEED``)."""
-        return camera_kind(self.camera) == "sim-child"
+        return self.camera.kind == "sim-child"
 
     def store_url(self) -> str:
         """The database to use: ``database_url``, else ``sqlite:///<data_dir>/comptine.db``."""

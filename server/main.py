@@ -120,7 +120,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(BodyLimit, timeout_s=settings.request_body_timeout_s)
     app.add_middleware(OriginCheck, public_base_url=settings.public_base_url)
     app.add_middleware(SecurityHeaders)
-    app.add_middleware(FrameLimits, limit=frame_limit(settings.camera))
+    app.add_middleware(FrameLimits, limit=frame_limit(settings.camera.kind))
     app.add_middleware(LoginRenewal)
     app.add_middleware(StopStamp)  # first of all: a command's stamp is when it arrived
     return app

@@ -43,7 +43,7 @@ from server.robot.worker import RobotWorker
 from server.safety.heading import HEADING_FILE, Heading
 from server.safety.stop import LATCH_FILE, LoopWatchdog, StopLatch
 from server.store import Store, open_store
-from server.vision.cameras import BrowserCamera
+from server.vision.cameras.browser.source import BrowserCamera
 from server.vision.classifier import PoseClassifier, load_classifier
 from server.vision.estimator import config_from_spec
 from server.vision.estimators import load_estimator
@@ -312,7 +312,7 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     # The credentials that may act now may also stop the robot, database or not.
     digests = await asyncio.to_thread(accounts.store.credential_digests)
     services.stop_passes.remember_digests(digests)
-    view = camera_view(settings.camera, settings.camera_hfov_deg)
+    view = camera_view(settings.camera.kind, settings.camera_hfov_deg)
     services.gaze = GazeDirector(robot, HeadFollower(view), enabled=settings.head_follow)
     followers.append(services.gaze.follow_state)
     followers.append(_chart_prerender(services, store, stack).follow_state)
@@ -451,7 +451,7 @@ async def _first_frame(services: Services, timeout_s: float) -> None:
     await asyncio.sleep(0)  # let the pipeline's "connected" hand-over run first
     if not services.camera_connected():
         logger.warning(
-            "no frame from camera %s yet: sessions wait for it", services.settings.camera
+            "no frame from camera %s yet: sessions wait for it", services.settings.camera.spec
         )
 
 

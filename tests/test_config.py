@@ -16,7 +16,7 @@ def test_the_defaults_are_the_embedded_demo_and_private(monkeypatch: pytest.Monk
     settings = Settings()
     assert (settings.host, settings.port) == ("127.0.0.1", 8000)
     assert isinstance(settings.robot, SimRobotConfig)
-    assert settings.camera == "sim-child"
+    assert settings.camera.spec == "sim-child"
     assert settings.classifier == "mains-en-lair"
     assert (settings.confidence_threshold, settings.hold_s, settings.response_window_s) == (
         0.5,

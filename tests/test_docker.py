@@ -76,4 +76,4 @@ def test_compose_serves_port_8000_keeps_data_and_points_at_the_robot(
     assert isinstance(settings.robot, NaoqiRobotConfig)
     assert settings.robot.url == "tcp://192.168.1.10:9559"
     assert settings.robot.tablet_base_url == "http://192.168.1.20:8000"
-    assert settings.data_dir == Path("/data") and settings.camera == "naoqi"
+    assert settings.data_dir == Path("/data") and settings.camera.spec == "naoqi"

@@ -14,9 +14,8 @@ import re
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from server.camera_spec import camera_kind
 from server.game.hub import encode
-from server.vision.cameras import MAX_JPEG_BYTES
+from server.vision.cameras.browser.limits import MAX_JPEG_BYTES
 
 logger = logging.getLogger(__name__)
 
@@ -58,9 +57,9 @@ def nesting_depth(text: str) -> int:
     return deepest
 
 
-def frame_limit(camera: str) -> int:
-    """The largest socket frame a server with this camera spec reads, in characters."""
-    return MAX_FRAME_CHARS if camera_kind(camera) == "browser" else SMALL_FRAME_CHARS
+def frame_limit(camera_kind: str) -> int:
+    """The largest socket frame a server with this kind of camera reads, in characters."""
+    return MAX_FRAME_CHARS if camera_kind == "browser" else SMALL_FRAME_CHARS
 
 
 def refusal(text: str, limit: int = MAX_FRAME_CHARS) -> str | None:

@@ -11,7 +11,6 @@ from fastapi.concurrency import run_in_threadpool
 
 from server.api.guards.credentials import principal_of
 from server.api.schemas import Health
-from server.camera_spec import camera_kind
 from server.deps import ServicesDep
 
 logger = logging.getLogger(__name__)
@@ -43,7 +42,7 @@ async def health(request: Request, services: ServicesDep) -> Health:
         version=package_version(),
         robot=services.settings.robot.type,
         robot_connected=robot_ok,
-        camera=camera_kind(services.settings.camera) or "unknown",
+        camera=services.settings.camera.kind,
         camera_connected=camera_ok,
         active_session=active.session_id if therapist and active is not None else None,
         rhymes=len(services.library.rhymes),

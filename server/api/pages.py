@@ -33,7 +33,7 @@ def dashboard(request: Request, services: ServicesDep) -> HTMLResponse:
     context = {
         "allow_images": settings.allow_images,
         "robot_type": settings.robot.type,
-        "camera": settings.camera,
+        "camera": settings.camera.spec,
         "response_window_s": settings.response_window_s,
         "hold_s": settings.hold_s,
         "prompt_levels": PROMPT_LEVELS,

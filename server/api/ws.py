@@ -20,7 +20,8 @@ from server.deps import ServicesDep
 from server.game.engine import GameSession, InvalidAction
 from server.game.hub import HubClient
 from server.services import Services
-from server.vision.cameras import MAX_JPEG_BYTES, FrameRefused
+from server.vision.cameras.browser.limits import MAX_JPEG_BYTES
+from server.vision.cameras.browser.source import FrameRefused
 
 logger = logging.getLogger(__name__)
 

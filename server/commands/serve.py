@@ -45,16 +45,11 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
 
 def check(settings: Settings) -> str | None:
     """A sentence saying why these settings cannot start, or None when they can."""
-    from server.camera_spec import parse_camera_spec
     from server.devices.errors import BackendUnavailable
     from server.events import null_publish
     from server.robot.backends.registry import make_robot
 
-    try:
-        camera = parse_camera_spec(settings.camera)
-    except ValueError as exc:
-        return f"--camera {settings.camera}: {exc}"
-    if camera.kind == "naoqi" and settings.robot.type != "naoqi":
+    if settings.camera.kind == "naoqi" and settings.robot.type != "naoqi":
         return "--camera naoqi is the robot's own head camera: it needs --robot naoqi"
     try:
         make_robot(settings.robot, null_publish)  # builds nothing that runs
@@ -85,14 +80,15 @@ def run(args: argparse.Namespace) -> int:
     except ValidationError as exc:
         for error in exc.errors():
             where = ".".join(str(p) for p in error["loc"])
-            print(f"comptine serve: {where}: {error['msg']}", file=sys.stderr)
+            reason = str(error["msg"]).removeprefix("Value error, ")  # pydantic's own prefix
+            print(f"comptine serve: {where}: {reason}", file=sys.stderr)
         return 2
     problem = check(settings)
     if problem:
         print(f"comptine serve: {problem}", file=sys.stderr)
         return 2
     base = settings.base_url()
-    print(f"Comptine: robot {settings.robot.type}, camera {settings.camera}")
+    print(f"Comptine: robot {settings.robot.type}, camera {settings.camera.spec}")
     print(f"  therapist dashboard: {base}/dashboard")
     print("  child's tablet:      its pairing address is on the dashboard's account page")
     print(f"  API:                 {base}/docs")
@@ -120,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
         # camera, else a command) is never read whole, and a page gets few frames ahead of
         # the hub: 4, not 32 (four sockets flooding 2.4 MB frames held 430 MB with
         # uvicorn's defaults).
-        ws_max_size=frame_limit(settings.camera) + 1024,
+        ws_max_size=frame_limit(settings.camera.kind) + 1024,
         ws_max_queue=4,
         # No compression on the sockets: a camera frame (a JPEG) does not compress, and a
         # frame that does (2.4 MB of one letter) was a few KB on the wire for 2.4 MB of the

@@ -34,7 +34,6 @@ import math
 from collections import deque
 from dataclasses import dataclass
 
-from server.camera_spec import camera_kind
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, HeadPose
 from server.safety.envelope import clamp
 from server.vision.skeleton import Joint, Skeleton
@@ -75,14 +74,14 @@ class CameraView:
         return -math.atan((x - width / 2.0) / focal), math.atan((y - height / 2.0) / focal)
 
 
-def camera_view(camera_spec: str, hfov_deg: float | None = None) -> CameraView:
-    """The view of a camera spec: ``naoqi`` is Pepper's head camera, anything else fixed.
+def camera_view(kind: str, hfov_deg: float | None = None) -> CameraView:
+    """The view of a kind of camera: ``naoqi`` is Pepper's head camera, anything else fixed.
 
     Args:
-        camera_spec: the server's camera spec (``naoqi``, ``webcam:0``, ...).
+        kind: the server's camera's kind (``naoqi``, ``webcam``, ...).
         hfov_deg: the horizontal field of view, when known better than the default.
     """
-    moving = camera_kind(camera_spec) == "naoqi"
+    moving = kind == "naoqi"
     default = PEPPER_HFOV_DEG if moving else DEFAULT_HFOV_DEG
     return CameraView(math.radians(hfov_deg or default), moving)
 

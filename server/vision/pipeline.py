@@ -26,17 +26,17 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from server.camera_spec import parse_camera_spec
-from server.vision.cameras import BrowserCamera, open_camera
+from server.vision.cameras.base import CameraWiring, FrameSource, SkeletonSource, SourceConfig
+from server.vision.cameras.browser.source import BrowserCamera
+from server.vision.cameras.registry import open_camera
 from server.vision.child import ChildLock
 from server.vision.classifier import PoseClassifier, PoseScores
 from server.vision.observation import Person, PoseObservation
 from server.vision.skeleton import Skeleton
-from server.vision.sources import FrameSource, SkeletonSource
 from server.vision.tracking import SkeletonIds
 
 if TYPE_CHECKING:
-    from server.devices.pepper.camera_format import NaoqiCameraConfig
+    from server.devices.pepper.head_camera import HeadCameraFormat
     from server.devices.pepper.net import NaoqiTarget
 
 logger = logging.getLogger(__name__)
@@ -278,7 +278,7 @@ class PosePipeline:
 
 
 def open_pipeline(
-    spec: str,
+    camera: SourceConfig,
     *,
     recogniser: PoseRecogniser,
     on_observation: Callable[[PoseObservation], None],
@@ -290,12 +290,13 @@ def open_pipeline(
     fps: float = 15.0,
     seed: int = 0,
     robot_target: NaoqiTarget | None = None,
-    robot_camera: NaoqiCameraConfig | None = None,
+    robot_camera: HeadCameraFormat | None = None,
 ) -> PosePipeline:
-    """Build the pipeline of a camera spec (not started: call ``start()``).
+    """Build the pipeline of a camera (not started: call ``start()``).
 
     Args:
-        spec: the camera spec (see :func:`server.camera_spec.parse_camera_spec`).
+        camera: the camera's config (the settings' ``camera``; a spec string is parsed by
+            :func:`server.vision.cameras.registry.parse_camera_spec`).
         recogniser: e.g. ``Recogniser(load_classifier("mains-en-lair"))``.
         on_observation: called on ``loop`` per observation (``SessionManager.observe``).
         loop: the server's event loop.
@@ -309,17 +310,15 @@ def open_pipeline(
         robot_camera: resolution, colour space and rate of ``naoqi`` (its default if None).
 
     Raises:
-        ValueError: a bad spec, an image camera without ``load_estimator``, or ``naoqi``
-            without a NAOqi robot (or without ``qi``).
+        ValueError: an image camera without ``load_estimator``, or ``naoqi`` without a NAOqi
+            robot (or without ``qi``).
     """
-    config = parse_camera_spec(spec)
-    source = open_camera(
-        config, fps=fps, seed=seed, robot_target=robot_target, robot_camera=robot_camera
-    )
+    wiring = CameraWiring(fps, seed, robot_target, robot_camera)
+    source = open_camera(camera, wiring)
     estimator = None
     if isinstance(source, FrameSource):
         if load_estimator is None:
-            raise ValueError(f"camera {spec!r} gives images: a pose estimator is needed")
+            raise ValueError(f"camera {camera.spec!r} gives images: a pose estimator is needed")
         estimator = load_estimator()
     return PosePipeline(
         source,

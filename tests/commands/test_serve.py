@@ -19,7 +19,7 @@ def test_flags_override_the_settings() -> None:
     settings = settings_from_args(
         _args("--camera", "webcam:1", "--port", "8123", "--host", "0.0.0.0")
     )
-    assert (settings.camera, settings.port, settings.host) == ("webcam:1", 8123, "0.0.0.0")
+    assert (settings.camera.spec, settings.port, settings.host) == ("webcam:1", 8123, "0.0.0.0")
     assert settings.robot.type == "sim"
 
 
@@ -37,7 +37,7 @@ def test_a_bad_camera_or_robot_is_refused_with_a_sentence(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     assert run(_args("--camera", "telescope")) == 2
-    assert "--camera telescope" in capsys.readouterr().err
+    assert "camera: unknown camera 'telescope': use sim-child" in capsys.readouterr().err
     assert run(_args("--robot-url", "http://x")) == 2
     assert "not a NAOqi address" in capsys.readouterr().err
     assert run(_args("--camera", "naoqi")) == 2

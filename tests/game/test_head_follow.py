@@ -21,7 +21,7 @@ FPS = 15.0
 
 
 def test_the_image_s_right_is_the_robot_s_right_and_below_centre_is_down() -> None:
-    view = camera_view("webcam:0")
+    view = camera_view("webcam")
     assert not view.moves_with_head and math.degrees(view.hfov_rad) == pytest.approx(60.0)
     yaw, pitch = view.angles(640.0, 240.0, SIZE)  # the right edge, half the field of view
     assert yaw == pytest.approx(-math.radians(30.0)) and pitch == 0.0
@@ -46,7 +46,7 @@ def test_the_face_is_the_nose_else_the_eyes_else_the_ears_else_the_neck() -> Non
 
 
 def test_a_fidgeting_child_does_not_jitter_the_head() -> None:
-    follower = HeadFollower(camera_view("webcam:0"))
+    follower = HeadFollower(camera_view("webcam"))
     rng = np.random.default_rng(3)
     x, y = seen_from(follower.view, 0.3, 0.05)
     commands = []
@@ -62,7 +62,7 @@ def test_a_fidgeting_child_does_not_jitter_the_head() -> None:
 
 
 def test_targets_stay_within_the_limits_and_come_at_most_five_times_a_second() -> None:
-    follower = HeadFollower(camera_view("webcam:0", 170.0))  # a fish-eye: angles up to 85 deg
+    follower = HeadFollower(camera_view("webcam", 170.0))  # a fish-eye: angles up to 85 deg
     times = []
     for i in range(int(10 * FPS)):
         t = i / FPS

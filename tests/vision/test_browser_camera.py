@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
-from server.vision.cameras import BrowserCamera, FrameRefused, jpeg_size
+from server.vision.cameras.browser.source import BrowserCamera, FrameRefused, jpeg_size
 from server.vision.classifier import load_classifier
 from server.vision.pipeline import PosePipeline
 from server.vision.recogniser import Recogniser

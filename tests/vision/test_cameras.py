@@ -8,34 +8,40 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
+from pydantic import BaseModel
 
-from server.camera_spec import parse_camera_spec
 from server.paths import SHARED_DATA_DIR
-from server.vision.cameras import (
-    BrowserCamera,
-    CaptureCamera,
-    ReplaySource,
-    open_camera,
-    open_frame_capture,
-)
+from server.vision.cameras.base import CameraWiring
+from server.vision.cameras.browser.source import BrowserCamera
+from server.vision.cameras.opencv.config import VideoFileConfig
+from server.vision.cameras.opencv.source import CaptureCamera
+from server.vision.cameras.registry import open_camera, parse_camera_spec
+from server.vision.cameras.replay.source import ReplaySource
+from server.vision.cameras.sim_child.source import SimChildSource
 from server.vision.openpose_json import write_openpose
-from server.vision.sim_child import SimChildSource
 from server.vision.skeleton import Skeleton
 
 VIDEO = SHARED_DATA_DIR / "videos" / "mmpose_demo.mp4"  # 5 frames, 5 fps, 960x540
 
 
 def test_specs_parse_into_sources(tmp_path: Path) -> None:
-    assert parse_camera_spec("sim-child").kind == "sim-child"
+    def fields(spec: str) -> dict[str, object]:
+        config = parse_camera_spec(spec)
+        assert isinstance(config, BaseModel)
+        return config.model_dump()
+
+    assert fields("sim-child") == {"kind": "sim-child", "seed": None}
     assert parse_camera_spec("sim-child").gives_skeletons
-    assert parse_camera_spec("sim-child").seed is None
-    assert parse_camera_spec("sim-child:3").seed == 3
-    assert parse_camera_spec("webcam:2").index == 2
-    assert parse_camera_spec("webcam").index == 0
-    assert parse_camera_spec(f"file:{tmp_path}").path == tmp_path
-    assert parse_camera_spec("url:rtsp://cam.local/stream").url == "rtsp://cam.local/stream"
+    assert fields("sim-child:3")["seed"] == 3
+    assert fields("webcam:2")["index"] == 2
+    assert fields("webcam")["index"] == 0
+    assert fields(f"file:{tmp_path}")["path"] == tmp_path
+    assert fields("url:rtsp://cam.local/stream")["url"] == "rtsp://cam.local/stream"
     assert parse_camera_spec("browser").kind == "browser"
     assert parse_camera_spec(f"replay:{tmp_path}").gives_skeletons
+    # A spec is the shorthand of its config: it parses back to the same one.
+    for spec in ("sim-child:3", "webcam:2", f"file:{tmp_path}", "browser", "naoqi"):
+        assert parse_camera_spec(parse_camera_spec(spec).spec) == parse_camera_spec(spec)
 
 
 @pytest.mark.parametrize(
@@ -80,7 +86,7 @@ def test_open_camera_gives_the_right_kind_of_source() -> None:
 def test_a_video_file_plays_at_its_rate_and_loops() -> None:
     if not VIDEO.is_file():
         pytest.skip(f"no recording at {VIDEO}")
-    camera = open_frame_capture(parse_camera_spec(f"file:{VIDEO}"))
+    camera = VideoFileConfig(path=VIDEO).open(CameraWiring())
     camera.start()
     try:
         first = camera.wait_frame(5.0)

@@ -14,21 +14,22 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 # Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
 pytestmark = pytest.mark.qi_process
 
-from server.camera_spec import CameraConfig, parse_camera_spec  # noqa: E402
 from server.config import Settings  # noqa: E402
-from server.devices.pepper.camera_format import (  # noqa: E402
+from server.devices.pepper.head_camera import (  # noqa: E402
     DEFAULT_FORMAT,
     K_BGR,
     K_RGB,
     K_YUV422,
-    NaoqiCameraConfig,
+    HeadCameraFormat,
 )
 from server.devices.pepper.net import NaoqiTarget  # noqa: E402
 from server.paths import SHARED_DATA_DIR  # noqa: E402
-from server.vision.cameras import open_camera  # noqa: E402
+from server.vision.cameras.base import CameraWiring  # noqa: E402
+from server.vision.cameras.naoqi.config import NaoqiCameraConfig  # noqa: E402
+from server.vision.cameras.naoqi.source import NaoqiCamera, image_from_remote  # noqa: E402
+from server.vision.cameras.registry import open_camera, parse_camera_spec  # noqa: E402
 from server.vision.classifier import load_classifier  # noqa: E402
 from server.vision.estimators import load_estimator  # noqa: E402
-from server.vision.naoqi_camera import NaoqiCamera, image_from_remote  # noqa: E402
 from server.vision.observation import PoseObservation  # noqa: E402
 from server.vision.pipeline import open_pipeline  # noqa: E402
 from server.vision.recogniser import Recogniser  # noqa: E402
@@ -74,26 +75,28 @@ def test_a_yuv422_image_becomes_bgr() -> None:
 def test_the_default_format_fits_a_clinic_wifi_and_can_be_changed(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    assert NaoqiCameraConfig(resolution="qvga", color_space="yuv422", fps=15.0) == DEFAULT_FORMAT
+    assert HeadCameraFormat(resolution="qvga", color_space="yuv422", fps=15.0) == DEFAULT_FORMAT
     assert Settings().naoqi_camera == DEFAULT_FORMAT
     assert DEFAULT_FORMAT.frame_bytes == 320 * 240 * 2
     assert 18 < DEFAULT_FORMAT.mbit_per_s < 19  # VGA BGR at 15 fps: 110 Mbit/s
-    assert round(NaoqiCameraConfig(resolution="vga", color_space="bgr", fps=15.0).mbit_per_s) == 111
+    assert round(HeadCameraFormat(resolution="vga", color_space="bgr", fps=15.0).mbit_per_s) == 111
     monkeypatch.setenv("COMPTINE_NAOQI_CAMERA__RESOLUTION", "vga")
     monkeypatch.setenv("COMPTINE_NAOQI_CAMERA__FPS", "10")
-    assert Settings().naoqi_camera == NaoqiCameraConfig(
+    assert Settings().naoqi_camera == HeadCameraFormat(
         resolution="vga", color_space="yuv422", fps=10.0
     )
 
 
 def test_the_camera_is_of_the_robot_it_is_handed() -> None:
     driven = NaoqiTarget("tcps://10.0.0.7:9503", "nao", "secret")
-    camera = open_camera(parse_camera_spec("naoqi"), robot_target=driven)
+    camera = open_camera(parse_camera_spec("naoqi"), CameraWiring(robot_target=driven))
     assert isinstance(camera, NaoqiCamera) and camera.target is driven
     # The same robot named by URL keeps its login; another URL is another robot.
-    same = open_camera(CameraConfig("naoqi", url="tcps://10.0.0.7:9503"), robot_target=driven)
+    same = open_camera(
+        NaoqiCameraConfig(url="tcps://10.0.0.7:9503"), CameraWiring(robot_target=driven)
+    )
     assert isinstance(same, NaoqiCamera) and same.target is driven
-    other = open_camera(CameraConfig("naoqi", url="10.0.0.8"), robot_target=driven)
+    other = open_camera(NaoqiCameraConfig(url="10.0.0.8"), CameraWiring(robot_target=driven))
     assert isinstance(other, NaoqiCamera) and other.target == NaoqiTarget("tcp://10.0.0.8:9559")
     with pytest.raises(ValueError, match="needs the NAOqi robot"):
         open_camera(parse_camera_spec("naoqi"))  # no robot handed over, nothing looked up
@@ -126,7 +129,7 @@ def test_the_head_camera_gives_real_qvga_frames_and_unsubscribes(fake: FakeNaoqi
 def test_vga_bgr_can_still_be_asked_for(fake: FakeNaoqi) -> None:
     camera = NaoqiCamera(
         NaoqiTarget(fake.url),
-        image_format=NaoqiCameraConfig(resolution="vga", color_space="bgr", fps=10),
+        image_format=HeadCameraFormat(resolution="vga", color_space="bgr", fps=10),
     )
     camera.start()
     try:
@@ -168,7 +171,7 @@ def test_robot_camera_frames_reach_the_pose_pipeline(fake: FakeNaoqi) -> None:
                 enough.set()
 
         pipeline = open_pipeline(
-            "naoqi",
+            parse_camera_spec("naoqi"),
             recogniser=Recogniser(load_classifier("mains-en-lair")),
             on_observation=observe,
             loop=asyncio.get_running_loop(),

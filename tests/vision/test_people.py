@@ -17,7 +17,8 @@ from numpy.typing import NDArray
 
 from server.commands.pose import fitted
 from server.paths import SHARED_DATA_DIR
-from server.vision.cameras import BrowserCamera
+from server.vision.cameras.base import SkeletonSource
+from server.vision.cameras.browser.source import BrowserCamera
 from server.vision.child import ChildLock
 from server.vision.classifier import load_classifier
 from server.vision.estimators import load_estimator
@@ -26,7 +27,6 @@ from server.vision.openpose_json import read_openpose
 from server.vision.pipeline import PosePipeline
 from server.vision.recogniser import Recogniser
 from server.vision.skeleton import Skeleton
-from server.vision.sources import SkeletonSource
 
 CLIP = SHARED_DATA_DIR / "videos" / "mmaction2_demo_skeleton.mp4"
 needs_clip = pytest.mark.skipif(not CLIP.is_file(), reason=f"{CLIP} absent")

@@ -10,13 +10,15 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
-from server.vision.cameras import BrowserCamera, ReplaySource
+from server.vision.cameras.browser.source import BrowserCamera
+from server.vision.cameras.registry import parse_camera_spec
+from server.vision.cameras.replay.source import ReplaySource
+from server.vision.cameras.sim_child.source import SimChild, SimChildConfig, SimChildSource
 from server.vision.classifier import load_classifier
 from server.vision.observation import PoseObservation
 from server.vision.openpose_json import write_openpose
 from server.vision.pipeline import PosePipeline, open_pipeline
 from server.vision.recogniser import Recogniser
-from server.vision.sim_child import SimChild, SimChildConfig, SimChildSource
 from server.vision.skeleton import Skeleton
 
 
@@ -152,7 +154,7 @@ def test_open_pipeline_builds_from_a_spec_and_loads_an_estimator_only_for_images
     async def main() -> None:
         loop = asyncio.get_running_loop()
         sim = open_pipeline(
-            "sim-child",
+            parse_camera_spec("sim-child"),
             recogniser=recogniser(),
             on_observation=print,
             loop=loop,
@@ -162,12 +164,21 @@ def test_open_pipeline_builds_from_a_spec_and_loads_an_estimator_only_for_images
         with pytest.raises(ValueError, match="not the browser's"):
             sim.push_jpeg(b"")
         browser = open_pipeline(
-            "browser", recogniser=recogniser(), on_observation=print, loop=loop, load_estimator=load
+            parse_camera_spec("browser"),
+            recogniser=recogniser(),
+            on_observation=print,
+            loop=loop,
+            load_estimator=load,
         )
         assert loaded == [1]
         with pytest.raises(ValueError, match="not a JPEG"):
             browser.push_jpeg(b"nope")
         with pytest.raises(ValueError, match="pose estimator is needed"):
-            open_pipeline("browser", recogniser=recogniser(), on_observation=print, loop=loop)
+            open_pipeline(
+                parse_camera_spec("browser"),
+                recogniser=recogniser(),
+                on_observation=print,
+                loop=loop,
+            )
 
     asyncio.run(main())

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
+from server.vision.cameras.sim_child.source import SimChild, SimChildConfig, SimChildSource
 from server.vision.classifier import load_classifier
 from server.vision.recogniser import Recogniser
-from server.vision.sim_child import SimChild, SimChildConfig, SimChildSource
 
 ALWAYS = SimChildConfig(
     seed=0, p_correct=1.0, p_wrong=0.0, p_leave=0.0, delay_s=(1.0, 1.0), hold_s=(10.0, 10.0)

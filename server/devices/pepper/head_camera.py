@@ -1,7 +1,7 @@
 """What Pepper's head camera sends (resolution, colour space, rate) and ALVideoDevice's codes.
 
 Read by the settings (server/config.py, ``COMPTINE_NAOQI_CAMERA__*``) and by the camera source
-(server/vision/naoqi_camera.py). A plain pydantic model and constants, nothing that reaches a
+(server/vision/cameras/naoqi/source.py). A plain pydantic model and constants, nothing that reaches a
 robot: the settings import it without qi, OpenCV or numpy.
 """
 
@@ -29,7 +29,7 @@ COLOR_SPACES: dict[str, tuple[int, int]] = {"yuv422": (K_YUV422, 2), "bgr": (K_B
 """Each colour space's ALVideoDevice code and its bytes a pixel."""
 
 
-class NaoqiCameraConfig(BaseModel):
+class HeadCameraFormat(BaseModel):
     """What ``--camera naoqi`` asks of Pepper's head camera (raw frames over the Wi-Fi).
 
     The default, 320x240 YUV422 at 15 fps, is about 18 Mbit/s; 640x480 BGR at 15 fps would
@@ -84,5 +84,5 @@ class NaoqiCameraConfig(BaseModel):
         return self.frame_bytes * self.fps * 8 / 1e6
 
 
-DEFAULT_FORMAT = NaoqiCameraConfig()
+DEFAULT_FORMAT = HeadCameraFormat()
 """QVGA in YUV422 at 15 fps: 153.6 kB a frame, about 18 Mbit/s."""

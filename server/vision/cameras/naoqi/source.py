@@ -3,7 +3,7 @@
 Subscribed once per connection (a subscriber name may be used only 6 times on the robot, so
 stale subscriptions of ours are dropped first) and unsubscribed on stop. Images arrive as
 one raw buffer, uncompressed: its size is the Wi-Fi's load. The default,
-``DEFAULT_FORMAT`` (server/devices/pepper/camera_format.py), is QVGA (320x240) in YUV422 (2 bytes a pixel, the camera's own
+``DEFAULT_FORMAT`` (server/devices/pepper/head_camera.py), is QVGA (320x240) in YUV422 (2 bytes a pixel, the camera's own
 format) at 15 fps: 153.6 kB a frame, 2.3 MB/s, about 18 Mbit/s, against 110 Mbit/s for
 VGA in BGR (docs/pepper.md has the arithmetic). BGR frames are a view of the buffer (no
 copy); YUV422 ones are converted once, on the camera's thread. A lost robot is reported
@@ -23,15 +23,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from server.devices.errors import RobotError
-from server.devices.pepper.camera_format import (
+from server.devices.pepper.head_camera import (
     DEFAULT_FORMAT,
     K_RGB,
     K_YUV422,
-    NaoqiCameraConfig,
+    HeadCameraFormat,
 )
 from server.devices.pepper.net import NaoqiTarget
 from server.devices.pepper.session import close_session, open_session, wait_future
-from server.vision.sources import ThreadedFrameSource
+from server.vision.cameras.base import ThreadedFrameSource
 
 logger = logging.getLogger(__name__)
 
@@ -76,7 +76,7 @@ class NaoqiCamera(ThreadedFrameSource):
         self,
         target: NaoqiTarget,
         *,
-        image_format: NaoqiCameraConfig = DEFAULT_FORMAT,
+        image_format: HeadCameraFormat = DEFAULT_FORMAT,
         name: str = "comptine",
         connect_timeout_s: float = 5.0,
         reconnect_max_s: float = 10.0,
@@ -169,7 +169,7 @@ def open_robot_camera(
     url: str | None,
     *,
     robot_target: NaoqiTarget | None = None,
-    image_format: NaoqiCameraConfig = DEFAULT_FORMAT,
+    image_format: HeadCameraFormat = DEFAULT_FORMAT,
 ) -> NaoqiCamera:
     """The head camera of the robot at ``url``, or of the robot the server drives.
 

@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from server.vision.cameras.base import SkeletonSource
 from server.vision.skeleton import Joint, Skeleton
-from server.vision.sources import SkeletonSource
 from server.vision.synthetic import class_rng
 from server.vision.synthetic.body import ViewRange
 from server.vision.synthetic.poses import NEGATIVE_SPECS, POSE_SPECS, sample_pose

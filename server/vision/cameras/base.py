@@ -1,7 +1,8 @@
 """What every camera source is: frames (read on a thread of their own, or pushed) or
-skeletons (no estimator needed). The sources themselves (OpenCV, the browser, the robot's
-head, replays, the simulated child) build on these; server/vision/cameras.py picks one by
-its spec.
+skeletons (no estimator needed), and what each kind's config gives the registry. The
+sources themselves (OpenCV, the browser, the robot's head, replays, the simulated child),
+one folder each beside this module, build on these; server/vision/cameras/registry.py
+picks one by its config (a ``--camera`` spec is its shorthand).
 
 Privacy: a frame source holds only the latest frame, in memory; nothing is written.
 """
@@ -11,12 +12,17 @@ from __future__ import annotations
 import logging
 import threading
 import time
-from typing import NamedTuple
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, ClassVar, NamedTuple, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from server.vision.skeleton import Skeleton
+
+if TYPE_CHECKING:
+    from server.devices.pepper.head_camera import HeadCameraFormat
+    from server.devices.pepper.net import NaoqiTarget
 
 logger = logging.getLogger(__name__)
 
@@ -132,3 +138,61 @@ class SkeletonSource:
     def wait_skeletons(self, timeout: float) -> tuple[float, list[Skeleton]] | None:
         """The next (time, skeletons), waiting up to ``timeout`` s; None when none came."""
         raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class CameraWiring:
+    """What the server hands a camera source as it is opened.
+
+    Attributes:
+        fps: the rate of sources that pace themselves (replays, the simulated child).
+        seed: the simulated child's random seed, unless its spec gives one.
+        robot_target: the NAOqi robot the server drives, if one: ``naoqi`` takes its camera.
+        robot_format: what ``naoqi`` asks of the head camera (its default when None).
+    """
+
+    fps: float = 15.0
+    seed: int = 0
+    robot_target: NaoqiTarget | None = None
+    robot_format: HeadCameraFormat | None = None
+
+
+class SourceConfig(Protocol):
+    """What each camera kind's config class gives the registry (a pydantic model whose
+    ``kind`` field names it).
+
+    Attributes:
+        gives_skeletons: the source gives skeletons directly (no pose estimator needed).
+        usage: the kind's spec as the help shows it, e.g. ``webcam:N``.
+    """
+
+    gives_skeletons: ClassVar[bool]
+    usage: ClassVar[str]
+
+    @classmethod
+    def from_arg(cls, arg: str) -> SourceConfig | None:
+        """The config of a spec's argument (what follows ``kind:``; may be empty); None
+        when the kind takes no such argument.
+
+        Raises:
+            ValueError: the argument is wrong (the message says what it should be).
+        """
+        ...
+
+    @property
+    def kind(self) -> str:  # a read-only member: each class narrows it to its Literal
+        """The kind's name, the spec's first word."""
+        ...
+
+    @property
+    def spec(self) -> str:
+        """This config as a ``--camera`` spec (the shorthand it parses back from)."""
+        ...
+
+    def open(self, wiring: CameraWiring) -> FrameSource | SkeletonSource:
+        """The source, not started (its code imported only now).
+
+        Raises:
+            ValueError: the source cannot be opened here (the message says why).
+        """
+        ...

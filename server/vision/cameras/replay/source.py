@@ -1,0 +1,72 @@
+"""OpenPose JSON frames played back as a skeleton source, paced and looped."""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from server.vision.cameras.base import SkeletonSource
+from server.vision.openpose_json import iter_json_files, read_openpose
+from server.vision.skeleton import Skeleton
+
+
+class ReplaySource(SkeletonSource):
+    """OpenPose JSON frames (a folder, one file, or a list of files) played at ``fps``."""
+
+    def __init__(
+        self, paths: Path | Sequence[Path], *, fps: float = 15.0, loop: bool = True
+    ) -> None:
+        """Args:
+        paths: a folder (its JSON files, sorted), a file, or a list of files.
+        fps: frames per second.
+        loop: start over after the last frame.
+
+        Raises:
+            ValueError: no JSON file found, or one cannot be read (the message names it).
+        """
+        items = [paths] if isinstance(paths, Path) else list(paths)
+        self._frames: list[list[Skeleton]] = []
+        for path in iter_json_files(items):
+            try:
+                self._frames.append(read_openpose(path))
+            except ValueError as exc:
+                raise ValueError(f"replay: {exc}") from exc
+        if not self._frames:
+            raise ValueError(f"replay: no OpenPose JSON file in {', '.join(map(str, items))}")
+        self._period = 1.0 / fps
+        self._loop = loop
+        self._index = 0
+        self._next_t: float | None = None
+        self._stop = threading.Event()
+
+    @property
+    def connected(self) -> bool:
+        """Frames remain (always, when looping)."""
+        return self._loop or self._index < len(self._frames)
+
+    def stop(self) -> None:
+        """Wake a waiting reader."""
+        self._stop.set()
+
+    def wait_skeletons(self, timeout: float) -> tuple[float, list[Skeleton]] | None:
+        """The next frame's skeletons, paced at ``fps``."""
+        if self._index >= len(self._frames):
+            if not self._loop:
+                self._stop.wait(timeout)
+                return None
+            self._index = 0
+        now = time.monotonic()
+        if self._next_t is None:
+            self._next_t = now
+        delay = self._next_t - now
+        if delay > timeout:
+            self._stop.wait(timeout)
+            return None
+        if delay > 0 and self._stop.wait(delay):
+            return None
+        frame = self._frames[self._index]
+        self._index += 1
+        self._next_t += self._period
+        return time.monotonic(), frame
