@@ -1,14 +1,11 @@
-"""Therapist accounts, login sessions, API tokens and tablet pairings in the database."""
+"""Therapist accounts, login sessions, API tokens and tablet pairings: who may act, and
+with which password or token (hashed and checked here; stored by server/store/accounts.py)."""
 
 from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, replace
 from datetime import datetime, timedelta
-
-from sqlalchemy import delete, func, select, update
-from sqlalchemy.exc import IntegrityError, SQLAlchemyError
-from sqlalchemy.orm import Session, sessionmaker
 
 from server.auth.passwords import (
     digest,
@@ -20,7 +17,9 @@ from server.auth.passwords import (
     verify_password,
 )
 from server.roles import ROLES
-from server.store.models import ApiToken, DevicePairing, LoginSession, Therapist, utcnow
+from server.store import accounts as rows
+from server.store.engine import SessionFactory, StoreError
+from server.store.models import Therapist, utcnow
 
 logger = logging.getLogger(__name__)
 
@@ -28,6 +27,7 @@ API_TOKEN_PREFIX = "cpt_"
 # A hash to verify against when the username is unknown, so a wrong name takes as long as a
 # wrong password (no telling which usernames exist by timing).
 _DUMMY_HASH = hash_password("not a password of anyone")
+_LAST_ADMIN = "{} is the last admin: make another one first"
 
 
 class AccountError(ValueError):
@@ -91,9 +91,12 @@ def _principal(row: Therapist, via: str) -> Principal:
 
 
 class AccountStore:
-    """Accounts and credentials; thread-safe (each call opens its own database session)."""
+    """Accounts and credentials; thread-safe (each call opens its own database session).
 
-    def __init__(self, sessions: sessionmaker[Session], *, login_ttl: timedelta) -> None:
+    Passwords are hashed and checked here; the rows are server/store/accounts.py's.
+    """
+
+    def __init__(self, sessions: SessionFactory, *, login_ttl: timedelta) -> None:
         """Args:
         sessions: the store's session factory.
         login_ttl: how long a dashboard login lasts.
@@ -105,8 +108,7 @@ class AccountStore:
 
     def count(self) -> int:
         """How many accounts exist."""
-        with self._sessions() as db:
-            return int(db.scalar(select(func.count()).select_from(Therapist)) or 0)
+        return rows.count_accounts(self._sessions)
 
     def create(
         self,
@@ -132,20 +134,18 @@ class AccountStore:
         username = _check_username(username)
         if not one_time and (problem := password_problem(password)):
             raise AccountError(problem)
-        row = Therapist(
-            username=username,
-            name=(name or username).strip()[:120],
-            password_hash=hash_password(password),
-            must_change_password=one_time,
-            role=_check_role(role),
-        )
         try:
-            with self._sessions.begin() as db:
-                db.add(row)
-                db.flush()
-                return _principal(row, "cli")
-        except IntegrityError:
+            row = rows.insert_account(
+                self._sessions,
+                username=username,
+                name=(name or username).strip()[:120],
+                password_hash=hash_password(password),
+                must_change_password=one_time,
+                role=_check_role(role),
+            )
+        except rows.UsernameTaken:
             raise AccountError(f"the username {username!r} is taken") from None
+        return _principal(row, "cli")
 
     def create_first(self) -> tuple[str, str] | None:
         """On a database with no account: an ``admin`` account with a one-time password.
@@ -161,17 +161,17 @@ class AccountStore:
 
     def authenticate(self, username: str, password: str) -> Principal | None:
         """The account when the password is right (and the account active), else None."""
-        with self._sessions.begin() as db:
-            row = db.scalar(select(Therapist).where(Therapist.username == username.lower()))
-            if row is None or not row.active:
+
+        def check(stored: str | None) -> tuple[bool, str | None]:
+            if stored is None:
                 verify_password(_DUMMY_HASH, password)
-                return None
-            if not verify_password(row.password_hash, password):
-                return None
-            if needs_rehash(row.password_hash):
-                row.password_hash = hash_password(password)
-            row.last_login_at = utcnow()
-            return _principal(row, "cookie")
+                return False, None
+            if not verify_password(stored, password):
+                return False, None
+            return True, hash_password(password) if needs_rehash(stored) else None
+
+        row = rows.log_in(self._sessions, username, check)
+        return None if row is None else _principal(row, "cookie")
 
     def set_password(self, therapist_id: int, password: str) -> str:
         """Give an account a new password (it is no longer one-time) and end its logins.
@@ -184,14 +184,7 @@ class AccountStore:
         """
         if problem := password_problem(password):
             raise AccountError(problem)
-        with self._sessions.begin() as db:
-            row = db.get(Therapist, therapist_id)
-            if row is None:
-                raise KeyError(therapist_id)
-            row.password_hash = hash_password(password)
-            row.must_change_password = False
-            db.execute(delete(LoginSession).where(LoginSession.therapist_id == therapist_id))
-            return row.username
+        return rows.set_password_hash(self._sessions, therapist_id, hash_password(password))
 
     def reset_password(self, username: str) -> str:
         """Give an account a new one-time password, end its logins and revoke its API
@@ -205,14 +198,7 @@ class AccountStore:
             KeyError: no such account.
         """
         password = one_time_password()
-        with self._sessions.begin() as db:
-            row = db.scalar(select(Therapist).where(Therapist.username == username.lower()))
-            if row is None:
-                raise KeyError(username)
-            row.password_hash = hash_password(password)
-            row.must_change_password = True
-            db.execute(delete(LoginSession).where(LoginSession.therapist_id == row.id))
-            _revoke_all(db, row.id)
+        rows.reset_password_hash(self._sessions, username, hash_password(password))
         return password
 
     def set_active(self, username: str, active: bool) -> None:
@@ -222,16 +208,10 @@ class AccountStore:
         Raises:
             KeyError: no such account; AccountError: the last active admin disabled.
         """
-        with self._sessions.begin() as db:
-            row = db.scalar(select(Therapist).where(Therapist.username == username.lower()))
-            if row is None:
-                raise KeyError(username)
-            if not active and row.active and row.role == "admin" and self._admins(db) <= 1:
-                raise AccountError(f"{row.username} is the last admin: make another one first")
-            row.active = active
-            if not active:
-                db.execute(delete(LoginSession).where(LoginSession.therapist_id == row.id))
-                _revoke_all(db, row.id)
+        try:
+            rows.set_active(self._sessions, username, active)
+        except rows.LastAdmin as exc:
+            raise AccountError(_LAST_ADMIN.format(exc.username)) from None
 
     def set_role(self, username: str, role: str) -> None:
         """Make an account an admin or a therapist (its open logins and sockets follow at
@@ -241,50 +221,27 @@ class AccountStore:
             KeyError: no such account; AccountError: an unknown role, or the last active
             admin made a therapist (nobody could run the accounts then).
         """
-        role = _check_role(role)
-        with self._sessions.begin() as db:
-            row = db.scalar(select(Therapist).where(Therapist.username == username.lower()))
-            if row is None:
-                raise KeyError(username)
-            if row.role == "admin" and role != "admin" and self._admins(db) <= 1:
-                raise AccountError(f"{row.username} is the last admin: make another one first")
-            row.role = role
-
-    @staticmethod
-    def _admins(db: Session) -> int:
-        query = select(func.count()).where(Therapist.role == "admin", Therapist.active)
-        return int(db.scalar(query) or 0)
+        try:
+            rows.set_role(self._sessions, username, _check_role(role))
+        except rows.LastAdmin as exc:
+            raise AccountError(_LAST_ADMIN.format(exc.username)) from None
 
     def list_accounts(self) -> list[AccountInfo]:
         """Every account, by username."""
-        with self._sessions() as db:
-            rows = db.scalars(select(Therapist).order_by(Therapist.username))
-            return [
-                AccountInfo(r.id, r.username, r.name, r.role, r.active, r.last_login_at)
-                for r in rows
-            ]
+        return [
+            AccountInfo(r.id, r.username, r.name, r.role, r.active, r.last_login_at)
+            for r in rows.list_accounts(self._sessions)
+        ]
 
     def find(self, username: str) -> Principal | None:
         """The account with this username, if any."""
-        with self._sessions() as db:
-            row = db.scalar(select(Therapist).where(Therapist.username == username.lower()))
-            return None if row is None else _principal(row, "cli")
+        row = rows.find_account(self._sessions, username)
+        return None if row is None else _principal(row, "cli")
 
     def credential_digests(self) -> list[str]:
         """The digests of every login and API token that may act now (for the stop's door,
         read once at start-up: server/auth/stop_pass.py)."""
-        with self._sessions() as db:
-            logins = db.scalars(
-                select(LoginSession.token_hash)
-                .join(Therapist, LoginSession.therapist_id == Therapist.id)
-                .where(Therapist.active)
-            )
-            tokens = db.scalars(
-                select(ApiToken.token_hash)
-                .join(Therapist, ApiToken.therapist_id == Therapist.id)
-                .where(Therapist.active, ApiToken.revoked_at.is_(None))
-            )
-            return [*logins, *tokens]
+        return rows.credential_digests(self._sessions)
 
     # ----- dashboard logins -----
 
@@ -292,14 +249,9 @@ class AccountStore:
         """A new login session; returns the cookie value (only its digest is stored)."""
         secret = new_secret()
         now = utcnow()
-        with self._sessions.begin() as db:
-            # Expired logins go as new ones come: no separate sweeper to run.
-            db.execute(delete(LoginSession).where(LoginSession.expires_at < now))
-            db.add(
-                LoginSession(
-                    therapist_id=therapist_id, token_hash=digest(secret), expires_at=now + self._ttl
-                )
-            )
+        rows.open_login(
+            self._sessions, therapist_id, digest(secret), now=now, expires_at=now + self._ttl
+        )
         return secret
 
     def login_principal(self, secret: str) -> Principal | None:
@@ -311,33 +263,22 @@ class AccountStore:
         """
         hashed = digest(secret)
         now = utcnow()
-        with self._sessions() as db:
-            row = db.execute(
-                select(Therapist, LoginSession.expires_at)
-                .join(LoginSession, LoginSession.therapist_id == Therapist.id)
-                .where(LoginSession.token_hash == hashed)
-            ).first()
-            if row is None or row[1] < now or not row[0].active:
-                return None
-            principal = _principal(row[0], "cookie")
-            if row[1] - now >= self._ttl / 2:
-                return principal
+        found = rows.login_of(self._sessions, hashed)
+        if found is None or found[1] < now or not found[0].active:
+            return None
+        principal = _principal(found[0], "cookie")
+        if found[1] - now >= self._ttl / 2:
+            return principal
         try:
-            with self._sessions.begin() as db:
-                db.execute(
-                    update(LoginSession)
-                    .where(LoginSession.token_hash == hashed)
-                    .values(expires_at=now + self._ttl)
-                )
-        except SQLAlchemyError as exc:
+            rows.renew_login(self._sessions, hashed, now + self._ttl)
+        except StoreError as exc:
             logger.warning("login of %s not renewed: %s", principal.username, exc)
             return principal
         return replace(principal, renewed=True)
 
     def close_login(self, secret: str) -> None:
         """End a login session (log out)."""
-        with self._sessions.begin() as db:
-            db.execute(delete(LoginSession).where(LoginSession.token_hash == digest(secret)))
+        rows.close_login(self._sessions, digest(secret))
 
     # ----- API tokens -----
 
@@ -348,47 +289,28 @@ class AccountStore:
             (its id, the token): the token is shown once and never stored.
         """
         secret = new_secret(API_TOKEN_PREFIX)
-        row = ApiToken(
-            therapist_id=therapist_id,
+        token_id = rows.insert_token(
+            self._sessions,
+            therapist_id,
             name=name.strip()[:80] or "token",
             token_hash=digest(secret),
             prefix=secret[: len(API_TOKEN_PREFIX) + 6],
         )
-        with self._sessions.begin() as db:
-            db.add(row)
-            db.flush()
-            return row.id, secret
+        return token_id, secret
 
     def token_principal(self, secret: str) -> Principal | None:
         """The account an API token acts for, unless it was revoked."""
-        with self._sessions.begin() as db:
-            found = db.execute(
-                select(Therapist, ApiToken)
-                .join(ApiToken, ApiToken.therapist_id == Therapist.id)
-                .where(ApiToken.token_hash == digest(secret))
-            ).first()
-            if found is None:
-                return None
-            therapist, token = found
-            if token.revoked_at is not None or not therapist.active:
-                return None
-            token.last_used_at = utcnow()
-            return _principal(therapist, "token")
+        therapist = rows.use_token(self._sessions, digest(secret))
+        return None if therapist is None else _principal(therapist, "token")
 
     def tokens(self, therapist_id: int) -> list[TokenInfo]:
         """An account's tokens, newest first."""
-        with self._sessions() as db:
-            rows = db.scalars(
-                select(ApiToken)
-                .where(ApiToken.therapist_id == therapist_id)
-                .order_by(ApiToken.id.desc())
+        return [
+            TokenInfo(
+                r.id, r.name, r.prefix, r.created_at, r.last_used_at, r.revoked_at is not None
             )
-            return [
-                TokenInfo(
-                    r.id, r.name, r.prefix, r.created_at, r.last_used_at, r.revoked_at is not None
-                )
-                for r in rows
-            ]
+            for r in rows.list_tokens(self._sessions, therapist_id)
+        ]
 
     def revoke_token(self, therapist_id: int, token_id: int) -> None:
         """Revoke one of an account's tokens.
@@ -396,43 +318,19 @@ class AccountStore:
         Raises:
             KeyError: the account has no such token.
         """
-        with self._sessions.begin() as db:
-            row = db.get(ApiToken, token_id)
-            if row is None or row.therapist_id != therapist_id:
-                raise KeyError(token_id)
-            if row.revoked_at is None:
-                row.revoked_at = utcnow()
+        rows.revoke_token(self._sessions, therapist_id, token_id)
 
     # ----- tablet pairing -----
 
     def pairing_token(self, device: str = "default") -> str:
         """The pairing token of a robot's tablet, made on first use."""
-        with self._sessions.begin() as db:
-            row = db.scalar(select(DevicePairing).where(DevicePairing.name == device))
-            if row is None:
-                row = DevicePairing(name=device, token=new_secret()[:32])
-                db.add(row)
-            return row.token
+        return rows.pairing_token(self._sessions, device, new_secret()[:32])
 
     def rotate_pairing(self, device: str = "default") -> str:
         """A new pairing token for a robot's tablet: the old one stops working."""
-        with self._sessions.begin() as db:
-            row = db.scalar(select(DevicePairing).where(DevicePairing.name == device))
-            token = new_secret()[:32]
-            if row is None:
-                db.add(DevicePairing(name=device, token=token))
-            else:
-                row.token, row.created_at = token, utcnow()
-            return token
-
-
-def _revoke_all(db: Session, therapist_id: int) -> None:
-    """Revoke every token of an account still in use."""
-    db.execute(
-        update(ApiToken)
-        .where(ApiToken.therapist_id == therapist_id, ApiToken.revoked_at.is_(None))
-        .values(revoked_at=utcnow())
-    )
+        token = new_secret()[:32]
+        rows.rotate_pairing(self._sessions, device, token)
+        return token
 
 
 def _check_role(role: str) -> str:

@@ -7,11 +7,10 @@ import sys
 from dataclasses import dataclass
 from datetime import timedelta
 
-from sqlalchemy.orm import Session, sessionmaker
-
 from server.auth.accounts import AccountError, AccountStore
 from server.auth.throttle import StoredLoginThrottle, Throttle
 from server.config import Settings
+from server.store.engine import SessionFactory
 
 logger = logging.getLogger(__name__)
 
@@ -31,7 +30,7 @@ class Access:
     pairing: str
 
 
-def open_accounts(settings: Settings, sessions: sessionmaker[Session]) -> Access:
+def open_accounts(settings: Settings, sessions: SessionFactory) -> Access:
     """Open the accounts; on a database with none, make the first one. Blocking.
 
     The first account is ``admin``, with ``settings.admin_password`` when set, else with a

@@ -15,10 +15,8 @@ from dataclasses import dataclass, field
 from datetime import datetime, timedelta
 from typing import Protocol
 
-from sqlalchemy import select
-from sqlalchemy.exc import IntegrityError, SQLAlchemyError
-from sqlalchemy.orm import Session, sessionmaker
-
+from server.store import throttle as rows
+from server.store.engine import Conflict, SessionFactory, StoreError
 from server.store.models import LoginFailures, utcnow
 
 logger = logging.getLogger(__name__)
@@ -117,7 +115,7 @@ class StoredLoginThrottle:
 
     def __init__(
         self,
-        sessions: sessionmaker[Session],
+        sessions: SessionFactory,
         *,
         max_failures: int = 5,
         window_s: float = 900.0,
@@ -141,10 +139,8 @@ class StoredLoginThrottle:
         """Seconds until every key may try again (0 when none is locked)."""
         now = self._clock()
         try:
-            with self._sessions() as db:
-                rows = db.scalars(select(LoginFailures).where(LoginFailures.key.in_(keys)))
-                waits = [(r.locked_until - now).total_seconds() for r in rows if r.locked_until]
-        except SQLAlchemyError:
+            waits = [(u - now).total_seconds() for u in rows.locked_until(self._sessions, keys)]
+        except StoreError:
             logger.exception("login throttle: could not read the failures")
             return 0.0
         return max([0.0, *waits])
@@ -156,21 +152,18 @@ class StoredLoginThrottle:
                 try:
                     self._count(key)
                     break
-                except IntegrityError:
+                except Conflict:
                     if attempt:
                         logger.exception("login throttle: failure of %s not counted", key)
-                except SQLAlchemyError:
+                except StoreError:
                     logger.exception("login throttle: failure of %s not counted", key)
                     break
 
     def _count(self, key: str) -> None:
         now = self._clock()
-        with self._sessions.begin() as db:
-            row = db.scalar(select(LoginFailures).where(LoginFailures.key == key).with_for_update())
-            if row is None:
-                row = LoginFailures(key=key, window_start=now, failures=0, lockouts=0)
-                db.add(row)
-            elif now - row.window_start >= self._window:
+
+        def count(row: LoginFailures) -> None:
+            if now - row.window_start >= self._window:
                 row.window_start, row.failures = now, 0
             row.failures += 1
             if row.failures >= self._max:
@@ -180,11 +173,11 @@ class StoredLoginThrottle:
                 row.window_start, row.failures = now, 0
                 logger.warning("login locked for %.0f s after repeated failures: %s", wait, key)
 
+        rows.count_failure(self._sessions, key, now, count)
+
     def succeeded(self, *keys: str) -> None:
         """Forget the keys' failures."""
         try:
-            with self._sessions.begin() as db:
-                for row in db.scalars(select(LoginFailures).where(LoginFailures.key.in_(keys))):
-                    db.delete(row)
-        except SQLAlchemyError:
+            rows.clear_failures(self._sessions, keys)
+        except StoreError:
             logger.exception("login throttle: could not clear the failures")

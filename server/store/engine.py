@@ -1,15 +1,30 @@
-"""Engine and session factory: SQLite in WAL mode with foreign keys on, or any SQLAlchemy URL."""
+"""Engine and session factory: SQLite in WAL mode with foreign keys on, or any SQLAlchemy URL.
+
+Also the names the layers above the store type their arguments and catch errors with, so
+that they import no SQLAlchemy themselves: :data:`SessionFactory`, :data:`DbSession`,
+:data:`StoreError`, :data:`Conflict`.
+"""
 
 from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeAlias
 
 from sqlalchemy import Engine, create_engine, event, make_url
+from sqlalchemy.exc import IntegrityError, SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
 logger = logging.getLogger(__name__)
+
+SessionFactory: TypeAlias = sessionmaker[Session]
+"""The store's session factory (``Store.sessions``), as the repositories take it."""
+DbSession: TypeAlias = Session
+"""One open database session (a unit of work), for the queries that share one."""
+StoreError: TypeAlias = SQLAlchemyError
+"""Any database error (unreachable, locked, refused)."""
+Conflict: TypeAlias = IntegrityError
+"""A write a constraint refused (a unique key taken, a row referred to gone meanwhile)."""
 
 
 def make_engine(url: str) -> Engine:
