@@ -39,6 +39,7 @@ from server.rhymes import PICTOGRAM_URL, PoseSpec
 from server.robot.worker import RobotCallError
 from server.services import Services
 from server.store import Store
+from server.store.children import child_exists, child_name
 from server.vision.classifier import PoseClassifier, load_classifier
 from server.vision.evaluation import evaluate_labelled
 
@@ -150,7 +151,7 @@ def _store(services: Services) -> Store:
 
 def _child(services: Services, child_id: int) -> Store:
     store = _store(services)
-    if not samples.child_exists(store.sessions, child_id):
+    if not child_exists(store.sessions, child_id):
         raise HTTPException(404, f"no child {child_id}")
     return store
 
@@ -289,7 +290,7 @@ def export_samples(child_id: Id, services: ServicesDep) -> Response:
 async def ask(child_id: Id, body: PoseRequest, services: ServicesDep) -> Asked:
     """The robot shows the pose and asks the child to do it (not while a session plays)."""
     store = _store(services)
-    name = await asyncio.to_thread(samples.child_name, store.sessions, child_id)
+    name = await asyncio.to_thread(child_name, store.sessions, child_id)
     if name is None:
         raise HTTPException(404, f"no child {child_id}")
     pose = _pose(services, body.pose_id)
@@ -420,7 +421,7 @@ def upload(
 def personalise_page(request: Request, child_id: Id, services: ServicesDep) -> HTMLResponse:
     """The therapist's page to record a child's samples and train their classifier."""
     store = _store(services)
-    name = samples.child_name(store.sessions, child_id)
+    name = child_name(store.sessions, child_id)
     if name is None:
         raise HTTPException(404, f"no child {child_id}")
     language = services.default_language()

@@ -13,9 +13,9 @@ from datetime import datetime
 from typing import Any
 
 import numpy as np
-from sqlalchemy import select, update
-from sqlalchemy.orm import Session, sessionmaker
 
+from server.store import classifiers as rows
+from server.store.engine import SessionFactory
 from server.store.models import ClassifierModel
 from server.vision.classifier import PoseClassifier
 from server.vision.skeleton import NUM_JOINTS, Skeleton
@@ -78,83 +78,48 @@ def parse_classifier(doc: Any) -> PoseClassifier:
 
 
 def store_model(
-    sessions: sessionmaker[Session],
+    sessions: SessionFactory,
     child_id: int,
     name: str,
     classifier: PoseClassifier,
     evaluation: dict[str, Any],
 ) -> ModelInfo:
     """Store a trained or uploaded model for a child (not active)."""
-    with sessions.begin() as db:
-        row = ClassifierModel(
-            child_id=child_id,
-            name=name,
-            params=classifier.to_dict(),
-            evaluation=evaluation,
-            active=False,
-        )
-        db.add(row)
-        db.flush()
-        info = _info(row)
+    info = _info(rows.insert_model(sessions, child_id, name, classifier.to_dict(), evaluation))
     logger.info("child %s: classifier %s (%s) stored", child_id, info.id, name)
     return info
 
 
-def list_models(sessions: sessionmaker[Session], child_id: int) -> list[ModelInfo]:
+def list_models(sessions: SessionFactory, child_id: int) -> list[ModelInfo]:
     """The child's models, oldest first."""
-    query = (
-        select(ClassifierModel)
-        .where(ClassifierModel.child_id == child_id)
-        .order_by(ClassifierModel.created_at, ClassifierModel.id)
-    )
-    with sessions() as db:
-        return [_info(row) for row in db.scalars(query)]
+    return [_info(row) for row in rows.child_models(sessions, child_id)]
 
 
 def get_model(
-    sessions: sessionmaker[Session], child_id: int, model_id: int
+    sessions: SessionFactory, child_id: int, model_id: int
 ) -> tuple[ModelInfo, dict[str, Any]] | None:
     """One of the child's models and its parameters, None when the child has no such model."""
-    with sessions() as db:
-        row = db.get(ClassifierModel, model_id)
-        if row is None or row.child_id != child_id:
-            return None
-        return _info(row), row.params
+    row = rows.child_model(sessions, child_id, model_id)
+    return None if row is None else (_info(row), row.params)
 
 
 def activate(
-    sessions: sessionmaker[Session], child_id: int, model_id: int
+    sessions: SessionFactory, child_id: int, model_id: int
 ) -> tuple[ModelInfo, dict[str, Any]] | None:
     """Make this the child's only active model; None when the child has no such model."""
-    with sessions.begin() as db:
-        row = db.get(ClassifierModel, model_id)
-        if row is None or row.child_id != child_id:
-            return None
-        db.execute(
-            update(ClassifierModel)
-            .where(ClassifierModel.child_id == child_id, ClassifierModel.id != model_id)
-            .values(active=False)
-        )
-        row.active = True
-        db.flush()
-        found = _info(row), row.params
+    row = rows.activate(sessions, child_id, model_id)
+    if row is None:
+        return None
     logger.info("child %s: classifier %s active", child_id, model_id)
-    return found
+    return _info(row), row.params
 
 
-def revert(sessions: sessionmaker[Session], child_id: int) -> None:
+def revert(sessions: SessionFactory, child_id: int) -> None:
     """No active model for the child: their sessions use the shipped model again."""
-    with sessions.begin() as db:
-        db.execute(
-            update(ClassifierModel).where(ClassifierModel.child_id == child_id).values(active=False)
-        )
+    rows.deactivate_all(sessions, child_id)
     logger.info("child %s: back to the shipped classifier", child_id)
 
 
-def active_models(sessions: sessionmaker[Session]) -> list[tuple[ModelInfo, dict[str, Any]]]:
+def active_models(sessions: SessionFactory) -> list[tuple[ModelInfo, dict[str, Any]]]:
     """Every child's active model with its parameters (read once at start-up)."""
-    query = select(ClassifierModel).where(
-        ClassifierModel.active.is_(True), ClassifierModel.child_id.is_not(None)
-    )
-    with sessions() as db:
-        return [(_info(row), row.params) for row in db.scalars(query)]
+    return [(_info(row), row.params) for row in rows.active_models(sessions)]

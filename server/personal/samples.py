@@ -15,10 +15,9 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from sqlalchemy import select
-from sqlalchemy.orm import Session, sessionmaker
-
-from server.store.models import Child, PoseSample
+from server.store import samples as rows
+from server.store.engine import SessionFactory
+from server.store.models import PoseSample
 from server.vision.openpose_json import parse_openpose, to_openpose, write_openpose
 from server.vision.skeleton import Skeleton
 
@@ -84,21 +83,8 @@ def parse_sample_document(doc: Any) -> Skeleton:
     return skeletons[0]
 
 
-def child_exists(sessions: sessionmaker[Session], child_id: int) -> bool:
-    """Whether the child's record exists."""
-    with sessions() as db:
-        return db.get(Child, child_id) is not None
-
-
-def child_name(sessions: sessionmaker[Session], child_id: int) -> str | None:
-    """The child's display name (what the robot calls them), None when unknown."""
-    with sessions() as db:
-        child = db.get(Child, child_id)
-        return child.display_name if child is not None else None
-
-
 def record_sample(
-    sessions: sessionmaker[Session],
+    sessions: SessionFactory,
     child_id: int,
     pose_id: str,
     skeleton: Skeleton,
@@ -116,30 +102,22 @@ def record_sample(
         confirmed_by: who kept it (the therapist).
         session_id: the game session it was captured in, if any.
     """
-    with sessions.begin() as db:
-        row = PoseSample(
-            child_id=child_id,
-            pose_id=pose_id,
-            skeleton=skeleton_document(skeleton),
-            confirmed_by=confirmed_by,
-            session_id=session_id,
-        )
-        db.add(row)
-        db.flush()
-        sample = _sample(row)
+    row = rows.insert_sample(
+        sessions,
+        child_id,
+        pose_id,
+        skeleton_document(skeleton),
+        confirmed_by=confirmed_by,
+        session_id=session_id,
+    )
+    sample = _sample(row)
     logger.info("child %s: sample %s of %s stored", child_id, sample.id, pose_id)
     return sample
 
 
-def list_samples(sessions: sessionmaker[Session], child_id: int) -> list[Sample]:
+def list_samples(sessions: SessionFactory, child_id: int) -> list[Sample]:
     """The child's samples, oldest first."""
-    query = (
-        select(PoseSample)
-        .where(PoseSample.child_id == child_id)
-        .order_by(PoseSample.captured_at, PoseSample.id)
-    )
-    with sessions() as db:
-        return [_sample(row) for row in db.scalars(query)]
+    return [_sample(row) for row in rows.child_samples(sessions, child_id)]
 
 
 def count_by_pose(samples: list[Sample]) -> dict[str, int]:
@@ -150,13 +128,10 @@ def count_by_pose(samples: list[Sample]) -> dict[str, int]:
     return counts
 
 
-def delete_sample(sessions: sessionmaker[Session], child_id: int, sample_id: int) -> bool:
+def delete_sample(sessions: SessionFactory, child_id: int, sample_id: int) -> bool:
     """Delete one of the child's samples; False when the child has no such sample."""
-    with sessions.begin() as db:
-        row = db.get(PoseSample, sample_id)
-        if row is None or row.child_id != child_id:
-            return False
-        db.delete(row)
+    if not rows.delete_sample(sessions, child_id, sample_id):
+        return False
     logger.info("child %s: sample %s deleted", child_id, sample_id)
     return True
 

@@ -195,6 +195,19 @@ def get_child(sessions: sessionmaker[Session], child_id: int) -> ChildRecord:
         return _record(child, *_counts(db, [child_id]).get(child_id, (0, None)))
 
 
+def child_exists(sessions: sessionmaker[Session], child_id: int) -> bool:
+    """Whether the child's record exists."""
+    with sessions() as db:
+        return db.get(Child, child_id) is not None
+
+
+def child_name(sessions: sessionmaker[Session], child_id: int) -> str | None:
+    """The child's display name (what the robot calls them), None when unknown."""
+    with sessions() as db:
+        child = db.get(Child, child_id)
+        return child.display_name if child is not None else None
+
+
 def update_child(
     sessions: sessionmaker[Session], child_id: int, changes: dict[str, Any]
 ) -> ChildRecord:
