@@ -10,7 +10,6 @@ import logging
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, HTTPException
-from sqlalchemy.orm import Session, sessionmaker
 
 from server.api.children_schemas import ChildCreate, ChildOut, ChildUpdate
 from server.api.guards.access import viewer_of
@@ -25,6 +24,7 @@ from server.store.children import (
     list_children,
     update_child,
 )
+from server.store.engine import SessionFactory
 
 logger = logging.getLogger(__name__)
 
@@ -33,7 +33,7 @@ NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such chil
 CONFLICT: dict[int | str, dict[str, Any]] = {409: {"description": "The code is taken"}}
 
 
-def store_sessions(services: ServicesDep) -> sessionmaker[Session]:
+def store_sessions(services: ServicesDep) -> SessionFactory:
     """The database's session factory.
 
     Raises:
@@ -44,10 +44,10 @@ def store_sessions(services: ServicesDep) -> sessionmaker[Session]:
     return services.store.sessions
 
 
-StoreDep = Annotated[sessionmaker[Session], Depends(store_sessions)]
+StoreDep = Annotated[SessionFactory, Depends(store_sessions)]
 
 
-def _child(db: sessionmaker[Session], child_id: int) -> ChildRecord:
+def _child(db: SessionFactory, child_id: int) -> ChildRecord:
     try:
         return get_child(db, child_id)
     except KeyError:

@@ -20,20 +20,21 @@ from fastapi import APIRouter, FastAPI, HTTPException, Query, Request, Response
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse, JSONResponse
 from fastapi.templating import Jinja2Templates
-from sqlalchemy.orm import Session, sessionmaker
 
 from server.api.guards.access import AdminDep
 from server.api.params import Id
 from server.deps import ServicesDep
 from server.paths import WEB_DIR
 from server.reports.charts import CHART_NAMES, forget_charts, render_chart, warm_up
-from server.reports.erasure import ChildInPlay, erase_child
 from server.reports.export import child_document, child_trials_csv, session_trials_csv
 from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
 from server.reports.views import report_json, session_json
 from server.reports.words import LANGUAGES, OUTCOME_SYMBOLS, SCORED_OUTCOMES, words
 from server.services import Services
+from server.store.engine import DbSession, SessionFactory
+from server.store.erasure import ChildInPlay, erase_child
 from server.store.models import Child
+from server.store.report_queries import child_row
 
 logger = logging.getLogger(__name__)
 
@@ -66,7 +67,7 @@ NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such chil
 CSV_BOM = "\ufeff"
 
 
-def _db(services: Services) -> sessionmaker[Session]:
+def _db(services: Services) -> SessionFactory:
     if services.store is None:
         raise HTTPException(503, "this server keeps no database: no stored data to report")
     return services.store.sessions
@@ -83,8 +84,8 @@ def _labels(services: Services, language: str) -> dict[str, str]:
     return {pose_id: spec.label(language) for pose_id, spec in services.library.poses.items()}
 
 
-def _child(db: Session, child_id: int) -> Child:
-    child = db.get(Child, child_id)
+def _child(db: DbSession, child_id: int) -> Child:
+    child = child_row(db, child_id)
     if child is None:
         raise HTTPException(404, f"no child {child_id}")
     return child
@@ -266,7 +267,7 @@ def session_page(
     child = None
     if stats.child_id is not None:
         with _db(services)() as db:
-            found = db.get(Child, stats.child_id)
+            found = child_row(db, stats.child_id)
             if found is not None:
                 child = {"id": found.id, "code": found.code, "display_name": found.display_name}
     rhyme = services.library.rhymes.get(stats.rhyme_id)

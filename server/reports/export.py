@@ -9,12 +9,20 @@ from collections.abc import Iterable, Mapping
 from datetime import datetime
 from typing import Any
 
-from sqlalchemy import inspect, select
-from sqlalchemy.orm import Session
-
-from server.reports.stats import child_sessions_clause, filed_child_id
+from server.reports.stats import filed_child_id
 from server.reports.words import OUTCOME_SYMBOLS, prompt_level_name
-from server.store.models import Base, Child, ClassifierModel, PoseSample, SessionRow, TrialRow
+from server.store.engine import DbSession
+from server.store.models import SessionRow, TrialRow
+from server.store.report_queries import (
+    child_classifier_models,
+    child_codes,
+    child_pose_samples,
+    child_row,
+    child_session_rows,
+    row_dict,
+    session_row,
+    trials_by_session,
+)
 
 # Bumped when a field changes meaning or goes; new fields keep the version.
 EXPORT_FORMAT = "comptine-child-export"
@@ -100,19 +108,16 @@ def _csv(
     return out.getvalue()
 
 
-def _codes(db: Session, sessions: Iterable[SessionRow]) -> dict[int, str]:
-    wanted = [i for i in {filed_child_id(s) for s in sessions} if i is not None]
-    if not wanted:
-        return {}
-    return {c.id: c.code for c in db.scalars(select(Child).where(Child.id.in_(wanted)))}
+def _codes(db: DbSession, sessions: Iterable[SessionRow]) -> dict[int, str]:
+    return child_codes(db, [i for i in {filed_child_id(s) for s in sessions} if i is not None])
 
 
-def _trial_rows(db: Session, sessions: list[SessionRow]) -> list[tuple[SessionRow, TrialRow]]:
+def _trial_rows(db: DbSession, sessions: list[SessionRow]) -> list[tuple[SessionRow, TrialRow]]:
     by_id = {s.id: s for s in sessions}
     if not by_id:
         return []
-    trials = db.scalars(select(TrialRow).where(TrialRow.session_id.in_(list(by_id))))
-    rows = [(by_id[t.session_id], t) for t in trials]
+    trials = trials_by_session(db, list(by_id))
+    rows = [(by_id[sid], t) for sid, found in trials.items() for t in found]
     rows.sort(
         key=lambda pair: (pair[0].started_at or pair[0].created_at, pair[0].id, pair[1].index)
     )
@@ -120,7 +125,7 @@ def _trial_rows(db: Session, sessions: list[SessionRow]) -> list[tuple[SessionRo
 
 
 def session_trials_csv(
-    db: Session, session_id: str, labels: Mapping[str, str], language: str = "en"
+    db: DbSession, session_id: str, labels: Mapping[str, str], language: str = "en"
 ) -> str:
     """One stored session's trials as a data sheet (header, then one row per trial).
 
@@ -133,37 +138,27 @@ def session_trials_csv(
     Raises:
         KeyError: no such session.
     """
-    session = db.get(SessionRow, session_id)
+    session = session_row(db, session_id)
     if session is None:
         raise KeyError(session_id)
     return _csv(_trial_rows(db, [session]), _codes(db, [session]), labels, language)
 
 
 def child_trials_csv(
-    db: Session, child_id: int, labels: Mapping[str, str], language: str = "en"
+    db: DbSession, child_id: int, labels: Mapping[str, str], language: str = "en"
 ) -> str:
     """Every trial of a child's sessions as a data sheet, oldest session first.
 
     Raises:
         KeyError: no such child.
     """
-    if db.get(Child, child_id) is None:
+    if child_row(db, child_id) is None:
         raise KeyError(child_id)
-    sessions = list(db.scalars(select(SessionRow).where(child_sessions_clause(child_id))))
+    sessions = child_session_rows(db, child_id)
     return _csv(_trial_rows(db, sessions), _codes(db, sessions), labels, language)
 
 
-def _plain(value: Any) -> Any:
-    return value.isoformat() if isinstance(value, datetime) else value
-
-
-def row_dict(row: Base, *, leave_out: tuple[str, ...] = ()) -> dict[str, Any]:
-    """A row's columns as JSON-ready values (datetimes in ISO 8601)."""
-    columns = inspect(type(row)).columns
-    return {c.key: _plain(getattr(row, c.key)) for c in columns if c.key not in leave_out}
-
-
-def child_document(db: Session, child_id: int, *, exported_at: datetime) -> dict[str, Any]:
+def child_document(db: DbSession, child_id: int, *, exported_at: datetime) -> dict[str, Any]:
     """Everything held about a child, as one JSON-ready document.
 
     Sections: ``child`` (the row), ``sessions`` (each with its ``trials``), ``pose_samples``
@@ -177,29 +172,16 @@ def child_document(db: Session, child_id: int, *, exported_at: datetime) -> dict
     Raises:
         KeyError: no such child.
     """
-    child = db.get(Child, child_id)
+    child = child_row(db, child_id)
     if child is None:
         raise KeyError(child_id)
-    sessions = list(
-        db.scalars(
-            select(SessionRow)
-            .where(child_sessions_clause(child_id))
-            .order_by(SessionRow.created_at, SessionRow.id)
-        )
-    )
-    trials: dict[str, list[dict[str, Any]]] = {s.id: [] for s in sessions}
-    for trial_row in db.scalars(
-        select(TrialRow).where(TrialRow.session_id.in_(list(trials))).order_by(TrialRow.index)
-    ):
-        trials[trial_row.session_id].append(row_dict(trial_row, leave_out=("session_id",)))
-    samples = db.scalars(
-        select(PoseSample).where(PoseSample.child_id == child_id).order_by(PoseSample.id)
-    )
-    models = db.scalars(
-        select(ClassifierModel)
-        .where(ClassifierModel.child_id == child_id)
-        .order_by(ClassifierModel.id)
-    )
+    sessions = child_session_rows(db, child_id, in_order=True)
+    trials = {
+        sid: [row_dict(t, leave_out=("session_id",)) for t in found]
+        for sid, found in trials_by_session(db, [s.id for s in sessions]).items()
+    }
+    samples = child_pose_samples(db, child_id)
+    models = child_classifier_models(db, child_id)
     return {
         "format": EXPORT_FORMAT,
         "version": EXPORT_VERSION,

@@ -16,10 +16,9 @@ from collections.abc import Callable, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
-from sqlalchemy.orm import Session, sessionmaker
-
 from server.reports.charts import CHART_NAMES, render_chart
 from server.reports.stats import child_report
+from server.store.engine import SessionFactory
 
 logger = logging.getLogger(__name__)
 
@@ -30,7 +29,7 @@ class ChartPrerender:
 
     def __init__(
         self,
-        sessions: sessionmaker[Session],
+        sessions: SessionFactory,
         labels: Mapping[str, str],
         language: str,
         *,

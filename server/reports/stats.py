@@ -15,28 +15,21 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from datetime import datetime
 
-from sqlalchemy import ColumnElement, and_, or_, select
-from sqlalchemy.orm import Session
-
 from server.game.records import CAUSES, OUTCOMES
 from server.reports.words import SCORED_OUTCOMES
-from server.store.models import Child, SessionRow, TrialRow
-
-
-def child_sessions_clause(child_id: int) -> ColumnElement[bool]:
-    """The sessions filed under a child: by ``child_id``, or, for a row written before it
-    was filed (``child_id`` null), by the ``child_id`` of the settings it was played with."""
-    return or_(
-        SessionRow.child_id == child_id,
-        and_(
-            SessionRow.child_id.is_(None),
-            SessionRow.settings["child_id"].as_integer() == child_id,
-        ),
-    )
+from server.store.engine import DbSession
+from server.store.models import SessionRow, TrialRow
+from server.store.report_queries import (
+    child_row,
+    child_session_rows,
+    session_row,
+    trials_by_session,
+)
 
 
 def filed_child_id(row: SessionRow) -> int | None:
-    """The child a session is filed under (see :func:`child_sessions_clause`)."""
+    """The child a session is filed under (see
+    :func:`server.store.report_queries.child_sessions_clause`)."""
     if row.child_id is not None:
         return row.child_id
     value = row.settings.get("child_id")
@@ -264,42 +257,29 @@ def _session_stats(row: SessionRow, trials: list[TrialRow]) -> SessionStats:
     )
 
 
-def _trials_of(db: Session, session_ids: list[str]) -> dict[str, list[TrialRow]]:
-    found: dict[str, list[TrialRow]] = {sid: [] for sid in session_ids}
-    if session_ids:
-        rows = db.scalars(
-            select(TrialRow)
-            .where(TrialRow.session_id.in_(session_ids))
-            .order_by(TrialRow.session_id, TrialRow.index)
-        )
-        for row in rows:
-            found[row.session_id].append(row)
-    return found
-
-
-def session_summary(db: Session, session_id: str) -> SessionStats:
+def session_summary(db: DbSession, session_id: str) -> SessionStats:
     """One stored session's figures and trials.
 
     Raises:
         KeyError: no such session.
     """
-    row = db.get(SessionRow, session_id)
+    row = session_row(db, session_id)
     if row is None:
         raise KeyError(session_id)
-    return _session_stats(row, _trials_of(db, [row.id])[row.id])
+    return _session_stats(row, trials_by_session(db, [row.id])[row.id])
 
 
-def child_report(db: Session, child_id: int) -> ChildReport:
+def child_report(db: DbSession, child_id: int) -> ChildReport:
     """A child's figures over every session filed under them, oldest session first.
 
     Raises:
         KeyError: no such child.
     """
-    child = db.get(Child, child_id)
+    child = child_row(db, child_id)
     if child is None:
         raise KeyError(child_id)
-    rows = list(db.scalars(select(SessionRow).where(child_sessions_clause(child_id))))
-    trials = _trials_of(db, [r.id for r in rows])
+    rows = child_session_rows(db, child_id)
+    trials = trials_by_session(db, [r.id for r in rows])
     sessions = sorted(
         (_session_stats(r, trials[r.id]) for r in rows), key=lambda s: (s.date, s.session_id)
     )

@@ -5,6 +5,9 @@ table, so the erasure does not depend on the database enforcing them (SQLite onl
 asked, per connection), and then the tables are searched again: if any row still mentions the
 child the transaction is rolled back and nothing is erased. Sessions played under a name only
 (no child record) are not the child's: a name is not an identity.
+
+Takes the store's session factory and the child's id; gives the rows deleted per table
+(:class:`Erased`). Blocking: call it from a thread.
 """
 
 from __future__ import annotations
@@ -15,9 +18,9 @@ from datetime import timedelta
 
 from sqlalchemy import delete, func, select, text, update
 from sqlalchemy.exc import SQLAlchemyError
-from sqlalchemy.orm import Session, sessionmaker
+from sqlalchemy.orm import Session
 
-from server.reports.stats import child_sessions_clause
+from server.store.engine import SessionFactory
 from server.store.instances import DEAD_AFTER_S, UNFINISHED
 from server.store.models import (
     Child,
@@ -28,6 +31,7 @@ from server.store.models import (
     TrialRow,
     utcnow,
 )
+from server.store.report_queries import child_sessions_clause
 
 logger = logging.getLogger(__name__)
 
@@ -85,7 +89,7 @@ def remaining(db: Session, child_id: int) -> dict[str, int]:
     }
 
 
-def erase_child(sessions: sessionmaker[Session], child_id: int) -> Erased:
+def erase_child(sessions: SessionFactory, child_id: int) -> Erased:
     """Delete a child, their sessions, trials, pose samples and classifier models.
 
     Args:
@@ -135,7 +139,7 @@ def erase_child(sessions: sessionmaker[Session], child_id: int) -> Erased:
     return erased
 
 
-def _checkpoint(sessions: sessionmaker[Session]) -> None:
+def _checkpoint(sessions: SessionFactory) -> None:
     """SQLite: fold the write-ahead log into the file and empty it, so that the erased rows'
     old pages (the child's name among them) do not stay in ``comptine.db-wal``."""
     with sessions() as db:

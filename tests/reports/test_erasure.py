@@ -7,8 +7,8 @@ from datetime import timedelta
 import pytest
 from sqlalchemy import func, select, update
 
-from server.reports.erasure import ChildInPlay, erase_child, remaining
 from server.store import Store
+from server.store.erasure import ChildInPlay, erase_child, remaining
 from server.store.models import (
     Child,
     ClassifierModel,
