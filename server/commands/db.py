@@ -22,10 +22,7 @@ def upgrade(args: argparse.Namespace) -> int:
     Returns:
         0 when the database is at head, 2 on bad settings, 1 when migrating failed.
     """
-    from sqlalchemy.exc import SQLAlchemyError
-
-    from server.store.engine import make_engine
-    from server.store.migrate import upgrade as migrate
+    from server.store.migrate import MigrationFailed, upgrade_url
 
     url = getattr(args, "url", None)
     if url is None:
@@ -34,17 +31,13 @@ def upgrade(args: argparse.Namespace) -> int:
         except ValidationError as exc:
             print(f"comptine db upgrade: bad settings: {exc}", file=sys.stderr)
             return 2
-    engine = make_engine(url)
     try:
-        before, after = migrate(engine)
-    except SQLAlchemyError as exc:
+        done = upgrade_url(url)
+    except MigrationFailed as exc:
         print(f"comptine db upgrade: {exc}", file=sys.stderr)
         return 1
-    finally:
-        engine.dispose()
-    where = engine.url.render_as_string(hide_password=True)
-    if before == after:
-        print(f"{where}: already at revision {after}")
+    if done.before == done.after:
+        print(f"{done.where}: already at revision {done.after}")
     else:
-        print(f"{where}: upgraded from {before or 'empty'} to {after}")
+        print(f"{done.where}: upgraded from {done.before or 'empty'} to {done.after}")
     return 0

@@ -2,15 +2,21 @@
 
 Alembic is imported on first use, with its chatty INFO loggers (plugin set-up, "Context impl
 SQLiteImpl") turned down first: this module's own log line says what was migrated.
+:func:`upgrade_url` takes a URL and gives the revisions before and after (``comptine db
+upgrade``); the others take an engine.
 """
 
 from __future__ import annotations
 
 import logging
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from sqlalchemy import Engine
+from sqlalchemy.exc import SQLAlchemyError
+
+from server.store.engine import make_engine
 
 if TYPE_CHECKING:
     from alembic.config import Config
@@ -87,3 +93,38 @@ def upgrade(engine: Engine) -> tuple[str | None, str | None]:
 
     command.upgrade(alembic_config(engine), "head")
     return before, current_revision(engine)
+
+
+class MigrationFailed(Exception):
+    """The database could not be migrated (the message is the database's error)."""
+
+
+@dataclass(frozen=True)
+class Upgraded:
+    """A database brought to the newest revision.
+
+    Attributes:
+        where: its URL, the password hidden.
+        before: its revision before (None: it was empty).
+        after: its revision now.
+    """
+
+    where: str
+    before: str | None
+    after: str | None
+
+
+def upgrade_url(url: str) -> Upgraded:
+    """Connect to ``url``, apply every pending migration, and close. Blocking.
+
+    Raises:
+        MigrationFailed: the database could not be reached or migrated.
+    """
+    engine = make_engine(url)
+    try:
+        before, after = upgrade(engine)
+    except SQLAlchemyError as exc:
+        raise MigrationFailed(str(exc)) from exc
+    finally:
+        engine.dispose()
+    return Upgraded(engine.url.render_as_string(hide_password=True), before, after)
