@@ -6,7 +6,7 @@
 from __future__ import annotations
 
 from server.store.database import Store, open_store
-from server.store.sessions import ResumePoint, SqlSessionLog
+from server.store.session_log import ResumePoint, SqlSessionLog
 from server.store.trials import SqlTrialStore
 
 __all__ = ["ResumePoint", "SqlSessionLog", "SqlTrialStore", "Store", "open_store"]

@@ -12,7 +12,7 @@ from sqlalchemy.orm import Session, sessionmaker
 from server.store.engine import make_engine, make_session_factory
 from server.store.instances import DEAD_AFTER_S, HEARTBEAT_S, Heartbeat, ServerIdentity, register
 from server.store.migrate import upgrade
-from server.store.sessions import SqlSessionLog
+from server.store.session_log import SqlSessionLog
 from server.store.trials import SqlTrialStore
 
 logger = logging.getLogger(__name__)

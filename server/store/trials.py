@@ -30,7 +30,7 @@ class SqlTrialStore:
     """Each record committed as it is added, so a killed server loses at most the trial in
     progress. Thread-safe: every call opens its own database session.
 
-    The session row must exist first (see :class:`server.store.sessions.SqlSessionLog`).
+    The session row must exist first (see :class:`server.store.session_log.SqlSessionLog`).
     """
 
     def __init__(self, sessions: sessionmaker[Session]) -> None:

@@ -14,7 +14,7 @@ from sqlalchemy.exc import OperationalError
 
 from server.config import Settings
 from server.store.models import Child, SessionRow
-from server.store.sessions import SqlSessionLog
+from server.store.session_log import SqlSessionLog
 from tests.api.helpers import create_session, receive_until, wait_state
 from tests.conftest import open_client, services_of
 

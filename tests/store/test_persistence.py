@@ -14,7 +14,7 @@ import pytest
 
 from server.auth.accounts import AccountStore
 from server.store.engine import make_engine, make_session_factory
-from server.store.sessions import SqlSessionLog
+from server.store.session_log import SqlSessionLog
 from server.store.trials import SqlTrialStore
 from tests.api.helpers import create_session
 from tests.conftest import ADMIN_PASSWORD, fast_settings, open_client
