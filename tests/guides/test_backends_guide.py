@@ -64,9 +64,9 @@ def test_the_add_a_robot_guide_gives_a_backend_that_passes_the_contract(tmp_path
         root, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/robot/contract", "-k", "rig"
     )
     assert no_rig.returncode != 0
-    assert "['echo'] have no rig in tests/robot/contract/rigs.py" in no_rig.stdout, no_rig.stdout[
-        -2000:
-    ]
+    assert (
+        "robot backend(s) ['echo'] have no rig in tests/robot/contract/rigs.py" in no_rig.stdout
+    ), no_rig.stdout[-2000:]
 
     apply_blocks(root, rig)
     typed = run_in(root, "-m", "mypy", "--no-incremental", "server/robot/backends/echo")

@@ -9,7 +9,6 @@ registered backend has none.
 
 from __future__ import annotations
 
-import importlib.util
 from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager, contextmanager
 from dataclasses import dataclass, field
@@ -91,11 +90,6 @@ def naoqi_rig() -> Iterator[Rig]:
             yield Rig(robot, actions, fake.kill, {"fake": fake})
         finally:
             robot.disconnect()
-
-
-def has_qi() -> bool:
-    """Whether the optional ``qi`` package is installed (the NAOqi rig needs it)."""
-    return importlib.util.find_spec("qi") is not None
 
 
 RIGS: dict[str, Callable[[], AbstractContextManager[Rig]]] = {

@@ -19,26 +19,13 @@ from server.robot.backends.base import Robot
 from server.robot.backends.registry import ROBOT_TYPES
 from server.robot.worker import RobotCallError
 from server.safety.envelope import MAX_TURN_RAD
-from tests.robot.contract.rigs import RIGS, Rig, has_qi
+from tests.device_params import check_every_kind_has_a_rig, device_params
+from tests.robot.contract.rigs import RIGS, Rig
 from tests.robot.gestures import hands_up
 from tests.robot.workers import running_worker
 
 
-def _backends() -> list[object]:
-    params: list[object] = []
-    for name in ROBOT_TYPES:
-        marks = []
-        if name == "naoqi":
-            # A fake Pepper in a process of its own (`make test-quick` leaves them out).
-            marks = [
-                pytest.mark.qi_process,
-                pytest.mark.skipif(not has_qi(), reason="the qi package is not installed"),
-            ]
-        params.append(pytest.param(name, marks=marks, id=name))
-    return params
-
-
-@pytest.fixture(params=_backends())
+@pytest.fixture(params=device_params(ROBOT_TYPES))
 def rig(request: pytest.FixtureRequest) -> Iterator[Rig]:
     name: str = request.param
     with RIGS[name]() as made:
@@ -69,10 +56,8 @@ def moving_calls(robot: Robot) -> list[tuple[str, Callable[[], object]]]:
 
 
 def test_every_registered_backend_has_a_rig() -> None:
-    missing = [name for name in ROBOT_TYPES if name not in RIGS]
-    assert not missing, (
-        f"robot backend(s) {missing} have no rig in tests/robot/contract/rigs.py, so the "
-        "contract suite cannot run them (docs/backends.md, step 4)"
+    check_every_kind_has_a_rig(
+        "robot backend(s)", ROBOT_TYPES, RIGS, "tests/robot/contract/rigs.py"
     )
 
 
