@@ -9,9 +9,23 @@ from pathlib import Path
 import cv2
 import numpy as np
 from fastapi.testclient import TestClient
+from starlette.testclient import WebSocketTestSession
 
 from tests.api.helpers import create_session, receive_until
 from tests.conftest import fast_settings, open_client
+
+
+def _send_until_connected(
+    client: TestClient, ws: WebSocketTestSession, frame: dict[str, object]
+) -> None:
+    """Send the browser camera's ``frame`` on ``ws`` until the health says the camera is
+    connected (a few tries: the pipeline takes a frame or two to say so); fail if it never is."""
+    for _ in range(40):
+        ws.send_json(frame)
+        if client.get("/api/health").json()["camera_connected"]:
+            break
+        time.sleep(0.05)
+    assert client.get("/api/health").json()["camera_connected"] is True
 
 
 def test_hello_gets_the_current_state(client: TestClient) -> None:
@@ -113,12 +127,7 @@ def test_a_browser_camera_takes_the_pages_frames(tmp_path: Path) -> None:
             receive_until(ws, "state")
             ws.send_json({"topic": "camera_frame", "payload": {"jpeg": "%%%"}})
             assert "base64" in receive_until(ws, "error")["reason"]
-            for _ in range(40):
-                ws.send_json({"topic": "camera_frame", "payload": {"jpeg": frame}})
-                if client.get("/api/health").json()["camera_connected"]:
-                    break
-                time.sleep(0.05)
-            assert client.get("/api/health").json()["camera_connected"] is True
+            _send_until_connected(client, ws, {"topic": "camera_frame", "payload": {"jpeg": frame}})
 
 
 def test_a_browser_camera_refuses_huge_and_non_jpeg_frames_and_keeps_the_socket(
@@ -145,12 +154,7 @@ def test_a_browser_camera_refuses_huge_and_non_jpeg_frames_and_keeps_the_socket(
         assert "not a JPEG" in receive_until(ws, "error")["reason"]
         ws.send_json({"topic": "camera_frame", "payload": {"jpeg": "A" * 3_000_000}})
         assert "KiB" in receive_until(ws, "error")["reason"]
-        for _ in range(40):  # the same socket still carries good frames
-            ws.send_json(message(jpeg.tobytes()))
-            if client.get("/api/health").json()["camera_connected"]:
-                break
-            time.sleep(0.05)
-        assert client.get("/api/health").json()["camera_connected"] is True
+        _send_until_connected(client, ws, message(jpeg.tobytes()))  # the same socket still works
 
 
 def test_the_stop_latches_and_releases_over_the_socket_with_no_session(

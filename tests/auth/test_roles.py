@@ -51,6 +51,12 @@ def _session_of_anas(client: TestClient, ana: dict[str, str]) -> tuple[dict[str,
     return lina, str(made.json()["session_id"])
 
 
+def _anas_session_playing(client: TestClient, ana: dict[str, str]) -> None:
+    """A session with Ana's child Lina, started by Ana."""
+    _, sid = _session_of_anas(client, ana)
+    client.post(f"/api/sessions/{sid}/start", headers=ana)
+
+
 def test_a_therapist_sees_only_their_own_children_until_one_is_shared(
     anonymous: TestClient, team: dict[str, dict[str, str]]
 ) -> None:
@@ -167,9 +173,8 @@ def test_a_dashboard_shows_nothing_of_a_child_it_does_not_see_and_follows_a_shar
 def test_a_private_dashboard_still_pauses_the_session_playing(
     anonymous: TestClient, team: dict[str, dict[str, str]]
 ) -> None:
-    ana, ben = team["ana"], team["ben"]
-    _, sid = _session_of_anas(anonymous, ana)
-    anonymous.post(f"/api/sessions/{sid}/start", headers=ana)
+    ben = team["ben"]
+    _anas_session_playing(anonymous, team["ana"])
     with anonymous.websocket_connect("/ws/dashboard", headers=ben) as ws:
         first = receive_until(ws, "state")
         assert first["private"] is True and first["status"] == "running"
@@ -197,8 +202,7 @@ def test_anyone_stops_a_session_but_only_who_sees_it_releases_the_stop(
     anonymous: TestClient, team: dict[str, dict[str, str]]
 ) -> None:
     ana, ben = team["ana"], team["ben"]
-    _, sid = _session_of_anas(anonymous, ana)
-    anonymous.post(f"/api/sessions/{sid}/start", headers=ana)
+    _anas_session_playing(anonymous, ana)
     stopped = anonymous.post("/api/robot/emergency-stop", headers=ben)
     assert stopped.status_code == 200 and stopped.json()["latched"] is True
     stop_id = stopped.json()["stop_id"]
