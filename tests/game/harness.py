@@ -171,6 +171,17 @@ class Harness:
                 raise AssertionError(f"timed out; state: {self.session.snapshot()}")
             await asyncio.sleep(0.05)
 
+    async def lose_camera(self) -> None:
+        """The camera is lost; wait until the session is paused."""
+        self.manager.set_camera_connected(False)
+        await self.wait_for(lambda: self.session.status == "paused")
+
+    async def start_until(self, phase: str, line: int) -> None:
+        """Start the session, then wait until it reaches ``phase`` on ``line`` (see
+        ``until_phase``)."""
+        await self.session.start()
+        await self.until_phase(phase, line)
+
     async def until_phase(
         self, phase: str, line: int | None = None, *, since: int | None = None
     ) -> None:

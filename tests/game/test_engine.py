@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+from collections.abc import Awaitable, Callable
 from typing import Any
 
 import pytest
@@ -167,28 +168,24 @@ def test_a_long_absence_pauses_the_session_and_alerts_the_therapist() -> None:
     assert h.records()[0].outcome == "independent_correct"
 
 
+async def _refused(*commands: Callable[[], Awaitable[object]], match: str | None = None) -> None:
+    """Each of ``commands`` in turn is refused (InvalidAction, saying ``match``)."""
+    for command in commands:
+        with pytest.raises(InvalidAction, match=match):
+            await command()
+
+
 def test_commands_that_make_no_sense_are_refused() -> None:
     async def scenario(h: Harness) -> None:
         s = h.session
-        for command in (s.skip_line, s.pause, s.resume, s.repeat_line, s.previous_line):
-            with pytest.raises(InvalidAction):
-                await command()
-        with pytest.raises(InvalidAction, match="no trial"):
-            await s.override("incorrect", "therapist")
+        await _refused(s.skip_line, s.pause, s.resume, s.repeat_line, s.previous_line)
+        await _refused(lambda: s.override("incorrect", "therapist"), match="no trial")
         await s.start()
-        with pytest.raises(InvalidAction):
-            await s.start()
-        with pytest.raises(InvalidAction):
-            await s.resume()
-        with pytest.raises(InvalidAction, match="first line"):
-            await s.previous_line()
-        with pytest.raises(InvalidAction, match="unknown outcome"):
-            await s.override("great", "therapist")
+        await _refused(s.start, s.resume)
+        await _refused(s.previous_line, match="first line")
+        await _refused(lambda: s.override("great", "therapist"), match="unknown outcome")
         await s.stop()
-        with pytest.raises(InvalidAction):
-            await s.stop()
-        with pytest.raises(InvalidAction):
-            await s.skip_line()
+        await _refused(s.stop, s.skip_line)
         await s.emergency_stop()  # never refused
 
     play(scenario)
@@ -196,8 +193,7 @@ def test_commands_that_make_no_sense_are_refused() -> None:
 
 def test_pause_and_resume_replay_the_current_rung() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         await h.session.pause()
         assert h.session.snapshot()["phase"] == "paused"  # at once
         await h.real_wait(lambda: h.topics("robot")[-1]["action"] == "rest")
@@ -274,8 +270,7 @@ def test_overrides_name_who_changed_what() -> None:
 
 def test_emergency_stop_halts_the_robot_and_pauses() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         await h.session.emergency_stop()
         assert h.topics("robot")[-1]["action"] == "stop"
         state = h.session.snapshot()
@@ -295,10 +290,8 @@ def test_emergency_stop_halts_the_robot_and_pauses() -> None:
 
 def test_a_lost_camera_pauses_the_game_until_it_is_back() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("respond", 0)
-        h.manager.set_camera_connected(False)
-        await h.wait_for(lambda: h.session.status == "paused")
+        await h.start_until("respond", 0)
+        await h.lose_camera()
         state = h.session.snapshot()
         assert state["camera_connected"] is False and state["alert"]["kind"] == "camera_lost"
         with pytest.raises(InvalidAction, match="camera"):
@@ -312,10 +305,20 @@ def test_a_lost_camera_pauses_the_game_until_it_is_back() -> None:
     assert h.records()[0].outcome == "independent_correct"
 
 
+async def _waits_for_the_therapist_then_plays(h: Harness, mark: int) -> None:
+    """The session is paused for the therapist, with an alert that says to Resume, and the
+    robot did nothing since the ``mark``-th event; resumed, it plays the line (a trial)."""
+    state = h.session.snapshot()
+    assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
+    assert "Resume" in state["alert"]["message"]
+    assert [p for t, p in h.events[mark:] if t == "robot"] == []
+    await h.session.resume()
+    await h.wait_for(lambda: len(h.records()) == 1)
+
+
 def test_a_lost_robot_pauses_the_game_and_when_it_is_back_waits_for_the_therapist() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         h.robot.set_reachable(False)
         await h.real_wait(lambda: h.session.status == "paused")
         assert h.session.snapshot()["robot_connected"] is False
@@ -325,27 +328,19 @@ def test_a_lost_robot_pauses_the_game_and_when_it_is_back_waits_for_the_therapis
         mark = len(h.events)
         await asyncio.sleep(30)
         # Back, perhaps restarted or moved by someone: nothing plays before the therapist.
-        state = h.session.snapshot()
-        assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
-        assert "Resume" in state["alert"]["message"]
-        assert [p for t, p in h.events[mark:] if t == "robot"] == []
-        await h.session.resume()
-        await h.wait_for(lambda: len(h.records()) == 1)
+        await _waits_for_the_therapist_then_plays(h, mark)
 
     play(scenario)
 
 
 def test_a_camera_lost_for_long_waits_for_the_therapist_a_flicker_does_not() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("respond", 0)
-        h.manager.set_camera_connected(False)
-        await h.wait_for(lambda: h.session.status == "paused")
+        await h.start_until("respond", 0)
+        await h.lose_camera()
         await asyncio.sleep(1.0)
         h.manager.set_camera_connected(True)  # a flicker: the game goes on
         await h.wait_for(lambda: h.session.status == "running")
-        h.manager.set_camera_connected(False)
-        await h.wait_for(lambda: h.session.status == "paused")
+        await h.lose_camera()
         await asyncio.sleep(10.0)
         h.manager.set_camera_connected(True)  # a long loss: the therapist looks first
         await asyncio.sleep(5.0)
@@ -380,12 +375,7 @@ def test_a_camera_missing_since_long_before_the_start_waits_for_the_therapist() 
         mark = len(h.events)
         h.manager.set_camera_connected(True)
         await asyncio.sleep(10)
-        state = h.session.snapshot()
-        assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
-        assert "Resume" in state["alert"]["message"]
-        assert [p for t, p in h.events[mark:] if t == "robot"] == []
-        await h.session.resume()
-        await h.wait_for(lambda: len(h.records()) == 1)
+        await _waits_for_the_therapist_then_plays(h, mark)
 
     play(scenario)
 
@@ -419,8 +409,7 @@ def test_a_session_can_be_stopped_before_it_starts_or_while_paused() -> None:
         assert other.status == "ended"
         with pytest.raises(InvalidAction):
             await other.start()
-        await h.session.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         await h.session.pause()
         await h.session.skip_line()  # moves while paused, plays nothing
         assert h.session.status == "paused" and h.session.line_index == 1
@@ -502,8 +491,7 @@ def test_the_praise_lasts_praise_s_after_a_short_bravo_prompted_or_not(after_run
     times: dict[str, float] = {}
 
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("praise", 0)
+        await h.start_until("praise", 0)
         times["praise"] = h.loop.time()
         await h.until_phase("between", 0)
         times["between"] = h.loop.time()

@@ -242,7 +242,9 @@ def test_a_child_whose_facing_is_unknown_gets_no_attention_getter() -> None:
     assert h.records()[0].attention == [] and attention_alerts(h) == []
 
 
-def test_the_ladder_is_bounded_while_the_child_stays_away() -> None:
+def _state_once_paused(policy: Policy, body: Body | None = None, **settings: Any) -> dict[str, Any]:
+    """Start a session with the child ``policy`` (and ``body``) and ``settings``; its state
+    once it has paused by itself (within 200 s)."""
     seen: dict[str, Any] = {}
 
     async def scenario(h: Harness) -> None:
@@ -250,8 +252,12 @@ def test_the_ladder_is_bounded_while_the_child_stays_away() -> None:
         await h.wait_for(lambda: h.session.status == "paused", 200)
         seen.update(h.session.snapshot())
 
-    play(scenario, away_between(0.5, 1e9), absence_pause_s=60.0)
-    state = seen
+    play(scenario, policy, body=body, **settings)
+    return seen
+
+
+def test_the_ladder_is_bounded_while_the_child_stays_away() -> None:
+    state = _state_once_paused(away_between(0.5, 1e9), absence_pause_s=60.0)
     assert state["paused_reasons"] == ["absence"]
     attempts = state["attention"]
     # 60 s out of view: the name alone, at most every 10 s.
@@ -319,15 +325,9 @@ def test_the_bound_is_the_robots_and_each_session_ends_facing_where_the_robot_wa
 
 
 def test_a_child_who_keeps_looking_away_pauses_the_session_and_the_alert_says_why() -> None:
-    seen: dict[str, Any] = {}
-
-    async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.wait_for(lambda: h.session.status == "paused", 200)
-        seen.update(h.session.snapshot())
-
-    play(scenario, never, body=lambda _s, t, _l: child(face=t is None), absence_pause_s=15.0)
-    state = seen
+    state = _state_once_paused(
+        never, body=lambda _s, t, _l: child(face=t is None), absence_pause_s=15.0
+    )
     assert state["paused_reasons"] == ["absence"]
     assert "Léo has been looking away for over 15 s" in state["alert"]["message"]
 

@@ -3,10 +3,30 @@ played, paused time apart) and the next line. Virtual time, real rhyme, simulate
 
 from __future__ import annotations
 
+from typing import Any
+
 import pytest
 
 from server.game.timer import SessionTimer
 from tests.game.harness import Harness, never, play
+
+
+async def _timer_after(h: Harness, seconds: float) -> dict[str, Any]:
+    """The session's timer once ``seconds`` (virtual) have passed from now."""
+    since = h.loop.time()
+    await h.wait_for(lambda: h.loop.time() > since + seconds)
+    timer: dict[str, Any] = h.session.snapshot()["timer"]
+    return timer
+
+
+def _assert_timer(
+    timer: dict[str, Any], counting: str, *, played_s: float, paused_s: float
+) -> None:
+    """The timer counts ``counting`` and has counted about ``played_s`` played (to a second)
+    and ``paused_s`` paused (to half a second)."""
+    assert timer["counting"] == counting
+    assert timer["played_s"] == pytest.approx(played_s, abs=1.0)
+    assert timer["paused_s"] == pytest.approx(paused_s, abs=0.5)
 
 
 def test_paused_time_is_counted_apart_from_time_played() -> None:
@@ -17,26 +37,14 @@ def test_paused_time_is_counted_apart_from_time_played() -> None:
             "counting": None,
         }, "a session not started counts nothing"
         await h.session.start()
-        started = h.loop.time()
-        await h.wait_for(lambda: h.loop.time() > started + 30.0)
+        await _timer_after(h, 30.0)
         await h.session.pause()
-        paused_at = h.loop.time()
-        await h.wait_for(lambda: h.loop.time() > paused_at + 40.0)
-        timer = h.session.snapshot()["timer"]
-        assert timer["counting"] == "paused"
-        assert timer["paused_s"] == pytest.approx(40.0, abs=0.5)
-        assert timer["played_s"] == pytest.approx(30.0, abs=1.0)
+        _assert_timer(await _timer_after(h, 40.0), "paused", played_s=30.0, paused_s=40.0)
         await h.session.resume()
-        resumed_at = h.loop.time()
-        await h.wait_for(lambda: h.loop.time() > resumed_at + 10.0)
-        timer = h.session.snapshot()["timer"]
-        assert timer["counting"] == "played"
-        assert timer["played_s"] == pytest.approx(40.0, abs=1.0)
-        assert timer["paused_s"] == pytest.approx(40.0, abs=0.5)
+        _assert_timer(await _timer_after(h, 10.0), "played", played_s=40.0, paused_s=40.0)
         await h.session.stop()
         ended = h.session.snapshot()["timer"]
-        await h.wait_for(lambda: h.loop.time() > resumed_at + 30.0)
-        assert h.session.snapshot()["timer"] == ended, "an ended session's clock stands still"
+        assert await _timer_after(h, 20.0) == ended, "an ended session's clock stands still"
         assert ended["counting"] is None
 
     play(scenario, never)

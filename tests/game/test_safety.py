@@ -26,10 +26,8 @@ def moves_since(h: Harness, mark: int) -> list[str]:
 
 def test_an_emergency_stop_while_paused_for_the_camera_holds_when_the_camera_returns() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("respond", 0)
-        h.manager.set_camera_connected(False)
-        await h.wait_for(lambda: h.session.status == "paused")
+        await h.start_until("respond", 0)
+        await h.lose_camera()
         await h.real_wait(lambda: not h.worker.busy)  # the pause's rest is done
         await h.manager.emergency_stop()
         mark = len(h.events)
@@ -45,8 +43,7 @@ def test_an_emergency_stop_while_paused_for_the_camera_holds_when_the_camera_ret
 
 def test_a_robot_that_comes_back_while_the_stop_is_latched_resumes_nothing() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         await h.manager.emergency_stop()
         mark = len(h.events)
         h.robot.set_reachable(False)
@@ -66,11 +63,11 @@ def test_a_robot_that_comes_back_while_the_stop_is_latched_resumes_nothing() -> 
 
 def test_repeat_then_emergency_stop_from_two_requests_makes_no_gesture_after_the_stop() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("respond", 0)
-        repeat = asyncio.create_task(h.session.repeat_line())
-        stop = asyncio.create_task(h.manager.emergency_stop())
-        repeated, _ = await asyncio.gather(repeat, stop, return_exceptions=True)
+        await h.start_until("respond", 0)
+        # Two requests at once (gather makes each a task, in this order).
+        repeated, _ = await asyncio.gather(
+            h.session.repeat_line(), h.manager.emergency_stop(), return_exceptions=True
+        )
         # The stop latches the moment it is asked: a repeat the session takes after that is
         # refused (it came before the stop, or it finds the stop latched), one it took
         # before is cut.
@@ -89,11 +86,8 @@ def test_repeat_then_emergency_stop_from_two_requests_makes_no_gesture_after_the
 
 def test_an_emergency_stop_during_a_pause_is_not_followed_by_the_pauses_rest() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("demonstrate", 0)
-        pause = asyncio.create_task(h.session.pause())
-        stop = asyncio.create_task(h.manager.emergency_stop())
-        await asyncio.gather(pause, stop)
+        await h.start_until("demonstrate", 0)
+        await asyncio.gather(h.session.pause(), h.manager.emergency_stop())
         mark = len(h.events)
         await asyncio.sleep(10)
         assert moves_since(h, mark) == []
@@ -103,8 +97,7 @@ def test_an_emergency_stop_during_a_pause_is_not_followed_by_the_pauses_rest() -
 
 def test_six_skips_between_lines_advance_six_lines() -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("between", 0)  # the child did the first line
+        await h.start_until("between", 0)  # the child did the first line
         start = h.session.line_index
         for _ in range(6):
             await h.session.skip_line()
@@ -246,8 +239,7 @@ def test_a_robot_lost_during_the_response_window_pauses_and_the_session_complete
     back_after_s: float,
 ) -> None:
     async def scenario(h: Harness) -> None:
-        await h.session.start()
-        await h.until_phase("respond", 2)
+        await h.start_until("respond", 2)
         h.robot.set_reachable(False)
         await h.real_wait(lambda: h.session.status == "paused")
         assert h.session.snapshot()["paused_reasons"] == ["robot"]
