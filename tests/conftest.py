@@ -79,6 +79,16 @@ def used_data_folder(tmp_path: Path) -> Path:
     return data
 
 
+def black_jpeg(width: int, height: int) -> bytes:
+    """A black ``width`` x ``height`` JPEG, as a camera or a browser would send it."""
+    import cv2  # only the tests that send frames need OpenCV
+    import numpy as np
+
+    ok, jpeg = cv2.imencode(".jpg", np.zeros((height, width, 3), np.uint8))
+    assert ok
+    return jpeg.tobytes()
+
+
 def fast_settings(tmp_path: Path, **overrides: object) -> Settings:
     """Settings for tests: no demo autostart, the simulated robot speaking instantly."""
     values: dict[str, object] = {

@@ -9,6 +9,8 @@ from __future__ import annotations
 import asyncio
 import json
 import threading
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from typing import Any
 
 import pytest
@@ -75,6 +77,27 @@ def _connect(hub: Hub, sock: FakeSocket, role: Role = "dashboard") -> asyncio.Ta
     return asyncio.create_task(hub.serve(sock, role, _noop))  # type: ignore[arg-type]
 
 
+@asynccontextmanager
+async def _pages(hub: Hub, *roles: Role) -> AsyncIterator[list[FakeSocket]]:
+    """A page connecting to ``hub`` for each of ``roles`` (the test waits for what it needs);
+    they all hang up, and their connections end, when the block ends."""
+    pages = [FakeSocket() for _ in roles]
+    tasks = [_connect(hub, page, role) for page, role in zip(pages, roles, strict=True)]
+    yield pages
+    for page in pages:
+        page.hang_up()
+    await asyncio.gather(*tasks)
+
+
+@asynccontextmanager
+async def _page(hub: Hub, role: Role = "dashboard") -> AsyncIterator[FakeSocket]:
+    """A page connected to ``hub`` as ``role``, once it has its first state; it hangs up, and
+    its connection ends, when the block ends."""
+    async with _pages(hub, role) as (page,):
+        await page.wait_for("state")
+        yield page
+
+
 def _hub(**kwargs: Any) -> Hub:
     hub = Hub(**kwargs)
     hub.bind(asyncio.get_running_loop(), lambda: {"session_id": None, "status": "idle"})
@@ -88,13 +111,9 @@ async def _settle() -> None:
 
 def test_a_page_gets_the_state_on_connect() -> None:
     async def main() -> None:
-        hub = _hub()
-        page = FakeSocket()
-        task = _connect(hub, page, "tablet")
-        state = await page.wait_for("state")
-        assert state["payload"]["status"] == "idle"
-        page.hang_up()
-        await task
+        async with _page(_hub(), "tablet") as page:
+            state = await page.wait_for("state")
+            assert state["payload"]["status"] == "idle"
 
     asyncio.run(main())
 
@@ -180,19 +199,15 @@ def test_a_bad_message_gets_an_error_and_the_page_stays(role: Role, text: str, r
 def test_the_tablet_gets_no_skeletons_or_trials() -> None:
     async def main() -> None:
         hub = _hub()
-        tablet, dashboard = FakeSocket(), FakeSocket()
-        tasks = [_connect(hub, tablet, "tablet"), _connect(hub, dashboard)]
-        await _settle()
-        hub.publish("observation", {"skeleton": None})
-        hub.publish("trial", {"index": 0})
-        hub.publish("praise", {"text": "Bravo"})
-        await dashboard.wait_for("praise")
-        await tablet.wait_for("praise")
-        assert "observation" in dashboard.topics() and "trial" in dashboard.topics()
-        assert "observation" not in tablet.topics() and "trial" not in tablet.topics()
-        tablet.hang_up()
-        dashboard.hang_up()
-        await asyncio.gather(*tasks)
+        async with _pages(hub, "tablet", "dashboard") as (tablet, dashboard):
+            await _settle()
+            hub.publish("observation", {"skeleton": None})
+            hub.publish("trial", {"index": 0})
+            hub.publish("praise", {"text": "Bravo"})
+            await dashboard.wait_for("praise")
+            await tablet.wait_for("praise")
+            assert "observation" in dashboard.topics() and "trial" in dashboard.topics()
+            assert "observation" not in tablet.topics() and "trial" not in tablet.topics()
 
     asyncio.run(main())
 
@@ -227,16 +242,12 @@ def test_exactly_one_page_speaks_the_robot_and_the_tablet_first() -> None:
 def test_publish_from_another_thread_reaches_the_pages() -> None:
     async def main() -> None:
         hub = _hub()
-        page = FakeSocket()
-        task = _connect(hub, page)
-        await page.wait_for("state")
-        thread = threading.Thread(target=hub.publish, args=("robot", {"action": "rest"}))
-        thread.start()
-        thread.join()
-        msg = await page.wait_for("robot")
-        assert msg["payload"]["action"] == "rest"
-        page.hang_up()
-        await task
+        async with _page(hub) as page:
+            thread = threading.Thread(target=hub.publish, args=("robot", {"action": "rest"}))
+            thread.start()
+            thread.join()
+            msg = await page.wait_for("robot")
+            assert msg["payload"]["action"] == "rest"
 
     asyncio.run(main())
 
@@ -244,14 +255,10 @@ def test_publish_from_another_thread_reaches_the_pages() -> None:
 def test_nan_never_reaches_a_page() -> None:
     async def main() -> None:
         hub = _hub()
-        page = FakeSocket()
-        task = _connect(hub, page)
-        await page.wait_for("state")
-        hub.publish("observation", {"confidence": float("nan"), "scores": {"hands_up": 0.5}})
-        msg = await page.wait_for("observation")
-        assert msg["payload"] == {"confidence": None, "scores": {"hands_up": 0.5}}
-        page.hang_up()
-        await task
+        async with _page(hub) as page:
+            hub.publish("observation", {"confidence": float("nan"), "scores": {"hands_up": 0.5}})
+            msg = await page.wait_for("observation")
+            assert msg["payload"] == {"confidence": None, "scores": {"hands_up": 0.5}}
 
     asyncio.run(main())
 
@@ -261,19 +268,15 @@ def test_a_dashboard_connecting_gets_the_latest_alerts_again_and_the_tablet_none
         hub = _hub()
         hub.publish("alert", {"kind": "emergency_stop", "message": "stopped"})
         hub.publish("alert", {"kind": "camera_lost", "message": "camera lost"})
-        dashboard, tablet = FakeSocket(), FakeSocket()
-        tasks = [_connect(hub, dashboard), _connect(hub, tablet, "tablet")]
-        await dashboard.wait_for("clients")
-        await tablet.wait_for("state")
-        await _settle()
-        alerts = [m["payload"] for m in dashboard.sent if m["topic"] == "alert"]
-        # In order, numbered (a page reconnecting skips those it has) and timed.
-        assert [a["kind"] for a in alerts] == ["emergency_stop", "camera_lost"]
-        assert alerts[0]["id"] < alerts[1]["id"] and alerts[0]["at"] > 0
-        assert "alert" not in tablet.topics()
-        dashboard.hang_up()
-        tablet.hang_up()
-        await asyncio.gather(*tasks)
+        async with _pages(hub, "dashboard", "tablet") as (dashboard, tablet):
+            await dashboard.wait_for("clients")
+            await tablet.wait_for("state")
+            await _settle()
+            alerts = [m["payload"] for m in dashboard.sent if m["topic"] == "alert"]
+            # In order, numbered (a page reconnecting skips those it has) and timed.
+            assert [a["kind"] for a in alerts] == ["emergency_stop", "camera_lost"]
+            assert alerts[0]["id"] < alerts[1]["id"] and alerts[0]["at"] > 0
+            assert "alert" not in tablet.topics()
 
     asyncio.run(main())
 

@@ -156,22 +156,11 @@ def test_erasure_needs_the_code_then_leaves_nothing(client: TestClient) -> None:
             .where(TrialRow.session_id.in_(seeded.sessions))
         )
         assert trials == 0
-        assert (
-            db.scalar(
-                select(func.count())
-                .select_from(PoseSample)
-                .where(PoseSample.child_id == seeded.child_id)
+        for model in (PoseSample, ClassifierModel):
+            left = db.scalar(
+                select(func.count()).select_from(model).where(model.child_id == seeded.child_id)
             )
-            == 0
-        )
-        assert (
-            db.scalar(
-                select(func.count())
-                .select_from(ClassifierModel)
-                .where(ClassifierModel.child_id == seeded.child_id)
-            )
-            == 0
-        )
+            assert left == 0, model.__name__
     assert client.get(f"/api/children/{seeded.child_id}/report").status_code == 404
     # Nor in the files: the database and its write-ahead log hold no trace of the code.
     url = services_of(client).settings.store_url()

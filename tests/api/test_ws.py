@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from starlette.testclient import WebSocketTestSession
 
 from tests.api.helpers import create_session, receive_until
-from tests.conftest import fast_settings, open_client
+from tests.conftest import black_jpeg, fast_settings, open_client
 
 
 def _send_until_connected(
@@ -118,9 +118,7 @@ def test_camera_frames_are_refused_unless_the_camera_is_the_browser(client: Test
 
 
 def test_a_browser_camera_takes_the_pages_frames(tmp_path: Path) -> None:
-    ok, jpeg = cv2.imencode(".jpg", np.zeros((480, 640, 3), np.uint8))
-    assert ok
-    frame = "data:image/jpeg;base64," + base64.b64encode(jpeg.tobytes()).decode()
+    frame = "data:image/jpeg;base64," + base64.b64encode(black_jpeg(640, 480)).decode()
     with open_client(fast_settings(tmp_path, camera="browser")) as client:
         assert client.get("/api/health").json()["camera_connected"] is False  # no page yet
         with client.websocket_connect("/ws/dashboard") as ws:
@@ -133,9 +131,8 @@ def test_a_browser_camera_takes_the_pages_frames(tmp_path: Path) -> None:
 def test_a_browser_camera_refuses_huge_and_non_jpeg_frames_and_keeps_the_socket(
     tmp_path: Path,
 ) -> None:
-    ok, jpeg = cv2.imencode(".jpg", np.zeros((480, 640, 3), np.uint8))
-    assert ok
-    bomb = bytearray(jpeg.tobytes())
+    jpeg = black_jpeg(640, 480)
+    bomb = bytearray(jpeg)
     sof = bomb.index(b"\xff\xc0")  # the frame header claims 16000x16000 pixels
     bomb[sof + 5 : sof + 9] = (16000).to_bytes(2, "big") * 2
     ok, png = cv2.imencode(".png", np.zeros((16, 16, 3), np.uint8))
@@ -154,7 +151,7 @@ def test_a_browser_camera_refuses_huge_and_non_jpeg_frames_and_keeps_the_socket(
         assert "not a JPEG" in receive_until(ws, "error")["reason"]
         ws.send_json({"topic": "camera_frame", "payload": {"jpeg": "A" * 3_000_000}})
         assert "KiB" in receive_until(ws, "error")["reason"]
-        _send_until_connected(client, ws, message(jpeg.tobytes()))  # the same socket still works
+        _send_until_connected(client, ws, message(jpeg))  # the same socket still works
 
 
 def test_the_stop_latches_and_releases_over_the_socket_with_no_session(

@@ -210,8 +210,7 @@ def test_pause_and_resume_replay_the_current_rung() -> None:
 def test_skip_previous_and_repeat_move_through_the_rhyme() -> None:
     async def scenario(h: Harness) -> None:
         s = h.session
-        await s.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         await s.skip_line()
         assert h.records()[-1].outcome == "skipped"
         await h.until_phase("respond", 1)
@@ -244,8 +243,7 @@ def test_skipping_the_last_line_ends_the_session() -> None:
 def test_overrides_name_who_changed_what() -> None:
     async def scenario(h: Harness) -> None:
         s = h.session
-        await s.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         # The override answers once its trial is stored: the game may have moved on by then.
         mark = len(h.events)
         live = await s.override("prompted_correct", "Dr Martin")
@@ -433,8 +431,7 @@ def test_skipping_while_paused_shows_the_next_line_at_once() -> None:
     async def scenario(h: Harness) -> None:
         s = h.session
         lines = s.rhyme.lines
-        await s.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         await s.pause()
         for expected in (1, 2):
             await s.skip_line()
@@ -462,8 +459,7 @@ def test_skipping_while_paused_shows_the_next_line_at_once() -> None:
 def test_skipping_the_last_line_while_paused_stays_on_it_and_resuming_ends() -> None:
     async def scenario(h: Harness) -> None:
         s = h.session
-        await s.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         await s.pause()
         for _ in range(8):
             await s.skip_line()

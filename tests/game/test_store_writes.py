@@ -111,8 +111,7 @@ def test_an_override_of_a_trial_still_being_written_is_written_after_it() -> Non
 
     async def scenario(h: CheckedHarness) -> None:
         s = h.session
-        await s.start()
-        await h.until_phase("respond", 0)
+        await h.start_until("respond", 0)
         await s.pause()  # a skip while paused starts no new trial: the override is the skip's
         skip = asyncio.create_task(s.skip_line())
         await h.real_wait(store.entered.is_set)

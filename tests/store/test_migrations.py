@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.runtime.migration import MigrationContext
-from sqlalchemy import Connection, inspect, text
+from sqlalchemy import Connection, Engine, inspect, text
 
 from server.cli import main
 from server.config import Settings
@@ -32,40 +33,36 @@ TABLES = {
 }
 
 
-def test_upgrade_from_empty_creates_every_table(db_url: str) -> None:
+@pytest.fixture
+def engine(db_url: str) -> Iterator[Engine]:
+    """An engine on the test's empty database, disposed of after the test."""
     engine = make_engine(db_url)
-    try:
-        assert current_revision(engine) is None
-        before, after = upgrade(engine)
-        assert (before, after) == (None, head_revision())
-        assert TABLES | {"alembic_version"} <= set(inspect(engine).get_table_names())
-        # A second start-up finds nothing to do.
-        assert upgrade(engine) == (after, after)
-    finally:
-        engine.dispose()
+    yield engine  # pytest runs the rest whatever the test did
+    engine.dispose()
 
 
-def test_the_migrations_build_exactly_the_models(db_url: str) -> None:
-    engine = make_engine(db_url)
-    try:
-        upgrade(engine)
-        with engine.connect() as connection:
-            diff = compare_metadata(MigrationContext.configure(connection), Base.metadata)
-        assert diff == []
-    finally:
-        engine.dispose()
+def test_upgrade_from_empty_creates_every_table(engine: Engine) -> None:
+    assert current_revision(engine) is None
+    before, after = upgrade(engine)
+    assert (before, after) == (None, head_revision())
+    assert TABLES | {"alembic_version"} <= set(inspect(engine).get_table_names())
+    # A second start-up finds nothing to do.
+    assert upgrade(engine) == (after, after)
 
 
-def test_downgrade_to_empty_and_back(db_url: str) -> None:
-    engine = make_engine(db_url)
-    try:
-        upgrade(engine)
-        command.downgrade(alembic_config(engine), "base")
-        assert set(inspect(engine).get_table_names()) <= {"alembic_version"}
-        upgrade(engine)
-        assert set(inspect(engine).get_table_names()) >= TABLES
-    finally:
-        engine.dispose()
+def test_the_migrations_build_exactly_the_models(engine: Engine) -> None:
+    upgrade(engine)
+    with engine.connect() as connection:
+        diff = compare_metadata(MigrationContext.configure(connection), Base.metadata)
+    assert diff == []
+
+
+def test_downgrade_to_empty_and_back(engine: Engine) -> None:
+    upgrade(engine)
+    command.downgrade(alembic_config(engine), "base")
+    assert set(inspect(engine).get_table_names()) <= {"alembic_version"}
+    upgrade(engine)
+    assert set(inspect(engine).get_table_names()) >= TABLES
 
 
 def test_a_sqlite_file_is_in_wal_mode_with_foreign_keys_on(tmp_path: Path) -> None:

@@ -11,6 +11,11 @@ def _feed(timer: HoldTimer, frames: list[tuple[float, str, float]]) -> list[str 
     return [timer.update(t, label, conf) for t, label, conf in frames]
 
 
+def _hands_up(*times: float) -> list[tuple[float, str, float]]:
+    """Frames of hands_up at 0.9 confidence, at each of ``times``."""
+    return [(t, "hands_up", 0.9) for t in times]
+
+
 def test_a_pose_counts_after_half_a_second_by_default() -> None:
     timer = HoldTimer()
     out = _feed(timer, [(i / 10, "hands_up", 0.9) for i in range(8)])
@@ -42,26 +47,12 @@ def test_a_different_pose_restarts_the_hold() -> None:
 
 def test_one_dropped_frame_is_forgiven_but_a_long_gap_is_not() -> None:
     timer = HoldTimer(grace_s=0.15)
-    frames = [
-        (0.0, "hands_up", 0.9),
-        (0.1, "hands_up", 0.9),
-        (0.2, "none", 0.9),
-        (0.3, "hands_up", 0.9),
-        (0.4, "hands_up", 0.9),
-        (0.5, "hands_up", 0.9),
-    ]
+    frames = [*_hands_up(0.0, 0.1), (0.2, "none", 0.9), *_hands_up(0.3, 0.4, 0.5)]
     assert _feed(timer, frames)[-1] == "hands_up"
     strict = HoldTimer(grace_s=0.0)
     assert _feed(strict, frames)[-1] is None
     gap = HoldTimer(grace_s=0.15)
-    frames = [
-        (0.0, "hands_up", 0.9),
-        (0.1, "hands_up", 0.9),
-        (0.2, "none", 0.0),
-        (0.3, "none", 0.0),
-        (0.4, "hands_up", 0.9),
-        (0.6, "hands_up", 0.9),
-    ]
+    frames = [*_hands_up(0.0, 0.1), (0.2, "none", 0.0), (0.3, "none", 0.0), *_hands_up(0.4, 0.6)]
     assert _feed(gap, frames)[-1] is None
 
 

@@ -27,6 +27,7 @@ from server.vision.pipeline import PosePipeline
 from server.vision.recogniser import Recogniser
 from server.vision.skeleton import Skeleton
 from server.vision.sources import SkeletonSource
+from tests.conftest import black_jpeg
 
 CLIP = SHARED_DATA_DIR / "videos" / "mmaction2_demo_skeleton.mp4"
 needs_clip = pytest.mark.skipif(not CLIP.is_file(), reason=f"{CLIP} absent")
@@ -287,12 +288,11 @@ def test_an_estimator_that_keeps_raising_marks_the_camera_lost_until_frames_work
     connection: list[bool] = []
     got: list[PoseObservation] = []
     estimator = BrokenEstimator()
-    ok, jpeg = cv2.imencode(".jpg", np.zeros((48, 64, 3), np.uint8))
-    assert ok
+    jpeg = black_jpeg(64, 48)
 
     async def feed_until(done: Callable[[], bool]) -> None:
         for _ in range(200):
-            camera.push_jpeg(jpeg.tobytes())
+            camera.push_jpeg(jpeg)
             await asyncio.sleep(0.02)
             if done():
                 return

@@ -18,6 +18,7 @@ from server.vision.pipeline import PosePipeline, open_pipeline
 from server.vision.recogniser import Recogniser
 from server.vision.sim_child import SimChild, SimChildConfig, SimChildSource
 from server.vision.skeleton import Skeleton
+from tests.conftest import black_jpeg
 
 
 def recogniser() -> Recogniser:
@@ -93,13 +94,10 @@ class FakeEstimator:
 
 
 def test_a_lost_camera_is_reported_and_previews_follow_the_privacy_setting() -> None:
-    import cv2
-
     connection: list[bool] = []
     got: list[PoseObservation] = []
     estimator = FakeEstimator()
-    ok, jpeg = cv2.imencode(".jpg", np.zeros((48, 64, 3), np.uint8))
-    assert ok
+    jpeg = black_jpeg(64, 48)
 
     async def run(allow_preview: bool) -> bytes | None:
         loop = asyncio.get_running_loop()
@@ -116,7 +114,7 @@ def test_a_lost_camera_is_reported_and_previews_follow_the_privacy_setting() -> 
         pipeline.start()
         try:
             for _ in range(5):
-                camera.push_jpeg(jpeg.tobytes())
+                camera.push_jpeg(jpeg)
                 await asyncio.sleep(0.05)
             preview = pipeline.latest_preview_jpeg()
             for _ in range(80):  # the pipeline notices within LOST_AFTER_S
