@@ -1,5 +1,6 @@
 """What the browser tests share: Debian's chromium, a page in it that collects the page's
-errors, a real server to point it at, and the therapist's steps on the dashboard.
+errors, a real server to point it at (and the admin's HTTP client on it), the therapist's
+laptop logged in, and the therapist's steps on the dashboard.
 
 Playwright's own browser download is never used: chromium comes from apt (see .ci/run).
 Playwright is imported only when a browser starts, so collecting the tests needs no browser.
@@ -12,8 +13,9 @@ import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypedDict
 
+import httpx
 import pytest
 
 from tests.server_process import Server
@@ -49,6 +51,32 @@ TABLET: ViewportSize = {"width": 1280, "height": 800}
 
 # The admin's password on the servers these tests start (see ``serve``).
 PASSWORD = "a long password for the test"
+
+
+class Quick(TypedDict):
+    """``serve`` settings (typed, so they unpack into its keywords) for a session that plays
+    in seconds: the simulated robot speaks instantly, a pose is held briefly, no pause
+    between lines (the response window is the test's)."""
+
+    COMPTINE_ROBOT__TIME_SCALE: str
+    COMPTINE_HOLD_S: str
+    COMPTINE_BETWEEN_LINES_S: str
+
+
+class Paced(TypedDict):
+    """``serve`` settings: the simulated robot at its real pace (the greeting and the goodbye
+    last seconds, an Ask of the personalise page too), with 20 s response windows."""
+
+    COMPTINE_ROBOT__TIME_SCALE: str
+    COMPTINE_RESPONSE_WINDOW_S: str
+
+
+QUICK: Quick = {
+    "COMPTINE_ROBOT__TIME_SCALE": "0",
+    "COMPTINE_HOLD_S": "0.2",
+    "COMPTINE_BETWEEN_LINES_S": "0",
+}
+PACED: Paced = {"COMPTINE_ROBOT__TIME_SCALE": "1", "COMPTINE_RESPONSE_WINDOW_S": "20"}
 
 
 @contextmanager
@@ -113,10 +141,10 @@ def server_env(tmp_path: Path, **env: str) -> dict[str, str]:
 
 
 @contextmanager
-def serve(tmp_path: Path, *, args: tuple[str, ...] = (), **env: str) -> Iterator[str]:
+def server_process(tmp_path: Path, *, args: tuple[str, ...] = (), **env: str) -> Iterator[Server]:
     """A real server on a data folder in ``tmp_path`` (``tmp_path``/var), logging to
-    ``tmp_path``/server.log, with the admin's PASSWORD and no demo session; its URL, until
-    the block ends.
+    ``tmp_path``/server.log, with the admin's PASSWORD and no demo session, started; stopped
+    when the block ends. The process itself, for a test that kills or restarts it.
 
     Args:
         tmp_path: the test's folder.
@@ -126,9 +154,26 @@ def serve(tmp_path: Path, *, args: tuple[str, ...] = (), **env: str) -> Iterator
     proc = Server(server_env(tmp_path, **env), tmp_path / "server.log", args=args)
     try:
         proc.start()
-        yield proc.url
+        yield proc
     finally:
         proc.stop()
+
+
+@contextmanager
+def serve(tmp_path: Path, *, args: tuple[str, ...] = (), **env: str) -> Iterator[str]:
+    """A real server as ``server_process`` starts it; its URL, until the block ends."""
+    with server_process(tmp_path, args=args, **env) as proc:
+        yield proc.url
+
+
+@contextmanager
+def admin_client(url: str, *, timeout: float = 10) -> Iterator[httpx.Client]:
+    """The admin's HTTP client on the server at ``url``, logged in, to set up children and
+    sessions; its writes say they come from the server's own pages (Origin), as theirs do."""
+    with httpx.Client(base_url=url, headers={"Origin": url}, timeout=timeout) as client:
+        client.post("/login", data={"username": "admin", "password": PASSWORD, "next": "/"})
+        assert client.get("/api/auth/me").status_code == 200
+        yield client
 
 
 def log_in(page: Page, url: str, *, at: str = "/dashboard", wait_for_rhymes: bool = True) -> None:
@@ -142,6 +187,37 @@ def log_in(page: Page, url: str, *, at: str = "/dashboard", wait_for_rhymes: boo
     page.wait_for_url("**/dashboard")
     if wait_for_rhymes:
         page.wait_for_selector("#rhyme-select option[value='mains-en-lair']", state="attached")
+
+
+def laptop_in(
+    browser: Browser,
+    url: str,
+    *,
+    wait_for_rhymes: bool = True,
+    csp: bool = False,
+    permissions: tuple[str, ...] = (),
+) -> tuple[Page, list[str]]:
+    """The therapist's laptop: a page at LAPTOP in a new context of ``browser`` (granted
+    ``permissions`` on ``url``), logged in as the admin (see ``log_in``), and the errors it
+    collects (see ``collect_errors``). The caller closes its context when done with it."""
+    context = browser.new_context(viewport=LAPTOP)
+    if permissions:
+        context.grant_permissions(list(permissions), origin=url)
+    page = context.new_page()
+    errors: list[str] = []
+    collect_errors(page, errors, csp=csp)
+    log_in(page, url, wait_for_rhymes=wait_for_rhymes)
+    return page, errors
+
+
+@contextmanager
+def logged_in(
+    url: str, *, wait_for_rhymes: bool = True, csp: bool = False
+) -> Iterator[tuple[Page, list[str]]]:
+    """The therapist's laptop (see ``laptop_in``) in a fresh chromium, closed when the block
+    ends."""
+    with chromium() as browser:
+        yield laptop_in(browser, url, wait_for_rhymes=wait_for_rhymes, csp=csp)
 
 
 def start_from_form(page: Page, name: str) -> None:

@@ -4,15 +4,36 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pytest
 
-from tests.web.browser import serve
+from tests.web.browser import PACED, chromium, logged_in, serve, start_from_form
+
+if TYPE_CHECKING:
+    from playwright.sync_api import Browser, Page
 
 
 @pytest.fixture
 def paced_server(tmp_path: Path) -> Iterator[str]:
     """A real server whose simulated robot speaks at its real pace (the greeting and the
     goodbye last seconds), with 20 s response windows; its URL."""
-    with serve(tmp_path, COMPTINE_ROBOT__TIME_SCALE="1", COMPTINE_RESPONSE_WINDOW_S="20") as url:
+    with serve(tmp_path, **PACED) as url:
         yield url
+
+
+@pytest.fixture
+def playing(paced_server: str) -> Iterator[tuple[Page, list[str]]]:
+    """The therapist's laptop logged in on ``paced_server`` (see ``logged_in``), a session
+    with Léa started from the dashboard's form and running; the errors the page collects."""
+    with logged_in(paced_server) as (page, errors):
+        start_from_form(page, "Léa")
+        page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+        yield page, errors
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Browser]:
+    """One chromium for the module; each test opens its own context in it."""
+    with chromium() as browser:
+        yield browser

@@ -30,11 +30,11 @@ import pytest
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
-    PASSWORD,
+    QUICK,
     TABLET,
-    chromium,
+    admin_client,
     collect_errors,
-    log_in,
+    laptop_in,
     screenshot,
     serve,
     start_from_form,
@@ -65,30 +65,14 @@ AXE_OPTIONS = {
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     """One server for the module; the robot speaks instantly so a session plays in seconds."""
-    with serve(
-        tmp_path_factory.mktemp("a11y"),
-        COMPTINE_ROBOT__TIME_SCALE="0",
-        COMPTINE_RESPONSE_WINDOW_S="1",
-        COMPTINE_HOLD_S="0.2",
-        COMPTINE_BETWEEN_LINES_S="0",
-    ) as url:
+    with serve(tmp_path_factory.mktemp("a11y"), **QUICK, COMPTINE_RESPONSE_WINDOW_S="1") as url:
         yield url
 
 
 @pytest.fixture(scope="module")
-def browser() -> Iterator[Browser]:
-    """One chromium for the module; each test opens its own context in it."""
-    with chromium() as browser:
-        yield browser
-
-
-@pytest.fixture(scope="module")
 def client(server: str) -> Iterator[httpx.Client]:
-    """The admin's client, to set up children and sessions; its writes say where they come
-    from, as the dashboard's do."""
-    with httpx.Client(base_url=server, headers={"Origin": server}, timeout=10) as client:
-        client.post("/login", data={"username": "admin", "password": PASSWORD, "next": "/"})
-        assert client.get("/api/auth/me").status_code == 200
+    """The admin's client (see ``admin_client``)."""
+    with admin_client(server) as client:
         yield client
 
 
@@ -109,13 +93,9 @@ def played(client: httpx.Client) -> dict[str, Any]:
 @pytest.fixture
 def laptop(browser: Browser, server: str) -> Iterator[tuple[Page, list[str]]]:
     """The therapist's laptop, logged in, on the dashboard; its script errors."""
-    context = browser.new_context(viewport=LAPTOP)
-    page = context.new_page()
-    errors: list[str] = []
-    collect_errors(page, errors)
-    log_in(page, server)
+    page, errors = laptop_in(browser, server)
     yield page, errors
-    context.close()
+    page.context.close()
 
 
 def _wait_until(check: Callable[[], bool], timeout_s: float) -> None:
@@ -148,6 +128,14 @@ def _axe(
     print(f"\naxe on {name}: {json.dumps(counts)}")
     print("\n".join(_describe(v) for v in violations))
     failing.extend(f"{name}: {_describe(v)}" for v in violations if v["impact"] in FAILING)
+
+
+def _axe_loaded(page: Page, url: str, name: str, failing: list[str]) -> None:
+    """Open ``url`` in ``page``, wait until it has loaded all it asks for, and run ``_axe``
+    on all of it as ``name``."""
+    page.goto(url)
+    page.wait_for_load_state("networkidle")
+    _axe(page, name, failing)
 
 
 def _describe(violation: dict[str, Any]) -> str:
@@ -211,9 +199,7 @@ def test_the_children_and_personalise_pages(
     page.goto(f"{server}/children")
     page.wait_for_selector("#children tr", timeout=10_000)
     _axe(page, "children", failing)
-    page.goto(f"{server}/children/{played['child_id']}/personalise")
-    page.wait_for_load_state("networkidle")
-    _axe(page, "personalise", failing)
+    _axe_loaded(page, f"{server}/children/{played['child_id']}/personalise", "personalise", failing)
     assert not failing, _report(failing)
     assert errors == []
 
@@ -221,9 +207,7 @@ def test_the_children_and_personalise_pages(
 def test_the_account_and_password_pages(laptop: tuple[Page, list[str]], server: str) -> None:
     failing: list[str] = []
     page, errors = laptop
-    page.goto(f"{server}/account")
-    page.wait_for_load_state("networkidle")
-    _axe(page, "account", failing)
+    _axe_loaded(page, f"{server}/account", "account", failing)
     page.goto(f"{server}/account/password")
     _axe(page, "password", failing)
     page.fill("input[name=current_password]", "wrong")
@@ -241,12 +225,10 @@ def test_a_childs_report_and_a_sessions_report(
 ) -> None:
     failing: list[str] = []
     page, errors = laptop
-    page.goto(f"{server}/reports/children/{played['child_id']}")
-    page.wait_for_load_state("networkidle")
-    _axe(page, "report-child", failing)
-    page.goto(f"{server}/reports/sessions/{played['session_id']}")
-    page.wait_for_load_state("networkidle")
-    _axe(page, "report-session", failing)
+    _axe_loaded(page, f"{server}/reports/children/{played['child_id']}", "report-child", failing)
+    _axe_loaded(
+        page, f"{server}/reports/sessions/{played['session_id']}", "report-session", failing
+    )
     assert not failing, _report(failing)
     assert errors == []
 

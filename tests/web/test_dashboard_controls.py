@@ -19,8 +19,7 @@ from tests.looking_away import write_frames
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
-    browser_page,
-    log_in,
+    logged_in,
     press,
     screenshot,
     serve,
@@ -68,8 +67,7 @@ def _assert_stop_on_screen(page: Page, phase: str) -> None:
 def test_the_stop_stays_on_screen_and_the_next_session_starts_after_the_goodbye(
     paced_server: str,
 ) -> None:
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, paced_server)
+    with logged_in(paced_server) as (page, errors):
         _assert_stop_on_screen(page, "idle")
 
         start_from_form(page, "Léa")
@@ -166,8 +164,7 @@ def test_the_stop_stays_on_screen_and_the_next_session_starts_after_the_goodbye(
 def test_base_turns_are_off_unless_the_therapist_ticks_them_in_the_setup_form(
     paced_server: str,
 ) -> None:
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, paced_server)
+    with logged_in(paced_server) as (page, errors):
         box = page.get_by_label("Let the robot turn on the spot toward the child")
         assert box.is_visible() and not box.is_checked(), "off unless ticked"
         start_from_form(page, "Léa")
@@ -188,8 +185,7 @@ def test_base_turns_are_off_unless_the_therapist_ticks_them_in_the_setup_form(
 def test_each_attention_getter_shows_in_the_alert_history_and_the_session_card(
     looking_away_server: str,
 ) -> None:
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, looking_away_server)
+    with logged_in(looking_away_server) as (page, errors):
         start_from_form(page, "Léa")
         page.wait_for_selector(
             '#alerts li:has-text("Called Léa\'s name (looking away")', timeout=40_000

@@ -8,20 +8,22 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import httpx
 
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
-    browser_page,
-    log_in,
+    logged_in,
     screenshot,
     serve,
-    start_from_form,
     stop_session,
     wait_until,
 )
+
+if TYPE_CHECKING:
+    from playwright.sync_api import Page
 
 pytestmark = NEEDS_CHROMIUM
 
@@ -46,76 +48,71 @@ def _contrast(page: object, selector: str) -> float:
 
 def test_ending_asks_first_and_an_ended_session_offers_its_report_not_its_controls(
     paced_server: str,
+    playing: tuple[Page, list[str]],
 ) -> None:
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, paced_server)
-        start_from_form(page, "Léa")
-        page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
-        # Point 5, in part: nothing before the first line.
-        assert page.locator('#commands [data-action="previous"]').is_disabled()
-        assert page.locator('#commands [data-action="skip"]').is_enabled()
-        # Point 7, in part: an alert's kind in words, never the server's id.
-        page.wait_for_selector("#alerts li:has-text('Child chosen:')", timeout=20_000)
-        assert "child_chosen" not in page.locator("#alerts").inner_text()
-        # Point 9: the muted grey reads at 4.5:1 or more; the O of Override is a letter.
-        assert _contrast(page, "#bar-line") >= 4.5
-        kbd_font = page.evaluate(
-            "getComputedStyle(document.querySelector('[data-action=override-menu] kbd')).fontFamily"
-        )
-        assert "mono" not in kbd_font.lower(), kbd_font
-        # Point 4: one click is not enough; dismissing the question keeps the session.
-        asked: list[str] = []
+    page, errors = playing
+    # Point 5, in part: nothing before the first line.
+    assert page.locator('#commands [data-action="previous"]').is_disabled()
+    assert page.locator('#commands [data-action="skip"]').is_enabled()
+    # Point 7, in part: an alert's kind in words, never the server's id.
+    page.wait_for_selector("#alerts li:has-text('Child chosen:')", timeout=20_000)
+    assert "child_chosen" not in page.locator("#alerts").inner_text()
+    # Point 9: the muted grey reads at 4.5:1 or more; the O of Override is a letter.
+    assert _contrast(page, "#bar-line") >= 4.5
+    kbd_font = page.evaluate(
+        "getComputedStyle(document.querySelector('[data-action=override-menu] kbd')).fontFamily"
+    )
+    assert "mono" not in kbd_font.lower(), kbd_font
+    # Point 4: one click is not enough; dismissing the question keeps the session.
+    asked: list[str] = []
 
-        def dismiss(dialog: object) -> None:
-            asked.append(dialog.message)  # type: ignore[attr-defined]
-            dialog.dismiss()  # type: ignore[attr-defined]
+    def dismiss(dialog: object) -> None:
+        asked.append(dialog.message)  # type: ignore[attr-defined]
+        dialog.dismiss()  # type: ignore[attr-defined]
 
-        page.once("dialog", dismiss)
-        page.click("#commands [data-action=stop]")
-        page.wait_for_timeout(500)
-        assert asked and "End the session with Léa now?" in asked[0], asked
-        assert page.locator("#session-status").inner_text() == "running"
-        stop_session(page)
-        page.wait_for_selector("#session-status:text-is('ended')", timeout=15_000)
-        # Point 3: nothing left to control; the report is where the controls were.
-        for action in DURING:
-            button = page.locator(f'#commands [data-action="{action}"]')
-            assert button.is_disabled(), f"{action} is enabled on an ended session"
-        link = page.locator("#report-link")
-        assert link.is_visible()
-        href = link.get_attribute("href") or ""
-        session_id = page.evaluate("window.comptineDashboard.ui.state.session_id")
-        assert href == f"/reports/sessions/{session_id}"
-        screenshot(page, "dashboard-ended-report")
-        cookies = {c["name"]: c["value"] for c in page.context.cookies()}
-        report = httpx.get(f"{paced_server}{href}", cookies=cookies)
-        assert report.status_code == 200 and "Léa" in report.text
+    page.once("dialog", dismiss)
+    page.click("#commands [data-action=stop]")
+    page.wait_for_timeout(500)
+    assert asked and "End the session with Léa now?" in asked[0], asked
+    assert page.locator("#session-status").inner_text() == "running"
+    stop_session(page)
+    page.wait_for_selector("#session-status:text-is('ended')", timeout=15_000)
+    # Point 3: nothing left to control; the report is where the controls were.
+    for action in DURING:
+        button = page.locator(f'#commands [data-action="{action}"]')
+        assert button.is_disabled(), f"{action} is enabled on an ended session"
+    link = page.locator("#report-link")
+    assert link.is_visible()
+    href = link.get_attribute("href") or ""
+    session_id = page.evaluate("window.comptineDashboard.ui.state.session_id")
+    assert href == f"/reports/sessions/{session_id}"
+    screenshot(page, "dashboard-ended-report")
+    cookies = {c["name"]: c["value"] for c in page.context.cookies()}
+    report = httpx.get(f"{paced_server}{href}", cookies=cookies)
+    assert report.status_code == 200 and "Léa" in report.text
     assert errors == []
 
 
-def test_the_controls_stay_on_one_row_at_1366_with_the_stop_apart(paced_server: str) -> None:
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, paced_server)
-        start_from_form(page, "Léa")
-        page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
-        tops = page.evaluate(
-            "[...document.querySelectorAll('#commands > .buttons > button')]"
-            ".map((b) => Math.round(b.getBoundingClientRect().top))"
-        )
-        assert len(set(tops)) == 1, f"the controls wrap: {tops}"
-        screenshot(page, "dashboard-running-controls")
-        page.click('#commands [data-action="skip"]')
-        wait_until(
-            page, "() => window.comptineDashboard.ui.state.line_index === 1", timeout_ms=20_000
-        )
-        page.wait_for_selector('#commands [data-action="previous"]:enabled', timeout=5_000)
-        stop_session(page)
-        page.wait_for_selector("#report-link:visible", timeout=15_000)
-        tops = page.evaluate(
-            "[...document.querySelectorAll('#commands > .buttons > button')]"
-            ".map((b) => Math.round(b.getBoundingClientRect().top))"
-        )
-        assert len(set(tops)) == 1, f"the controls wrap once ended: {tops}"
+def test_the_controls_stay_on_one_row_at_1366_with_the_stop_apart(
+    playing: tuple[Page, list[str]],
+) -> None:
+    page, errors = playing
+    tops = page.evaluate(
+        "[...document.querySelectorAll('#commands > .buttons > button')]"
+        ".map((b) => Math.round(b.getBoundingClientRect().top))"
+    )
+    assert len(set(tops)) == 1, f"the controls wrap: {tops}"
+    screenshot(page, "dashboard-running-controls")
+    page.click('#commands [data-action="skip"]')
+    wait_until(page, "() => window.comptineDashboard.ui.state.line_index === 1", timeout_ms=20_000)
+    page.wait_for_selector('#commands [data-action="previous"]:enabled', timeout=5_000)
+    stop_session(page)
+    page.wait_for_selector("#report-link:visible", timeout=15_000)
+    tops = page.evaluate(
+        "[...document.querySelectorAll('#commands > .buttons > button')]"
+        ".map((b) => Math.round(b.getBoundingClientRect().top))"
+    )
+    assert len(set(tops)) == 1, f"the controls wrap once ended: {tops}"
     assert errors == []
 
 
@@ -123,8 +120,7 @@ def test_the_demo_has_a_report_too_and_one_start(tmp_path: Path) -> None:
     """Point 3: the demo child is no child record, and its session still has its report.
     Point 5: the demo set up at start-up is started by the bar's Start, the one button that
     starts a session already set up (the form has one button, for a new one)."""
-    with serve(tmp_path, COMPTINE_DEMO="true") as url, browser_page(LAPTOP) as (page, errors):
-        log_in(page, url)
+    with serve(tmp_path, COMPTINE_DEMO="true") as url, logged_in(url) as (page, errors):
         page.wait_for_selector("body[data-moment=ready]", timeout=20_000)
         starts = page.locator("button:visible", has_text=re.compile(r"^Start\b")).all_inner_texts()
         assert [s.split()[0] for s in starts] == ["Start", "Start"], starts  # bar, form

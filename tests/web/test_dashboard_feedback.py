@@ -19,6 +19,7 @@ from tests.web.browser import (
     SCREENSHOT_DIR,
     browser_page,
     log_in,
+    logged_in,
     press,
     screenshot,
     start_from_form,
@@ -175,8 +176,7 @@ def test_commands_show_pending_then_their_effect_and_never_go_twice(paced_server
 
 def test_the_speech_bubble_wraps_inside_the_robot_drawing(paced_server: str) -> None:
     long = "Bonjour Alexandra-Marie ! On chante Mains en l'air ensemble ? Regarde-moi bien. " * 3
-    with browser_page(LAPTOP) as (page, _):
-        log_in(page, paced_server, wait_for_rhymes=False)
+    with logged_in(paced_server, wait_for_rhymes=False) as (page, _):
         result = page.evaluate(
             """(text) => {
               const canvas = document.getElementById("robot");

@@ -16,8 +16,7 @@ from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
     SCREENSHOT_DIR,
-    browser_page,
-    log_in,
+    logged_in,
     screenshot,
     start_from_form,
     wait_until,
@@ -29,8 +28,7 @@ pytestmark = NEEDS_CHROMIUM
 def test_the_live_panel_shows_how_close_the_child_is_and_the_advice(paced_server: str) -> None:
     # The advice in the interface's English, while the robot says it in the rhyme's French.
     english = {phrases["en"] for phrases in load_library(RHYMES_DIR).fixes.values()}
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, paced_server)
+    with logged_in(paced_server) as (page, errors):
         assert page.locator("#likeness").is_hidden()  # no window open: nothing shown
         start_from_form(page, "Léa")
         page.wait_for_selector("#phase:text-is('waiting for the child')", timeout=60_000)

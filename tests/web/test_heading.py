@@ -8,16 +8,7 @@ from pathlib import Path
 import httpx
 
 from tests.conftest import used_data_folder
-from tests.web.browser import (
-    LAPTOP,
-    NEEDS_CHROMIUM,
-    browser_page,
-    log_in,
-    press,
-    screenshot,
-    serve,
-    start_from_form,
-)
+from tests.web.browser import NEEDS_CHROMIUM, logged_in, press, screenshot, serve, start_from_form
 
 pytestmark = NEEDS_CHROMIUM
 
@@ -26,14 +17,7 @@ def test_a_heading_not_known_is_said_and_the_therapist_says_the_robot_is_back(
     tmp_path: Path,
 ) -> None:
     used_data_folder(tmp_path)  # its heading's record is gone
-    with (
-        serve(tmp_path, COMPTINE_CAMERA="sim-child") as url,
-        browser_page(LAPTOP) as (
-            page,
-            errors,
-        ),
-    ):
-        log_in(page, url)
+    with serve(tmp_path, COMPTINE_CAMERA="sim-child") as url, logged_in(url) as (page, errors):
         page.check("input[name=allow_base_turn]")
         start_from_form(page, "Léa")
         banner = page.locator("#alert-banner")

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import pytest
 
 from server.paths import SHARED_DATA_DIR
-from tests.web.browser import LAPTOP, NEEDS_CHROMIUM, browser_page, log_in, serve
+from tests.web.browser import NEEDS_CHROMIUM, logged_in, serve
 
 if TYPE_CHECKING:
     from playwright.sync_api import Page
@@ -64,8 +64,7 @@ def _wait_for_js(page: Page, expression: str, timeout_s: float) -> None:
 
 
 def test_the_live_view_shows_who_is_who_and_a_click_picks_the_child(server: str) -> None:
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, server, wait_for_rhymes=False)
+    with logged_in(server, wait_for_rhymes=False) as (page, errors):
         two_people = (
             "(() => { const o = window.comptineDashboard.ui.lastObs;"
             " return o && o.people.length === 2 && o.people.some((p) => p.child); })()"

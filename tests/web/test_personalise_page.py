@@ -9,6 +9,7 @@ chromium at 1366x768.
 from __future__ import annotations
 
 from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
 import httpx
@@ -17,9 +18,9 @@ import pytest
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
-    PASSWORD,
-    browser_page,
-    log_in,
+    PACED,
+    admin_client,
+    logged_in,
     screenshot,
     serve,
 )
@@ -33,27 +34,30 @@ pytestmark = NEEDS_CHROMIUM
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     """One server for the module; its robot moves and speaks at the real pace."""
-    with serve(
-        tmp_path_factory.mktemp("personalise"),
-        COMPTINE_ROBOT__TIME_SCALE="1",
-        COMPTINE_RESPONSE_WINDOW_S="20",
-    ) as url:
+    with serve(tmp_path_factory.mktemp("personalise"), **PACED) as url:
         yield url
 
 
 @pytest.fixture(scope="module")
 def client(server: str) -> Iterator[httpx.Client]:
-    """The admin's client, its writes from this server's pages (as the pages' are)."""
-    with httpx.Client(base_url=server, headers={"Origin": server}, timeout=30) as client:
-        client.post("/login", data={"username": "admin", "password": PASSWORD, "next": "/"})
+    """The admin's client (see ``admin_client``)."""
+    with admin_client(server, timeout=30) as client:
         yield client
 
 
-def _child(client: httpx.Client, name: str) -> int:
+@contextmanager
+def _personalise(
+    server: str, client: httpx.Client, name: str, *, csp: bool = False
+) -> Iterator[tuple[Page, list[str], int]]:
+    """A new child ``name``'s personalise page, loaded on the laptop (see ``logged_in``), the
+    errors it collects, and the child's id."""
     made = client.post("/api/children", json={"display_name": name})
     assert made.status_code == 201, made.text
     child_id: int = made.json()["id"]
-    return child_id
+    with logged_in(server, wait_for_rhymes=False, csp=csp) as (page, errors):
+        page.goto(f"{server}/children/{child_id}/personalise")
+        page.wait_for_load_state("networkidle")
+        yield page, errors, child_id
 
 
 def _in_view(page: Page, selector: str) -> None:
@@ -72,11 +76,7 @@ def _in_view(page: Page, selector: str) -> None:
 def test_capturing_the_last_pose_keeps_the_camera_and_keep_discard_in_view(
     server: str, client: httpx.Client
 ) -> None:
-    child_id = _child(client, "Léa")
-    with browser_page(LAPTOP, csp=True) as (page, errors):
-        log_in(page, server, wait_for_rhymes=False)
-        page.goto(f"{server}/children/{child_id}/personalise")
-        page.wait_for_load_state("networkidle")
+    with _personalise(server, client, "Léa", csp=True) as (page, errors, _):
         screenshot(page, "personalise")
         last = page.locator(".pose").last
         last.locator("[data-action=capture]").scroll_into_view_if_needed()
@@ -97,11 +97,7 @@ def test_capturing_the_last_pose_keeps_the_camera_and_keep_discard_in_view(
 def test_ask_the_robot_says_it_is_working_then_what_happened(
     server: str, client: httpx.Client
 ) -> None:
-    child_id = _child(client, "Noé")
-    with browser_page(LAPTOP, csp=True) as (page, errors):
-        log_in(page, server, wait_for_rhymes=False)
-        page.goto(f"{server}/children/{child_id}/personalise")
-        page.wait_for_load_state("networkidle")
+    with _personalise(server, client, "Noé", csp=True) as (page, errors, child_id):
         card = page.locator(".pose").first
         label = card.locator("strong").inner_text()
         ask = card.locator("[data-action=ask]")
@@ -135,11 +131,7 @@ def test_ask_the_robot_says_it_is_working_then_what_happened(
 
 def test_the_page_fits_without_scrolling_far(server: str, client: httpx.Client) -> None:
     """The compact list: every pose's buttons within little more than one screen."""
-    child_id = _child(client, "Zoé")
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, server, wait_for_rhymes=False)
-        page.goto(f"{server}/children/{child_id}/personalise")
-        page.wait_for_load_state("networkidle")
+    with _personalise(server, client, "Zoé") as (page, errors, _):
         height = page.evaluate("document.documentElement.scrollHeight")
         assert height <= 1.5 * LAPTOP["height"], height
     assert errors == []

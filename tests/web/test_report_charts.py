@@ -11,15 +11,7 @@ from pathlib import Path
 from server.store import open_store
 from server.store.models import Child
 from tests.reports.helpers import DAY_A, DAY_B, add_session
-from tests.web.browser import (
-    LAPTOP,
-    NEEDS_CHROMIUM,
-    browser_page,
-    log_in,
-    screenshot,
-    serve,
-    wait_until,
-)
+from tests.web.browser import NEEDS_CHROMIUM, logged_in, screenshot, serve, wait_until
 
 pytestmark = NEEDS_CHROMIUM
 
@@ -68,8 +60,7 @@ def test_the_report_page_shows_each_bar_s_count_and_marks_the_small_session(
     tmp_path: Path,
 ) -> None:
     child_id = _seed(tmp_path / "var")
-    with serve(tmp_path) as url, browser_page(LAPTOP) as (page, errors):
-        log_in(page, url, wait_for_rhymes=False)
+    with serve(tmp_path) as url, logged_in(url, wait_for_rhymes=False) as (page, errors):
         page.goto(f"{url}/reports/children/{child_id}?lang=en")
         wait_until(
             page,

@@ -25,9 +25,10 @@ from server.paths import RHYMES_DIR
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,
-    PASSWORD,
+    QUICK,
     SCREENSHOT_DIR,
     TABLET,
+    admin_client,
     chromium,
     collect_errors,
     log_in,
@@ -75,14 +76,10 @@ SAMPLER = """() => {
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     folder = tmp_path_factory.mktemp("tablet")
+    # No pause between lines (QUICK): the praise alone must hold the next line back.
+    rhymes = str(_rhymes_with_a_short_one(folder))
     with serve(
-        folder,
-        COMPTINE_RHYMES_DIR=str(_rhymes_with_a_short_one(folder)),
-        COMPTINE_ROBOT__TIME_SCALE="0",
-        COMPTINE_RESPONSE_WINDOW_S="2.5",
-        COMPTINE_HOLD_S="0.2",
-        # No pause between lines: the praise alone must hold the next line back.
-        COMPTINE_BETWEEN_LINES_S="0",
+        folder, **QUICK, COMPTINE_RHYMES_DIR=rhymes, COMPTINE_RESPONSE_WINDOW_S="2.5"
     ) as url:
         yield url
 
@@ -114,10 +111,8 @@ def _rhymes_with_a_short_one(folder: Path) -> Path:
 
 @pytest.fixture
 def client(server: str) -> Iterator[httpx.Client]:
-    """A logged-in therapist's client; its writes say they come from the dashboard."""
-    with httpx.Client(base_url=server, headers={"Origin": server}, timeout=10) as client:
-        client.post("/login", data={"username": "admin", "password": PASSWORD, "next": "/"})
-        assert client.get("/api/auth/me").status_code == 200
+    """The admin's client (see ``admin_client``)."""
+    with admin_client(server) as client:
         yield client
 
 

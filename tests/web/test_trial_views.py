@@ -17,7 +17,7 @@ import pytest
 
 from server.store import open_store
 from tests.reports.helpers import seed_analysed
-from tests.web.browser import LAPTOP, NEEDS_CHROMIUM, browser_page, log_in, screenshot, serve
+from tests.web.browser import NEEDS_CHROMIUM, logged_in, screenshot, serve
 
 if TYPE_CHECKING:
     from playwright.sync_api import Page
@@ -99,8 +99,7 @@ def test_the_trial_log_says_why_how_close_and_what_was_tried(
     seeded_server: tuple[str, int],
 ) -> None:
     url, _ = seeded_server
-    with browser_page(LAPTOP) as (page, errors):
-        log_in(page, url)
+    with logged_in(url) as (page, errors):
         page.evaluate(
             """(trials) => {
               const sid = window.comptineDashboard.ui.state
@@ -139,8 +138,7 @@ def test_the_report_pages_count_skips_leave_pauses_out_and_chart_causes(
     seeded_server: tuple[str, int],
 ) -> None:
     url, child_id = seeded_server
-    with browser_page(LAPTOP) as (page, _):
-        log_in(page, url, wait_for_rhymes=False)
+    with logged_in(url, wait_for_rhymes=False) as (page, _):
         page.goto(f"{url}/reports/children/{child_id}?lang=en")
         page.wait_for_load_state("networkidle")
         meta = page.locator(".meta").inner_text()
