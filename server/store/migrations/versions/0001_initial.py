@@ -7,15 +7,11 @@ Create Date: 2026-12-14
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import sqlalchemy as sa
 from alembic import op
 
 revision: str = "0001"
 down_revision: str | None = None
-branch_labels: str | Sequence[str] | None = None
-depends_on: str | Sequence[str] | None = None
 
 # The models' UtcDateTime stores this type; migrations spell it out so they never change
 # when the models do.

@@ -1,22 +1,14 @@
 """Accounts and access: therapist logins, API tokens, login sessions, tablet pairing; sessions
 remember the interrupted session they resume and the line they began at.
-
-Revision ID: 0002
-Revises: 0001
-Create Date: 2026-12-14
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 import sqlalchemy as sa
 from alembic import op
 
 revision: str = "0002"
 down_revision: str | None = "0001"
-branch_labels: str | Sequence[str] | None = None
-depends_on: str | Sequence[str] | None = None
 
 UTC_DATETIME = sa.DateTime(timezone=True)
 

@@ -1,22 +1,14 @@
 """Servers sharing a database: each server process has a row with a heartbeat, and each
 session names the server running it, so a start-up sweeps only dead servers' sessions.
-
-Revision ID: 0003
-Revises: 0002
-Create Date: 2026-12-16
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 import sqlalchemy as sa
 from alembic import op
 
 revision: str = "0003"
 down_revision: str | None = "0002"
-branch_labels: str | Sequence[str] | None = None
-depends_on: str | Sequence[str] | None = None
 
 UTC_DATETIME = sa.DateTime(timezone=True)
 

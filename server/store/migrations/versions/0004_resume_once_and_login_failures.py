@@ -1,22 +1,14 @@
 """Several servers on one database: a session resumes once (a unique ``resumed_from``), and
 failed logins are counted in the database (a restart or another server keeps the lockout).
-
-Revision ID: 0004
-Revises: 0003
-Create Date: 2026-12-16
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 import sqlalchemy as sa
 from alembic import op
 
 revision: str = "0004"
 down_revision: str | None = "0003"
-branch_labels: str | Sequence[str] | None = None
-depends_on: str | Sequence[str] | None = None
 
 UTC_DATETIME = sa.DateTime(timezone=True)
 # Two servers may have resumed one session before this constraint: the later ones let go.

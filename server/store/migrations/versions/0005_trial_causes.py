@@ -1,22 +1,14 @@
 """Why a trial failed and how close it came: a trial's cause, similarity, the fix to name, and
 the attention-getters tried during it.
-
-Revision ID: 0005
-Revises: 0004
-Create Date: 2026-12-18
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 import sqlalchemy as sa
 from alembic import op
 
 revision: str = "0005"
 down_revision: str | None = "0004"
-branch_labels: str | Sequence[str] | None = None
-depends_on: str | Sequence[str] | None = None
 
 
 def upgrade() -> None:

@@ -1,21 +1,12 @@
-"""A session's paused time, so its duration can leave the pauses out.
-
-Revision ID: 0006
-Revises: 0005
-Create Date: 2026-12-18
-"""
+"""A session's paused time, so its duration can leave the pauses out."""
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 import sqlalchemy as sa
 from alembic import op
 
 revision: str = "0006"
 down_revision: str | None = "0005"
-branch_labels: str | Sequence[str] | None = None
-depends_on: str | Sequence[str] | None = None
 
 
 def upgrade() -> None:

@@ -5,23 +5,15 @@ Before roles every account could do everything. After the upgrade the bootstrap 
 (``admin``) is an admin, or the oldest account when there is none; every other account is a
 therapist. A child belongs to the therapist of its first stored session; a child with no
 session yet belongs to no one (admins see it and can share it).
-
-Revision ID: 0007
-Revises: 0006
-Create Date: 2026-12-22
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 import sqlalchemy as sa
 from alembic import op
 
 revision: str = "0007"
 down_revision: str | None = "0006"
-branch_labels: str | Sequence[str] | None = None
-depends_on: str | Sequence[str] | None = None
 
 
 def upgrade() -> None:

@@ -6,15 +6,10 @@ reports. Now a resume reopens the interrupted row itself. This folds each old ch
 first session: the later rows' trials join it, numbered on; it takes the last row's status,
 line, end and therapist; the time between an interruption and the resume counts as paused
 (the report's duration is the time played); the later rows are deleted.
-
-Revision ID: 0008
-Revises: 0007
-Create Date: 2026-12-22
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from datetime import datetime
 
 import sqlalchemy as sa
@@ -24,8 +19,6 @@ from server.store.models import UtcDateTime
 
 revision: str = "0008"
 down_revision: str | None = "0007"
-branch_labels: str | Sequence[str] | None = None
-depends_on: str | Sequence[str] | None = None
 
 # The tables as this revision knows them (not the models, which move on).
 SESSIONS = sa.table(
