@@ -2,12 +2,21 @@
 #
 # Each pose has its labels (one per language), the robot's gesture and how the game judges it:
 #   definition: what counts as the pose, in plain words (what a therapist would accept). The
-#     synthetic generator draws the pose's variants from it (server/vision/synthetic/
-#     definitions.py implements it as a test under the same pose id), the model card quotes it.
-#     A new static pose: add it here, its generator (POSE_SPECS) and test (DEFINITIONS), then
-#     `python scripts/build_classifier.py` (see models/classifiers/mains-en-lair.md).
+#     synthetic generator draws the pose's variants from it (its `generator`, which holds the
+#     definition as a test too), the model card quotes it.
+#     A new static pose: this entry, its generator, one build command (docs/poses.md).
 #   kind: static (held still) or movement (a repeated motion, e.g. rolling hands)
 #   mirror_ok: whether the mirror image counts (a child facing the robot often mirrors it)
+#   generator: which generator draws its synthetic samples: a static pose's entry of that name
+#     in GENERATORS (server/vision/synthetic/generators.py: the arms, the definition as a
+#     test), a movement's recogniser (server/vision/movement.py)
+#   near_body (static poses): whether both wrists stay near the body, in depth (within about
+#     0.8 shoulder widths in front of their shoulders); BlazePose's depth rules such a pose
+#     out when both wrists are clearly further forward (server/vision/evidence.py)
+#   evidence (optional): what BlazePose's extra points must show when the pose is made:
+#     index_at_lips (an index tip at the mouth), hands_at_shoulders (each hand at its own
+#     shoulder), wrists_forward (both wrists well in front of the shoulders); skeletons
+#     without those points (OpenPose files, Kinect) are judged without it
 #   gesture: Pepper joint keyframes, radians, times in seconds from the start of the gesture.
 #     Every keyframe names the same joints; the motion starts from the neutral posture
 #     (server/robot/joints.py) and must stay within Pepper's joint limits and the speed cap.
@@ -26,7 +35,8 @@
 #     (every viewpoint) score 0.8 or more against its target (tests/vision/test_similarity.py).
 #   figure (optional): joint angles for the child's pictogram when the robot cannot show the
 #     pose exactly (scripts/make_pictograms.py); `finger: L|R` draws a pointing finger.
-# Run `comptine rhymes validate` after an edit, then `python scripts/make_pictograms.py`.
+# Run `comptine rhymes validate` after an edit, then `python scripts/build_classifier.py`
+# (`--check`: the check and the pictograms only, in seconds).
 
 # What the robot says to coach the part furthest off (the fix keys of
 # server/vision/similarity.py, in the child's own left/right), in every language.
@@ -67,6 +77,8 @@ poses:
     target: {arms: {shoulder: [130, 180], elbow: [0, 35]}}
     kind: static
     mirror_ok: true
+    generator: hands_up
+    near_body: true
     gesture:
       keyframes:
         - {t: 1.6, angles: {LShoulderPitch: -1.5, LShoulderRoll: 0.2, LElbowYaw: -1.2, LElbowRoll: -0.05, LWristYaw: 0, LHand: 1.0, RShoulderPitch: -1.5, RShoulderRoll: -0.2, RElbowYaw: 1.2, RElbowRoll: 0.05, RWristYaw: 0, RHand: 1.0}}
@@ -76,6 +88,8 @@ poses:
     target: {arms: {shoulder: [120, 180], elbow: [60, 130]}}
     kind: static
     mirror_ok: true
+    generator: hands_on_head
+    near_body: true
     gesture:
       keyframes:
         - {t: 1.6, angles: {LShoulderPitch: -1.537, LShoulderRoll: 0.491, LElbowYaw: 0.083, LElbowRoll: -1.315, LWristYaw: 0, LHand: 0.6, RShoulderPitch: -1.537, RShoulderRoll: -0.491, RElbowYaw: -0.083, RElbowRoll: 1.315, RWristYaw: 0, RHand: 0.6}}
@@ -88,6 +102,9 @@ poses:
     target: {arms: {shoulder: [0, 60], elbow: [135, 180], reach: [0, 0.6]}}
     kind: static
     mirror_ok: true
+    generator: hands_on_shoulders
+    near_body: true
+    evidence: hands_at_shoulders
     gesture:
       keyframes:
         - {t: 1.5, angles: {LShoulderPitch: -0.403, LShoulderRoll: 1.121, LElbowYaw: -0.714, LElbowRoll: -1.55, LWristYaw: 0, LHand: 0.6, RShoulderPitch: -0.403, RShoulderRoll: -1.121, RElbowYaw: 0.714, RElbowRoll: 1.55, RWristYaw: 0, RHand: 0.6}}
@@ -101,6 +118,9 @@ poses:
     target: {arms: {shoulder: [20, 165], elbow: [0, 90], reach: [0, 1.3]}}
     kind: static
     mirror_ok: true
+    generator: arms_forward
+    near_body: false
+    evidence: wrists_forward
     gesture:
       keyframes:
         - {t: 1.2, angles: {LShoulderPitch: 0.0, LShoulderRoll: 0.05, LElbowYaw: -1.5, LElbowRoll: -0.02, LWristYaw: 0, LHand: 1.0, RShoulderPitch: 0.0, RShoulderRoll: -0.05, RElbowYaw: 1.5, RElbowRoll: 0.02, RWristYaw: 0, RHand: 1.0}}
@@ -114,6 +134,8 @@ poses:
     target: {arms: {shoulder: [0, 55], elbow: [20, 135], across: [0.0, 1.5]}}
     kind: static
     mirror_ok: true
+    generator: arms_crossed
+    near_body: true
     gesture:
       keyframes:
         - {t: 1.4, angles: {LShoulderPitch: 0.747, LShoulderRoll: 0.01, LElbowYaw: -0.17, LElbowRoll: -1.55, LWristYaw: 0, LHand: 0.3, RShoulderPitch: 0.872, RShoulderRoll: -0.01, RElbowYaw: 0.108, RElbowRoll: 1.377, RWristYaw: 0, RHand: 0.3}}
@@ -123,6 +145,8 @@ poses:
     target: {arms: {shoulder: [20, 80], elbow: [40, 130], across: [-1.2, -0.25]}}
     kind: static
     mirror_ok: true
+    generator: hands_on_hips
+    near_body: true
     gesture:
       keyframes:
         - {t: 1.2, angles: {LShoulderPitch: 1.56, LShoulderRoll: 0.535, LElbowYaw: -0.083, LElbowRoll: -0.996, LWristYaw: 0, LHand: 0.3, RShoulderPitch: 1.56, RShoulderRoll: -0.535, RElbowYaw: 0.083, RElbowRoll: 0.996, RWristYaw: 0, RHand: 0.3}}
@@ -132,6 +156,7 @@ poses:
     target: {hz: [0.7, 2.5]}
     kind: movement
     mirror_ok: true
+    generator: rolling_hands
     gesture:
       keyframes:
         - {t: 1.0, angles: {LShoulderPitch: 0.759, LShoulderRoll: 0.255, LElbowYaw: -0.672, LElbowRoll: -1.55, LWristYaw: 0, LHand: 0.6, RShoulderPitch: 0.886, RShoulderRoll: -0.227, RElbowYaw: 0.344, RElbowRoll: 1.114, RWristYaw: 0, RHand: 0.6}}
@@ -147,6 +172,9 @@ poses:
     target: {either: {shoulder: [0, 50], elbow: [115, 180], reach: [0, 0.8]}, other: {shoulder: [0, 45]}}
     kind: static
     mirror_ok: true
+    generator: finger_on_lips
+    near_body: true
+    evidence: index_at_lips
     gesture:
       keyframes:
         - {t: 1.4, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.15, RShoulderRoll: -0.01, RElbowYaw: 0.711, RElbowRoll: 1.55, RWristYaw: 0, RHand: 0.0}}

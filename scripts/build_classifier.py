@@ -1,6 +1,10 @@
 #!/usr/bin/env python3
-"""Build the shipped `mains-en-lair` classifier from reproducible synthetic data.
+"""Build the poses: check the library, draw the pictograms, train the shipped classifier.
 
+0. Check (``--check`` stops here, in seconds): the pose library loads; every pose has the
+   parts it names (its generator, docs/poses.md); a few samples of each static pose are
+   drawn and must score high against the pose's own target; the pictograms are drawn
+   (scripts/make_pictograms.py, into web/static/pictograms).
 1. Generate the synthetic skeletons (server.vision.synthetic, fixed seed) and write them as
    OpenPose JSON to a temporary folder, negatives as ``none/<family>/``.
 2. Train through the same code as `comptine train` (server.commands.poses.train_from_dir):
@@ -13,7 +17,7 @@
 4. Write models/classifiers/mains-en-lair.md, the model card, with every figure measured
    here and each pose's definition from rhymes/poses.yaml.
 
-Usage: python scripts/build_classifier.py [--seed N] [--folds K] [--out PATH]
+Usage: python scripts/build_classifier.py [--check] [--seed N] [--folds K] [--out PATH]
 """
 
 from __future__ import annotations
@@ -33,23 +37,77 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import eval_by_group  # noqa: E402
 import kit_to_openpose  # noqa: E402
+import make_pictograms  # noqa: E402
 import numpy as np  # noqa: E402
 import sklearn  # noqa: E402
 
 from server.commands.poses import load_labelled, train_from_dir  # noqa: E402
-from server.paths import MODELS_DIR, RHYMES_DIR, SHARED_DATA_DIR  # noqa: E402
-from server.rhymes import load_library  # noqa: E402
+from server.library.loading import load_library  # noqa: E402
+from server.library.poses import POSES_FILE  # noqa: E402
+from server.paths import MODELS_DIR, PICTOGRAMS_DIR, RHYMES_DIR, SHARED_DATA_DIR  # noqa: E402
 from server.vision.classifier import PoseClassifier  # noqa: E402
 from server.vision.evaluation import Evaluation, evaluate_labelled  # noqa: E402
 from server.vision.movement import RollingHandsRecogniser  # noqa: E402
-from server.vision.synthetic import SyntheticConfig, generate_pose_dataset, write_dataset  # noqa: E402
-from server.vision.synthetic.poses import NEGATIVE_SPECS, POSE_SPECS  # noqa: E402
+from server.vision.similarity import likeness  # noqa: E402
+from server.vision.synthetic import (  # noqa: E402
+    SyntheticConfig,
+    generate_pose,
+    generate_pose_dataset,
+    write_dataset,
+)
+from server.vision.synthetic.check import generator_errors  # noqa: E402
+from server.vision.synthetic.generators import POSE_SPECS  # noqa: E402
+from server.vision.synthetic.poses import NEGATIVE_SPECS  # noqa: E402
 from server.vision.synthetic.sequences import generate_sequences  # noqa: E402
 from server.vision.training import FitOptions  # noqa: E402
 
 logger = logging.getLogger("build_classifier")
 NAME = "mains-en-lair"
 TEST_SEED_OFFSET = 1000
+
+
+# The check's bar, tests/vision/test_similarity.py's: of a static pose's samples (its seed),
+# nine in ten can be judged and eight in ten of those score 0.8 or more against its target.
+CHECK_SEED = 11
+CHECK_SAMPLES = 150
+CHECK_JUDGED = 0.9
+CHECK_SHARE = 0.8
+
+
+def check_library(rhymes_dir: Path, pictograms: Path) -> int:
+    """Step 0: the library loads, each pose has its parts, its samples fit its target, and
+    the pictograms are drawn. Prints one line per pose (or each error); returns the exit
+    code (0: ready to train)."""
+    library = load_library(rhymes_dir)
+    errors = library.errors + generator_errors(rhymes_dir / POSES_FILE, library.poses)
+    for error in errors:
+        print(error)
+    if errors:
+        print(f"{len(errors)} error(s): fix them, then build again (docs/poses.md)")
+        return 1
+    make_pictograms.write_all(rhymes_dir, pictograms)
+    config = SyntheticConfig(seed=CHECK_SEED)
+    failed = 0
+    for pose in library.poses.values():
+        held = pose.target.pose_target() if pose.target is not None else None
+        if pose.kind != "static" or held is None:
+            print(f"{pose.id}: {pose.kind}, generator {pose.generator}, pictogram drawn")
+            continue
+        found = [
+            likeness(sk, held, mirror_ok=True)
+            for sk in generate_pose(pose.id, CHECK_SAMPLES, config)
+        ]
+        scores = [f.score for f in found if f is not None]
+        share = float(np.mean([s >= 0.8 for s in scores])) if scores else 0.0
+        ok = len(scores) >= CHECK_JUDGED * CHECK_SAMPLES and share >= CHECK_SHARE
+        failed += not ok
+        print(
+            f"{pose.id}: static, generator {pose.generator}, pictogram drawn, "
+            f"{len(scores)} of {CHECK_SAMPLES} samples judged, {_pct(share)} of them score "
+            "0.8+ against its target"
+            + ("" if ok else ": under the bar, the generator or the target is off")
+        )
+    return 1 if failed else 0
 
 
 def movement_figures(seed: int) -> dict[str, dict[str, float]]:
@@ -133,9 +191,9 @@ def definitions_section() -> list[str]:
     library = load_library(RHYMES_DIR)
     lines = [
         "## What counts: the pose definitions",
-        "Each pose's `definition` in `rhymes/poses.yaml` (quoted here), what the generator "
-        "draws for it (`server/vision/synthetic/poses.py`, `POSE_SPECS`) and its test in "
-        "`server/vision/synthetic/definitions.py` (`DEFINITIONS`, same pose id): a pose sample "
+        "Each pose's `definition` in `rhymes/poses.yaml` (quoted here), and what its "
+        "generator (`server/vision/synthetic/generators.py`, the entry the pose's `generator` "
+        "names) draws for it; the generator holds the definition as a test too: a pose sample "
         "is redrawn until it satisfies its definition, a negative until it satisfies none.",
         "",
         "| pose | definition (rhymes/poses.yaml) | variants drawn (generator) |",
@@ -213,13 +271,13 @@ MODEL_CARD_PROSE = [
     "near its shoulder for hands_on_shoulders. COCO-18 files have none and are judged in 2D.",
     "",
     "## Adding a pose",
-    "1. `rhymes/poses.yaml`: labels, `definition`, kind, gesture (`comptine rhymes validate`).",
-    "2. `server/vision/synthetic/definitions.py`: its test in `DEFINITIONS`; "
-    "`server/vision/synthetic/poses.py`: its arm generators in `POSE_SPECS` (same id; "
-    "`tests/vision/test_pose_definitions.py` checks every library pose has both).",
-    "3. `python scripts/build_classifier.py` (seeded: the same command rebuilds this file "
-    "and the model bit for bit on the same library versions). Until then a rhyme asking "
-    "for the pose is refused at load with a sentence naming the rhyme, the line and the pose.",
+    "`docs/poses.md`, step by step: the entry in `rhymes/poses.yaml` (labels, `definition`, "
+    "target, kind, `generator`, `near_body`, gesture), its generator in "
+    "`server/vision/synthetic/generators.py` (its arms and its definition as a test), then "
+    "`python scripts/build_classifier.py` (`--check`: the check and the pictograms only). "
+    "The build is seeded: the same command rebuilds this file and the model bit for bit on "
+    "the same library versions. Until then a rhyme asking for the pose is refused at load "
+    "with a sentence naming the rhyme, the line and the pose.",
     "",
 ]
 
@@ -393,15 +451,24 @@ def model_card(info: dict[str, Any]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Generate, train, measure, write the model and its card; returns the exit code."""
+    """Check, draw the pictograms, then generate, train, measure, write the model and its
+    card; returns the exit code."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--folds", type=int, default=3)
     parser.add_argument("--samples-per-pose", type=int, default=600)
     parser.add_argument("--negatives", type=int, default=6000)
     parser.add_argument("--out", type=Path, default=MODELS_DIR / "classifiers" / f"{NAME}.json")
+    parser.add_argument(
+        "--check",
+        action="store_true",
+        help="check the library and draw the pictograms only, without training (seconds)",
+    )
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stderr)
+    code = check_library(RHYMES_DIR, PICTOGRAMS_DIR)
+    if code or args.check:
+        return code
     start = time.monotonic()
     config = SyntheticConfig(
         seed=args.seed, samples_per_pose=args.samples_per_pose, negatives=args.negatives

@@ -24,8 +24,8 @@ from pathlib import Path
 REPO_ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO_ROOT))
 
-from server.paths import RHYMES_DIR, WEB_DIR  # noqa: E402
-from server.rhymes import PoseSpec, load_poses  # noqa: E402
+from server.library.poses import Pose, load_poses  # noqa: E402
+from server.paths import PICTOGRAMS_DIR, RHYMES_DIR  # noqa: E402
 from server.robot.kinematics import (  # noqa: E402
     HEAD_CENTRE,
     HEAD_RADIUS,
@@ -123,7 +123,7 @@ def _body(turn: float) -> str:
     return "".join(legs) + torso
 
 
-def _pose_angles(pose: PoseSpec) -> dict[str, float]:
+def _pose_angles(pose: Pose) -> dict[str, float]:
     keyframes = pose.gesture.keyframes
     angles = dict((keyframes[0] if pose.kind == "movement" else keyframes[-1]).angles)
     if pose.figure is not None:
@@ -131,7 +131,7 @@ def _pose_angles(pose: PoseSpec) -> dict[str, float]:
     return angles
 
 
-def _arms(pose: PoseSpec, turn: float, raised: bool) -> str:
+def _arms(pose: Pose, turn: float, raised: bool) -> str:
     """The arms whose hands are above the head's centre (``raised``) or the others."""
     angles = _pose_angles(pose)
     arms = []
@@ -153,7 +153,7 @@ def _arms(pose: PoseSpec, turn: float, raised: bool) -> str:
     return "".join(parts)
 
 
-def _motion_marks(pose: PoseSpec, turn: float) -> str:
+def _motion_marks(pose: Pose, turn: float) -> str:
     """Two circular arrows around the hands: this pose is a movement."""
     angles = _pose_angles(pose)
     hands = [_xy(arm_points(angles, side)[2], turn) for side in ("L", "R")]
@@ -171,7 +171,7 @@ def _motion_marks(pose: PoseSpec, turn: float) -> str:
     return arc + tip
 
 
-def _reaching(pose: PoseSpec) -> bool:
+def _reaching(pose: Pose) -> bool:
     """Whether a held pose's arms both point at the viewer (forward, towards the child); a
     movement has its own marks."""
     if pose.kind != "static":
@@ -188,7 +188,7 @@ def _reaching(pose: PoseSpec) -> bool:
     return True
 
 
-def _reach_arrow(pose: PoseSpec, turn: float) -> str:
+def _reach_arrow(pose: Pose, turn: float) -> str:
     """A big arrow past the nearer hand, along the arm: "reach out this way"."""
     angles = _pose_angles(pose)
     side = max(("L", "R"), key=lambda s: project_front(arm_points(angles, s)[2], turn)[2])
@@ -227,7 +227,7 @@ def _svg(title: str, body: str) -> str:
     )
 
 
-def render_pose(pose: PoseSpec) -> str:
+def render_pose(pose: Pose) -> str:
     """The SVG text of one pose's pictogram."""
     turn = pose.figure.turn if pose.figure is not None else 0.0
     # Raised hands go behind the head: hands on the head then rest on it, not on the face.
@@ -362,7 +362,7 @@ def main() -> int:
     """Command-line entry point."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rhymes", type=Path, default=RHYMES_DIR, help="folder with poses.yaml")
-    parser.add_argument("--out", type=Path, default=WEB_DIR / "static" / "pictograms")
+    parser.add_argument("--out", type=Path, default=PICTOGRAMS_DIR)
     args = parser.parse_args()
     for path in write_all(args.rhymes, args.out):
         print(path)

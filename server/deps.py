@@ -12,7 +12,7 @@ from server.config import Settings
 from server.game.engine import GameSession
 from server.game.hub import Hub
 from server.game.manager import SessionManager
-from server.rhymes import RhymeLibrary
+from server.library.loading import RhymeLibrary
 from server.services import Services
 
 logger = logging.getLogger(__name__)

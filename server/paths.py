@@ -11,3 +11,4 @@ MODELS_DIR = REPO_ROOT / "models"
 RHYMES_DIR = REPO_ROOT / "rhymes"
 WEB_DIR = REPO_ROOT / "web"
 SHARED_DATA_DIR = REPO_ROOT.parent / "shared" / "data"
+PICTOGRAMS_DIR = WEB_DIR / "static" / "pictograms"  # one per pose (scripts/make_pictograms.py)

@@ -31,11 +31,12 @@ from server.game.head_follow import HeadFollower, camera_view
 from server.game.hub import Hub, HubClient
 from server.game.manager import NotOpened, SessionManager
 from server.game.records import TrialStore
+from server.library.loading import RhymeLibrary, load_library
+from server.library.rhymes import Recognisable
 from server.paths import MODELS_DIR
 from server.personal.activation import load_active_models
 from server.personal.switch import ClassifierSwitch
 from server.reports.prerender import ChartPrerender
-from server.rhymes import Recognisable, RhymeLibrary, load_library
 from server.robot.factory import make_robot
 from server.robot.guard_link import StopGuard
 from server.robot.naoqi_net import robot_target

@@ -6,8 +6,9 @@ import importlib.util
 from pathlib import Path
 
 from server.game.getters import SOUND_FILE, WAVE_GESTURE
+from server.library.gestures import load_gestures
+from server.library.loading import load_library
 from server.paths import REPO_ROOT, RHYMES_DIR
-from server.rhymes import load_gestures, load_library
 from server.robot.naoqi_motion import plan_gesture
 from server.safety.envelope import JOINT_LIMITS
 

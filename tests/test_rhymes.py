@@ -11,8 +11,9 @@ from pathlib import Path
 import pytest
 
 from server.commands.rhymes import validate
+from server.library.loading import load_library
+from server.library.rhymes import Recognisable
 from server.paths import REPO_ROOT, RHYMES_DIR, WEB_DIR
-from server.rhymes import Recognisable, load_library
 from server.robot.kinematics import arm_points
 from server.safety.envelope import JOINT_LIMITS
 from server.vision.classifier import load_classifier
@@ -214,6 +215,8 @@ STAR = """  star_jump:
     labels: {fr: "Étoile", en: "Star jump"}
     definition: "Arms and legs spread wide like a star, the hands above the shoulders."
     kind: static
+    generator: star_jump
+    near_body: true
     gesture:
       keyframes:
         - {t: 1.6, angles: {LShoulderRoll: 0.8, RShoulderRoll: -0.8}}

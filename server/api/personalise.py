@@ -24,6 +24,7 @@ from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
 from server.deps import ServicesDep
 from server.game.prompts import phrase
+from server.library.poses import Pose
 from server.paths import WEB_DIR
 from server.personal import activation, models, samples
 from server.personal.models import ModelInfo
@@ -35,7 +36,6 @@ from server.personal.training import (
     TrainingError,
     train_personal,
 )
-from server.rhymes import PICTOGRAM_URL, PoseSpec
 from server.robot.worker import RobotCallError
 from server.services import Services
 from server.store import Store
@@ -155,7 +155,7 @@ def _child(services: Services, child_id: int) -> Store:
     return store
 
 
-def _pose(services: Services, pose_id: str) -> PoseSpec:
+def _pose(services: Services, pose_id: str) -> Pose:
     pose = services.library.poses.get(pose_id)
     if pose is None:
         known = ", ".join(sorted(_static_poses(services))) or "none"
@@ -167,7 +167,7 @@ def _pose(services: Services, pose_id: str) -> PoseSpec:
     return pose
 
 
-def _static_poses(services: Services) -> dict[str, PoseSpec]:
+def _static_poses(services: Services) -> dict[str, Pose]:
     """The static poses, in the order the rhymes use them, then the others."""
     library = services.library
     order = [line.pose for rhyme in library.rhymes.values() for line in rhyme.lines]
@@ -425,7 +425,7 @@ def personalise_page(request: Request, child_id: Id, services: ServicesDep) -> H
         raise HTTPException(404, f"no child {child_id}")
     language = services.default_language()
     poses = [
-        {"id": pid, "label": p.label(language), "picture_url": PICTOGRAM_URL.format(pose_id=pid)}
+        {"id": pid, "label": p.label(language), "picture_url": p.pictogram}
         for pid, p in _static_poses(services).items()
     ]
     context = {

@@ -8,7 +8,6 @@ from fastapi import APIRouter
 
 from server.api.schemas import PoseOut
 from server.deps import LibraryDep
-from server.rhymes import PICTOGRAM_URL
 
 logger = logging.getLogger(__name__)
 
@@ -24,7 +23,7 @@ def list_poses(library: LibraryDep) -> list[PoseOut]:
             labels=p.labels,
             kind=p.kind,
             mirror_ok=p.mirror_ok,
-            picture_url=PICTOGRAM_URL.format(pose_id=p.id),
+            picture_url=p.pictogram,
             gesture=p.gesture,
         )
         for p in library.poses.values()

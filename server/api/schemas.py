@@ -8,7 +8,9 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from server.game.prompts import rungs_description
-from server.rhymes import Gesture, RhymeError, RhymeLibrary
+from server.library.files import RhymeError
+from server.library.gestures import Gesture
+from server.library.loading import RhymeLibrary
 
 logger = logging.getLogger(__name__)
 

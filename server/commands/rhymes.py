@@ -1,7 +1,9 @@
 """`comptine rhymes validate [PATH] [--classifier M]`: check rhyme files, name every error.
 
 Besides the files themselves, every line's pose must be one the classifier (the shipped
-one by default) or a movement recogniser can tell.
+one by default) or a movement recogniser can tell, and every pose must have its parts: the
+generator it names (server/vision/synthetic/generators.py, or a movement's recogniser) and
+its pictogram (docs/poses.md).
 """
 
 from __future__ import annotations
@@ -10,28 +12,29 @@ import argparse
 import logging
 from pathlib import Path
 
-from server.paths import RHYMES_DIR
-from server.rhymes import (
-    POSES_FILE,
-    RHYME_FILE,
-    Recognisable,
-    RhymeError,
-    load_library,
-    load_poses,
-    load_rhyme,
-)
+from server.library.files import RhymeError
+from server.library.loading import load_library
+from server.library.poses import POSES_FILE, Pose, load_poses, pictogram_errors
+from server.library.rhymes import RHYME_FILE, Recognisable, load_rhyme
+from server.paths import PICTOGRAMS_DIR, RHYMES_DIR
 from server.vision.classifier import ClassifierLoadError, load_classifier
 from server.vision.recogniser import Recogniser
+from server.vision.synthetic.check import generator_errors
 
 logger = logging.getLogger(__name__)
 DEFAULT_CLASSIFIER = "mains-en-lair"
 
 
+def missing_parts(path: Path, poses: dict[str, Pose]) -> list[RhymeError]:
+    """The poses of ``path`` (a poses.yaml) lacking their generator or their pictogram."""
+    return generator_errors(path, poses) + pictogram_errors(path, poses, PICTOGRAMS_DIR)
+
+
 def _check(path: Path, known: Recognisable | None = None) -> tuple[int, list[RhymeError]]:
     """(rhymes that loaded, errors) for a rhymes folder, one rhyme folder or one rhyme.yaml."""
     if path.is_file() and path.name == POSES_FILE:
-        _, errors, _ = load_poses(path)
-        return 0, errors
+        poses, errors, _ = load_poses(path)
+        return 0, errors + missing_parts(path, poses)
     if path.is_file():
         path = path.parent
     if (path / RHYME_FILE).is_file():
@@ -39,7 +42,7 @@ def _check(path: Path, known: Recognisable | None = None) -> tuple[int, list[Rhy
         rhyme, rhyme_errors = load_rhyme(path, poses, refused, known)
         return int(rhyme is not None), errors + rhyme_errors
     library = load_library(path, known)
-    return len(library.rhymes), library.errors
+    return len(library.rhymes), library.errors + missing_parts(path / POSES_FILE, library.poses)
 
 
 def validate(args: argparse.Namespace) -> int:

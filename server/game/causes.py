@@ -37,8 +37,8 @@ import numpy as np
 
 from server.game.closeness import HeldCloseness
 from server.game.records import Cause
+from server.library.poses import Pose
 from server.library.targets import PoseTarget
-from server.rhymes import PoseSpec
 from server.vision.classifier import NONE_LABEL, PoseScores
 from server.vision.facing import facing
 from server.vision.features import to_body_frame
@@ -140,9 +140,7 @@ class WindowAnalysis:
         return self._close.best
 
     @classmethod
-    def for_pose(
-        cls, pose: PoseSpec, *, hold_s: float = 0.0, threshold: float = 0.0
-    ) -> WindowAnalysis:
+    def for_pose(cls, pose: Pose, *, hold_s: float = 0.0, threshold: float = 0.0) -> WindowAnalysis:
         """The analysis of a window asking for ``pose`` (its target from the library), judged
         with the verdict's ``hold_s`` and ``threshold``."""
         target = pose.target

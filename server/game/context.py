@@ -35,7 +35,8 @@ from server.game.settings import SessionSettings
 from server.game.state import SessionState, TrialDraft, snapshot_payload
 from server.game.timer import SessionTimer
 from server.game.writer import StoreWriter
-from server.rhymes import Rhyme, RhymeLibrary
+from server.library.loading import RhymeLibrary
+from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker
 
 logger = logging.getLogger(__name__)

@@ -37,7 +37,8 @@ from server.game.records import TrialRecord, TrialStore
 from server.game.settings import InvalidAction, SessionSettings
 from server.game.state import Phase, Resume, Status, check_start_line
 from server.game.writer import StoreWriter
-from server.rhymes import Rhyme, RhymeLibrary
+from server.library.loading import RhymeLibrary
+from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker, StopReport
 from server.safety.stop import PRESSED
 from server.vision.observation import PoseObservation

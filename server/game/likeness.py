@@ -11,7 +11,7 @@ from __future__ import annotations
 import logging
 from typing import Any
 
-from server.rhymes import RhymeLibrary
+from server.library.loading import RhymeLibrary
 from server.vision.similarity import Likeness
 
 logger = logging.getLogger(__name__)

@@ -18,7 +18,8 @@ from server.game.records import TrialStore
 from server.game.settings import InvalidAction, SessionSettings
 from server.game.state import Resume, check_start_line
 from server.game.writer import StoreWriter
-from server.rhymes import Rhyme, RhymeLibrary
+from server.library.loading import RhymeLibrary
+from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker, StopReport
 from server.safety.stop import PRESSED, stop_message
 from server.vision.observation import PoseObservation

@@ -6,7 +6,7 @@ import logging
 import random
 from dataclasses import dataclass
 
-from server.rhymes import REWARD_PICTURE_URL
+from server.library.loading import REWARD_PICTURE_URL
 
 logger = logging.getLogger(__name__)
 

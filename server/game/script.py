@@ -33,7 +33,7 @@ from server.game.judge import ResponseJudge, Verdict
 from server.game.likeness import LikenessFeed, likeness_payload
 from server.game.prompts import PromptStep, coached, ladder_step, phrase
 from server.game.state import TrialDraft
-from server.rhymes import Line
+from server.library.rhymes import Line
 from server.vision.classifier import PoseScores
 from server.vision.similarity import Likeness
 from server.vision.skeleton import Skeleton

@@ -16,7 +16,8 @@ from server.game.ending import Ending
 from server.game.praise import Praise
 from server.game.records import Cause
 from server.game.settings import SessionSettings
-from server.rhymes import Line, Rhyme, RhymeLibrary
+from server.library.loading import RhymeLibrary
+from server.library.rhymes import Line, Rhyme
 
 logger = logging.getLogger(__name__)
 

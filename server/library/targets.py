@@ -2,7 +2,7 @@
 across), the ranges each arm must be in, the assignments of those ranges to the two arms,
 and the keys of the fixes a therapist and a child hear ("arm_higher", "roll_faster"...).
 
-The pose library (server/rhymes.py) builds its targets in it and checks that its phrase table
+The pose library (server/library/poses.py) builds its targets in it and checks that its phrase table
 has a sentence for every fix key; the similarity (server/vision/similarity.py) measures a
 skeleton against it. At the bottom of the layers (docs/design.md): both import it, it imports
 neither.
@@ -20,7 +20,7 @@ SIDES: tuple[Side, ...] = ("right", "left")
 Range = tuple[float, float]
 
 # Fix keys, by measure and direction ("low": under the range): the phrase table in the
-# pose library has a sentence for each (server/rhymes.py checks it); the similarity
+# pose library has a sentence for each (server/library/poses.py checks it); the similarity
 # (server/vision/similarity.py) names them.
 FIX_WORDS: dict[tuple[Measure, str], tuple[str, str]] = {
     # (measure, direction) -> (one arm, both arms)

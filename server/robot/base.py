@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol, runtime_checkable
 
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 
 logger = logging.getLogger(__name__)
 

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import quote
 
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from server.robot.base import (
     UNREACHABLE,
     RobotError,

@@ -13,7 +13,7 @@ import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from server.robot.base import check_speed
 from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
 

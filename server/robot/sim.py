@@ -19,7 +19,7 @@ from pathlib import Path
 from urllib.parse import quote
 
 from server.events import Publish
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from server.robot.base import (
     UNREACHABLE,
     RobotError,

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from server.robot.base import UNREACHABLE, Robot, StopReport, check_speed
 from server.robot.head import check_look
 from server.safety.envelope import check_keyframes, check_turn

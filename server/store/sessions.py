@@ -16,7 +16,7 @@ from sqlalchemy.orm import Session, sessionmaker
 
 from server.game.manager import JournalUnavailable, OpenConflict
 from server.game.settings import SessionSettings
-from server.rhymes import Rhyme
+from server.library.rhymes import Rhyme
 from server.store.instances import DEAD_AFTER_S, UNFINISHED, ServerIdentity, sweep
 from server.store.models import Child, SessionRow, TrialRow, utcnow
 

@@ -9,7 +9,8 @@ the same scale as x, smaller is nearer the camera, in column 0; the confidence i
 
 :func:`ruled_out` turns that into the poses the extra points contradict, by the same
 definitions as rhymes/poses.yaml, with margins wide enough for the estimator's noise:
-the classifier then decides among the others. Skeletons without extras (OpenPose files,
+the classifier then decides among the others. Which poses each test concerns is theirs to
+say: a pose entry's ``evidence`` (what the points must show) and ``near_body`` fields. Skeletons without extras (OpenPose files,
 Kinect) rule nothing out and are judged on their 2D joints alone.
 """
 
@@ -18,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from server.library.shipped import near_body_poses, poses_needing
 from server.vision.skeleton import Skeleton
 
 BLAZEPOSE = "blazepose33"
@@ -38,16 +40,6 @@ SHOULDER_FAR = 0.9
 # shoulder width or more in front; every other pose keeps them within about 0.8.
 NOT_FORWARD = 0.35
 CLEARLY_FORWARD = 1.1
-NEAR_BODY_POSES = frozenset(
-    {
-        "hands_up",
-        "hands_on_head",
-        "hands_on_shoulders",
-        "arms_crossed",
-        "hands_on_hips",
-        "finger_on_lips",
-    }
-)
 
 
 def _points(sk: Skeleton, key: str) -> NDArray[np.float32] | None:
@@ -81,11 +73,11 @@ def ruled_out(sk: Skeleton) -> frozenset[str]:
     if seen[list(_MOUTH)].all() and all(seen[i] for i in _INDEX.values()):
         mouth = bp[list(_MOUTH), :2].mean(axis=0)
         if min(dist(bp[i], mouth) for i in _INDEX.values()) > LIPS_FAR:
-            out.add("finger_on_lips")
+            out |= poses_needing("index_at_lips")
     for side, shoulder in _SHOULDER.items():
         hand = [i for i in _HAND[side] if seen[i]]
         if hand and dist(bp[hand, :2].mean(axis=0), bp[shoulder]) > SHOULDER_FAR:
-            out.add("hands_on_shoulders")
+            out |= poses_needing("hands_at_shoulders")
     depth = _points(sk, DEPTH)
     if depth is not None:
         ahead = [
@@ -95,7 +87,7 @@ def ruled_out(sk: Skeleton) -> frozenset[str]:
         ]
         if len(ahead) == 2:
             if min(ahead) < NOT_FORWARD:
-                out.add("arms_forward")
+                out |= poses_needing("wrists_forward")
             if min(ahead) > CLEARLY_FORWARD:
-                out |= NEAR_BODY_POSES
+                out |= near_body_poses()  # the library's `near_body` poses
     return frozenset(out)

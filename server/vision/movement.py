@@ -40,12 +40,11 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from server.library.shipped import movement_pose_id
 from server.vision.features import to_body_frame
 from server.vision.skeleton import Joint, Skeleton
 
 logger = logging.getLogger(__name__)
-
-ROLLING_HANDS = "rolling_hands"
 
 
 class MovementRecogniser(Protocol):
@@ -126,12 +125,15 @@ class RollingHandsRecogniser:
     (the game clears the window when a line's response window opens).
     """
 
-    pose_id: str = ROLLING_HANDS
+    # The name its pose entry gives as its generator (rhymes/poses.yaml): the pose it answers
+    # is that entry's, whatever the library calls it.
+    generator = "rolling_hands"
 
     def __init__(self, config: RollingHandsConfig | None = None) -> None:
         """Args:
         config: thresholds; the defaults fit children and adults at 10-30 fps.
         """
+        self.pose_id = movement_pose_id(self.generator)
         self.config = config or RollingHandsConfig()
         # (t, wrists as [rx, ry, lx, ly] or None when the frame is unusable)
         self._frames: deque[tuple[float, NDArray[np.float64] | None]] = deque()

@@ -20,16 +20,20 @@ from typing import Any
 
 import numpy as np
 
+from server.library.shipped import movement_pose_id
+from server.vision.movement import RollingHandsRecogniser
 from server.vision.skeleton import Joint, Skeleton
 from server.vision.sources import SkeletonSource
 from server.vision.synthetic import class_rng
 from server.vision.synthetic.body import ViewRange
-from server.vision.synthetic.poses import NEGATIVE_SPECS, POSE_SPECS, sample_pose
+from server.vision.synthetic.generators import POSE_SPECS
+from server.vision.synthetic.poses import NEGATIVE_SPECS
+from server.vision.synthetic.sampling import sample_pose
 
 logger = logging.getLogger(__name__)
 
 NEUTRAL = "none"
-ROLLING = "rolling_hands"
+ROLLING = movement_pose_id(RollingHandsRecogniser.generator)  # the movement drawn here
 NECK_PX = (320.0, 190.0)
 SHOULDER_PX = 120.0
 TYPICAL_OF = 9

@@ -12,8 +12,8 @@ from server.events import Publish
 from server.game.engine import GameSession, SessionSettings
 from server.game.manager import SessionManager
 from server.game.records import InMemoryTrialStore, TrialRecord
+from server.library.loading import load_library
 from server.paths import RHYMES_DIR
-from server.rhymes import load_library
 from server.robot.sim import SimulatedRobot
 from server.robot.worker import RobotWorker
 from server.safety.heading import Heading

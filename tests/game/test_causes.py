@@ -10,8 +10,8 @@ import numpy as np
 from server.game.causes import WindowAnalysis
 from server.game.likeness import LikenessFeed
 from server.game.settings import SessionSettings
+from server.library.loading import load_library
 from server.paths import RHYMES_DIR
-from server.rhymes import load_library
 from server.vision.facing import facing
 from server.vision.similarity import Likeness
 from server.vision.skeleton import Joint, Skeleton

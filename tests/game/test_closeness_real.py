@@ -19,8 +19,8 @@ import pytest
 from server.game.causes import STILL_CLOSENESS, WindowAnalysis
 from server.game.judge import ResponseJudge, Verdict
 from server.game.settings import SessionSettings
+from server.library.loading import load_library
 from server.paths import RHYMES_DIR, SHARED_DATA_DIR
-from server.rhymes import load_library
 from server.vision.classifier import PoseClassifier, PoseScores, load_classifier
 from server.vision.openpose_json import read_openpose
 from server.vision.skeleton import Skeleton

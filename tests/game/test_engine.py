@@ -8,7 +8,7 @@ from typing import Any
 import pytest
 
 from server.game.engine import InvalidAction, SessionSettings
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from server.robot.base import RobotError
 from tests.game.harness import Harness, imitate_after, never, play
 

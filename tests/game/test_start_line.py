@@ -9,7 +9,7 @@ import pytest
 from server.game.engine import SessionSettings
 from server.game.manager import AlreadyResumed
 from server.game.state import Resume
-from server.rhymes import Rhyme
+from server.library.rhymes import Rhyme
 from tests.game.harness import Harness
 from tests.game.vtime import VirtualTimeLoop, run_virtual
 

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from server.library.gestures import Gesture
+from server.library.loading import load_library
 from server.paths import RHYMES_DIR
-from server.rhymes import Gesture, load_library
 
 
 def hands_up() -> Gesture:

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import pytest
 
+from server.library.gestures import Gesture, Keyframe
+from server.library.loading import load_library
 from server.paths import RHYMES_DIR
-from server.rhymes import Gesture, Keyframe, load_library
 from server.robot.naoqi_motion import MotionPlan, eased, plan_gesture
 from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap
 

@@ -14,7 +14,7 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 # Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
 pytestmark = pytest.mark.qi_process
 
-from server.rhymes import Gesture, Keyframe  # noqa: E402
+from server.library.gestures import Gesture, Keyframe  # noqa: E402
 from server.robot.base import Robot, RobotError  # noqa: E402
 from server.robot.factory import make_robot  # noqa: E402
 from server.robot.naoqi import NaoqiRobot  # noqa: E402

@@ -18,8 +18,8 @@ pytestmark = pytest.mark.qi_process
 from server.game.engine import GameSession, SessionSettings  # noqa: E402
 from server.game.manager import SessionManager  # noqa: E402
 from server.game.records import InMemoryTrialStore  # noqa: E402
+from server.library.loading import RhymeLibrary, load_library  # noqa: E402
 from server.paths import RHYMES_DIR  # noqa: E402
-from server.rhymes import RhymeLibrary, load_library  # noqa: E402
 from server.robot.naoqi import NaoqiRobot  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
 from server.safety.envelope import JOINT_LIMITS  # noqa: E402

@@ -11,7 +11,7 @@ from typing import Any
 import pytest
 
 from server.config import NaoqiRobotConfig
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from server.robot.base import Robot, RobotError
 from server.robot.factory import make_robot
 from server.robot.sim import SimulatedRobot
@@ -145,7 +145,7 @@ def test_the_worker_serialises_calls_on_one_thread_and_reports_failures() -> Non
 def test_the_worker_holds_every_gesture_to_the_envelope_whatever_the_backend() -> None:
     """A gesture that skipped the library's check (built, or changed, after loading) is
     refused by the worker before any backend sees it: past a joint's limit, or too fast."""
-    from server.rhymes import Keyframe
+    from server.library.gestures import Keyframe
 
     events: list[dict[str, Any]] = []
     shipped = hands_up()

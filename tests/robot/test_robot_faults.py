@@ -23,7 +23,7 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 # Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
 pytestmark = pytest.mark.qi_process
 
-from server.rhymes import RhymeLibrary, load_library  # noqa: E402
+from server.library.loading import RhymeLibrary, load_library  # noqa: E402
 from server.robot.worker import RobotCallError, RobotWorker  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for, running_fake  # noqa: E402
 from tests.robot.gestures import hands_up  # noqa: E402

@@ -12,8 +12,9 @@ from sqlalchemy import select
 
 from server.game.manager import OpenConflict
 from server.game.settings import SessionSettings
+from server.library.loading import load_library
+from server.library.rhymes import Rhyme
 from server.paths import RHYMES_DIR
-from server.rhymes import Rhyme, load_library
 from server.store import Store, open_store
 from server.store.instances import sweep
 from server.store.models import ServerInstance, SessionRow

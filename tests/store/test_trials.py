@@ -10,8 +10,9 @@ from sqlalchemy.exc import IntegrityError
 
 from server.game.records import TrialRecord
 from server.game.settings import SessionSettings
+from server.library.loading import load_library
+from server.library.rhymes import Rhyme
 from server.paths import RHYMES_DIR
-from server.rhymes import Rhyme, load_library
 from server.store import Store, open_store
 
 

@@ -15,15 +15,11 @@ import numpy as np
 
 from server.vision.synthetic.body import LEFT, RIGHT, Body, Head, head_points, sample_body
 from server.vision.synthetic.definitions import arm_forward as is_arm_forward
-from server.vision.synthetic.definitions import arms_of, satisfied
+from server.vision.synthetic.definitions import arms_of
+from server.vision.synthetic.generators import POSE_SPECS, satisfied
 from server.vision.synthetic.kinematics import assemble, direction, free_arm
-from server.vision.synthetic.poses import (
-    NEGATIVE_SPECS,
-    POSE_SPECS,
-    _shoulder_follows_arm,
-    arm_forward,
-    sample_pose,
-)
+from server.vision.synthetic.poses import NEGATIVE_SPECS, arm_forward
+from server.vision.synthetic.sampling import _shoulder_follows_arm, sample_pose
 from tests.vision.test_pose_definitions import ADULT  # the same measured adult
 
 LENGTHS = (ADULT.upper_arm, ADULT.forearm)

@@ -20,7 +20,9 @@ from server.vision.classifier import (
 )
 from server.vision.openpose_json import write_openpose
 from server.vision.synthetic import SyntheticConfig, class_rng, generate_pose
-from server.vision.synthetic.poses import NEGATIVE_SPECS, POSE_SPECS, sample_pose
+from server.vision.synthetic.generators import POSE_SPECS
+from server.vision.synthetic.poses import NEGATIVE_SPECS
+from server.vision.synthetic.sampling import sample_pose
 
 HELD_OUT = SyntheticConfig(seed=4242, samples_per_pose=40)
 

@@ -11,15 +11,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from server.library.loading import load_library
 from server.paths import RHYMES_DIR
-from server.rhymes import load_library
 from server.vision.classifier import PoseClassifier, load_classifier
 from server.vision.movement import RollingHandsRecogniser
 from server.vision.synthetic import SyntheticConfig, generate_pose
 from server.vision.synthetic.body import LEFT, RIGHT, Body, Head, ViewRange, head_points
-from server.vision.synthetic.definitions import DEFINITIONS, satisfied
+from server.vision.synthetic.generators import DEFINITIONS, POSE_SPECS, satisfied
 from server.vision.synthetic.kinematics import assemble, direction, free_arm, frontal_up
-from server.vision.synthetic.poses import POSE_SPECS
 from server.vision.synthetic.sequences import generate_sequences
 
 LIBRARY = load_library(RHYMES_DIR)

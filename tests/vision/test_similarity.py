@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from server.library.loading import load_library
 from server.library.targets import ArmTarget, PoseTarget
 from server.paths import RHYMES_DIR
-from server.rhymes import load_library
 from server.vision.movement import RollingHandsRecogniser
 from server.vision.similarity import Likeness, likeness, rolling_similarity
 from server.vision.skeleton import Joint, Skeleton

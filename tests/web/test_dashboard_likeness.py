@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import re
 
+from server.library.loading import load_library
 from server.paths import RHYMES_DIR
-from server.rhymes import load_library
 from tests.web.browser import (
     LAPTOP,
     NEEDS_CHROMIUM,

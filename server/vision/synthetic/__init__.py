@@ -19,7 +19,9 @@ import numpy as np
 from server.vision.openpose_json import write_openpose
 from server.vision.skeleton import Skeleton
 from server.vision.synthetic.body import LEFT, RIGHT, ViewRange
-from server.vision.synthetic.poses import NEGATIVE_SPECS, POSE_SPECS, is_asymmetric, sample_pose
+from server.vision.synthetic.generators import POSE_SPECS
+from server.vision.synthetic.poses import NEGATIVE_SPECS, is_asymmetric
+from server.vision.synthetic.sampling import sample_pose
 
 logger = logging.getLogger(__name__)
 

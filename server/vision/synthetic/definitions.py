@@ -2,8 +2,8 @@
 
 ``rhymes/poses.yaml`` says in words what counts for each pose (its ``definition``); this
 module says the same thing as a predicate on the synthetic body's joints (body frame,
-metres: x to the person's left, y up, z forward). The generator uses the predicates both
-ways: a pose sample must satisfy its own definition, and a negative sample (standing, one
+metres: x to the person's left, y up, z forward), and :mod:`.generators` gives each pose's
+generator its predicate. The generator uses the predicates both ways: a pose sample must satisfy its own definition, and a negative sample (standing, one
 arm up, a T, ...) is redrawn while it satisfies *any* definition, so `none` never learns
 a legitimate variant of a pose. The margins below are therefore the boundary between a
 pose and `none`, chosen from what a therapist would accept, not from any recording.
@@ -152,14 +152,17 @@ ArmTest = Callable[[Body, HeadPoints, Arm, bool], bool]
 PoseTest = Callable[[Body, HeadPoints, Vec, bool], bool]
 
 
-def _both(test: ArmTest) -> PoseTest:
+def both(test: ArmTest) -> PoseTest:
+    """The pose test 'both arms pass ``test``'."""
+
     def pose(body: Body, hp: HeadPoints, joints: Vec, loose: bool = False) -> bool:
         return all(test(body, hp, arm, loose) for arm in arms_of(joints))
 
     return pose
 
 
-def _finger_on_lips(body: Body, hp: HeadPoints, joints: Vec, loose: bool = False) -> bool:
+def finger_on_lips(body: Body, hp: HeadPoints, joints: Vec, loose: bool = False) -> bool:
+    """One finger on the lips, the other arm not raised (``loose``: either hand near the lips)."""
     right, left = arms_of(joints)
     if loose:
         return hand_at_lips(body, hp, right, True) or hand_at_lips(body, hp, left, True)
@@ -167,20 +170,3 @@ def _finger_on_lips(body: Body, hp: HeadPoints, joints: Vec, loose: bool = False
     return (hand_at_lips(body, hp, right) and not arm_up(body, hp, left)) or (
         hand_at_lips(body, hp, left) and not arm_up(body, hp, right)
     )
-
-
-# Pose id -> its definition (the `definition` text of rhymes/poses.yaml, as a test).
-DEFINITIONS: dict[str, PoseTest] = {
-    "hands_up": _both(arm_up),
-    "hands_on_head": _both(arm_on_head),
-    "hands_on_shoulders": _both(arm_on_shoulder),
-    "arms_forward": _both(arm_forward),
-    "arms_crossed": _both(arm_across),
-    "hands_on_hips": _both(arm_on_hip),
-    "finger_on_lips": _finger_on_lips,
-}
-
-
-def satisfied(body: Body, hp: HeadPoints, joints: Vec, *, loose: bool = False) -> list[str]:
-    """The pose ids whose definition the 3D joints satisfy (``loose``: with wider margins)."""
-    return [pose_id for pose_id, test in DEFINITIONS.items() if test(body, hp, joints, loose)]

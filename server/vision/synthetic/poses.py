@@ -1,36 +1,24 @@
-"""The static poses of *Mains en l'air*, and the negative poses that must give `none`.
+"""The arm drawings of *Mains en l'air*'s static poses, and the negatives that must give `none`.
 
-Each pose is a pair of arm generators (active arm, other arm) drawn with natural
-variation: angles for free arms, wrist targets on the body for contact poses. Negatives
-cover what a child does between lines (standing, T-pose, one arm raised, salutes, hands on
-the lap, random arm configurations filtered so none of them looks like a real pose).
+Each arm drawing gives one arm's elbow and wrist with natural variation: angles for free
+arms, wrist targets on the body for contact poses; a :class:`SampleSpec` pairs two of them
+(active arm, other arm). The poses' generators (:mod:`.generators`) are built from them;
+the negatives (:data:`NEGATIVE_SPECS`) cover what a child does between lines (standing,
+T-pose, one arm raised, salutes, hands on the lap, random arm configurations filtered so
+none of them looks like a real pose).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from server.vision.skeleton import NUM_JOINTS, Joint, Skeleton
-from server.vision.synthetic.body import (
-    LEFT,
-    RIGHT,
-    Body,
-    Vec,
-    ViewRange,
-    head_points,
-    render,
-    sample_body,
-    sample_camera,
-    sample_head,
-    sample_noise,
-)
-from server.vision.synthetic.definitions import satisfied
+from server.vision.skeleton import Joint
+from server.vision.synthetic.body import Body, Vec
 from server.vision.synthetic.kinematics import (
-    assemble,
     direction,
     free_arm,
     frontal_down,
@@ -43,7 +31,8 @@ Rng = np.random.Generator
 ArmFn = Callable[[Rng, Body, dict[str, Vec], int, Vec], tuple[Vec, Vec]]
 
 
-def _u(rng: Rng, lo: float, hi: float) -> float:
+def uniform(rng: Rng, lo: float, hi: float) -> float:
+    """A float drawn uniformly from [lo, hi)."""
     return float(rng.uniform(lo, hi))
 
 
@@ -56,8 +45,8 @@ def arm_relaxed(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
     del hp
     return free_arm(
         s,
-        frontal_down(side, _u(rng, 2, 18), _u(rng, -10, 15)),
-        frontal_down(side, _u(rng, -12, 8), _u(rng, 0, 35)),
+        frontal_down(side, uniform(rng, 2, 18), uniform(rng, -10, 15)),
+        frontal_down(side, uniform(rng, -12, 8), uniform(rng, 0, 35)),
         _lengths(body),
     )
 
@@ -69,17 +58,17 @@ def arm_up(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple
     or "the letter Y" do both); elbows straight or a little bent toward the head.
     """
     del hp
-    fwd = _u(rng, -10, 22)
+    fwd = uniform(rng, -10, 22)
     if rng.random() < 0.4:  # straight up, hands meeting over the head (a yoga salute)
-        out = _u(rng, -12, 10)
-        fore_out = out - _u(rng, 0, 25)
+        out = uniform(rng, -12, 10)
+        fore_out = out - uniform(rng, 0, 25)
     else:  # a V or a Y
-        out = _u(rng, 5, 52)
-        fore_out = max(-30.0, out - _u(rng, -8, 30))
+        out = uniform(rng, 5, 52)
+        fore_out = max(-30.0, out - uniform(rng, -8, 30))
     return free_arm(
         s,
         frontal_up(side, out, fwd),
-        frontal_up(side, fore_out, fwd + _u(rng, -10, 10)),
+        frontal_up(side, fore_out, fwd + uniform(rng, -10, 10)),
         _lengths(body),
     )
 
@@ -88,9 +77,13 @@ def arm_on_head(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
     """Hand on top of the head, elbow out."""
     hw, hh = body.head_width, body.head_height
     target = hp["top"] + np.array(
-        [side * _u(rng, 0.15, 0.65) * hw, _u(rng, -0.30, 0.05) * hh, _u(rng, -0.35, 0.35) * hw]
+        [
+            side * uniform(rng, 0.15, 0.65) * hw,
+            uniform(rng, -0.30, 0.05) * hh,
+            uniform(rng, -0.35, 0.35) * hw,
+        ]
     )
-    hint = np.array([side, _u(rng, 0.0, 0.6), _u(rng, -0.4, 0.6)])
+    hint = np.array([side, uniform(rng, 0.0, 0.6), uniform(rng, -0.4, 0.6)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -101,9 +94,11 @@ def arm_on_shoulder(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec)
     del hp
     h = body.height
     target = s + h * np.array(
-        [side * _u(rng, -0.07, 0.02), _u(rng, -0.06, 0.04), _u(rng, 0.02, 0.09)]
+        [side * uniform(rng, -0.07, 0.02), uniform(rng, -0.06, 0.04), uniform(rng, 0.02, 0.09)]
     )
-    hint = np.array([side * _u(rng, 0.0, 1.0), -_u(rng, 0.6, 1.0), _u(rng, 0.0, 0.4)])
+    hint = np.array(
+        [side * uniform(rng, 0.0, 1.0), -uniform(rng, 0.6, 1.0), uniform(rng, 0.0, 0.4)]
+    )
     return reach(s, target, hint, _lengths(body))
 
 
@@ -128,16 +123,18 @@ def arm_forward(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
             s,
             direction(side, e, a),
             direction(
-                side, e + _u(rng, -15, 15), min(125.0, a + float(rng.triangular(-10, 5, 40)))
+                side, e + uniform(rng, -15, 15), min(125.0, a + float(rng.triangular(-10, 5, 40)))
             ),
             (a_len, f_len),
         )
     # Rounded: the elbow out, the forearm turning back in (a hug), held about level.
-    e, a = float(rng.triangular(65, 90, 112)), _u(rng, 50, 80)
+    e, a = float(rng.triangular(65, 90, 112)), uniform(rng, 50, 80)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(side, e + float(rng.triangular(-30, 0, 20)), min(130.0, a + _u(rng, 15, 55))),
+        direction(
+            side, e + float(rng.triangular(-30, 0, 20)), min(130.0, a + uniform(rng, 15, 55))
+        ),
         (a_len, f_len),
     )
 
@@ -146,11 +143,11 @@ def arm_low_forward(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec)
     """Held low in front, more than the definition's 35 degrees under level: reaching down,
     holding something low, the arms swinging forward for balance (kicking a ball)."""
     del hp
-    e, a = _u(rng, 10, 60), _u(rng, 35, 110)
+    e, a = uniform(rng, 10, 60), uniform(rng, 35, 110)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(side, e + _u(rng, -10, 25), a + _u(rng, -15, 30)),
+        direction(side, e + uniform(rng, -10, 25), a + uniform(rng, -15, 30)),
         _lengths(body),
     )
 
@@ -160,8 +157,10 @@ def arm_crossed(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
     arm) or low (over the belly), elbows at the sides or in front, the hand often hidden."""
     del hp
     h = body.height
-    target = h * np.array([-side * _u(rng, 0.01, 0.16), -_u(rng, 0.02, 0.26), _u(rng, 0.05, 0.16)])
-    hint = np.array([side * _u(rng, -0.2, 1.0), -1.0, _u(rng, 0.0, 1.0)])
+    target = h * np.array(
+        [-side * uniform(rng, 0.01, 0.16), -uniform(rng, 0.02, 0.26), uniform(rng, 0.05, 0.16)]
+    )
+    hint = np.array([side * uniform(rng, -0.2, 1.0), -1.0, uniform(rng, 0.0, 1.0)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -179,15 +178,15 @@ def arm_on_hip(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> t
     target = body.pelvis(
         np.array(
             [
-                side * _u(rng, 0.085, 0.19) * h,
-                -body.torso + _u(rng, 0.045, 0.16) * h,
-                _u(rng, -0.06, 0.07) * h,
+                side * uniform(rng, 0.085, 0.19) * h,
+                -body.torso + uniform(rng, 0.045, 0.16) * h,
+                uniform(rng, -0.06, 0.07) * h,
             ]
         )
     )
     # The elbow out to the side, pulled back (up to about 65 degrees: with the torso turned
     # such an arm is seen end-on, straight in 2D with the hand at the waist) or forward.
-    hint = np.array([side, _u(rng, -0.2, 0.5), _u(rng, -2.1, 1.0)])
+    hint = np.array([side, uniform(rng, -0.2, 0.5), uniform(rng, -2.1, 1.0)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -196,23 +195,23 @@ def arm_finger_on_lips(
 ) -> tuple[Vec, Vec]:
     """Index finger at the lips: the wrist a hand's length below or beside the mouth."""
     h = body.height
-    tilt = math.radians(_u(rng, 0, 35))
-    hand = _u(rng, 0.065, 0.10) * h
+    tilt = math.radians(uniform(rng, 0, 35))
+    hand = uniform(rng, 0.065, 0.10) * h
     target = hp["mouth"] + np.array(
-        [side * hand * math.sin(tilt), -hand * math.cos(tilt), _u(rng, 0.01, 0.05) * h]
+        [side * hand * math.sin(tilt), -hand * math.cos(tilt), uniform(rng, 0.01, 0.05) * h]
     )
-    hint = np.array([side * _u(rng, 0.0, 0.6), -1.0, _u(rng, 0.3, 1.0)])
+    hint = np.array([side * uniform(rng, 0.0, 0.6), -1.0, uniform(rng, 0.3, 1.0)])
     return reach(s, target, hint, _lengths(body))
 
 
 def arm_a(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Held down and out (an A)."""
     del hp
-    e, a = _u(rng, 20, 60), _u(rng, -20, 40)
+    e, a = uniform(rng, 20, 60), uniform(rng, -20, 40)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(side, e + _u(rng, 0, 20), a + _u(rng, 0, 30)),
+        direction(side, e + uniform(rng, 0, 20), a + uniform(rng, 0, 30)),
         _lengths(body),
     )
 
@@ -220,11 +219,11 @@ def arm_a(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[
 def arm_t(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Out to the side at shoulder height (a T)."""
     del hp
-    e, a = _u(rng, 75, 105), _u(rng, -15, 25)
+    e, a = uniform(rng, 75, 105), uniform(rng, -15, 25)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(side, e + _u(rng, -15, 15), a + _u(rng, -10, 15)),
+        direction(side, e + uniform(rng, -15, 15), a + uniform(rng, -10, 15)),
         _lengths(body),
     )
 
@@ -233,9 +232,13 @@ def arm_salute(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> t
     """Hand at the brow, elbow out (a military salute)."""
     hw, hh = body.head_width, body.head_height
     target = hp["forehead"] + np.array(
-        [side * _u(rng, 0.1, 0.5) * hw, _u(rng, -0.1, 0.15) * hh, _u(rng, 0.0, 0.15) * hw]
+        [
+            side * uniform(rng, 0.1, 0.5) * hw,
+            uniform(rng, -0.1, 0.15) * hh,
+            uniform(rng, 0.0, 0.15) * hw,
+        ]
     )
-    hint = np.array([side, _u(rng, 0.0, 0.5), _u(rng, -0.2, 0.5)])
+    hint = np.array([side, uniform(rng, 0.0, 0.5), uniform(rng, -0.2, 0.5)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -244,8 +247,8 @@ def arm_wave(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tup
     del hp
     return free_arm(
         s,
-        direction(side, _u(rng, 50, 100), _u(rng, -10, 60)),
-        frontal_up(side, _u(rng, -25, 30), _u(rng, -10, 20)),
+        direction(side, uniform(rng, 50, 100), uniform(rng, -10, 60)),
+        frontal_up(side, uniform(rng, -25, 30), uniform(rng, -10, 20)),
         _lengths(body),
     )
 
@@ -254,7 +257,9 @@ def arm_clasped_low(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec)
     """Hands together in front of the belly."""
     del hp
     h = body.height
-    target = h * np.array([side * _u(rng, -0.01, 0.04), -_u(rng, 0.28, 0.40), _u(rng, 0.06, 0.15)])
+    target = h * np.array(
+        [side * uniform(rng, -0.01, 0.04), -uniform(rng, 0.28, 0.40), uniform(rng, 0.06, 0.15)]
+    )
     return reach(s, target, np.array([side, -1.0, 0.2]), _lengths(body))
 
 
@@ -263,9 +268,12 @@ def arm_lap(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tupl
     del hp
     h = body.height
     target = body.hip(side) + body.pelvis(
-        h * np.array([side * _u(rng, -0.06, 0.04), _u(rng, -0.02, 0.12), _u(rng, 0.10, 0.30)])
+        h
+        * np.array(
+            [side * uniform(rng, -0.06, 0.04), uniform(rng, -0.02, 0.12), uniform(rng, 0.10, 0.30)]
+        )
     )
-    hint = np.array([side * _u(rng, 0.2, 1.0), -1.0, -_u(rng, 0.0, 0.5)])
+    hint = np.array([side * uniform(rng, 0.2, 1.0), -1.0, -uniform(rng, 0.0, 0.5)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -273,18 +281,20 @@ def arm_behind(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> t
     """Hands behind the back."""
     del hp
     h = body.height
-    target = h * np.array([side * _u(rng, 0.0, 0.05), -_u(rng, 0.26, 0.38), -_u(rng, 0.06, 0.12)])
+    target = h * np.array(
+        [side * uniform(rng, 0.0, 0.05), -uniform(rng, 0.26, 0.38), -uniform(rng, 0.06, 0.12)]
+    )
     return reach(s, target, np.array([side, -1.0, -0.5]), _lengths(body))
 
 
 def arm_swing(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Swinging while walking: the upper arm down, forward or back, the forearm bent forward."""
     del hp
-    swing = _u(rng, -30, 30)
+    swing = uniform(rng, -30, 30)
     return free_arm(
         s,
-        frontal_down(side, _u(rng, 0, 12), swing),
-        frontal_down(side, _u(rng, -8, 8), swing + _u(rng, 0, 45)),
+        frontal_down(side, uniform(rng, 0, 12), swing),
+        frontal_down(side, uniform(rng, -8, 8), swing + uniform(rng, 0, 45)),
         _lengths(body),
     )
 
@@ -292,11 +302,11 @@ def arm_swing(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tu
 def arm_jog(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Running or jogging: the elbow at the side swinging, the forearm bent forward."""
     del hp
-    swing = _u(rng, -35, 35)
+    swing = uniform(rng, -35, 35)
     return free_arm(
         s,
-        frontal_down(side, _u(rng, 0, 15), swing),
-        direction(side, _u(rng, 55, 120), _u(rng, 60, 115)),
+        frontal_down(side, uniform(rng, 0, 15), swing),
+        direction(side, uniform(rng, 55, 120), uniform(rng, 60, 115)),
         _lengths(body),
     )
 
@@ -304,17 +314,17 @@ def arm_jog(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tupl
 def arm_random(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Any reachable arm configuration (the elbow bent at most 150 degrees)."""
     del hp
-    upper = direction(side, _u(rng, 0, 180), _u(rng, -60, 150))
+    upper = direction(side, uniform(rng, 0, 180), uniform(rng, -60, 150))
     while True:
-        fore = direction(side, _u(rng, 0, 180), _u(rng, -60, 150))
+        fore = direction(side, uniform(rng, 0, 180), uniform(rng, -60, 150))
         if float(np.dot(upper, fore)) > math.cos(math.radians(150)):
             break
     return free_arm(s, upper, fore, _lengths(body))
 
 
 @dataclass(frozen=True)
-class PoseSpec:
-    """How to draw one pose.
+class SampleSpec:
+    """How to draw one pose (or one negative): the arms, and what may hide them.
 
     Attributes:
         active: the arm that makes the pose.
@@ -323,7 +333,7 @@ class PoseSpec:
             right arm (e.g. finger_on_lips: the left hand is recognised through the mirror).
         occlusion: extra drop probability per joint (foreshortened or hidden points).
         seated: legs folded forward.
-        pose_id: the pose this draws (its definition in :mod:`.definitions` must hold);
+        pose_id: the pose this draws (its definition must hold: see :mod:`.generators`);
             None for a negative, which is redrawn while it satisfies any definition.
         yaw_deg: the body's turn away from the camera drawn from this range (either
             direction) instead of the view's usual spread (walking past: side on).
@@ -341,149 +351,38 @@ class PoseSpec:
     clear_of_poses: bool = False
 
 
-# Share of people twisting the shoulders over the hips, and how far (the features hold no
-# hip, so a twist shows only through what rests on the pelvis: hands on the hips, the lap).
-TWIST_SHARE = 0.35
-MAX_TWIST_DEG = 45.0
-_ARM_JOINTS = (Joint.RIGHT_ELBOW, Joint.RIGHT_WRIST, Joint.LEFT_ELBOW, Joint.LEFT_WRIST)
-_WRISTS = (Joint.RIGHT_WRIST, Joint.LEFT_WRIST)
-
-# Pose id -> how to draw it. Every pose of rhymes/poses.yaml with `kind: static` has one
-# (tests/vision/test_pose_definitions.py checks it), and its definition in .definitions.
-POSE_SPECS: dict[str, PoseSpec] = {
-    "hands_up": PoseSpec(arm_up, arm_up, pose_id="hands_up"),
-    "hands_on_head": PoseSpec(arm_on_head, arm_on_head, pose_id="hands_on_head"),
-    "hands_on_shoulders": PoseSpec(arm_on_shoulder, arm_on_shoulder, pose_id="hands_on_shoulders"),
-    "arms_forward": PoseSpec(
-        arm_forward, arm_forward, occlusion=dict.fromkeys(_ARM_JOINTS, 0.08), pose_id="arms_forward"
-    ),
-    # Crossed arms hide a hand (or both) under the other arm.
-    "arms_crossed": PoseSpec(
-        arm_crossed, arm_crossed, occlusion=dict.fromkeys(_WRISTS, 0.2), pose_id="arms_crossed"
-    ),
-    "hands_on_hips": PoseSpec(arm_on_hip, arm_on_hip, pose_id="hands_on_hips"),
-    "finger_on_lips": PoseSpec(
-        arm_finger_on_lips, arm_relaxed, random_side=False, pose_id="finger_on_lips"
-    ),
-}
+# Joints that foreshortened or hidden arms lose (the generators' and negatives' occlusions).
+ARM_JOINTS = (Joint.RIGHT_ELBOW, Joint.RIGHT_WRIST, Joint.LEFT_ELBOW, Joint.LEFT_WRIST)
+WRISTS = (Joint.RIGHT_WRIST, Joint.LEFT_WRIST)
 
 # Negative kinds and their relative weights in the `none` class.
-NEGATIVE_SPECS: dict[str, tuple[PoseSpec, float]] = {
-    "stand": (PoseSpec(arm_relaxed, arm_relaxed), 16),
-    "a_pose": (PoseSpec(arm_a, arm_a), 6),
-    "t_pose": (PoseSpec(arm_t, arm_t), 8),
-    "one_arm_up": (PoseSpec(arm_up, arm_relaxed), 8),
-    "one_arm_side": (PoseSpec(arm_t, arm_relaxed), 4),
-    "one_arm_forward": (PoseSpec(arm_forward, arm_relaxed), 4),
-    "low_forward": (PoseSpec(arm_low_forward, arm_low_forward), 4),
-    "up_and_side": (PoseSpec(arm_up, arm_t), 3),
-    "salute": (PoseSpec(arm_salute, arm_relaxed), 5),
-    "one_hand_on_head": (PoseSpec(arm_on_head, arm_relaxed), 3),
-    "one_hand_on_shoulder": (PoseSpec(arm_on_shoulder, arm_relaxed), 3),
-    "one_hand_on_hip": (PoseSpec(arm_on_hip, arm_relaxed), 3),
-    "one_arm_across": (PoseSpec(arm_crossed, arm_relaxed), 3),
-    "head_and_hip": (PoseSpec(arm_on_head, arm_on_hip), 2),
-    "up_and_hip": (PoseSpec(arm_up, arm_on_hip), 2),
-    "wave": (PoseSpec(arm_wave, arm_relaxed), 5),
-    "clasped_low": (PoseSpec(arm_clasped_low, arm_clasped_low), 3),
-    "seated_lap": (PoseSpec(arm_lap, arm_lap, seated=True), 5),
-    "behind_back": (PoseSpec(arm_behind, arm_behind, occlusion=dict.fromkeys(_WRISTS, 0.5)), 2),
-    "walk_past": (PoseSpec(arm_swing, arm_swing, yaw_deg=(55.0, 90.0)), 4),
-    "jog": (PoseSpec(arm_jog, arm_jog), 4),
-    "random": (PoseSpec(arm_random, arm_random, clear_of_poses=True), 5),
-    "random_one_arm": (PoseSpec(arm_random, arm_relaxed, clear_of_poses=True), 3),
+NEGATIVE_SPECS: dict[str, tuple[SampleSpec, float]] = {
+    "stand": (SampleSpec(arm_relaxed, arm_relaxed), 16),
+    "a_pose": (SampleSpec(arm_a, arm_a), 6),
+    "t_pose": (SampleSpec(arm_t, arm_t), 8),
+    "one_arm_up": (SampleSpec(arm_up, arm_relaxed), 8),
+    "one_arm_side": (SampleSpec(arm_t, arm_relaxed), 4),
+    "one_arm_forward": (SampleSpec(arm_forward, arm_relaxed), 4),
+    "low_forward": (SampleSpec(arm_low_forward, arm_low_forward), 4),
+    "up_and_side": (SampleSpec(arm_up, arm_t), 3),
+    "salute": (SampleSpec(arm_salute, arm_relaxed), 5),
+    "one_hand_on_head": (SampleSpec(arm_on_head, arm_relaxed), 3),
+    "one_hand_on_shoulder": (SampleSpec(arm_on_shoulder, arm_relaxed), 3),
+    "one_hand_on_hip": (SampleSpec(arm_on_hip, arm_relaxed), 3),
+    "one_arm_across": (SampleSpec(arm_crossed, arm_relaxed), 3),
+    "head_and_hip": (SampleSpec(arm_on_head, arm_on_hip), 2),
+    "up_and_hip": (SampleSpec(arm_up, arm_on_hip), 2),
+    "wave": (SampleSpec(arm_wave, arm_relaxed), 5),
+    "clasped_low": (SampleSpec(arm_clasped_low, arm_clasped_low), 3),
+    "seated_lap": (SampleSpec(arm_lap, arm_lap, seated=True), 5),
+    "behind_back": (SampleSpec(arm_behind, arm_behind, occlusion=dict.fromkeys(WRISTS, 0.5)), 2),
+    "walk_past": (SampleSpec(arm_swing, arm_swing, yaw_deg=(55.0, 90.0)), 4),
+    "jog": (SampleSpec(arm_jog, arm_jog), 4),
+    "random": (SampleSpec(arm_random, arm_random, clear_of_poses=True), 5),
+    "random_one_arm": (SampleSpec(arm_random, arm_relaxed, clear_of_poses=True), 3),
 }
 
 
-def _shoulder_follows_arm(
-    rng: Rng, body: Body, side: int, shoulder: Vec, elbow: Vec, wrist: Vec
-) -> tuple[Vec, tuple[Vec, Vec]]:
-    """Move the shoulder point as a raised arm moves it, carrying the arm along.
-
-    Raising an arm lifts the shoulder, and overhead the estimator's shoulder point slides
-    toward the neck: on real skeletons with both hands up the shoulder width is about a
-    quarter narrower than standing (measured on the pose-classification-kit). Reaching
-    forward brings the shoulder forward and in (the shoulder blade protracts).
-    """
-    a, b = body.upper_arm, body.forearm
-    rise = float(np.clip((wrist[1] - shoulder[1]) / (a + b), 0.0, 1.0))
-    upper = (elbow - shoulder) / a
-    overhead = float(np.clip((upper[1] - 0.3) / 0.7, 0.0, 1.0))  # from ~20 deg over horizontal
-    # Reaching forward protracts the shoulder blade: the shoulder joint comes forward and
-    # in around the rib cage, so arms held out in front have narrower shoulders (up to
-    # about a quarter), from the wrist half an arm's length in front of the shoulder on.
-    forward = float(np.clip(((wrist[2] - shoulder[2]) / (a + b) - 0.5) / 0.4, 0.0, 1.0))
-    shift = np.array(
-        [
-            # Kinect's shoulder joints do not slide in at all: the range starts at 0.
-            -side * overhead * _u(rng, 0.0, 0.22) * body.shoulder_width
-            - side * forward * _u(rng, 0.0, 0.12) * body.shoulder_width,
-            # Shrugging while reaching up: up to a third of a shoulder width (Kinect-like
-            # shoulder joints rise with the arm).
-            rise * _u(rng, 0.0, 0.07) * body.height,
-            forward * _u(rng, 0.0, 0.03) * body.height,
-        ]
-    )
-    return shoulder + shift, (elbow + shift, wrist + shift)
-
-
-def _estimator_style(rng: Rng, body: Body, joints: Vec) -> Vec:
-    """Where different estimators put the points: a 2D model's nose is the nose, Kinect's
-    (head joint) sits up to a third of a head higher and back toward the head's centre."""
-    out = joints.copy()
-    if rng.random() < 0.35:
-        out[Joint.NOSE] += np.array(
-            [0.0, _u(rng, 0.05, 0.35) * body.head_height, -_u(rng, 0.0, 0.4) * body.head_width]
-        )
-    return out
-
-
-def is_asymmetric(spec: PoseSpec) -> bool:
+def is_asymmetric(spec: SampleSpec) -> bool:
     """Whether the two arms do different things (so the pose and its mirror differ)."""
     return spec.active is not spec.other
-
-
-def sample_pose(
-    rng: Rng,
-    spec: PoseSpec,
-    *,
-    child_fraction: float = 0.5,
-    view: ViewRange | None = None,
-    active_side: int | None = None,
-) -> Skeleton:
-    """One random person making a pose, seen by a random camera, as a COCO-18 Skeleton.
-
-    A pose is redrawn (up to 50 times) until it satisfies its definition, a negative until
-    it satisfies none (see :mod:`.definitions`). ``active_side`` (RIGHT or LEFT) puts the
-    active arm on that side; by default it follows ``spec.random_side``.
-    """
-    body = sample_body(rng, child_fraction)
-    if rng.random() < TWIST_SHARE:
-        # Twisting at the waist: the shoulders turn, the hands on the hips stay put.
-        body = replace(body, twist=math.radians(_u(rng, -MAX_TWIST_DEG, MAX_TWIST_DEG)))
-    head = sample_head(rng)
-    hp = head_points(body, head)
-    if active_side is None:
-        active_side = LEFT if spec.random_side and rng.random() < 0.5 else RIGHT
-    for _ in range(50):
-        shoulders = {
-            side: body.shoulder(side) + body.height * rng.normal(0.0, 0.008, size=3)
-            for side in (RIGHT, LEFT)
-        }
-        arms: dict[int, tuple[Vec, Vec]] = {}
-        for side in (RIGHT, LEFT):
-            fn = spec.active if side == active_side else spec.other
-            elbow, wrist = fn(rng, body, hp, side, shoulders[side])
-            shoulders[side], arms[side] = _shoulder_follows_arm(
-                rng, body, side, shoulders[side], elbow, wrist
-            )
-        joints = assemble(body, head, arms, shoulders, seated=spec.seated)
-        poses = satisfied(body, hp, joints, loose=spec.clear_of_poses)
-        if (spec.pose_id in poses) if spec.pose_id is not None else not poses:
-            break
-    joints = _estimator_style(rng, body, joints)
-    cam = sample_camera(rng, body, view, yaw_deg=spec.yaw_deg)
-    extra = np.zeros(NUM_JOINTS)
-    for joint, p in spec.occlusion.items():
-        extra[joint] = p
-    return render(joints, cam, sample_noise(rng), rng, extra)

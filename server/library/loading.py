@@ -1,0 +1,103 @@
+"""The whole library: the poses, the gestures and every rhyme folder, loaded together.
+
+Takes a rhymes folder (``poses.yaml``, ``gestures.yaml`` and one folder per rhyme); gives a
+:class:`RhymeLibrary`: everything that loaded, the errors of what was refused (a broken rhyme
+or pose is refused on its own; everything else still loads), and the lookups the game needs.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from server.library.files import RhymeError
+from server.library.gestures import GESTURES_FILE, Gesture, load_gestures
+from server.library.poses import PICTOGRAM_URL, POSES_FILE, Pose, load_pose_file
+from server.library.rhymes import RHYME_FILE, Line, Recognisable, Rhyme, load_rhyme
+
+logger = logging.getLogger(__name__)
+
+REWARD_PICTURE_URL = "/static/pictograms/reward.svg"  # the tablet's praise (make_pictograms)
+
+
+@dataclass
+class RhymeLibrary:
+    """Every rhyme and pose that loaded, and the errors of those refused."""
+
+    root: Path
+    rhymes: dict[str, Rhyme] = field(default_factory=dict)
+    poses: dict[str, Pose] = field(default_factory=dict)
+    errors: list[RhymeError] = field(default_factory=list)
+    gestures: dict[str, Gesture] = field(default_factory=dict)  # from gestures.yaml
+
+    # Fix key -> language -> the sentence the robot says (the ``fixes`` table of poses.yaml).
+    fixes: dict[str, dict[str, str]] = field(default_factory=dict)
+
+    def fix_phrases(self, language: str) -> dict[str, str]:
+        """Every fix key's sentence in ``language`` (English where that language has none)."""
+        return {key: table.get(language) or table["en"] for key, table in self.fixes.items()}
+
+    def fix_phrase(self, key: str | None, language: str) -> str | None:
+        """The sentence for fix ``key`` in ``language`` (English when that language has
+        none); None for no key or one the table lacks."""
+        table = self.fixes.get(key) if key is not None else None
+        if table is None:
+            return None
+        return table.get(language) or table.get("en")
+
+    def rhyme(self, rhyme_id: str) -> Rhyme:
+        """The rhyme with this id.
+
+        Raises:
+            KeyError: no such rhyme loaded (unknown, or refused: see ``errors``).
+        """
+        return self.rhymes[rhyme_id]
+
+    def gesture_for(self, line: Line) -> Gesture:
+        """The line's own gesture, or its pose's."""
+        return line.gesture or self.poses[line.pose].gesture
+
+    def picture_url(self, rhyme: Rhyme, line: Line) -> str:
+        """URL of the line's picture: its own file under /rhymes/<id>/, or the pictogram."""
+        if line.picture:
+            return f"/rhymes/{rhyme.id}/{line.picture}"
+        return PICTOGRAM_URL.format(pose_id=line.pose)
+
+    def audio_for(self, rhyme: Rhyme, line: Line) -> tuple[Path, float | None, float | None] | None:
+        """(file, start_s, end_s) of the line's audio, or None when it is spoken by TTS."""
+        if line.audio is None:
+            return None
+        name = line.audio.file or rhyme.song
+        if name is None:
+            return None
+        return self.root / rhyme.id / name, line.audio.start, line.audio.end
+
+
+def load_library(rhymes_dir: Path, recognisable: Recognisable | None = None) -> RhymeLibrary:
+    """Load the pose library and every rhyme folder under ``rhymes_dir``.
+
+    A rhyme or pose with errors is left out and its errors listed in ``errors``; a missing
+    ``poses.yaml`` is one error (and then every rhyme's poses are unknown). With
+    ``recognisable``, a rhyme asking for a pose the recogniser cannot tell is refused too.
+    """
+    poses, fixes, errors, refused = load_pose_file(rhymes_dir / POSES_FILE)
+    gestures, gesture_errors = load_gestures(rhymes_dir / GESTURES_FILE)
+    library = RhymeLibrary(
+        root=rhymes_dir,
+        poses=poses,
+        errors=errors + gesture_errors,
+        fixes=fixes,
+        gestures=gestures,
+    )
+    if not rhymes_dir.is_dir():
+        library.errors.append(RhymeError(rhymes_dir, "", "no such rhymes folder"))
+        return library
+    for folder in sorted(p for p in rhymes_dir.iterdir() if (p / RHYME_FILE).is_file()):
+        rhyme, rhyme_errors = load_rhyme(folder, poses, refused, recognisable)
+        library.errors.extend(rhyme_errors)
+        if rhyme is not None:
+            library.rhymes[rhyme.id] = rhyme
+        else:
+            logger.warning("rhyme %s refused: %d error(s)", folder.name, len(rhyme_errors))
+    return library
