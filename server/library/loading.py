@@ -46,6 +46,16 @@ class RhymeLibrary:
             return None
         return table.get(language) or table.get("en")
 
+    def coaching(self, pose_id: str, language: str) -> dict[str, str]:
+        """The pose's coaching phrases in ``language``: the sentence of each fix key its
+        coaching may use (English where that language has none).
+
+        Raises:
+            KeyError: no such pose loaded.
+        """
+        phrases = self.fix_phrases(language)
+        return {key: phrases[key] for key in self.poses[pose_id].fix_keys if key in phrases}
+
     def rhyme(self, rhyme_id: str) -> Rhyme:
         """The rhyme with this id.
 

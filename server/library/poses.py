@@ -27,7 +27,7 @@ from server.library.files import (
     yaml_line,
 )
 from server.library.gestures import Gesture
-from server.library.targets import FIX_KEYS, ArmTarget, PoseTarget
+from server.library.targets import FIX_KEYS, ROLLING_FIXES, ArmTarget, PoseTarget
 
 POSES_FILE = "poses.yaml"
 REQUIRED_LANGUAGES = ("fr", "en")
@@ -218,6 +218,19 @@ class Pose(Strict):
     def label(self, language: str) -> str:
         """The pose's name in ``language`` (English when that language has none)."""
         return self.labels.get(language) or self.labels["en"]
+
+    @property
+    def fix_keys(self) -> tuple[str, ...]:
+        """The fix keys its coaching may use (the ``fixes`` table has their sentences): a
+        movement's speed fixes, or those the similarity can name against its target."""
+        if self.target is None:
+            return ()
+        if self.target.hz is not None:
+            return ROLLING_FIXES
+        held = self.target.pose_target()
+        if held is None:
+            return ()
+        return (held.allowing_mirror() if self.mirror_ok else held).fix_keys()
 
     @property
     def pictogram(self) -> str:

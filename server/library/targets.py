@@ -72,6 +72,24 @@ class PoseTarget:
 
     assignments: tuple[tuple[ArmTarget, ArmTarget], ...]
 
+    def fix_keys(self) -> tuple[str, ...]:
+        """The fix keys the similarity can name against this target, sorted: an arm's own for
+        each measure it is judged on, both arms' for a measure both are judged on."""
+        keys: set[str] = set()
+        for right, left in self.assignments:
+            for measure in MEASURES:
+                judged = [
+                    side
+                    for side, arm in zip(SIDES, (right, left), strict=True)
+                    if arm.range_of(measure) is not None
+                ]
+                for direction in ("low", "high"):
+                    one, both = FIX_WORDS[(measure, direction)]
+                    keys |= {f"{side}_{one}" for side in judged}
+                    if len(judged) == 2:
+                        keys.add(both)
+        return tuple(sorted(keys))
+
     def allowing_mirror(self) -> PoseTarget:
         """The same target with every assignment's arms swapped as well."""
         swapped = tuple((left, right) for right, left in self.assignments)

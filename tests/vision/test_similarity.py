@@ -144,3 +144,23 @@ def test_a_steady_rolling_at_the_songs_pace_scores_high_and_a_slow_one_is_told_f
     assert slow is not None and slow.fix == "roll_faster" and slow.score < 0.9
     held = rolling_similarity(_rolling_details(still(rng, 3.0).frames), hz.hz)
     assert held is None or held.score < 0.6
+
+
+@pytest.mark.parametrize("pose_id", STATIC_POSE_IDS)
+def test_every_fix_the_similarity_names_is_one_of_the_poses_coaching_phrases(
+    pose_id: str,
+) -> None:
+    """A pose entry's coaching phrases (``Pose.fix_keys``) cover what the similarity says."""
+    pose = LIBRARY.poses[pose_id]
+    others = [p for p in STATIC_POSE_IDS if p != pose_id]
+    config = SyntheticConfig(seed=12)
+    fixes = {
+        found.fix
+        for other in others
+        for sk in generate_pose(other, 20, config)
+        if (found := likeness(sk, target_of(pose_id), mirror_ok=pose.mirror_ok)) is not None
+    }
+    fixes.discard(None)
+    assert fixes and fixes <= set(pose.fix_keys), fixes - set(pose.fix_keys)
+    coaching = LIBRARY.coaching(pose_id, "fr")
+    assert set(coaching) == set(pose.fix_keys) and all(coaching.values())
