@@ -32,6 +32,11 @@ class RhymeError:
     message: str
     yaml_line: int | None = None
 
+    @classmethod
+    def at(cls, path: Path, node: yaml.Node | None, loc: Loc, message: str) -> RhymeError:
+        """The error at field ``loc`` of the file ``path`` parsed as ``node``."""
+        return cls(path, format_loc(loc), message, yaml_line(node, loc))
+
     def __str__(self) -> str:
         where = f"{_display(self.path)}: {self.loc}: " if self.loc else f"{_display(self.path)}: "
         suffix = f" (yaml line {self.yaml_line})" if self.yaml_line else ""

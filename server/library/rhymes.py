@@ -21,10 +21,8 @@ from server.library.files import (
     Loc,
     RhymeError,
     Strict,
-    format_loc,
     read_yaml,
     validation_errors,
-    yaml_line,
 )
 from server.library.gestures import Gesture
 from server.library.poses import POSES_FILE, Pose
@@ -193,12 +191,12 @@ def load_rhyme(
     except ValidationError as exc:
         errors = validation_errors(path, exc, node)
     errors += [
-        RhymeError(path, format_loc(loc), msg, yaml_line(node, loc))
+        RhymeError.at(path, node, loc, msg)
         for loc, msg in _check_references(data, folder, poses, refused_poses or set())
     ]
     if recognisable is not None:
         errors += [
-            RhymeError(path, format_loc(loc), msg, yaml_line(node, loc))
+            RhymeError.at(path, node, loc, msg)
             for loc, msg in _check_recognisable(data, folder.name, poses, recognisable)
         ]
     errors.sort(key=lambda e: e.yaml_line or 0)

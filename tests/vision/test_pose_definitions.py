@@ -1,9 +1,10 @@
 """A pose is its definition: the library's words, the generator's test and what is recognised.
 
-Every pose of rhymes/poses.yaml has a definition; every static one a generator and a test
-(server/vision/synthetic/definitions.py) under the same id; the test draws the boundary
-a therapist would (a Y is hands up, a T is not); and the shipped classifier recognises
-the variants the definition allows (leaning, twisting, arms end-on to the camera).
+Every pose of rhymes/poses.yaml has a definition; every static one the generator it names
+(server/vision/synthetic/generators.py: its drawing and its definition as a test); the test
+draws the boundary a therapist would (a Y is hands up, a T is not); and the shipped
+classifier recognises the variants the definition allows (leaning, twisting, arms end-on to
+the camera).
 """
 
 from __future__ import annotations
@@ -12,11 +13,13 @@ import numpy as np
 import pytest
 
 from server.library.loading import load_library
+from server.library.poses import POSES_FILE
 from server.paths import RHYMES_DIR
 from server.vision.classifier import PoseClassifier, load_classifier
 from server.vision.movement import RollingHandsRecogniser
 from server.vision.synthetic import SyntheticConfig, generate_pose
 from server.vision.synthetic.body import LEFT, RIGHT, Body, Head, ViewRange, head_points
+from server.vision.synthetic.check import generator_errors
 from server.vision.synthetic.generators import DEFINITIONS, POSE_SPECS, satisfied
 from server.vision.synthetic.kinematics import assemble, direction, free_arm, frontal_up
 from server.vision.synthetic.sequences import generate_sequences
@@ -49,6 +52,7 @@ def test_every_library_pose_has_a_definition_a_generator_and_a_recogniser(
     shipped: PoseClassifier,
 ) -> None:
     assert LIBRARY.errors == []
+    assert generator_errors(RHYMES_DIR / POSES_FILE, LIBRARY.poses) == []
     assert all(len(pose.definition) >= 10 for pose in LIBRARY.poses.values())
     assert sorted(POSE_SPECS) == STATIC
     assert sorted(DEFINITIONS) == STATIC

@@ -31,8 +31,7 @@ Rng = np.random.Generator
 ArmFn = Callable[[Rng, Body, dict[str, Vec], int, Vec], tuple[Vec, Vec]]
 
 
-def uniform(rng: Rng, lo: float, hi: float) -> float:
-    """A float drawn uniformly from [lo, hi)."""
+def _u(rng: Rng, lo: float, hi: float) -> float:
     return float(rng.uniform(lo, hi))
 
 
@@ -45,8 +44,8 @@ def arm_relaxed(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
     del hp
     return free_arm(
         s,
-        frontal_down(side, uniform(rng, 2, 18), uniform(rng, -10, 15)),
-        frontal_down(side, uniform(rng, -12, 8), uniform(rng, 0, 35)),
+        frontal_down(side, _u(rng, 2, 18), _u(rng, -10, 15)),
+        frontal_down(side, _u(rng, -12, 8), _u(rng, 0, 35)),
         _lengths(body),
     )
 
@@ -58,17 +57,17 @@ def arm_up(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple
     or "the letter Y" do both); elbows straight or a little bent toward the head.
     """
     del hp
-    fwd = uniform(rng, -10, 22)
+    fwd = _u(rng, -10, 22)
     if rng.random() < 0.4:  # straight up, hands meeting over the head (a yoga salute)
-        out = uniform(rng, -12, 10)
-        fore_out = out - uniform(rng, 0, 25)
+        out = _u(rng, -12, 10)
+        fore_out = out - _u(rng, 0, 25)
     else:  # a V or a Y
-        out = uniform(rng, 5, 52)
-        fore_out = max(-30.0, out - uniform(rng, -8, 30))
+        out = _u(rng, 5, 52)
+        fore_out = max(-30.0, out - _u(rng, -8, 30))
     return free_arm(
         s,
         frontal_up(side, out, fwd),
-        frontal_up(side, fore_out, fwd + uniform(rng, -10, 10)),
+        frontal_up(side, fore_out, fwd + _u(rng, -10, 10)),
         _lengths(body),
     )
 
@@ -77,13 +76,9 @@ def arm_on_head(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
     """Hand on top of the head, elbow out."""
     hw, hh = body.head_width, body.head_height
     target = hp["top"] + np.array(
-        [
-            side * uniform(rng, 0.15, 0.65) * hw,
-            uniform(rng, -0.30, 0.05) * hh,
-            uniform(rng, -0.35, 0.35) * hw,
-        ]
+        [side * _u(rng, 0.15, 0.65) * hw, _u(rng, -0.30, 0.05) * hh, _u(rng, -0.35, 0.35) * hw]
     )
-    hint = np.array([side, uniform(rng, 0.0, 0.6), uniform(rng, -0.4, 0.6)])
+    hint = np.array([side, _u(rng, 0.0, 0.6), _u(rng, -0.4, 0.6)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -94,11 +89,9 @@ def arm_on_shoulder(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec)
     del hp
     h = body.height
     target = s + h * np.array(
-        [side * uniform(rng, -0.07, 0.02), uniform(rng, -0.06, 0.04), uniform(rng, 0.02, 0.09)]
+        [side * _u(rng, -0.07, 0.02), _u(rng, -0.06, 0.04), _u(rng, 0.02, 0.09)]
     )
-    hint = np.array(
-        [side * uniform(rng, 0.0, 1.0), -uniform(rng, 0.6, 1.0), uniform(rng, 0.0, 0.4)]
-    )
+    hint = np.array([side * _u(rng, 0.0, 1.0), -_u(rng, 0.6, 1.0), _u(rng, 0.0, 0.4)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -123,18 +116,16 @@ def arm_forward(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
             s,
             direction(side, e, a),
             direction(
-                side, e + uniform(rng, -15, 15), min(125.0, a + float(rng.triangular(-10, 5, 40)))
+                side, e + _u(rng, -15, 15), min(125.0, a + float(rng.triangular(-10, 5, 40)))
             ),
             (a_len, f_len),
         )
     # Rounded: the elbow out, the forearm turning back in (a hug), held about level.
-    e, a = float(rng.triangular(65, 90, 112)), uniform(rng, 50, 80)
+    e, a = float(rng.triangular(65, 90, 112)), _u(rng, 50, 80)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(
-            side, e + float(rng.triangular(-30, 0, 20)), min(130.0, a + uniform(rng, 15, 55))
-        ),
+        direction(side, e + float(rng.triangular(-30, 0, 20)), min(130.0, a + _u(rng, 15, 55))),
         (a_len, f_len),
     )
 
@@ -143,11 +134,11 @@ def arm_low_forward(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec)
     """Held low in front, more than the definition's 35 degrees under level: reaching down,
     holding something low, the arms swinging forward for balance (kicking a ball)."""
     del hp
-    e, a = uniform(rng, 10, 60), uniform(rng, 35, 110)
+    e, a = _u(rng, 10, 60), _u(rng, 35, 110)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(side, e + uniform(rng, -10, 25), a + uniform(rng, -15, 30)),
+        direction(side, e + _u(rng, -10, 25), a + _u(rng, -15, 30)),
         _lengths(body),
     )
 
@@ -157,10 +148,8 @@ def arm_crossed(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
     arm) or low (over the belly), elbows at the sides or in front, the hand often hidden."""
     del hp
     h = body.height
-    target = h * np.array(
-        [-side * uniform(rng, 0.01, 0.16), -uniform(rng, 0.02, 0.26), uniform(rng, 0.05, 0.16)]
-    )
-    hint = np.array([side * uniform(rng, -0.2, 1.0), -1.0, uniform(rng, 0.0, 1.0)])
+    target = h * np.array([-side * _u(rng, 0.01, 0.16), -_u(rng, 0.02, 0.26), _u(rng, 0.05, 0.16)])
+    hint = np.array([side * _u(rng, -0.2, 1.0), -1.0, _u(rng, 0.0, 1.0)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -178,15 +167,15 @@ def arm_on_hip(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> t
     target = body.pelvis(
         np.array(
             [
-                side * uniform(rng, 0.085, 0.19) * h,
-                -body.torso + uniform(rng, 0.045, 0.16) * h,
-                uniform(rng, -0.06, 0.07) * h,
+                side * _u(rng, 0.085, 0.19) * h,
+                -body.torso + _u(rng, 0.045, 0.16) * h,
+                _u(rng, -0.06, 0.07) * h,
             ]
         )
     )
     # The elbow out to the side, pulled back (up to about 65 degrees: with the torso turned
     # such an arm is seen end-on, straight in 2D with the hand at the waist) or forward.
-    hint = np.array([side, uniform(rng, -0.2, 0.5), uniform(rng, -2.1, 1.0)])
+    hint = np.array([side, _u(rng, -0.2, 0.5), _u(rng, -2.1, 1.0)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -195,23 +184,23 @@ def arm_finger_on_lips(
 ) -> tuple[Vec, Vec]:
     """Index finger at the lips: the wrist a hand's length below or beside the mouth."""
     h = body.height
-    tilt = math.radians(uniform(rng, 0, 35))
-    hand = uniform(rng, 0.065, 0.10) * h
+    tilt = math.radians(_u(rng, 0, 35))
+    hand = _u(rng, 0.065, 0.10) * h
     target = hp["mouth"] + np.array(
-        [side * hand * math.sin(tilt), -hand * math.cos(tilt), uniform(rng, 0.01, 0.05) * h]
+        [side * hand * math.sin(tilt), -hand * math.cos(tilt), _u(rng, 0.01, 0.05) * h]
     )
-    hint = np.array([side * uniform(rng, 0.0, 0.6), -1.0, uniform(rng, 0.3, 1.0)])
+    hint = np.array([side * _u(rng, 0.0, 0.6), -1.0, _u(rng, 0.3, 1.0)])
     return reach(s, target, hint, _lengths(body))
 
 
 def arm_a(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Held down and out (an A)."""
     del hp
-    e, a = uniform(rng, 20, 60), uniform(rng, -20, 40)
+    e, a = _u(rng, 20, 60), _u(rng, -20, 40)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(side, e + uniform(rng, 0, 20), a + uniform(rng, 0, 30)),
+        direction(side, e + _u(rng, 0, 20), a + _u(rng, 0, 30)),
         _lengths(body),
     )
 
@@ -219,11 +208,11 @@ def arm_a(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[
 def arm_t(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Out to the side at shoulder height (a T)."""
     del hp
-    e, a = uniform(rng, 75, 105), uniform(rng, -15, 25)
+    e, a = _u(rng, 75, 105), _u(rng, -15, 25)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(side, e + uniform(rng, -15, 15), a + uniform(rng, -10, 15)),
+        direction(side, e + _u(rng, -15, 15), a + _u(rng, -10, 15)),
         _lengths(body),
     )
 
@@ -232,13 +221,9 @@ def arm_salute(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> t
     """Hand at the brow, elbow out (a military salute)."""
     hw, hh = body.head_width, body.head_height
     target = hp["forehead"] + np.array(
-        [
-            side * uniform(rng, 0.1, 0.5) * hw,
-            uniform(rng, -0.1, 0.15) * hh,
-            uniform(rng, 0.0, 0.15) * hw,
-        ]
+        [side * _u(rng, 0.1, 0.5) * hw, _u(rng, -0.1, 0.15) * hh, _u(rng, 0.0, 0.15) * hw]
     )
-    hint = np.array([side, uniform(rng, 0.0, 0.5), uniform(rng, -0.2, 0.5)])
+    hint = np.array([side, _u(rng, 0.0, 0.5), _u(rng, -0.2, 0.5)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -247,8 +232,8 @@ def arm_wave(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tup
     del hp
     return free_arm(
         s,
-        direction(side, uniform(rng, 50, 100), uniform(rng, -10, 60)),
-        frontal_up(side, uniform(rng, -25, 30), uniform(rng, -10, 20)),
+        direction(side, _u(rng, 50, 100), _u(rng, -10, 60)),
+        frontal_up(side, _u(rng, -25, 30), _u(rng, -10, 20)),
         _lengths(body),
     )
 
@@ -257,9 +242,7 @@ def arm_clasped_low(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec)
     """Hands together in front of the belly."""
     del hp
     h = body.height
-    target = h * np.array(
-        [side * uniform(rng, -0.01, 0.04), -uniform(rng, 0.28, 0.40), uniform(rng, 0.06, 0.15)]
-    )
+    target = h * np.array([side * _u(rng, -0.01, 0.04), -_u(rng, 0.28, 0.40), _u(rng, 0.06, 0.15)])
     return reach(s, target, np.array([side, -1.0, 0.2]), _lengths(body))
 
 
@@ -268,12 +251,9 @@ def arm_lap(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tupl
     del hp
     h = body.height
     target = body.hip(side) + body.pelvis(
-        h
-        * np.array(
-            [side * uniform(rng, -0.06, 0.04), uniform(rng, -0.02, 0.12), uniform(rng, 0.10, 0.30)]
-        )
+        h * np.array([side * _u(rng, -0.06, 0.04), _u(rng, -0.02, 0.12), _u(rng, 0.10, 0.30)])
     )
-    hint = np.array([side * uniform(rng, 0.2, 1.0), -1.0, -uniform(rng, 0.0, 0.5)])
+    hint = np.array([side * _u(rng, 0.2, 1.0), -1.0, -_u(rng, 0.0, 0.5)])
     return reach(s, target, hint, _lengths(body))
 
 
@@ -281,20 +261,18 @@ def arm_behind(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> t
     """Hands behind the back."""
     del hp
     h = body.height
-    target = h * np.array(
-        [side * uniform(rng, 0.0, 0.05), -uniform(rng, 0.26, 0.38), -uniform(rng, 0.06, 0.12)]
-    )
+    target = h * np.array([side * _u(rng, 0.0, 0.05), -_u(rng, 0.26, 0.38), -_u(rng, 0.06, 0.12)])
     return reach(s, target, np.array([side, -1.0, -0.5]), _lengths(body))
 
 
 def arm_swing(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Swinging while walking: the upper arm down, forward or back, the forearm bent forward."""
     del hp
-    swing = uniform(rng, -30, 30)
+    swing = _u(rng, -30, 30)
     return free_arm(
         s,
-        frontal_down(side, uniform(rng, 0, 12), swing),
-        frontal_down(side, uniform(rng, -8, 8), swing + uniform(rng, 0, 45)),
+        frontal_down(side, _u(rng, 0, 12), swing),
+        frontal_down(side, _u(rng, -8, 8), swing + _u(rng, 0, 45)),
         _lengths(body),
     )
 
@@ -302,11 +280,11 @@ def arm_swing(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tu
 def arm_jog(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Running or jogging: the elbow at the side swinging, the forearm bent forward."""
     del hp
-    swing = uniform(rng, -35, 35)
+    swing = _u(rng, -35, 35)
     return free_arm(
         s,
-        frontal_down(side, uniform(rng, 0, 15), swing),
-        direction(side, uniform(rng, 55, 120), uniform(rng, 60, 115)),
+        frontal_down(side, _u(rng, 0, 15), swing),
+        direction(side, _u(rng, 55, 120), _u(rng, 60, 115)),
         _lengths(body),
     )
 
@@ -314,9 +292,9 @@ def arm_jog(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tupl
 def arm_random(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> tuple[Vec, Vec]:
     """Any reachable arm configuration (the elbow bent at most 150 degrees)."""
     del hp
-    upper = direction(side, uniform(rng, 0, 180), uniform(rng, -60, 150))
+    upper = direction(side, _u(rng, 0, 180), _u(rng, -60, 150))
     while True:
-        fore = direction(side, uniform(rng, 0, 180), uniform(rng, -60, 150))
+        fore = direction(side, _u(rng, 0, 180), _u(rng, -60, 150))
         if float(np.dot(upper, fore)) > math.cos(math.radians(150)):
             break
     return free_arm(s, upper, fore, _lengths(body))

@@ -29,7 +29,12 @@ from server.vision.synthetic.body import (
 )
 from server.vision.synthetic.generators import satisfied
 from server.vision.synthetic.kinematics import assemble
-from server.vision.synthetic.poses import Rng, SampleSpec, uniform
+from server.vision.synthetic.poses import Rng, SampleSpec
+
+
+def _u(rng: Rng, lo: float, hi: float) -> float:
+    return float(rng.uniform(lo, hi))
+
 
 # Share of people twisting the shoulders over the hips, and how far (the features hold no
 # hip, so a twist shows only through what rests on the pelvis: hands on the hips, the lap).
@@ -58,12 +63,12 @@ def _shoulder_follows_arm(
     shift = np.array(
         [
             # Kinect's shoulder joints do not slide in at all: the range starts at 0.
-            -side * overhead * uniform(rng, 0.0, 0.22) * body.shoulder_width
-            - side * forward * uniform(rng, 0.0, 0.12) * body.shoulder_width,
+            -side * overhead * _u(rng, 0.0, 0.22) * body.shoulder_width
+            - side * forward * _u(rng, 0.0, 0.12) * body.shoulder_width,
             # Shrugging while reaching up: up to a third of a shoulder width (Kinect-like
             # shoulder joints rise with the arm).
-            rise * uniform(rng, 0.0, 0.07) * body.height,
-            forward * uniform(rng, 0.0, 0.03) * body.height,
+            rise * _u(rng, 0.0, 0.07) * body.height,
+            forward * _u(rng, 0.0, 0.03) * body.height,
         ]
     )
     return shoulder + shift, (elbow + shift, wrist + shift)
@@ -77,8 +82,8 @@ def _estimator_style(rng: Rng, body: Body, joints: Vec) -> Vec:
         out[Joint.NOSE] += np.array(
             [
                 0.0,
-                uniform(rng, 0.05, 0.35) * body.head_height,
-                -uniform(rng, 0.0, 0.4) * body.head_width,
+                _u(rng, 0.05, 0.35) * body.head_height,
+                -_u(rng, 0.0, 0.4) * body.head_width,
             ]
         )
     return out
@@ -101,7 +106,7 @@ def sample_pose(
     body = sample_body(rng, child_fraction)
     if rng.random() < TWIST_SHARE:
         # Twisting at the waist: the shoulders turn, the hands on the hips stay put.
-        body = replace(body, twist=math.radians(uniform(rng, -MAX_TWIST_DEG, MAX_TWIST_DEG)))
+        body = replace(body, twist=math.radians(_u(rng, -MAX_TWIST_DEG, MAX_TWIST_DEG)))
     head = sample_head(rng)
     hp = head_points(body, head)
     if active_side is None:

@@ -39,7 +39,7 @@ from server.vision.synthetic.body import (
 )
 from server.vision.synthetic.generators import POSE_SPECS
 from server.vision.synthetic.kinematics import assemble, free_arm, frontal_down, reach
-from server.vision.synthetic.poses import NEGATIVE_SPECS, arm_relaxed, uniform
+from server.vision.synthetic.poses import NEGATIVE_SPECS, arm_relaxed
 
 Rng = np.random.Generator
 Frame = tuple[float, Skeleton | None]
@@ -74,6 +74,10 @@ class Sequence:
     frames: list[Frame]
 
 
+def _u(rng: Rng, lo: float, hi: float) -> float:
+    return float(rng.uniform(lo, hi))
+
+
 def _shoulders(body: Body) -> dict[int, Vec]:
     return {side: body.shoulder(side) for side in (RIGHT, LEFT)}
 
@@ -97,7 +101,7 @@ def _clip(
 
 
 def _times(rng: Rng, duration: float) -> list[float]:
-    fps = uniform(rng, 10.0, 30.0)
+    fps = _u(rng, 10.0, 30.0)
     n = int(duration * fps)
     jitter = rng.normal(0.0, 0.1 / fps, size=n)
     return [max(0.0, i / fps + float(j)) for i, j in zip(range(n), jitter, strict=True)]
@@ -137,22 +141,20 @@ def rolling_hands(
     body, head = sample_body(rng, child_fraction), sample_head(rng)
     cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
     h = body.height
-    centre = h * np.array(
-        [uniform(rng, -0.03, 0.03), -uniform(rng, 0.10, 0.20), uniform(rng, 0.10, 0.22)]
-    )
-    r = uniform(rng, *radius) * h
-    period = uniform(rng, *period_s)
+    centre = h * np.array([_u(rng, -0.03, 0.03), -_u(rng, 0.10, 0.20), _u(rng, 0.10, 0.22)])
+    r = _u(rng, *radius) * h
+    period = _u(rng, *period_s)
     sign = 1.0 if rng.random() < 0.5 else -1.0
     # The loop's plane: frontal (x-y) turned about the vertical axis toward sagittal (y-z),
     # and tipped a little forward or back.
-    turn = math.radians(uniform(rng, *plane_turn_deg)) * (1 if rng.random() < 0.5 else -1)
-    tip = math.radians(uniform(rng, -20.0, 20.0))
+    turn = math.radians(_u(rng, *plane_turn_deg)) * (1 if rng.random() < 0.5 else -1)
+    tip = math.radians(_u(rng, -20.0, 20.0))
     axis_a = np.array([0.0, math.cos(tip), math.sin(tip)])
     axis_b = np.array([math.cos(turn), 0.0, math.sin(turn)])
-    gap = {side: side * uniform(rng, 0.0, 0.06) * h for side in (RIGHT, LEFT)}
+    gap = {side: side * _u(rng, 0.0, 0.06) * h for side in (RIGHT, LEFT)}
     # Half a turn apart, give or take: the hands go round each other.
-    lag = math.pi + uniform(rng, -0.4, 0.4)
-    phase0 = uniform(rng, 0.0, 2 * math.pi)
+    lag = math.pi + _u(rng, -0.4, 0.4)
+    phase0 = _u(rng, 0.0, 2 * math.pi)
     times = _times(rng, duration)
     poses = []
     for t in times:
@@ -182,17 +184,15 @@ def drum(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
     """
     body, head = sample_body(rng), sample_head(rng)
     cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
-    freq = uniform(rng, 0.8, 4.0)
-    amp = math.radians(uniform(rng, 12.0, 35.0))
-    lift = math.radians(uniform(rng, -10.0, 25.0))  # forearms' mean angle above horizontal
-    lag = math.pi + uniform(rng, -0.4, 0.4) if rng.random() < 0.8 else uniform(rng, -0.4, 0.4)
-    slant = uniform(rng, -0.3, 0.3)  # sideways part of the bob
-    loose = uniform(rng, 0.0, 0.1)
-    elbow_dir = {
-        side: frontal_down(side, uniform(rng, 0, 25), uniform(rng, 0, 40)) for side in (RIGHT, LEFT)
-    }
-    inward = uniform(rng, 0.1, 0.6)
-    phase0 = uniform(rng, 0.0, 2 * math.pi)
+    freq = _u(rng, 0.8, 4.0)
+    amp = math.radians(_u(rng, 12.0, 35.0))
+    lift = math.radians(_u(rng, -10.0, 25.0))  # forearms' mean angle above horizontal
+    lag = math.pi + _u(rng, -0.4, 0.4) if rng.random() < 0.8 else _u(rng, -0.4, 0.4)
+    slant = _u(rng, -0.3, 0.3)  # sideways part of the bob
+    loose = _u(rng, 0.0, 0.1)
+    elbow_dir = {side: frontal_down(side, _u(rng, 0, 25), _u(rng, 0, 40)) for side in (RIGHT, LEFT)}
+    inward = _u(rng, 0.1, 0.6)
+    phase0 = _u(rng, 0.0, 2 * math.pi)
     times = _times(rng, duration)
     poses = []
     for t in times:
@@ -237,13 +237,13 @@ def wave(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
     side = RIGHT if rng.random() < 0.5 else LEFT
     other = -side
     high = rng.random() < 0.6
-    freq, amp = uniform(rng, 1.0, 3.0), math.radians(uniform(rng, 20, 45))
+    freq, amp = _u(rng, 1.0, 3.0), math.radians(_u(rng, 20, 45))
     shoulders = _shoulders(body)
     down = arm_relaxed(rng, body, hp, other, shoulders[other])
     elbow_dir = frontal_down(
         side,
-        uniform(rng, 60, 100) if high else uniform(rng, 10, 30),
-        uniform(rng, 0, 40) if high else uniform(rng, 40, 70),
+        _u(rng, 60, 100) if high else _u(rng, 10, 30),
+        _u(rng, 0, 40) if high else _u(rng, 40, 70),
     )
     times = _times(rng, duration)
     poses = []
@@ -269,16 +269,16 @@ def walk(
     body, head = sample_body(rng), sample_head(rng)
     base_cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
     yaw = (
-        math.radians(uniform(rng, 60, 95) * (1 if rng.random() < 0.5 else -1))
+        math.radians(_u(rng, 60, 95) * (1 if rng.random() < 0.5 else -1))
         if past
-        else math.radians(uniform(rng, -15, 15))
+        else math.radians(_u(rng, -15, 15))
     )
-    speed = uniform(rng, 0.6, 1.4)  # m/s
-    step_period = uniform(rng, 0.9, 1.3)
-    swing = math.radians(uniform(rng, 15, 35))
+    speed = _u(rng, 0.6, 1.4)  # m/s
+    step_period = _u(rng, 0.9, 1.3)
+    swing = math.radians(_u(rng, 15, 35))
     times = _times(rng, duration)
     width = base_cam.image_size[0]
-    start_u = uniform(rng, 0.1, 0.4) * width
+    start_u = _u(rng, 0.1, 0.4) * width
     poses, cams = [], []
     for t in times:
         ph = 2 * math.pi * t / step_period
@@ -326,8 +326,8 @@ def clap(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
     body, head = sample_body(rng), sample_head(rng)
     cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
     h = body.height
-    centre = h * np.array([0.0, -uniform(rng, 0.10, 0.25), uniform(rng, 0.12, 0.22)])
-    freq, amp = uniform(rng, 1.5, 3.5), uniform(rng, 0.04, 0.12) * h
+    centre = h * np.array([0.0, -_u(rng, 0.10, 0.25), _u(rng, 0.12, 0.22)])
+    freq, amp = _u(rng, 1.5, 3.5), _u(rng, 0.04, 0.12) * h
     times = _times(rng, duration)
     poses = []
     for t in times:
@@ -353,12 +353,10 @@ def fidget(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence
     h = body.height
     times = _times(rng, duration)
     params = {
-        side: (rng.uniform(-1, 1, size=3) * h * 0.08, uniform(rng, 0.1, 0.5), uniform(rng, 0, 6.3))
+        side: (rng.uniform(-1, 1, size=3) * h * 0.08, _u(rng, 0.1, 0.5), _u(rng, 0, 6.3))
         for side in (RIGHT, LEFT)
     }
-    base = {
-        side: h * np.array([side * 0.06, -uniform(rng, 0.15, 0.3), 0.12]) for side in (RIGHT, LEFT)
-    }
+    base = {side: h * np.array([side * 0.06, -_u(rng, 0.15, 0.3), 0.12]) for side in (RIGHT, LEFT)}
     poses = []
     for t in times:
         shoulders = _shoulders(body)
