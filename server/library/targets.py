@@ -2,7 +2,7 @@
 across), the ranges each arm must be in, the assignments of those ranges to the two arms,
 and the keys of the fixes a therapist and a child hear ("arm_higher", "roll_faster"...).
 
-The pose library (server/rhymes.py) builds its targets in it and checks that its phrase table
+The pose library (server/library/poses.py) builds its targets in it and checks that its phrase table
 has a sentence for every fix key; the similarity (server/vision/similarity.py) measures a
 skeleton against it. At the bottom of the layers (docs/design.md): both import it, it imports
 neither.
@@ -20,7 +20,7 @@ SIDES: tuple[Side, ...] = ("right", "left")
 Range = tuple[float, float]
 
 # Fix keys, by measure and direction ("low": under the range): the phrase table in the
-# pose library has a sentence for each (server/rhymes.py checks it); the similarity
+# pose library has a sentence for each (server/library/poses.py checks it); the similarity
 # (server/vision/similarity.py) names them.
 FIX_WORDS: dict[tuple[Measure, str], tuple[str, str]] = {
     # (measure, direction) -> (one arm, both arms)
@@ -71,6 +71,24 @@ class PoseTarget:
     """
 
     assignments: tuple[tuple[ArmTarget, ArmTarget], ...]
+
+    def fix_keys(self) -> tuple[str, ...]:
+        """The fix keys the similarity can name against this target, sorted: an arm's own for
+        each measure it is judged on, both arms' for a measure both are judged on."""
+        keys: set[str] = set()
+        for right, left in self.assignments:
+            for measure in MEASURES:
+                judged = [
+                    side
+                    for side, arm in zip(SIDES, (right, left), strict=True)
+                    if arm.range_of(measure) is not None
+                ]
+                for direction in ("low", "high"):
+                    one, both = FIX_WORDS[(measure, direction)]
+                    keys |= {f"{side}_{one}" for side in judged}
+                    if len(judged) == 2:
+                        keys.add(both)
+        return tuple(sorted(keys))
 
     def allowing_mirror(self) -> PoseTarget:
         """The same target with every assignment's arms swapped as well."""

@@ -10,7 +10,7 @@ import pytest
 
 from server.devices.errors import RobotError
 from server.game.engine import InvalidAction, SessionSettings
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from tests.game.harness import Harness, imitate_after, never, play
 
 

@@ -15,7 +15,7 @@ pytestmark = pytest.mark.qi_process
 
 from server.devices.errors import RobotError  # noqa: E402
 from server.devices.pepper.net import check_naoqi_url  # noqa: E402
-from server.rhymes import Gesture, Keyframe  # noqa: E402
+from server.library.gestures import Gesture, Keyframe  # noqa: E402
 from server.robot.backends.base import ReachedOverNaoqi, Robot  # noqa: E402
 from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.backends.registry import make_robot  # noqa: E402

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, ClassVar, Protocol, runtime_checkable
 
 from server.events import Publish
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 
 if TYPE_CHECKING:
     from server.devices.pepper.net import NaoqiTarget

@@ -1,36 +1,24 @@
-"""The static poses of *Mains en l'air*, and the negative poses that must give `none`.
+"""The arm drawings of *Mains en l'air*'s static poses, and the negatives that must give `none`.
 
-Each pose is a pair of arm generators (active arm, other arm) drawn with natural
-variation: angles for free arms, wrist targets on the body for contact poses. Negatives
-cover what a child does between lines (standing, T-pose, one arm raised, salutes, hands on
-the lap, random arm configurations filtered so none of them looks like a real pose).
+Each arm drawing gives one arm's elbow and wrist with natural variation: angles for free
+arms, wrist targets on the body for contact poses; a :class:`SampleSpec` pairs two of them
+(active arm, other arm). The poses' generators (:mod:`.generators`) are built from them;
+the negatives (:data:`NEGATIVE_SPECS`) cover what a child does between lines (standing,
+T-pose, one arm raised, salutes, hands on the lap, random arm configurations filtered so
+none of them looks like a real pose).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from server.vision.skeleton import NUM_JOINTS, Joint, Skeleton
-from server.vision.synthetic.body import (
-    LEFT,
-    RIGHT,
-    Body,
-    Vec,
-    ViewRange,
-    head_points,
-    render,
-    sample_body,
-    sample_camera,
-    sample_head,
-    sample_noise,
-)
-from server.vision.synthetic.definitions import satisfied
+from server.vision.skeleton import Joint
+from server.vision.synthetic.body import Body, Vec
 from server.vision.synthetic.kinematics import (
-    assemble,
     direction,
     free_arm,
     frontal_down,
@@ -313,8 +301,8 @@ def arm_random(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> t
 
 
 @dataclass(frozen=True)
-class PoseSpec:
-    """How to draw one pose.
+class SampleSpec:
+    """How to draw one pose (or one negative): the arms, and what may hide them.
 
     Attributes:
         active: the arm that makes the pose.
@@ -323,7 +311,7 @@ class PoseSpec:
             right arm (e.g. finger_on_lips: the left hand is recognised through the mirror).
         occlusion: extra drop probability per joint (foreshortened or hidden points).
         seated: legs folded forward.
-        pose_id: the pose this draws (its definition in :mod:`.definitions` must hold);
+        pose_id: the pose this draws (its definition must hold: see :mod:`.generators`);
             None for a negative, which is redrawn while it satisfies any definition.
         yaw_deg: the body's turn away from the camera drawn from this range (either
             direction) instead of the view's usual spread (walking past: side on).
@@ -341,149 +329,38 @@ class PoseSpec:
     clear_of_poses: bool = False
 
 
-# Share of people twisting the shoulders over the hips, and how far (the features hold no
-# hip, so a twist shows only through what rests on the pelvis: hands on the hips, the lap).
-TWIST_SHARE = 0.35
-MAX_TWIST_DEG = 45.0
-_ARM_JOINTS = (Joint.RIGHT_ELBOW, Joint.RIGHT_WRIST, Joint.LEFT_ELBOW, Joint.LEFT_WRIST)
-_WRISTS = (Joint.RIGHT_WRIST, Joint.LEFT_WRIST)
-
-# Pose id -> how to draw it. Every pose of rhymes/poses.yaml with `kind: static` has one
-# (tests/vision/test_pose_definitions.py checks it), and its definition in .definitions.
-POSE_SPECS: dict[str, PoseSpec] = {
-    "hands_up": PoseSpec(arm_up, arm_up, pose_id="hands_up"),
-    "hands_on_head": PoseSpec(arm_on_head, arm_on_head, pose_id="hands_on_head"),
-    "hands_on_shoulders": PoseSpec(arm_on_shoulder, arm_on_shoulder, pose_id="hands_on_shoulders"),
-    "arms_forward": PoseSpec(
-        arm_forward, arm_forward, occlusion=dict.fromkeys(_ARM_JOINTS, 0.08), pose_id="arms_forward"
-    ),
-    # Crossed arms hide a hand (or both) under the other arm.
-    "arms_crossed": PoseSpec(
-        arm_crossed, arm_crossed, occlusion=dict.fromkeys(_WRISTS, 0.2), pose_id="arms_crossed"
-    ),
-    "hands_on_hips": PoseSpec(arm_on_hip, arm_on_hip, pose_id="hands_on_hips"),
-    "finger_on_lips": PoseSpec(
-        arm_finger_on_lips, arm_relaxed, random_side=False, pose_id="finger_on_lips"
-    ),
-}
+# Joints that foreshortened or hidden arms lose (the generators' and negatives' occlusions).
+ARM_JOINTS = (Joint.RIGHT_ELBOW, Joint.RIGHT_WRIST, Joint.LEFT_ELBOW, Joint.LEFT_WRIST)
+WRISTS = (Joint.RIGHT_WRIST, Joint.LEFT_WRIST)
 
 # Negative kinds and their relative weights in the `none` class.
-NEGATIVE_SPECS: dict[str, tuple[PoseSpec, float]] = {
-    "stand": (PoseSpec(arm_relaxed, arm_relaxed), 16),
-    "a_pose": (PoseSpec(arm_a, arm_a), 6),
-    "t_pose": (PoseSpec(arm_t, arm_t), 8),
-    "one_arm_up": (PoseSpec(arm_up, arm_relaxed), 8),
-    "one_arm_side": (PoseSpec(arm_t, arm_relaxed), 4),
-    "one_arm_forward": (PoseSpec(arm_forward, arm_relaxed), 4),
-    "low_forward": (PoseSpec(arm_low_forward, arm_low_forward), 4),
-    "up_and_side": (PoseSpec(arm_up, arm_t), 3),
-    "salute": (PoseSpec(arm_salute, arm_relaxed), 5),
-    "one_hand_on_head": (PoseSpec(arm_on_head, arm_relaxed), 3),
-    "one_hand_on_shoulder": (PoseSpec(arm_on_shoulder, arm_relaxed), 3),
-    "one_hand_on_hip": (PoseSpec(arm_on_hip, arm_relaxed), 3),
-    "one_arm_across": (PoseSpec(arm_crossed, arm_relaxed), 3),
-    "head_and_hip": (PoseSpec(arm_on_head, arm_on_hip), 2),
-    "up_and_hip": (PoseSpec(arm_up, arm_on_hip), 2),
-    "wave": (PoseSpec(arm_wave, arm_relaxed), 5),
-    "clasped_low": (PoseSpec(arm_clasped_low, arm_clasped_low), 3),
-    "seated_lap": (PoseSpec(arm_lap, arm_lap, seated=True), 5),
-    "behind_back": (PoseSpec(arm_behind, arm_behind, occlusion=dict.fromkeys(_WRISTS, 0.5)), 2),
-    "walk_past": (PoseSpec(arm_swing, arm_swing, yaw_deg=(55.0, 90.0)), 4),
-    "jog": (PoseSpec(arm_jog, arm_jog), 4),
-    "random": (PoseSpec(arm_random, arm_random, clear_of_poses=True), 5),
-    "random_one_arm": (PoseSpec(arm_random, arm_relaxed, clear_of_poses=True), 3),
+NEGATIVE_SPECS: dict[str, tuple[SampleSpec, float]] = {
+    "stand": (SampleSpec(arm_relaxed, arm_relaxed), 16),
+    "a_pose": (SampleSpec(arm_a, arm_a), 6),
+    "t_pose": (SampleSpec(arm_t, arm_t), 8),
+    "one_arm_up": (SampleSpec(arm_up, arm_relaxed), 8),
+    "one_arm_side": (SampleSpec(arm_t, arm_relaxed), 4),
+    "one_arm_forward": (SampleSpec(arm_forward, arm_relaxed), 4),
+    "low_forward": (SampleSpec(arm_low_forward, arm_low_forward), 4),
+    "up_and_side": (SampleSpec(arm_up, arm_t), 3),
+    "salute": (SampleSpec(arm_salute, arm_relaxed), 5),
+    "one_hand_on_head": (SampleSpec(arm_on_head, arm_relaxed), 3),
+    "one_hand_on_shoulder": (SampleSpec(arm_on_shoulder, arm_relaxed), 3),
+    "one_hand_on_hip": (SampleSpec(arm_on_hip, arm_relaxed), 3),
+    "one_arm_across": (SampleSpec(arm_crossed, arm_relaxed), 3),
+    "head_and_hip": (SampleSpec(arm_on_head, arm_on_hip), 2),
+    "up_and_hip": (SampleSpec(arm_up, arm_on_hip), 2),
+    "wave": (SampleSpec(arm_wave, arm_relaxed), 5),
+    "clasped_low": (SampleSpec(arm_clasped_low, arm_clasped_low), 3),
+    "seated_lap": (SampleSpec(arm_lap, arm_lap, seated=True), 5),
+    "behind_back": (SampleSpec(arm_behind, arm_behind, occlusion=dict.fromkeys(WRISTS, 0.5)), 2),
+    "walk_past": (SampleSpec(arm_swing, arm_swing, yaw_deg=(55.0, 90.0)), 4),
+    "jog": (SampleSpec(arm_jog, arm_jog), 4),
+    "random": (SampleSpec(arm_random, arm_random, clear_of_poses=True), 5),
+    "random_one_arm": (SampleSpec(arm_random, arm_relaxed, clear_of_poses=True), 3),
 }
 
 
-def _shoulder_follows_arm(
-    rng: Rng, body: Body, side: int, shoulder: Vec, elbow: Vec, wrist: Vec
-) -> tuple[Vec, tuple[Vec, Vec]]:
-    """Move the shoulder point as a raised arm moves it, carrying the arm along.
-
-    Raising an arm lifts the shoulder, and overhead the estimator's shoulder point slides
-    toward the neck: on real skeletons with both hands up the shoulder width is about a
-    quarter narrower than standing (measured on the pose-classification-kit). Reaching
-    forward brings the shoulder forward and in (the shoulder blade protracts).
-    """
-    a, b = body.upper_arm, body.forearm
-    rise = float(np.clip((wrist[1] - shoulder[1]) / (a + b), 0.0, 1.0))
-    upper = (elbow - shoulder) / a
-    overhead = float(np.clip((upper[1] - 0.3) / 0.7, 0.0, 1.0))  # from ~20 deg over horizontal
-    # Reaching forward protracts the shoulder blade: the shoulder joint comes forward and
-    # in around the rib cage, so arms held out in front have narrower shoulders (up to
-    # about a quarter), from the wrist half an arm's length in front of the shoulder on.
-    forward = float(np.clip(((wrist[2] - shoulder[2]) / (a + b) - 0.5) / 0.4, 0.0, 1.0))
-    shift = np.array(
-        [
-            # Kinect's shoulder joints do not slide in at all: the range starts at 0.
-            -side * overhead * _u(rng, 0.0, 0.22) * body.shoulder_width
-            - side * forward * _u(rng, 0.0, 0.12) * body.shoulder_width,
-            # Shrugging while reaching up: up to a third of a shoulder width (Kinect-like
-            # shoulder joints rise with the arm).
-            rise * _u(rng, 0.0, 0.07) * body.height,
-            forward * _u(rng, 0.0, 0.03) * body.height,
-        ]
-    )
-    return shoulder + shift, (elbow + shift, wrist + shift)
-
-
-def _estimator_style(rng: Rng, body: Body, joints: Vec) -> Vec:
-    """Where different estimators put the points: a 2D model's nose is the nose, Kinect's
-    (head joint) sits up to a third of a head higher and back toward the head's centre."""
-    out = joints.copy()
-    if rng.random() < 0.35:
-        out[Joint.NOSE] += np.array(
-            [0.0, _u(rng, 0.05, 0.35) * body.head_height, -_u(rng, 0.0, 0.4) * body.head_width]
-        )
-    return out
-
-
-def is_asymmetric(spec: PoseSpec) -> bool:
+def is_asymmetric(spec: SampleSpec) -> bool:
     """Whether the two arms do different things (so the pose and its mirror differ)."""
     return spec.active is not spec.other
-
-
-def sample_pose(
-    rng: Rng,
-    spec: PoseSpec,
-    *,
-    child_fraction: float = 0.5,
-    view: ViewRange | None = None,
-    active_side: int | None = None,
-) -> Skeleton:
-    """One random person making a pose, seen by a random camera, as a COCO-18 Skeleton.
-
-    A pose is redrawn (up to 50 times) until it satisfies its definition, a negative until
-    it satisfies none (see :mod:`.definitions`). ``active_side`` (RIGHT or LEFT) puts the
-    active arm on that side; by default it follows ``spec.random_side``.
-    """
-    body = sample_body(rng, child_fraction)
-    if rng.random() < TWIST_SHARE:
-        # Twisting at the waist: the shoulders turn, the hands on the hips stay put.
-        body = replace(body, twist=math.radians(_u(rng, -MAX_TWIST_DEG, MAX_TWIST_DEG)))
-    head = sample_head(rng)
-    hp = head_points(body, head)
-    if active_side is None:
-        active_side = LEFT if spec.random_side and rng.random() < 0.5 else RIGHT
-    for _ in range(50):
-        shoulders = {
-            side: body.shoulder(side) + body.height * rng.normal(0.0, 0.008, size=3)
-            for side in (RIGHT, LEFT)
-        }
-        arms: dict[int, tuple[Vec, Vec]] = {}
-        for side in (RIGHT, LEFT):
-            fn = spec.active if side == active_side else spec.other
-            elbow, wrist = fn(rng, body, hp, side, shoulders[side])
-            shoulders[side], arms[side] = _shoulder_follows_arm(
-                rng, body, side, shoulders[side], elbow, wrist
-            )
-        joints = assemble(body, head, arms, shoulders, seated=spec.seated)
-        poses = satisfied(body, hp, joints, loose=spec.clear_of_poses)
-        if (spec.pose_id in poses) if spec.pose_id is not None else not poses:
-            break
-    joints = _estimator_style(rng, body, joints)
-    cam = sample_camera(rng, body, view, yaw_deg=spec.yaw_deg)
-    extra = np.zeros(NUM_JOINTS)
-    for joint, p in spec.occlusion.items():
-        extra[joint] = p
-    return render(joints, cam, sample_noise(rng), rng, extra)

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from server.library.shipped import movement_pose_id
+from server.vision.movement import RollingHandsRecogniser
 from server.vision.skeleton import Skeleton
 from server.vision.synthetic.body import (
     LEFT,
@@ -35,8 +37,9 @@ from server.vision.synthetic.body import (
     sample_head,
     sample_noise,
 )
+from server.vision.synthetic.generators import POSE_SPECS
 from server.vision.synthetic.kinematics import assemble, free_arm, frontal_down, reach
-from server.vision.synthetic.poses import NEGATIVE_SPECS, POSE_SPECS, arm_relaxed
+from server.vision.synthetic.poses import NEGATIVE_SPECS, arm_relaxed
 
 Rng = np.random.Generator
 Frame = tuple[float, Skeleton | None]
@@ -61,7 +64,7 @@ class Sequence:
     """One synthetic clip.
 
     Attributes:
-        label: ``"rolling_hands"`` or ``"none"``.
+        label: the movement's pose id (``rolling_hands``) or ``"none"``.
         kind: what the person does (see the module docstring).
         frames: ``(t, skeleton or None)`` in seconds from 0.
     """
@@ -167,7 +170,8 @@ def rolling_hands(
                 shoulders[side], wrist, np.array([side, -1.0, 0.0]), (body.upper_arm, body.forearm)
             )
         poses.append(assemble(body, head, arms, shoulders))
-    return Sequence("rolling_hands", "rolling_hands", _clip(rng, body, cam, times, poses))
+    label = movement_pose_id(RollingHandsRecogniser.generator)
+    return Sequence(label, RollingHandsRecogniser.generator, _clip(rng, body, cam, times, poses))
 
 
 def drum(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:

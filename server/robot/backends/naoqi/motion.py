@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from server.robot.backends.base import check_speed
 from server.safety.envelope import NEUTRAL_POSTURE, PEAK_TO_MEAN, clamp, speed_cap
 

@@ -32,7 +32,7 @@ from server.devices.pepper.session import (
     open_session,
     wait_future,
 )
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from server.robot.backends.base import (
     UNREACHABLE,
     StopReport,

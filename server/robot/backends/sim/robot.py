@@ -20,7 +20,7 @@ from urllib.parse import quote
 
 from server.devices.errors import RobotError
 from server.events import Publish
-from server.rhymes import Gesture
+from server.library.gestures import Gesture
 from server.robot.backends.base import (
     UNREACHABLE,
     StopReport,
