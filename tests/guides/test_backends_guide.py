@@ -1,6 +1,6 @@
-"""docs/backends.md, followed in a temporary copy of the repository: the echo robot it adds
-is chosen by the settings, type-checks against the Robot Protocol, and passes the backends'
-contract suite."""
+"""docs/backends.md, followed in a temporary copy of the repository: the echo robot and the
+pattern camera it adds are chosen by the settings, type-check, and pass their contract
+suites."""
 
 from __future__ import annotations
 
@@ -13,23 +13,22 @@ GUIDE = REPO_ROOT / "docs" / "backends.md"
 REGISTRY = "server/robot/backends/registry.py"
 
 
-def register_echo(root: Path) -> None:
-    """Step 3 of the guide: the config class imported and added to the union."""
-    path = root / REGISTRY
+def register(root: Path, registry: str, last: str, new: str, module: str) -> None:
+    """Step 3 of the guide: the config class ``new`` imported from ``module`` and added to
+    the registry's union after its ``last`` member."""
+    path = root / registry
     text = path.read_text()
-    anchor = 'Annotated[NaoqiRobotConfig, Tag("naoqi")]'
-    assert anchor in text, f"{REGISTRY} no longer has the union the guide's step 3 edits"
-    text = text.replace(anchor, anchor + '\n    | Annotated[EchoRobotConfig, Tag("echo")]')
-    text = text.replace(
-        "from server.robot.backends.naoqi.config import",
-        "from server.robot.backends.echo.config import EchoRobotConfig\n"
-        "from server.robot.backends.naoqi.config import",
-    )
+    anchor = f"Annotated[{last}]"
+    assert anchor in text, f"{registry} no longer has the union the guide's step 3 edits"
+    text = text.replace(anchor, f"{anchor}\n    | Annotated[{new}]")
+    first_import = text.index("from server.")
+    name = new.split(",")[0]
+    text = text[:first_import] + f"from {module} import {name}\n" + text[first_import:]
     path.write_text(text)
 
 
 def test_the_add_a_robot_guide_gives_a_backend_that_passes_the_contract(tmp_path: Path) -> None:
-    blocks = guide_blocks(GUIDE)
+    blocks = [b for b in guide_blocks(GUIDE) if "robot" in b.path]
     assert [b.path for b in blocks] == [
         "server/robot/backends/echo/config.py",
         "server/robot/backends/echo/robot.py",
@@ -46,7 +45,13 @@ def test_the_add_a_robot_guide_gives_a_backend_that_passes_the_contract(tmp_path
     )
     assert refused.returncode != 0 and "sim" in refused.stderr and "naoqi" in refused.stderr
 
-    register_echo(root)
+    register(
+        root,
+        REGISTRY,
+        'NaoqiRobotConfig, Tag("naoqi")',
+        'EchoRobotConfig, Tag("echo")',
+        "server.robot.backends.echo.config",
+    )
     picked = run_in(
         root,
         "-c",
@@ -87,3 +92,52 @@ def test_the_add_a_robot_guide_gives_a_backend_that_passes_the_contract(tmp_path
     )
     assert contract.returncode == 0, contract.stdout[-3000:]
     assert "7 passed" in contract.stdout, contract.stdout[-1000:]
+
+
+def test_the_add_a_camera_guide_gives_a_source_that_passes_the_contract(tmp_path: Path) -> None:
+    blocks = [b for b in guide_blocks(GUIDE) if "cameras" in b.path]
+    assert [b.path for b in blocks] == [
+        "server/vision/cameras/pattern/config.py",
+        "server/vision/cameras/pattern/source.py",
+        "tests/vision/cameras/rigs.py",
+    ]
+    root = copy_repository(tmp_path / "repo")
+    apply_blocks(root, blocks[:2])
+    spec = "from server.config import Settings; print(Settings(camera='pattern:15').camera)"
+    refused = run_in(root, "-c", spec)
+    assert refused.returncode != 0 and "unknown camera 'pattern:15'" in refused.stderr
+
+    register(
+        root,
+        "server/vision/cameras/registry.py",
+        'ReplayConfig, Tag("replay")',
+        'PatternConfig, Tag("pattern")',
+        "server.vision.cameras.pattern.config",
+    )
+    picked = run_in(root, "-c", spec)
+    assert picked.returncode == 0, picked.stderr
+    assert picked.stdout.strip() == "kind='pattern' fps=15"
+    helped = run_in(root, "-m", "server", "serve", "--help")
+    assert "pattern[:FPS]" in helped.stdout
+
+    no_rig = run_in(
+        root, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/vision/cameras", "-k", "rig"
+    )
+    assert "camera kind(s) ['pattern'] have no rig" in no_rig.stdout, no_rig.stdout[-2000:]
+
+    apply_blocks(root, blocks[2:])
+    typed = run_in(root, "-m", "mypy", "--no-incremental", "server/vision/cameras/pattern")
+    assert typed.returncode == 0, typed.stdout
+    contract = run_in(
+        root,
+        "-m",
+        "pytest",
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        "tests/vision/cameras",
+        "-k",
+        "pattern or rig",
+    )
+    assert contract.returncode == 0, contract.stdout[-3000:]
+    assert "5 passed" in contract.stdout, contract.stdout[-1000:]
