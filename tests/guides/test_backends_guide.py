@@ -4,13 +4,15 @@ suites."""
 
 from __future__ import annotations
 
+import subprocess
 from pathlib import Path
 
 from server.paths import REPO_ROOT
-from tests.guides.repo_copy import apply_blocks, copy_repository, guide_blocks, run_in
+from tests.guides.repo_copy import Block, apply_blocks, copy_repository, guide_blocks, run_in
 
 GUIDE = REPO_ROOT / "docs" / "backends.md"
 REGISTRY = "server/robot/backends/registry.py"
+PACKAGES = {"echo": ["server/robot/backends/echo"], "pattern": ["server/vision/cameras/pattern"]}
 
 
 def register(root: Path, registry: str, last: str, new: str, module: str) -> None:
@@ -27,14 +29,39 @@ def register(root: Path, registry: str, last: str, new: str, module: str) -> Non
     path.write_text(text)
 
 
+def part_of_the_guide(tmp_path: Path, package: str, rigs: str) -> tuple[Path, list[Block]]:
+    """A fresh copy of the repository, and the guide's blocks for one kind: its package's
+    two modules (config, then code) and its rig."""
+    blocks = [b for b in guide_blocks(GUIDE) if b.path.startswith(package) or b.path == rigs]
+    assert [b.path.removeprefix(package) for b in blocks][-1] == rigs
+    assert len(blocks) == 3 and blocks[0].path == f"{package}/config.py"
+    return copy_repository(tmp_path / "repo"), blocks
+
+
+def the_rig_step(
+    root: Path, rig: list[Block], suite: str, what: str, kind: str, *, passed: int
+) -> None:
+    """Step 4 of the guide: registered without a rig, the contract suite names the kind;
+    with the guide's rig, the new kind type-checks and passes the suite."""
+
+    def pytest(select: str) -> subprocess.CompletedProcess[str]:
+        return run_in(root, "-m", "pytest", "-q", "-p", "no:cacheprovider", suite, "-k", select)
+
+    no_rig = pytest("rig")
+    assert no_rig.returncode != 0
+    assert f"{what} ['{kind}'] have no rig" in no_rig.stdout, no_rig.stdout[-2000:]
+    apply_blocks(root, rig)
+    typed = run_in(root, "-m", "mypy", "--no-incremental", *PACKAGES[kind])
+    assert typed.returncode == 0, typed.stdout
+    contract = pytest(f"{kind} or rig")
+    assert contract.returncode == 0, contract.stdout[-3000:]
+    assert f"{passed} passed" in contract.stdout, contract.stdout[-1000:]
+
+
 def test_the_add_a_robot_guide_gives_a_backend_that_passes_the_contract(tmp_path: Path) -> None:
-    blocks = [b for b in guide_blocks(GUIDE) if "robot" in b.path]
-    assert [b.path for b in blocks] == [
-        "server/robot/backends/echo/config.py",
-        "server/robot/backends/echo/robot.py",
-        "tests/robot/contract/rigs.py",
-    ]
-    root = copy_repository(tmp_path / "repo")
+    root, blocks = part_of_the_guide(
+        tmp_path, "server/robot/backends/echo", "tests/robot/contract/rigs.py"
+    )
     code, rig = blocks[:2], blocks[2:]
     apply_blocks(root, code)
 
@@ -64,44 +91,13 @@ def test_the_add_a_robot_guide_gives_a_backend_that_passes_the_contract(tmp_path
     assert picked.returncode == 0, picked.stderr
     assert picked.stdout.strip() == "EchoRobot"
 
-    # Registered without a rig: the contract suite says what is missing.
-    no_rig = run_in(
-        root, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/robot/contract", "-k", "rig"
-    )
-    assert no_rig.returncode != 0
-    assert (
-        "robot backend(s) ['echo'] have no rig in tests/robot/contract/rigs.py" in no_rig.stdout
-    ), no_rig.stdout[-2000:]
-
-    apply_blocks(root, rig)
-    typed = run_in(root, "-m", "mypy", "--no-incremental", "server/robot/backends/echo")
-    assert typed.returncode == 0, typed.stdout
-
-    contract = run_in(
-        root,
-        "-m",
-        "pytest",
-        "-q",
-        "-p",
-        "no:cacheprovider",
-        "-p",
-        "no:randomly",
-        "tests/robot/contract",
-        "-k",
-        "echo or rig",
-    )
-    assert contract.returncode == 0, contract.stdout[-3000:]
-    assert "7 passed" in contract.stdout, contract.stdout[-1000:]
+    the_rig_step(root, rig, "tests/robot/contract", "robot backend(s)", "echo", passed=7)
 
 
 def test_the_add_a_camera_guide_gives_a_source_that_passes_the_contract(tmp_path: Path) -> None:
-    blocks = [b for b in guide_blocks(GUIDE) if "cameras" in b.path]
-    assert [b.path for b in blocks] == [
-        "server/vision/cameras/pattern/config.py",
-        "server/vision/cameras/pattern/source.py",
-        "tests/vision/cameras/rigs.py",
-    ]
-    root = copy_repository(tmp_path / "repo")
+    root, blocks = part_of_the_guide(
+        tmp_path, "server/vision/cameras/pattern", "tests/vision/cameras/rigs.py"
+    )
     apply_blocks(root, blocks[:2])
     spec = "from server.config import Settings; print(Settings(camera='pattern:15').camera)"
     refused = run_in(root, "-c", spec)
@@ -120,24 +116,4 @@ def test_the_add_a_camera_guide_gives_a_source_that_passes_the_contract(tmp_path
     helped = run_in(root, "-m", "server", "serve", "--help")
     assert "pattern[:FPS]" in helped.stdout
 
-    no_rig = run_in(
-        root, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/vision/cameras", "-k", "rig"
-    )
-    assert "camera kind(s) ['pattern'] have no rig" in no_rig.stdout, no_rig.stdout[-2000:]
-
-    apply_blocks(root, blocks[2:])
-    typed = run_in(root, "-m", "mypy", "--no-incremental", "server/vision/cameras/pattern")
-    assert typed.returncode == 0, typed.stdout
-    contract = run_in(
-        root,
-        "-m",
-        "pytest",
-        "-q",
-        "-p",
-        "no:cacheprovider",
-        "tests/vision/cameras",
-        "-k",
-        "pattern or rig",
-    )
-    assert contract.returncode == 0, contract.stdout[-3000:]
-    assert "5 passed" in contract.stdout, contract.stdout[-1000:]
+    the_rig_step(root, blocks[2:], "tests/vision/cameras", "camera kind(s)", "pattern", passed=5)
