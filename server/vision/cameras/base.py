@@ -121,6 +121,57 @@ class ThreadedFrameSource(FrameSource):
         raise NotImplementedError
 
 
+class Backoff:
+    """The wait between two attempts to reach a lost camera: ``first_s``, doubling up to
+    ``max_s``, back to ``first_s`` once the camera answers."""
+
+    def __init__(self, max_s: float, first_s: float = 0.5) -> None:
+        self._first_s = first_s
+        self._max_s = max_s
+        self.delay_s = first_s
+
+    def reset(self) -> None:
+        """The camera answered: the next loss waits ``first_s`` again."""
+        self.delay_s = self._first_s
+
+    def sleep(self, stop: threading.Event) -> bool:
+        """Wait the delay, then double it; True when a stop cut the wait short."""
+        stopped = stop.wait(self.delay_s)
+        self.delay_s = min(self.delay_s * 2, self._max_s)
+        return stopped
+
+
+class Pacer:
+    """A skeleton source's steady rate: each frame ``1 / fps`` after the one before.
+
+    A source that fell behind by more than ``catch_up_s`` (its reader was away) starts
+    afresh from now instead of rushing out the frames it missed; ``None`` never does.
+    """
+
+    def __init__(self, fps: float, stop: threading.Event, catch_up_s: float | None = None) -> None:
+        self._period = 1.0 / fps
+        self._stop = stop
+        self._catch_up_s = catch_up_s
+        self._next_t: float | None = None
+
+    def wait_turn(self, timeout: float) -> bool:
+        """Wait for the next frame's time (at most ``timeout`` s); False when it has not
+        come by then or a stop woke the wait."""
+        now = time.monotonic()
+        if self._next_t is None or (
+            self._catch_up_s is not None and self._next_t < now - self._catch_up_s
+        ):
+            self._next_t = now
+        delay = self._next_t - now
+        if delay > timeout:
+            self._stop.wait(timeout)
+            return False
+        if delay > 0 and self._stop.wait(delay):
+            return False
+        self._next_t += self._period
+        return True
+
+
 class SkeletonSource:
     """Skeletons straight from a source, no estimator (replay files, the simulated child)."""
 

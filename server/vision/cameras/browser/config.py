@@ -6,6 +6,8 @@ from typing import TYPE_CHECKING, ClassVar, Literal
 
 from pydantic import BaseModel
 
+from server.vision.cameras.spec import bare
+
 if TYPE_CHECKING:
     from server.vision.cameras.base import CameraWiring
     from server.vision.cameras.browser.source import BrowserCamera
@@ -22,7 +24,7 @@ class BrowserCameraConfig(BaseModel):
     @classmethod
     def from_arg(cls, arg: str) -> BrowserCameraConfig | None:
         """``browser`` (nothing after it)."""
-        return None if arg else cls()
+        return bare(cls, arg)
 
     @property
     def spec(self) -> str:

@@ -8,6 +8,8 @@ from typing import TYPE_CHECKING, ClassVar, Literal
 
 from pydantic import BaseModel, Field
 
+from server.vision.cameras.spec import bare
+
 if TYPE_CHECKING:
     from server.vision.cameras.base import CameraWiring
     from server.vision.cameras.naoqi.source import NaoqiCamera
@@ -28,7 +30,7 @@ class NaoqiCameraConfig(BaseModel):
     @classmethod
     def from_arg(cls, arg: str) -> NaoqiCameraConfig | None:
         """``naoqi`` (nothing after it: the driven robot's camera)."""
-        return None if arg else cls()
+        return bare(cls, arg)
 
     @property
     def spec(self) -> str:

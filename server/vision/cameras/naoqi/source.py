@@ -31,7 +31,7 @@ from server.devices.pepper.head_camera import (
 )
 from server.devices.pepper.net import NaoqiTarget
 from server.devices.pepper.session import close_session, open_session, wait_future
-from server.vision.cameras.base import ThreadedFrameSource
+from server.vision.cameras.base import Backoff, ThreadedFrameSource
 
 logger = logging.getLogger(__name__)
 
@@ -100,23 +100,22 @@ class NaoqiCamera(ThreadedFrameSource):
         self._reconnect_max_s = reconnect_max_s
 
     def _run(self) -> None:
-        backoff = 0.5
+        backoff = Backoff(self._reconnect_max_s)
         while not self._stop.is_set():
             session = None
             try:
                 session = open_session(self.target, self._connect_timeout_s)
-                backoff = 0.5
+                backoff.reset()
                 self._stream(session)
             except (RobotError, ValueError) as exc:
                 if not self._stop.is_set():
-                    logger.warning("robot camera: %s; retrying in %.1f s", exc, backoff)
+                    logger.warning("robot camera: %s; retrying in %.1f s", exc, backoff.delay_s)
             finally:
                 if session is not None:
                     close_session(session)
             self._set_connected(False)
-            if self._stop.wait(backoff):
+            if backoff.sleep(self._stop):
                 return
-            backoff = min(backoff * 2, self._reconnect_max_s)
 
     def _ask(self, future: Any, what: str, timeout_s: float = FRAME_TIMEOUT_S) -> Any:
         return wait_future(future, timeout_s, what, abort=self._stop.is_set)

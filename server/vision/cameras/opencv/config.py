@@ -3,10 +3,11 @@ a stream (``url:URL``, RTSP or HTTP). One reader (source.py) serves the three.""
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import TYPE_CHECKING, ClassVar, Literal
 
 from pydantic import BaseModel, Field, field_validator
+
+from server.vision.cameras.spec import ExistingPath, path_arg
 
 if TYPE_CHECKING:
     from server.vision.cameras.base import CameraWiring
@@ -47,25 +48,15 @@ class VideoFileConfig(BaseModel):
     """A video file, played at its own rate and looped (a recording standing in for a camera)."""
 
     kind: Literal["file"] = "file"
-    path: Path = Field(description="The video file.")
+    path: ExistingPath = Field(description="The video file.")
 
     gives_skeletons: ClassVar[bool] = False
     usage: ClassVar[str] = "file:PATH"
 
-    @field_validator("path")
-    @classmethod
-    def _exists(cls, path: Path) -> Path:
-        path = path.expanduser()
-        if not path.exists():
-            raise ValueError(f"there is no file or folder at {path}")
-        return path
-
     @classmethod
     def from_arg(cls, arg: str) -> VideoFileConfig:
         """``file:PATH``."""
-        if not arg:
-            raise ValueError("file needs a path, e.g. file:/path/to/it")
-        return cls(path=Path(arg))
+        return cls(path=path_arg("file", arg))
 
     @property
     def spec(self) -> str:

@@ -9,7 +9,7 @@ from collections.abc import Callable
 import cv2
 import numpy as np
 
-from server.vision.cameras.base import ThreadedFrameSource
+from server.vision.cameras.base import Backoff, ThreadedFrameSource
 
 logger = logging.getLogger(__name__)
 
@@ -42,17 +42,18 @@ class CaptureCamera(ThreadedFrameSource):
         self._reconnect_max_s = reconnect_max_s
 
     def _run(self) -> None:
-        backoff = 0.5
+        backoff = Backoff(self._reconnect_max_s)
         while not self._stop.is_set():
             cap = self._opener()
             if not cap.isOpened():
                 cap.release()
                 self._set_connected(False)
-                logger.warning("camera %s: cannot open; retrying in %.1f s", self.name, backoff)
-                self._stop.wait(backoff)
-                backoff = min(backoff * 2, self._reconnect_max_s)
+                logger.warning(
+                    "camera %s: cannot open; retrying in %.1f s", self.name, backoff.delay_s
+                )
+                backoff.sleep(self._stop)
                 continue
-            backoff = 0.5
+            backoff.reset()
             try:
                 self._read(cap)
             finally:
@@ -60,7 +61,7 @@ class CaptureCamera(ThreadedFrameSource):
             if not self._stop.is_set():
                 self._set_connected(False)
                 logger.warning("camera %s: frames stopped; reopening", self.name)
-                self._stop.wait(backoff)
+                self._stop.wait(backoff.delay_s)
 
     def _read(self, cap: cv2.VideoCapture) -> None:
         fps = cap.get(cv2.CAP_PROP_FPS) if self._loop_file else 0.0

@@ -7,7 +7,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from server.vision.cameras.base import SkeletonSource
+from server.vision.cameras.base import Pacer, SkeletonSource
 from server.vision.openpose_json import iter_json_files, read_openpose
 from server.vision.skeleton import Skeleton
 
@@ -35,11 +35,10 @@ class ReplaySource(SkeletonSource):
                 raise ValueError(f"replay: {exc}") from exc
         if not self._frames:
             raise ValueError(f"replay: no OpenPose JSON file in {', '.join(map(str, items))}")
-        self._period = 1.0 / fps
         self._loop = loop
         self._index = 0
-        self._next_t: float | None = None
         self._stop = threading.Event()
+        self._pacer = Pacer(fps, self._stop)
 
     @property
     def connected(self) -> bool:
@@ -57,16 +56,8 @@ class ReplaySource(SkeletonSource):
                 self._stop.wait(timeout)
                 return None
             self._index = 0
-        now = time.monotonic()
-        if self._next_t is None:
-            self._next_t = now
-        delay = self._next_t - now
-        if delay > timeout:
-            self._stop.wait(timeout)
-            return None
-        if delay > 0 and self._stop.wait(delay):
+        if not self._pacer.wait_turn(timeout):
             return None
         frame = self._frames[self._index]
         self._index += 1
-        self._next_t += self._period
         return time.monotonic(), frame

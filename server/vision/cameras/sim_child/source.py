@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from server.library.shipped import movement_pose_id
-from server.vision.cameras.base import SkeletonSource
+from server.vision.cameras.base import Pacer, SkeletonSource
 from server.vision.movement import RollingHandsRecogniser
 from server.vision.skeleton import Joint, Skeleton
 from server.vision.synthetic import class_rng
@@ -226,9 +226,10 @@ class SimChildSource(SkeletonSource):
 
     def __init__(self, child: SimChild, *, fps: float = 15.0) -> None:
         self.child = child
-        self._period = 1.0 / fps
-        self._next_t: float | None = None
         self._stop = threading.Event()
+        # A reader away for more than a second (a paused pipeline) gets the child as it is
+        # now, not the frames it missed.
+        self._pacer = Pacer(fps, self._stop, catch_up_s=1.0)
 
     def follow_state(self, state: dict[str, Any]) -> None:
         """Forward the game state to the child (see :meth:`SimChild.follow_state`)."""
@@ -240,16 +241,8 @@ class SimChildSource(SkeletonSource):
 
     def wait_skeletons(self, timeout: float) -> tuple[float, list[Skeleton]] | None:
         """The child's skeleton (an empty list when out of view), paced at ``fps``."""
-        now = time.monotonic()
-        if self._next_t is None or self._next_t < now - 1.0:
-            self._next_t = now
-        delay = self._next_t - now
-        if delay > timeout:
-            self._stop.wait(timeout)
+        if not self._pacer.wait_turn(timeout):
             return None
-        if delay > 0 and self._stop.wait(delay):
-            return None
-        self._next_t += self._period
         t = time.monotonic()
         sk = self.child.skeleton_at(t)
         return t, ([] if sk is None else [sk])
