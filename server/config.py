@@ -23,6 +23,7 @@ from server.robot.backends.registry import RobotConfig
 from server.robot.backends.sim.config import SimRobotConfig
 from server.vision.cameras.registry import SPEC_HELP, CameraConfig, camera_from_setting
 from server.vision.cameras.sim_child.config import SimChildCameraConfig
+from server.vision.estimator import BlazePoseConfig, EstimatorConfig, estimator_from_setting
 
 logger = logging.getLogger(__name__)
 
@@ -104,11 +105,15 @@ class Settings(BaseSettings):
         description="The camera's horizontal field of view, for aiming the head at the "
         "child: 57.2 (Pepper's head camera) with the naoqi camera, 60 otherwise when unset.",
     )
-    estimator: str | None = Field(
-        default=None,
-        title="Pose estimator",
-        description="Pose estimator config name or ONNX path; the default one when unset. "
-        "Unused by sim-child and replay cameras, which give skeletons directly.",
+    # Like the camera: "blazepose" or an ONNX path is the shorthand (COMPTINE_ESTIMATOR),
+    # COMPTINE_ESTIMATOR__TYPE=... and the backend's fields the long form.
+    estimator: Annotated[EstimatorConfig, NoDecode, BeforeValidator(estimator_from_setting)] = (
+        Field(
+            default_factory=BlazePoseConfig,
+            title="Pose estimator",
+            description="Pose estimator: blazepose (the default) or a top-down ONNX model's "
+            "path. Unused by sim-child and replay cameras, which give skeletons directly.",
+        )
     )
     classifier: str = Field(
         default="mains-en-lair",

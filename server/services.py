@@ -46,7 +46,6 @@ from server.safety.stop import LATCH_FILE, LoopWatchdog, StopLatch
 from server.store import Store, open_store
 from server.vision.cameras.browser.source import BrowserCamera
 from server.vision.classifier import PoseClassifier, load_classifier
-from server.vision.estimator import config_from_spec
 from server.vision.estimators import load_estimator
 from server.vision.observation import PoseObservation
 from server.vision.pipeline import PosePipeline, open_pipeline
@@ -411,7 +410,7 @@ def _open_camera(
         recogniser=recogniser,
         on_observation=services.observe,
         loop=loop,
-        load_estimator=lambda: load_estimator(config_from_spec(settings.estimator)),
+        load_estimator=lambda: load_estimator(settings.estimator),
         on_connection=manager.set_camera_connected,
         # Who the child is (chosen, picked, lost, re-acquired): the dashboard's alerts.
         on_alert=lambda kind, message: services.hub.publish("alert", alert_payload(kind, message)),

@@ -40,6 +40,46 @@ def test_environment_variables_choose_a_real_robot(monkeypatch: pytest.MonkeyPat
     assert settings.port == 9000 and settings.allow_images is True
 
 
+@pytest.mark.parametrize(
+    ("env", "camera", "estimator"),
+    [
+        ({"COMPTINE_CAMERA": "webcam:2"}, "webcam:2", "blazepose"),
+        (
+            {"COMPTINE_CAMERA__KIND": "url", "COMPTINE_CAMERA__URL": "rtsp://cam/s"},
+            "url:rtsp://cam/s",
+            "blazepose",
+        ),
+        ({"COMPTINE_ESTIMATOR": "/models/rtmpose.onnx"}, "sim-child", "onnx-topdown"),
+        (
+            {"COMPTINE_ESTIMATOR__TYPE": "blazepose", "COMPTINE_ESTIMATOR__THREADS": "1"},
+            "sim-child",
+            "blazepose",
+        ),
+    ],
+)
+def test_a_device_is_set_by_its_shorthand_or_by_its_fields(
+    monkeypatch: pytest.MonkeyPatch, env: dict[str, str], camera: str, estimator: str
+) -> None:
+    """The camera and the estimator are discriminated unions, like the robot: a spec string
+    is their shorthand, parsed as the settings are read; their fields set them in full."""
+    for name in ("COMPTINE_CAMERA", "COMPTINE_ESTIMATOR"):
+        monkeypatch.delenv(name, raising=False)
+    for name, value in env.items():
+        monkeypatch.setenv(name, value)
+    settings = Settings()
+    assert (settings.camera.spec, settings.estimator.type) == (camera, estimator)
+
+
+def test_a_bad_device_spec_is_refused_with_the_reason(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("COMPTINE_CAMERA", "kinect")
+    with pytest.raises(ValidationError, match="unknown camera 'kinect': use sim-child"):
+        Settings()
+    monkeypatch.setenv("COMPTINE_CAMERA", "sim-child")
+    monkeypatch.setenv("COMPTINE_ESTIMATOR", "openpose")
+    with pytest.raises(ValidationError, match="unknown pose model 'openpose'"):
+        Settings()
+
+
 def test_a_bad_value_names_the_field(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("COMPTINE_ROBOT__TYPE", "r2d2")
     with pytest.raises(ValidationError, match="robot"):

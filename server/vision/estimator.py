@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import Annotated, Literal, Protocol, runtime_checkable
+from typing import Annotated, Any, Literal, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -90,6 +90,19 @@ class _Config(BaseModel):
         title="Smoothing speed coefficient",
         description="One Euro beta, per person size per second: higher lags less (mediapipe: 80).",
     )
+    # Both estimators find people with BlazePose's detector, then follow them.
+    detector_path: Path = Field(
+        default=BLAZEPOSE_DIR / "pose_detection.onnx",
+        title="Detector model",
+        description="BlazePose person detector ONNX file (input 1x224x224x3): the person box.",
+    )
+    min_detection_score: float = Field(
+        default=0.5,
+        ge=0.0,
+        le=1.0,
+        title="Minimum detection score",
+        description="Person detections scoring under this are ignored (mediapipe: 0.5).",
+    )
 
 
 class BlazePoseConfig(_Config):
@@ -98,22 +111,10 @@ class BlazePoseConfig(_Config):
     type: Literal["blazepose"] = Field(
         default="blazepose", title="Estimator type", description="Selects this backend."
     )
-    detector_path: Path = Field(
-        default=BLAZEPOSE_DIR / "pose_detection.onnx",
-        title="Detector model",
-        description="BlazePose person detector ONNX file (input 1x224x224x3).",
-    )
     landmark_path: Path = Field(
         default=BLAZEPOSE_DIR / "pose_landmark_full.onnx",
         title="Landmark model",
         description="BlazePose full landmark ONNX file (input 1x256x256x3).",
-    )
-    min_detection_score: float = Field(
-        default=0.5,
-        ge=0.0,
-        le=1.0,
-        title="Minimum detection score",
-        description="Person detections scoring under this are ignored (mediapipe: 0.5).",
     )
     min_presence: float = Field(
         default=0.5,
@@ -178,18 +179,6 @@ class OnnxTopDownConfig(_Config):
         ge=1,
         title="Keypoints to keep tracking",
         description="Fewer confident keypoints than this and the detector runs again.",
-    )
-    detector_path: Path = Field(
-        default=BLAZEPOSE_DIR / "pose_detection.onnx",
-        title="Detector model",
-        description="BlazePose person detector ONNX file giving the person box.",
-    )
-    min_detection_score: float = Field(
-        default=0.5,
-        ge=0.0,
-        le=1.0,
-        title="Minimum detection score",
-        description="Person detections scoring under this are ignored.",
     )
 
     def mapping(self) -> tuple[int, ...]:
@@ -271,3 +260,14 @@ def config_from_spec(spec: str | None) -> BlazePoseConfig | OnnxTopDownConfig:
     if path.suffix.lower() != ".onnx" and not path.exists():
         raise ModelLoadError(f"unknown pose model {spec!r}: use 'blazepose' or an ONNX file path")
     return OnnxTopDownConfig(model_path=path)
+
+
+def estimator_from_setting(value: Any) -> Any:
+    """The settings' ``estimator`` before validation: a name or path (``COMPTINE_ESTIMATOR``)
+    read by :func:`config_from_spec`; a dict or a config is left to the union."""
+    if not isinstance(value, str):
+        return value
+    try:
+        return config_from_spec(value)
+    except ModelLoadError as exc:
+        raise ValueError(str(exc)) from None
