@@ -43,6 +43,7 @@ from server.robot.guard_link import StopGuard
 from server.robot.worker import RobotWorker
 from server.safety.heading import HEADING_FILE, Heading
 from server.safety.stop import LATCH_FILE, LoopWatchdog, StopLatch
+from server.snapshot import Snapshot
 from server.store import Store, open_store
 from server.vision.cameras.browser.source import BrowserCamera
 from server.vision.classifier import PoseClassifier, load_classifier
@@ -126,29 +127,9 @@ class Services:
         first = next(iter(self.library.rhymes.values()), None)
         return first.language if first is not None else "fr"
 
-    def current_session(self) -> GameSession | None:
-        """The session the pages follow: the one playing, else the latest created."""
-        sessions = self.manager.list()
-        return self.manager.active or (sessions[-1] if sessions else None)
-
     def state(self) -> dict[str, Any]:
-        """The "state" a page gets on connect: the current session's, or idle."""
-        session = self.current_session()
-        if session is not None:
-            return session.snapshot()
-        return {
-            "session_id": None,
-            "status": "idle",
-            "phase": "idle",
-            "line": None,
-            "highlight": False,
-            "robot_connected": self.robot_connected(),
-            "camera_connected": self.camera_connected(),
-            "paused_reasons": [],
-            "stop_latched": self.robot.stop_latched,
-            "stop_id": self.robot.stop_id,
-            "alert": None,
-        }
+        """The "state" a page gets on connect: the current session's, or the idle server's."""
+        return self.manager.snapshot().payload()
 
     async def quiesce(self) -> None:
         """Shutdown's first step, while the server still answers (the emergency stop's route
@@ -281,7 +262,7 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     robot.start(loop)
     stack.callback(robot.stop)
 
-    followers: list[Callable[[dict[str, Any]], None]] = []
+    followers: list[Callable[[Snapshot], None]] = []
     manager = SessionManager(
         library,
         robot,
@@ -389,7 +370,7 @@ def _chart_prerender(services: Services, store: Store, stack: AsyncExitStack) ->
     return prerender
 
 
-def _tell(followers: list[Callable[[dict[str, Any]], None]], state: dict[str, Any]) -> None:
+def _tell(followers: list[Callable[[Snapshot], None]], state: Snapshot) -> None:
     for follow in followers:
         follow(state)
 
@@ -398,7 +379,7 @@ def _open_camera(
     services: Services,
     shipped: PoseClassifier,
     stack: AsyncExitStack,
-    followers: list[Callable[[dict[str, Any]], None]],
+    followers: list[Callable[[Snapshot], None]],
     loop: asyncio.AbstractEventLoop,
 ) -> None:
     """Start the camera pipeline on its thread and plug it into the sessions."""

@@ -18,7 +18,6 @@ from server.api.children import StoreDep
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID, Offset
-from server.api.schemas import SessionState
 from server.api.sessions import check_child_classifier, create_or_refuse
 from server.deps import ServicesDep
 from server.game.ending import correct_lines
@@ -26,6 +25,7 @@ from server.game.manager import AlreadyResumed
 from server.game.settings import SessionSettings
 from server.game.state import Resume
 from server.services import Services
+from server.snapshot import Snapshot
 from server.store.history import StoredSession, StoredSessionDetail, get_stored, list_stored
 
 logger = logging.getLogger(__name__)
@@ -108,7 +108,7 @@ def _plan(services: Services, session_id: str) -> _Plan:
 
 
 @router.post(
-    "/{session_id}/resume", status_code=201, response_model=SessionState, responses=RESUME_ERRORS
+    "/{session_id}/resume", status_code=201, response_model=Snapshot, responses=RESUME_ERRORS
 )
 async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep) -> Any:
     """Make an interrupted session live again, at its next line: the same session (same

@@ -75,7 +75,7 @@ async def pick_child(pick: ChildPick, services: ServicesDep, me: TherapistDep) -
     nobody with that id is in view or they left before that frame: pick again). Only for a
     session you see (403 otherwise)."""
     pipeline = _pipeline(services)
-    playing = services.current_session()
+    playing = services.manager.current()
     if playing is not None and not await asyncio.to_thread(
         sees_settings, services, me, playing.settings
     ):

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import logging
-from typing import Any, Literal
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -11,6 +11,7 @@ from server.game.prompts import rungs_description
 from server.library.files import RhymeError
 from server.library.gestures import Gesture
 from server.library.loading import RhymeLibrary
+from server.snapshot import Snapshot
 
 logger = logging.getLogger(__name__)
 
@@ -183,69 +184,6 @@ class Override(BaseModel):
     )
 
 
-class LiveLikeness(BaseModel):
-    """How close the child is to the line's pose while its response window is open."""
-
-    score: float = Field(ge=0.0, le=1.0, description="1 is the target pose itself")
-    fix: str | None = Field(
-        default=None, description="the body part furthest off, as a fix key (None: none)"
-    )
-    advice: str | None = Field(
-        default=None, description="the fix's sentence in the session's language"
-    )
-
-
-class SessionState(BaseModel):
-    """A session's snapshot, the same as the "state" WebSocket topic."""
-
-    model_config = ConfigDict(extra="allow")
-
-    session_id: str | None
-    status: str
-    rhyme_id: str | None = None
-    language: str | None = None
-    line_index: int | None = None
-    line: dict[str, Any] | None = None
-    next_line: dict[str, Any] | None = Field(
-        default=None, description="the line after this one (None on the last line)"
-    )
-    phase: str | None = None
-    prompt_level: int | None = None
-    deadline: float | None = None
-    child_name: str | None = None
-    highlight: bool = False
-    robot_connected: bool | None = None
-    camera_connected: bool | None = None
-    paused_reasons: list[str] = Field(
-        default_factory=list,
-        description="why a paused session is paused: therapist, camera, robot, robot_error, "
-        "absence, emergency (only the release takes it away), error",
-    )
-    stop_latched: bool = Field(
-        default=False, description="the robot's emergency stop holds until it is released"
-    )
-    stop_id: int | None = Field(
-        default=None, description="the stop that holds (a release names it); null when none"
-    )
-    alert: Any = None
-    timer: dict[str, Any] | None = Field(
-        default=None,
-        description="played_s and paused_s so far (seconds, kept apart), and counting: which "
-        "of the two grows now (played, paused, or null before the start and after the end)",
-    )
-    likeness: LiveLikeness | None = Field(
-        default=None,
-        description="while a response window is open and the child can be judged: how close "
-        "they are (updated at most twice a second, when it changes)",
-    )
-    ending: Literal["complete", "tried", "stopped"] | None = Field(
-        default=None,
-        description="how it ended, once it has: complete (every line, most done right), tried "
-        "(every line, few right: the goodbye thanks the child instead of praising) or stopped "
-        "(before the last line)",
-    )
-
-
 class Stopped(BaseModel):
     """What became of an emergency stop (or a release): whether the robot confirmed it."""
 
@@ -274,7 +212,7 @@ class Release(BaseModel):
     )
 
 
-class SessionStopped(SessionState):
+class SessionStopped(Snapshot):
     """A session's snapshot after an emergency stop, with the robot's answer."""
 
     robot_stop: Stopped

@@ -12,7 +12,7 @@ from pydantic import ValidationError
 from server.api.actions import run_action
 from server.api.guards.access import sees_child, sees_settings
 from server.api.guards.credentials import TherapistDep
-from server.api.schemas import Override, SessionCreate, SessionState
+from server.api.schemas import Override, SessionCreate
 from server.api.stamp import StampDep
 from server.auth.accounts import Principal
 from server.deps import ServicesDep, SessionDep
@@ -21,6 +21,7 @@ from server.game.hub import private_view
 from server.game.manager import JournalUnavailable, OpenConflict, SessionManager
 from server.game.records import TrialRecord
 from server.game.state import Resume
+from server.snapshot import Snapshot
 from server.store.children import ChildRecord, get_child
 from server.vision.recogniser import Recogniser
 
@@ -157,7 +158,7 @@ async def _act(
     return session.snapshot()
 
 
-@router.post("", status_code=201, response_model=SessionState, responses=CREATE_ERRORS)
+@router.post("", status_code=201, response_model=Snapshot, responses=CREATE_ERRORS)
 async def create_session(body: SessionCreate, services: ServicesDep, me: TherapistDep) -> Any:
     """Create a session for a child and a rhyme (start it with POST .../start)."""
     # The child's row is read off the loop: this route is async (sessions live on the loop).
@@ -171,7 +172,7 @@ async def create_session(body: SessionCreate, services: ServicesDep, me: Therapi
     return session.snapshot()
 
 
-@router.get("", response_model=list[SessionState])
+@router.get("", response_model=list[Snapshot])
 async def list_sessions(services: ServicesDep, me: TherapistDep) -> Any:
     """List the sessions of this server run you see, oldest first."""
     live = services.manager.list()
@@ -180,7 +181,7 @@ async def list_sessions(services: ServicesDep, me: TherapistDep) -> Any:
     return [s.snapshot() for s, shown in zip(live, seen, strict=True) if shown]
 
 
-@router.get("/{session_id}", response_model=SessionState)
+@router.get("/{session_id}", response_model=Snapshot)
 async def get_session(session: SessionDep) -> Any:
     """Get one session's current state."""
     return session.snapshot()
@@ -193,7 +194,7 @@ def list_trials(session: SessionDep, services: ServicesDep) -> list[TrialRecord]
     return services.trials.list(session.session_id)
 
 
-@router.post("/{session_id}/start", response_model=SessionState, responses=CONFLICT)
+@router.post("/{session_id}/start", response_model=Snapshot, responses=CONFLICT)
 async def start(session: SessionDep, services: ServicesDep, stamp: StampDep) -> Any:
     """Start playing (the robot greets the child); a session only saying its goodbye after
     its last line is ended first."""
@@ -204,44 +205,44 @@ async def start(session: SessionDep, services: ServicesDep, stamp: StampDep) -> 
     return session.snapshot()
 
 
-@router.post("/{session_id}/pause", response_model=SessionState, responses=CONFLICT)
+@router.post("/{session_id}/pause", response_model=Snapshot, responses=CONFLICT)
 async def pause(session: SessionDep, services: ServicesDep, me: TherapistDep) -> Any:
     """Pause: the robot stops and rests. Anyone may pause any session (a stop only makes
     things safer); a session you do not see answers without its child."""
     return await _safe_act(session, "pause", services, me, None)
 
 
-@router.post("/{session_id}/resume", response_model=SessionState, responses=CONFLICT)
+@router.post("/{session_id}/resume", response_model=Snapshot, responses=CONFLICT)
 async def resume(session: SessionDep, stamp: StampDep) -> Any:
     """Resume a paused session at the current line."""
     return await _act(session, "resume", stamp)
 
 
-@router.post("/{session_id}/repeat", response_model=SessionState, responses=CONFLICT)
+@router.post("/{session_id}/repeat", response_model=Snapshot, responses=CONFLICT)
 async def repeat(session: SessionDep, stamp: StampDep) -> Any:
     """Play the current line again from its first demonstration."""
     return await _act(session, "repeat", stamp)
 
 
-@router.post("/{session_id}/skip", response_model=SessionState, responses=CONFLICT)
+@router.post("/{session_id}/skip", response_model=Snapshot, responses=CONFLICT)
 async def skip(session: SessionDep, stamp: StampDep) -> Any:
     """Record the current line as skipped and go to the next."""
     return await _act(session, "skip", stamp)
 
 
-@router.post("/{session_id}/previous", response_model=SessionState, responses=CONFLICT)
+@router.post("/{session_id}/previous", response_model=Snapshot, responses=CONFLICT)
 async def previous(session: SessionDep, stamp: StampDep) -> Any:
     """Go back one line."""
     return await _act(session, "previous", stamp)
 
 
-@router.post("/{session_id}/override", response_model=SessionState, responses=CONFLICT)
+@router.post("/{session_id}/override", response_model=Snapshot, responses=CONFLICT)
 async def override(session: SessionDep, body: Override, me: TherapistDep, stamp: StampDep) -> Any:
     """Replace the verdict of the current trial (or else the last one), in your name."""
     return await _act(session, "override", stamp, {**body.model_dump(), "by": me.name})
 
 
-@router.post("/{session_id}/stop", response_model=SessionState, responses=CONFLICT)
+@router.post("/{session_id}/stop", response_model=Snapshot, responses=CONFLICT)
 async def stop(
     session: SessionDep, services: ServicesDep, me: TherapistDep, stamp: StampDep
 ) -> Any:
@@ -257,4 +258,4 @@ async def _safe_act(
     snapshot = await _act(session, action, stamp)
     if await asyncio.to_thread(sees_settings, services, me, session.settings):
         return snapshot
-    return private_view("state", snapshot)
+    return private_view("state", snapshot.payload())

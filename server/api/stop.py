@@ -56,7 +56,7 @@ async def session_emergency_stop(session_id: str, services: ServicesDep) -> Any:
         session = services.manager.get(session_id)
     except KeyError:
         raise HTTPException(404, f"no session {session_id!r}; the robot is stopped") from None
-    return {**session.snapshot(), "robot_stop": stopped(report, services)}
+    return {**session.snapshot().payload(), "robot_stop": stopped(report, services)}
 
 
 def stopped(report: StopReport, services: Services) -> Stopped:

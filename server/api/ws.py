@@ -59,7 +59,7 @@ def _handler(services: Services) -> Any:
             session = (
                 services.manager.get(session_id)
                 if isinstance(session_id, str)
-                else services.current_session()
+                else services.manager.current()
             )
         except KeyError:
             session = None

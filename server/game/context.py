@@ -32,12 +32,13 @@ from server.game.guided import Clearance, Guided
 from server.game.praise import Praise, PraiseGiver
 from server.game.records import Outcome, TrialRecord, TrialStore
 from server.game.settings import SessionSettings
-from server.game.state import SessionState, TrialDraft, snapshot_payload
+from server.game.state import SessionState, TrialDraft, build_snapshot
 from server.game.timer import SessionTimer
 from server.game.writer import StoreWriter
 from server.library.loading import RhymeLibrary
 from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker
+from server.snapshot import Snapshot
 
 logger = logging.getLogger(__name__)
 
@@ -58,6 +59,7 @@ class SessionContext:
         library: RhymeLibrary,
         writer: StoreWriter | None = None,
         clearance: Clearance | None = None,
+        on_snapshot: Callable[[Snapshot], None] | None = None,
     ) -> None:
         """Args:
         session_id: unique id.
@@ -72,6 +74,7 @@ class SessionContext:
             by default).
         clearance: whether the camera shows the child clear of everybody else (the
             manager's; one of its own, never fed, by default).
+        on_snapshot: called with each ``state`` snapshot just after it is published.
         """
         self.session_id = session_id
         self.settings = settings
@@ -83,6 +86,7 @@ class SessionContext:
         self.records: list[TrialRecord] = []  # this session's trials, as last recorded
         self._last_write: asyncio.Future[None] | None = None
         self.publish = publish
+        self.on_snapshot = on_snapshot
         self.clock = clock
         self.library = library
         self.praiser = PraiseGiver(random.Random(settings.seed))
@@ -107,9 +111,9 @@ class SessionContext:
         remaining = self.settings.response_window_s - self.trial_clock.elapsed(self.clock.now())
         return round(time.time() + max(0.0, remaining), 3)
 
-    def snapshot(self) -> dict[str, Any]:
-        """The ``state`` payload."""
-        return snapshot_payload(
+    def snapshot(self) -> Snapshot:
+        """The ``state`` topic's snapshot."""
+        return build_snapshot(
             session_id=self.session_id,
             settings=self.settings,
             rhyme=self.rhyme,
@@ -126,7 +130,10 @@ class SessionContext:
         """Publish the ``state`` topic (every change of status is published: the timer
         counts from here)."""
         self.timer.note(self.state.status, self.clock.now())
-        self.publish("state", self.snapshot())
+        snapshot = self.snapshot()
+        self.publish("state", snapshot.payload())
+        if self.on_snapshot is not None:
+            self.on_snapshot(snapshot)
 
     def set_alert(self, kind: str, message: str) -> None:
         """Raise an alert on the dashboard (the ``alert`` topic, then the state)."""

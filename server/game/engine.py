@@ -25,7 +25,6 @@ import asyncio
 import logging
 import math
 from collections.abc import Callable
-from typing import Any
 
 from server.events import Publish
 from server.game.clock import Clock, LoopClock
@@ -41,6 +40,7 @@ from server.library.loading import RhymeLibrary
 from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker, StopReport
 from server.safety.stop import PRESSED
+from server.snapshot import Snapshot
 from server.vision.observation import PoseObservation
 
 __all__ = ["GameSession", "InvalidAction", "SessionSettings", "Status", "Phase"]
@@ -68,6 +68,7 @@ class GameSession:
         writer: StoreWriter | None = None,
         camera_connected: bool = True,
         clearance: Clearance | None = None,
+        on_snapshot: Callable[[Snapshot], None] | None = None,
     ) -> None:
         """Args:
         session_id: unique id.
@@ -87,6 +88,8 @@ class GameSession:
         clearance: whether the camera shows the child clear of everybody else (the
             manager's, fed every observation; server/game/guided.py). Without one, the
             session has its own, fed by :meth:`observe`.
+        on_snapshot: called with each ``state`` snapshot just after it is published (the
+            manager's: the journal and the session's followers read it typed).
 
         Must be built on the running loop (the session's owner task starts at once).
 
@@ -108,6 +111,7 @@ class GameSession:
             library=library,
             writer=writer,
             clearance=clearance,
+            on_snapshot=on_snapshot,
         )
         self.language = ctx.language
         ctx.state.goto(start_line)
@@ -165,8 +169,8 @@ class GameSession:
         """Whether the session believes the camera is connected."""
         return self._ctx.state.camera_connected
 
-    def snapshot(self) -> dict[str, Any]:
-        """The ``state`` payload: everything the pages show about this session."""
+    def snapshot(self) -> Snapshot:
+        """The ``state`` snapshot: everything the pages show about this session."""
         return self._ctx.snapshot()
 
     def clear_alert(self, kind: str) -> None:

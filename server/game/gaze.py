@@ -32,12 +32,13 @@ from __future__ import annotations
 import asyncio
 import logging
 import time
-from collections.abc import Callable, Mapping
-from typing import Any, Literal
+from collections.abc import Callable
+from typing import Literal
 
 from server.game.head_follow import HeadFollower
 from server.robot.head import NEUTRAL_HEAD, HeadPose
 from server.robot.worker import RobotCallError, RobotWorker
+from server.snapshot import Snapshot
 from server.vision.observation import PoseObservation
 
 logger = logging.getLogger(__name__)
@@ -48,12 +49,12 @@ Gaze = Literal["child", "tablet", "neutral"]
 TABLET_POSE = HeadPose(0.0, 0.5)
 
 
-def gaze_for(state: Mapping[str, Any]) -> Gaze | None:
+def gaze_for(state: Snapshot) -> Gaze | None:
     """Where the head looks in this ``state`` payload; None: leave the head alone."""
-    if state.get("stop_latched") or state.get("status") != "running":
+    if state.stop_latched or state.status != "running":
         return None
-    phase = state.get("phase")
-    if phase == "demonstrate" or (phase == "prompt" and state.get("highlight")):
+    phase = state.phase
+    if phase == "demonstrate" or (phase == "prompt" and state.highlight):
         return "tablet"
     if phase in ("respond", "prompt"):
         return "child"
@@ -88,7 +89,7 @@ class GazeDirector:
         """Where the head looks now (None: left alone)."""
         return self._gaze
 
-    def follow_state(self, state: Mapping[str, Any]) -> None:
+    def follow_state(self, state: Snapshot) -> None:
         """The active session's ``state``: turn the head when the gaze changes (on the loop)."""
         gaze = gaze_for(state) if self._enabled else None
         if gaze == self._gaze:

@@ -28,6 +28,8 @@ from typing import Any, Literal
 
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
+from server.snapshot import PRIVATE_FIELDS, TABLET_FIELDS
+
 logger = logging.getLogger(__name__)
 
 Role = Literal["tablet", "dashboard"]
@@ -46,37 +48,16 @@ OUTGOING: dict[Role, frozenset[str] | None] = {
 }
 # How many of the latest alerts a connecting dashboard is sent again.
 ALERT_HISTORY = 50
-# What the tablet sees of a session's state: the picture and words, the phase, the highlight,
-# how it ended (for the end screen's words); not the child's name, settings, connections or
-# alerts.
-TABLET_STATE_KEYS = frozenset(
-    {"session_id", "status", "phase", "line", "highlight", "language", "ending"}
-)
 # What a dashboard gets while the session playing is not one its account sees (the child of
-# another therapist): that a session plays, where it stands, and the robot's safety state,
-# so that its Pause and Stop work; never the child, the line, scores or skeletons.
+# another therapist): that a session plays, where it stands, and the robot's safety state
+# (the state's fields: server/snapshot.py), so that its Pause and Stop work.
 PRIVATE_TOPICS = frozenset({"state", "clients", "error", "hello"})
-PRIVATE_STATE_KEYS = frozenset(
-    {
-        "session_id",
-        "status",
-        "phase",
-        "line_index",
-        "line_count",
-        "robot_connected",
-        "camera_connected",
-        "paused_reasons",
-        "stop_latched",
-        "stop_id",
-        "timer",
-    }
-)
 
 
 def view(role: Role, topic: str, payload: dict[str, Any]) -> dict[str, Any]:
     """The part of an event's payload a page of ``role`` receives."""
     if role == "tablet" and topic == "state":
-        return {k: v for k, v in payload.items() if k in TABLET_STATE_KEYS}
+        return {k: v for k, v in payload.items() if k in TABLET_FIELDS}
     return payload
 
 
@@ -86,7 +67,7 @@ def private_view(topic: str, payload: dict[str, Any]) -> dict[str, Any] | None:
     if topic not in PRIVATE_TOPICS:
         return None
     if topic == "state":
-        kept = {k: v for k, v in payload.items() if k in PRIVATE_STATE_KEYS}
+        kept = {k: v for k, v in payload.items() if k in PRIVATE_FIELDS}
         return {**kept, "private": True, "child_name": None, "line": None}
     return payload
 

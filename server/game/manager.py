@@ -8,7 +8,7 @@ import functools
 import logging
 import uuid
 from collections.abc import Callable
-from typing import Any, Protocol
+from typing import Protocol
 
 from server.events import Publish, alert_payload
 from server.game.clock import Clock, LoopClock
@@ -22,11 +22,12 @@ from server.library.loading import RhymeLibrary
 from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker, StopReport
 from server.safety.stop import PRESSED, stop_message
+from server.snapshot import Snapshot
 from server.vision.observation import PoseObservation
 
 logger = logging.getLogger(__name__)
 
-StateListener = Callable[[dict[str, Any]], None]
+StateListener = Callable[[Snapshot], None]
 
 
 class NotOpened(Exception):
@@ -80,9 +81,9 @@ class SessionJournal(Protocol):
             NotOpened: it could not be recorded (the session is then not created).
         """
 
-    def changed(self, session_id: str, state: dict[str, Any]) -> None:
-        """The session published this ``state`` payload (called on the manager's writer
-        thread, in publication order)."""
+    def changed(self, session_id: str, state: Snapshot) -> None:
+        """The session published this ``state`` (called on the manager's writer thread, in
+        publication order)."""
 
 
 class SessionManager:
@@ -111,7 +112,7 @@ class SessionManager:
         trials: the trial store.
         publish: where every session's events go.
         clock: the sessions' time source (the loop's by default).
-        on_state: also called with the active session's every ``state`` payload (e.g.
+        on_state: also called with the active session's every ``state`` snapshot (e.g.
             :meth:`server.vision.pipeline.PosePipeline.follow_state`, so a simulated child
             knows the pose to imitate).
         observation_hz: most ``observation`` events published per second.
@@ -171,15 +172,13 @@ class SessionManager:
         resumed_from = None if resume is None else resume.session_id
         session_id = resumed_from or uuid.uuid4().hex[:12]
 
-        def publish(topic: str, payload: dict[str, Any]) -> None:
-            self._publish(topic, payload)
-            if topic == "state" and self._journal is not None:
-                self.writer.post(self._journal.changed, session_id, payload)
+        def followed(snapshot: Snapshot) -> None:
+            # Just after the pages have it: the journal, then the session's followers.
+            if self._journal is not None:
+                self.writer.post(self._journal.changed, session_id, snapshot)
             active = self.active
-            if topic == "state" and self._on_state is not None:
-                mine = active is None or active.session_id == session_id
-                if mine:
-                    self._on_state(payload)
+            if self._on_state is not None and (active is None or active.session_id == session_id):
+                self._on_state(snapshot)
 
         check_start_line(rhyme, start_line)
         language = settings.language or rhyme.language
@@ -212,7 +211,7 @@ class SessionManager:
                 rhyme,
                 self.robot,
                 self.trials,
-                publish,
+                self._publish,
                 self._clock,
                 library=self.library,
                 claim=self._claim,
@@ -221,6 +220,7 @@ class SessionManager:
                 writer=self.writer,
                 camera_connected=self.camera_connected,
                 clearance=self.clearance,
+                on_snapshot=followed,
             )
         finally:
             if resumed_from is not None:
@@ -291,6 +291,22 @@ class SessionManager:
     def list(self) -> list[GameSession]:
         """Every session, oldest first."""
         return list(self._sessions.values())
+
+    def current(self) -> GameSession | None:
+        """The session the pages follow: the one playing, else the latest created."""
+        return self.active or next(reversed(self._sessions.values()), None)
+
+    def snapshot(self) -> Snapshot:
+        """The "state" a page gets on connect: the current session's, or the idle server's."""
+        session = self.current()
+        if session is not None:
+            return session.snapshot()
+        return Snapshot.idle(
+            robot_connected=self.robot.is_connected,
+            camera_connected=self.camera_connected,
+            stop_latched=self.robot.stop_latched,
+            stop_id=self.robot.stop_id,
+        )
 
     @property
     def active(self) -> GameSession | None:

@@ -1,8 +1,9 @@
-"""What a game session knows about itself, and the ``state`` payload built from it.
+"""What a game session knows about itself, and the ``state`` snapshot built from it.
 
 Plain data with no behaviour of its own beyond small, self-evident moves (go to a line, note
 a device): only the session's owner and its script task change it (server/game/owner.py
-states the rule), and :func:`snapshot_payload` turns it into what the pages show.
+states the rule), and :func:`build_snapshot` turns it into what the pages and the session's
+followers see (server/snapshot.py).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from server.game.records import Cause
 from server.game.settings import SessionSettings
 from server.library.loading import RhymeLibrary
 from server.library.rhymes import Line, Rhyme
+from server.snapshot import Alert, LineView, LiveLikeness, Snapshot, Timer
 
 logger = logging.getLogger(__name__)
 
@@ -150,7 +152,7 @@ def current_line(rhyme: Rhyme, state: SessionState) -> Line | None:
     return None
 
 
-def snapshot_payload(
+def build_snapshot(
     *,
     session_id: str,
     settings: SessionSettings,
@@ -162,8 +164,8 @@ def snapshot_payload(
     stop_latched: bool = False,
     stop_id: int | None = None,
     timer: dict[str, Any] | None = None,
-) -> dict[str, Any]:
-    """The ``state`` topic payload (JSON-safe).
+) -> Snapshot:
+    """The ``state`` topic's snapshot.
 
     Args:
         session_id: the session's id.
@@ -183,53 +185,53 @@ def snapshot_payload(
     line = current_line(rhyme, state)
     following = state.line_index + 1
     next_line = rhyme.lines[following] if 0 <= following < len(rhyme.lines) else None
-    return {
-        "session_id": session_id,
-        "status": state.status,
-        "rhyme_id": rhyme.id,
-        "rhyme_title": rhyme.title,
-        "language": language,
-        "child_name": settings.child_name,
-        "line_index": state.line_index,
-        "line_count": len(rhyme.lines),
-        "line": _line_payload(rhyme, line, library, language),
-        "next_line": _line_payload(rhyme, next_line, library, language),
-        "phase": state.phase,
-        "prompt_level": state.rung,
-        "prompt_rungs": settings.prompt_rungs,
-        "deadline": deadline,
-        "response_window_s": settings.response_window_s,
-        "allow_base_turn": settings.allow_base_turn,
-        "highlight": state.highlight,
-        "robot_connected": state.robot_connected,
-        "camera_connected": state.camera_connected,
-        "paused_reasons": sorted(state.reasons),
-        "stop_latched": stop_latched,
-        "stop_id": stop_id,
-        "alert": state.alert,
-        "trial_count": state.trial_count,
+    return Snapshot(
+        session_id=session_id,
+        status=state.status,
+        rhyme_id=rhyme.id,
+        rhyme_title=rhyme.title,
+        language=language,
+        child_name=settings.child_name,
+        line_index=state.line_index,
+        line_count=len(rhyme.lines),
+        line=_line_view(rhyme, line, library, language),
+        next_line=_line_view(rhyme, next_line, library, language),
+        phase=state.phase,
+        prompt_level=state.rung,
+        prompt_rungs=settings.prompt_rungs,
+        deadline=deadline,
+        response_window_s=settings.response_window_s,
+        allow_base_turn=settings.allow_base_turn,
+        highlight=state.highlight,
+        robot_connected=state.robot_connected,
+        camera_connected=state.camera_connected,
+        paused_reasons=sorted(state.reasons),
+        stop_latched=stop_latched,
+        stop_id=stop_id,
+        alert=None if state.alert is None else Alert(**state.alert),
+        trial_count=state.trial_count,
         # The attention-getters tried on the current line so far (server/game/getters.py).
-        "attention": list(state.trial.attention) if state.trial is not None else [],
-        "start_line": state.start_line,
-        "resumed_from": state.resumed_from,
+        attention=list(state.trial.attention) if state.trial is not None else [],
+        start_line=state.start_line,
+        resumed_from=state.resumed_from,
         # Once ended: "complete", "tried" (few lines right) or "stopped" (before the last).
-        "ending": state.ending,
-        "timer": timer or {"played_s": 0.0, "paused_s": 0.0, "counting": None},
-        "likeness": state.likeness,
-    }
+        ending=state.ending,
+        timer=Timer(**(timer or {})),
+        likeness=None if state.likeness is None else LiveLikeness(**state.likeness),
+    )
 
 
-def _line_payload(
+def _line_view(
     rhyme: Rhyme, line: Line | None, library: RhymeLibrary, language: str
-) -> dict[str, Any] | None:
+) -> LineView | None:
     """What the pages show of ``line`` (None for no line)."""
     if line is None:
         return None
     pose = library.poses[line.pose]
-    return {
-        "words": line.words,
-        "pose_id": line.pose,
-        "label": pose.label(language),
-        "kind": pose.kind,
-        "picture_url": library.picture_url(rhyme, line),
-    }
+    return LineView(
+        words=line.words,
+        pose_id=line.pose,
+        label=pose.label(language),
+        kind=pose.kind,
+        picture_url=library.picture_url(rhyme, line),
+    )

@@ -14,8 +14,8 @@ import logging
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
+from server.snapshot import Snapshot
 from server.vision.classifier import PoseClassifier
 
 logger = logging.getLogger(__name__)
@@ -86,11 +86,11 @@ class ClassifierSwitch:
             found = self._models.get(child_id)
         return None if found is None else (found[1], found[2])
 
-    def follow_state(self, state: dict[str, Any]) -> None:
+    def follow_state(self, state: Snapshot) -> None:
         """Follow the active session's ``state`` payload (called on the event loop)."""
         child_id = None
-        session_id = state.get("session_id")
-        if state.get("status") in PLAYING and isinstance(session_id, str):
+        session_id = state.session_id
+        if state.status in PLAYING and isinstance(session_id, str):
             child_id = self._child_of(session_id)
         with self._lock:
             self._playing_child = child_id

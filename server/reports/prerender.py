@@ -14,10 +14,10 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable, Mapping
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any
 
 from server.reports.charts import CHART_NAMES, render_chart
 from server.reports.stats import child_report
+from server.snapshot import Snapshot
 from server.store.engine import SessionFactory
 
 logger = logging.getLogger(__name__)
@@ -49,10 +49,10 @@ class ChartPrerender:
         self._drawer = ThreadPoolExecutor(max_workers=1, thread_name_prefix="chart-prerender")
         self._ended: set[str] = set()
 
-    def follow_state(self, state: dict[str, Any]) -> None:
+    def follow_state(self, state: Snapshot) -> None:
         """A session's state (on the loop): its end queues its child's charts."""
-        session_id = state.get("session_id")
-        if state.get("status") != "ended" or not session_id or session_id in self._ended:
+        session_id = state.session_id
+        if state.status != "ended" or not session_id or session_id in self._ended:
             return
         self._ended.add(session_id)
         child_id = self._child_of(str(session_id))

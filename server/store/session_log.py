@@ -8,7 +8,6 @@ import logging
 import threading
 from dataclasses import dataclass
 from datetime import datetime
-from typing import Any
 
 from sqlalchemy import func, select, update
 from sqlalchemy.exc import IntegrityError, SQLAlchemyError
@@ -17,6 +16,7 @@ from sqlalchemy.orm import Session, sessionmaker
 from server.game.manager import JournalUnavailable, OpenConflict
 from server.game.settings import SessionSettings
 from server.library.rhymes import Rhyme
+from server.snapshot import Snapshot
 from server.store.instances import DEAD_AFTER_S, UNFINISHED, ServerIdentity, sweep
 from server.store.models import Child, SessionRow, TrialRow, utcnow
 
@@ -203,12 +203,12 @@ class SqlSessionLog:
             logger.exception("could not tell why a session row was refused")
         return "the session refers to data that was deleted meanwhile"
 
-    def changed(self, session_id: str, state: dict[str, Any]) -> None:
-        """Follow a session's ``state`` payload: its status and current line.
+    def changed(self, session_id: str, state: Snapshot) -> None:
+        """Follow a session's ``state``: its status and current line.
 
         A failed write is logged, never raised: the game goes on.
         """
-        key = (str(state["status"]), int(state["line_index"]))
+        key = (str(state.status), int(state.line_index or 0))
         with self._lock:
             if not self._following or self._seen.get(session_id) == key:
                 return

@@ -32,10 +32,10 @@ from __future__ import annotations
 import concurrent.futures
 import math
 import threading
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
+from server.snapshot import Snapshot
 from server.vision.body_match import BodyMemory
 from server.vision.observation import Box, ChildState, Person, box_centre, box_size
 
@@ -158,9 +158,9 @@ class ChildLock:
             replaced.set_result(False)
         return answer
 
-    def follow_state(self, state: Mapping[str, Any]) -> None:
+    def follow_state(self, state: Snapshot) -> None:
         """The game's state: a session that starts playing chooses its child (the default)."""
-        session, status = state.get("session_id"), state.get("status")
+        session, status = state.session_id, state.status
         if status == "running" and session is not None and session != self._session:
             with self._lock:
                 self._session = str(session)

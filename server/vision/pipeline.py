@@ -26,7 +26,14 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from server.vision.cameras.base import CameraWiring, FrameSource, SkeletonSource, SourceConfig
+from server.snapshot import Snapshot
+from server.vision.cameras.base import (
+    CameraWiring,
+    FollowsTheGame,
+    FrameSource,
+    SkeletonSource,
+    SourceConfig,
+)
 from server.vision.cameras.browser.source import BrowserCamera
 from server.vision.cameras.registry import open_camera
 from server.vision.child import ChildLock
@@ -131,13 +138,12 @@ class PosePipeline:
             self._thread.join(5.0)
             self._thread = None
 
-    def follow_state(self, state: dict[str, Any]) -> None:
+    def follow_state(self, state: Snapshot) -> None:
         """The game's state: a starting session chooses its child; a source that follows the
         game (the simulated child) hears it too."""
         self.children.follow_state(state)
-        follow = getattr(self.source, "follow_state", None)
-        if callable(follow):
-            follow(state)
+        if isinstance(self.source, FollowsTheGame):
+            self.source.follow_state(state)
 
     def set_classifier(self, classifier: PoseClassifier) -> None:
         """Recognise with another static classifier from the next frame on (thread-safe).

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import logging
 import threading
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import Any
 
+from server.snapshot import Snapshot
 from server.vision.classifier import NONE_LABEL, PoseClassifier, PoseScores
 from server.vision.movement import MovementRecogniser, RollingHandsRecogniser
 from server.vision.skeleton import Skeleton
@@ -66,7 +67,7 @@ class Recogniser:
         for m in self.movements:
             m.reset()
 
-    def follow_state(self, state: Mapping[str, Any]) -> None:
+    def follow_state(self, state: Snapshot) -> None:
         """Follow the game's ``state`` payload: a response window opening clears the
         movement windows, so a movement made before it (the previous line's moulinet, or
         the last try of a repeated line) never counts in it.
@@ -74,8 +75,8 @@ class Recogniser:
         A window opens when the phase becomes ``respond`` (from another phase, or in
         another session or line); further payloads within the same window change nothing.
         """
-        key = (state.get("session_id"), state.get("line_index"), state.get("trial_count"))
-        responding = state.get("phase") == "respond"
+        key = (state.session_id, state.line_index, state.trial_count)
+        responding = state.phase == "respond"
         opened = responding and (not self._responding or key != self._window_key)
         self._responding, self._window_key = responding, key
         if opened:

@@ -134,7 +134,7 @@ class Harness:
         # a session starts knowing whether the child is seen.
         while True:
             now = self.loop.time()
-            state = self.session.snapshot()
+            state = self.session.snapshot().payload()
             since = None if self._respond_since is None else now - self._respond_since
             label = self.policy(state, since)
             skeleton = None
@@ -159,7 +159,9 @@ class Harness:
                     return
                 await asyncio.sleep(0)
                 await asyncio.sleep(0.01)
-            raise AssertionError(f"timed out (real time); state: {self.session.snapshot()}")
+            raise AssertionError(
+                f"timed out (real time); state: {self.session.snapshot().payload()}"
+            )
         finally:
             self.loop.busy = busy
 
@@ -168,7 +170,7 @@ class Harness:
         end = self.loop.time() + within
         while not condition():
             if self.loop.time() > end:
-                raise AssertionError(f"timed out; state: {self.session.snapshot()}")
+                raise AssertionError(f"timed out; state: {self.session.snapshot().payload()}")
             await asyncio.sleep(0.05)
 
     async def lose_camera(self) -> None:

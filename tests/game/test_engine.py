@@ -151,7 +151,7 @@ def test_a_long_absence_pauses_the_session_and_alerts_the_therapist() -> None:
     async def scenario(h: Harness) -> None:
         await h.session.start()
         await h.wait_for(lambda: h.session.status == "paused", 120)
-        state = h.session.snapshot()
+        state = h.session.snapshot().payload()
         assert state["paused_reasons"] == ["absence"]
         assert state["alert"]["kind"] == "absence" and "Léo" in state["alert"]["message"]
         # Out of view, the name only (nothing that moves or sounds beside an adult the
@@ -195,7 +195,7 @@ def test_pause_and_resume_replay_the_current_rung() -> None:
     async def scenario(h: Harness) -> None:
         await h.start_until("respond", 0)
         await h.session.pause()
-        assert h.session.snapshot()["phase"] == "paused"  # at once
+        assert h.session.snapshot().payload()["phase"] == "paused"  # at once
         await h.real_wait(lambda: h.topics("robot")[-1]["action"] == "rest")
         gestures = sum(p["action"] == "gesture" for p in h.topics("robot"))
         await h.session.resume()
@@ -271,13 +271,13 @@ def test_emergency_stop_halts_the_robot_and_pauses() -> None:
         await h.start_until("respond", 0)
         await h.session.emergency_stop()
         assert h.topics("robot")[-1]["action"] == "stop"
-        state = h.session.snapshot()
+        state = h.session.snapshot().payload()
         assert state["status"] == "paused" and state["alert"]["kind"] == "emergency_stop"
         assert state["stop_latched"] is True and state["paused_reasons"] == ["emergency"]
         with pytest.raises(InvalidAction, match="latched"):
             await h.session.resume()
         await h.manager.release_stop()
-        state = h.session.snapshot()
+        state = h.session.snapshot().payload()
         assert (state["status"], state["stop_latched"]) == ("paused", False)
         assert state["paused_reasons"] == ["therapist"], "released, not resumed"
         await h.session.resume()
@@ -290,13 +290,13 @@ def test_a_lost_camera_pauses_the_game_until_it_is_back() -> None:
     async def scenario(h: Harness) -> None:
         await h.start_until("respond", 0)
         await h.lose_camera()
-        state = h.session.snapshot()
+        state = h.session.snapshot().payload()
         assert state["camera_connected"] is False and state["alert"]["kind"] == "camera_lost"
         with pytest.raises(InvalidAction, match="camera"):
             await h.session.resume()
         h.manager.set_camera_connected(True)
         await h.wait_for(lambda: h.session.status == "running")
-        assert h.session.snapshot()["alert"] is None
+        assert h.session.snapshot().payload()["alert"] is None
         await h.wait_for(lambda: len(h.records()) == 1)
 
     h = play(scenario)
@@ -306,7 +306,7 @@ def test_a_lost_camera_pauses_the_game_until_it_is_back() -> None:
 async def _waits_for_the_therapist_then_plays(h: Harness, mark: int) -> None:
     """The session is paused for the therapist, with an alert that says to Resume, and the
     robot did nothing since the ``mark``-th event; resumed, it plays the line (a trial)."""
-    state = h.session.snapshot()
+    state = h.session.snapshot().payload()
     assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
     assert "Resume" in state["alert"]["message"]
     assert [p for t, p in h.events[mark:] if t == "robot"] == []
@@ -319,10 +319,10 @@ def test_a_lost_robot_pauses_the_game_and_when_it_is_back_waits_for_the_therapis
         await h.start_until("respond", 0)
         h.robot.set_reachable(False)
         await h.real_wait(lambda: h.session.status == "paused")
-        assert h.session.snapshot()["robot_connected"] is False
-        assert h.session.snapshot()["paused_reasons"] == ["robot"]
+        assert h.session.snapshot().payload()["robot_connected"] is False
+        assert h.session.snapshot().payload()["paused_reasons"] == ["robot"]
         h.robot.set_reachable(True)
-        await h.real_wait(lambda: h.session.snapshot()["robot_connected"] is True)
+        await h.real_wait(lambda: h.session.snapshot().payload()["robot_connected"] is True)
         mark = len(h.events)
         await asyncio.sleep(30)
         # Back, perhaps restarted or moved by someone: nothing plays before the therapist.
@@ -342,7 +342,7 @@ def test_a_camera_lost_for_long_waits_for_the_therapist_a_flicker_does_not() -> 
         await asyncio.sleep(10.0)
         h.manager.set_camera_connected(True)  # a long loss: the therapist looks first
         await asyncio.sleep(5.0)
-        state = h.session.snapshot()
+        state = h.session.snapshot().payload()
         assert (state["status"], state["paused_reasons"]) == ("paused", ["therapist"])
         await h.session.resume()
         await h.wait_for(lambda: len(h.records()) == 1)
@@ -354,7 +354,7 @@ def test_a_session_started_without_a_camera_waits_for_it() -> None:
     async def scenario(h: Harness) -> None:
         h.manager.set_camera_connected(False)
         await h.session.start()
-        assert h.session.snapshot()["paused_reasons"] == ["camera"]
+        assert h.session.snapshot().payload()["paused_reasons"] == ["camera"]
         h.manager.set_camera_connected(True)
         await h.wait_for(lambda: len(h.records()) == 1)
 
@@ -389,7 +389,7 @@ def test_a_failing_robot_call_pauses_the_session_and_resume_plays_the_line_again
         h.robot.perform_gesture = broken  # type: ignore[method-assign]
         await h.session.start()
         await h.real_wait(lambda: h.session.status == "paused")
-        state = h.session.snapshot()
+        state = h.session.snapshot().payload()
         assert state["paused_reasons"] == ["robot_error"], "never a running session stuck"
         assert "arm motor overheated" in state["alert"]["message"]
         h.robot.perform_gesture = working  # type: ignore[method-assign]
@@ -412,7 +412,7 @@ def test_a_session_can_be_stopped_before_it_starts_or_while_paused() -> None:
         await h.session.skip_line()  # moves while paused, plays nothing
         assert h.session.status == "paused" and h.session.line_index == 1
         await h.session.stop()
-        assert h.session.snapshot()["phase"] == "ended"
+        assert h.session.snapshot().payload()["phase"] == "ended"
 
     h = play(scenario, never)
     assert [r.outcome for r in h.records()] == ["skipped"]
@@ -436,7 +436,7 @@ def test_skipping_while_paused_shows_the_next_line_at_once() -> None:
         for expected in (1, 2):
             await s.skip_line()
             shown = h.topics("state")[-1]
-            assert shown == s.snapshot(), "the dashboard is told at once"
+            assert shown == s.snapshot().payload(), "the dashboard is told at once"
             assert (shown["status"], shown["phase"]) == ("paused", "paused")
             assert shown["line_index"] == expected
             assert shown["line"]["pose_id"] == lines[expected].pose
@@ -463,7 +463,7 @@ def test_skipping_the_last_line_while_paused_stays_on_it_and_resuming_ends() -> 
         await s.pause()
         for _ in range(8):
             await s.skip_line()
-        shown = s.snapshot()
+        shown = s.snapshot().payload()
         assert (shown["status"], shown["line_index"]) == ("paused", 7)
         assert shown["line"]["pose_id"] == s.rhyme.lines[7].pose
         await s.resume()

@@ -36,6 +36,7 @@ from server.vision.skeleton import Skeleton
 from tests.game.harness import Harness, never
 from tests.game.vtime import VirtualTimeLoop, run_virtual
 from tests.robot.faces import SIZE, face_at, seen_from
+from tests.snapshots import snapshot
 
 KINECT = SHARED_DATA_DIR / "kinect-poses-dev"
 needs_kinect = pytest.mark.skipif(not KINECT.is_dir(), reason=f"{KINECT} absent")
@@ -225,10 +226,24 @@ def test_paused_the_head_is_left_alone_and_with_the_setting_off_it_never_moves()
 
 
 def test_where_the_head_looks_in_each_state() -> None:
-    assert gaze_for({"status": "running", "phase": "respond", "stop_latched": True}) is None
-    assert gaze_for({"status": "paused", "phase": "paused", "stop_latched": False}) is None
-    assert gaze_for({"status": "running", "phase": "respond", "stop_latched": False}) == "child"
-    assert gaze_for({"status": "running", "phase": "prompt", "highlight": False}) == "child"
-    assert gaze_for({"status": "running", "phase": "prompt", "highlight": True}) == "tablet"
-    assert gaze_for({"status": "running", "phase": "demonstrate"}) == "tablet"
-    assert gaze_for({"status": "running", "phase": "praise"}) == "neutral"
+    assert (
+        gaze_for(snapshot(**{"status": "running", "phase": "respond", "stop_latched": True}))
+        is None
+    )
+    assert (
+        gaze_for(snapshot(**{"status": "paused", "phase": "paused", "stop_latched": False})) is None
+    )
+    assert (
+        gaze_for(snapshot(**{"status": "running", "phase": "respond", "stop_latched": False}))
+        == "child"
+    )
+    assert (
+        gaze_for(snapshot(**{"status": "running", "phase": "prompt", "highlight": False}))
+        == "child"
+    )
+    assert (
+        gaze_for(snapshot(**{"status": "running", "phase": "prompt", "highlight": True}))
+        == "tablet"
+    )
+    assert gaze_for(snapshot(**{"status": "running", "phase": "demonstrate"})) == "tablet"
+    assert gaze_for(snapshot(**{"status": "running", "phase": "praise"})) == "neutral"

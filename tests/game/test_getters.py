@@ -250,7 +250,7 @@ def _state_once_paused(policy: Policy, body: Body | None = None, **settings: Any
     async def scenario(h: Harness) -> None:
         await h.session.start()
         await h.wait_for(lambda: h.session.status == "paused", 200)
-        seen.update(h.session.snapshot())
+        seen.update(h.session.snapshot().payload())
 
     play(scenario, policy, body=body, **settings)
     return seen

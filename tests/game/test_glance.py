@@ -15,7 +15,7 @@ async def _timer_after(h: Harness, seconds: float) -> dict[str, Any]:
     """The session's timer once ``seconds`` (virtual) have passed from now."""
     since = h.loop.time()
     await h.wait_for(lambda: h.loop.time() > since + seconds)
-    timer: dict[str, Any] = h.session.snapshot()["timer"]
+    timer: dict[str, Any] = h.session.snapshot().payload()["timer"]
     return timer
 
 
@@ -31,7 +31,7 @@ def _assert_timer(
 
 def test_paused_time_is_counted_apart_from_time_played() -> None:
     async def scenario(h: Harness) -> None:
-        assert h.session.snapshot()["timer"] == {
+        assert h.session.snapshot().payload()["timer"] == {
             "played_s": 0.0,
             "paused_s": 0.0,
             "counting": None,
@@ -43,7 +43,7 @@ def test_paused_time_is_counted_apart_from_time_played() -> None:
         await h.session.resume()
         _assert_timer(await _timer_after(h, 10.0), "played", played_s=40.0, paused_s=40.0)
         await h.session.stop()
-        ended = h.session.snapshot()["timer"]
+        ended = h.session.snapshot().payload()["timer"]
         assert await _timer_after(h, 20.0) == ended, "an ended session's clock stands still"
         assert ended["counting"] is None
 
@@ -52,14 +52,14 @@ def test_paused_time_is_counted_apart_from_time_played() -> None:
 
 def test_each_state_names_the_next_line_and_the_last_has_none() -> None:
     async def scenario(h: Harness) -> None:
-        first = h.session.snapshot()
+        first = h.session.snapshot().payload()
         assert first["line"]["pose_id"] == "hands_up"
         assert first["next_line"]["words"] == h.session.rhyme.lines[1].words
         assert first["next_line"]["label"] == "Sur la tête"
         await h.session.start()
         for _ in range(7):
             await h.session.skip_line()
-        last = h.session.snapshot()
+        last = h.session.snapshot().payload()
         assert last["line_index"] == 7 and last["line"]["pose_id"] == "finger_on_lips"
         assert last["next_line"] is None
         await h.session.stop()

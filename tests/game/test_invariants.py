@@ -318,7 +318,7 @@ class SessionMachine(RuleBasedStateMachine):
         await self.h.manager.writer.drain()
 
     async def _snapshot(self) -> dict[str, Any]:
-        return self.h.session.snapshot()  # the deadline reads the running loop's clock
+        return self.h.session.snapshot().payload()  # the deadline reads the running loop's clock
 
     # ----- invariants -----
 

@@ -2,20 +2,19 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import pytest
 
 from server.events import Publish
 from server.game.engine import InvalidAction, SessionSettings
 from server.robot.backends.sim.robot import SimulatedRobot
+from server.snapshot import Snapshot
 from server.vision.observation import PoseObservation
 from tests.game.harness import Harness, never, play, scores_for
 from tests.game.vtime import VirtualTimeLoop, run_virtual
 
 
 def test_sessions_are_created_found_and_only_one_plays_at_a_time() -> None:
-    seen: list[dict[str, Any]] = []
+    seen: list[Snapshot] = []
 
     async def main(loop: VirtualTimeLoop) -> None:
         async with Harness(loop) as h:
@@ -36,7 +35,7 @@ def test_sessions_are_created_found_and_only_one_plays_at_a_time() -> None:
             await h.session.stop()
             await other.start()
             assert manager.active is other
-            assert seen[-1]["child_name"] == "Sam" and seen[-1]["language"] == "en"
+            assert seen[-1].child_name == "Sam" and seen[-1].language == "en"
             await manager.close()
             assert other.status == "ended"
 
@@ -72,13 +71,15 @@ def test_the_next_session_starts_while_the_last_one_says_goodbye() -> None:
         with pytest.raises(InvalidAction, match="is playing"):
             await second.start()  # the session itself still refuses: one owner, one robot
         await h.manager.start(second)  # the manager ends the goodbye first
-        assert first.snapshot()["status"] == "ended"
-        assert h.manager.active is second and second.status == "running", second.snapshot()
+        assert first.snapshot().payload()["status"] == "ended"
+        assert h.manager.active is second and second.status == "running", (
+            second.snapshot().payload()
+        )
         # A session still playing its lines is never ended for another.
         third = await h.manager.create(SessionSettings(child_name="Noé", rhyme_id="hands-up"))
         with pytest.raises(InvalidAction, match="is playing"):
             await h.manager.start(third)
-        assert second.status == "running", second.snapshot()
+        assert second.status == "running", second.snapshot().payload()
         await second.stop()
 
     h = play(scenario, never, make_robot=LongGoodbyeRobot)

@@ -33,7 +33,7 @@ def test_an_emergency_stop_while_paused_for_the_camera_holds_when_the_camera_ret
         mark = len(h.events)
         h.manager.set_camera_connected(True)
         await asyncio.sleep(30)
-        state = h.session.snapshot()
+        state = h.session.snapshot().payload()
         assert (state["status"], state["paused_reasons"]) == ("paused", ["emergency"])
         assert state["stop_latched"] is True and state["camera_connected"] is True
         assert moves_since(h, mark) == [], "nothing moves after the camera returned"
@@ -51,7 +51,7 @@ def test_a_robot_that_comes_back_while_the_stop_is_latched_resumes_nothing() -> 
         h.robot.set_reachable(True)
         await h.real_wait(lambda: h.session.robot_connected)
         await asyncio.sleep(30)
-        assert h.session.snapshot()["paused_reasons"] == ["emergency"]
+        assert h.session.snapshot().payload()["paused_reasons"] == ["emergency"]
         assert moves_since(h, mark) == [], "a reconnect while stopped moves nothing"
         await h.manager.release_stop()
         await asyncio.sleep(5)
@@ -79,7 +79,7 @@ def test_repeat_then_emergency_stop_from_two_requests_makes_no_gesture_after_the
         )
         await asyncio.sleep(30)
         assert moves_since(h, stopped_at + 1) == []
-        assert h.session.snapshot()["paused_reasons"] == ["emergency"]
+        assert h.session.snapshot().payload()["paused_reasons"] == ["emergency"]
 
     play(scenario)
 
@@ -116,7 +116,7 @@ def test_a_skip_during_the_outro_is_refused_with_a_reason() -> None:
         for i in range(8):
             await h.until_phase("respond", i)
             await h.session.skip_line()  # after the last line: the outro begins at once
-        assert h.session.snapshot()["line"] is None
+        assert h.session.snapshot().payload()["line"] is None
         for command in (h.session.skip_line, h.session.repeat_line):
             with pytest.raises(InvalidAction, match="every line is played"):
                 await command()
@@ -201,7 +201,7 @@ KILL_POINTS: dict[str, Callable[[], Callable[[str, tuple[Any, ...]], bool]]] = {
 
 async def resumed_once_back(h: Harness) -> None:
     """The robot is back: the session waits for the therapist, who resumes it."""
-    await h.real_wait(lambda: h.session.snapshot()["paused_reasons"] == ["therapist"])
+    await h.real_wait(lambda: h.session.snapshot().payload()["paused_reasons"] == ["therapist"])
     assert h.session.status == "paused", "a robot coming back restarts nothing by itself"
     await h.session.resume()
     await h.real_wait(lambda: h.session.status == "running")
@@ -221,7 +221,7 @@ def test_a_robot_lost_inside_a_call_pauses_and_the_session_completes(
     async def scenario(h: Harness) -> None:
         await h.session.start()
         await h.wait_for(lambda: robot["it"].died)
-        await h.real_wait(lambda: "robot" in h.session.snapshot()["paused_reasons"])
+        await h.real_wait(lambda: "robot" in h.session.snapshot().payload()["paused_reasons"])
         assert h.session.status == "paused", "never a running session that plays nothing"
         await asyncio.sleep(back_after_s)
         robot["it"].set_reachable(True)
@@ -242,7 +242,7 @@ def test_a_robot_lost_during_the_response_window_pauses_and_the_session_complete
         await h.start_until("respond", 2)
         h.robot.set_reachable(False)
         await h.real_wait(lambda: h.session.status == "paused")
-        assert h.session.snapshot()["paused_reasons"] == ["robot"]
+        assert h.session.snapshot().payload()["paused_reasons"] == ["robot"]
         await asyncio.sleep(back_after_s)
         h.robot.set_reachable(True)
         await resumed_once_back(h)

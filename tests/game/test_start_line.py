@@ -10,6 +10,7 @@ from server.game.engine import SessionSettings
 from server.game.manager import AlreadyResumed
 from server.game.state import Resume
 from server.library.rhymes import Rhyme
+from server.snapshot import Snapshot
 from tests.game.harness import Harness
 from tests.game.vtime import VirtualTimeLoop, run_virtual
 
@@ -35,7 +36,7 @@ class Journal:
             {"session_id": session_id, "start_line": start_line, "resumed_from": resumed_from}
         )
 
-    def changed(self, session_id: str, state: dict[str, Any]) -> None:
+    def changed(self, session_id: str, state: Snapshot) -> None:
         del session_id, state
 
 
@@ -50,7 +51,7 @@ def test_a_resumed_session_goes_on_at_its_start_line_as_the_same_session() -> No
         resume = Resume("old1", trial_count=5, played_s=40.0, paused_s=3.0)
         harness.session = await harness.manager.create(settings, start_line=5, resume=resume)
         async with harness as h:
-            first = h.session.snapshot()
+            first = h.session.snapshot().payload()
             assert first["session_id"] == "old1" and first["trial_count"] == 5
             assert first["timer"]["played_s"] == 40.0 and first["timer"]["paused_s"] == 3.0
             assert first["line_index"] == 5 and first["line"]["pose_id"] == "hands_on_hips"

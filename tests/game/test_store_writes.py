@@ -94,7 +94,7 @@ def test_a_stalled_database_holds_up_neither_the_game_nor_the_emergency_stop() -
         await h.session.emergency_stop()
         assert h.topics("robot")[-1]["action"] == "stop"
         assert h.session.status == "paused"
-        assert h.session.snapshot()["alert"]["kind"] == "emergency_stop"
+        assert h.session.snapshot().payload()["alert"]["kind"] == "emergency_stop"
         # Nothing reported that a crash now would lose.
         assert h.topics("trial") == [] and h.records() == []
         store.gate.set()

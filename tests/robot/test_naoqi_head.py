@@ -27,10 +27,11 @@ from server.vision.observation import PoseObservation  # noqa: E402
 from tests.robot.faces import SIZE, face_at, seen_from  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
 from tests.robot.workers import until  # noqa: E402
+from tests.snapshots import snapshot  # noqa: E402
 
 TOL = 1e-4  # qi.Float is 32-bit
 CHILD = (0.5, 0.15)  # where the child is from the robot: to its left, a little below
-RESPOND = {"status": "running", "phase": "respond", "stop_latched": False}
+RESPOND = snapshot(status="running", phase="respond", stop_latched=False)
 
 
 def head_moves(fake: FakeNaoqi) -> list[list[Any]]:

@@ -94,7 +94,7 @@ class Game:
     async def _child(self) -> None:
         while True:
             await asyncio.sleep(0.05)
-            state = self.session.snapshot()
+            state = self.session.snapshot().payload()
             line = state.get("line")
             label = line["pose_id"] if state["phase"] == "respond" and line else "none"
             scores = PoseScores(label, 0.95, {label: 0.95})
@@ -105,7 +105,7 @@ class Game:
         started = time.monotonic()
         while not condition():
             if time.monotonic() - started > within:
-                raise AssertionError(f"timed out; state: {self.session.snapshot()}")
+                raise AssertionError(f"timed out; state: {self.session.snapshot().payload()}")
             await asyncio.sleep(0.01)
         return time.monotonic() - started
 
@@ -167,17 +167,19 @@ def test_losing_the_robot_pauses_within_a_second_and_the_session_goes_on_when_re
             await game.until(lambda: session.line_index >= 1, 30.0)
             fake.kill()
             paused_after = await game.until(
-                lambda: "robot" in session.snapshot()["paused_reasons"], 5.0
+                lambda: "robot" in session.snapshot().payload()["paused_reasons"], 5.0
             )
             assert paused_after < 1.0
             assert session.status == "paused"
-            assert not session.snapshot()["robot_connected"]
+            assert not session.snapshot().payload()["robot_connected"]
             line_when_lost = session.line_index
             records_when_lost = len(game.trials.list(session.session_id))
 
             await asyncio.to_thread(fake.restart)
-            await game.until(lambda: session.snapshot()["paused_reasons"] == ["therapist"], 20.0)
-            assert session.snapshot()["robot_connected"]
+            await game.until(
+                lambda: session.snapshot().payload()["paused_reasons"] == ["therapist"], 20.0
+            )
+            assert session.snapshot().payload()["robot_connected"]
             assert session.status == "paused"  # back, but nothing plays before the therapist
             await session.resume()
             assert session.line_index == line_when_lost  # where it stopped

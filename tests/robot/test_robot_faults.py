@@ -227,19 +227,23 @@ def test_a_session_survives_the_robot_dying_and_completes_every_line_once(
             session = game.session
             await session.start()
             # Armed once line 1 waits for the child: it dies in line 2's demonstration.
-            await game.until(lambda: session.snapshot()["phase"] == "respond", 30.0)
+            await game.until(lambda: session.snapshot().payload()["phase"] == "respond", 30.0)
             if method:
                 fake.vanish_during(method, after_s)
             else:
                 await game.until(lambda: session.line_index >= 1, 30.0)
-                await game.until(lambda: session.snapshot()["phase"] == "respond", 30.0)
+                await game.until(lambda: session.snapshot().payload()["phase"] == "respond", 30.0)
                 fake.vanish_in(0.05)
             await asyncio.to_thread(fake.wait_dead)
-            await game.until(lambda: "robot" in session.snapshot()["paused_reasons"], BOUND_S)
+            await game.until(
+                lambda: "robot" in session.snapshot().payload()["paused_reasons"], BOUND_S
+            )
             await asyncio.sleep(delay_s)
             await asyncio.to_thread(fake.restart)
             # Back: the session waits for the therapist, who resumes it.
-            await game.until(lambda: session.snapshot()["paused_reasons"] == ["therapist"], 30.0)
+            await game.until(
+                lambda: session.snapshot().payload()["paused_reasons"] == ["therapist"], 30.0
+            )
             await session.resume()
             await game.until(lambda: session.status == "ended", 60.0)
             records = game.trials.list(session.session_id)

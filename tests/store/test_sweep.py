@@ -18,6 +18,7 @@ from server.paths import RHYMES_DIR
 from server.store import Store, open_store
 from server.store.instances import sweep
 from server.store.models import ServerInstance, SessionRow
+from tests.snapshots import snapshot
 
 # Short, so the tests wait seconds rather than half a minute; 25 beats to the timeout, so a
 # test machine running every core flat out does not make a live server look dead.
@@ -47,7 +48,7 @@ def play(store: Store, rhyme: Rhyme, session_id: str, status: str = "running") -
     """A session of this server, playing (or ``status``)."""
     settings = SessionSettings(child_name="Léo", rhyme_id=rhyme.id)
     store.session_log.opened(session_id, settings, rhyme, "fr")
-    store.session_log.changed(session_id, {"status": status, "line_index": 1})
+    store.session_log.changed(session_id, snapshot(status=status, line_index=1))
 
 
 def status(store: Store, session_id: str) -> str:

@@ -13,7 +13,9 @@ from server.game.settings import SessionSettings
 from server.library.loading import load_library
 from server.library.rhymes import Rhyme
 from server.paths import RHYMES_DIR
+from server.snapshot import Snapshot
 from server.store import Store, open_store
+from tests.snapshots import snapshot
 
 
 @pytest.fixture
@@ -102,8 +104,8 @@ def test_trials_outlive_the_connection(db_url: str, rhyme: Rhyme) -> None:
         second.close()
 
 
-def _state(status: str, line_index: int) -> dict[str, object]:
-    return {"status": status, "line_index": line_index}
+def _state(status: str, line_index: int) -> Snapshot:
+    return snapshot(status=status, line_index=line_index)
 
 
 def test_a_session_row_follows_the_game_until_it_ends(store: Store, rhyme: Rhyme) -> None:

@@ -24,6 +24,7 @@ from server.vision.synthetic.sequences import (
     walk,
     wave,
 )
+from tests.snapshots import snapshot
 
 Maker = Callable[[np.random.Generator, float], Sequence]
 
@@ -182,18 +183,18 @@ def test_a_response_window_opening_clears_the_movement_window() -> None:
     frames, end = _rolling_then_still()
     rolling = [(t, sk) for t, sk in frames if t <= end]
     state = {"session_id": "s1", "line_index": 6, "trial_count": 3, "phase": "demonstrate"}
-    rec.follow_state(state)
+    rec.follow_state(snapshot(**state))
     out = [rec.update(t, sk) for t, sk in rolling]
     assert out[-1].scores["rolling_hands"] >= 0.5
-    rec.follow_state({**state, "phase": "respond"})  # the window opens: start afresh
+    rec.follow_state(snapshot(**{**state, "phase": "respond"}))  # the window opens: start afresh
     assert rec.update(end + 0.05, rolling[-1][1]).scores["rolling_hands"] == 0.0
     # Within the same window other state payloads (an alert, a pause shown) keep it.
     again = [(end + 0.1 + t, sk) for t, sk in rolling]
     mid = len(again) // 2
     out = [rec.update(t, sk) for t, sk in again[:mid]]
-    rec.follow_state({**state, "phase": "respond", "alert": None})
+    rec.follow_state(snapshot(**{**state, "phase": "respond", "alert": None}))
     out += [rec.update(t, sk) for t, sk in again[mid:]]
     assert out[-1].scores["rolling_hands"] >= 0.5
     # The next line's window (or a repeat, another trial) clears it again.
-    rec.follow_state({**state, "line_index": 7, "phase": "respond"})
+    rec.follow_state(snapshot(**{**state, "line_index": 7, "phase": "respond"}))
     assert rec.update(again[-1][0] + 0.05, None).scores["rolling_hands"] == 0.0

@@ -28,6 +28,7 @@ from server.vision.pipeline import PosePipeline
 from server.vision.recogniser import Recogniser
 from server.vision.skeleton import Skeleton
 from tests.conftest import black_jpeg
+from tests.snapshots import snapshot
 
 CLIP = SHARED_DATA_DIR / "videos" / "mmaction2_demo_skeleton.mp4"
 needs_clip = pytest.mark.skipif(not CLIP.is_file(), reason=f"{CLIP} absent")
@@ -110,12 +111,12 @@ def test_a_new_session_takes_the_one_in_front_unless_the_therapist_picked() -> N
     lock.choose(people)
     lock.pick(1)
     lock.choose(people)
-    lock.follow_state({"session_id": "s1", "status": "running"})
+    lock.follow_state(snapshot(**{"session_id": "s1", "status": "running"}))
     child, _ = lock.choose(people)
     assert child is not None and child.id == 1, "the therapist's pick holds"
     lock2 = ChildLock()
     lock2.choose([person(1, 400.0, 300.0)])  # before the session, only the adult
-    lock2.follow_state({"session_id": "s2", "status": "running"})
+    lock2.follow_state(snapshot(**{"session_id": "s2", "status": "running"}))
     child, notices = lock2.choose([person(1, 400.0, 150.0), person(2, 0.0, 300.0)])
     assert child is not None and child.id == 2 and notices[0].kind == "child_chosen"
 

@@ -21,6 +21,7 @@ from server.vision.pipeline import PosePipeline, open_pipeline
 from server.vision.recogniser import Recogniser
 from server.vision.skeleton import Skeleton
 from tests.conftest import black_jpeg
+from tests.snapshots import snapshot
 
 
 def recogniser() -> Recogniser:
@@ -73,7 +74,9 @@ def test_the_simulated_child_feeds_the_pipeline() -> None:
         loop = asyncio.get_running_loop()
         source = SimChildSource(SimChild(), fps=60.0)
         pipeline = PosePipeline(source, None, recogniser(), got.append, loop)
-        pipeline.follow_state({"phase": "respond", "status": "running", "line": {"pose_id": "x"}})
+        pipeline.follow_state(
+            snapshot(**{"phase": "respond", "status": "running", "line": {"pose_id": "x"}})
+        )
         assert source.child.target == "x"
         await collect(pipeline, got, 10)
         assert pipeline.connected

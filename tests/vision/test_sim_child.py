@@ -5,6 +5,7 @@ from __future__ import annotations
 from server.vision.cameras.sim_child.source import SimChild, SimChildConfig, SimChildSource
 from server.vision.classifier import load_classifier
 from server.vision.recogniser import Recogniser
+from tests.snapshots import snapshot
 
 ALWAYS = SimChildConfig(
     seed=0, p_correct=1.0, p_wrong=0.0, p_leave=0.0, delay_s=(1.0, 1.0), hold_s=(10.0, 10.0)
@@ -73,9 +74,9 @@ def test_the_child_follows_the_games_state() -> None:
         "prompt_level": 0,
         "line": {"pose_id": "arms_crossed"},
     }
-    child.follow_state(state)
+    child.follow_state(snapshot(**state))
     assert child.target == "arms_crossed"
-    child.follow_state(state | {"phase": "praise"})
+    child.follow_state(snapshot(**state | {"phase": "praise"}))
     assert child.target is None
 
 

@@ -94,7 +94,7 @@ def check_camera(services: Services, me: Principal) -> None:
     Raises:
         HTTPException: 403 while a session of a child not shared with ``me`` is live.
     """
-    playing = services.current_session()
+    playing = services.manager.current()
     if playing is None or playing.status == "ended":
         return
     if not sees_settings(services, me, playing.settings):

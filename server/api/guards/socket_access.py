@@ -37,7 +37,7 @@ def install(services: Services) -> None:
 
 async def judge(services: Services, clients: list[HubClient]) -> None:
     """Decide, for each page, whether its account sees the session the pages follow."""
-    session = services.current_session()
+    session = services.manager.current()
     for client in clients:
         principal = principal_on(client)
         if principal is None or client.dropped:
@@ -50,7 +50,7 @@ async def judge(services: Services, clients: list[HubClient]) -> None:
         except Exception as exc:  # the database cannot say: the page stays private
             logger.warning("page %s not judged: %s", client.id, exc)
             continue
-        if services.current_session() is session:  # else the change judges again
+        if services.manager.current() is session:  # else the change judges again
             services.hub.set_private(client, not sees)
 
 

@@ -13,11 +13,12 @@ import logging
 import threading
 import time
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, ClassVar, NamedTuple, Protocol
+from typing import TYPE_CHECKING, ClassVar, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
+from server.snapshot import Snapshot
 from server.vision.skeleton import Skeleton
 
 if TYPE_CHECKING:
@@ -206,6 +207,15 @@ class CameraWiring:
     seed: int = 0
     robot_target: NaoqiTarget | None = None
     robot_format: HeadCameraFormat | None = None
+
+
+@runtime_checkable
+class FollowsTheGame(Protocol):
+    """A source that plays along (the simulated child): the pipeline hands it each ``state``
+    of the active session."""
+
+    def follow_state(self, state: Snapshot) -> None:
+        """The active session's state (on the event loop)."""
 
 
 class SourceConfig(Protocol):

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from server.library.shipped import movement_pose_id
+from server.snapshot import Snapshot
 from server.vision.cameras.base import Pacer, SkeletonSource
 from server.vision.movement import RollingHandsRecogniser
 from server.vision.skeleton import Joint, Skeleton
@@ -87,21 +88,15 @@ class SimChild:
         self._last_key: tuple[Any, ...] | None = None
         self.target: str | None = None
 
-    def follow_state(self, state: dict[str, Any]) -> None:
+    def follow_state(self, state: Snapshot) -> None:
         """Follow the game's ``state`` payload: a new response window is a new opportunity."""
-        line = state.get("line") or {}
-        responding = state.get("phase") == "respond" and state.get("status") == "running"
-        key = (
-            (state.get("session_id"), state.get("line_index"), state.get("prompt_level"))
-            if responding
-            else None
-        )
+        responding = state.phase == "respond" and state.status == "running"
+        key = (state.session_id, state.line_index, state.prompt_level) if responding else None
         if key == self._last_key:
             return
         self._last_key = key
-        self.set_target(
-            line.get("pose_id") if responding else None, int(state.get("prompt_level") or 0)
-        )
+        pose_id = state.line.pose_id if responding and state.line is not None else None
+        self.set_target(pose_id, int(state.prompt_level or 0))
 
     def set_target(self, pose_id: str | None, rung: int = 0, now: float | None = None) -> None:
         """A new opportunity to imitate ``pose_id`` (None: no window open, stand still).
@@ -231,7 +226,7 @@ class SimChildSource(SkeletonSource):
         # now, not the frames it missed.
         self._pacer = Pacer(fps, self._stop, catch_up_s=1.0)
 
-    def follow_state(self, state: dict[str, Any]) -> None:
+    def follow_state(self, state: Snapshot) -> None:
         """Forward the game state to the child (see :meth:`SimChild.follow_state`)."""
         self.child.follow_state(state)
 
