@@ -25,12 +25,13 @@ from server.auth.stop_pass import KEY_FILE, StopPasses, load_key
 from server.auth.throttle import LoginThrottle, Throttle
 from server.config import Settings
 from server.events import alert_payload
-from server.game.engine import GameSession, InvalidAction, SessionSettings
+from server.game.demo import Demo
 from server.game.gaze import GazeDirector
 from server.game.head_follow import HeadFollower, camera_view
-from server.game.hub import Hub, HubClient
-from server.game.manager import NotOpened, SessionManager
+from server.game.hub import Hub
+from server.game.manager import SessionManager
 from server.game.records import TrialStore
+from server.game.settings import SessionSettings
 from server.library.loading import RhymeLibrary, load_library
 from server.library.rhymes import Recognisable
 from server.paths import MODELS_DIR
@@ -54,8 +55,6 @@ from server.vision.recogniser import Recogniser
 
 logger = logging.getLogger(__name__)
 
-# The study's rhyme plays in the demo when it is there.
-DEMO_RHYME = "mains-en-lair"
 # How long start-up waits for the camera's first frame, so a session started at once does
 # not begin paused "camera lost"; a camera still missing then is reported as lost.
 CAMERA_WAIT_S = 3.0
@@ -102,7 +101,6 @@ class Services:
     login_gate: LoginGate = field(default_factory=LoginGate)
     pairing_token: str = ""
     stop_passes: StopPasses = field(default_factory=lambda: StopPasses(secrets.token_bytes(32)))
-    _demo_started: bool = field(default=False, repr=False)
     _tasks: set[asyncio.Task[Any]] = field(default_factory=set, repr=False)
 
     def robot_connected(self) -> bool:
@@ -118,14 +116,6 @@ class Services:
         self.manager.observe(obs)
         if self.gaze is not None:
             self.gaze.observe(obs)
-
-    def default_language(self) -> str:
-        """The active session's language, else the first rhyme's, else French."""
-        active = self.manager.active
-        if active is not None:
-            return active.language
-        first = next(iter(self.library.rhymes.values()), None)
-        return first.language if first is not None else "fr"
 
     def state(self) -> dict[str, Any]:
         """The "state" a page gets on connect: the current session's, or the idle server's."""
@@ -143,76 +133,11 @@ class Services:
         await self.manager.end_sessions()
         await asyncio.to_thread(self.robot.stop)
 
-    def publish_state(self) -> None:
-        """Tell the pages the current "state" (e.g. the robot's stop latched, no session)."""
-        self.hub.publish("state", self.state())
-
-    def on_page_connected(self, client: HubClient) -> None:
-        """Prepare the demo session when the first page opens (sim-child, demo setting on);
-        it waits for the therapist's Start."""
-        del client
-        settings = self.settings
-        if self._demo_started or not settings.demo or not settings.simulated_child():
-            return
-        self._demo_started = True
-        if self.manager.list():
-            return
-        task = asyncio.get_running_loop().create_task(self.prepare_demo())
-        self._tasks.add(task)
-        task.add_done_callback(self._tasks.discard)
-
     def spawn(self, work: Coroutine[Any, Any, Any]) -> None:
         """Run ``work`` as a task the services keep until it is done (call on the loop)."""
         task = asyncio.get_running_loop().create_task(work)
         self._tasks.add(task)
         task.add_done_callback(self._tasks.discard)
-
-    def watchdog_stopped(self, silence: float) -> None:
-        """The loop answers again after the watchdog stopped the robot: the playing session
-        pauses for the stop like any other, and the therapist is told why."""
-        if not self.robot.stop_latched:
-            return  # released meanwhile (or the silence did not reach the watchdog's limit)
-        logger.error("the server was frozen for %.1f s: the robot is stopped", silence)
-        self.spawn(self._stop_for(self.robot.stop_reason))
-
-    async def _stop_for(self, reason: str) -> None:
-        await self.manager.emergency_stop(reason=reason)
-        self.publish_state()
-
-    def pause_on_touch(self, sensor: str) -> None:
-        """Pause the playing session: the child or therapist touched the robot's head."""
-        active = self.manager.active
-        if active is None or active.status != "running":
-            return
-        logger.info("head touched (%s): pausing session %s", sensor, active.session_id)
-        task = asyncio.get_running_loop().create_task(_pause_quietly(active))
-        self._tasks.add(task)
-        task.add_done_callback(self._tasks.discard)
-
-    async def prepare_demo(self) -> GameSession | None:
-        """Create a session with the demo child, ready for the therapist's Start (nothing
-        plays before someone decides to); None when no rhyme loaded."""
-        rhymes = self.library.rhymes
-        rhyme_id = DEMO_RHYME if DEMO_RHYME in rhymes else next(iter(rhymes), None)
-        if rhyme_id is None:
-            logger.warning("no demo: no rhyme loaded")
-            return None
-        settings = self.settings
-        try:
-            session = await self.manager.create(
-                SessionSettings(
-                    child_name=settings.demo_child_name,
-                    rhyme_id=rhyme_id,
-                    response_window_s=settings.response_window_s,
-                    hold_s=settings.hold_s,
-                    confidence_threshold=settings.confidence_threshold,
-                )
-            )
-        except NotOpened as exc:
-            logger.warning("no demo: %s", exc.message)
-            return None
-        logger.info("demo session %s ready (%s)", session.session_id, rhyme_id)
-        return session
 
 
 async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
@@ -300,20 +225,31 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
     # A robot with head sensors (Pepper) pauses the session when its head is touched.
     if isinstance(backend, SensesTouch):
         backend.add_touch_listener(
-            lambda sensor: loop.call_soon_threadsafe(services.pause_on_touch, sensor)
+            lambda sensor: loop.call_soon_threadsafe(manager.pause_on_touch, sensor)
         )
     _open_camera(services, shipped, stack, followers, loop)
     if services.classifiers is not None:  # the children's active models, read once
         await asyncio.to_thread(load_active_models, services.classifiers, store)
     if services.browser_camera_push is None:  # a browser camera waits for a page to open
         await _first_frame(services, CAMERA_WAIT_S)
-    hub.bind(loop, services.state, services.on_page_connected)
+    demo = Demo(
+        manager,
+        lambda rhyme_id: SessionSettings(
+            child_name=settings.demo_child_name,
+            rhyme_id=rhyme_id,
+            response_window_s=settings.response_window_s,
+            hold_s=settings.hold_s,
+            confidence_threshold=settings.confidence_threshold,
+        ),
+        enabled=settings.demo and settings.simulated_child(),
+    )
+    hub.bind(loop, services.state, demo.on_page_connected)
     if settings.loop_watchdog_s > 0:  # last: start-up's own work on the loop is not a freeze
         watchdog = LoopWatchdog(
             loop,
             lambda silence: _watchdog_stop(robot, silence),
             limit_s=settings.loop_watchdog_s,
-            on_back=lambda silence: services.watchdog_stopped(silence),
+            on_back=manager.after_watchdog_stop,
             armed=lambda: robot.may_be_moving,
         )
         watchdog.start()
@@ -325,7 +261,7 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
             robot,
             settings.data_dir / LATCH_FILE,
             limit_s=settings.loop_watchdog_s,
-            on_stopped=lambda: services.watchdog_stopped(settings.loop_watchdog_s),
+            on_stopped=lambda: manager.after_watchdog_stop(settings.loop_watchdog_s),
         )
         guard.start(loop)
         stack.callback(guard.close)
@@ -338,13 +274,6 @@ def _watchdog_stop(robot: RobotWorker, silence: float) -> None:
         robot.stop_now(
             f"the server did not answer for {silence:.1f} s: its watchdog stopped the robot"
         )
-
-
-async def _pause_quietly(session: GameSession) -> None:
-    try:
-        await session.pause()
-    except InvalidAction as exc:  # it ended or paused meanwhile
-        logger.info("no pause on touch: %s", exc)
 
 
 def _chart_prerender(services: Services, store: Store, stack: AsyncExitStack) -> ChartPrerender:

@@ -50,7 +50,7 @@ async def robot_release(
         await services.manager.release_stop(body.stop_id)
     except InvalidAction as exc:
         raise HTTPException(409, exc.message) from None
-    services.publish_state()
+    services.manager.publish_state()
     return Stopped(
         stopped=False,
         acknowledged=True,

@@ -299,7 +299,7 @@ async def ask(child_id: Id, body: PoseRequest, services: ServicesDep) -> Asked:
         raise HTTPException(409, f"session {active.session_id} is playing: the robot is busy")
     if not services.robot.is_connected:
         raise HTTPException(409, "the robot is not connected")
-    language = services.default_language()
+    language = services.manager.default_language()
     label = pose.label(language)
     said = phrase("verbal", language, name=name, label=label)
     try:
@@ -424,7 +424,7 @@ def personalise_page(request: Request, child_id: Id, services: ServicesDep) -> H
     name = child_name(store.sessions, child_id)
     if name is None:
         raise HTTPException(404, f"no child {child_id}")
-    language = services.default_language()
+    language = services.manager.default_language()
     poses = [
         {"id": pid, "label": p.label(language), "picture_url": p.pictogram}
         for pid, p in _static_poses(services).items()

@@ -33,7 +33,7 @@ async def robot_emergency_stop(services: ServicesDep) -> Stopped:
     ``acknowledged`` is false, the robot may still be moving: stop it by hand.
     """
     report = await services.manager.emergency_stop()
-    services.publish_state()
+    services.manager.publish_state()
     return stopped(report, services)
 
 
@@ -51,7 +51,7 @@ async def session_emergency_stop(session_id: str, services: ServicesDep) -> Any:
     resume; ``robot_stop`` says whether the robot confirmed the stop.
     """
     report = await services.manager.emergency_stop()  # the robot's, whichever session plays
-    services.publish_state()
+    services.manager.publish_state()
     try:
         session = services.manager.get(session_id)
     except KeyError:

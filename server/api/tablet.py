@@ -42,7 +42,7 @@ async def tablet(request: Request, services: ServicesDep, robot: int = 0) -> Res
         )
         return response
     paired = tablet_paired(request, services)
-    language = services.default_language()
+    language = services.manager.default_language()
     if not paired and await run_in_threadpool(principal_of, request, services) is None:
         unpaired = {"language": language}
         return templates.TemplateResponse(request, "unpaired.html", unpaired, status_code=403)

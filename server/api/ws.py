@@ -48,7 +48,7 @@ def _handler(services: Services) -> Any:
             reason = await _release(services, client, payload.get("stop_id"))
             if reason:
                 hub.send_error(client, reason)
-            services.publish_state()
+            services.manager.publish_state()
             return
         if not isinstance(action, str) or action.replace("_", "-") not in ACTIONS:
             known = ", ".join([*ACTIONS, "release"])
@@ -140,7 +140,7 @@ def _urgent(services: Services) -> Any:
 
 async def _stop_sessions(services: Services) -> None:
     await services.manager.emergency_stop()
-    services.publish_state()
+    services.manager.publish_state()
 
 
 def _camera_frame(services: Services, payload: dict[str, Any]) -> str | None:

@@ -7,8 +7,8 @@ import contextlib
 import functools
 import logging
 import uuid
-from collections.abc import Callable
-from typing import Protocol
+from collections.abc import Callable, Coroutine
+from typing import Any, Protocol
 
 from server.events import Publish, alert_payload
 from server.game.clock import Clock, LoopClock
@@ -134,6 +134,7 @@ class SessionManager:
         # Interrupted sessions being resumed (their rows not yet reopened): claimed before the
         # await, so two resumes of one session cannot both pass.
         self._resuming: set[str] = set()
+        self._tasks: set[asyncio.Task[Any]] = set()  # touch pauses, stops after a freeze
         self.camera_connected = True
         self.closing = False  # shutting down: no session starts (end_sessions)
         self._stops: set[asyncio.Future[None]] = set()  # emergency stops under way
@@ -334,6 +335,45 @@ class SessionManager:
         for session in self._sessions.values():
             session.set_camera_connected(connected)
 
+    def publish_state(self) -> None:
+        """Tell the pages the current state (e.g. the robot's stop latched, no session)."""
+        self._publish("state", self.snapshot().payload())
+
+    def default_language(self) -> str:
+        """The active session's language, else the first rhyme's, else French."""
+        active = self.active
+        if active is not None:
+            return active.language
+        first = next(iter(self.library.rhymes.values()), None)
+        return first.language if first is not None else "fr"
+
+    def pause_on_touch(self, sensor: str) -> None:
+        """The child or the therapist touched the robot's head: the playing session pauses
+        (on the loop)."""
+        active = self.active
+        if active is None or active.status != "running":
+            return
+        logger.info("head touched (%s): pausing session %s", sensor, active.session_id)
+        self._spawn(_pause_quietly(active))
+
+    def after_watchdog_stop(self, silence: float) -> None:
+        """The loop answers again after the watchdog stopped the robot: the playing session
+        pauses for the stop like any other, and the pages are told why."""
+        if not self.robot.stop_latched:
+            return  # released meanwhile (or the silence did not reach the watchdog's limit)
+        logger.error("the server was frozen for %.1f s: the robot is stopped", silence)
+        self._spawn(self._stop_for(self.robot.stop_reason))
+
+    async def _stop_for(self, reason: str) -> None:
+        await self.emergency_stop(reason=reason)
+        self.publish_state()
+
+    def _spawn(self, work: Coroutine[Any, Any, Any]) -> None:
+        """Run ``work`` as a task kept until it is done (call on the loop)."""
+        task = asyncio.get_running_loop().create_task(work)
+        self._tasks.add(task)
+        task.add_done_callback(self._tasks.discard)
+
     def set_robot_connected(self, connected: bool) -> None:
         """The robot was lost or is back: every live session hears it."""
         for session in self._sessions.values():
@@ -430,3 +470,10 @@ class SessionManager:
         for session in self._sessions.values():
             await session.close()
         await self.writer.close()
+
+
+async def _pause_quietly(session: GameSession) -> None:
+    try:
+        await session.pause()
+    except InvalidAction as exc:  # it ended or paused meanwhile
+        logger.info("no pause on touch: %s", exc)
