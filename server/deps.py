@@ -10,9 +10,9 @@ from starlette.requests import HTTPConnection
 
 from server.config import Settings
 from server.game.engine import GameSession
-from server.game.hub import Hub
 from server.game.manager import SessionManager
 from server.library.loading import RhymeLibrary
+from server.pages.hub import Hub
 from server.services import Services
 
 logger = logging.getLogger(__name__)

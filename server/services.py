@@ -28,12 +28,12 @@ from server.events import alert_payload
 from server.game.demo import Demo
 from server.game.gaze import GazeDirector
 from server.game.head_follow import HeadFollower, camera_view
-from server.game.hub import Hub
 from server.game.manager import SessionManager
 from server.game.records import TrialStore
 from server.game.settings import SessionSettings
 from server.library.loading import RhymeLibrary, load_library
 from server.library.rhymes import Recognisable
+from server.pages.hub import Hub
 from server.paths import MODELS_DIR
 from server.personal.activation import load_active_models
 from server.personal.switch import ClassifierSwitch

@@ -14,7 +14,7 @@ import re
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from server.game.hub import encode
+from server.pages.hub import encode
 from server.vision.cameras.browser.limits import MAX_JPEG_BYTES
 
 logger = logging.getLogger(__name__)

@@ -3,7 +3,7 @@
 An admin's dashboard sees every session. A therapist's dashboard is *private* while the
 session the pages follow is not one its account sees: it is told that a session plays and
 where it stands, so its Pause and Stop work, and nothing of the child (see
-:func:`server.game.hub.private_view`). It goes private at once when the session changes,
+:func:`server.pages.hub.private_view`). It goes private at once when the session changes,
 and is judged again off the loop; a judgement the database cannot give leaves it private.
 """
 
@@ -15,7 +15,7 @@ from typing import Any
 
 from server.api.guards.access import sees_settings
 from server.auth.accounts import Principal
-from server.game.hub import HubClient
+from server.pages.hub import HubClient
 from server.services import Services
 
 logger = logging.getLogger(__name__)

@@ -17,7 +17,7 @@ import logging
 from server.api.guards import socket_access
 from server.api.guards.credentials import principal_of, tablet_paired
 from server.auth.accounts import Principal
-from server.game.hub import HubClient
+from server.pages.hub import HubClient
 from server.services import Services
 
 logger = logging.getLogger(__name__)

@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from server.game.hub import LARGE_CHARS, LARGE_PER_S, Hub, HubClient, Role
+from server.pages.hub import LARGE_CHARS, LARGE_PER_S, Hub, HubClient, Role
 
 
 class FakeSocket:
