@@ -9,10 +9,10 @@
 #   mirror_ok: whether the mirror image counts (a child facing the robot often mirrors it)
 #   generator: which generator draws its synthetic samples: a static pose's entry of that name
 #     in GENERATORS (server/vision/synthetic/generators.py: the arms, the definition as a
-#     test), a movement's recogniser (server/vision/movement.py)
+#     test), a movement's recogniser (server/vision/recognition/movement.py)
 #   near_body (static poses): whether both wrists stay near the body, in depth (within about
 #     0.8 shoulder widths in front of their shoulders); BlazePose's depth rules such a pose
-#     out when both wrists are clearly further forward (server/vision/evidence.py)
+#     out when both wrists are clearly further forward (server/vision/recognition/evidence.py)
 #   evidence (optional): what BlazePose's extra points must show when the pose is made:
 #     index_at_lips (an index tip at the mouth), hands_at_shoulders (each hand at its own
 #     shoulder), wrists_forward (both wrists well in front of the shoulders); skeletons
@@ -23,7 +23,7 @@
 #     Joint conventions (NAOqi): ShoulderPitch 0 = arm forward, +1.57 down, -1.57 up;
 #     LShoulderRoll > 0 and RShoulderRoll < 0 open the arms; LElbowRoll < 0 and
 #     RElbowRoll > 0 bend the elbows; Hand 0 closed, 1 open.
-#   target: how close a child came is scored against it (server/vision/similarity.py), in
+#   target: how close a child came is scored against it (server/vision/recognition/similarity.py), in
 #     the definition's terms, per arm in the child's own left/right: shoulder (the upper arm
 #     from the torso, degrees: 0 down along the body, 90 level, 180 straight up), elbow (the
 #     bend, degrees: 0 straight), reach (shoulder to wrist as the camera sees it, in shoulder
@@ -39,7 +39,7 @@
 # (`--check`: the check and the pictograms only, in seconds).
 
 # What the robot says to coach the part furthest off (the fix keys of
-# server/vision/similarity.py, in the child's own left/right), in every language.
+# server/vision/recognition/similarity.py, in the child's own left/right), in every language.
 fixes:
   right_arm_higher: {fr: "Lève le bras droit plus haut !", en: "Raise your right arm higher!"}
   left_arm_higher: {fr: "Lève le bras gauche plus haut !", en: "Raise your left arm higher!"}

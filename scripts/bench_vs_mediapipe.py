@@ -22,9 +22,9 @@ import cv2
 import mediapipe as mp
 import numpy as np
 
-from server.vision.blazepose import BLAZEPOSE_TO_COCO18
-from server.vision.estimator import BlazePoseConfig
-from server.vision.estimators import load_estimator
+from server.vision.estimation.blazepose import BLAZEPOSE_TO_COCO18
+from server.vision.estimation.estimator import BlazePoseConfig
+from server.vision.estimation.estimators import load_estimator
 
 UPPER = {
     "right_shoulder": 2,

@@ -45,10 +45,11 @@ from server.commands.poses import load_labelled, train_from_dir  # noqa: E402
 from server.library.loading import load_library  # noqa: E402
 from server.library.poses import POSES_FILE  # noqa: E402
 from server.paths import MODELS_DIR, PICTOGRAMS_DIR, RHYMES_DIR, SHARED_DATA_DIR  # noqa: E402
-from server.vision.classifier import PoseClassifier  # noqa: E402
-from server.vision.evaluation import Evaluation, evaluate_labelled  # noqa: E402
-from server.vision.movement import RollingHandsRecogniser  # noqa: E402
-from server.vision.similarity import likeness  # noqa: E402
+from server.vision.recognition.classifier import PoseClassifier  # noqa: E402
+from server.vision.recognition.evaluation import Evaluation, evaluate_labelled  # noqa: E402
+from server.vision.recognition.movement import RollingHandsRecogniser  # noqa: E402
+from server.vision.recognition.similarity import likeness  # noqa: E402
+from server.vision.recognition.training import FitOptions  # noqa: E402
 from server.vision.synthetic import (  # noqa: E402
     SyntheticConfig,
     generate_pose,
@@ -59,14 +60,13 @@ from server.vision.synthetic.check import generator_errors  # noqa: E402
 from server.vision.synthetic.generators import POSE_SPECS  # noqa: E402
 from server.vision.synthetic.poses import NEGATIVE_SPECS  # noqa: E402
 from server.vision.synthetic.sequences import generate_sequences  # noqa: E402
-from server.vision.training import FitOptions  # noqa: E402
 
 logger = logging.getLogger("build_classifier")
 NAME = "mains-en-lair"
 TEST_SEED_OFFSET = 1000
 
 
-# The check's bar, tests/vision/test_similarity.py's: of a static pose's samples (its seed),
+# The check's bar, tests/vision/recognition/test_similarity.py's: of a static pose's samples (its seed),
 # nine in ten can be judged and eight in ten of those score 0.8 or more against its target.
 CHECK_SEED = 11
 CHECK_SAMPLES = 150
@@ -250,7 +250,7 @@ MODEL_CARD_PROSE = [
     "- **rolling_hands** (a movement, no real recordings): forearms in front of the chest, "
     "the wrists circling around each other in anti-phase, the circle's plane from sagittal "
     "to frontal, either direction; its negatives are what children do instead: drumming "
-    "is not simulated here (see `server/vision/movement.py`), waving, clapping, walking "
+    "is not simulated here (see `server/vision/recognition/movement.py`), waving, clapping, walking "
     "past or toward the robot, fidgeting, holding any static pose.",
     "",
     "## Rejection (`none`), and why",
@@ -266,7 +266,7 @@ MODEL_CARD_PROSE = [
     "classes each as likely as a pose.",
     "- Typicality threshold: the 1 % quantile of each pose's own cross-fitted samples, so "
     "it is calibrated on the widened distribution.",
-    "- BlazePose extras, when present (`server/vision/evidence.py`): depth rules arms "
+    "- BlazePose extras, when present (`server/vision/recognition/evidence.py`): depth rules arms "
     "forward in or out, the index tip must be near the mouth for finger_on_lips, the hand "
     "near its shoulder for hands_on_shoulders. COCO-18 files have none and are judged in 2D.",
     "",
@@ -348,9 +348,9 @@ def model_card(info: dict[str, Any]) -> str:
         "- Mirror imitation: `classify` scores the skeleton and its mirror image and keeps the "
         "better; `finger_on_lips` is trained with the right hand only, so a left hand is "
         "recognised through the mirror (`mirrored: true`).",
-        "- `rolling_hands` is a movement, not in this file: `server.vision.movement."
+        "- `rolling_hands` is a movement, not in this file: `server.vision.recognition.movement."
         "RollingHandsRecogniser` scores it over a 2 s window, combined per frame by "
-        "`server.vision.recogniser.Recogniser`.",
+        "`server.vision.recognition.recogniser.Recogniser`.",
         "- File format: JSON parameters only (weights, means, covariances, thresholds, "
         "priors), no pickle.",
         "",

@@ -26,8 +26,8 @@ from typing import Any
 REPO_ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO_ROOT))
 
-from server.vision.classifier import load_classifier  # noqa: E402
 from server.vision.openpose_json import read_openpose  # noqa: E402
+from server.vision.recognition.classifier import load_classifier  # noqa: E402
 from server.vision.skeleton import Skeleton  # noqa: E402
 
 

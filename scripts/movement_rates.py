@@ -21,7 +21,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from server.vision.movement import RollingHandsRecogniser  # noqa: E402
+from server.vision.recognition.movement import RollingHandsRecogniser  # noqa: E402
 from server.vision.synthetic import sequences as seqs  # noqa: E402
 from server.vision.synthetic.body import ViewRange  # noqa: E402
 from server.vision.synthetic.sequences import Sequence  # noqa: E402

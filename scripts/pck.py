@@ -42,8 +42,8 @@ REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
 from server.paths import SHARED_DATA_DIR  # noqa: E402
-from server.vision.estimator import PoseEstimator  # noqa: E402
-from server.vision.estimators import load_estimator  # noqa: E402
+from server.vision.estimation.estimator import PoseEstimator  # noqa: E402
+from server.vision.estimation.estimators import load_estimator  # noqa: E402
 from server.vision.skeleton import Joint  # noqa: E402
 
 EVAL_JOINTS = {

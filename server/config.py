@@ -23,7 +23,11 @@ from server.robot.backends.registry import RobotConfig
 from server.robot.backends.sim.config import SimRobotConfig
 from server.vision.cameras.registry import SPEC_HELP, CameraConfig, camera_from_setting
 from server.vision.cameras.sim_child.config import SimChildCameraConfig
-from server.vision.estimator import BlazePoseConfig, EstimatorConfig, estimator_from_setting
+from server.vision.estimation.estimator import (
+    BlazePoseConfig,
+    EstimatorConfig,
+    estimator_from_setting,
+)
 
 logger = logging.getLogger(__name__)
 

@@ -47,11 +47,11 @@ from server.safety.stop import LATCH_FILE, LoopWatchdog, StopLatch
 from server.snapshot import Snapshot
 from server.store import Store, open_store
 from server.vision.cameras.browser.source import BrowserCamera
-from server.vision.classifier import PoseClassifier, load_classifier
-from server.vision.estimators import load_estimator
+from server.vision.estimation.estimators import load_estimator
 from server.vision.observation import PoseObservation
 from server.vision.pipeline import PosePipeline, open_pipeline
-from server.vision.recogniser import Recogniser
+from server.vision.recognition.classifier import PoseClassifier, load_classifier
+from server.vision.recognition.recogniser import Recogniser
 
 logger = logging.getLogger(__name__)
 

@@ -16,8 +16,8 @@ from server.library.rhymes import Recognisable
 from server.paths import REPO_ROOT, RHYMES_DIR, WEB_DIR
 from server.robot.kinematics import arm_points
 from server.safety.envelope import JOINT_LIMITS
-from server.vision.classifier import load_classifier
-from server.vision.recogniser import Recogniser
+from server.vision.recognition.classifier import load_classifier
+from server.vision.recognition.recogniser import Recogniser
 
 PICTOGRAMS = WEB_DIR / "static" / "pictograms"
 MAINS_EN_LAIR = [

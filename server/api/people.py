@@ -1,6 +1,6 @@
 """Who is who in the camera's view: the people followed, and the therapist's pick of the child.
 
-A session judges only its child (:mod:`server.vision.child`). The dashboard's live view
+A session judges only its child (:mod:`server.vision.child.lock`). The dashboard's live view
 shows everyone in view; a click on a skeleton posts its person id here.
 """
 

@@ -40,8 +40,8 @@ from server.robot.worker import RobotCallError
 from server.services import Services
 from server.store import Store
 from server.store.children import child_exists, child_name
-from server.vision.classifier import PoseClassifier, load_classifier
-from server.vision.evaluation import evaluate_labelled
+from server.vision.recognition.classifier import PoseClassifier, load_classifier
+from server.vision.recognition.evaluation import evaluate_labelled
 
 logger = logging.getLogger(__name__)
 

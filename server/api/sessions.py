@@ -23,7 +23,7 @@ from server.game.state import Resume
 from server.pages.hub import private_view
 from server.snapshot import Snapshot
 from server.store.children import ChildRecord, get_child
-from server.vision.recogniser import Recogniser
+from server.vision.recognition.recogniser import Recogniser
 
 logger = logging.getLogger(__name__)
 

@@ -27,8 +27,8 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from server.vision.estimator import ModelLoadError, PoseEstimator, config_from_spec
-from server.vision.estimators import load_estimator
+from server.vision.estimation.estimator import ModelLoadError, PoseEstimator, config_from_spec
+from server.vision.estimation.estimators import load_estimator
 from server.vision.observation import Person
 from server.vision.skeleton import Skeleton
 
@@ -210,9 +210,11 @@ def _percentile(values: list[float], q: float) -> float:
 def _load_classifier(spec: str) -> Callable[[Skeleton], str] | None:
     """``clf.classify`` of the named classifier, or None (with a warning) when unavailable."""
     try:
-        from server.vision.classifier import load_classifier
+        from server.vision.recognition.classifier import load_classifier
     except ImportError as exc:
-        logger.warning("classification not timed: server.vision.classifier missing (%s)", exc)
+        logger.warning(
+            "classification not timed: server.vision.recognition.classifier missing (%s)", exc
+        )
         return None
     try:
         clf = load_classifier(spec)
@@ -228,7 +230,7 @@ def _load_classifier(spec: str) -> Callable[[Skeleton], str] | None:
 
 def _load_features() -> Callable[[Skeleton], object] | None:
     try:
-        from server.vision.features import robust_features
+        from server.vision.recognition.features import robust_features
     except ImportError as exc:
         logger.warning("features not timed: %s", exc)
         return None

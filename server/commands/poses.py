@@ -4,7 +4,7 @@ Files that cannot be read as skeletons are reported by name on stderr and skippe
 ``--json`` stdout holds only JSON objects, one per line.
 
 Evaluation itself (:func:`evaluate_labelled`, :func:`cross_validate`) lives beside the
-classifier in :mod:`server.vision.evaluation`.
+classifier in :mod:`server.vision.recognition.evaluation`.
 """
 
 from __future__ import annotations
@@ -17,22 +17,22 @@ from pathlib import Path
 from typing import Any
 
 from server.personal.training import TrainingError, train_personal
-from server.vision.classifier import (
+from server.vision.openpose_json import SkeletonFileError, iter_json_files, read_openpose
+from server.vision.recognition.classifier import (
     NONE_LABEL,
     ClassifierLoadError,
     PoseClassifier,
     is_negative,
     load_classifier,
 )
-from server.vision.evaluation import (
+from server.vision.recognition.evaluation import (
     CrossValidation,
     Evaluation,
     cross_validate,
     evaluate_labelled,
 )
-from server.vision.openpose_json import SkeletonFileError, iter_json_files, read_openpose
+from server.vision.recognition.training import FitOptions, fit_classifier
 from server.vision.skeleton import Skeleton
-from server.vision.training import FitOptions, fit_classifier
 
 logger = logging.getLogger(__name__)
 

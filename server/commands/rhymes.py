@@ -17,8 +17,8 @@ from server.library.loading import load_library
 from server.library.poses import POSES_FILE, Pose, load_poses, pictogram_errors
 from server.library.rhymes import RHYME_FILE, Recognisable, load_rhyme
 from server.paths import PICTOGRAMS_DIR, RHYMES_DIR
-from server.vision.classifier import ClassifierLoadError, load_classifier
-from server.vision.recogniser import Recogniser
+from server.vision.recognition.classifier import ClassifierLoadError, load_classifier
+from server.vision.recognition.recogniser import Recogniser
 from server.vision.synthetic.check import generator_errors
 
 logger = logging.getLogger(__name__)

@@ -1,7 +1,7 @@
 """Attention: is the child still with us? A trial clock that stops while they are away.
 
 Attention drops when the child is out of view, or in view but facing away (from the face
-points, server/vision/facing.py; "unknown" never counts as away). A drop longer than a short
+points, server/vision/child/facing.py; "unknown" never counts as away). A drop longer than a short
 grace pauses the trial clock and the robot tries to win the child back (again every
 ``recall_every_s``: the attention-getters of server/game/getters.py); a drop longer than
 ``absence_pause_s`` pauses the session and alerts the therapist.
@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 from typing import Literal
 
-from server.vision.facing import Facing
+from server.vision.child.facing import Facing
 
 logger = logging.getLogger(__name__)
 

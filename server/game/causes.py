@@ -6,7 +6,7 @@ view or not, their skeleton, the recogniser's label) and asks it at the end:
 - ``absent``: the child was out of view for more than :data:`ABSENT_SHARE` of the window
   (a child at the edge of the picture, flickering in and out; a child gone for long pauses
   the trial clock and then the session instead, server/game/attention.py);
-- ``inattentive``: in view, but facing away (server/vision/facing.py) for at least
+- ``inattentive``: in view, but facing away (server/vision/child/facing.py) for at least
   :data:`AWAY_SHARE` of the frames where the face could be judged (a hand at the face, as
   in "finger on lips", hides face points without turning the head: such a frame is not
   judged);
@@ -20,7 +20,7 @@ view or not, their skeleton, the recogniser's label) and asks it at the end:
 Without any skeleton in view (a recogniser that gives labels only) nothing but ``absent``
 and a wrong pose can be told: the cause is then None rather than a guess.
 
-It also scores how close the child came (server/vision/similarity.py): each frame's
+It also scores how close the child came (server/vision/recognition/similarity.py): each frame's
 likeness to the target, smoothed over :data:`SMOOTH_FRAMES` frames so one noisy frame
 cannot claim the best, or for the rolling movement the rolling's speed and regularity
 from a recogniser of its own fed the same frames; read through the recogniser and held
@@ -39,11 +39,11 @@ from server.game.closeness import HeldCloseness
 from server.game.records import Cause
 from server.library.poses import Pose
 from server.library.targets import PoseTarget
-from server.vision.classifier import NONE_LABEL, PoseScores
-from server.vision.facing import facing
-from server.vision.features import to_body_frame
-from server.vision.movement import RollingHandsRecogniser
-from server.vision.similarity import Likeness, likeness, rolling_similarity
+from server.vision.child.facing import facing
+from server.vision.recognition.classifier import NONE_LABEL, PoseScores
+from server.vision.recognition.features import to_body_frame
+from server.vision.recognition.movement import RollingHandsRecogniser
+from server.vision.recognition.similarity import Likeness, likeness, rolling_similarity
 from server.vision.skeleton import Joint, Skeleton
 
 logger = logging.getLogger(__name__)

@@ -18,7 +18,7 @@ verdict can. So each frame's closeness is the likeness, read through the recogni
 
 A window's closeness is the best stretch of :attr:`HeldCloseness.hold_s` (the verdict's hold
 time): the least close frame of that stretch, so a flicker never counts, and the fix to name
-is that frame's. Like the verdict's hold (server/vision/hysteresis.py), a dropout of
+is that frame's. Like the verdict's hold (server/vision/recognition/hysteresis.py), a dropout of
 unrecognised frames shorter than its grace inside the stretch does not count. A correct verdict held the target as long, so its closeness is at least the
 threshold; a failed window never held it that long, so its closeness stays under it.
 """
@@ -28,9 +28,9 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from server.vision.classifier import NONE_LABEL, PoseScores
-from server.vision.hysteresis import GRACE_S
-from server.vision.similarity import Likeness
+from server.vision.recognition.classifier import NONE_LABEL, PoseScores
+from server.vision.recognition.hysteresis import GRACE_S
+from server.vision.recognition.similarity import Likeness
 
 # A frame stands for a stretch only when the frames around it are this close in time: a
 # stalled camera's gap is no evidence the pose was held.

@@ -24,8 +24,8 @@ from server.game.attention import AttentionEvent
 from server.game.getters import child_x
 from server.game.state import Device
 from server.safety.stop import stop_message
-from server.vision.classifier import PoseScores
-from server.vision.facing import Facing, facing
+from server.vision.child.facing import Facing, facing
+from server.vision.recognition.classifier import PoseScores
 from server.vision.skeleton import Skeleton
 
 if TYPE_CHECKING:

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from server.vision.child import someone_near
+from server.vision.child.lock import someone_near
 from server.vision.observation import Person
 
 # How long a person seen near the child (or the child unseen) keeps the robot still after the

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from server.game.state import Device
-from server.vision.classifier import PoseScores
+from server.vision.recognition.classifier import PoseScores
 from server.vision.skeleton import Skeleton
 
 logger = logging.getLogger(__name__)

@@ -1,7 +1,7 @@
 """Judges the child's response within one window: the target pose held, or another one.
 
 A pose counts when the recogniser gives it over the confidence threshold for ``hold_s``
-(server.vision.hysteresis.HoldTimer, which forgives a one- or two-frame dropout); a mirrored
+(server.vision.recognition.hysteresis.HoldTimer, which forgives a one- or two-frame dropout); a mirrored
 pose counts only when the pose allows it. Holding a wrong pose as long is a wrong response
 (it climbs the prompt ladder like no response).
 """
@@ -12,8 +12,8 @@ import logging
 from dataclasses import dataclass
 from typing import Literal
 
-from server.vision.classifier import NONE_LABEL, PoseScores
-from server.vision.hysteresis import HoldTimer
+from server.vision.recognition.classifier import NONE_LABEL, PoseScores
+from server.vision.recognition.hysteresis import HoldTimer
 
 logger = logging.getLogger(__name__)
 

@@ -12,7 +12,7 @@ import logging
 from typing import Any
 
 from server.library.loading import RhymeLibrary
-from server.vision.similarity import Likeness
+from server.vision.recognition.similarity import Likeness
 
 logger = logging.getLogger(__name__)
 

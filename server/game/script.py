@@ -34,8 +34,8 @@ from server.game.likeness import LikenessFeed, likeness_payload
 from server.game.prompts import PromptStep, coached, ladder_step, phrase
 from server.game.state import TrialDraft
 from server.library.rhymes import Line
-from server.vision.classifier import PoseScores
-from server.vision.similarity import Likeness
+from server.vision.recognition.classifier import PoseScores
+from server.vision.recognition.similarity import Likeness
 from server.vision.skeleton import Skeleton
 
 logger = logging.getLogger(__name__)

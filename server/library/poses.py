@@ -32,7 +32,7 @@ from server.library.targets import FIX_KEYS, ROLLING_FIXES, ArmTarget, PoseTarge
 POSES_FILE = "poses.yaml"
 REQUIRED_LANGUAGES = ("fr", "en")
 PICTOGRAM_URL = "/static/pictograms/{pose_id}.svg"
-# What BlazePose's extra points can confirm of a pose (server/vision/evidence.py).
+# What BlazePose's extra points can confirm of a pose (server/vision/recognition/evidence.py).
 Evidence = Literal["index_at_lips", "hands_at_shoulders", "wrists_forward"]
 # A definition is read by therapists in the model card: one or two sentences.
 DEFINITION_MAX_CHARS = 300
@@ -61,7 +61,7 @@ def _check_range(
 
 
 class ArmRanges(Strict):
-    """Ranges one arm must be in (server/vision/similarity.py says how each is measured)."""
+    """Ranges one arm must be in (server/vision/recognition/similarity.py says how each is measured)."""
 
     shoulder: AngleRange | None = Field(
         default=None, description="upper arm from the torso, degrees: 0 down, 90 level, 180 up"
@@ -108,7 +108,7 @@ _REST = ArmTarget()  # an arm whose position does not matter
 
 
 class Target(Strict):
-    """What a pose's similarity score compares with (see server/vision/similarity.py).
+    """What a pose's similarity score compares with (see server/vision/recognition/similarity.py).
 
     One form: ``arms`` (both arms alike), ``right`` and/or ``left`` (each arm its own, in the
     child's terms), ``either`` with ``other`` (one arm, either one, and the other meanwhile),
@@ -171,7 +171,7 @@ class Pose(Strict):
     ``generator`` draws the pose's variants from it (server/vision/synthetic/generators.py
     holds each static generator with the definition as a test), the model card quotes it,
     and the tests check that samples satisfying it are recognised. ``near_body`` is a fact
-    the recognisers read (server/vision/evidence.py) instead of a list of pose ids.
+    the recognisers read (server/vision/recognition/evidence.py) instead of a list of pose ids.
     """
 
     id: str
@@ -185,7 +185,7 @@ class Pose(Strict):
     target: Target | None = None
     # The generator of its synthetic samples, by name: a static pose's in
     # server/vision/synthetic/generators.py, a movement's clips and recogniser in
-    # server/vision/synthetic/sequences.py and server/vision/movement.py.
+    # server/vision/synthetic/sequences.py and server/vision/recognition/movement.py.
     generator: str = Field(pattern=r"^[a-z][a-z0-9_]*$")
     # Whether the held pose keeps both wrists near the body in depth (within about 0.8
     # shoulder widths in front of their shoulders): BlazePose's depth then rules it out when

@@ -3,7 +3,7 @@ across), the ranges each arm must be in, the assignments of those ranges to the 
 and the keys of the fixes a therapist and a child hear ("arm_higher", "roll_faster"...).
 
 The pose library (server/library/poses.py) builds its targets in it and checks that its phrase table
-has a sentence for every fix key; the similarity (server/vision/similarity.py) measures a
+has a sentence for every fix key; the similarity (server/vision/recognition/similarity.py) measures a
 skeleton against it. At the bottom of the layers (docs/design.md): both import it, it imports
 neither.
 """
@@ -21,7 +21,7 @@ Range = tuple[float, float]
 
 # Fix keys, by measure and direction ("low": under the range): the phrase table in the
 # pose library has a sentence for each (server/library/poses.py checks it); the similarity
-# (server/vision/similarity.py) names them.
+# (server/vision/recognition/similarity.py) names them.
 FIX_WORDS: dict[tuple[Measure, str], tuple[str, str]] = {
     # (measure, direction) -> (one arm, both arms)
     ("shoulder", "low"): ("arm_higher", "arms_higher"),

@@ -17,7 +17,7 @@ import numpy as np
 from server.store import classifiers as rows
 from server.store.engine import SessionFactory
 from server.store.models import ClassifierModel
-from server.vision.classifier import PoseClassifier
+from server.vision.recognition.classifier import PoseClassifier
 from server.vision.skeleton import NUM_JOINTS, Skeleton
 
 logger = logging.getLogger(__name__)

@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from server.snapshot import Snapshot
-from server.vision.classifier import PoseClassifier
+from server.vision.recognition.classifier import PoseClassifier
 
 logger = logging.getLogger(__name__)
 

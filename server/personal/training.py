@@ -16,10 +16,10 @@ import logging
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from server.vision.classifier import PoseClassifier, is_negative
-from server.vision.evaluation import Evaluation, cross_validate, evaluate_labelled
+from server.vision.recognition.classifier import PoseClassifier, is_negative
+from server.vision.recognition.evaluation import Evaluation, cross_validate, evaluate_labelled
+from server.vision.recognition.training import FitOptions, fit_classifier
 from server.vision.skeleton import Skeleton
-from server.vision.training import FitOptions, fit_classifier
 
 logger = logging.getLogger(__name__)
 

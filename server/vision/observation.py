@@ -15,7 +15,7 @@ import numpy as np
 from server.vision.skeleton import Skeleton
 
 if TYPE_CHECKING:  # the classifier is heavy to import; only its result type is named here
-    from server.vision.classifier import PoseScores
+    from server.vision.recognition.classifier import PoseScores
 
 # How the pipeline knows the child: "locked" (in view), "lost" (their track vanished: not in
 # view until re-acquired), "waiting" (nobody chosen yet: the first person to appear is taken).

@@ -2,7 +2,7 @@
 
 A busy estimator never delays the event loop: the loop only receives finished
 :class:`~server.vision.observation.PoseObservation` objects through ``call_soon_threadsafe``.
-Everyone in view is followed with an id; the :class:`~server.vision.child.ChildLock` says
+Everyone in view is followed with an id; the :class:`~server.vision.child.lock.ChildLock` says
 which of them is the session's child, and only the child's skeleton is recognised and given
 as the observation's ``skeleton``/``scores`` (the others ride along in ``people`` for the
 dashboard).
@@ -36,11 +36,11 @@ from server.vision.cameras.base import (
 )
 from server.vision.cameras.browser.source import BrowserCamera
 from server.vision.cameras.registry import open_camera
-from server.vision.child import ChildLock
-from server.vision.classifier import PoseClassifier, PoseScores
+from server.vision.child.lock import ChildLock
+from server.vision.estimation.tracking import SkeletonIds
 from server.vision.observation import Person, PoseObservation
+from server.vision.recognition.classifier import PoseClassifier, PoseScores
 from server.vision.skeleton import Skeleton
-from server.vision.tracking import SkeletonIds
 
 if TYPE_CHECKING:
     from server.devices.pepper.head_camera import HeadCameraFormat
@@ -55,7 +55,7 @@ PREVIEW_QUALITY = 70
 
 
 class Estimator(Protocol):
-    """What the pipeline needs of a pose estimator (server.vision.estimator)."""
+    """What the pipeline needs of a pose estimator (server.vision.estimation.estimator)."""
 
     def estimate(self, frame_bgr: NDArray[np.uint8]) -> list[Skeleton]:
         """Skeletons found in one BGR frame."""
@@ -63,7 +63,7 @@ class Estimator(Protocol):
 
 
 class PoseRecogniser(Protocol):
-    """What the pipeline needs of a recogniser (server.vision.recogniser)."""
+    """What the pipeline needs of a recogniser (server.vision.recognition.recogniser)."""
 
     def update(self, t: float, sk: Skeleton | None) -> PoseScores:
         """The verdict for one frame."""
@@ -93,7 +93,7 @@ class PosePipeline:
         loop: the asyncio loop to hand observations to.
         on_connection: called on ``loop`` with True/False when the camera comes or goes.
         on_alert: called on ``loop`` with (kind, message) when the child is chosen, picked,
-            lost or re-acquired (:class:`~server.vision.child.ChildNotice`).
+            lost or re-acquired (:class:`~server.vision.child.lock.ChildNotice`).
         allow_preview: keep images reachable for the dashboard preview (privacy: off).
 
         Raises:

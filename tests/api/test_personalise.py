@@ -16,8 +16,8 @@ from server.game.settings import SessionSettings
 from server.personal import samples
 from server.services import Services
 from server.store.models import Child
-from server.vision.classifier import PoseClassifier
-from server.vision.recogniser import Recogniser
+from server.vision.recognition.classifier import PoseClassifier
+from server.vision.recognition.recogniser import Recogniser
 from server.vision.skeleton import Skeleton
 from tests.conftest import fast_settings, open_client
 from tests.personal.bodies import child_samples

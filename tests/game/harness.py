@@ -18,8 +18,8 @@ from server.robot.backends.sim.robot import SimulatedRobot
 from server.robot.worker import RobotWorker
 from server.safety.heading import Heading
 from server.safety.stop import StopLatch
-from server.vision.classifier import PoseScores
 from server.vision.observation import PoseObservation
+from server.vision.recognition.classifier import PoseScores
 from server.vision.skeleton import Skeleton
 from tests.game.vtime import VirtualTimeLoop, run_virtual
 

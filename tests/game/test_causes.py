@@ -12,8 +12,8 @@ from server.game.likeness import LikenessFeed
 from server.game.settings import SessionSettings
 from server.library.loading import load_library
 from server.paths import RHYMES_DIR
-from server.vision.facing import facing
-from server.vision.similarity import Likeness
+from server.vision.child.facing import facing
+from server.vision.recognition.similarity import Likeness
 from server.vision.skeleton import Joint, Skeleton
 from server.vision.synthetic.sequences import rolling_hands
 from tests.game.harness import Body, Harness, imitate_after, never, play, scores_for

@@ -21,8 +21,8 @@ from server.game.judge import ResponseJudge, Verdict
 from server.game.settings import SessionSettings
 from server.library.loading import load_library
 from server.paths import RHYMES_DIR, SHARED_DATA_DIR
-from server.vision.classifier import PoseClassifier, PoseScores, load_classifier
 from server.vision.openpose_json import read_openpose
+from server.vision.recognition.classifier import PoseClassifier, PoseScores, load_classifier
 from server.vision.skeleton import Skeleton
 
 DEV = SHARED_DATA_DIR / "kinect-poses-dev"

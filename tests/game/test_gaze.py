@@ -29,7 +29,7 @@ from server.paths import SHARED_DATA_DIR
 from server.robot.backends.sim.robot import SimulatedRobot
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, HeadPose
 from server.safety.envelope import JOINT_LIMITS, MAX_JOINT_SPEED, PEAK_TO_MEAN
-from server.vision.child import ChildLock
+from server.vision.child.lock import ChildLock
 from server.vision.observation import Person, PoseObservation
 from server.vision.openpose_json import read_openpose
 from server.vision.skeleton import Skeleton

@@ -360,7 +360,7 @@ def test_on_the_therapist_s_rung_the_robot_only_calls_the_name() -> None:
 
 
 def test_someone_within_reach_of_the_child_keeps_the_robot_still() -> None:
-    from server.vision.child import someone_near
+    from server.vision.child.lock import someone_near
     from server.vision.observation import Person
 
     kid = Person(1, child(0.5), (290.0, 90.0, 350.0, 160.0))

@@ -12,7 +12,7 @@ from server.game.judge import ResponseJudge
 from server.game.praise import PraiseGiver
 from server.game.prompts import ladder_step, phrase
 from server.game.records import InMemoryTrialStore, TrialRecord
-from server.vision.classifier import PoseScores
+from server.vision.recognition.classifier import PoseScores
 
 
 def test_the_ladder_goes_from_least_to_most_help() -> None:

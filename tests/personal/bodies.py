@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from server.vision.features import UPPER_BODY
+from server.vision.recognition.features import UPPER_BODY
 from server.vision.skeleton import Joint, Skeleton
 from server.vision.synthetic import SyntheticConfig, generate_pose
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from server.personal.training import TrainingError, train_personal
-from server.vision.classifier import PoseClassifier, load_classifier
-from server.vision.evaluation import evaluate_labelled
+from server.vision.recognition.classifier import PoseClassifier, load_classifier
+from server.vision.recognition.evaluation import evaluate_labelled
 from tests.personal.bodies import child_samples
 
 

@@ -23,8 +23,8 @@ from server.paths import RHYMES_DIR  # noqa: E402
 from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
 from server.safety.envelope import JOINT_LIMITS  # noqa: E402
-from server.vision.classifier import PoseScores  # noqa: E402
 from server.vision.observation import PoseObservation  # noqa: E402
+from server.vision.recognition.classifier import PoseScores  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
 
 TOL = 1e-4

@@ -14,11 +14,11 @@ from server.vision.cameras.browser.source import BrowserCamera
 from server.vision.cameras.registry import parse_camera_spec
 from server.vision.cameras.replay.source import ReplaySource
 from server.vision.cameras.sim_child.source import SimChild, SimChildConfig, SimChildSource
-from server.vision.classifier import load_classifier
 from server.vision.observation import PoseObservation
 from server.vision.openpose_json import write_openpose
 from server.vision.pipeline import PosePipeline, open_pipeline
-from server.vision.recogniser import Recogniser
+from server.vision.recognition.classifier import load_classifier
+from server.vision.recognition.recogniser import Recogniser
 from server.vision.skeleton import Skeleton
 from tests.conftest import black_jpeg
 from tests.snapshots import snapshot

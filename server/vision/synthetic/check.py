@@ -3,7 +3,7 @@
 Takes the poses of a pose file; gives one :class:`~server.library.files.RhymeError` per
 pose whose ``generator`` names nothing: a static pose needs the entry of that name in
 :data:`~server.vision.synthetic.generators.GENERATORS` (how to draw it, its definition as a
-test), a movement a recogniser answering to it (server/vision/movement.py). `comptine rhymes
+test), a movement a recogniser answering to it (server/vision/recognition/movement.py). `comptine rhymes
 validate` and the build (scripts/build_classifier.py) run it; docs/poses.md says how to add
 the part it asks for.
 """
@@ -15,7 +15,7 @@ from pathlib import Path
 
 from server.library.files import RhymeError
 from server.library.poses import Pose
-from server.vision.movement import RollingHandsRecogniser
+from server.vision.recognition.movement import RollingHandsRecogniser
 from server.vision.synthetic.generators import GENERATORS
 
 # The movements a recogniser (and a clip generator) exists for, by generator name.
@@ -44,7 +44,7 @@ def generator_errors(path: Path, poses: Mapping[str, Pose]) -> list[RhymeError]:
                     path,
                     loc,
                     f"movement {pose.id!r} names the generator {pose.generator!r}, which no "
-                    "movement recogniser answers to (server/vision/movement.py knows "
+                    "movement recogniser answers to (server/vision/recognition/movement.py knows "
                     f"{', '.join(sorted(MOVEMENT_GENERATORS))})",
                 )
             )

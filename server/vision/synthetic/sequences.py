@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from server.library.shipped import movement_pose_id
-from server.vision.movement import RollingHandsRecogniser
+from server.vision.recognition.movement import RollingHandsRecogniser
 from server.vision.skeleton import Skeleton
 from server.vision.synthetic.body import (
     LEFT,
@@ -119,7 +119,7 @@ def rolling_hands(
 ) -> Sequence:
     """The moulinet: wrists circling around each other in front of the chest.
 
-    The variants span what counts (server/vision/movement.py) rather than one way of doing
+    The variants span what counts (server/vision/recognition/movement.py) rather than one way of doing
     it: a turn every 0.45-1.3 s (one or two turns per beat of the slow song, faster when a
     child hurries), loops of 3.5-8 % of the body height (a small child's small circles to an
     adult's wide ones), centred 10-20 % of the height below the neck and 10-22 % in front,

@@ -23,7 +23,7 @@ import numpy as np
 from server.library.shipped import movement_pose_id
 from server.snapshot import Snapshot
 from server.vision.cameras.base import Pacer, SkeletonSource
-from server.vision.movement import RollingHandsRecogniser
+from server.vision.recognition.movement import RollingHandsRecogniser
 from server.vision.skeleton import Joint, Skeleton
 from server.vision.synthetic import class_rng
 from server.vision.synthetic.body import ViewRange
