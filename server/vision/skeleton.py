@@ -42,6 +42,15 @@ JOINT_NAMES: tuple[str, ...] = tuple(j.name.lower() for j in Joint)
 NUM_JOINTS = len(JOINT_NAMES)
 
 # Left/right swap of COCO-18, used to score mirror imitation.
+ARMS: tuple[Joint, ...] = (
+    Joint.RIGHT_SHOULDER,
+    Joint.RIGHT_ELBOW,
+    Joint.RIGHT_WRIST,
+    Joint.LEFT_SHOULDER,
+    Joint.LEFT_ELBOW,
+    Joint.LEFT_WRIST,
+)
+"""Both arms, shoulder to wrist, the right one first."""
 MIRROR_PERMUTATION: tuple[int, ...] = (0, 1, 5, 6, 7, 2, 3, 4, 11, 12, 13, 8, 9, 10, 15, 14, 17, 16)
 
 # Bones drawn by previews and pictograms.

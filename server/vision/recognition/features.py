@@ -14,23 +14,14 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from server.vision.skeleton import Joint, Skeleton
+from server.vision.skeleton import ARMS, Joint, Skeleton
 
 logger = logging.getLogger(__name__)
 
 FeatureKind = Literal["robust", "paper"]
 FEATURE_KINDS: tuple[FeatureKind, ...] = ("robust", "paper")
 
-UPPER_BODY: tuple[Joint, ...] = (
-    Joint.NOSE,
-    Joint.NECK,
-    Joint.RIGHT_SHOULDER,
-    Joint.RIGHT_ELBOW,
-    Joint.RIGHT_WRIST,
-    Joint.LEFT_SHOULDER,
-    Joint.LEFT_ELBOW,
-    Joint.LEFT_WRIST,
-)
+UPPER_BODY: tuple[Joint, ...] = (Joint.NOSE, Joint.NECK, *ARMS)
 # The robust frame puts the neck at the origin, so it carries no information there.
 ROBUST_JOINTS: tuple[Joint, ...] = tuple(j for j in UPPER_BODY if j is not Joint.NECK)
 PAPER_DIM = 2 * len(UPPER_BODY)

@@ -50,7 +50,7 @@ from server.library.targets import (
     Side,
 )
 from server.vision.recognition.features import to_body_frame
-from server.vision.skeleton import Joint, Skeleton
+from server.vision.skeleton import ARMS, Joint, Skeleton
 
 logger = logging.getLogger(__name__)
 
@@ -82,17 +82,9 @@ ArmMeasures = dict[Measure, float]
 
 def arm_measures(sk: Skeleton) -> dict[Side, ArmMeasures] | None:
     """Each arm's measures (only those its visible joints allow); None without a body frame."""
-    joints = (
-        Joint.RIGHT_SHOULDER,
-        Joint.RIGHT_ELBOW,
-        Joint.RIGHT_WRIST,
-        Joint.LEFT_SHOULDER,
-        Joint.LEFT_ELBOW,
-        Joint.LEFT_WRIST,
-    )
     if sk.point(Joint.RIGHT_SHOULDER) is None or sk.point(Joint.LEFT_SHOULDER) is None:
         return None  # one shoulder alone gives no torso to measure an arm from
-    pts = to_body_frame(sk, joints)
+    pts = to_body_frame(sk, ARMS)
     if pts is None:
         return None
     out: dict[Side, ArmMeasures] = {}
