@@ -10,12 +10,10 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
+from server.store.migrations.schema import UTC_DATETIME, foreign_key, primary_key, unique
+
 revision: str = "0001"
 down_revision: str | None = None
-
-# The models' UtcDateTime stores this type; migrations spell it out so they never change
-# when the models do.
-UTC_DATETIME = sa.DateTime(timezone=True)
 
 
 def upgrade() -> None:
@@ -25,7 +23,7 @@ def upgrade() -> None:
         sa.Column("id", sa.Integer(), nullable=False),
         sa.Column("name", sa.String(120), nullable=False),
         sa.Column("created_at", UTC_DATETIME, nullable=False),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_therapists")),
+        primary_key("therapists"),
     )
     op.create_table(
         "children",
@@ -38,8 +36,8 @@ def upgrade() -> None:
         sa.Column("response_window_s", sa.Double(), nullable=True),
         sa.Column("hold_s", sa.Double(), nullable=True),
         sa.Column("created_at", UTC_DATETIME, nullable=False),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_children")),
-        sa.UniqueConstraint("code", name=op.f("uq_children_code")),
+        primary_key("children"),
+        unique("children", "code"),
     )
     op.create_table(
         "sessions",
@@ -56,19 +54,9 @@ def upgrade() -> None:
         sa.Column("created_at", UTC_DATETIME, nullable=False),
         sa.Column("started_at", UTC_DATETIME, nullable=True),
         sa.Column("ended_at", UTC_DATETIME, nullable=True),
-        sa.ForeignKeyConstraint(
-            ["child_id"],
-            ["children.id"],
-            name=op.f("fk_sessions_child_id_children"),
-            ondelete="CASCADE",
-        ),
-        sa.ForeignKeyConstraint(
-            ["therapist_id"],
-            ["therapists.id"],
-            name=op.f("fk_sessions_therapist_id_therapists"),
-            ondelete="SET NULL",
-        ),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_sessions")),
+        foreign_key("sessions", "child_id", "children", ondelete="CASCADE"),
+        foreign_key("sessions", "therapist_id", "therapists", ondelete="SET NULL"),
+        primary_key("sessions"),
     )
     op.create_index(op.f("ix_sessions_child_id"), "sessions", ["child_id"])
     op.create_index(op.f("ix_sessions_status"), "sessions", ["status"])
@@ -88,14 +76,9 @@ def upgrade() -> None:
         sa.Column("response_pose", sa.String(40), nullable=True),
         sa.Column("started_at", UTC_DATETIME, nullable=False),
         sa.Column("ended_at", UTC_DATETIME, nullable=False),
-        sa.ForeignKeyConstraint(
-            ["session_id"],
-            ["sessions.id"],
-            name=op.f("fk_trials_session_id_sessions"),
-            ondelete="CASCADE",
-        ),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_trials")),
-        sa.UniqueConstraint("session_id", "index", name=op.f("uq_trials_session_id")),
+        foreign_key("trials", "session_id", "sessions", ondelete="CASCADE"),
+        primary_key("trials"),
+        unique("trials", "session_id", "index"),
     )
     op.create_table(
         "pose_samples",
@@ -106,19 +89,9 @@ def upgrade() -> None:
         sa.Column("skeleton", sa.JSON(), nullable=False),
         sa.Column("confirmed_by", sa.String(120), nullable=True),
         sa.Column("captured_at", UTC_DATETIME, nullable=False),
-        sa.ForeignKeyConstraint(
-            ["child_id"],
-            ["children.id"],
-            name=op.f("fk_pose_samples_child_id_children"),
-            ondelete="CASCADE",
-        ),
-        sa.ForeignKeyConstraint(
-            ["session_id"],
-            ["sessions.id"],
-            name=op.f("fk_pose_samples_session_id_sessions"),
-            ondelete="SET NULL",
-        ),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_pose_samples")),
+        foreign_key("pose_samples", "child_id", "children", ondelete="CASCADE"),
+        foreign_key("pose_samples", "session_id", "sessions", ondelete="SET NULL"),
+        primary_key("pose_samples"),
     )
     op.create_index(op.f("ix_pose_samples_child_id"), "pose_samples", ["child_id"])
     op.create_table(
@@ -130,13 +103,8 @@ def upgrade() -> None:
         sa.Column("evaluation", sa.JSON(), nullable=False),
         sa.Column("active", sa.Boolean(), nullable=False),
         sa.Column("created_at", UTC_DATETIME, nullable=False),
-        sa.ForeignKeyConstraint(
-            ["child_id"],
-            ["children.id"],
-            name=op.f("fk_classifier_models_child_id_children"),
-            ondelete="CASCADE",
-        ),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_classifier_models")),
+        foreign_key("classifier_models", "child_id", "children", ondelete="CASCADE"),
+        primary_key("classifier_models"),
     )
     op.create_index(op.f("ix_classifier_models_child_id"), "classifier_models", ["child_id"])
 

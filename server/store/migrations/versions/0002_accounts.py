@@ -7,10 +7,10 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
+from server.store.migrations.schema import UTC_DATETIME, foreign_key, primary_key, unique
+
 revision: str = "0002"
 down_revision: str | None = "0001"
-
-UTC_DATETIME = sa.DateTime(timezone=True)
 
 
 def upgrade() -> None:
@@ -49,14 +49,9 @@ def upgrade() -> None:
         sa.Column("created_at", UTC_DATETIME, nullable=False),
         sa.Column("last_used_at", UTC_DATETIME, nullable=True),
         sa.Column("revoked_at", UTC_DATETIME, nullable=True),
-        sa.ForeignKeyConstraint(
-            ["therapist_id"],
-            ["therapists.id"],
-            name=op.f("fk_api_tokens_therapist_id_therapists"),
-            ondelete="CASCADE",
-        ),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_api_tokens")),
-        sa.UniqueConstraint("token_hash", name=op.f("uq_api_tokens_token_hash")),
+        foreign_key("api_tokens", "therapist_id", "therapists", ondelete="CASCADE"),
+        primary_key("api_tokens"),
+        unique("api_tokens", "token_hash"),
     )
     op.create_index(op.f("ix_api_tokens_therapist_id"), "api_tokens", ["therapist_id"])
     op.create_table(
@@ -66,14 +61,9 @@ def upgrade() -> None:
         sa.Column("token_hash", sa.String(64), nullable=False),
         sa.Column("created_at", UTC_DATETIME, nullable=False),
         sa.Column("expires_at", UTC_DATETIME, nullable=False),
-        sa.ForeignKeyConstraint(
-            ["therapist_id"],
-            ["therapists.id"],
-            name=op.f("fk_login_sessions_therapist_id_therapists"),
-            ondelete="CASCADE",
-        ),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_login_sessions")),
-        sa.UniqueConstraint("token_hash", name=op.f("uq_login_sessions_token_hash")),
+        foreign_key("login_sessions", "therapist_id", "therapists", ondelete="CASCADE"),
+        primary_key("login_sessions"),
+        unique("login_sessions", "token_hash"),
     )
     op.create_index(op.f("ix_login_sessions_therapist_id"), "login_sessions", ["therapist_id"])
     op.create_table(
@@ -82,9 +72,9 @@ def upgrade() -> None:
         sa.Column("name", sa.String(80), nullable=False),
         sa.Column("token", sa.String(64), nullable=False),
         sa.Column("created_at", UTC_DATETIME, nullable=False),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_device_pairings")),
-        sa.UniqueConstraint("name", name=op.f("uq_device_pairings_name")),
-        sa.UniqueConstraint("token", name=op.f("uq_device_pairings_token")),
+        primary_key("device_pairings"),
+        unique("device_pairings", "name"),
+        unique("device_pairings", "token"),
     )
     with op.batch_alter_table("sessions") as batch:
         batch.add_column(sa.Column("resumed_from", sa.String(32), nullable=True))

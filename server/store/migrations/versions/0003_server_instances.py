@@ -7,10 +7,10 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
+from server.store.migrations.schema import UTC_DATETIME, primary_key
+
 revision: str = "0003"
 down_revision: str | None = "0002"
-
-UTC_DATETIME = sa.DateTime(timezone=True)
 
 
 def upgrade() -> None:
@@ -21,7 +21,7 @@ def upgrade() -> None:
         sa.Column("name", sa.String(120), nullable=False),
         sa.Column("started_at", UTC_DATETIME, nullable=False),
         sa.Column("heartbeat_at", UTC_DATETIME, nullable=False),
-        sa.PrimaryKeyConstraint("id", name=op.f("pk_server_instances")),
+        primary_key("server_instances"),
     )
     # Older rows keep a null server: any start-up counts them as a dead server's.
     with op.batch_alter_table("sessions") as batch:

@@ -7,10 +7,11 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
+from server.store.migrations.schema import UTC_DATETIME, primary_key
+
 revision: str = "0004"
 down_revision: str | None = "0003"
 
-UTC_DATETIME = sa.DateTime(timezone=True)
 # Two servers may have resumed one session before this constraint: the later ones let go.
 KEEP_FIRST_RESUME = sa.text(
     "UPDATE sessions SET resumed_from = NULL WHERE resumed_from IS NOT NULL AND EXISTS ("
@@ -32,7 +33,7 @@ def upgrade() -> None:
         sa.Column("failures", sa.Integer(), nullable=False),
         sa.Column("locked_until", UTC_DATETIME, nullable=True),
         sa.Column("lockouts", sa.Integer(), nullable=False),
-        sa.PrimaryKeyConstraint("key", name=op.f("pk_login_failures")),
+        primary_key("login_failures", "key"),
     )
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
+from server.store.migrations.schema import UTC_DATETIME
+
 revision: str = "0006"
 down_revision: str | None = "0005"
 
@@ -16,7 +18,7 @@ def upgrade() -> None:
         batch.add_column(
             sa.Column("paused_s", sa.Double(), nullable=False, server_default=sa.text("0"))
         )
-        batch.add_column(sa.Column("paused_at", sa.DateTime(timezone=True), nullable=True))
+        batch.add_column(sa.Column("paused_at", UTC_DATETIME, nullable=True))
 
 
 def downgrade() -> None:

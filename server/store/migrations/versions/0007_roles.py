@@ -12,6 +12,8 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
+from server.store.migrations.schema import UTC_DATETIME, foreign_key, primary_key
+
 revision: str = "0007"
 down_revision: str | None = "0006"
 
@@ -37,26 +39,11 @@ def upgrade() -> None:
         sa.Column("child_id", sa.Integer(), nullable=False),
         sa.Column("therapist_id", sa.Integer(), nullable=False),
         sa.Column("granted_by", sa.Integer(), nullable=True),
-        sa.Column("created_at", sa.DateTime(timezone=True), nullable=False),
-        sa.ForeignKeyConstraint(
-            ["child_id"],
-            ["children.id"],
-            name=op.f("fk_child_grants_child_id_children"),
-            ondelete="CASCADE",
-        ),
-        sa.ForeignKeyConstraint(
-            ["therapist_id"],
-            ["therapists.id"],
-            name=op.f("fk_child_grants_therapist_id_therapists"),
-            ondelete="CASCADE",
-        ),
-        sa.ForeignKeyConstraint(
-            ["granted_by"],
-            ["therapists.id"],
-            name=op.f("fk_child_grants_granted_by_therapists"),
-            ondelete="SET NULL",
-        ),
-        sa.PrimaryKeyConstraint("child_id", "therapist_id", name=op.f("pk_child_grants")),
+        sa.Column("created_at", UTC_DATETIME, nullable=False),
+        foreign_key("child_grants", "child_id", "children", ondelete="CASCADE"),
+        foreign_key("child_grants", "therapist_id", "therapists", ondelete="CASCADE"),
+        foreign_key("child_grants", "granted_by", "therapists", ondelete="SET NULL"),
+        primary_key("child_grants", "child_id", "therapist_id"),
     )
     op.create_index(
         op.f("ix_child_grants_therapist_id"), "child_grants", ["therapist_id"], unique=False
