@@ -36,8 +36,26 @@ class _RobotTypes:
         return iter(self._names())
 
 
+Actions = argparse._SubParsersAction  # what add_subparsers gives: add_parser makes one action
+
+
 def _add_json(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="one JSON object per result line on stdout")
+
+
+def _add_url(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--url", help="SQLAlchemy URL (default: COMPTINE_DATABASE_URL, else the data folder's file)"
+    )
+
+
+def _group(
+    sub: Actions[argparse.ArgumentParser], name: str, summary: str
+) -> Actions[argparse.ArgumentParser]:
+    """A command made of actions (`comptine NAME ACTION`); the action lands in ``NAME_command``."""
+    return sub.add_parser(name, help=summary).add_subparsers(
+        dest=f"{name}_command", required=True, metavar="ACTION"
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -61,9 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
     serve.add_argument("--tls-key", type=Path, help="the certificate's private key (PEM)")
     serve.set_defaults(handler="serve:run")
 
-    pose = sub.add_parser("pose", help="pose estimation tools").add_subparsers(
-        dest="pose_command", required=True, metavar="ACTION"
-    )
+    pose = _group(sub, "pose", "pose estimation tools")
     detect = pose.add_parser("detect", help="keypoints per person in images, COCO-18 names")
     detect.add_argument("images", nargs="+", type=Path, metavar="IMAGE")
     detect.add_argument(
@@ -125,9 +141,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_json(evaluate)
     evaluate.set_defaults(handler="poses:evaluate")
 
-    rhymes = sub.add_parser("rhymes", help="rhyme library tools").add_subparsers(
-        dest="rhymes_command", required=True, metavar="ACTION"
-    )
+    rhymes = _group(sub, "rhymes", "rhyme library tools")
     validate = rhymes.add_parser(
         "validate", help="check rhyme files; name the file, line and field of each error"
     )
@@ -140,29 +154,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     validate.set_defaults(handler="rhymes:validate")
 
-    db = sub.add_parser("db", help="database tools").add_subparsers(
-        dest="db_command", required=True, metavar="ACTION"
-    )
+    db = _group(sub, "db", "database tools")
     upgrade = db.add_parser(
         "upgrade", help="apply pending migrations (the server also does at start-up)"
     )
-    upgrade.add_argument(
-        "--url", help="SQLAlchemy URL (default: COMPTINE_DATABASE_URL, else the data folder's file)"
-    )
+    _add_url(upgrade)
     upgrade.set_defaults(handler="db:upgrade")
 
-    robot = sub.add_parser("robot", help="the robot's records").add_subparsers(
-        dest="robot_command", required=True, metavar="ACTION"
-    )
+    robot = _group(sub, "robot", "the robot's records")
     set_down = robot.add_parser(
         "set-down",
         help="say the robot stands facing its place again (its base's heading is zero)",
     )
     set_down.set_defaults(handler="robot:set_down")
 
-    users = sub.add_parser("users", help="therapist accounts and API tokens").add_subparsers(
-        dest="users_command", required=True, metavar="ACTION"
-    )
+    users = _group(sub, "users", "therapist accounts and API tokens")
     add = users.add_parser(
         "add", help="make an account (the password is asked, or read from stdin)"
     )
@@ -179,41 +185,34 @@ def build_parser() -> argparse.ArgumentParser:
         "--password-stdin", action="store_true", help="read the password from stdin, not a prompt"
     )
     add.set_defaults(handler="users:add")
-    reset = users.add_parser(
-        "reset-password", help="print a new one-time password for an account (its logins end)"
+
+    def on_account(name: str, summary: str, handler: str) -> argparse.ArgumentParser:
+        """A `comptine users` action on one account, named first."""
+        action = users.add_parser(name, help=summary)
+        action.add_argument("username")
+        action.set_defaults(handler=f"users:{handler}")
+        return action
+
+    reset = on_account(
+        "reset-password",
+        "print a new one-time password for an account (its logins end)",
+        "reset_password",
     )
-    reset.add_argument("username")
-    reset.set_defaults(handler="users:reset_password")
-    token = users.add_parser("token", help="make an API token for an account and print it once")
-    token.add_argument("username")
+    token = on_account("token", "make an API token for an account and print it once", "token")
     token.add_argument("--name", default="cli", help="what will use the token")
-    token.set_defaults(handler="users:token")
-    listing = users.add_parser("tokens", help="list an account's API tokens (never the tokens)")
-    listing.add_argument("username")
-    listing.set_defaults(handler="users:tokens")
-    revoke = users.add_parser("revoke", help="revoke one of an account's API tokens")
-    revoke.add_argument("username")
+    listing = on_account("tokens", "list an account's API tokens (never the tokens)", "tokens")
+    revoke = on_account("revoke", "revoke one of an account's API tokens", "revoke")
     revoke.add_argument("token_id", type=int, help="the token's id (see `comptine users tokens`)")
-    revoke.set_defaults(handler="users:revoke")
-    disable = users.add_parser(
-        "disable", help="disable an account: its logins end, its tokens are revoked"
+    disable = on_account(
+        "disable", "disable an account: its logins end, its tokens are revoked", "disable"
     )
-    disable.add_argument("username")
-    disable.set_defaults(handler="users:disable")
-    enable = users.add_parser("enable", help="let a disabled account log in again")
-    enable.add_argument("username")
-    enable.set_defaults(handler="users:enable")
-    role = users.add_parser("role", help="make an account an admin or a therapist")
-    role.add_argument("username")
+    enable = on_account("enable", "let a disabled account log in again", "enable")
+    role = on_account("role", "make an account an admin or a therapist", "set_role")
     role.add_argument("role", choices=ROLES)
-    role.set_defaults(handler="users:set_role")
     accounts = users.add_parser("list", help="list the accounts, their roles and states")
     accounts.set_defaults(handler="users:list_accounts")
     for p in (add, reset, token, listing, revoke, disable, enable, role, accounts):
-        p.add_argument(
-            "--url",
-            help="SQLAlchemy URL (default: COMPTINE_DATABASE_URL, else the data folder's file)",
-        )
+        _add_url(p)
     return parser
 
 
