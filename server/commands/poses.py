@@ -10,9 +10,11 @@ classifier in :mod:`server.vision.evaluation`.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import logging
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -120,19 +122,40 @@ def train_from_dir(
 
 
 # ----- commands ------------------------------------------------------------------------
-def _load(model: str) -> PoseClassifier | None:
+class _Refused(Exception):
+    """A command cannot go on: its message goes to stderr, ``code`` is the exit status."""
+
+    def __init__(self, message: str, code: int) -> None:
+        super().__init__(message)
+        self.code = code
+
+
+def _command(run: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
+    """``run``, with a refusal printed as ``error: ...`` and its code returned."""
+
+    @functools.wraps(run)
+    def command(args: argparse.Namespace) -> int:
+        try:
+            return run(args)
+        except _Refused as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return exc.code
+
+    return command
+
+
+def _load(model: str) -> PoseClassifier:
+    """The classifier ``model`` names (exit status 2 when it does not load)."""
     try:
         return load_classifier(model)
     except ClassifierLoadError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return None
+        raise _Refused(str(exc), 2) from exc
 
 
+@_command
 def classify(args: argparse.Namespace) -> int:
     """`comptine classify --model NAME|PATH INPUT... [--json]`."""
     clf = _load(args.model)
-    if clf is None:
-        return 2
     seen = 0
     for path in iter_json_files(args.inputs):
         if not path.exists():
@@ -158,11 +181,11 @@ def classify(args: argparse.Namespace) -> int:
                 mirror = " (mirrored)" if res.mirrored else ""
                 print(f"{path}\tperson {person}\t{res.label}\t{res.confidence:.2f}{mirror}")
     if seen == 0:
-        print("error: no skeleton could be read from the inputs", file=sys.stderr)
-        return 1
+        raise _Refused("no skeleton could be read from the inputs", 1)
     return 0
 
 
+@_command
 def train(args: argparse.Namespace) -> int:
     """`comptine train --data DIR --out PATH [--folds K] [--seed S] [--base M] [--json]`."""
     if getattr(args, "base", None):
@@ -171,8 +194,7 @@ def train(args: argparse.Namespace) -> int:
     try:
         clf, cv = train_from_dir(args.data, args.out, folds=args.folds, options=options)
     except (FileNotFoundError, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+        raise _Refused(str(exc), 1) from exc
     counts = clf.metadata["training"]["samples"]
     if args.json:
         _emit(
@@ -205,8 +227,6 @@ def train(args: argparse.Namespace) -> int:
 def _train_from_base(args: argparse.Namespace) -> int:
     """`comptine train --base M`: what the personalise page's "Train" does, from a folder."""
     base = _load(args.base)
-    if base is None:
-        return 2
     try:
         data = load_labelled(args.data)
         result = train_personal(
@@ -218,8 +238,7 @@ def _train_from_base(args: argparse.Namespace) -> int:
             seed=args.seed,
         )
     except (FileNotFoundError, TrainingError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+        raise _Refused(str(exc), 1) from exc
     evaluation = result.evaluation()
     result.classifier.metadata["cross_validation"] = evaluation
     result.classifier.save(args.out)
@@ -247,19 +266,16 @@ def _train_from_base(args: argparse.Namespace) -> int:
     return 0
 
 
+@_command
 def evaluate(args: argparse.Namespace) -> int:
     """`comptine evaluate --model NAME|PATH --data DIR [--json]`."""
     clf = _load(args.model)
-    if clf is None:
-        return 2
     try:
         data = load_labelled(args.data)
     except FileNotFoundError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+        raise _Refused(str(exc), 1) from exc
     if not data:
-        print(f"error: no usable skeleton files under {args.data}", file=sys.stderr)
-        return 1
+        raise _Refused(f"no usable skeleton files under {args.data}", 1)
     ev = evaluate_labelled(clf, data)
     if args.json:
         _emit({"model": str(args.model), "data": str(args.data), **ev.to_dict()})
