@@ -6,9 +6,9 @@ import argparse
 import getpass
 import logging
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
-from datetime import timedelta
+from datetime import datetime, timedelta
 
 from pydantic import ValidationError
 
@@ -34,6 +34,30 @@ def _accounts(args: argparse.Namespace) -> Iterator[AccountStore]:
 def _fail(command: str, message: str, code: int = 1) -> int:
     print(f"comptine users {command}: {message}", file=sys.stderr)
     return code
+
+
+def _when(at: datetime | None) -> str:
+    """A time as the listings show it, "never" for none."""
+    return f"{at:%Y-%m-%d %H:%M}" if at else "never"
+
+
+def _print_listing(header: tuple[str, ...], rows: Iterable[tuple[str, ...]]) -> None:
+    """A listing on stdout: a header line, then a line per row, tab-separated."""
+    for row in (header, *rows):
+        print("\t".join(row))
+
+
+def _change(args: argparse.Namespace, command: str, change: Callable[[AccountStore], None]) -> int:
+    """Make ``change`` to the accounts: 0 when made, else 1 with the refusal (an unknown
+    account, or the store's reason) on stderr."""
+    with _accounts(args) as accounts:
+        try:
+            change(accounts)
+        except KeyError:
+            return _fail(command, f"no account {args.username!r}")
+        except AccountError as exc:
+            return _fail(command, str(exc))
+    return 0
 
 
 def add(args: argparse.Namespace) -> int:
@@ -101,11 +125,20 @@ def tokens(args: argparse.Namespace) -> int:
         if found is None:
             return _fail("tokens", f"no account {args.username!r}")
         listed = accounts.tokens(found.therapist_id)
-    print("id\tname\tprefix\tcreated\tlast used\tstate")
-    for t in listed:
-        used = f"{t.last_used_at:%Y-%m-%d %H:%M}" if t.last_used_at else "never"
-        state = "revoked" if t.revoked else "active"
-        print(f"{t.id}\t{t.name}\t{t.prefix}…\t{t.created_at:%Y-%m-%d %H:%M}\t{used}\t{state}")
+    _print_listing(
+        ("id", "name", "prefix", "created", "last used", "state"),
+        (
+            (
+                str(t.id),
+                t.name,
+                f"{t.prefix}…",
+                _when(t.created_at),
+                _when(t.last_used_at),
+                "revoked" if t.revoked else "active",
+            )
+            for t in listed
+        ),
+    )
     return 0
 
 
@@ -148,13 +181,10 @@ def enable(args: argparse.Namespace) -> int:
 
 def _set_active(args: argparse.Namespace, active: bool) -> int:
     command = "enable" if active else "disable"
-    with _accounts(args) as accounts:
-        try:
-            accounts.set_active(args.username, active)
-        except KeyError:
-            return _fail(command, f"no account {args.username!r}")
-        except AccountError as exc:
-            return _fail(command, str(exc))
+    if failed := _change(
+        args, command, lambda accounts: accounts.set_active(args.username, active)
+    ):
+        return failed
     print(f"account {args.username!r} {command}d")
     return 0
 
@@ -165,13 +195,10 @@ def set_role(args: argparse.Namespace) -> int:
     Returns:
         0; 1 for an unknown account or the last admin made a therapist.
     """
-    with _accounts(args) as accounts:
-        try:
-            accounts.set_role(args.username, args.role)
-        except KeyError:
-            return _fail("role", f"no account {args.username!r}")
-        except AccountError as exc:
-            return _fail("role", str(exc))
+    if failed := _change(
+        args, "role", lambda accounts: accounts.set_role(args.username, args.role)
+    ):
+        return failed
     print(f"account {args.username!r} is now {args.role} (open pages follow within 30 s)")
     return 0
 
@@ -184,9 +211,17 @@ def list_accounts(args: argparse.Namespace) -> int:
     """
     with _accounts(args) as accounts:
         listed = accounts.list_accounts()
-    print("username\tname\trole\tstate\tlast login")
-    for a in listed:
-        login = f"{a.last_login_at:%Y-%m-%d %H:%M}" if a.last_login_at else "never"
-        state = "active" if a.active else "disabled"
-        print(f"{a.username}\t{a.name}\t{a.role}\t{state}\t{login}")
+    _print_listing(
+        ("username", "name", "role", "state", "last login"),
+        (
+            (
+                a.username,
+                a.name,
+                a.role,
+                "active" if a.active else "disabled",
+                _when(a.last_login_at),
+            )
+            for a in listed
+        ),
+    )
     return 0
