@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import logging
 import threading
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from datetime import UTC, datetime
-from typing import Annotated, Any
+from typing import Annotated, Any, TypeVar
 
 from fastapi import APIRouter, FastAPI, HTTPException, Query, Request, Response
 from fastapi.concurrency import run_in_threadpool
@@ -57,6 +57,7 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
 
 # The app includes this router: its lifespan runs within the app's, after the services.
 router = APIRouter(lifespan=_lifespan)
+Route = TypeVar("Route", bound=Callable[..., Any])
 templates = Jinja2Templates(directory=WEB_DIR / "templates")
 
 LangQuery = Annotated[
@@ -145,12 +146,17 @@ def child_chart(
     return Response(body, media_type="image/svg+xml" if fmt == "svg" else "image/png")
 
 
-@router.get(
-    "/api/children/{child_id}/trials.csv",
-    tags=["reports"],
-    responses={**NOT_FOUND, 200: {"content": {"text/csv": {}}}},
-    response_class=Response,
-)
+def _csv_route(path: str) -> Callable[[Route], Route]:
+    """A GET route answering with an ABA data sheet (CSV), documented as such."""
+    return router.get(
+        path,
+        tags=["reports"],
+        responses={**NOT_FOUND, 200: {"content": {"text/csv": {}}}},
+        response_class=Response,
+    )
+
+
+@_csv_route("/api/children/{child_id}/trials.csv")
 def child_csv(child_id: Id, services: ServicesDep, lang: LangQuery = None) -> Response:
     """Every trial of a child as an ABA data sheet: one row per trial, a header row."""
     with _db(services)() as db:
@@ -160,12 +166,7 @@ def child_csv(child_id: Id, services: ServicesDep, lang: LangQuery = None) -> Re
         return _csv_response(text, f"comptine-{child.code}-trials.csv")
 
 
-@router.get(
-    "/api/sessions/{session_id}/trials.csv",
-    tags=["reports"],
-    responses={**NOT_FOUND, 200: {"content": {"text/csv": {}}}},
-    response_class=Response,
-)
+@_csv_route("/api/sessions/{session_id}/trials.csv")
 def session_csv(session_id: str, services: ServicesDep, lang: LangQuery = None) -> Response:
     """One stored session's trials as an ABA data sheet."""
     stats, language = _summary(services, session_id, lang)
