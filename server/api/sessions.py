@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import asyncio
 import logging
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 from fastapi import APIRouter, HTTPException
 from pydantic import ValidationError
@@ -27,6 +28,7 @@ from server.vision.recogniser import Recogniser
 logger = logging.getLogger(__name__)
 
 router = APIRouter(prefix="/api/sessions", tags=["sessions"])
+Route = TypeVar("Route", bound=Callable[..., Any])
 # Every route is async: sessions live on the event loop, and a thread-pool route would read or
 # change them from another thread while the loop runs them.
 CONFLICT: dict[int | str, dict[str, Any]] = {
@@ -193,7 +195,12 @@ def list_trials(session: SessionDep, services: ServicesDep) -> list[TrialRecord]
     return services.trials.list(session.session_id)
 
 
-@router.post("/{session_id}/start", response_model=SessionState, responses=CONFLICT)
+def _action_route(action: str) -> Callable[[Route], Route]:
+    """The route ``POST /api/sessions/{id}/<action>``: answers the session's new state, or 409."""
+    return router.post(f"/{{session_id}}/{action}", response_model=SessionState, responses=CONFLICT)
+
+
+@_action_route("start")
 async def start(session: SessionDep, services: ServicesDep, stamp: StampDep) -> Any:
     """Start playing (the robot greets the child); a session only saying its goodbye after
     its last line is ended first."""
@@ -204,44 +211,42 @@ async def start(session: SessionDep, services: ServicesDep, stamp: StampDep) -> 
     return session.snapshot()
 
 
-@router.post("/{session_id}/pause", response_model=SessionState, responses=CONFLICT)
+@_action_route("pause")
 async def pause(session: SessionDep, services: ServicesDep, me: TherapistDep) -> Any:
     """Pause: the robot stops and rests. Anyone may pause any session (a stop only makes
     things safer); a session you do not see answers without its child."""
     return await _safe_act(session, "pause", services, me, None)
 
 
-@router.post("/{session_id}/resume", response_model=SessionState, responses=CONFLICT)
-async def resume(session: SessionDep, stamp: StampDep) -> Any:
-    """Resume a paused session at the current line."""
-    return await _act(session, "resume", stamp)
+# The actions that take nothing but the session: one route each, named after its action.
+PLAIN_ACTIONS = {
+    "resume": "Resume a paused session at the current line.",
+    "repeat": "Play the current line again from its first demonstration.",
+    "skip": "Record the current line as skipped and go to the next.",
+    "previous": "Go back one line.",
+}
 
 
-@router.post("/{session_id}/repeat", response_model=SessionState, responses=CONFLICT)
-async def repeat(session: SessionDep, stamp: StampDep) -> Any:
-    """Play the current line again from its first demonstration."""
-    return await _act(session, "repeat", stamp)
+def _add_plain_action(action: str, doc: str) -> None:
+    async def route(session: SessionDep, stamp: StampDep) -> Any:
+        return await _act(session, action, stamp)
+
+    route.__name__ = route.__qualname__ = action
+    route.__doc__ = doc
+    _action_route(action)(route)
 
 
-@router.post("/{session_id}/skip", response_model=SessionState, responses=CONFLICT)
-async def skip(session: SessionDep, stamp: StampDep) -> Any:
-    """Record the current line as skipped and go to the next."""
-    return await _act(session, "skip", stamp)
+for _name, _doc in PLAIN_ACTIONS.items():
+    _add_plain_action(_name, _doc)
 
 
-@router.post("/{session_id}/previous", response_model=SessionState, responses=CONFLICT)
-async def previous(session: SessionDep, stamp: StampDep) -> Any:
-    """Go back one line."""
-    return await _act(session, "previous", stamp)
-
-
-@router.post("/{session_id}/override", response_model=SessionState, responses=CONFLICT)
+@_action_route("override")
 async def override(session: SessionDep, body: Override, me: TherapistDep, stamp: StampDep) -> Any:
     """Replace the verdict of the current trial (or else the last one), in your name."""
     return await _act(session, "override", stamp, {**body.model_dump(), "by": me.name})
 
 
-@router.post("/{session_id}/stop", response_model=SessionState, responses=CONFLICT)
+@_action_route("stop")
 async def stop(
     session: SessionDep, services: ServicesDep, me: TherapistDep, stamp: StampDep
 ) -> Any:
