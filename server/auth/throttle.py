@@ -38,6 +38,26 @@ class Throttle(Protocol):
         """Forget the keys' failures."""
 
 
+class _Limits:
+    """What both throttles count against, and how long a lockout lasts."""
+
+    def __init__(self, max_failures: int, window_s: float, lockout_s: float) -> None:
+        """Args:
+        max_failures: failures allowed in the window before a lockout.
+        window_s: the window's length.
+        lockout_s: the first lockout's length (each further one doubles, up to an hour).
+        """
+        self._max = max_failures
+        self._window_s = window_s
+        self._lockout = lockout_s
+
+    def _lock_for(self, key: str, lockouts: int) -> float:
+        """The seconds ``key`` is now locked for, after ``lockouts`` earlier lockouts (logged)."""
+        wait = min(self._lockout * 2**lockouts, MAX_LOCKOUT_S)
+        logger.warning("login locked for %.0f s after repeated failures: %s", wait, key)
+        return wait
+
+
 @dataclass
 class _Record:
     failures: list[float] = field(default_factory=list)
@@ -45,7 +65,7 @@ class _Record:
     lockouts: int = 0
 
 
-class LoginThrottle:
+class LoginThrottle(_Limits):
     """Counts failed logins per key (a username, an address) in a sliding window.
 
     After ``max_failures`` failures within ``window_s`` the key is locked for ``lockout_s``,
@@ -63,14 +83,10 @@ class LoginThrottle:
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
         """Args:
-        max_failures: failures allowed in the window before a lockout.
-        window_s: the window's length.
-        lockout_s: the first lockout's length.
+        max_failures, window_s, lockout_s: the limits (see :class:`_Limits`).
         clock: a monotonic time source (tests pass their own).
         """
-        self._max = max_failures
-        self._window = window_s
-        self._lockout = lockout_s
+        super().__init__(max_failures, window_s, lockout_s)
         self._clock = clock
         self._lock = threading.Lock()
         self._records: dict[str, _Record] = {}
@@ -88,14 +104,12 @@ class LoginThrottle:
         with self._lock:
             for key in keys:
                 record = self._records.setdefault(key, _Record())
-                record.failures = [t for t in record.failures if now - t < self._window]
+                record.failures = [t for t in record.failures if now - t < self._window_s]
                 record.failures.append(now)
                 if len(record.failures) >= self._max:
-                    wait = min(self._lockout * 2**record.lockouts, MAX_LOCKOUT_S)
-                    record.locked_until = now + wait
+                    record.locked_until = now + self._lock_for(key, record.lockouts)
                     record.lockouts += 1
                     record.failures.clear()
-                    logger.warning("login locked for %.0f s after repeated failures: %s", wait, key)
 
     def succeeded(self, *keys: str) -> None:
         """Forget the keys' failures."""
@@ -104,7 +118,7 @@ class LoginThrottle:
                 self._records.pop(key, None)
 
 
-class StoredLoginThrottle:
+class StoredLoginThrottle(_Limits):
     """:class:`LoginThrottle`'s limits, counted in the ``login_failures`` table: the window
     starts at the first failure counted (one row per key, not one per failure), and times are
     wall-clock UTC (the servers sharing the table have no common monotonic clock).
@@ -124,15 +138,12 @@ class StoredLoginThrottle:
     ) -> None:
         """Args:
         sessions: the database.
-        max_failures: failures allowed in the window before a lockout.
-        window_s: the window's length.
-        lockout_s: the first lockout's length.
+        max_failures, window_s, lockout_s: the limits (see :class:`_Limits`).
         clock: the current UTC time (tests pass their own).
         """
+        super().__init__(max_failures, window_s, lockout_s)
         self._sessions = sessions
-        self._max = max_failures
         self._window = timedelta(seconds=window_s)
-        self._lockout = lockout_s
         self._clock = clock
 
     def retry_after(self, *keys: str) -> float:
@@ -167,11 +178,9 @@ class StoredLoginThrottle:
                 row.window_start, row.failures = now, 0
             row.failures += 1
             if row.failures >= self._max:
-                wait = min(self._lockout * 2**row.lockouts, MAX_LOCKOUT_S)
-                row.locked_until = now + timedelta(seconds=wait)
+                row.locked_until = now + timedelta(seconds=self._lock_for(key, row.lockouts))
                 row.lockouts += 1
                 row.window_start, row.failures = now, 0
-                logger.warning("login locked for %.0f s after repeated failures: %s", wait, key)
 
         rows.count_failure(self._sessions, key, now, count)
 
