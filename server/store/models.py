@@ -102,34 +102,34 @@ class Therapist(Base):
     last_login_at: Mapped[datetime | None]
 
 
-class ApiToken(Base):
+class _HashedCredential:
+    """What a secret an account authenticates with keeps: the account and the secret's
+    SHA-256, never the secret itself."""
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    therapist_id: Mapped[int] = mapped_column(
+        ForeignKey("therapists.id", ondelete="CASCADE"), index=True
+    )
+    token_hash: Mapped[str] = mapped_column(String(64), unique=True)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class ApiToken(_HashedCredential, Base):
     """A bearer token for REST scripts, stored as its SHA-256 (the token is shown once)."""
 
     __tablename__ = "api_tokens"
 
-    id: Mapped[int] = mapped_column(primary_key=True)
-    therapist_id: Mapped[int] = mapped_column(
-        ForeignKey("therapists.id", ondelete="CASCADE"), index=True
-    )
     name: Mapped[str] = mapped_column(String(80), doc="what the token is for")
-    token_hash: Mapped[str] = mapped_column(String(64), unique=True)
     prefix: Mapped[str] = mapped_column(String(12), doc="its first characters, to tell it apart")
-    created_at: Mapped[datetime] = mapped_column(default=utcnow)
     last_used_at: Mapped[datetime | None]
     revoked_at: Mapped[datetime | None]
 
 
-class LoginSession(Base):
+class LoginSession(_HashedCredential, Base):
     """A dashboard login: the cookie holds a random token, the table its SHA-256."""
 
     __tablename__ = "login_sessions"
 
-    id: Mapped[int] = mapped_column(primary_key=True)
-    therapist_id: Mapped[int] = mapped_column(
-        ForeignKey("therapists.id", ondelete="CASCADE"), index=True
-    )
-    token_hash: Mapped[str] = mapped_column(String(64), unique=True)
-    created_at: Mapped[datetime] = mapped_column(default=utcnow)
     expires_at: Mapped[datetime]
 
 
