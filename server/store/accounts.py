@@ -15,7 +15,7 @@ from sqlalchemy import delete, func, select, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from server.store.engine import SessionFactory
+from server.store.engine import SessionFactory, add_row, all_rows
 from server.store.models import ApiToken, DevicePairing, LoginSession, Therapist, utcnow
 
 PasswordCheck = Callable[[str | None], tuple[bool, str | None]]
@@ -67,10 +67,7 @@ def insert_account(
         role=role,
     )
     try:
-        with sessions.begin() as db:
-            db.add(row)
-            db.flush()
-            return row
+        return add_row(sessions, row)
     except IntegrityError:
         raise UsernameTaken(username) from None
 
@@ -188,8 +185,7 @@ def set_role(sessions: SessionFactory, username: str, role: str) -> None:
 
 def list_accounts(sessions: SessionFactory) -> list[Therapist]:
     """Every account, by username."""
-    with sessions() as db:
-        return list(db.scalars(select(Therapist).order_by(Therapist.username)))
+    return all_rows(sessions, select(Therapist).order_by(Therapist.username))
 
 
 def find_account(sessions: SessionFactory, username: str) -> Therapist | None:
@@ -267,10 +263,7 @@ def insert_token(
 ) -> int:
     """Store a new API token; returns its id."""
     row = ApiToken(therapist_id=therapist_id, name=name, token_hash=token_hash, prefix=prefix)
-    with sessions.begin() as db:
-        db.add(row)
-        db.flush()
-        return row.id
+    return add_row(sessions, row).id
 
 
 def use_token(sessions: SessionFactory, token_hash: str) -> Therapist | None:

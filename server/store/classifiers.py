@@ -12,7 +12,7 @@ from typing import Any
 
 from sqlalchemy import select, update
 
-from server.store.engine import SessionFactory
+from server.store.engine import SessionFactory, add_row, all_rows
 from server.store.models import ClassifierModel
 
 
@@ -24,24 +24,22 @@ def insert_model(
     evaluation: dict[str, Any],
 ) -> ClassifierModel:
     """Store a model for a child, not active."""
-    with sessions.begin() as db:
-        row = ClassifierModel(
+    return add_row(
+        sessions,
+        ClassifierModel(
             child_id=child_id, name=name, params=params, evaluation=evaluation, active=False
-        )
-        db.add(row)
-        db.flush()
-        return row
+        ),
+    )
 
 
 def child_models(sessions: SessionFactory, child_id: int) -> list[ClassifierModel]:
     """The child's models, oldest first."""
-    query = (
+    return all_rows(
+        sessions,
         select(ClassifierModel)
         .where(ClassifierModel.child_id == child_id)
-        .order_by(ClassifierModel.created_at, ClassifierModel.id)
+        .order_by(ClassifierModel.created_at, ClassifierModel.id),
     )
-    with sessions() as db:
-        return list(db.scalars(query))
 
 
 def child_model(sessions: SessionFactory, child_id: int, model_id: int) -> ClassifierModel | None:
@@ -78,8 +76,9 @@ def deactivate_all(sessions: SessionFactory, child_id: int) -> None:
 
 def active_models(sessions: SessionFactory) -> list[ClassifierModel]:
     """Every child's active model."""
-    query = select(ClassifierModel).where(
-        ClassifierModel.active.is_(True), ClassifierModel.child_id.is_not(None)
+    return all_rows(
+        sessions,
+        select(ClassifierModel).where(
+            ClassifierModel.active.is_(True), ClassifierModel.child_id.is_not(None)
+        ),
     )
-    with sessions() as db:
-        return list(db.scalars(query))

@@ -2,16 +2,17 @@
 
 Also the names the layers above the store type their arguments and catch errors with, so
 that they import no SQLAlchemy themselves: :data:`SessionFactory`, :data:`DbSession`,
-:data:`StoreError`, :data:`Conflict`.
+:data:`StoreError`, :data:`Conflict`; and the two steps every repository takes,
+:func:`add_row` and :func:`all_rows`.
 """
 
 from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import Any, TypeAlias
+from typing import Any, TypeAlias, TypeVar
 
-from sqlalchemy import Engine, create_engine, event, make_url
+from sqlalchemy import Engine, Select, create_engine, event, make_url
 from sqlalchemy.exc import IntegrityError, SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
@@ -25,6 +26,8 @@ StoreError: TypeAlias = SQLAlchemyError
 """Any database error (unreachable, locked, refused)."""
 Conflict: TypeAlias = IntegrityError
 """A write a constraint refused (a unique key taken, a row referred to gone meanwhile)."""
+
+Row = TypeVar("Row")
 
 
 def make_engine(url: str) -> Engine:
@@ -68,3 +71,21 @@ def _sqlite_pragmas(dbapi_connection: Any, connection_record: Any) -> None:
 def make_session_factory(engine: Engine) -> sessionmaker[Session]:
     """A session factory whose objects stay readable after commit."""
     return sessionmaker(engine, expire_on_commit=False)
+
+
+def add_row(sessions: SessionFactory, row: Row) -> Row:
+    """Store ``row`` in a transaction of its own; it comes back with its id and defaults set.
+
+    Raises:
+        Conflict: a constraint refused it.
+    """
+    with sessions.begin() as db:
+        db.add(row)
+        db.flush()
+        return row
+
+
+def all_rows(sessions: SessionFactory, query: Select[Row]) -> list[Row]:
+    """Every row ``query`` selects, in a session of its own."""
+    with sessions() as db:
+        return list(db.scalars(query))

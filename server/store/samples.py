@@ -11,7 +11,7 @@ from typing import Any
 
 from sqlalchemy import select
 
-from server.store.engine import SessionFactory
+from server.store.engine import SessionFactory, add_row, all_rows
 from server.store.models import PoseSample
 
 
@@ -25,28 +25,26 @@ def insert_sample(
     session_id: str | None,
 ) -> PoseSample:
     """Store one sample of an existing child (its id and capture time set)."""
-    with sessions.begin() as db:
-        row = PoseSample(
+    return add_row(
+        sessions,
+        PoseSample(
             child_id=child_id,
             pose_id=pose_id,
             skeleton=document,
             confirmed_by=confirmed_by,
             session_id=session_id,
-        )
-        db.add(row)
-        db.flush()
-        return row
+        ),
+    )
 
 
 def child_samples(sessions: SessionFactory, child_id: int) -> list[PoseSample]:
     """The child's samples, oldest first."""
-    query = (
+    return all_rows(
+        sessions,
         select(PoseSample)
         .where(PoseSample.child_id == child_id)
-        .order_by(PoseSample.captured_at, PoseSample.id)
+        .order_by(PoseSample.captured_at, PoseSample.id),
     )
-    with sessions() as db:
-        return list(db.scalars(query))
 
 
 def delete_sample(sessions: SessionFactory, child_id: int, sample_id: int) -> bool:
