@@ -241,24 +241,35 @@ async def erase(
     return Response(status_code=204)
 
 
-@router.get("/reports/children/{child_id}", response_class=HTMLResponse, include_in_schema=False)
+def _page_route(path: str) -> Callable[[Route], Route]:
+    """A GET route answering with a report page (HTML, left out of /docs)."""
+    return router.get(path, response_class=HTMLResponse, include_in_schema=False)
+
+
+def _render(request: Request, template: str, language: str, **context: Any) -> HTMLResponse:
+    """A report page in ``language``: its template gets the words and the language too."""
+    return templates.TemplateResponse(
+        request, template, {"w": words(language), "language": language, **context}
+    )
+
+
+@_page_route("/reports/children/{child_id}")
 def child_page(
     request: Request, child_id: Id, services: ServicesDep, lang: LangQuery = None
 ) -> HTMLResponse:
     """The progress report page: charts, a table per session, downloads, erasure."""
     report, language = _report(services, child_id, lang)
-    labels = _labels(services, language)
-    context = {
-        "w": words(language),
-        "language": language,
-        "report": report_json(report, labels, language=language),
-        "charts": CHART_NAMES,
-        "rhymes": {r.id: r.title for r in services.library.rhymes.values()},
-    }
-    return templates.TemplateResponse(request, "report_child.html", context)
+    return _render(
+        request,
+        "report_child.html",
+        language,
+        report=report_json(report, _labels(services, language), language=language),
+        charts=CHART_NAMES,
+        rhymes={r.id: r.title for r in services.library.rhymes.values()},
+    )
 
 
-@router.get("/reports/sessions/{session_id}", response_class=HTMLResponse, include_in_schema=False)
+@_page_route("/reports/sessions/{session_id}")
 def session_page(
     request: Request, session_id: str, services: ServicesDep, lang: LangQuery = None
 ) -> HTMLResponse:
@@ -272,19 +283,19 @@ def session_page(
             if found is not None:
                 child = {"id": found.id, "code": found.code, "display_name": found.display_name}
     rhyme = services.library.rhymes.get(stats.rhyme_id)
-    context = {
-        "w": words(language),
-        "language": language,
-        "child": child,
-        "session": session_json(
+    return _render(
+        request,
+        "report_session.html",
+        language,
+        child=child,
+        session=session_json(
             stats,
             labels,
             language=language,
             trials=True,
             phrases=services.library.fix_phrases(language),
         ),
-        "rhyme_title": rhyme.title if rhyme is not None else stats.rhyme_id,
-        "outcomes": [*SCORED_OUTCOMES, "skipped"],
-        "symbols": OUTCOME_SYMBOLS,
-    }
-    return templates.TemplateResponse(request, "report_session.html", context)
+        rhyme_title=rhyme.title if rhyme is not None else stats.rhyme_id,
+        outcomes=[*SCORED_OUTCOMES, "skipped"],
+        symbols=OUTCOME_SYMBOLS,
+    )
