@@ -15,7 +15,7 @@ from sqlalchemy import delete, func, select, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from server.store.engine import SessionFactory, add_row, all_rows
+from server.store.engine import SessionFactory, add_row, all_rows, get_row
 from server.store.models import ApiToken, DevicePairing, LoginSession, Therapist, utcnow
 
 PasswordCheck = Callable[[str | None], tuple[bool, str | None]]
@@ -118,9 +118,7 @@ def set_password_hash(sessions: SessionFactory, therapist_id: int, password_hash
         KeyError: no such account.
     """
     with sessions.begin() as db:
-        row = db.get(Therapist, therapist_id)
-        if row is None:
-            raise KeyError(therapist_id)
+        row = get_row(db, Therapist, therapist_id)
         row.password_hash = password_hash
         row.must_change_password = False
         _end_logins(db, therapist_id)

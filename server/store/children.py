@@ -18,6 +18,7 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, sessionmaker
 
 from server.store.access import Viewer, sees_child
+from server.store.engine import get_row
 from server.store.models import Child, SessionRow
 
 logger = logging.getLogger(__name__)
@@ -189,9 +190,7 @@ def get_child(sessions: sessionmaker[Session], child_id: int) -> ChildRecord:
         KeyError: no such child.
     """
     with sessions() as db:
-        child = db.get(Child, child_id)
-        if child is None:
-            raise KeyError(child_id)
+        child = get_row(db, Child, child_id)
         return _record(child, *_counts(db, [child_id]).get(child_id, (0, None)))
 
 
@@ -227,9 +226,7 @@ def update_child(
     """
     try:
         with sessions.begin() as db:
-            child = db.get(Child, child_id)
-            if child is None:
-                raise KeyError(child_id)
+            child = get_row(db, Child, child_id)
             code = changes.get("code")
             if code is not None and code != child.code:
                 if _code_taken(db, code, besides=child_id):

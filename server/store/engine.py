@@ -2,8 +2,8 @@
 
 Also the names the layers above the store type their arguments and catch errors with, so
 that they import no SQLAlchemy themselves: :data:`SessionFactory`, :data:`DbSession`,
-:data:`StoreError`, :data:`Conflict`; and the two steps every repository takes,
-:func:`add_row` and :func:`all_rows`.
+:data:`StoreError`, :data:`Conflict`; and the steps every repository takes,
+:func:`add_row`, :func:`all_rows` and :func:`get_row`.
 """
 
 from __future__ import annotations
@@ -89,3 +89,15 @@ def all_rows(sessions: SessionFactory, query: Select[Row]) -> list[Row]:
     """Every row ``query`` selects, in a session of its own."""
     with sessions() as db:
         return list(db.scalars(query))
+
+
+def get_row(db: DbSession, model: type[Row], key: Any) -> Row:
+    """The row of ``model`` whose primary key is ``key``.
+
+    Raises:
+        KeyError: no such row (its argument the key).
+    """
+    row = db.get(model, key)
+    if row is None:
+        raise KeyError(key)
+    return row

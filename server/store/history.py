@@ -17,6 +17,7 @@ from sqlalchemy.orm import Session, sessionmaker
 
 from server.game.records import OUTCOMES, TrialRecord
 from server.store.access import Viewer, sees_session
+from server.store.engine import get_row
 from server.store.models import Child, SessionRow, TrialRow
 from server.store.trials import row_to_record
 
@@ -172,9 +173,7 @@ def get_stored(sessions: sessionmaker[Session], session_id: str) -> StoredSessio
         KeyError: no such session.
     """
     with sessions() as db:
-        row = db.get(SessionRow, session_id)
-        if row is None:
-            raise KeyError(session_id)
+        row = get_row(db, SessionRow, session_id)
         code = row.child.code if row.child is not None else None
         counts = _outcome_counts(db, [row.id])[row.id]
         summary = _summary(row, code, counts, _resumed_by(db, [row.id]).get(row.id))

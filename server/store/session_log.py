@@ -17,6 +17,7 @@ from sqlalchemy.orm import Session, sessionmaker
 from server.game.manager import JournalUnavailable, OpenConflict
 from server.game.settings import SessionSettings
 from server.library.rhymes import Rhyme
+from server.store.engine import get_row
 from server.store.instances import DEAD_AFTER_S, UNFINISHED, ServerIdentity, sweep
 from server.store.models import Child, SessionRow, TrialRow, utcnow
 
@@ -279,9 +280,7 @@ class SqlSessionLog:
             KeyError: no such session.
         """
         with self._sessions() as db:
-            row = db.get(SessionRow, session_id)
-            if row is None:
-                raise KeyError(session_id)
+            row = get_row(db, SessionRow, session_id)
             # Trials are numbered from 0 without gaps: the next one's number is the count.
             count = db.scalar(
                 select(func.count()).select_from(TrialRow).where(TrialRow.session_id == row.id)
