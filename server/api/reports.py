@@ -9,6 +9,7 @@ own when the server starts (see :func:`server.reports.charts.warm_up`), never on
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import threading
 from collections.abc import AsyncIterator, Callable
@@ -86,10 +87,10 @@ def _labels(services: Services, language: str) -> dict[str, str]:
 
 
 def _child(db: DbSession, child_id: int) -> Child:
-    child = child_row(db, child_id)
-    if child is None:
-        raise HTTPException(404, f"no child {child_id}")
-    return child
+    try:
+        return child_row(db, child_id)
+    except KeyError:
+        raise HTTPException(404, f"no child {child_id}") from None
 
 
 def _report(services: Services, child_id: int, lang: str | None) -> tuple[ChildReport, str]:
@@ -278,10 +279,9 @@ def session_page(
     labels = _labels(services, language)
     child = None
     if stats.child_id is not None:
-        with _db(services)() as db:
+        with _db(services)() as db, contextlib.suppress(KeyError):  # no such child: none shown
             found = child_row(db, stats.child_id)
-            if found is not None:
-                child = {"id": found.id, "code": found.code, "display_name": found.display_name}
+            child = {"id": found.id, "code": found.code, "display_name": found.display_name}
     rhyme = services.library.rhymes.get(stats.rhyme_id)
     return _render(
         request,

@@ -139,8 +139,6 @@ def session_trials_csv(
         KeyError: no such session.
     """
     session = session_row(db, session_id)
-    if session is None:
-        raise KeyError(session_id)
     return _csv(_trial_rows(db, [session]), _codes(db, [session]), labels, language)
 
 
@@ -152,8 +150,7 @@ def child_trials_csv(
     Raises:
         KeyError: no such child.
     """
-    if child_row(db, child_id) is None:
-        raise KeyError(child_id)
+    child_row(db, child_id)  # KeyError when there is none
     sessions = child_session_rows(db, child_id)
     return _csv(_trial_rows(db, sessions), _codes(db, sessions), labels, language)
 
@@ -173,8 +170,6 @@ def child_document(db: DbSession, child_id: int, *, exported_at: datetime) -> di
         KeyError: no such child.
     """
     child = child_row(db, child_id)
-    if child is None:
-        raise KeyError(child_id)
     sessions = child_session_rows(db, child_id, in_order=True)
     trials = {
         sid: [row_dict(t, leave_out=("session_id",)) for t in found]

@@ -264,8 +264,6 @@ def session_summary(db: DbSession, session_id: str) -> SessionStats:
         KeyError: no such session.
     """
     row = session_row(db, session_id)
-    if row is None:
-        raise KeyError(session_id)
     return _session_stats(row, trials_by_session(db, [row.id])[row.id])
 
 
@@ -276,8 +274,6 @@ def child_report(db: DbSession, child_id: int) -> ChildReport:
         KeyError: no such child.
     """
     child = child_row(db, child_id)
-    if child is None:
-        raise KeyError(child_id)
     rows = child_session_rows(db, child_id)
     trials = trials_by_session(db, [r.id for r in rows])
     sessions = sorted(

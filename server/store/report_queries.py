@@ -15,6 +15,7 @@ from typing import Any
 from sqlalchemy import ColumnElement, and_, inspect, or_, select
 from sqlalchemy.orm import Session
 
+from server.store.engine import get_row
 from server.store.models import Base, Child, ClassifierModel, PoseSample, SessionRow, TrialRow
 
 
@@ -30,14 +31,22 @@ def child_sessions_clause(child_id: int) -> ColumnElement[bool]:
     )
 
 
-def child_row(db: Session, child_id: int) -> Child | None:
-    """The child's record, if any."""
-    return db.get(Child, child_id)
+def child_row(db: Session, child_id: int) -> Child:
+    """The child's record.
+
+    Raises:
+        KeyError: no such child.
+    """
+    return get_row(db, Child, child_id)
 
 
-def session_row(db: Session, session_id: str) -> SessionRow | None:
-    """The stored session, if any."""
-    return db.get(SessionRow, session_id)
+def session_row(db: Session, session_id: str) -> SessionRow:
+    """The stored session.
+
+    Raises:
+        KeyError: no such session.
+    """
+    return get_row(db, SessionRow, session_id)
 
 
 def child_session_rows(db: Session, child_id: int, *, in_order: bool = False) -> list[SessionRow]:
