@@ -49,12 +49,9 @@ COLOURS: dict[str, str] = {
     "incorrect": "#D55E00",
     "no_response": "#999999",
 }
-HATCHES: dict[str, str] = {
-    "independent_correct": "",
-    "prompted_correct": "//",
-    "incorrect": "xx",
-    "no_response": "..",
-}
+# Hatches tell a bar's four parts apart in print (and to the colour-blind): in this order.
+HATCH_ORDER = ("", "//", "xx", "..")
+HATCHES: dict[str, str] = dict(zip(COLOURS, HATCH_ORDER, strict=True))
 PROMPT_COLOUR = "#CC79A7"
 LATENCY_COLOUR = "#0072B2"
 CAUSE_COLOURS: dict[str, str] = {
@@ -63,12 +60,7 @@ CAUSE_COLOURS: dict[str, str] = {
     "attempted": "#D55E00",
     "no_movement": "#0072B2",
 }
-CAUSE_HATCHES: dict[str, str] = {
-    "absent": "",
-    "inattentive": "//",
-    "attempted": "xx",
-    "no_movement": "..",
-}
+CAUSE_HATCHES: dict[str, str] = dict(zip(CAUSE_COLOURS, HATCH_ORDER, strict=True))
 # One line per pose: Okabe-Ito colours, and a marker each so the lines stay apart in print.
 # All eight, so the eight poses of the rhyme never share a colour (yellow is kept last: it is
 # the faintest on white).
