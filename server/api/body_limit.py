@@ -20,6 +20,8 @@ from starlette.datastructures import Headers
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from server.asgi import ScopeMiddleware
+
 # Every form and JSON body of the API is a few KB; the notes field is the longest text.
 DEFAULT_LIMIT = 1024 * 1024
 # A classifier trained offline and uploaded for a child (server/api/personalise.py).
@@ -40,7 +42,7 @@ def _too_large(limit: int) -> str:
     return f"request body over {limit // 1024} KiB: refused"
 
 
-class BodyLimit:
+class BodyLimit(ScopeMiddleware):
     """Answers 413 to a body over its route's limit, reading at most the limit."""
 
     def __init__(self, app: ASGIApp, *, timeout_s: float = 60.0) -> None:
@@ -48,13 +50,11 @@ class BodyLimit:
         app: the application.
         timeout_s: the whole body is in at the latest this long after the head.
         """
-        self.app = app
+        super().__init__(app)
         self.timeout_s = timeout_s
 
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
+    async def handle(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Answer the request, its body counted against its route's limit as it arrives."""
         limit = limit_for(scope["method"], scope["path"])
         announced = Headers(scope=scope).get("content-length", "")
         if announced.isdigit() and int(announced) > limit:

@@ -14,6 +14,7 @@ import re
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from server.asgi import ScopeMiddleware
 from server.game.hub import encode
 from server.vision.cameras.browser.limits import MAX_JPEG_BYTES
 
@@ -75,21 +76,21 @@ def refusal(text: str, limit: int = MAX_FRAME_CHARS) -> str | None:
     return None
 
 
-class FrameLimits:
+class FrameLimits(ScopeMiddleware):
     """Refuses over-large or over-nested WebSocket text frames with an ``error`` reply."""
+
+    scope_type = "websocket"
 
     def __init__(self, app: ASGIApp, *, limit: int = MAX_FRAME_CHARS) -> None:
         """Args:
         app: the app behind.
         limit: the largest frame, in characters (:func:`frame_limit`).
         """
-        self.app = app
+        super().__init__(app)
         self.limit = limit
 
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "websocket":
-            await self.app(scope, receive, send)
-            return
+    async def handle(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Serve the socket, refusing each frame over the limits."""
 
         async def checked_receive() -> Message:
             while True:

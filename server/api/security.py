@@ -14,6 +14,7 @@ from starlette.responses import JSONResponse
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from server.api.guards.credentials import SESSION_COOKIE
+from server.asgi import ScopeMiddleware
 from server.auth.origin import from_own_page
 
 logger = logging.getLogger(__name__)
@@ -81,16 +82,11 @@ def _needs_check(scope: Scope, headers: Headers) -> bool:
     return f"{SESSION_COOKIE}=" in headers.get("cookie", "")
 
 
-class SecurityHeaders:
+class SecurityHeaders(ScopeMiddleware):
     """Adds the security headers to every HTTP response (pages, API, static files)."""
 
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
+    async def handle(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Answer the request, its response's head carrying the headers."""
         path: str = scope["path"]
         request_headers = Headers(scope=scope)
 

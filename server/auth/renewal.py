@@ -8,22 +8,19 @@ cookie FastAPI gathers from dependencies, so this middleware adds it to the answ
 from __future__ import annotations
 
 from starlette.datastructures import MutableHeaders
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.types import Message, Receive, Scope, Send
+
+from server.asgi import ScopeMiddleware
 
 # The key, in the request's state, of the Set-Cookie value to send with the answer.
 RENEWED_COOKIE = "renewed_login_cookie"
 
 
-class LoginRenewal:
+class LoginRenewal(ScopeMiddleware):
     """Sends the cookie of a login the request renewed (pages and API alike)."""
 
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
+    async def handle(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Answer the request, with the renewed login's cookie if there is one."""
         state = scope.setdefault("state", {})
 
         async def send_with_cookie(message: Message) -> None:
