@@ -9,12 +9,13 @@ own when the server starts (see :func:`server.reports.charts.warm_up`), never on
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import threading
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from datetime import UTC, datetime
-from typing import Annotated, Any
+from typing import Annotated, Any, TypeVar
 
 from fastapi import APIRouter, FastAPI, HTTPException, Query, Request, Response
 from fastapi.concurrency import run_in_threadpool
@@ -57,6 +58,7 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
 
 # The app includes this router: its lifespan runs within the app's, after the services.
 router = APIRouter(lifespan=_lifespan)
+Route = TypeVar("Route", bound=Callable[..., Any])
 templates = Jinja2Templates(directory=WEB_DIR / "templates")
 
 LangQuery = Annotated[
@@ -85,10 +87,10 @@ def _labels(services: Services, language: str) -> dict[str, str]:
 
 
 def _child(db: DbSession, child_id: int) -> Child:
-    child = child_row(db, child_id)
-    if child is None:
-        raise HTTPException(404, f"no child {child_id}")
-    return child
+    try:
+        return child_row(db, child_id)
+    except KeyError:
+        raise HTTPException(404, f"no child {child_id}") from None
 
 
 def _report(services: Services, child_id: int, lang: str | None) -> tuple[ChildReport, str]:
@@ -145,12 +147,17 @@ def child_chart(
     return Response(body, media_type="image/svg+xml" if fmt == "svg" else "image/png")
 
 
-@router.get(
-    "/api/children/{child_id}/trials.csv",
-    tags=["reports"],
-    responses={**NOT_FOUND, 200: {"content": {"text/csv": {}}}},
-    response_class=Response,
-)
+def _csv_route(path: str) -> Callable[[Route], Route]:
+    """A GET route answering with an ABA data sheet (CSV), documented as such."""
+    return router.get(
+        path,
+        tags=["reports"],
+        responses={**NOT_FOUND, 200: {"content": {"text/csv": {}}}},
+        response_class=Response,
+    )
+
+
+@_csv_route("/api/children/{child_id}/trials.csv")
 def child_csv(child_id: Id, services: ServicesDep, lang: LangQuery = None) -> Response:
     """Every trial of a child as an ABA data sheet: one row per trial, a header row."""
     with _db(services)() as db:
@@ -160,12 +167,7 @@ def child_csv(child_id: Id, services: ServicesDep, lang: LangQuery = None) -> Re
         return _csv_response(text, f"comptine-{child.code}-trials.csv")
 
 
-@router.get(
-    "/api/sessions/{session_id}/trials.csv",
-    tags=["reports"],
-    responses={**NOT_FOUND, 200: {"content": {"text/csv": {}}}},
-    response_class=Response,
-)
+@_csv_route("/api/sessions/{session_id}/trials.csv")
 def session_csv(session_id: str, services: ServicesDep, lang: LangQuery = None) -> Response:
     """One stored session's trials as an ABA data sheet."""
     stats, language = _summary(services, session_id, lang)
@@ -240,24 +242,35 @@ async def erase(
     return Response(status_code=204)
 
 
-@router.get("/reports/children/{child_id}", response_class=HTMLResponse, include_in_schema=False)
+def _page_route(path: str) -> Callable[[Route], Route]:
+    """A GET route answering with a report page (HTML, left out of /docs)."""
+    return router.get(path, response_class=HTMLResponse, include_in_schema=False)
+
+
+def _render(request: Request, template: str, language: str, **context: Any) -> HTMLResponse:
+    """A report page in ``language``: its template gets the words and the language too."""
+    return templates.TemplateResponse(
+        request, template, {"w": words(language), "language": language, **context}
+    )
+
+
+@_page_route("/reports/children/{child_id}")
 def child_page(
     request: Request, child_id: Id, services: ServicesDep, lang: LangQuery = None
 ) -> HTMLResponse:
     """The progress report page: charts, a table per session, downloads, erasure."""
     report, language = _report(services, child_id, lang)
-    labels = _labels(services, language)
-    context = {
-        "w": words(language),
-        "language": language,
-        "report": report_json(report, labels, language=language),
-        "charts": CHART_NAMES,
-        "rhymes": {r.id: r.title for r in services.library.rhymes.values()},
-    }
-    return templates.TemplateResponse(request, "report_child.html", context)
+    return _render(
+        request,
+        "report_child.html",
+        language,
+        report=report_json(report, _labels(services, language), language=language),
+        charts=CHART_NAMES,
+        rhymes={r.id: r.title for r in services.library.rhymes.values()},
+    )
 
 
-@router.get("/reports/sessions/{session_id}", response_class=HTMLResponse, include_in_schema=False)
+@_page_route("/reports/sessions/{session_id}")
 def session_page(
     request: Request, session_id: str, services: ServicesDep, lang: LangQuery = None
 ) -> HTMLResponse:
@@ -266,24 +279,23 @@ def session_page(
     labels = _labels(services, language)
     child = None
     if stats.child_id is not None:
-        with _db(services)() as db:
+        with _db(services)() as db, contextlib.suppress(KeyError):  # no such child: none shown
             found = child_row(db, stats.child_id)
-            if found is not None:
-                child = {"id": found.id, "code": found.code, "display_name": found.display_name}
+            child = {"id": found.id, "code": found.code, "display_name": found.display_name}
     rhyme = services.library.rhymes.get(stats.rhyme_id)
-    context = {
-        "w": words(language),
-        "language": language,
-        "child": child,
-        "session": session_json(
+    return _render(
+        request,
+        "report_session.html",
+        language,
+        child=child,
+        session=session_json(
             stats,
             labels,
             language=language,
             trials=True,
             phrases=services.library.fix_phrases(language),
         ),
-        "rhyme_title": rhyme.title if rhyme is not None else stats.rhyme_id,
-        "outcomes": [*SCORED_OUTCOMES, "skipped"],
-        "symbols": OUTCOME_SYMBOLS,
-    }
-    return templates.TemplateResponse(request, "report_session.html", context)
+        rhyme_title=rhyme.title if rhyme is not None else stats.rhyme_id,
+        outcomes=[*SCORED_OUTCOMES, "skipped"],
+        symbols=OUTCOME_SYMBOLS,
+    )
