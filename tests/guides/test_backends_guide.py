@@ -47,13 +47,13 @@ def the_rig_step(
     def pytest(select: str) -> subprocess.CompletedProcess[str]:
         return run_in(root, "-m", "pytest", "-q", "-p", "no:cacheprovider", suite, "-k", select)
 
-    no_rig = pytest("rig")
+    no_rig = pytest("has_a_rig")
     assert no_rig.returncode != 0
     assert f"{what} ['{kind}'] have no rig" in no_rig.stdout, no_rig.stdout[-2000:]
     apply_blocks(root, rig)
     typed = run_in(root, "-m", "mypy", "--no-incremental", *PACKAGES[kind])
     assert typed.returncode == 0, typed.stdout
-    contract = pytest(f"{kind} or rig")
+    contract = pytest(f"{kind} or has_a_rig")
     assert contract.returncode == 0, contract.stdout[-3000:]
     assert f"{passed} passed" in contract.stdout, contract.stdout[-1000:]
 
@@ -91,7 +91,9 @@ def test_the_add_a_robot_guide_gives_a_backend_that_passes_the_contract(tmp_path
     assert picked.returncode == 0, picked.stderr
     assert picked.stdout.strip() == "EchoRobot"
 
-    the_rig_step(root, rig, "tests/robot/contract", "robot backend(s)", "echo", passed=7)
+    the_rig_step(
+        root, rig, "tests/robot/contract/test_backends.py", "robot backend(s)", "echo", passed=7
+    )
 
 
 def test_the_add_a_camera_guide_gives_a_source_that_passes_the_contract(tmp_path: Path) -> None:
@@ -116,4 +118,11 @@ def test_the_add_a_camera_guide_gives_a_source_that_passes_the_contract(tmp_path
     helped = run_in(root, "-m", "server", "serve", "--help")
     assert "pattern[:FPS]" in helped.stdout
 
-    the_rig_step(root, blocks[2:], "tests/vision/cameras", "camera kind(s)", "pattern", passed=5)
+    the_rig_step(
+        root,
+        blocks[2:],
+        "tests/vision/cameras/test_sources.py",
+        "camera kind(s)",
+        "pattern",
+        passed=5,
+    )
