@@ -24,6 +24,7 @@ from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
 from server.deps import ServicesDep
 from server.game.prompts import phrase
+from server.game.settings import InvalidAction
 from server.library.poses import Pose
 from server.paths import WEB_DIR
 from server.personal import activation, models, samples
@@ -294,18 +295,13 @@ async def ask(child_id: Id, body: PoseRequest, services: ServicesDep) -> Asked:
     if name is None:
         raise HTTPException(404, f"no child {child_id}")
     pose = _pose(services, body.pose_id)
-    active = services.manager.active
-    if active is not None:
-        raise HTTPException(409, f"session {active.session_id} is playing: the robot is busy")
-    if not services.robot.is_connected:
-        raise HTTPException(409, "the robot is not connected")
     language = services.manager.default_language()
     label = pose.label(language)
     said = phrase("verbal", language, name=name, label=label)
     try:
-        await services.robot.perform_gesture(pose.gesture, 1.0)
-        await services.robot.speak(said, language)
-        await services.robot.rest()
+        await services.manager.show_pose(pose, said, language)
+    except InvalidAction as exc:
+        raise HTTPException(409, exc.message) from None
     except RobotCallError as exc:
         raise HTTPException(409, f"the robot failed: {exc}") from None
     return Asked(pose_id=body.pose_id, label=label, said=said)

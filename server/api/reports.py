@@ -223,11 +223,11 @@ async def erase(
             "them: repeat the child's code as ?confirm=<code> to go ahead"
             + (" (the code given does not match)" if confirm else ""),
         )
-    for live in services.manager.list():
-        if live.settings.child_id == child_id and live.status != "ended":
-            raise HTTPException(
-                409, f"session {live.session_id} of this child is {live.status}: stop it first"
-            )
+    live = services.manager.live_session_of(child_id)
+    if live is not None:
+        raise HTTPException(
+            409, f"session {live.session_id} of this child is {live.status}: stop it first"
+        )
     try:
         await run_in_threadpool(erase_child, sessions, child_id)
     except KeyError:

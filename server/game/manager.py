@@ -19,6 +19,7 @@ from server.game.settings import InvalidAction, SessionSettings
 from server.game.state import Resume, check_start_line
 from server.game.writer import StoreWriter
 from server.library.loading import RhymeLibrary
+from server.library.poses import Pose
 from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker, StopReport
 from server.safety.stop import PRESSED, stop_message
@@ -346,6 +347,35 @@ class SessionManager:
             return active.language
         first = next(iter(self.library.rhymes.values()), None)
         return first.language if first is not None else "fr"
+
+    def live_session_of(self, child_id: int) -> GameSession | None:
+        """A session of this child that has not ended (its data must not go meanwhile)."""
+        return next(
+            (
+                s
+                for s in self._sessions.values()
+                if s.settings.child_id == child_id and s.status != "ended"
+            ),
+            None,
+        )
+
+    async def show_pose(self, pose: Pose, said: str, language: str) -> None:
+        """Outside the sessions, the robot shows ``pose``, says ``said`` and rests (a
+        therapist asking a child for a pose sample).
+
+        Raises:
+            InvalidAction: a session is playing (the robot is busy), or the robot is not
+                connected.
+            RobotCallError: the robot failed.
+        """
+        active = self.active
+        if active is not None:
+            raise InvalidAction(f"session {active.session_id} is playing: the robot is busy")
+        if not self.robot.is_connected:
+            raise InvalidAction("the robot is not connected")
+        await self.robot.perform_gesture(pose.gesture, 1.0)
+        await self.robot.speak(said, language)
+        await self.robot.rest()
 
     def pause_on_touch(self, sensor: str) -> None:
         """The child or the therapist touched the robot's head: the playing session pauses
