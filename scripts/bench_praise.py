@@ -43,8 +43,8 @@ from unittest.mock import patch
 from server import services as services_module
 from server.api.actions import run_action
 from server.config import Settings
-from server.game.engine import InvalidAction
-from server.game.settings import SessionSettings
+from server.game.session.engine import InvalidAction
+from server.game.session.settings import SessionSettings
 from server.pages.hub import Hub
 from server.paths import SHARED_DATA_DIR
 from server.robot.backends.sim.config import SimRobotConfig

@@ -9,8 +9,8 @@ from fastapi import Depends, HTTPException
 from starlette.requests import HTTPConnection
 
 from server.config import Settings
-from server.game.engine import GameSession
 from server.game.manager import SessionManager
+from server.game.session.engine import GameSession
 from server.library.loading import RhymeLibrary
 from server.pages.hub import Hub
 from server.services import Services

@@ -26,11 +26,11 @@ from server.auth.throttle import LoginThrottle, Throttle
 from server.config import Settings
 from server.events import alert_payload
 from server.game.demo import Demo
-from server.game.gaze import GazeDirector
-from server.game.head_follow import HeadFollower, camera_view
+from server.game.head.gaze import GazeDirector
+from server.game.head.head_follow import HeadFollower, camera_view
 from server.game.manager import SessionManager
-from server.game.records import TrialStore
-from server.game.settings import SessionSettings
+from server.game.session.settings import SessionSettings
+from server.game.trials.records import TrialStore
 from server.library.loading import RhymeLibrary, load_library
 from server.library.rhymes import Recognisable
 from server.pages.hub import Hub

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib.util
 from pathlib import Path
 
-from server.game.getters import SOUND_FILE, WAVE_GESTURE
+from server.game.session.getters import SOUND_FILE, WAVE_GESTURE
 from server.library.gestures import load_gestures
 from server.library.loading import load_library
 from server.paths import REPO_ROOT, RHYMES_DIR

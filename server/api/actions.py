@@ -9,7 +9,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from server.api.schemas import Override
-from server.game.engine import GameSession, InvalidAction
+from server.game.session.engine import GameSession, InvalidAction
 
 logger = logging.getLogger(__name__)
 

@@ -13,7 +13,7 @@ from server.api.guards.access import check_camera, release_refusal
 from server.api.guards.credentials import TherapistDep
 from server.api.schemas import Release, SetDown, Stopped
 from server.deps import ServicesDep
-from server.game.settings import InvalidAction
+from server.game.session.settings import InvalidAction
 
 logger = logging.getLogger(__name__)
 

@@ -20,10 +20,10 @@ from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID, Offset
 from server.api.sessions import check_child_classifier, create_or_refuse
 from server.deps import ServicesDep
-from server.game.ending import correct_lines
 from server.game.manager import AlreadyResumed
-from server.game.settings import SessionSettings
-from server.game.state import Resume
+from server.game.session.ending import correct_lines
+from server.game.session.settings import SessionSettings
+from server.game.session.state import Resume
 from server.services import Services
 from server.snapshot import Snapshot
 from server.store.history import StoredSession, StoredSessionDetail, get_stored, list_stored

@@ -11,7 +11,7 @@ from fastapi.templating import Jinja2Templates
 
 from server.api.children_schemas import MAX_AGE_YEARS
 from server.deps import ServicesDep
-from server.game.prompts import LANGUAGE_NAMES, PROMPT_LEVELS
+from server.game.prompting.prompts import LANGUAGE_NAMES, PROMPT_LEVELS
 from server.paths import WEB_DIR
 
 logger = logging.getLogger(__name__)

@@ -23,8 +23,8 @@ from server.api.guards.access import check_camera
 from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
 from server.deps import ServicesDep
-from server.game.prompts import phrase
-from server.game.settings import InvalidAction
+from server.game.prompting.prompts import phrase
+from server.game.session.settings import InvalidAction
 from server.library.poses import Pose
 from server.paths import WEB_DIR
 from server.personal import activation, models, samples

@@ -7,7 +7,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from server.game.prompts import rungs_description
+from server.game.prompting.prompts import rungs_description
 from server.library.files import RhymeError
 from server.library.gestures import Gesture
 from server.library.loading import RhymeLibrary

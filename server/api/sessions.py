@@ -17,10 +17,10 @@ from server.api.schemas import Override, SessionCreate
 from server.api.stamp import StampDep
 from server.auth.accounts import Principal
 from server.deps import ServicesDep, SessionDep
-from server.game.engine import GameSession, InvalidAction, SessionSettings
 from server.game.manager import JournalUnavailable, OpenConflict, SessionManager
-from server.game.records import TrialRecord
-from server.game.state import Resume
+from server.game.session.engine import GameSession, InvalidAction, SessionSettings
+from server.game.session.state import Resume
+from server.game.trials.records import TrialRecord
 from server.pages.hub import private_view
 from server.snapshot import Snapshot
 from server.store.children import ChildRecord, get_child

@@ -3,7 +3,7 @@
 A command may wait on its way (a locked database behind its login check, a busy loop, a
 slow client's body) while the stop is pressed and released. Stamped here, before any of
 that, it is refused when it is finally handled if a stop or release came since
-(server/game/commands.py): nobody pressed it after the release.
+(server/game/session/commands.py): nobody pressed it after the release.
 """
 
 from __future__ import annotations

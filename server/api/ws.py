@@ -17,7 +17,7 @@ from server.api.guards.credentials import principal_of, same_origin, tablet_pair
 from server.api.guards.socket_access import PRIVATE_COMMANDS, principal_on
 from server.api.stamp import STAMP_KEY
 from server.deps import ServicesDep
-from server.game.engine import GameSession, InvalidAction
+from server.game.session.engine import GameSession, InvalidAction
 from server.pages.hub import HubClient
 from server.services import Services
 from server.vision.cameras.browser.limits import MAX_JPEG_BYTES

@@ -9,9 +9,9 @@ import logging
 from collections.abc import Callable
 from typing import Any
 
-from server.game.engine import GameSession
 from server.game.manager import NotOpened, SessionManager
-from server.game.settings import SessionSettings
+from server.game.session.engine import GameSession
+from server.game.session.settings import SessionSettings
 
 logger = logging.getLogger(__name__)
 

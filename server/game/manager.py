@@ -11,13 +11,13 @@ from collections.abc import Callable, Coroutine
 from typing import Any, Protocol
 
 from server.events import Publish, alert_payload
-from server.game.clock import Clock, LoopClock
-from server.game.engine import GameSession
-from server.game.guided import Clearance
-from server.game.records import TrialStore
-from server.game.settings import InvalidAction, SessionSettings
-from server.game.state import Resume, check_start_line
-from server.game.writer import StoreWriter
+from server.game.prompting.guided import Clearance
+from server.game.session.clock import Clock, LoopClock
+from server.game.session.engine import GameSession
+from server.game.session.settings import InvalidAction, SessionSettings
+from server.game.session.state import Resume, check_start_line
+from server.game.trials.records import TrialStore
+from server.game.trials.writer import StoreWriter
 from server.library.loading import RhymeLibrary
 from server.library.poses import Pose
 from server.library.rhymes import Rhyme

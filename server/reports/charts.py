@@ -31,7 +31,7 @@ from collections.abc import Callable, Mapping, Sequence
 from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any, Literal, cast
 
-from server.game.records import CAUSES
+from server.game.trials.records import CAUSES
 from server.reports.stats import ChildReport, PoseStats, SessionStats, Tally
 from server.reports.words import SCORED_OUTCOMES, prompt_level_name, word
 

@@ -15,7 +15,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from datetime import datetime
 
-from server.game.records import CAUSES, OUTCOMES
+from server.game.trials.records import CAUSES, OUTCOMES
 from server.reports.words import SCORED_OUTCOMES
 from server.store.engine import DbSession
 from server.store.models import SessionRow, TrialRow

@@ -1,12 +1,12 @@
 """The words and symbols of the reports: outcome codes of an ABA data sheet, prompt level
-names (read from server/game/prompts.py, their one definition), causes, attention-getters,
+names (read from server/game/prompting/prompts.py, their one definition), causes, attention-getters,
 fix sentences, and the few labels the charts and pages show, in French and English."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 
-from server.game import prompts
+from server.game.prompting import prompts
 
 # The data sheet's symbols; "S" for a line the therapist skipped (not a trial outcome).
 OUTCOME_SYMBOLS: dict[str, str] = {
@@ -189,7 +189,7 @@ def words(language: str) -> dict[str, str]:
 
 
 def prompt_level_name(level: int, language: str = "en") -> str:
-    """The prompt level's name, from the one definition (server/game/prompts.py)."""
+    """The prompt level's name, from the one definition (server/game/prompting/prompts.py)."""
     if level < 0:
         return str(level)
     return prompts.prompt_level_name(level, language)

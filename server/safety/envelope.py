@@ -106,7 +106,7 @@ def check_keyframes(keyframes: Sequence[tuple[float, Mapping[str, float]]]) -> N
 
 
 # A base turn is a rotation on the spot (never a translation), small and slow: the robot
-# stands close to a child. The game also bounds the session's total (server/game/getters.py,
+# stands close to a child. The game also bounds the session's total (server/game/session/getters.py,
 # server/safety/heading.py).
 MAX_TURN_RAD = math.radians(20.0)
 MAX_TURN_SPEED_RAD_S = math.radians(30.0)

@@ -1,6 +1,6 @@
 """The robot's heading: how far its base has turned from where it was set down.
 
-The base turns only a little, toward a child who left the picture (server/game/getters.py),
+The base turns only a little, toward a child who left the picture (server/game/session/getters.py),
 and the bound on it belongs to the robot, not to a session: counted per session, three
 sessions in a row turned the robot 45°, 90° and 135° away from where the therapist placed
 it. Here the heading is one figure for the robot, bounded by :data:`MAX_TOTAL_TURN_RAD`

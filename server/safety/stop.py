@@ -52,7 +52,7 @@ class StopLatch:
 
     ``generation`` grows by one at every stop (pressed again too) and every release, and is
     kept across restarts: a command stamped with an older generation comes from before the
-    latest stop or release (server/game/commands.py refuses it). ``stop_id`` is the generation
+    latest stop or release (server/game/session/commands.py refuses it). ``stop_id`` is the generation
     of the latest stop while latched: a release names it, so it clears that stop and never a
     newer one that came while it waited.
 

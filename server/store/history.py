@@ -15,7 +15,7 @@ from pydantic import BaseModel, Field
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session, sessionmaker
 
-from server.game.records import OUTCOMES, TrialRecord
+from server.game.trials.records import OUTCOMES, TrialRecord
 from server.store.access import Viewer, sees_session
 from server.store.engine import get_row
 from server.store.models import Child, SessionRow, TrialRow

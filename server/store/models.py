@@ -272,7 +272,7 @@ class ServerInstance(Base):
 
 
 class TrialRow(Base):
-    """One trial, every field of :class:`server.game.records.TrialRecord`."""
+    """One trial, every field of :class:`server.game.trials.records.TrialRecord`."""
 
     __tablename__ = "trials"
     __table_args__ = (UniqueConstraint("session_id", "index"),)

@@ -14,7 +14,7 @@ from sqlalchemy.exc import IntegrityError, SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
 from server.game.manager import JournalUnavailable, OpenConflict
-from server.game.settings import SessionSettings
+from server.game.session.settings import SessionSettings
 from server.library.rhymes import Rhyme
 from server.snapshot import Snapshot
 from server.store.engine import get_row

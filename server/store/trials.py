@@ -1,4 +1,4 @@
-"""Trial records in the database, behind :class:`server.game.records.TrialStore`."""
+"""Trial records in the database, behind :class:`server.game.trials.records.TrialStore`."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from typing import Any
 from sqlalchemy import select
 from sqlalchemy.orm import Session, sessionmaker
 
-from server.game.records import TrialRecord
+from server.game.trials.records import TrialRecord
 from server.store.models import TrialRow
 
 logger = logging.getLogger(__name__)

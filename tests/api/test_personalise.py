@@ -12,7 +12,7 @@ from typing import Any, cast
 from fastapi.testclient import TestClient
 
 from server.cli import main
-from server.game.settings import SessionSettings
+from server.game.session.settings import SessionSettings
 from server.personal import samples
 from server.services import Services
 from server.store.models import Child

@@ -9,9 +9,9 @@ from pathlib import Path
 from typing import Any
 
 from server.events import Publish
-from server.game.engine import GameSession, SessionSettings
 from server.game.manager import SessionManager
-from server.game.records import InMemoryTrialStore, TrialRecord
+from server.game.session.engine import GameSession, SessionSettings
+from server.game.trials.records import InMemoryTrialStore, TrialRecord
 from server.library.loading import load_library
 from server.paths import RHYMES_DIR
 from server.robot.backends.sim.robot import SimulatedRobot

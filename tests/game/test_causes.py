@@ -7,9 +7,9 @@ from typing import Any
 
 import numpy as np
 
-from server.game.causes import WindowAnalysis
-from server.game.likeness import LikenessFeed
-from server.game.settings import SessionSettings
+from server.game.prompting.causes import WindowAnalysis
+from server.game.prompting.likeness import LikenessFeed
+from server.game.session.settings import SessionSettings
 from server.library.loading import load_library
 from server.paths import RHYMES_DIR
 from server.vision.child.facing import facing
@@ -96,7 +96,7 @@ def test_a_child_raising_the_arms_halfway_attempted_and_hears_the_fix_with_a_slo
     assert record.response_pose is None  # they moved, but no other pose was recognised
     assert record.fix == "arms_higher"
     # Half way up from hanging, held: partly there, and under the verdict's threshold (it was
-    # never recognised as the pose: server/game/closeness.py).
+    # never recognised as the pose: server/game/prompting/closeness.py).
     threshold = SessionSettings(child_name="x", rhyme_id="x").confidence_threshold
     assert record.similarity is not None and 0.3 < record.similarity < threshold
     said = h.robot_said()

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import pytest
 
-from server.game.causes import STILL_CLOSENESS, WindowAnalysis
-from server.game.judge import ResponseJudge, Verdict
-from server.game.settings import SessionSettings
+from server.game.prompting.causes import STILL_CLOSENESS, WindowAnalysis
+from server.game.prompting.judge import ResponseJudge, Verdict
+from server.game.session.settings import SessionSettings
 from server.library.loading import load_library
 from server.paths import RHYMES_DIR, SHARED_DATA_DIR
 from server.vision.openpose_json import read_openpose

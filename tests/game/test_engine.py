@@ -9,7 +9,7 @@ from typing import Any
 import pytest
 
 from server.devices.errors import RobotError
-from server.game.engine import InvalidAction, SessionSettings
+from server.game.session.engine import InvalidAction, SessionSettings
 from server.library.gestures import Gesture
 from tests.game.harness import Harness, imitate_after, never, play
 

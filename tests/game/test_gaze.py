@@ -22,8 +22,8 @@ import numpy as np
 import pytest
 
 from server.events import Publish
-from server.game.gaze import TABLET_POSE, GazeDirector, gaze_for
-from server.game.head_follow import CameraView, HeadFollower, face_point
+from server.game.head.gaze import TABLET_POSE, GazeDirector, gaze_for
+from server.game.head.head_follow import CameraView, HeadFollower, face_point
 from server.game.manager import SessionManager
 from server.paths import SHARED_DATA_DIR
 from server.robot.backends.sim.robot import SimulatedRobot

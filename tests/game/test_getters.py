@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from server.game.attention import AttentionWatch
-from server.game.getters import (
+from server.game.prompting.attention import AttentionWatch
+from server.game.session.getters import (
     SOUND_URL,
     GetterLadder,
     child_x,
@@ -138,7 +138,7 @@ def test_where_the_child_stands_and_which_way_they_face_drop_attention() -> None
 
 
 def test_the_robot_is_clear_to_move_only_while_the_child_is_seen_with_nobody_near() -> None:
-    from server.game.guided import NEAR_HOLD_S, Clearance
+    from server.game.prompting.guided import NEAR_HOLD_S, Clearance
 
     clearance = Clearance()
     assert not clearance.clear(0.0), "before the camera's first sight of the child"
@@ -160,7 +160,7 @@ def test_the_shipped_chime_is_short() -> None:
 
 def test_a_child_out_of_view_hears_only_the_name_and_the_clock_stands_still() -> None:
     """What is not seen cannot be kept clear of: the child may be beside an adult out of the
-    picture (server/game/guided.py), so no wave, chime or turn, even when turns are allowed."""
+    picture (server/game/prompting/guided.py), so no wave, chime or turn, even when turns are allowed."""
 
     async def scenario(h: Harness) -> None:
         await h.session.start()

@@ -7,7 +7,7 @@ from typing import Any
 
 import pytest
 
-from server.game.timer import SessionTimer
+from server.game.session.timer import SessionTimer
 from tests.game.harness import Harness, never, play
 
 

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from server.game.head_follow import FOLLOW_SPEED, HeadFollower, camera_view, face_point
+from server.game.head.head_follow import FOLLOW_SPEED, HeadFollower, camera_view, face_point
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, HeadPose
 from server.safety.envelope import JOINT_LIMITS
 from server.vision.skeleton import Joint, Skeleton

@@ -34,9 +34,9 @@ from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
 
-from server.game.devices import CAMERA_GRACE_S
-from server.game.engine import InvalidAction
-from server.game.records import OUTCOMES, InMemoryTrialStore
+from server.game.session.devices import CAMERA_GRACE_S
+from server.game.session.engine import InvalidAction
+from server.game.trials.records import OUTCOMES, InMemoryTrialStore
 from server.robot.backends.base import StopReport
 from server.safety.stop import PRESSED, StopLatch
 from tests.game.harness import Harness

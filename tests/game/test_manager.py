@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from server.events import Publish
-from server.game.engine import InvalidAction, SessionSettings
+from server.game.session.engine import InvalidAction, SessionSettings
 from server.robot.backends.sim.robot import SimulatedRobot
 from server.snapshot import Snapshot
 from server.vision.observation import PoseObservation

@@ -7,11 +7,11 @@ from datetime import UTC, datetime
 
 import pytest
 
-from server.game.attention import AttentionWatch, TrialClock
-from server.game.judge import ResponseJudge
-from server.game.praise import PraiseGiver
-from server.game.prompts import ladder_step, phrase
-from server.game.records import InMemoryTrialStore, TrialRecord
+from server.game.prompting.attention import AttentionWatch, TrialClock
+from server.game.prompting.judge import ResponseJudge
+from server.game.prompting.praise import PraiseGiver
+from server.game.prompting.prompts import ladder_step, phrase
+from server.game.trials.records import InMemoryTrialStore, TrialRecord
 from server.vision.recognition.classifier import PoseScores
 
 

@@ -1,5 +1,5 @@
 """One vocabulary for prompt levels: the numbers and names the ladder plays, the dashboard
-shows, the settings describe and the reports print all come from server/game/prompts.py."""
+shows, the settings describe and the reports print all come from server/game/prompting/prompts.py."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import re
 
 from fastapi.testclient import TestClient
 
-from server.game.prompts import MAX_RUNGS, PROMPT_LEVELS, ladder_step
-from server.game.settings import SessionSettings
+from server.game.prompting.prompts import MAX_RUNGS, PROMPT_LEVELS, ladder_step
+from server.game.session.settings import SessionSettings
 from server.reports.words import prompt_level_name
 
 

@@ -12,7 +12,7 @@ import pytest
 
 from server.devices.errors import RobotError
 from server.events import Publish
-from server.game.engine import InvalidAction
+from server.game.session.engine import InvalidAction
 from server.robot.backends.sim.robot import SimulatedRobot
 from tests.game.harness import Harness, imitate_after, never, play
 

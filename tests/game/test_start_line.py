@@ -6,9 +6,9 @@ from typing import Any
 
 import pytest
 
-from server.game.engine import SessionSettings
 from server.game.manager import AlreadyResumed
-from server.game.state import Resume
+from server.game.session.engine import SessionSettings
+from server.game.session.state import Resume
 from server.library.rhymes import Rhyme
 from server.snapshot import Snapshot
 from tests.game.harness import Harness

@@ -10,7 +10,7 @@ from collections.abc import Callable, Coroutine
 from dataclasses import dataclass, field
 from typing import Any
 
-from server.game.records import InMemoryTrialStore, TrialRecord
+from server.game.trials.records import InMemoryTrialStore, TrialRecord
 from tests.game.harness import Harness, imitate_after
 from tests.game.vtime import VirtualTimeLoop, run_virtual
 

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from server.game.head_follow import CameraView
+from server.game.head.head_follow import CameraView
 from server.vision.skeleton import Joint, Skeleton
 
 SIZE = (640, 480)

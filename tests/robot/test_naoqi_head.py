@@ -18,8 +18,8 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 pytestmark = pytest.mark.qi_process
 
 from server.devices.errors import RobotError  # noqa: E402
-from server.game.gaze import GazeDirector  # noqa: E402
-from server.game.head_follow import HeadFollower, camera_view  # noqa: E402
+from server.game.head.gaze import GazeDirector  # noqa: E402
+from server.game.head.head_follow import HeadFollower, camera_view  # noqa: E402
 from server.robot.head import HEAD_MOTOR_SPEED  # noqa: E402
 from server.robot.worker import RobotStopped, RobotWorker  # noqa: E402
 from server.safety.envelope import JOINT_LIMITS, MAX_JOINT_SPEED  # noqa: E402

@@ -15,9 +15,9 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 # Each test talks to a fake Pepper in a process of its own (`make test-quick` leaves them out).
 pytestmark = pytest.mark.qi_process
 
-from server.game.engine import GameSession, SessionSettings  # noqa: E402
 from server.game.manager import SessionManager  # noqa: E402
-from server.game.records import InMemoryTrialStore  # noqa: E402
+from server.game.session.engine import GameSession, SessionSettings  # noqa: E402
+from server.game.trials.records import InMemoryTrialStore  # noqa: E402
 from server.library.loading import RhymeLibrary, load_library  # noqa: E402
 from server.paths import RHYMES_DIR  # noqa: E402
 from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402

@@ -18,7 +18,7 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 pytestmark = pytest.mark.qi_process
 
 from server.devices.errors import RobotError  # noqa: E402
-from server.game.getters import SOUND_URL  # noqa: E402
+from server.game.session.getters import SOUND_URL  # noqa: E402
 from server.robot.worker import (  # noqa: E402
     RobotCallError,
     RobotInterrupted,

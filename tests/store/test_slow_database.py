@@ -9,7 +9,7 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from server.game.records import TrialRecord
+from server.game.trials.records import TrialRecord
 from server.store.trials import SqlTrialStore
 from tests.api.helpers import create_session, receive_until, wait_state
 

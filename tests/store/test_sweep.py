@@ -11,7 +11,7 @@ import pytest
 from sqlalchemy import select
 
 from server.game.manager import OpenConflict
-from server.game.settings import SessionSettings
+from server.game.session.settings import SessionSettings
 from server.library.loading import load_library
 from server.library.rhymes import Rhyme
 from server.paths import RHYMES_DIR

@@ -8,8 +8,8 @@ from datetime import UTC, datetime, timedelta, timezone
 import pytest
 from sqlalchemy.exc import IntegrityError
 
-from server.game.records import TrialRecord
-from server.game.settings import SessionSettings
+from server.game.session.settings import SessionSettings
+from server.game.trials.records import TrialRecord
 from server.library.loading import load_library
 from server.library.rhymes import Rhyme
 from server.paths import RHYMES_DIR

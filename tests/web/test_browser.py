@@ -114,7 +114,7 @@ def test_a_session_started_on_the_dashboard_plays_on_the_tablet(server: tuple[st
         first_row = dashboard.locator("#trials tr").first.inner_text()
         assert "Hands up" in first_row
         # Issue 21 point 2: how close a failed trial came never reads as reached (under the
-        # recogniser's threshold of 0.5, server/game/closeness.py).
+        # recogniser's threshold of 0.5, server/game/prompting/closeness.py).
         close = re.search(r"(\d+) % close", first_row)
         if close is not None and ("no response" in first_row or "incorrect" in first_row):
             assert int(close.group(1)) < 50, first_row

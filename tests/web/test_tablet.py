@@ -210,7 +210,7 @@ def test_the_child_sees_whose_turn_it_is_the_praise_and_the_end(
     assert errors == []
     trials = client.get(f"/api/sessions/{session['session_id']}/trials").json()
     successes = [t for t in trials if t["outcome"] in ("independent_correct", "prompted_correct")]
-    # "Bravo" only after most lines done right (server/game/ending.py); thanks otherwise.
+    # "Bravo" only after most lines done right (server/game/session/ending.py); thanks otherwise.
     right = len({t["line_index"] for t in successes})
     praised = right * 2 >= len(trials)
     assert done_text == (

@@ -424,7 +424,7 @@ const PHASE_TEXT = {
   prompt: "prompting", praise: "praise", between: "between lines", paused: "paused", ended: "ended",
 };
 
-// The attention-getters of server/game/getters.py, as the therapist reads them.
+// The attention-getters of server/game/session/getters.py, as the therapist reads them.
 const ATTENTION_TEXT = { name: "called the name", wave: "waved", sound: "a sound", turn: "turned toward the child" };
 
 function onState(state) {
@@ -460,7 +460,7 @@ function onState(state) {
   $("phase").textContent = finished(state) && state.status !== "ended"
     ? "saying goodbye" : phaseText(state);
   const rungs = document.querySelectorAll("#rungs li");
-  // Rungs past the last named level repeat it (server/game/prompts.py).
+  // Rungs past the last named level repeat it (server/game/prompting/prompts.py).
   const rung = Math.min(state.prompt_level || 0, rungs.length - 1);
   rungs.forEach((li) => {
     const level = Number(li.dataset.level);
@@ -689,7 +689,7 @@ function poseLabel(id) {
 }
 
 // A prompt level as the ladder names it ("2 gestural"): the names come from the server's one
-// definition (server/game/prompts.py), rendered into the ladder of the page.
+// definition (server/game/prompting/prompts.py), rendered into the ladder of the page.
 function promptLevelText(level) {
   const rungs = [...document.querySelectorAll("#rungs li")];
   const n = Number(level) || 0;

@@ -25,7 +25,7 @@
     // visible, even when the server moves on at once (the server holds it 3.5 s too).
     var PRAISE_MIN_MS = 3200;
     // The page's own words, in the session's language (English when it has none here). The
-    // end praises only what was done (server/game/ending.py): "Bravo" after most lines right,
+    // end praises only what was done (server/game/session/ending.py): "Bravo" after most lines right,
     // thanks after few, a goodbye when the therapist stopped before the end.
     var WORDS = {
         fr: {

@@ -23,7 +23,7 @@
   /**
    * Why a trial failed, in words ("" when it did not, or nothing was seen). An attempt with
    * no other pose held moved toward the target without getting there (its "how close" says
-   * how far: server/game/closeness.py).
+   * how far: server/game/prompting/closeness.py).
    */
   function causeText(trial) {
     if (trial.cause === "attempted" && !trial.response_pose) return "tried, not there yet";

@@ -18,7 +18,7 @@ from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID
 from server.auth.accounts import Principal
 from server.deps import ServicesDep
-from server.game.settings import SessionSettings
+from server.game.session.settings import SessionSettings
 from server.services import Services
 from server.store.access import (
     Viewer,

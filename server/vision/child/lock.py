@@ -65,7 +65,7 @@ class ChildNotice:
 
 def someone_near(people: Sequence[Person], child_id: int | None) -> bool:
     """Whether another person is within a child's size of the child (guiding their arms,
-    holding them): the robot then moves nothing near them (server/game/guided.py)."""
+    holding them): the robot then moves nothing near them (server/game/prompting/guided.py)."""
     child = next((p for p in people if p.id == child_id), None)
     if child is None:
         return False

@@ -1,4 +1,4 @@
-"""What the outside world does to a session, as handlers its owner runs (server/game/owner.py).
+"""What the outside world does to a session, as handlers its owner runs (server/game/session/owner.py).
 
 A lost camera or robot pauses a running session and says so. When it is back, nothing moves
 by itself: a robot that comes back (it may have been restarted, or moved by someone) waits
@@ -10,7 +10,7 @@ for the therapist's Resume, and so does a camera lost for longer than
 just after (then it is ``robot`` after all). A child out of view (or facing away) for
 longer than ``absence_pause_s`` pauses the session until the therapist resumes it; shorter
 drops of attention stop the trial clock and bring on the attention-getters
-(server/game/getters.py). The emergency stop pauses for ``emergency``, which only the
+(server/game/session/getters.py). The emergency stop pauses for ``emergency``, which only the
 release takes away.
 """
 
@@ -20,16 +20,16 @@ import logging
 from typing import TYPE_CHECKING
 
 from server.events import alert_payload
-from server.game.attention import AttentionEvent
-from server.game.getters import child_x
-from server.game.state import Device
+from server.game.prompting.attention import AttentionEvent
+from server.game.session.getters import child_x
+from server.game.session.state import Device
 from server.safety.stop import stop_message
 from server.vision.child.facing import Facing, facing
 from server.vision.recognition.classifier import PoseScores
 from server.vision.skeleton import Skeleton
 
 if TYPE_CHECKING:
-    from server.game.owner import SessionOwner
+    from server.game.session.owner import SessionOwner
 
 logger = logging.getLogger(__name__)
 
@@ -135,7 +135,7 @@ def observed(
 
     ``skeleton`` is the child's, when in view (where they face, how close they came), in
     the pixels of an ``image_size`` (width, height) image when known (where they stand).
-    Who else is near the child is the manager's clearance (server/game/guided.py).
+    Who else is near the child is the manager's clearance (server/game/prompting/guided.py).
     """
     if owner.ctx.state.status != "running":
         return

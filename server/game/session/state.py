@@ -1,7 +1,7 @@
 """What a game session knows about itself, and the ``state`` snapshot built from it.
 
 Plain data with no behaviour of its own beyond small, self-evident moves (go to a line, note
-a device): only the session's owner and its script task change it (server/game/owner.py
+a device): only the session's owner and its script task change it (server/game/session/owner.py
 states the rule), and :func:`build_snapshot` turns it into what the pages and the session's
 followers see (server/snapshot.py).
 """
@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 from datetime import datetime
 from typing import Any, Literal
 
-from server.game.ending import Ending
-from server.game.praise import Praise
-from server.game.records import Cause
-from server.game.settings import SessionSettings
+from server.game.prompting.praise import Praise
+from server.game.session.ending import Ending
+from server.game.session.settings import SessionSettings
+from server.game.trials.records import Cause
 from server.library.loading import RhymeLibrary
 from server.library.rhymes import Line, Rhyme
 from server.snapshot import Alert, LineView, LiveLikeness, Snapshot, Timer
@@ -44,7 +44,7 @@ class TrialDraft:
         best_confidence: the best score the target pose reached so far.
         failure: how the last response window failed, if it did.
         response_pose: the pose the child held in the last window, if any.
-        cause: why the last window failed (see :data:`server.game.records.Cause`), if known.
+        cause: why the last window failed (see :data:`server.game.trials.records.Cause`), if known.
         similarity: how close the child came to the target in the last window, if measured.
         fix: the body part furthest off in the last window, as a phrase-table key.
         attention: the attention-getters tried so far on this line, in order.
@@ -71,7 +71,7 @@ class Resume:
         trial_count: trials it had recorded.
         played_s: seconds it had played.
         paused_s: seconds it had been paused.
-        correct_lines: the lines it had done right (for the goodbye, server/game/ending.py).
+        correct_lines: the lines it had done right (for the goodbye, server/game/session/ending.py).
     """
 
     session_id: str
@@ -102,10 +102,10 @@ class SessionState:
     # Where a session resumed after a crash began again, and its id when it is one.
     start_line: int = 0
     resumed_from: str | None = None
-    # Lines done right before a resume, and how the session ended (server/game/ending.py).
+    # Lines done right before a resume, and how the session ended (server/game/session/ending.py).
     correct_before: frozenset[int] = frozenset()
     ending: Ending | None = None
-    # How close the child is to the target while a window is open (server/game/likeness.py).
+    # How close the child is to the target while a window is open (server/game/prompting/likeness.py).
     likeness: dict[str, Any] | None = None
     # When each device was lost (the session's clock), while it is.
     lost_at: dict[str, float] = field(default_factory=dict)
@@ -177,7 +177,7 @@ def build_snapshot(
         deadline: epoch seconds when the open response window closes, or None.
         stop_latched: the robot's emergency stop holds (until the therapist releases it).
         stop_id: the stop that holds, which a release names (None when none does).
-        timer: seconds played and paused (:meth:`server.game.timer.SessionTimer.payload`).
+        timer: seconds played and paused (:meth:`server.game.session.timer.SessionTimer.payload`).
 
     Returns:
         Everything the pages show about the session.
@@ -210,7 +210,7 @@ def build_snapshot(
         stop_id=stop_id,
         alert=None if state.alert is None else Alert(**state.alert),
         trial_count=state.trial_count,
-        # The attention-getters tried on the current line so far (server/game/getters.py).
+        # The attention-getters tried on the current line so far (server/game/session/getters.py).
         attention=list(state.trial.attention) if state.trial is not None else [],
         start_line=state.start_line,
         resumed_from=state.resumed_from,

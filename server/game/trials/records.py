@@ -4,7 +4,7 @@ One record per line played: the prompt level that produced the response, the out
 latency to a correct response and the recogniser's confidence, plus any therapist override.
 A :class:`TrialStore` keeps them (the database's, server/store/trials.py, or one in memory for
 tests); it is plain blocking code: the game calls it only from its writer thread
-(server/game/writer.py), never on the event loop, and keeps its own records in memory.
+(server/game/trials/writer.py), never on the event loop, and keeps its own records in memory.
 """
 
 from __future__ import annotations

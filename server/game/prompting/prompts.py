@@ -9,7 +9,7 @@ recorded and the game moves on, never an endless retry.
 :data:`PROMPT_LEVELS` is the one definition of the levels' numbers and names (as therapists
 name them, in French and English): the dashboard's ladder and trial table, the session
 settings' description and the reports all read it, so a level is called the same everywhere.
-Its number is the rung, the one :class:`~server.game.records.TrialRecord` stores.
+Its number is the rung, the one :class:`~server.game.trials.records.TrialRecord` stores.
 
 What the camera saw in the failed window shapes the next rung without renumbering it
 (:func:`coached`): an attempt hears what to fix and sees the gesture again slowly, a child
@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Literal
 
 if TYPE_CHECKING:
-    from server.game.causes import Finding
+    from server.game.prompting.causes import Finding
 
 logger = logging.getLogger(__name__)
 

@@ -3,7 +3,7 @@
 Attention drops when the child is out of view, or in view but facing away (from the face
 points, server/vision/child/facing.py; "unknown" never counts as away). A drop longer than a short
 grace pauses the trial clock and the robot tries to win the child back (again every
-``recall_every_s``: the attention-getters of server/game/getters.py); a drop longer than
+``recall_every_s``: the attention-getters of server/game/session/getters.py); a drop longer than
 ``absence_pause_s`` pauses the session and alerts the therapist.
 """
 

@@ -6,7 +6,7 @@ import logging
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from server.game.prompts import MAX_RUNGS, rungs_description
+from server.game.prompting.prompts import MAX_RUNGS, rungs_description
 
 logger = logging.getLogger(__name__)
 

@@ -1,6 +1,6 @@
 """What every part of a session shares: its collaborators, its state and how it speaks out.
 
-The session's owner (server/game/owner.py), its script and its handlers hold the one
+The session's owner (server/game/session/owner.py), its script and its handlers hold the one
 :class:`SessionContext` of their session; it publishes the ``state``, ``alert`` and ``trial``
 topics and records trials. Only the owner's handlers and its current script task change what
 it holds (the owner's docstring states the rule).
@@ -24,17 +24,17 @@ from collections.abc import Callable
 from typing import Any
 
 from server.events import Publish, alert_payload
-from server.game.attention import AttentionWatch, TrialClock
-from server.game.clock import Clock
-from server.game.ending import Ending, correct_lines, ending_of
-from server.game.getters import RECALL_EVERY_S, GetterLadder
-from server.game.guided import Clearance, Guided
-from server.game.praise import Praise, PraiseGiver
-from server.game.records import Outcome, TrialRecord, TrialStore
-from server.game.settings import SessionSettings
-from server.game.state import SessionState, TrialDraft, build_snapshot
-from server.game.timer import SessionTimer
-from server.game.writer import StoreWriter
+from server.game.prompting.attention import AttentionWatch, TrialClock
+from server.game.prompting.guided import Clearance, Guided
+from server.game.prompting.praise import Praise, PraiseGiver
+from server.game.session.clock import Clock
+from server.game.session.ending import Ending, correct_lines, ending_of
+from server.game.session.getters import RECALL_EVERY_S, GetterLadder
+from server.game.session.settings import SessionSettings
+from server.game.session.state import SessionState, TrialDraft, build_snapshot
+from server.game.session.timer import SessionTimer
+from server.game.trials.records import Outcome, TrialRecord, TrialStore
+from server.game.trials.writer import StoreWriter
 from server.library.loading import RhymeLibrary
 from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker
@@ -93,8 +93,8 @@ class SessionContext:
         self.attention = AttentionWatch(
             recall_every_s=RECALL_EVERY_S, absence_pause_s=settings.absence_pause_s
         )
-        self.getters = GetterLadder()  # the attention-getters (server/game/getters.py)
-        # When the robot moves nothing (server/game/guided.py).
+        self.getters = GetterLadder()  # the attention-getters (server/game/session/getters.py)
+        # When the robot moves nothing (server/game/prompting/guided.py).
         self.guided = Guided(clearance)
         self.trial_clock = TrialClock()
         self.state = SessionState(robot_connected=robot.is_connected)

@@ -1,20 +1,20 @@
 """The script a session plays: intro, then per line demonstrate, respond, prompt and praise.
 
 :meth:`LineScript.play` runs from the session's current position (line, rung) to the outro,
-as the owner's script task (server/game/owner.py, whose docstring states the rule it keeps):
+as the owner's script task (server/game/session/owner.py, whose docstring states the rule it keeps):
 the owner cancels it whenever a command moves the position and plays it again from there.
-Each line climbs the bounded prompt ladder (server/game/prompts.py) until a correct response
+Each line climbs the bounded prompt ladder (server/game/prompting/prompts.py) until a correct response
 or the last rung, and leaves one trial record. While a response window is open, the owner
 feeds observations to :meth:`LineScript.judge`, and the child's attention stops the clock or
 makes the robot call them back. A robot call that fails ends the script with its
 RobotCallError: the owner pauses the session.
 
-A failed window's likely cause (server/game/causes.py) shapes the next rung
-(:func:`server.game.prompts.coached`): a child facing away is called back and shown the
+A failed window's likely cause (server/game/prompting/causes.py) shapes the next rung
+(:func:`server.game.prompting.prompts.coached`): a child facing away is called back and shown the
 same rung once more (once per rung, so the ladder stays bounded); an attempt gets the fix
 for the part furthest off and a slow demonstration; a still child, encouragement. While a
 window is open, how close the child is comes to the dashboard in the ``state`` payload
-(``likeness``, server/game/likeness.py).
+(``likeness``, server/game/prompting/likeness.py).
 """
 
 from __future__ import annotations
@@ -24,15 +24,15 @@ import logging
 from collections.abc import Callable
 from contextlib import suppress
 
-from server.game.causes import Finding, WindowAnalysis
-from server.game.context import SessionContext
-from server.game.ending import farewell
-from server.game.getters import TURN_SPEED_RAD_S, attract
-from server.game.inbox import Message, Tick
-from server.game.judge import ResponseJudge, Verdict
-from server.game.likeness import LikenessFeed, likeness_payload
-from server.game.prompts import PromptStep, coached, ladder_step, phrase
-from server.game.state import TrialDraft
+from server.game.prompting.causes import Finding, WindowAnalysis
+from server.game.prompting.judge import ResponseJudge, Verdict
+from server.game.prompting.likeness import LikenessFeed, likeness_payload
+from server.game.prompting.prompts import PromptStep, coached, ladder_step, phrase
+from server.game.session.context import SessionContext
+from server.game.session.ending import farewell
+from server.game.session.getters import TURN_SPEED_RAD_S, attract
+from server.game.session.inbox import Message, Tick
+from server.game.session.state import TrialDraft
 from server.library.rhymes import Line
 from server.vision.recognition.classifier import PoseScores
 from server.vision.recognition.similarity import Likeness

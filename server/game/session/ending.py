@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Literal
 
-from server.game.records import TrialRecord
+from server.game.trials.records import TrialRecord
 
 Ending = Literal["complete", "tried", "stopped"]
 ENDINGS: tuple[Ending, ...] = ("complete", "tried", "stopped")

@@ -1,15 +1,15 @@
 """The attention-getters: an escalating, bounded ladder that tries to win the child back.
 
 While a response window is open and the child's attention has dropped (out of view, or
-facing away: server/game/attention.py), each "recall" of the attention watch tries the next
+facing away: server/game/prompting/attention.py), each "recall" of the attention watch tries the next
 rung, least intrusive first: 1 call the child's name, 2 wave (the library's ``wave`` gesture,
 rhymes/gestures.yaml) and say hello, 3 a short friendly sound (web/static/sounds/chime.wav,
 scripts/make_chime.py), 4 only when the session's settings allow it, a small turn of the
 base toward the child, then the name. Rungs 2 to 4 are for a child in view, facing away, with
 nobody else near: a child out of view may be beside an adult the camera does not see, so they
-hear their name only (server/game/guided.py). Then it stops escalating: the name
+hear their name only (server/game/prompting/guided.py). Then it stops escalating: the name
 again, at most every :data:`NAME_REPEAT_S`, until the child is back or the long-absence pause
-(server/game/devices.py) stops the session. A rung that cannot be done (no wave gesture, the
+(server/game/session/devices.py) stops the session. A rung that cannot be done (no wave gesture, the
 child already in the middle of the picture, the turn budget spent) is skipped; a new drop starts again from
 the name. Every attempt goes into the trial's ``attention`` list, out as an ``attention``
 alert (the dashboard's alert history) and into the ``state`` payload.
@@ -29,15 +29,15 @@ import wave
 from typing import TYPE_CHECKING, Literal
 
 from server.events import alert_payload
-from server.game.head_follow import PEPPER_HFOV_DEG
-from server.game.prompts import phrase
+from server.game.head.head_follow import PEPPER_HFOV_DEG
+from server.game.prompting.prompts import phrase
 from server.paths import WEB_DIR
 from server.safety.envelope import MAX_TURN_RAD
 from server.safety.heading import within_bound
 from server.vision.skeleton import Joint, Skeleton
 
 if TYPE_CHECKING:
-    from server.game.context import SessionContext
+    from server.game.session.context import SessionContext
 
 logger = logging.getLogger(__name__)
 
@@ -153,7 +153,7 @@ async def attract(ctx: SessionContext, now: float) -> None:
     """
     ladder, watch, settings = ctx.getters, ctx.attention, ctx.settings
     absent = watch.cause != "facing_away"
-    # An adult helping the child, or a child not seen (server/game/guided.py): the name only,
+    # An adult helping the child, or a child not seen (server/game/prompting/guided.py): the name only,
     # nothing that moves or startles beside them.
     still = absent or ctx.guided.words_only(now)
     turn = None

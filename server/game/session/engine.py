@@ -2,18 +2,18 @@
 
 Flow: intro (greets the child by name), then per line: demonstrate (the line's audio or
 speech, the gesture, the picture on the tablet), a response window, and on failure the
-bounded prompt ladder (server/game/prompts.py); praise on success; one trial record per line.
+bounded prompt ladder (server/game/prompting/prompts.py); praise on success; one trial record per line.
 
 :class:`GameSession` is the entry point; its parts live beside it:
 
-- server/game/owner.py: the one owner of the session's state (its docstring is the
-  invariant), a task consuming the inbox (server/game/inbox.py);
-- server/game/commands.py: the therapist's commands, as the owner's handlers;
-- server/game/devices.py: lost and found devices, robot faults, the child's attention;
-- server/game/script.py: the script (intro, demonstrate, respond, prompt, praise), run by
+- server/game/session/owner.py: the one owner of the session's state (its docstring is the
+  invariant), a task consuming the inbox (server/game/session/inbox.py);
+- server/game/session/commands.py: the therapist's commands, as the owner's handlers;
+- server/game/session/devices.py: lost and found devices, robot faults, the child's attention;
+- server/game/session/script.py: the script (intro, demonstrate, respond, prompt, praise), run by
   the owner as a cancellable task;
-- server/game/state.py: what the session knows, and the ``state`` payload;
-- server/game/context.py: collaborators, publishing and trial records.
+- server/game/session/state.py: what the session knows, and the ``state`` payload;
+- server/game/session/context.py: collaborators, publishing and trial records.
 
 Every method here hands a message to the owner: commands wait for its answer (done, or
 InvalidAction with a reason), news (observations, devices) never blocks.
@@ -27,15 +27,15 @@ import math
 from collections.abc import Callable
 
 from server.events import Publish
-from server.game.clock import Clock, LoopClock
-from server.game.context import SessionContext
-from server.game.guided import Clearance
-from server.game.inbox import Command, DeviceChanged, Observed, Verb
-from server.game.owner import SessionOwner
-from server.game.records import TrialRecord, TrialStore
-from server.game.settings import InvalidAction, SessionSettings
-from server.game.state import Phase, Resume, Status, check_start_line
-from server.game.writer import StoreWriter
+from server.game.prompting.guided import Clearance
+from server.game.session.clock import Clock, LoopClock
+from server.game.session.context import SessionContext
+from server.game.session.inbox import Command, DeviceChanged, Observed, Verb
+from server.game.session.owner import SessionOwner
+from server.game.session.settings import InvalidAction, SessionSettings
+from server.game.session.state import Phase, Resume, Status, check_start_line
+from server.game.trials.records import TrialRecord, TrialStore
+from server.game.trials.writer import StoreWriter
 from server.library.loading import RhymeLibrary
 from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker, StopReport
@@ -86,7 +86,7 @@ class GameSession:
         writer: the thread making the store's calls, off the loop (the manager's).
         camera_connected: whether the camera gives frames now.
         clearance: whether the camera shows the child clear of everybody else (the
-            manager's, fed every observation; server/game/guided.py). Without one, the
+            manager's, fed every observation; server/game/prompting/guided.py). Without one, the
             session has its own, fed by :meth:`observe`.
         on_snapshot: called with each ``state`` snapshot just after it is published (the
             manager's: the journal and the session's followers read it typed).

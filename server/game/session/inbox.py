@@ -1,4 +1,4 @@
-"""What a session's owner (server/game/owner.py) receives: one message type per kind of news.
+"""What a session's owner (server/game/session/owner.py) receives: one message type per kind of news.
 
 Commands carry a future the owner settles with the outcome (a value, or InvalidAction with a
 sentence for the therapist); the other messages are news that nobody waits on.
@@ -11,7 +11,7 @@ import logging
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from server.game.state import Device
+from server.game.session.state import Device
 from server.vision.recognition.classifier import PoseScores
 from server.vision.skeleton import Skeleton
 
@@ -38,7 +38,7 @@ class Command:
 
     ``stamp`` is the emergency stop's generation when the command arrived (the robot
     worker's ``stop_generation``): one from before the latest stop or release is refused
-    (server/game/commands.py), however long it waited on its way.
+    (server/game/session/commands.py), however long it waited on its way.
     """
 
     verb: Verb

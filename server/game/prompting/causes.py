@@ -5,7 +5,7 @@ view or not, their skeleton, the recogniser's label) and asks it at the end:
 
 - ``absent``: the child was out of view for more than :data:`ABSENT_SHARE` of the window
   (a child at the edge of the picture, flickering in and out; a child gone for long pauses
-  the trial clock and then the session instead, server/game/attention.py);
+  the trial clock and then the session instead, server/game/prompting/attention.py);
 - ``inattentive``: in view, but facing away (server/vision/child/facing.py) for at least
   :data:`AWAY_SHARE` of the frames where the face could be judged (a hand at the face, as
   in "finger on lips", hides face points without turning the head: such a frame is not
@@ -15,7 +15,7 @@ view or not, their skeleton, the recogniser's label) and asks it at the end:
   :data:`MOVED_SW` shoulder widths from where it mostly was);
 - ``no_movement``: in view, facing the robot, still: neither the arms moved nor the held pose
   came more than :data:`STILL_CLOSENESS` of the way to the target (its "how close" then
-  reads as not moved, server/game/closeness.py).
+  reads as not moved, server/game/prompting/closeness.py).
 
 Without any skeleton in view (a recogniser that gives labels only) nothing but ``absent``
 and a wrong pose can be told: the cause is then None rather than a guess.
@@ -24,7 +24,7 @@ It also scores how close the child came (server/vision/recognition/similarity.py
 likeness to the target, smoothed over :data:`SMOOTH_FRAMES` frames so one noisy frame
 cannot claim the best, or for the rolling movement the rolling's speed and regularity
 from a recogniser of its own fed the same frames; read through the recogniser and held
-for the verdict's hold time, so that it agrees with the outcome (server/game/closeness.py).
+for the verdict's hold time, so that it agrees with the outcome (server/game/prompting/closeness.py).
 """
 
 from __future__ import annotations
@@ -35,8 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from server.game.closeness import HeldCloseness
-from server.game.records import Cause
+from server.game.prompting.closeness import HeldCloseness
+from server.game.trials.records import Cause
 from server.library.poses import Pose
 from server.library.targets import PoseTarget
 from server.vision.child.facing import facing

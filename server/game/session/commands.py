@@ -1,9 +1,9 @@
-"""The therapist's commands, as handlers the session's owner runs (server/game/owner.py).
+"""The therapist's commands, as handlers the session's owner runs (server/game/session/owner.py).
 
 Each handler runs to completion on the owner's task with no await: it refuses with
 :class:`InvalidAction` (a sentence for the therapist) what makes no sense in the current
 state, and otherwise does all it says before it returns: a skip has recorded the line and
-moved on, a pause has cut the robot and stopped the script. :class:`server.game.engine.GameSession`
+moved on, a pause has cut the robot and stopped the script. :class:`server.game.session.engine.GameSession`
 documents each command for its callers.
 """
 
@@ -14,13 +14,13 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from server.events import alert_payload
-from server.game.devices import emergency
-from server.game.records import OUTCOMES, Outcome, TrialRecord
-from server.game.settings import InvalidAction
-from server.game.state import DEVICE_REASONS
+from server.game.session.devices import emergency
+from server.game.session.settings import InvalidAction
+from server.game.session.state import DEVICE_REASONS
+from server.game.trials.records import OUTCOMES, Outcome, TrialRecord
 
 if TYPE_CHECKING:
-    from server.game.owner import SessionOwner
+    from server.game.session.owner import SessionOwner
 
 logger = logging.getLogger(__name__)
 

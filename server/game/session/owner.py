@@ -2,13 +2,13 @@
 
 Invariant (the one place it is written; every module of server/game relies on it):
 
-A session's state (its :class:`~server.game.state.SessionState`, and the attention watch,
+A session's state (its :class:`~server.game.session.state.SessionState`, and the attention watch,
 trial clock and trial list of its context) changes only
 
-(a) in a handler of the owner's inbox (server/game/inbox.py: commands, observations, device
+(a) in a handler of the owner's inbox (server/game/session/inbox.py: commands, observations, device
     news, the end of a script), run to completion on the owner's task, one message at a time
     in arrival order, with no ``await`` inside a handler; or
-(b) in the owner's current script task (server/game/script.py), between two of its awaits.
+(b) in the owner's current script task (server/game/session/script.py), between two of its awaits.
 
 There is at most one script task, started only by a handler. Any handler that changes the
 status, the position or the pause reasons first cancels it; a cancelled task runs none of
@@ -39,10 +39,10 @@ from collections.abc import Callable
 from contextlib import suppress
 from typing import Any
 
-from server.game import commands, devices
-from server.game.context import SessionContext
-from server.game.getters import TURN_SPEED_RAD_S
-from server.game.inbox import (
+from server.game.session import commands, devices
+from server.game.session.context import SessionContext
+from server.game.session.getters import TURN_SPEED_RAD_S
+from server.game.session.inbox import (
     Alert,
     Command,
     DeviceChanged,
@@ -51,9 +51,9 @@ from server.game.inbox import (
     ScriptEnded,
     Tick,
 )
-from server.game.script import LineScript
-from server.game.settings import InvalidAction
-from server.game.state import Status
+from server.game.session.script import LineScript
+from server.game.session.settings import InvalidAction
+from server.game.session.state import Status
 from server.robot.worker import RobotCallError, RobotStopped
 
 logger = logging.getLogger(__name__)
@@ -229,7 +229,7 @@ class SessionOwner:
             if ctx.robot.is_connected and same:
                 with suppress(RobotCallError):  # a failing rest changes nothing for the game
                     await ctx.robot.rest()
-                    # Not beside an adult or a hidden child (server/game/guided.py): the
+                    # Not beside an adult or a hidden child (server/game/prompting/guided.py): the
                     # heading is kept, and the next session's end turns it back.
                     if home and ctx.guided.clearance.clear(ctx.clock.now()):
                         await ctx.robot.turn_home(TURN_SPEED_RAD_S)

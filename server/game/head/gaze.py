@@ -9,7 +9,7 @@ What the head does, from the session's state (:func:`gaze_for`):
 
 - **child** — the response window is open (``respond``, also while the child is away and
   the clock waits) and a verbal prompt is said: the head follows the locked child's face
-  (server/game/head_follow.py). A child out of view leaves the head where it is.
+  (server/game/head/head_follow.py). A child out of view leaves the head where it is.
 - **tablet** — the robot demonstrates the line or the picture is highlighted (the gestural
   and therapist prompts): head straight and down toward the tablet on its chest,
   :data:`TABLET_POSE` (Pepper's head cannot bend far enough to see its own tablet; the
@@ -35,7 +35,7 @@ import time
 from collections.abc import Callable
 from typing import Literal
 
-from server.game.head_follow import HeadFollower
+from server.game.head.head_follow import HeadFollower
 from server.robot.head import NEUTRAL_HEAD, HeadPose
 from server.robot.worker import RobotCallError, RobotWorker
 from server.snapshot import Snapshot

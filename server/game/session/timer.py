@@ -1,7 +1,7 @@
 """How long a session has played and how long it has been paused, for the dashboard's timer.
 
 The owner's handlers and its script publish the state after every change of status (the
-rule of server/game/owner.py), so :meth:`SessionTimer.note` is called there and the time
+rule of server/game/session/owner.py), so :meth:`SessionTimer.note` is called there and the time
 between two notes belongs to the status of the first. Reading never changes anything: any
 page may ask for a snapshot at any time.
 """
