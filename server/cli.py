@@ -17,7 +17,21 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 from server.roles import ROLES
-from server.vision.cameras.registry import SPEC_HELP
+
+
+class _CameraHelp(argparse.HelpFormatter):
+    """Says the camera kinds, read from their registry only when the help is printed (the
+    registry brings pydantic and numpy: most commands never need them)."""
+
+    KINDS = "{camera kinds}"
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = super()._get_help_string(action)
+        if text is None or self.KINDS not in text:
+            return text
+        from server.vision.cameras.registry import SPEC_HELP
+
+        return text.replace(self.KINDS, SPEC_HELP)
 
 
 class _RobotTypes:
@@ -65,13 +79,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     serve = sub.add_parser(
-        "serve", help="run the game server (simulated robot and child by default)"
+        "serve",
+        help="run the game server (simulated robot and child by default)",
+        formatter_class=_CameraHelp,
     )
     serve.add_argument("--robot", choices=_RobotTypes(), help="robot backend (default: sim)")
     serve.add_argument("--robot-url", help="NAOqi URL, e.g. tcp://192.168.1.10:9559")
     serve.add_argument(
         "--camera",
-        help=f"camera SPEC: {SPEC_HELP}",
+        help="camera SPEC: " + _CameraHelp.KINDS,
     )
     serve.add_argument("--host", help="address to listen on (default 127.0.0.1)")
     serve.add_argument("--port", type=int, help="port to listen on (default 8000)")
