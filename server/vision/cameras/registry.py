@@ -86,13 +86,6 @@ def camera_from_setting(value: Any) -> Any:
     return parse_camera_spec(value) if isinstance(value, str) else value
 
 
-def camera_kind(spec: str) -> str | None:
-    """A spec's kind, without checking the rest of it (``url:rtsp://user:pw@host/`` is
-    ``url``: safe to show); None when it names no kind."""
-    kind = spec.strip().partition(":")[0].lower()
-    return kind if kind in CONFIG_CLASSES else None
-
-
 def open_camera(
     config: SourceConfig, wiring: CameraWiring | None = None
 ) -> FrameSource | SkeletonSource:
