@@ -65,8 +65,16 @@ def _decoded_qr(page: Page, tmp: Path) -> str:
     page.locator("#pairing-qr").screenshot(path=str(shot))
     image = cv2.imread(str(shot))
     assert image is not None
-    decoded, _, _ = cv2.QRCodeDetector().detectAndDecode(image)
-    return str(decoded)
+    # OpenCV's detector misses some codes at their on-screen size (which ones depends on the
+    # random token): a phone's camera sees them bigger, so read them bigger too, with a quiet
+    # zone around, as a camera would.
+    for scale in (1, 3):
+        big = cv2.resize(image, None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
+        big = cv2.copyMakeBorder(big, 40, 40, 40, 40, cv2.BORDER_CONSTANT, value=(255, 255, 255))
+        decoded, _, _ = cv2.QRCodeDetector().detectAndDecode(big)
+        if decoded:
+            return str(decoded)
+    return ""
 
 
 def test_the_qr_code_and_the_copy_button_give_the_pairing_address(
