@@ -1,19 +1,30 @@
-"""FastAPI dependencies as ``Annotated`` aliases: ``def route(services: ServicesDep)``."""
+"""FastAPI dependencies as ``Annotated`` aliases: ``def route(manager: ManagerDep)``.
+
+A route asks for the parts it uses, not for the whole of :class:`~server.services.Services`:
+what it may touch is then read in its signature. A part the server may run without (the
+database, the camera) is refused here once, as a 503 saying which.
+"""
 
 from __future__ import annotations
 
 import logging
 from typing import Annotated
 
-from fastapi import Depends, HTTPException
+from fastapi import Depends, HTTPException, status
 from starlette.requests import HTTPConnection
 
+from server.auth.accounts import AccountStore
 from server.config import Settings
 from server.game.manager import SessionManager
 from server.game.session.engine import GameSession
 from server.library.loading import RhymeLibrary
 from server.pages.hub import Hub
+from server.personal.switch import ClassifierSwitch
+from server.robot.worker import RobotWorker
 from server.services import Services
+from server.store import Store
+from server.store.engine import SessionFactory
+from server.vision.pipeline import PosePipeline
 
 logger = logging.getLogger(__name__)
 
@@ -49,10 +60,67 @@ async def get_hub(services: ServicesDep) -> Hub:
     return services.hub
 
 
+async def get_robot(services: ServicesDep) -> RobotWorker:
+    """The worker making every robot call."""
+    return services.robot
+
+
+async def get_classifiers(services: ServicesDep) -> ClassifierSwitch | None:
+    """The switch to a child's own classifier (none without a camera and a database)."""
+    return services.classifiers
+
+
+async def get_store(services: ServicesDep) -> Store:
+    """The database.
+
+    Raises:
+        HTTPException: 503 when the server runs without one.
+    """
+    if services.store is None:
+        raise HTTPException(status.HTTP_503_SERVICE_UNAVAILABLE, "this server has no database")
+    return services.store
+
+
+async def get_db(store: Annotated[Store, Depends(get_store)]) -> SessionFactory:
+    """The database's session factory (what the store's repositories take)."""
+    return store.sessions
+
+
+async def get_accounts(services: ServicesDep) -> AccountStore:
+    """The therapists' accounts.
+
+    Raises:
+        HTTPException: 503 when the store did not open.
+    """
+    if services.accounts is None:
+        raise HTTPException(
+            status.HTTP_503_SERVICE_UNAVAILABLE,
+            "accounts are not available: the store did not open",
+        )
+    return services.accounts
+
+
+async def get_pipeline(services: ServicesDep) -> PosePipeline:
+    """The camera and recogniser.
+
+    Raises:
+        HTTPException: 503 when the server runs without a camera.
+    """
+    if services.pipeline is None:
+        raise HTTPException(status.HTTP_503_SERVICE_UNAVAILABLE, "this server has no camera")
+    return services.pipeline
+
+
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 LibraryDep = Annotated[RhymeLibrary, Depends(get_library)]
 ManagerDep = Annotated[SessionManager, Depends(get_manager)]
 HubDep = Annotated[Hub, Depends(get_hub)]
+RobotDep = Annotated[RobotWorker, Depends(get_robot)]
+ClassifiersDep = Annotated[ClassifierSwitch | None, Depends(get_classifiers)]
+StoreDep = Annotated[Store, Depends(get_store)]
+DbDep = Annotated[SessionFactory, Depends(get_db)]
+AccountsDep = Annotated[AccountStore, Depends(get_accounts)]
+PipelineDep = Annotated[PosePipeline, Depends(get_pipeline)]
 
 
 async def get_session(session_id: str, manager: ManagerDep) -> GameSession:

@@ -13,34 +13,15 @@ from fastapi.responses import JSONResponse, RedirectResponse, Response
 from fastapi.routing import APIRoute
 from fastapi.staticfiles import StaticFiles
 
-from server.api import (
-    auth,
-    children,
-    devices,
-    docs,
-    favicon,
-    health,
-    history,
-    pages,
-    people,
-    personalise,
-    poses,
-    reports,
-    rhymes,
-    sessions,
-    sharing,
-    stop,
-    tablet,
-    ws,
-)
 from server.api.body_limit import BodyLimit
 from server.api.frames import FrameLimits, frame_limit
 from server.api.guards import socket_access, socket_logins
 from server.api.guards.access import check_path_access
 from server.api.guards.credentials import LoginRequired, PasswordChangeRequired, require_therapist
-from server.api.health import package_version
 from server.api.invalid import add_validation_handler
 from server.api.openapi import document_errors
+from server.api.routes import PROTECTED, PUBLIC, docs
+from server.api.routes.health import package_version
 from server.api.security import OriginCheck, SecurityHeaders
 from server.api.stamp import StopStamp
 from server.auth.renewal import LoginRenewal
@@ -80,7 +61,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         summary="A robot plays a nursery-rhyme imitation game; the therapist supervises.",
         version=package_version(),
         lifespan=lifespan,
-        # FastAPI's pages load their scripts from a CDN: server/api/docs.py serves them offline.
+        # FastAPI's pages load their scripts from a CDN: server/api/routes/docs.py serves them offline.
         docs_url=None,
         redoc_url=None,
         swagger_ui_oauth2_redirect_url=None,
@@ -88,24 +69,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     # Public: health, the login form, the tablet page, the sockets (each checks its own
     # credential: the tablet's pairing token, the dashboard's login) and the site's icon.
     # The emergency stop has a door of its own (any credential that was valid, no database).
-    for module in (health, auth, tablet, ws, favicon, stop):
+    for module in PUBLIC:
         _summaries_from_docstrings(module.router)
         app.include_router(module.router)
     # Everything else needs a therapist: a login cookie or an API token.
-    protected = (
-        rhymes,
-        poses,
-        sessions,
-        children,
-        sharing,
-        history,
-        reports,
-        personalise,
-        devices,
-        people,
-        pages,
-    )
-    for module in protected:
+    for module in PROTECTED:
         _summaries_from_docstrings(module.router)
         # A child or session in the path must be one the account sees (its role decides).
         access = [Depends(require_therapist), Depends(check_path_access)]

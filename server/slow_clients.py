@@ -21,7 +21,7 @@ from uvicorn.protocols.http.auto import AutoHTTPProtocol
 
 logger = logging.getLogger(__name__)
 
-# The stop's routes (server/api/stop.py, and a session's own stop): never over the cap.
+# The stop's routes (server/api/routes/stop.py, and a session's own stop): never over the cap.
 STOP_PATH = re.compile(rb"/api/(robot|sessions/[^/?]+)/emergency-stop")
 
 

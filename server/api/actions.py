@@ -8,7 +8,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from server.api.schemas import Override
+from server.api.schemas.sessions import Override
 from server.game.session.engine import GameSession, InvalidAction
 
 logger = logging.getLogger(__name__)

@@ -24,7 +24,7 @@ from server.asgi import ScopeMiddleware
 
 # Every form and JSON body of the API is a few KB; the notes field is the longest text.
 DEFAULT_LIMIT = 1024 * 1024
-# A classifier trained offline and uploaded for a child (server/api/personalise.py).
+# A classifier trained offline and uploaded for a child (server/api/routes/personalise.py).
 LARGER_LIMITS: tuple[tuple[str, re.Pattern[str], int], ...] = (
     ("POST", re.compile(r"/api/children/[^/]+/classifiers"), 32 * 1024 * 1024),
 )

@@ -25,7 +25,7 @@ UNSAFE_METHODS = frozenset({"POST", "PUT", "PATCH", "DELETE"})
 LOGIN_PATH = "/login"
 
 # The pages load scripts, styles, pictures and sounds from this server only, with no inline
-# code (the templates have none; keep it so). /docs too: server/api/docs.py serves Swagger UI. Sockets are this server's: 'self' covers ws:
+# code (the templates have none; keep it so). /docs too: server/api/routes/docs.py serves Swagger UI. Sockets are this server's: 'self' covers ws:
 # and wss: in CSP 3, older WebViews (Pepper's tablet) need them named (see _policy).
 PAGE_POLICY = (
     "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "

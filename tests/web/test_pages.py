@@ -113,7 +113,7 @@ def test_a_wrong_password_keeps_the_username_and_no_one_time_password_is_spoken_
 def test_the_child_form_takes_the_birth_years_the_server_takes(client: TestClient) -> None:
     import datetime
 
-    from server.api.children_schemas import MAX_AGE_YEARS
+    from server.api.schemas.children import MAX_AGE_YEARS
 
     year = datetime.date.today().year
     html = client.get("/children").text

@@ -185,7 +185,7 @@ async function command(action, data) {
   // One command at a time (no double-submits); the emergency stop never waits.
   if (feedback.busy && action !== "emergency-stop") return;
   // The stop goes over the open socket too, first: the server takes it there ahead of
-  // everything (server/api/ws.py), even when a new request would be refused (a flood of
+  // everything (server/api/routes/ws.py), even when a new request would be refused (a flood of
   // connections, the login ended). The request below then brings the robot's answer.
   if (action === "emergency-stop" && socket) socket.send("command", { action: "emergency-stop" });
   if (action === "emergency-stop" && !id) {

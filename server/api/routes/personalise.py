@@ -11,17 +11,26 @@ from __future__ import annotations
 
 import asyncio
 import logging
-from datetime import datetime
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, HTTPException, Query, Request, Response
 from fastapi.responses import HTMLResponse
 from fastapi.templating import Jinja2Templates
-from pydantic import BaseModel, ConfigDict, Field
 
 from server.api.guards.access import check_camera
 from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
+from server.api.schemas.personalise import (
+    Asked,
+    Capture,
+    ModelList,
+    ModelView,
+    PoseRequest,
+    SampleCreate,
+    SampleList,
+    SampleView,
+    TrainRequest,
+)
 from server.deps import ServicesDep
 from server.game.prompting.prompts import phrase
 from server.game.session.settings import InvalidAction
@@ -31,9 +40,7 @@ from server.personal import activation, models, samples
 from server.personal.models import ModelInfo
 from server.personal.samples import TARGET_PER_POSE, Sample
 from server.personal.training import (
-    DEFAULT_FOLDS,
     DEFAULT_MIN_SAMPLES,
-    MIN_SAMPLES_FLOOR,
     TrainingError,
     train_personal,
 )
@@ -50,97 +57,6 @@ router = APIRouter(tags=["personalise"])
 BASE = "/api/children/{child_id}"
 templates = Jinja2Templates(directory=WEB_DIR / "templates")
 NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "Unknown child or item"}}
-
-
-# ----- bodies and answers ----------------------------------------------------------------
-class PoseRequest(BaseModel):
-    """A pose to capture or to ask the child for."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-    pose_id: str = Field(min_length=1, max_length=40)
-
-
-class SampleCreate(BaseModel):
-    """A capture the therapist keeps."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-    pose_id: str = Field(min_length=1, max_length=40)
-    skeleton: dict[str, Any] = Field(description="OpenPose JSON, one person (what capture gave)")
-    confirmed_by: str | None = Field(
-        default=None,
-        max_length=120,
-        description="ignored: the sample names the logged-in therapist who kept it",
-    )
-
-
-class Capture(BaseModel):
-    """What the camera sees now, not stored: POST it to .../samples to keep it."""
-
-    pose_id: str
-    skeleton: dict[str, Any] = Field(description="OpenPose JSON (COCO-18), one person")
-    joints: dict[str, list[float] | None] = Field(description="joint name -> [x, y, confidence]")
-
-
-class SampleView(BaseModel):
-    """One stored sample."""
-
-    id: int
-    pose_id: str
-    confirmed_by: str | None
-    captured_at: datetime
-    joints: dict[str, list[float] | None]
-
-
-class SampleList(BaseModel):
-    """A child's samples and how many each pose has."""
-
-    target: int = Field(description="samples per pose the capture aims for (the study's 20)")
-    min_samples: int = Field(description="samples a pose needs to be trained on the child")
-    counts: dict[str, int]
-    samples: list[SampleView]
-
-
-class TrainRequest(BaseModel):
-    """How to train (everything optional)."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-    name: str | None = Field(default=None, min_length=1, max_length=80)
-    min_samples: int = Field(default=DEFAULT_MIN_SAMPLES, ge=MIN_SAMPLES_FLOOR, le=1000)
-    folds: int = Field(default=DEFAULT_FOLDS, ge=2, le=10)
-    seed: int = Field(
-        default=0, ge=0, le=2**32 - 1, description="seeds the folds (numpy takes 32 bits)"
-    )
-
-
-class ModelView(BaseModel):
-    """A stored classifier of the child."""
-
-    id: int
-    name: str
-    active: bool
-    in_use: bool = Field(description="the camera recognises with it right now")
-    pose_ids: list[str]
-    created_at: datetime
-    evaluation: dict[str, Any]
-
-
-class ModelList(BaseModel):
-    """The child's classifiers, and the shipped one they start from."""
-
-    shipped: str
-    active_id: int | None
-    models: list[ModelView]
-
-
-class Asked(BaseModel):
-    """What the robot did."""
-
-    pose_id: str
-    label: str = Field(description="the pose's name in the clinic's language, as shown")
-    said: str
 
 
 # ----- helpers ---------------------------------------------------------------------------

@@ -9,7 +9,7 @@ from fastapi import APIRouter, Request
 from fastapi.responses import HTMLResponse, RedirectResponse
 from fastapi.templating import Jinja2Templates
 
-from server.api.children_schemas import MAX_AGE_YEARS
+from server.api.schemas.children import MAX_AGE_YEARS
 from server.deps import ServicesDep
 from server.game.prompting.prompts import LANGUAGE_NAMES, PROMPT_LEVELS
 from server.paths import WEB_DIR

@@ -7,15 +7,15 @@ threadpool, off the event loop. Erasing a child is the reports' job (it has a co
 from __future__ import annotations
 
 import logging
-from typing import Annotated, Any
+from typing import Any
 
-from fastapi import APIRouter, Depends, HTTPException
+from fastapi import APIRouter, HTTPException
 
-from server.api.children_schemas import ChildCreate, ChildOut, ChildUpdate
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
-from server.deps import ServicesDep
+from server.api.schemas.children import ChildCreate, ChildOut, ChildUpdate
+from server.deps import DbDep
 from server.store.children import (
     ChildRecord,
     DuplicateCode,
@@ -33,20 +33,6 @@ NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such chil
 CONFLICT: dict[int | str, dict[str, Any]] = {409: {"description": "The code is taken"}}
 
 
-def store_sessions(services: ServicesDep) -> SessionFactory:
-    """The database's session factory.
-
-    Raises:
-        HTTPException: 503 when the server runs without a database.
-    """
-    if services.store is None:
-        raise HTTPException(503, "this server has no database")
-    return services.store.sessions
-
-
-StoreDep = Annotated[SessionFactory, Depends(store_sessions)]
-
-
 def _child(db: SessionFactory, child_id: int) -> ChildRecord:
     try:
         return get_child(db, child_id)
@@ -55,7 +41,7 @@ def _child(db: SessionFactory, child_id: int) -> ChildRecord:
 
 
 @router.post("", status_code=201, response_model=ChildOut, responses=CONFLICT)
-def create(body: ChildCreate, db: StoreDep, me: TherapistDep) -> Any:
+def create(body: ChildCreate, db: DbDep, me: TherapistDep) -> Any:
     """Add a child (a code like C-7K2Q is generated when none is given). The child is the
     therapist's own: other therapists see it once it is shared with them."""
     try:
@@ -65,19 +51,19 @@ def create(body: ChildCreate, db: StoreDep, me: TherapistDep) -> Any:
 
 
 @router.get("", response_model=list[ChildOut])
-def list_all(db: StoreDep, me: TherapistDep) -> Any:
+def list_all(db: DbDep, me: TherapistDep) -> Any:
     """List the children you see (an admin: every child), by name."""
     return list_children(db, viewer_of(me))
 
 
 @router.get("/{child_id}", response_model=ChildOut, responses=NOT_FOUND)
-def get_one(child_id: Id, db: StoreDep) -> Any:
+def get_one(child_id: Id, db: DbDep) -> Any:
     """Get one child's record."""
     return _child(db, child_id)
 
 
 @router.patch("/{child_id}", response_model=ChildOut, responses=NOT_FOUND | CONFLICT)
-def update(child_id: Id, body: ChildUpdate, db: StoreDep) -> Any:
+def update(child_id: Id, body: ChildUpdate, db: DbDep) -> Any:
     """Change a child's name, code, notes or settings (null clears an optional setting)."""
     try:
         return update_child(db, child_id, body.changes())

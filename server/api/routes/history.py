@@ -14,12 +14,11 @@ from typing import Annotated, Any, Literal
 from fastapi import APIRouter, HTTPException, Query, Response
 from pydantic import ValidationError
 
-from server.api.children import StoreDep
+from server.api.creating import check_child_classifier, create_or_refuse
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID, Offset
-from server.api.sessions import check_child_classifier, create_or_refuse
-from server.deps import ServicesDep
+from server.deps import DbDep, ServicesDep
 from server.game.manager import AlreadyResumed
 from server.game.session.ending import correct_lines
 from server.game.session.settings import SessionSettings
@@ -42,7 +41,7 @@ MAX_PAGE = 200
 
 @router.get("", response_model=list[StoredSession])
 def list_history(
-    db: StoreDep,
+    db: DbDep,
     response: Response,
     me: TherapistDep,
     child_id: Annotated[int | None, Query(ge=1, le=MAX_ID, description="only this child's")] = None,
@@ -60,7 +59,7 @@ def list_history(
 
 
 @router.get("/{session_id}", response_model=StoredSessionDetail, responses=NOT_FOUND)
-def get_history(session_id: str, db: StoreDep) -> Any:
+def get_history(session_id: str, db: DbDep) -> Any:
     """Get one stored session with its settings and trials."""
     try:
         return get_stored(db, session_id)
@@ -140,7 +139,7 @@ async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep
         )
     except ValidationError as exc:
         raise HTTPException(409, f"its stored settings are no longer valid: {exc}") from None
-    check_child_classifier(services, settings)
+    check_child_classifier(services.classifiers, services.library, settings)
     try:
         session = await create_or_refuse(
             manager, settings, start_line=plan.next_line, resume=plan.resume

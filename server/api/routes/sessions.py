@@ -11,20 +11,18 @@ from fastapi import APIRouter, HTTPException
 from pydantic import ValidationError
 
 from server.api.actions import run_action
+from server.api.creating import check_child_classifier, create_or_refuse
 from server.api.guards.access import sees_child, sees_settings
 from server.api.guards.credentials import TherapistDep
-from server.api.schemas import Override, SessionCreate
+from server.api.schemas.sessions import Override, SessionCreate
 from server.api.stamp import StampDep
 from server.auth.accounts import Principal
 from server.deps import ServicesDep, SessionDep
-from server.game.manager import JournalUnavailable, OpenConflict, SessionManager
 from server.game.session.engine import GameSession, InvalidAction, SessionSettings
-from server.game.session.state import Resume
 from server.game.trials.records import TrialRecord
 from server.pages.hub import private_view
 from server.snapshot import Snapshot
 from server.store.children import ChildRecord, get_child
-from server.vision.recognition.recogniser import Recogniser
 
 logger = logging.getLogger(__name__)
 
@@ -42,26 +40,6 @@ CREATE_ERRORS: dict[int | str, dict[str, Any]] = {
     },
     503: {"description": "The database did not record the session: try again"},
 }
-
-
-async def create_or_refuse(
-    manager: SessionManager,
-    settings: SessionSettings,
-    *,
-    start_line: int = 0,
-    resume: Resume | None = None,
-) -> GameSession:
-    """Create a session; a row the database refused becomes an HTTP error.
-
-    Raises:
-        HTTPException: 409 what it refers to was erased meanwhile; 503 the database failed.
-    """
-    try:
-        return await manager.create(settings, start_line=start_line, resume=resume)
-    except OpenConflict as exc:
-        raise HTTPException(409, f"no session created: {exc.message}") from None
-    except JournalUnavailable as exc:
-        raise HTTPException(503, f"no session created: {exc.message}") from None
 
 
 def _child(body: SessionCreate, services: ServicesDep, me: Principal) -> ChildRecord | None:
@@ -126,30 +104,6 @@ def _settings(
         raise HTTPException(422, f"{where}: {first['msg']}") from None
 
 
-def check_child_classifier(services: ServicesDep, settings: SessionSettings) -> None:
-    """Refuse a rhyme the child's own classifier cannot judge (it would never see the pose).
-
-    Raises:
-        HTTPException: 409 naming the rhyme, the line and the pose.
-    """
-    switch, child_id = services.classifiers, settings.child_id
-    found = switch.model_for(child_id) if switch is not None and child_id is not None else None
-    if found is None:
-        return
-    name, clf = found
-    known = set(Recogniser(clf).pose_ids)
-    rhyme = services.library.rhyme(settings.rhyme_id)
-    for i, line in enumerate(rhyme.lines):
-        if line.pose not in known:
-            raise HTTPException(
-                409,
-                f"no session created: rhyme {rhyme.id!r} line {i + 1} ({line.words!r}) asks "
-                f"for pose {line.pose!r}, which this child's classifier {name!r} cannot "
-                "recognise; train it again with that pose or revert the child to the shipped "
-                "classifier",
-            )
-
-
 async def _act(
     session: GameSession, action: str, stamp: int | None, body: dict[str, Any] | None = None
 ) -> Any:
@@ -166,7 +120,7 @@ async def create_session(body: SessionCreate, services: ServicesDep, me: Therapi
     # The child's row is read off the loop: this route is async (sessions live on the loop).
     child = await asyncio.to_thread(_child, body, services, me)
     settings = _settings(body, services, child)
-    check_child_classifier(services, settings)
+    check_child_classifier(services.classifiers, services.library, settings)
     mine = settings.model_copy(update={"therapist_id": me.therapist_id})
     # The session's row is written on the store's writer thread; the child may be erased
     # between the check above and that write (409 then).

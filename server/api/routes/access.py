@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import logging
-from datetime import datetime
 from typing import Annotated, Any
 
 import anyio.from_thread
 from fastapi import APIRouter, Depends, Form, HTTPException, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from fastapi.templating import Jinja2Templates
-from pydantic import BaseModel, ConfigDict, Field
 
 from server.api.guards import socket_logins
 from server.api.guards.access import AdminDep
@@ -22,6 +20,15 @@ from server.api.guards.credentials import (
     secure_cookies,
 )
 from server.api.params import Id
+from server.api.schemas.access import (
+    QR_PATH,
+    Me,
+    Pairing,
+    PasswordChange,
+    TokenCreate,
+    TokenCreated,
+    TokenOut,
+)
 from server.auth.accounts import AccountError, AccountStore, Principal
 from server.auth.pairing_qr import qr_svg
 from server.auth.stop_pass import PASS_DAYS, STOP_COOKIE, STOP_COOKIE_PATH
@@ -32,77 +39,11 @@ from server.services import Services
 
 logger = logging.getLogger(__name__)
 
-QR_PATH = "/api/auth/pairing/qr.svg"
 
 router = APIRouter(tags=["access"])
 # Everything but the login form itself needs a therapist.
 protected = APIRouter(tags=["access"], dependencies=[Depends(require_therapist)])
 templates = Jinja2Templates(directory=WEB_DIR / "templates")
-
-
-class Me(BaseModel):
-    """The account a request acts for."""
-
-    id: int
-    username: str
-    name: str
-    via: str = Field(description="cookie (dashboard login) or token (API token)")
-    must_change_password: bool
-    role: str = Field(description="admin (accounts, pairing, erasure, every child) or therapist")
-
-
-class PasswordChange(BaseModel):
-    """A new password for the account; the current one proves who asks."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-    current_password: str = Field(min_length=1, max_length=200)
-    new_password: str = Field(min_length=1, max_length=200)
-
-
-class TokenCreate(BaseModel):
-    """A new API token, named after what will use it."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-    name: str = Field(min_length=1, max_length=80, examples=["weekly export script"])
-
-
-class TokenCreated(BaseModel):
-    """A token just made: copy it now, it is never shown again."""
-
-    id: int
-    name: str
-    token: str
-
-
-class TokenOut(BaseModel):
-    """A token as listed: its first characters only."""
-
-    id: int
-    name: str
-    prefix: str
-    created_at: datetime
-    last_used_at: datetime | None
-    revoked: bool
-
-
-class Pairing(BaseModel):
-    """The address to open on the robot's tablet (it pairs the tablet to this server)."""
-
-    tablet_url: str
-    reachable_from_tablet: bool = Field(
-        description="false when a tablet cannot reach the address (the server listens on "
-        "loopback only, or this computer has no LAN address)"
-    )
-    source: str = Field(
-        description="where the host comes from: setting (COMPTINE_PUBLIC_BASE_URL), lan (a "
-        "LAN address of this computer), listen (--host), loopback, none"
-    )
-    reason: str | None = Field(
-        default=None, description="why a tablet cannot reach it, and what to do"
-    )
-    qr_url: str = Field(default=QR_PATH, description="the address as a QR code (SVG)")
 
 
 def _accounts(services: Services) -> AccountStore:

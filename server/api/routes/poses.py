@@ -6,7 +6,7 @@ import logging
 
 from fastapi import APIRouter
 
-from server.api.schemas import PoseOut
+from server.api.schemas.poses import PoseOut
 from server.deps import LibraryDep
 
 logger = logging.getLogger(__name__)

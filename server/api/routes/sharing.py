@@ -7,19 +7,17 @@ already answered 404 for a child the account does not see.
 
 from __future__ import annotations
 
-from datetime import datetime
 from typing import Annotated, Any
 
 from fastapi import APIRouter, HTTPException, Path
 from fastapi.concurrency import run_in_threadpool
-from pydantic import BaseModel
 
-from server.api.children import StoreDep
 from server.api.guards import socket_logins
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
-from server.deps import ServicesDep
+from server.api.schemas.sharing import SharedWith
+from server.deps import DbDep, ServicesDep
 from server.store.access import grants, may_share, share, unshare
 
 router = APIRouter(prefix="/api/children/{child_id}/shared-with", tags=["children"])
@@ -30,29 +28,20 @@ ERRORS: dict[int | str, dict[str, Any]] = {
 Username = Annotated[str, Path(min_length=2, max_length=60, pattern=r"^[A-Za-z0-9._-]+$")]
 
 
-class SharedWith(BaseModel):
-    """A therapist the child is shared with."""
-
-    therapist_id: int
-    username: str
-    name: str
-    created_at: datetime
-
-
-def _owner_or_admin(db: StoreDep, me: TherapistDep, child_id: int) -> None:
+def _owner_or_admin(db: DbDep, me: TherapistDep, child_id: int) -> None:
     if not may_share(db, viewer_of(me), child_id):
         raise HTTPException(403, "only the child's therapist or an admin shares this child")
 
 
 @router.get("", response_model=list[SharedWith], responses=ERRORS)
-def list_shares(child_id: Id, db: StoreDep) -> Any:
+def list_shares(child_id: Id, db: DbDep) -> Any:
     """The therapists the child is shared with, besides its own therapist."""
     return [SharedWith(**vars(g)) for g in grants(db, child_id)]
 
 
 @router.put("/{username}", response_model=SharedWith, responses=ERRORS)
 async def add_share(
-    child_id: Id, username: Username, db: StoreDep, me: TherapistDep, services: ServicesDep
+    child_id: Id, username: Username, db: DbDep, me: TherapistDep, services: ServicesDep
 ) -> Any:
     """Share the child with an account: it sees the child's record, sessions and reports,
     and runs sessions with them."""
@@ -69,7 +58,7 @@ async def add_share(
 async def remove_share(
     child_id: Id,
     username: Username,
-    db: StoreDep,
+    db: DbDep,
     me: TherapistDep,
     services: ServicesDep,
 ) -> None:

@@ -13,7 +13,8 @@ from typing import Any
 from fastapi import APIRouter, Depends, HTTPException
 
 from server.api.guards.credentials import require_stopper
-from server.api.schemas import SessionStopped, Stopped
+from server.api.schemas.robot import Stopped
+from server.api.schemas.sessions import SessionStopped
 from server.deps import ServicesDep
 from server.robot.worker import StopReport
 from server.services import Services

@@ -10,10 +10,10 @@ import asyncio
 import logging
 
 from fastapi import APIRouter, HTTPException, status
-from pydantic import BaseModel, ConfigDict, Field
 
 from server.api.guards.access import sees_settings
 from server.api.guards.credentials import TherapistDep
+from server.api.schemas.people import ChildPick, PeopleView
 from server.deps import ServicesDep
 from server.vision.pipeline import PosePipeline
 
@@ -22,22 +22,6 @@ logger = logging.getLogger(__name__)
 router = APIRouter(prefix="/api/people", tags=["people"])
 # How long a pick waits for the frame that applies it (the camera gives several a second).
 PICK_WAIT_S = 3.0
-
-
-class ChildPick(BaseModel):
-    """The person the therapist says is the child."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-    person_id: int = Field(ge=1, description="A person id in view (the live view's label).")
-
-
-class PeopleView(BaseModel):
-    """Who is in view and which of them is the child."""
-
-    in_view: list[int] = Field(description="Person ids on the latest frame.")
-    child_id: int | None = Field(description="The child's person id; None before one is chosen.")
-    child_state: str = Field(description="locked (in view), lost, or waiting (none chosen).")
 
 
 def _pipeline(services: ServicesDep) -> PosePipeline:

@@ -1,5 +1,5 @@
 """The robot and the camera themselves: the emergency stop's release, the preview (the stop
-itself is in server/api/stop.py, behind a door of its own)."""
+itself is in server/api/routes/stop.py, behind a door of its own)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from fastapi import APIRouter, HTTPException, Response
 
 from server.api.guards.access import check_camera, release_refusal
 from server.api.guards.credentials import TherapistDep
-from server.api.schemas import Release, SetDown, Stopped
+from server.api.schemas.robot import Release, SetDown, Stopped
 from server.deps import ServicesDep
 from server.game.session.settings import InvalidAction
 

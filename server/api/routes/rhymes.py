@@ -6,7 +6,7 @@ import logging
 
 from fastapi import APIRouter, HTTPException
 
-from server.api.schemas import LineOut, RhymeDetail, RhymeErrorOut, RhymeSummary
+from server.api.schemas.rhymes import LineOut, RhymeDetail, RhymeErrorOut, RhymeSummary
 from server.deps import LibraryDep
 
 logger = logging.getLogger(__name__)

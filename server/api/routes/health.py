@@ -10,7 +10,7 @@ from fastapi import APIRouter, Request
 from fastapi.concurrency import run_in_threadpool
 
 from server.api.guards.credentials import principal_of
-from server.api.schemas import Health
+from server.api.schemas.health import Health
 from server.deps import ServicesDep
 
 logger = logging.getLogger(__name__)

@@ -1,0 +1,45 @@
+"""The REST routes, the pages and the sockets, one module per resource.
+
+:data:`PUBLIC` are served to anyone, each checking its own credential where it needs one (the
+tablet's pairing token, the dashboard's login, the emergency stop's door); :data:`PROTECTED`
+need a therapist (server/main.py puts the guards on them).
+"""
+
+from __future__ import annotations
+
+from types import ModuleType
+
+from server.api.routes import (
+    access,
+    children,
+    devices,
+    favicon,
+    health,
+    history,
+    pages,
+    people,
+    personalise,
+    poses,
+    reports,
+    rhymes,
+    sessions,
+    sharing,
+    stop,
+    tablet,
+    ws,
+)
+
+PUBLIC: tuple[ModuleType, ...] = (health, access, tablet, ws, favicon, stop)
+PROTECTED: tuple[ModuleType, ...] = (
+    rhymes,
+    poses,
+    sessions,
+    children,
+    sharing,
+    history,
+    reports,
+    personalise,
+    devices,
+    people,
+    pages,
+)

@@ -1,0 +1,61 @@
+"""Bodies of /api/rhymes: the rhymes that loaded, their lines, and the files refused."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, Field
+
+from server.library.files import RhymeError
+from server.library.loading import RhymeLibrary
+
+
+class RhymeSummary(BaseModel):
+    """One playable rhyme."""
+
+    id: str
+    title: str
+    language: str
+    line_count: int
+
+
+class LineOut(BaseModel):
+    """One line of a rhyme, as the pages show it."""
+
+    index: int
+    words: str
+    pose_id: str
+    picture_url: str
+    has_audio: bool
+
+
+class RhymeDetail(RhymeSummary):
+    """A rhyme with its lines."""
+
+    intro: str | None
+    outro: str | None
+    lines: list[LineOut]
+
+
+class RhymeErrorOut(BaseModel):
+    """Why a rhyme or pose file was refused: file, field and message."""
+
+    file: str
+    rhyme_id: str | None = Field(description="the refused rhyme's folder, when in one")
+    loc: str
+    message: str
+    yaml_line: int | None
+
+    @classmethod
+    def from_error(cls, error: RhymeError, library: RhymeLibrary) -> RhymeErrorOut:
+        """The API form of one loading error."""
+        try:
+            parts = error.path.resolve().relative_to(library.root.resolve()).parts
+        except ValueError:
+            parts = ()
+        rhyme_id = parts[0] if len(parts) > 1 else None
+        return cls(
+            file=str(error.path),
+            rhyme_id=rhyme_id,
+            loc=error.loc,
+            message=error.message,
+            yaml_line=error.yaml_line,
+        )
