@@ -14,9 +14,13 @@ from fastapi import Depends, HTTPException, status
 from starlette.requests import HTTPConnection
 
 from server.auth.accounts import AccountStore
+from server.auth.login_gate import LoginGate
+from server.auth.stop_pass import StopPasses
+from server.auth.throttle import Throttle
 from server.config import Settings
 from server.game.manager import SessionManager
 from server.game.session.engine import GameSession
+from server.game.trials.records import TrialStore
 from server.library.loading import RhymeLibrary
 from server.pages.hub import Hub
 from server.personal.switch import ClassifierSwitch
@@ -65,6 +69,11 @@ async def get_robot(services: ServicesDep) -> RobotWorker:
     return services.robot
 
 
+async def get_trials(services: ServicesDep) -> TrialStore:
+    """The trial records."""
+    return services.trials
+
+
 async def get_classifiers(services: ServicesDep) -> ClassifierSwitch | None:
     """The switch to a child's own classifier (none without a camera and a database)."""
     return services.classifiers
@@ -78,6 +87,12 @@ async def get_store(services: ServicesDep) -> Store:
     """
     if services.store is None:
         raise HTTPException(status.HTTP_503_SERVICE_UNAVAILABLE, "this server has no database")
+    return services.store
+
+
+async def get_maybe_store(services: ServicesDep) -> Store | None:
+    """The database, or None when the server runs without one (a check with nothing to
+    check against lets the request through)."""
     return services.store
 
 
@@ -100,6 +115,31 @@ async def get_accounts(services: ServicesDep) -> AccountStore:
     return services.accounts
 
 
+async def get_maybe_accounts(services: ServicesDep) -> AccountStore | None:
+    """The therapists' accounts, or None when the store did not open (no one logs in)."""
+    return services.accounts
+
+
+async def get_stop_passes(services: ServicesDep) -> StopPasses:
+    """Who may press the emergency stop, decided in memory (server/auth/stop_pass.py)."""
+    return services.stop_passes
+
+
+async def get_login_gate(services: ServicesDep) -> LoginGate:
+    """One password check at a time per address and account (server/auth/login_gate.py)."""
+    return services.login_gate
+
+
+async def get_throttle(services: ServicesDep) -> Throttle:
+    """Failed logins per username and address."""
+    return services.throttle
+
+
+async def get_pairing_token(services: ServicesDep) -> str:
+    """What the robot's tablet presents now (a rotation replaces it)."""
+    return services.pairing_token
+
+
 async def get_pipeline(services: ServicesDep) -> PosePipeline:
     """The camera and recogniser.
 
@@ -111,16 +151,29 @@ async def get_pipeline(services: ServicesDep) -> PosePipeline:
     return services.pipeline
 
 
+async def get_maybe_pipeline(services: ServicesDep) -> PosePipeline | None:
+    """The camera and recogniser, or None when the server runs without a camera."""
+    return services.pipeline
+
+
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 LibraryDep = Annotated[RhymeLibrary, Depends(get_library)]
 ManagerDep = Annotated[SessionManager, Depends(get_manager)]
 HubDep = Annotated[Hub, Depends(get_hub)]
 RobotDep = Annotated[RobotWorker, Depends(get_robot)]
+TrialsDep = Annotated[TrialStore, Depends(get_trials)]
 ClassifiersDep = Annotated[ClassifierSwitch | None, Depends(get_classifiers)]
 StoreDep = Annotated[Store, Depends(get_store)]
+MaybeStoreDep = Annotated[Store | None, Depends(get_maybe_store)]
 DbDep = Annotated[SessionFactory, Depends(get_db)]
 AccountsDep = Annotated[AccountStore, Depends(get_accounts)]
+MaybeAccountsDep = Annotated[AccountStore | None, Depends(get_maybe_accounts)]
+StopPassesDep = Annotated[StopPasses, Depends(get_stop_passes)]
+PairingTokenDep = Annotated[str, Depends(get_pairing_token)]
+LoginGateDep = Annotated[LoginGate, Depends(get_login_gate)]
+ThrottleDep = Annotated[Throttle, Depends(get_throttle)]
 PipelineDep = Annotated[PosePipeline, Depends(get_pipeline)]
+MaybePipelineDep = Annotated[PosePipeline | None, Depends(get_maybe_pipeline)]
 
 
 async def get_session(session_id: str, manager: ManagerDep) -> GameSession:

@@ -17,9 +17,10 @@ from starlette.requests import Request
 from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID
 from server.auth.accounts import Principal
-from server.deps import ServicesDep
+from server.deps import ManagerDep, MaybeStoreDep
+from server.game.manager import SessionManager
 from server.game.session.settings import SessionSettings
-from server.services import Services
+from server.store import Store
 from server.store.access import (
     Viewer,
     can_see_child,
@@ -50,21 +51,19 @@ def require_admin(me: TherapistDep) -> Principal:
 AdminDep = Annotated[Principal, Depends(require_admin)]
 
 
-def sees_child(services: Services, me: Principal, child_id: int) -> bool:
+def sees_child(store: Store | None, me: Principal, child_id: int) -> bool:
     """Whether ``me`` sees the child (blocking: a database read unless an admin)."""
     viewer = viewer_of(me)
     if viewer is None:
         return True
-    store = services.store
     return store is not None and can_see_child(store.sessions, viewer, child_id)
 
 
-def sees_settings(services: Services, me: Principal, settings: SessionSettings) -> bool:
+def sees_settings(store: Store | None, me: Principal, settings: SessionSettings) -> bool:
     """Whether ``me`` sees a live session with these settings (blocking)."""
     viewer = viewer_of(me)
     if viewer is None:
         return True
-    store = services.store
     if store is None:  # no database, no records: nothing to keep apart
         return True
     return can_see_session_of(
@@ -72,14 +71,14 @@ def sees_settings(services: Services, me: Principal, settings: SessionSettings) 
     )
 
 
-def release_refusal(services: Services, me: Principal) -> str:
+def release_refusal(manager: SessionManager, store: Store | None, me: Principal) -> str:
     """Why ``me`` may not release the emergency stop ("" when they may; blocking).
 
     A stop anyone may press; the release is for whoever sees the session it paused (its
     therapist, one it is shared with, an admin): they are the ones who know the child is safe.
     """
-    playing = services.manager.active
-    if playing is None or sees_settings(services, me, playing.settings):
+    playing = manager.active
+    if playing is None or sees_settings(store, me, playing.settings):
         return ""
     return (
         "release refused: the session the stop paused is not one of yours; its therapist or "
@@ -87,32 +86,34 @@ def release_refusal(services: Services, me: Principal) -> str:
     )
 
 
-def check_camera(services: Services, me: Principal) -> None:
+def check_camera(manager: SessionManager, store: Store | None, me: Principal) -> None:
     """What the camera sees is the child of the session playing: only for an account that
     sees that session (blocking).
 
     Raises:
         HTTPException: 403 while a session of a child not shared with ``me`` is live.
     """
-    playing = services.manager.current()
+    playing = manager.current()
     if playing is None or playing.status == "ended":
         return
-    if not sees_settings(services, me, playing.settings):
+    if not sees_settings(store, me, playing.settings):
         raise HTTPException(
             403, "the session playing is not one of yours: the camera is its child's"
         )
 
 
-def sees_session(services: Services, me: Principal, session_id: str) -> bool | None:
+def sees_session(
+    manager: SessionManager, store: Store | None, me: Principal, session_id: str
+) -> bool | None:
     """Whether ``me`` sees the session, live or stored; None when there is no such session
     (the route answers its own 404). Blocking."""
     try:
-        live = services.manager.get(session_id)
+        live = manager.get(session_id)
     except KeyError:
         live = None
     if live is not None:
-        return sees_settings(services, me, live.settings)
-    store, viewer = services.store, viewer_of(me)
+        return sees_settings(store, me, live.settings)
+    viewer = viewer_of(me)
     if viewer is None:
         return True
     if store is None:
@@ -124,7 +125,9 @@ def sees_session(services: Services, me: Principal, session_id: str) -> bool | N
     return can_see_session_of(store.sessions, viewer, child_id=child_id, therapist_id=therapist_id)
 
 
-def check_path_access(request: Request, services: ServicesDep, me: TherapistDep) -> None:
+def check_path_access(
+    request: Request, manager: ManagerDep, store: MaybeStoreDep, me: TherapistDep
+) -> None:
     """A child or session in the path must be one ``me`` sees (a plain def: it may read
     the database, so FastAPI runs it in its threadpool).
 
@@ -135,7 +138,7 @@ def check_path_access(request: Request, services: ServicesDep, me: TherapistDep)
     child_id = params.get("child_id")
     # An id out of range is the route's 422 (its parameters are checked after this).
     asked = str(child_id)
-    seen = not asked.isdigit() or int(asked) > MAX_ID or sees_child(services, me, int(asked))
+    seen = not asked.isdigit() or int(asked) > MAX_ID or sees_child(store, me, int(asked))
     if child_id is not None and not seen:
         raise HTTPException(404, f"no child {child_id}")
     session_id = params.get("session_id")
@@ -144,5 +147,5 @@ def check_path_access(request: Request, services: ServicesDep, me: TherapistDep)
         live_control = request.url.path.startswith("/api/sessions/")
         if live_control and action in SAFE_SESSION_ACTIONS and request.method == "POST":
             return
-        if sees_session(services, me, session_id) is False:
+        if sees_session(manager, store, me, session_id) is False:
             raise HTTPException(404, f"no session {session_id!r}")

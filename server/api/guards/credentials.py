@@ -18,12 +18,12 @@ from fastapi.security import APIKeyCookie, HTTPAuthorizationCredentials, HTTPBea
 from starlette.requests import HTTPConnection, Request
 from starlette.responses import Response
 
-from server.auth.accounts import Principal
+from server.auth.accounts import AccountStore, Principal
 from server.auth.origin import from_own_page
 from server.auth.renewal import RENEWED_COOKIE
-from server.auth.stop_pass import STOP_COOKIE
-from server.deps import ServicesDep
-from server.services import Services
+from server.auth.stop_pass import STOP_COOKIE, StopPasses
+from server.config import Settings
+from server.deps import MaybeAccountsDep, SettingsDep, StopPassesDep
 
 logger = logging.getLogger(__name__)
 
@@ -67,12 +67,13 @@ class PasswordChangeRequired(Exception):
     """The account still has its one-time password: only changing it is allowed."""
 
 
-def principal_of(conn: HTTPConnection, services: Services) -> Principal | None:
+def principal_of(
+    conn: HTTPConnection, accounts: AccountStore | None, passes: StopPasses
+) -> Principal | None:
     """The therapist a request or socket handshake acts for, from its token or cookie.
 
     Blocking (a database read): call it from a thread.
     """
-    accounts = services.accounts
     if accounts is None:
         return None
     secret = _credential(conn)
@@ -83,7 +84,7 @@ def principal_of(conn: HTTPConnection, services: Services) -> Principal | None:
         accounts.token_principal(value) if kind == "token" else accounts.login_principal(value)
     )
     if principal is not None:
-        services.stop_passes.remember(value)  # it may stop the robot from now on
+        passes.remember(value)  # it may stop the robot from now on
     return principal
 
 
@@ -99,7 +100,8 @@ def _credential(conn: HTTPConnection) -> tuple[str, str] | None:
 
 async def require_stopper(
     request: Request,
-    services: ServicesDep,
+    passes: StopPassesDep,
+    accounts: MaybeAccountsDep,
     token: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer_scheme)],
     cookie: Annotated[str | None, Depends(cookie_scheme)],
 ) -> None:
@@ -114,7 +116,6 @@ async def require_stopper(
         LoginRequired: nothing that ever let a therapist in.
     """
     del token, cookie  # declared for the OpenAPI page; read below
-    passes = services.stop_passes
     secret = _credential(request)
     if secret is not None and passes.knows(secret[1]):
         return
@@ -124,7 +125,7 @@ async def require_stopper(
     if secret is not None:
         try:
             loop = asyncio.get_running_loop()
-            lookup = loop.run_in_executor(_STOP_LOOKUPS, principal_of, request, services)
+            lookup = loop.run_in_executor(_STOP_LOOKUPS, principal_of, request, accounts, passes)
             if await asyncio.wait_for(lookup, STOP_LOOKUP_S) is not None:
                 return
         except Exception as exc:  # the database is locked or failing: the door says no
@@ -134,7 +135,9 @@ async def require_stopper(
 
 def require_therapist(
     request: Request,
-    services: ServicesDep,
+    accounts: MaybeAccountsDep,
+    passes: StopPassesDep,
+    settings: SettingsDep,
     token: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer_scheme)],
     cookie: Annotated[str | None, Depends(cookie_scheme)],
 ) -> Principal:
@@ -148,7 +151,7 @@ def require_therapist(
         PasswordChangeRequired: the account must change its one-time password first.
     """
     del token, cookie  # declared for the OpenAPI page; read by principal_of
-    principal = principal_of(request, services)
+    principal = principal_of(request, accounts, passes)
     if principal is None:
         raise LoginRequired("log in first, or send an API token", path=request.url.path)
     if principal.must_change_password and request.url.path not in PASSWORD_CHANGE_PATHS:
@@ -156,37 +159,37 @@ def require_therapist(
     request.state.principal = principal
     if principal.renewed and principal.via == "cookie":
         holder = Response()
-        give_login_cookie(request, services, request.cookies[SESSION_COOKIE], holder)
+        give_login_cookie(request, settings, request.cookies[SESSION_COOKIE], holder)
         setattr(request.state, RENEWED_COOKIE, holder.headers["set-cookie"])
     return principal
 
 
-def secure_cookies(request: Request, services: Services) -> bool:
+def secure_cookies(request: Request, settings: Settings) -> bool:
     """Whether this server's cookies carry the Secure flag (always, or over HTTPS)."""
-    mode = services.settings.secure_cookies
+    mode = settings.secure_cookies
     return mode == "always" or (mode == "auto" and request.url.scheme == "https")
 
 
 def give_login_cookie(
-    request: Request, services: Services, secret: str, response: Response
+    request: Request, settings: Settings, secret: str, response: Response
 ) -> None:
     """Set the dashboard's login cookie on ``response``, for the login's whole lifetime."""
     response.set_cookie(
         SESSION_COOKIE,
         secret,
-        max_age=int(services.settings.login_hours * 3600),
+        max_age=int(settings.login_hours * 3600),
         httponly=True,
         samesite="strict",
-        secure=secure_cookies(request, services),
+        secure=secure_cookies(request, settings),
     )
 
 
 TherapistDep = Annotated[Principal, Depends(require_therapist)]
 
 
-def tablet_paired(conn: HTTPConnection, services: Services) -> bool:
+def tablet_paired(conn: HTTPConnection, pairing_token: str) -> bool:
     """Whether the page or socket presents this server's tablet pairing token."""
-    expected = services.pairing_token
+    expected = pairing_token
     given = conn.query_params.get("pair") or conn.cookies.get(TABLET_COOKIE) or ""
     return bool(expected) and secrets.compare_digest(given.encode(), expected.encode())
 

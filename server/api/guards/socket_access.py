@@ -46,7 +46,9 @@ async def judge(services: Services, clients: list[HubClient]) -> None:
             services.hub.set_private(client, False)
             continue
         try:
-            sees = await asyncio.to_thread(sees_settings, services, principal, session.settings)
+            sees = await asyncio.to_thread(
+                sees_settings, services.store, principal, session.settings
+            )
         except Exception as exc:  # the database cannot say: the page stays private
             logger.warning("page %s not judged: %s", client.id, exc)
             continue

@@ -13,10 +13,15 @@ from __future__ import annotations
 
 import asyncio
 import logging
+from typing import Annotated
+
+import anyio.from_thread
+from fastapi import Depends
 
 from server.api.guards import socket_access
 from server.api.guards.credentials import principal_of, tablet_paired
 from server.auth.accounts import Principal
+from server.deps import ServicesDep
 from server.pages.hub import HubClient
 from server.services import Services
 
@@ -30,9 +35,9 @@ ENDED_REASON = "your login has ended: log in again"
 def still_let_in(client: HubClient, services: Services) -> tuple[bool, Principal | None]:
     """Whether the page's handshake credential would open its socket now, and the account
     it acts for now (a database read: call it from a thread)."""
-    if client.role == "tablet" and tablet_paired(client.websocket, services):
+    if client.role == "tablet" and tablet_paired(client.websocket, services.pairing_token):
         return True, None
-    principal = principal_of(client.websocket, services)
+    principal = principal_of(client.websocket, services.accounts, services.stop_passes)
     return principal is not None and not principal.must_change_password, principal
 
 
@@ -65,3 +70,22 @@ async def sweep(services: Services) -> None:
     while True:
         await asyncio.sleep(SWEEP_S)
         await end_ended(services)
+
+
+class SocketRecheck:
+    """What a route calls after changing who may see what (a share, a logout, a revoked
+    token, a new pairing): every open socket is judged again (:func:`end_ended`)."""
+
+    def __init__(self, services: ServicesDep) -> None:
+        self._services = services
+
+    async def now(self) -> int:
+        """Judge them now, on the loop; how many were closed."""
+        return await end_ended(self._services)
+
+    def soon(self) -> None:
+        """From a route's worker thread: start the judging on the loop, without waiting."""
+        anyio.from_thread.run_sync(self._services.spawn, end_ended(self._services))
+
+
+SocketRecheckDep = Annotated[SocketRecheck, Depends()]

@@ -5,12 +5,10 @@ from __future__ import annotations
 import logging
 from typing import Annotated, Any
 
-import anyio.from_thread
 from fastapi import APIRouter, Depends, Form, HTTPException, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from fastapi.templating import Jinja2Templates
 
-from server.api.guards import socket_logins
 from server.api.guards.access import AdminDep
 from server.api.guards.credentials import (
     SESSION_COOKIE,
@@ -19,6 +17,7 @@ from server.api.guards.credentials import (
     require_therapist,
     secure_cookies,
 )
+from server.api.guards.socket_logins import SocketRecheckDep
 from server.api.params import Id
 from server.api.schemas.access import (
     QR_PATH,
@@ -33,9 +32,17 @@ from server.auth.accounts import AccountError, AccountStore, Principal
 from server.auth.pairing_qr import qr_svg
 from server.auth.stop_pass import PASS_DAYS, STOP_COOKIE, STOP_COOKIE_PATH
 from server.auth.tablet_address import tablet_address
-from server.deps import ServicesDep
+from server.config import Settings
+from server.deps import (
+    AccountsDep,
+    LoginGateDep,
+    PairingTokenDep,
+    ServicesDep,
+    SettingsDep,
+    StopPassesDep,
+    ThrottleDep,
+)
 from server.paths import WEB_DIR
-from server.services import Services
 
 logger = logging.getLogger(__name__)
 
@@ -44,12 +51,6 @@ router = APIRouter(tags=["access"])
 # Everything but the login form itself needs a therapist.
 protected = APIRouter(tags=["access"], dependencies=[Depends(require_therapist)])
 templates = Jinja2Templates(directory=WEB_DIR / "templates")
-
-
-def _accounts(services: Services) -> AccountStore:
-    if services.accounts is None:
-        raise HTTPException(503, "accounts are not available: the store did not open")
-    return services.accounts
 
 
 def _safe_next(target: str) -> str:
@@ -68,58 +69,59 @@ def _client_key(request: Request) -> str:
 
 @router.get("/login", response_class=HTMLResponse, include_in_schema=False)
 def login_page(
-    request: Request, services: ServicesDep, next: str = "/dashboard", error: str = ""
+    request: Request, settings: SettingsDep, next: str = "/dashboard", error: str = ""
 ) -> HTMLResponse:
     """The login form."""
-    context = {"next": _safe_next(next), "error": error[:200], **_login_hints(services)}
+    context = {"next": _safe_next(next), "error": error[:200], **_login_hints(settings)}
     return templates.TemplateResponse(request, "login.html", context)
 
 
-def _login_hints(services: Services) -> dict[str, bool]:
+def _login_hints(settings: Settings) -> dict[str, bool]:
     """Whether the form speaks of the first run's one-time password: not when the first
     account's password was set in the settings (COMPTINE_ADMIN_PASSWORD), none was printed."""
-    return {"one_time_hint": services.settings.admin_password is None}
+    return {"one_time_hint": settings.admin_password is None}
 
 
 @router.post("/login", include_in_schema=False, response_model=None)
 def login(
     request: Request,
-    services: ServicesDep,
+    logins: LoginsDep,
+    gate: LoginGateDep,
+    throttle: ThrottleDep,
     username: Annotated[str, Form(max_length=60)],
     password: Annotated[str, Form(max_length=200)],
     next: Annotated[str, Form()] = "/dashboard",
 ) -> Response:
     """Check the password, then set the login cookie and go on to ``next``."""
-    accounts = _accounts(services)
     address, account = _client_key(request), username.strip().lower()
     # Locked per address, and per address and account: a stranger's failures never lock the
     # account's owner out from another address (server/auth/login_gate.py bounds the rest).
     keys = (f"pair:{address}:{account}", address)
     target = _safe_next(next)
-    with services.login_gate.attempt(address, account) as admitted:
+    with gate.attempt(address, account) as admitted:
         if not admitted:
             return _too_many(request, target, 1.0, "Another login is being checked: try again.")
-        wait = services.throttle.retry_after(*keys)
+        wait = throttle.retry_after(*keys)
         if wait > 0:
             message = f"Too many failed logins: try again in {int(wait) + 1} s."
             return _too_many(request, target, wait, message)
-        principal = services.login_gate.check(accounts.authenticate, username, password)
+        principal = gate.check(logins.accounts.authenticate, username, password)
         if principal is None:
-            services.throttle.failed(*keys)
+            throttle.failed(*keys)
             logger.info("failed login for %r from %s", username, address)
             # The username stays typed: only the password was wrong (or the name).
             context = {
                 "next": target,
                 "error": "Wrong username or password.",
                 "username": username,
-                **_login_hints(services),
+                **_login_hints(logins.settings),
             }
             return templates.TemplateResponse(request, "login.html", context, status_code=401)
-    services.throttle.succeeded(*keys)
+    throttle.succeeded(*keys)
     if principal.must_change_password:
         target = "/account/password"
     response = RedirectResponse(target, status_code=303)
-    _open_login(request, services, principal.therapist_id, response)
+    logins.open(request, principal.therapist_id, response)
     logger.info("%s logged in", principal.username)
     return response
 
@@ -131,44 +133,53 @@ def _too_many(request: Request, target: str, wait: float, message: str) -> Respo
     return refused
 
 
-def _open_login(
-    request: Request, services: Services, therapist_id: int, response: Response
-) -> None:
-    """Open a login for ``therapist_id`` and give this browser its cookie."""
-    secret = _accounts(services).open_login(therapist_id)
-    services.stop_passes.remember(secret)
-    give_login_cookie(request, services, secret, response)
-    # The stop outlives the login: this page may still stop the robot once it has ended.
-    response.set_cookie(
-        STOP_COOKIE,
-        services.stop_passes.issue(therapist_id),
-        max_age=PASS_DAYS * 86400,
-        path=STOP_COOKIE_PATH,
-        httponly=True,
-        samesite="strict",
-        secure=secure_cookies(request, services),
-    )
+class Logins:
+    """Opening a login: the accounts, the stop's passes, and the cookies' settings."""
+
+    def __init__(self, accounts: AccountsDep, passes: StopPassesDep, settings: SettingsDep) -> None:
+        self.accounts, self.passes, self.settings = accounts, passes, settings
+
+    def open(self, request: Request, therapist_id: int, response: Response) -> None:
+        """Open a login for ``therapist_id`` and give this browser its cookie (blocking)."""
+        secret = self.accounts.open_login(therapist_id)
+        self.passes.remember(secret)
+        give_login_cookie(request, self.settings, secret, response)
+        # The stop outlives the login: this page may still stop the robot once it has ended.
+        response.set_cookie(
+            STOP_COOKIE,
+            self.passes.issue(therapist_id),
+            max_age=PASS_DAYS * 86400,
+            path=STOP_COOKIE_PATH,
+            httponly=True,
+            samesite="strict",
+            secure=secure_cookies(request, self.settings),
+        )
+
+
+LoginsDep = Annotated[Logins, Depends()]
 
 
 # ----- pages of a logged-in therapist -----
 
 
 @protected.post("/logout", include_in_schema=False)
-def logout(request: Request, services: ServicesDep) -> RedirectResponse:
+def logout(request: Request, accounts: AccountsDep, recheck: SocketRecheckDep) -> RedirectResponse:
     """End this login and go back to the login page."""
     secret = request.cookies.get(SESSION_COOKIE)
     if secret:
-        _accounts(services).close_login(secret)
-        _end_ended_sockets(services)
+        accounts.close_login(secret)
+        recheck.soon()
     response = RedirectResponse("/login", status_code=303)
     response.delete_cookie(SESSION_COOKIE, httponly=True, samesite="strict")
     return response
 
 
 @protected.get("/account", response_class=HTMLResponse, include_in_schema=False)
-def account_page(request: Request, me: TherapistDep, services: ServicesDep) -> HTMLResponse:
+def account_page(
+    request: Request, me: TherapistDep, settings: SettingsDep, token: PairingTokenDep
+) -> HTMLResponse:
     """The account page: password, API tokens, the tablet's pairing link."""
-    context = {"me": me, "pairing": _pairing(services)}
+    context = {"me": me, "pairing": _pairing(settings, token)}
     return templates.TemplateResponse(request, "account.html", context)
 
 
@@ -190,7 +201,7 @@ MISMATCH = (
 def change_password_form(
     request: Request,
     me: TherapistDep,
-    services: ServicesDep,
+    logins: LoginsDep,
     current_password: Annotated[str, Form(max_length=200)],
     new_password: Annotated[str, Form(max_length=200)],
     repeat_password: Annotated[str, Form(max_length=200)],
@@ -202,21 +213,20 @@ def change_password_form(
     if new_password != repeat_password:
         refused: tuple[str, tuple[str, ...]] | None = (MISMATCH, (NEW, REPEAT))
     else:
-        refused = _change_password(services, me, current_password, new_password)
+        refused = _change_password(logins.accounts, me, current_password, new_password)
     if refused:
         context = {"me": me, "error": refused[0], "invalid": refused[1]}
         return templates.TemplateResponse(request, "password.html", context, status_code=422)
     response = RedirectResponse("/dashboard", status_code=303)
-    _open_login(request, services, me.therapist_id, response)
+    logins.open(request, me.therapist_id, response)
     return response
 
 
 def _change_password(
-    services: Services, me: Principal, current: str, new: str
+    accounts: AccountStore, me: Principal, current: str, new: str
 ) -> tuple[str, tuple[str, ...]] | None:
     """Why the change was refused and the fields to fix, or None once it is done (every
     login of the account ends)."""
-    accounts = _accounts(services)
     if accounts.authenticate(me.username, current) is None:
         return "The current password is wrong.", (CURRENT,)
     if current == new:
@@ -246,17 +256,17 @@ def me(principal: TherapistDep) -> Me:
 
 
 @protected.post("/api/auth/password", status_code=204, responses={422: {"description": "Refused"}})
-def change_password(body: PasswordChange, principal: TherapistDep, services: ServicesDep) -> None:
+def change_password(body: PasswordChange, principal: TherapistDep, accounts: AccountsDep) -> None:
     """Change the account's password (its dashboard logins end; tokens stay)."""
-    refused = _change_password(services, principal, body.current_password, body.new_password)
+    refused = _change_password(accounts, principal, body.current_password, body.new_password)
     if refused:
         raise HTTPException(422, refused[0])
 
 
 @protected.get("/api/auth/tokens", response_model=list[TokenOut])
-def list_tokens(principal: TherapistDep, services: ServicesDep) -> list[Any]:
+def list_tokens(principal: TherapistDep, accounts: AccountsDep) -> list[Any]:
     """The account's API tokens (never the tokens themselves)."""
-    return [TokenOut(**vars(t)) for t in _accounts(services).tokens(principal.therapist_id)]
+    return [TokenOut(**vars(t)) for t in accounts.tokens(principal.therapist_id)]
 
 
 @protected.post(
@@ -265,32 +275,36 @@ def list_tokens(principal: TherapistDep, services: ServicesDep) -> list[Any]:
     response_model=TokenCreated,
     responses={403: {"description": "Sent with an API token: only a login makes tokens"}},
 )
-def create_token(body: TokenCreate, principal: TherapistDep, services: ServicesDep) -> Any:
+def create_token(
+    body: TokenCreate, principal: TherapistDep, accounts: AccountsDep, passes: StopPassesDep
+) -> Any:
     """Make an API token for a script; it is shown in this answer only. Only a logged-in
     therapist makes tokens: a token cannot make more of itself (403)."""
     if principal.via == "token":
         raise HTTPException(403, "an API token cannot make tokens: log in on the dashboard")
-    token_id, secret = _accounts(services).create_token(principal.therapist_id, body.name)
-    services.stop_passes.remember(secret)  # it may stop the robot at once, database or not
+    token_id, secret = accounts.create_token(principal.therapist_id, body.name)
+    passes.remember(secret)  # it may stop the robot at once, database or not
     logger.info("%s created API token %d (%s)", principal.username, token_id, body.name)
     return TokenCreated(id=token_id, name=body.name, token=secret)
 
 
 @protected.delete("/api/auth/tokens/{token_id}", status_code=204)
-def revoke_token(token_id: Id, principal: TherapistDep, services: ServicesDep) -> None:
+def revoke_token(
+    token_id: Id, principal: TherapistDep, accounts: AccountsDep, recheck: SocketRecheckDep
+) -> None:
     """Revoke one of the account's tokens: it stops working at once."""
     try:
-        _accounts(services).revoke_token(principal.therapist_id, token_id)
+        accounts.revoke_token(principal.therapist_id, token_id)
     except KeyError:
         raise HTTPException(404, f"you have no token {token_id}") from None
-    _end_ended_sockets(services)
+    recheck.soon()
 
 
 @protected.get("/api/auth/pairing", response_model=Pairing)
-def pairing(services: ServicesDep) -> Pairing:
+def pairing(settings: SettingsDep, token: PairingTokenDep) -> Pairing:
     """The tablet page's address with this server's pairing token, and whether a tablet can
     reach it (not when the server listens on loopback only: ``reason`` says what to do)."""
-    return _pairing(services)
+    return _pairing(settings, token)
 
 
 @protected.get(
@@ -298,10 +312,10 @@ def pairing(services: ServicesDep) -> Pairing:
     response_class=Response,
     responses={200: {"content": {"image/svg+xml": {}}, "description": "A QR code (SVG)"}},
 )
-def pairing_qr(services: ServicesDep) -> Response:
+def pairing_qr(settings: SettingsDep, token: PairingTokenDep) -> Response:
     """The tablet page's address as a QR code, to scan with the tablet. It holds the
     pairing secret: never stored by a cache (no-store)."""
-    svg = qr_svg(_pairing(services).tablet_url, title="The tablet's pairing address")
+    svg = qr_svg(_pairing(settings, token).tablet_url, title="The tablet's pairing address")
     return Response(svg, media_type="image/svg+xml", headers={"Cache-Control": "no-store"})
 
 
@@ -310,26 +324,27 @@ def pairing_qr(services: ServicesDep) -> Response:
     response_model=Pairing,
     responses={403: {"description": "Only an admin makes a new pairing"}},
 )
-def rotate_pairing(principal: AdminDep, services: ServicesDep) -> Pairing:
+def rotate_pairing(
+    principal: AdminDep,
+    accounts: AccountsDep,
+    services: ServicesDep,
+    recheck: SocketRecheckDep,
+) -> Pairing:
     """Make a new pairing token: tablets paired before must open the new address (an
     admin only, 403 otherwise)."""
-    services.pairing_token = _accounts(services).rotate_pairing()
+    # The wiring holds the token the tablet's page and socket are checked against.
+    services.pairing_token = accounts.rotate_pairing()
     logger.info("%s made a new tablet pairing token", principal.username)
-    _end_ended_sockets(services)  # the tablets paired with the old token
-    return _pairing(services)
+    recheck.soon()  # the tablets paired with the old token
+    return _pairing(services.settings, services.pairing_token)
 
 
-def _end_ended_sockets(services: Services) -> None:
-    """From a route's thread: close now the sockets whose credential just ended."""
-    anyio.from_thread.run_sync(services.spawn, socket_logins.end_ended(services))
-
-
-def _pairing(services: Services) -> Pairing:
+def _pairing(settings: Settings, token: str) -> Pairing:
     """The pairing address a tablet can reach (a LAN address when the server listens on every
     interface), with this server's pairing token."""
-    address = tablet_address(services.settings)
+    address = tablet_address(settings)
     return Pairing(
-        tablet_url=f"{address.base_url}/tablet?pair={services.pairing_token}",
+        tablet_url=f"{address.base_url}/tablet?pair={token}",
         reachable_from_tablet=address.reachable,
         source=address.source,
         reason=address.reason,

@@ -12,7 +12,7 @@ from fastapi import APIRouter, HTTPException, Response
 from server.api.guards.access import check_camera, release_refusal
 from server.api.guards.credentials import TherapistDep
 from server.api.schemas.robot import Release, SetDown, Stopped
-from server.deps import ServicesDep
+from server.deps import ManagerDep, MaybePipelineDep, MaybeStoreDep, RobotDep, SettingsDep
 from server.game.session.settings import InvalidAction
 
 logger = logging.getLogger(__name__)
@@ -33,7 +33,11 @@ router = APIRouter(prefix="/api", tags=["devices"])
     },
 )
 async def robot_release(
-    services: ServicesDep, me: TherapistDep, body: Release | None = None
+    manager: ManagerDep,
+    robot: RobotDep,
+    store: MaybeStoreDep,
+    me: TherapistDep,
+    body: Release | None = None,
 ) -> Stopped:
     """Release the emergency stop named by ``stop_id``; nothing moves: a paused session
     waits for its resume. Only an account that sees the session it paused may release it."""
@@ -43,20 +47,20 @@ async def robot_release(
             'say which stop you release: {"stop_id": N}, N being stop_id in /api/health or '
             "in the stop's answer",
         )
-    refusal = await asyncio.to_thread(release_refusal, services, me)
+    refusal = await asyncio.to_thread(release_refusal, manager, store, me)
     if refusal:
         raise HTTPException(403, refusal)
     try:
-        await services.manager.release_stop(body.stop_id)
+        await manager.release_stop(body.stop_id)
     except InvalidAction as exc:
         raise HTTPException(409, exc.message) from None
-    services.manager.publish_state()
+    manager.publish_state()
     return Stopped(
         stopped=False,
         acknowledged=True,
         message="released: the robot stays still until a session resumes",
-        latched=services.robot.stop_latched,
-        stop_id=services.robot.stop_id,
+        latched=robot.stop_latched,
+        stop_id=robot.stop_id,
     )
 
 
@@ -65,17 +69,17 @@ async def robot_release(
     response_model=SetDown,
     responses={409: {"description": "A session is playing, or the robot is busy"}},
 )
-async def robot_set_down(services: ServicesDep, me: TherapistDep) -> SetDown:
+async def robot_set_down(manager: ManagerDep, robot: RobotDep, me: TherapistDep) -> SetDown:
     """Say that the robot stands facing its place (put back there by hand): its heading is
     zero and known again, so base turns (where a session allows them) may resume. Refused
     while a session plays or the robot moves (a turn under way would count from the wrong
     place)."""
-    active = services.manager.active
+    active = manager.active
     if active is not None and active.status == "running":
         raise HTTPException(409, "a session is playing: pause or end it first")
-    if services.robot.busy:  # a turn's call lasts as long as the turn
+    if robot.busy:  # a turn's call lasts as long as the turn
         raise HTTPException(409, "the robot is moving: wait until it is still")
-    was = await services.manager.set_robot_down()
+    was = await manager.set_robot_down()
     logger.info("%s set the robot down facing its place", me.username)
     return SetDown(heading_deg=0.0, was_deg=None if was is None else round(math.degrees(was), 1))
 
@@ -85,13 +89,19 @@ async def robot_set_down(services: ServicesDep, me: TherapistDep) -> SetDown:
     response_class=Response,
     responses={200: {"content": {"image/jpeg": {}}}, 403: {}, 404: {}},
 )
-def camera_preview(services: ServicesDep, me: TherapistDep) -> Response:
+def camera_preview(
+    settings: SettingsDep,
+    manager: ManagerDep,
+    store: MaybeStoreDep,
+    pipeline: MaybePipelineDep,
+    me: TherapistDep,
+) -> Response:
     """The latest camera frame as JPEG, only when the settings allow images (and not while
     a session of a child not shared with you plays)."""
-    if not services.settings.allow_images:
+    if not settings.allow_images:
         raise HTTPException(403, "camera images are off (privacy): set COMPTINE_ALLOW_IMAGES=1")
-    check_camera(services, me)
-    jpeg = services.pipeline.latest_preview_jpeg() if services.pipeline is not None else None
+    check_camera(manager, store, me)
+    jpeg = pipeline.latest_preview_jpeg() if pipeline is not None else None
     if jpeg is None:
         raise HTTPException(404, "no camera frame yet")
     return Response(jpeg, media_type="image/jpeg", headers={"Cache-Control": "no-store"})

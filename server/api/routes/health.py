@@ -32,7 +32,10 @@ async def health(request: Request, services: ServicesDep) -> Health:
     Public (a probe needs no credential), so it tells no address, credential or session;
     a therapist's request is also told the playing session.
     """
-    therapist = await run_in_threadpool(principal_of, request, services) is not None
+    therapist = (
+        await run_in_threadpool(principal_of, request, services.accounts, services.stop_passes)
+        is not None
+    )
     robot_ok = services.robot_connected()
     camera_ok = services.camera_connected()
     active = services.manager.active

@@ -18,13 +18,13 @@ from server.api.creating import check_child_classifier, create_or_refuse
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID, Offset
-from server.deps import DbDep, ServicesDep
+from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, StoreDep
 from server.game.manager import AlreadyResumed
 from server.game.session.ending import correct_lines
 from server.game.session.settings import SessionSettings
 from server.game.session.state import Resume
-from server.services import Services
 from server.snapshot import Snapshot
+from server.store import Store
 from server.store.history import StoredSession, StoredSessionDetail, get_stored, list_stored
 
 logger = logging.getLogger(__name__)
@@ -74,15 +74,12 @@ class _Plan:
     resume: Resume
 
 
-def _plan(services: Services, session_id: str) -> _Plan:
+def _plan(store: Store, session_id: str) -> _Plan:
     """What a resume would start from, or why it cannot (blocking: run it in a thread).
 
     Raises:
         HTTPException: 404 unknown; 409 not interrupted, already resumed, or all done.
     """
-    store = services.store
-    if store is None:
-        raise HTTPException(503, "this server has no database")
     try:
         stored = get_stored(store.sessions, session_id)
         point = store.session_log.resume_point(session_id)
@@ -109,11 +106,17 @@ def _plan(services: Services, session_id: str) -> _Plan:
 @router.post(
     "/{session_id}/resume", status_code=201, response_model=Snapshot, responses=RESUME_ERRORS
 )
-async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep) -> Any:
+async def resume_stored(
+    session_id: str,
+    store: StoreDep,
+    manager: ManagerDep,
+    library: LibraryDep,
+    classifiers: ClassifiersDep,
+    me: TherapistDep,
+) -> Any:
     """Make an interrupted session live again, at its next line: the same session (same
     id, its trials and time kept), ready to start with POST /api/sessions/{id}/start."""
-    plan = await asyncio.to_thread(_plan, services, session_id)
-    manager = services.manager
+    plan = await asyncio.to_thread(_plan, store, session_id)
     # Checked on the loop; the manager claims the resume before it awaits the row, and
     # refuses a second claim (AlreadyResumed): two requests cannot both pass. Another
     # server's claim is refused by the row itself (reopened only while interrupted).
@@ -123,7 +126,7 @@ async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep
     if manager.resuming(session_id):
         raise HTTPException(409, f"session {session_id} was already resumed")
     stored = plan.stored
-    rhyme = services.library.rhymes.get(stored.rhyme_id)
+    rhyme = library.rhymes.get(stored.rhyme_id)
     if rhyme is None:
         raise HTTPException(409, f"rhyme {stored.rhyme_id!r} is no longer playable")
     if len(rhyme.lines) != stored.line_count:
@@ -139,7 +142,7 @@ async def resume_stored(session_id: str, services: ServicesDep, me: TherapistDep
         )
     except ValidationError as exc:
         raise HTTPException(409, f"its stored settings are no longer valid: {exc}") from None
-    check_child_classifier(services.classifiers, services.library, settings)
+    check_child_classifier(classifiers, library, settings)
     try:
         session = await create_or_refuse(
             manager, settings, start_line=plan.next_line, resume=plan.resume

@@ -10,7 +10,7 @@ from fastapi.responses import HTMLResponse, RedirectResponse
 from fastapi.templating import Jinja2Templates
 
 from server.api.schemas.children import MAX_AGE_YEARS
-from server.deps import ServicesDep
+from server.deps import SettingsDep
 from server.game.prompting.prompts import LANGUAGE_NAMES, PROMPT_LEVELS
 from server.paths import WEB_DIR
 
@@ -27,9 +27,8 @@ def home() -> RedirectResponse:
 
 
 @router.get("/dashboard", response_class=HTMLResponse)
-def dashboard(request: Request, services: ServicesDep) -> HTMLResponse:
+def dashboard(request: Request, settings: SettingsDep) -> HTMLResponse:
     """The therapist's page."""
-    settings = services.settings
     context = {
         "allow_images": settings.allow_images,
         "robot_type": settings.robot.type,
@@ -43,15 +42,14 @@ def dashboard(request: Request, services: ServicesDep) -> HTMLResponse:
 
 
 @router.get("/children", response_class=HTMLResponse)
-def children_page(request: Request, services: ServicesDep) -> HTMLResponse:
+def children_page(request: Request, settings: SettingsDep) -> HTMLResponse:
     """The children's records: list, add, change a child's settings."""
-    settings = services.settings
     this_year = date.today().year
     context = {
         "response_window_s": settings.response_window_s,
         "hold_s": settings.hold_s,
         "languages": LANGUAGE_NAMES,
-        # The years the server takes (server/api/children_schemas.py), not the browser's own.
+        # The years the server takes (server/api/schemas/children.py), not the browser's own.
         "birth_year_min": this_year - MAX_AGE_YEARS,
         "birth_year_max": this_year,
     }

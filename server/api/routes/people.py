@@ -14,7 +14,7 @@ from fastapi import APIRouter, HTTPException, status
 from server.api.guards.access import sees_settings
 from server.api.guards.credentials import TherapistDep
 from server.api.schemas.people import ChildPick, PeopleView
-from server.deps import ServicesDep
+from server.deps import ManagerDep, MaybeStoreDep, PipelineDep
 from server.vision.pipeline import PosePipeline
 
 logger = logging.getLogger(__name__)
@@ -22,12 +22,6 @@ logger = logging.getLogger(__name__)
 router = APIRouter(prefix="/api/people", tags=["people"])
 # How long a pick waits for the frame that applies it (the camera gives several a second).
 PICK_WAIT_S = 3.0
-
-
-def _pipeline(services: ServicesDep) -> PosePipeline:
-    if services.pipeline is None:
-        raise HTTPException(status.HTTP_503_SERVICE_UNAVAILABLE, "this server has no camera")
-    return services.pipeline
 
 
 def _view(pipeline: PosePipeline) -> PeopleView:
@@ -40,9 +34,9 @@ def _view(pipeline: PosePipeline) -> PeopleView:
 
 
 @router.get("", response_model=PeopleView)
-async def people(services: ServicesDep) -> PeopleView:
+async def people(pipeline: PipelineDep) -> PeopleView:
     """The people in view and the child."""
-    return _view(_pipeline(services))
+    return _view(pipeline)
 
 
 @router.post(
@@ -54,14 +48,19 @@ async def people(services: ServicesDep) -> PeopleView:
         503: {"description": "No camera, or no frame came to apply the pick"},
     },
 )
-async def pick_child(pick: ChildPick, services: ServicesDep, me: TherapistDep) -> PeopleView:
+async def pick_child(
+    pick: ChildPick,
+    pipeline: PipelineDep,
+    manager: ManagerDep,
+    store: MaybeStoreDep,
+    me: TherapistDep,
+) -> PeopleView:
     """Make this person the child, answered once the next frame has applied it (409 when
     nobody with that id is in view or they left before that frame: pick again). Only for a
     session you see (403 otherwise)."""
-    pipeline = _pipeline(services)
-    playing = services.manager.current()
+    playing = manager.current()
     if playing is not None and not await asyncio.to_thread(
-        sees_settings, services, me, playing.settings
+        sees_settings, store, me, playing.settings
     ):
         raise HTTPException(status.HTTP_403_FORBIDDEN, "the session playing is not one of yours")
     try:

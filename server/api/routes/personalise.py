@@ -31,21 +31,30 @@ from server.api.schemas.personalise import (
     SampleView,
     TrainRequest,
 )
-from server.deps import ServicesDep
+from server.config import Settings
+from server.deps import (
+    ClassifiersDep,
+    LibraryDep,
+    ManagerDep,
+    MaybePipelineDep,
+    SettingsDep,
+    StoreDep,
+)
 from server.game.prompting.prompts import phrase
 from server.game.session.settings import InvalidAction
+from server.library.loading import RhymeLibrary
 from server.library.poses import Pose
 from server.paths import WEB_DIR
 from server.personal import activation, models, samples
 from server.personal.models import ModelInfo
 from server.personal.samples import TARGET_PER_POSE, Sample
+from server.personal.switch import ClassifierSwitch
 from server.personal.training import (
     DEFAULT_MIN_SAMPLES,
     TrainingError,
     train_personal,
 )
 from server.robot.worker import RobotCallError
-from server.services import Services
 from server.store import Store
 from server.store.children import child_exists, child_name
 from server.vision.recognition.classifier import PoseClassifier, load_classifier
@@ -60,23 +69,24 @@ NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "Unknown chil
 
 
 # ----- helpers ---------------------------------------------------------------------------
-def _store(services: Services) -> Store:
-    if services.store is None:
-        raise HTTPException(503, "this server has no database")
-    return services.store
+def _child(store: Store, child_id: int) -> Store:
+    """The database, for a child that exists (blocking: a read).
 
+    Called in the route, not as a dependency: its parameters are checked first (a 422 for
+    an id out of range comes before a 404 for the child).
 
-def _child(services: Services, child_id: int) -> Store:
-    store = _store(services)
+    Raises:
+        HTTPException: 404 when there is no such child.
+    """
     if not child_exists(store.sessions, child_id):
         raise HTTPException(404, f"no child {child_id}")
     return store
 
 
-def _pose(services: Services, pose_id: str) -> Pose:
-    pose = services.library.poses.get(pose_id)
+def _pose(library: RhymeLibrary, pose_id: str) -> Pose:
+    pose = library.poses.get(pose_id)
     if pose is None:
-        known = ", ".join(sorted(_static_poses(services))) or "none"
+        known = ", ".join(sorted(_static_poses(library))) or "none"
         raise HTTPException(422, f"unknown pose {pose_id!r}; poses: {known}")
     if pose.kind != "static":
         raise HTTPException(
@@ -85,9 +95,8 @@ def _pose(services: Services, pose_id: str) -> Pose:
     return pose
 
 
-def _static_poses(services: Services) -> dict[str, Pose]:
+def _static_poses(library: RhymeLibrary) -> dict[str, Pose]:
     """The static poses, in the order the rhymes use them, then the others."""
-    library = services.library
     order = [line.pose for rhyme in library.rhymes.values() for line in rhyme.lines]
     order += list(library.poses)
     return {
@@ -107,15 +116,13 @@ def _sample_view(s: Sample) -> SampleView:
     )
 
 
-def _shipped(services: Services) -> tuple[PoseClassifier, str]:
-    switch = services.classifiers
+def _shipped(switch: ClassifierSwitch | None, settings: Settings) -> tuple[PoseClassifier, str]:
     if switch is not None:
         return switch.shipped, switch.shipped_name
-    return load_classifier(services.settings.classifier), services.settings.classifier
+    return load_classifier(settings.classifier), settings.classifier
 
 
-def _model_view(services: Services, info: ModelInfo) -> ModelView:
-    switch = services.classifiers
+def _model_view(switch: ClassifierSwitch | None, info: ModelInfo) -> ModelView:
     in_use = switch is not None and switch.in_use.model_id == info.id
     return ModelView(
         id=info.id,
@@ -134,13 +141,20 @@ def _model_view(services: Services, info: ModelInfo) -> ModelView:
     response_model=Capture,
     responses={**NOT_FOUND, 409: {"description": "Nobody in view"}},
 )
-def capture(child_id: Id, body: PoseRequest, services: ServicesDep, me: TherapistDep) -> Capture:
+def capture(
+    child_id: Id,
+    body: PoseRequest,
+    store: StoreDep,
+    library: LibraryDep,
+    manager: ManagerDep,
+    pipeline: MaybePipelineDep,
+    me: TherapistDep,
+) -> Capture:
     """Get the skeleton the camera sees now (the main person), as a preview: not stored.
     Refused (403) while a session of a child not shared with you plays."""
-    _child(services, child_id)
-    check_camera(services, me)
-    _pose(services, body.pose_id)
-    pipeline = services.pipeline
+    _child(store, child_id)
+    check_camera(manager, store, me)
+    _pose(library, body.pose_id)
     sk = pipeline.latest_person() if pipeline is not None else None
     if sk is None:
         raise HTTPException(409, "nobody in view of the camera: ask the child to stand in front")
@@ -151,11 +165,11 @@ def capture(child_id: Id, body: PoseRequest, services: ServicesDep, me: Therapis
 
 @router.post(BASE + "/samples", status_code=201, response_model=SampleView, responses=NOT_FOUND)
 def add_sample(
-    child_id: Id, body: SampleCreate, services: ServicesDep, me: TherapistDep
+    child_id: Id, body: SampleCreate, store: StoreDep, library: LibraryDep, me: TherapistDep
 ) -> SampleView:
     """Store a capture the therapist confirmed (only the skeleton, never an image)."""
-    store = _child(services, child_id)
-    _pose(services, body.pose_id)
+    _child(store, child_id)
+    _pose(library, body.pose_id)
     try:
         sk = samples.parse_sample_document(body.skeleton)
     except ValueError as exc:
@@ -165,9 +179,9 @@ def add_sample(
 
 
 @router.get(BASE + "/samples", response_model=SampleList, responses=NOT_FOUND)
-def list_samples(child_id: Id, services: ServicesDep) -> SampleList:
+def list_samples(child_id: Id, store: StoreDep) -> SampleList:
     """List the child's samples with the count per pose."""
-    store = _child(services, child_id)
+    _child(store, child_id)
     found = samples.list_samples(store.sessions, child_id)
     return SampleList(
         target=TARGET_PER_POSE,
@@ -178,9 +192,9 @@ def list_samples(child_id: Id, services: ServicesDep) -> SampleList:
 
 
 @router.delete(BASE + "/samples/{sample_id}", status_code=204, responses=NOT_FOUND)
-def delete_sample(child_id: Id, sample_id: Id, services: ServicesDep) -> Response:
+def delete_sample(child_id: Id, sample_id: Id, store: StoreDep) -> Response:
     """Delete one of the child's samples."""
-    store = _child(services, child_id)
+    _child(store, child_id)
     if not samples.delete_sample(store.sessions, child_id, sample_id):
         raise HTTPException(404, f"child {child_id} has no sample {sample_id}")
     return Response(status_code=204)
@@ -191,9 +205,9 @@ def delete_sample(child_id: Id, sample_id: Id, services: ServicesDep) -> Respons
     response_class=Response,
     responses={200: {"content": {"application/zip": {}}}, **NOT_FOUND},
 )
-def export_samples(child_id: Id, services: ServicesDep) -> Response:
+def export_samples(child_id: Id, store: StoreDep) -> Response:
     """Download the samples as a zip of <pose_id>/<n>.json (what `comptine train` reads)."""
-    store = _child(services, child_id)
+    _child(store, child_id)
     data = samples.export_zip(samples.list_samples(store.sessions, child_id))
     headers = {"Content-Disposition": f'attachment; filename="child-{child_id}-samples.zip"'}
     return Response(data, media_type="application/zip", headers=headers)
@@ -204,18 +218,19 @@ def export_samples(child_id: Id, services: ServicesDep) -> Response:
     response_model=Asked,
     responses={**NOT_FOUND, 409: {"description": "A session is playing, or no robot"}},
 )
-async def ask(child_id: Id, body: PoseRequest, services: ServicesDep) -> Asked:
+async def ask(
+    child_id: Id, body: PoseRequest, store: StoreDep, library: LibraryDep, manager: ManagerDep
+) -> Asked:
     """The robot shows the pose and asks the child to do it (not while a session plays)."""
-    store = _store(services)
     name = await asyncio.to_thread(child_name, store.sessions, child_id)
     if name is None:
         raise HTTPException(404, f"no child {child_id}")
-    pose = _pose(services, body.pose_id)
-    language = services.manager.default_language()
+    pose = _pose(library, body.pose_id)
+    language = manager.default_language()
     label = pose.label(language)
     said = phrase("verbal", language, name=name, label=label)
     try:
-        await services.manager.show_pose(pose, said, language)
+        await manager.show_pose(pose, said, language)
     except InvalidAction as exc:
         raise HTTPException(409, exc.message) from None
     except RobotCallError as exc:
@@ -231,14 +246,18 @@ async def ask(child_id: Id, body: PoseRequest, services: ServicesDep) -> Asked:
     responses={**NOT_FOUND, 422: {"description": "Not enough samples"}},
 )
 def train(
-    child_id: Id, services: ServicesDep, body: Annotated[TrainRequest | None, Body()] = None
+    child_id: Id,
+    store: StoreDep,
+    classifiers: ClassifiersDep,
+    settings: SettingsDep,
+    body: Annotated[TrainRequest | None, Body()] = None,
 ) -> ModelView:
     """Train a classifier from the child's samples, starting from the shipped one; stored
     inactive, with its cross-validated accuracy, confusion matrix and each pose's source."""
+    _child(store, child_id)
     body = body or TrainRequest()
-    store = _child(services, child_id)
     found = samples.list_samples(store.sessions, child_id)
-    base, base_name = _shipped(services)
+    base, base_name = _shipped(classifiers, settings)
     try:
         result = train_personal(
             samples.training_data(found),
@@ -255,19 +274,21 @@ def train(
     info = models.store_model(
         store.sessions, child_id, name, result.classifier, result.evaluation()
     )
-    return _model_view(services, info)
+    return _model_view(classifiers, info)
 
 
 @router.get(BASE + "/classifiers", response_model=ModelList, responses=NOT_FOUND)
-def list_classifiers(child_id: Id, services: ServicesDep) -> ModelList:
+def list_classifiers(
+    child_id: Id, store: StoreDep, classifiers: ClassifiersDep, settings: SettingsDep
+) -> ModelList:
     """List the child's classifiers (which one is active, which one the camera uses)."""
-    store = _child(services, child_id)
+    _child(store, child_id)
     found = models.list_models(store.sessions, child_id)
     active = next((m.id for m in found if m.active), None)
     return ModelList(
-        shipped=_shipped(services)[1],
+        shipped=_shipped(classifiers, settings)[1],
         active_id=active,
-        models=[_model_view(services, m) for m in found],
+        models=[_model_view(classifiers, m) for m in found],
     )
 
 
@@ -276,24 +297,26 @@ def list_classifiers(child_id: Id, services: ServicesDep) -> ModelList:
     response_model=ModelView,
     responses=NOT_FOUND,
 )
-def activate(child_id: Id, model_id: Id, services: ServicesDep) -> ModelView:
+def activate(child_id: Id, model_id: Id, store: StoreDep, classifiers: ClassifiersDep) -> ModelView:
     """Make this the child's classifier: their sessions recognise with it."""
-    store = _child(services, child_id)
+    _child(store, child_id)
     try:
-        info = activation.activate_model(store, services.classifiers, child_id, model_id)
+        info = activation.activate_model(store, classifiers, child_id, model_id)
     except ValueError as exc:
         raise HTTPException(422, f"classifier {model_id} does not load: {exc}") from None
     if info is None:
         raise HTTPException(404, f"child {child_id} has no classifier {model_id}")
-    return _model_view(services, info)
+    return _model_view(classifiers, info)
 
 
 @router.post(BASE + "/classifiers/revert", response_model=ModelList, responses=NOT_FOUND)
-def revert(child_id: Id, services: ServicesDep) -> ModelList:
+def revert(
+    child_id: Id, store: StoreDep, classifiers: ClassifiersDep, settings: SettingsDep
+) -> ModelList:
     """Go back to the shipped classifier for this child (no model active)."""
-    store = _child(services, child_id)
-    activation.revert_to_shipped(store, services.classifiers, child_id)
-    return list_classifiers(child_id, services)
+    _child(store, child_id)
+    activation.revert_to_shipped(store, classifiers, child_id)
+    return list_classifiers(child_id, store, classifiers, settings)
 
 
 @router.post(
@@ -304,12 +327,13 @@ def revert(child_id: Id, services: ServicesDep) -> ModelList:
 )
 def upload(
     child_id: Id,
-    services: ServicesDep,
+    store: StoreDep,
+    classifiers: ClassifiersDep,
     document: Annotated[dict[str, Any], Body(description="a model file from `comptine train`")],
     name: Annotated[str, Query(min_length=1, max_length=80)] = "uploaded",
 ) -> ModelView:
     """Upload a classifier trained offline (`comptine train --base ...`), stored inactive."""
-    store = _child(services, child_id)
+    _child(store, child_id)
     try:
         clf = models.parse_classifier(document)
     except ValueError as exc:
@@ -323,23 +347,24 @@ def upload(
         "on_samples": evaluate_labelled(clf, known).to_dict() if known else None,
     }
     info = models.store_model(store.sessions, child_id, name, clf, evaluation)
-    return _model_view(services, info)
+    return _model_view(classifiers, info)
 
 
 # ----- the page --------------------------------------------------------------------------
 @router.get(
     "/children/{child_id}/personalise", response_class=HTMLResponse, include_in_schema=False
 )
-def personalise_page(request: Request, child_id: Id, services: ServicesDep) -> HTMLResponse:
+def personalise_page(
+    request: Request, child_id: Id, store: StoreDep, library: LibraryDep, manager: ManagerDep
+) -> HTMLResponse:
     """The therapist's page to record a child's samples and train their classifier."""
-    store = _store(services)
     name = child_name(store.sessions, child_id)
     if name is None:
         raise HTTPException(404, f"no child {child_id}")
-    language = services.manager.default_language()
+    language = manager.default_language()
     poses = [
         {"id": pid, "label": p.label(language), "picture_url": p.pictogram}
-        for pid, p in _static_poses(services).items()
+        for pid, p in _static_poses(library).items()
     ]
     context = {
         "child_id": child_id,

@@ -14,24 +14,24 @@ import logging
 import threading
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
+from dataclasses import dataclass
 from datetime import UTC, datetime
 from typing import Annotated, Any, TypeVar
 
-from fastapi import APIRouter, FastAPI, HTTPException, Query, Request, Response
+from fastapi import APIRouter, Depends, FastAPI, HTTPException, Query, Request, Response
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse, JSONResponse
 from fastapi.templating import Jinja2Templates
 
 from server.api.guards.access import AdminDep
 from server.api.params import Id
-from server.deps import ServicesDep
+from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, SettingsDep
 from server.paths import WEB_DIR
 from server.reports.charts import CHART_NAMES, forget_charts, render_chart, warm_up
 from server.reports.export import child_document, child_trials_csv, session_trials_csv
 from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
 from server.reports.views import report_json, session_json
 from server.reports.words import LANGUAGES, OUTCOME_SYMBOLS, SCORED_OUTCOMES, words
-from server.services import Services
 from server.store.engine import DbSession, SessionFactory
 from server.store.erasure import ChildInPlay, erase_child
 from server.store.models import Child
@@ -69,21 +69,24 @@ NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such chil
 CSV_BOM = "\ufeff"
 
 
-def _db(services: Services) -> SessionFactory:
-    if services.store is None:
-        raise HTTPException(503, "this server keeps no database: no stored data to report")
-    return services.store.sessions
+@dataclass(frozen=True)
+class Wording:
+    """The language a report is written in, and the poses' names in it."""
+
+    language: str
+    labels: dict[str, str]
 
 
-def _language(services: Services, lang: str | None) -> str:
+async def _wording(settings: SettingsDep, library: LibraryDep, lang: LangQuery = None) -> Wording:
     """The report's language: ``?lang=``, else the interface's (a report is the therapist's
     page; the child's and the rhyme's language are what the robot speaks)."""
-    chosen = lang or services.settings.interface_language
-    return chosen if chosen in LANGUAGES else "en"
+    chosen = lang or settings.interface_language
+    language = chosen if chosen in LANGUAGES else "en"
+    labels = {pose_id: spec.label(language) for pose_id, spec in library.poses.items()}
+    return Wording(language, labels)
 
 
-def _labels(services: Services, language: str) -> dict[str, str]:
-    return {pose_id: spec.label(language) for pose_id, spec in services.library.poses.items()}
+WordingDep = Annotated[Wording, Depends(_wording)]
 
 
 def _child(db: DbSession, child_id: int) -> Child:
@@ -93,19 +96,19 @@ def _child(db: DbSession, child_id: int) -> Child:
         raise HTTPException(404, f"no child {child_id}") from None
 
 
-def _report(services: Services, child_id: int, lang: str | None) -> tuple[ChildReport, str]:
-    with _db(services)() as db:
+def _report(sessions: SessionFactory, child_id: int) -> ChildReport:
+    with sessions() as db:
         _child(db, child_id)  # a 404 for an unknown child
-        return child_report(db, child_id), _language(services, lang)
+        return child_report(db, child_id)
 
 
-def _summary(services: Services, session_id: str, lang: str | None) -> tuple[SessionStats, str]:
-    with _db(services)() as db:
+def _summary(sessions: SessionFactory, session_id: str) -> SessionStats:
+    with sessions() as db:
         try:
             stats = session_summary(db, session_id)
         except KeyError:
             raise HTTPException(404, f"no stored session {session_id!r}") from None
-        return stats, _language(services, lang)
+        return stats
 
 
 def _csv_response(text: str, filename: str) -> Response:
@@ -117,13 +120,13 @@ def _csv_response(text: str, filename: str) -> Response:
 
 
 @router.get("/api/children/{child_id}/report", tags=["reports"], responses=NOT_FOUND)
-def child_report_json(child_id: Id, services: ServicesDep, lang: LangQuery = None) -> Any:
+def child_report_json(child_id: Id, db: DbDep, wording: WordingDep) -> Any:
     """A child's progress over every session: totals, per session, per pose.
 
     Shares are of scored trials (skipped lines are left out); latency is of correct responses.
     """
-    report, language = _report(services, child_id, lang)
-    return report_json(report, _labels(services, language), language=language)
+    report, language = _report(db, child_id), wording.language
+    return report_json(report, wording.labels, language=language)
 
 
 @router.get(
@@ -132,18 +135,14 @@ def child_report_json(child_id: Id, services: ServicesDep, lang: LangQuery = Non
     responses={**NOT_FOUND, 200: {"content": {"image/svg+xml": {}, "image/png": {}}}},
     response_class=Response,
 )
-def child_chart(
-    child_id: Id, name: str, fmt: str, services: ServicesDep, lang: LangQuery = None
-) -> Response:
+def child_chart(child_id: Id, name: str, fmt: str, db: DbDep, wording: WordingDep) -> Response:
     """One chart of a child's progress (outcomes, poses, progress) as SVG, or PNG."""
     if name not in CHART_NAMES:
         raise HTTPException(404, f"no chart {name!r}: try {', '.join(CHART_NAMES)}")
     if fmt not in ("svg", "png"):
         raise HTTPException(404, f"charts are .svg or .png, not .{fmt}")
-    report, language = _report(services, child_id, lang)
-    body = render_chart(
-        name, report, _labels(services, language), language, "png" if fmt == "png" else "svg"
-    )
+    report, language = _report(db, child_id), wording.language
+    body = render_chart(name, report, wording.labels, language, "png" if fmt == "png" else "svg")
     return Response(body, media_type="image/svg+xml" if fmt == "svg" else "image/png")
 
 
@@ -158,31 +157,31 @@ def _csv_route(path: str) -> Callable[[Route], Route]:
 
 
 @_csv_route("/api/children/{child_id}/trials.csv")
-def child_csv(child_id: Id, services: ServicesDep, lang: LangQuery = None) -> Response:
+def child_csv(child_id: Id, db: DbDep, wording: WordingDep) -> Response:
     """Every trial of a child as an ABA data sheet: one row per trial, a header row."""
-    with _db(services)() as db:
-        child = _child(db, child_id)
-        language = _language(services, lang)
-        text = child_trials_csv(db, child_id, _labels(services, language), language)
+    with db() as session:
+        child = _child(session, child_id)
+        language = wording.language
+        text = child_trials_csv(session, child_id, wording.labels, language)
         return _csv_response(text, f"comptine-{child.code}-trials.csv")
 
 
 @_csv_route("/api/sessions/{session_id}/trials.csv")
-def session_csv(session_id: str, services: ServicesDep, lang: LangQuery = None) -> Response:
+def session_csv(session_id: str, db: DbDep, wording: WordingDep) -> Response:
     """One stored session's trials as an ABA data sheet."""
-    stats, language = _summary(services, session_id, lang)
-    with _db(services)() as db:
-        text = session_trials_csv(db, stats.session_id, _labels(services, language), language)
+    stats = _summary(db, session_id)
+    with db() as session:
+        text = session_trials_csv(session, stats.session_id, wording.labels, wording.language)
     return _csv_response(text, f"comptine-session-{session_id}.csv")
 
 
 @router.get("/api/children/{child_id}/export.json", tags=["reports"], responses=NOT_FOUND)
-def child_export(child_id: Id, services: ServicesDep) -> JSONResponse:
+def child_export(child_id: Id, db: DbDep) -> JSONResponse:
     """Everything held about a child (record, sessions and trials, pose samples, classifier
     models with their evaluations), as one versioned JSON document."""
-    with _db(services)() as db:
-        child = _child(db, child_id)
-        document = child_document(db, child_id, exported_at=datetime.now(UTC))
+    with db() as session:
+        child = _child(session, child_id)
+        document = child_document(session, child_id, exported_at=datetime.now(UTC))
         filename = f"comptine-{child.code}.json"
     return JSONResponse(
         document, headers={"Content-Disposition": f'attachment; filename="{filename}"'}
@@ -202,14 +201,16 @@ def child_export(child_id: Id, services: ServicesDep) -> JSONResponse:
 )
 async def erase(
     child_id: Id,
-    services: ServicesDep,
+    db: DbDep,
+    manager: ManagerDep,
+    classifiers: ClassifiersDep,
     admin: AdminDep,
     confirm: Annotated[str | None, Query(description="the child's code, to confirm")] = None,
 ) -> Response:
     """Erase a child and everything recorded about them, for ever (confirm with their code).
     Only an admin erases (403 otherwise)."""
     del admin  # the dependency is the check
-    sessions = _db(services)
+    sessions = db
 
     def code_of() -> str:
         with sessions() as db:
@@ -223,7 +224,7 @@ async def erase(
             "them: repeat the child's code as ?confirm=<code> to go ahead"
             + (" (the code given does not match)" if confirm else ""),
         )
-    live = services.manager.live_session_of(child_id)
+    live = manager.live_session_of(child_id)
     if live is not None:
         raise HTTPException(
             409, f"session {live.session_id} of this child is {live.status}: stop it first"
@@ -234,10 +235,10 @@ async def erase(
         raise HTTPException(404, f"no child {child_id}") from None
     except ChildInPlay as exc:  # on another server sharing the database
         raise HTTPException(409, f"{exc}: stop it first") from None
-    if services.classifiers is not None:
+    if classifiers is not None:
         # The child's own classifier, loaded for their sessions, goes with their data.
-        services.classifiers.set_model(child_id, None)
-    services.manager.forget_child(child_id)  # nor their ended sessions, held in memory
+        classifiers.set_model(child_id, None)
+    manager.forget_child(child_id)  # nor their ended sessions, held in memory
     forget_charts()  # nor the charts drawn from their data
     return Response(status_code=204)
 
@@ -256,33 +257,32 @@ def _render(request: Request, template: str, language: str, **context: Any) -> H
 
 @_page_route("/reports/children/{child_id}")
 def child_page(
-    request: Request, child_id: Id, services: ServicesDep, lang: LangQuery = None
+    request: Request, child_id: Id, db: DbDep, library: LibraryDep, wording: WordingDep
 ) -> HTMLResponse:
     """The progress report page: charts, a table per session, downloads, erasure."""
-    report, language = _report(services, child_id, lang)
+    report, language = _report(db, child_id), wording.language
     return _render(
         request,
         "report_child.html",
         language,
-        report=report_json(report, _labels(services, language), language=language),
+        report=report_json(report, wording.labels, language=language),
         charts=CHART_NAMES,
-        rhymes={r.id: r.title for r in services.library.rhymes.values()},
+        rhymes={r.id: r.title for r in library.rhymes.values()},
     )
 
 
 @_page_route("/reports/sessions/{session_id}")
 def session_page(
-    request: Request, session_id: str, services: ServicesDep, lang: LangQuery = None
+    request: Request, session_id: str, db: DbDep, library: LibraryDep, wording: WordingDep
 ) -> HTMLResponse:
     """The printable one-page summary of a stored session."""
-    stats, language = _summary(services, session_id, lang)
-    labels = _labels(services, language)
+    stats, language, labels = _summary(db, session_id), wording.language, wording.labels
     child = None
     if stats.child_id is not None:
-        with _db(services)() as db, contextlib.suppress(KeyError):  # no such child: none shown
-            found = child_row(db, stats.child_id)
+        with db() as session, contextlib.suppress(KeyError):  # no such child: none shown
+            found = child_row(session, stats.child_id)
             child = {"id": found.id, "code": found.code, "display_name": found.display_name}
-    rhyme = services.library.rhymes.get(stats.rhyme_id)
+    rhyme = library.rhymes.get(stats.rhyme_id)
     return _render(
         request,
         "report_session.html",
@@ -293,7 +293,7 @@ def session_page(
             labels,
             language=language,
             trials=True,
-            phrases=services.library.fix_phrases(language),
+            phrases=library.fix_phrases(language),
         ),
         rhyme_title=rhyme.title if rhyme is not None else stats.rhyme_id,
         outcomes=[*SCORED_OUTCOMES, "skipped"],

@@ -17,11 +17,22 @@ from server.api.guards.credentials import TherapistDep
 from server.api.schemas.sessions import Override, SessionCreate
 from server.api.stamp import StampDep
 from server.auth.accounts import Principal
-from server.deps import ServicesDep, SessionDep
+from server.config import Settings
+from server.deps import (
+    ClassifiersDep,
+    LibraryDep,
+    ManagerDep,
+    MaybeStoreDep,
+    SessionDep,
+    SettingsDep,
+    TrialsDep,
+)
 from server.game.session.engine import GameSession, InvalidAction, SessionSettings
 from server.game.trials.records import TrialRecord
+from server.library.loading import RhymeLibrary
 from server.pages.hub import private_view
 from server.snapshot import Snapshot
+from server.store import Store
 from server.store.children import ChildRecord, get_child
 
 logger = logging.getLogger(__name__)
@@ -42,7 +53,7 @@ CREATE_ERRORS: dict[int | str, dict[str, Any]] = {
 }
 
 
-def _child(body: SessionCreate, services: ServicesDep, me: Principal) -> ChildRecord | None:
+def _child(body: SessionCreate, store: Store | None, me: Principal) -> ChildRecord | None:
     """The child the request names, if it names one (blocking: run it in a thread).
 
     Raises:
@@ -51,9 +62,9 @@ def _child(body: SessionCreate, services: ServicesDep, me: Principal) -> ChildRe
     if body.child_id is None:
         return None
     try:
-        if services.store is None or not sees_child(services, me, body.child_id):
+        if store is None or not sees_child(store, me, body.child_id):
             raise KeyError(body.child_id)
-        return get_child(services.store.sessions, body.child_id)
+        return get_child(store.sessions, body.child_id)
     except KeyError:
         raise HTTPException(
             422, f"child_id: no child {body.child_id} (see GET /api/children)"
@@ -74,17 +85,15 @@ def _child_values(child: ChildRecord | None) -> dict[str, Any]:
 
 
 def _settings(
-    body: SessionCreate, services: ServicesDep, child: ChildRecord | None = None
+    body: SessionCreate, library: RhymeLibrary, defaults: Settings, child: ChildRecord | None = None
 ) -> SessionSettings:
     """The request over the child's settings over the server's defaults, checked against
     the library (422 if not)."""
-    library = services.library
     if body.rhyme_id not in library.rhymes:
         known = ", ".join(sorted(library.rhymes)) or "none"
         refused = any(body.rhyme_id in e.path.parts for e in library.errors)
         why = "was refused (see GET /api/rhymes/errors)" if refused else "is unknown"
         raise HTTPException(422, f"rhyme {body.rhyme_id!r} {why}; playable: {known}")
-    defaults = services.settings
     values: dict[str, Any] = {
         "response_window_s": defaults.response_window_s,
         "hold_s": defaults.hold_s,
@@ -115,25 +124,33 @@ async def _act(
 
 
 @router.post("", status_code=201, response_model=Snapshot, responses=CREATE_ERRORS)
-async def create_session(body: SessionCreate, services: ServicesDep, me: TherapistDep) -> Any:
+async def create_session(
+    body: SessionCreate,
+    store: MaybeStoreDep,
+    library: LibraryDep,
+    defaults: SettingsDep,
+    classifiers: ClassifiersDep,
+    manager: ManagerDep,
+    me: TherapistDep,
+) -> Any:
     """Create a session for a child and a rhyme (start it with POST .../start)."""
     # The child's row is read off the loop: this route is async (sessions live on the loop).
-    child = await asyncio.to_thread(_child, body, services, me)
-    settings = _settings(body, services, child)
-    check_child_classifier(services.classifiers, services.library, settings)
+    child = await asyncio.to_thread(_child, body, store, me)
+    settings = _settings(body, library, defaults, child)
+    check_child_classifier(classifiers, library, settings)
     mine = settings.model_copy(update={"therapist_id": me.therapist_id})
     # The session's row is written on the store's writer thread; the child may be erased
     # between the check above and that write (409 then).
-    session = await create_or_refuse(services.manager, mine)
+    session = await create_or_refuse(manager, mine)
     return session.snapshot()
 
 
 @router.get("", response_model=list[Snapshot])
-async def list_sessions(services: ServicesDep, me: TherapistDep) -> Any:
+async def list_sessions(manager: ManagerDep, store: MaybeStoreDep, me: TherapistDep) -> Any:
     """List the sessions of this server run you see, oldest first."""
-    live = services.manager.list()
+    live = manager.list()
     # Who sees what is read off the loop (a database read), the snapshots on it.
-    seen = await asyncio.to_thread(lambda: [sees_settings(services, me, s.settings) for s in live])
+    seen = await asyncio.to_thread(lambda: [sees_settings(store, me, s.settings) for s in live])
     return [s.snapshot() for s, shown in zip(live, seen, strict=True) if shown]
 
 
@@ -144,10 +161,10 @@ async def get_session(session: SessionDep) -> Any:
 
 
 @router.get("/{session_id}/trials", response_model=list[TrialRecord])
-def list_trials(session: SessionDep, services: ServicesDep) -> list[TrialRecord]:
+def list_trials(session: SessionDep, trials: TrialsDep) -> list[TrialRecord]:
     """List a session's trial records, in order."""
     # A plain def: the store reads the database, so FastAPI runs this in its threadpool.
-    return services.trials.list(session.session_id)
+    return trials.list(session.session_id)
 
 
 def _action_route(action: str) -> Callable[[Route], Route]:
@@ -156,21 +173,21 @@ def _action_route(action: str) -> Callable[[Route], Route]:
 
 
 @_action_route("start")
-async def start(session: SessionDep, services: ServicesDep, stamp: StampDep) -> Any:
+async def start(session: SessionDep, manager: ManagerDep, stamp: StampDep) -> Any:
     """Start playing (the robot greets the child); a session only saying its goodbye after
     its last line is ended first."""
     try:
-        await services.manager.start(session, stamp=stamp)
+        await manager.start(session, stamp=stamp)
     except InvalidAction as exc:
         raise HTTPException(409, exc.message) from None
     return session.snapshot()
 
 
 @_action_route("pause")
-async def pause(session: SessionDep, services: ServicesDep, me: TherapistDep) -> Any:
+async def pause(session: SessionDep, store: MaybeStoreDep, me: TherapistDep) -> Any:
     """Pause: the robot stops and rests. Anyone may pause any session (a stop only makes
     things safer); a session you do not see answers without its child."""
-    return await _safe_act(session, "pause", services, me, None)
+    return await _safe_act(session, "pause", store, me, None)
 
 
 # The actions that take nothing but the session: one route each, named after its action.
@@ -202,19 +219,17 @@ async def override(session: SessionDep, body: Override, me: TherapistDep, stamp:
 
 
 @_action_route("stop")
-async def stop(
-    session: SessionDep, services: ServicesDep, me: TherapistDep, stamp: StampDep
-) -> Any:
+async def stop(session: SessionDep, store: MaybeStoreDep, me: TherapistDep, stamp: StampDep) -> Any:
     """End the session. Anyone may stop any session; a session you do not see answers
     without its child."""
-    return await _safe_act(session, "stop", services, me, stamp)
+    return await _safe_act(session, "stop", store, me, stamp)
 
 
 async def _safe_act(
-    session: GameSession, action: str, services: ServicesDep, me: Principal, stamp: int | None
+    session: GameSession, action: str, store: Store | None, me: Principal, stamp: int | None
 ) -> Any:
     """A stop anyone may give: done first, then answered as the account may see it."""
     snapshot = await _act(session, action, stamp)
-    if await asyncio.to_thread(sees_settings, services, me, session.settings):
+    if await asyncio.to_thread(sees_settings, store, me, session.settings):
         return snapshot
     return private_view("state", snapshot.payload())

@@ -12,12 +12,12 @@ from typing import Annotated, Any
 from fastapi import APIRouter, HTTPException, Path
 from fastapi.concurrency import run_in_threadpool
 
-from server.api.guards import socket_logins
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
+from server.api.guards.socket_logins import SocketRecheckDep
 from server.api.params import Id
 from server.api.schemas.sharing import SharedWith
-from server.deps import DbDep, ServicesDep
+from server.deps import DbDep
 from server.store.access import grants, may_share, share, unshare
 
 router = APIRouter(prefix="/api/children/{child_id}/shared-with", tags=["children"])
@@ -41,7 +41,7 @@ def list_shares(child_id: Id, db: DbDep) -> Any:
 
 @router.put("/{username}", response_model=SharedWith, responses=ERRORS)
 async def add_share(
-    child_id: Id, username: Username, db: DbDep, me: TherapistDep, services: ServicesDep
+    child_id: Id, username: Username, db: DbDep, me: TherapistDep, recheck: SocketRecheckDep
 ) -> Any:
     """Share the child with an account: it sees the child's record, sessions and reports,
     and runs sessions with them."""
@@ -50,7 +50,7 @@ async def add_share(
         made = await run_in_threadpool(share, db, child_id, username, by=me.therapist_id)
     except KeyError:
         raise HTTPException(404, f"no account {username!r}") from None
-    await socket_logins.end_ended(services)  # their open dashboards see the child now
+    await recheck.now()  # their open dashboards see the child now
     return SharedWith(**vars(made))
 
 
@@ -60,7 +60,7 @@ async def remove_share(
     username: Username,
     db: DbDep,
     me: TherapistDep,
-    services: ServicesDep,
+    recheck: SocketRecheckDep,
 ) -> None:
     """Stop sharing the child with an account (its open dashboards stop showing them)."""
     await run_in_threadpool(_owner_or_admin, db, me, child_id)
@@ -68,4 +68,4 @@ async def remove_share(
     found = next((g for g in listed if g.username == username.lower()), None)
     if found is None or not await run_in_threadpool(unshare, db, child_id, found.therapist_id):
         raise HTTPException(404, f"child {child_id} is not shared with {username!r}")
-    await socket_logins.end_ended(services)
+    await recheck.now()

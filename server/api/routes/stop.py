@@ -15,9 +15,8 @@ from fastapi import APIRouter, Depends, HTTPException
 from server.api.guards.credentials import require_stopper
 from server.api.schemas.robot import Stopped
 from server.api.schemas.sessions import SessionStopped
-from server.deps import ServicesDep
-from server.robot.worker import StopReport
-from server.services import Services
+from server.deps import ManagerDep, RobotDep
+from server.robot.worker import RobotWorker, StopReport
 
 logger = logging.getLogger(__name__)
 
@@ -25,7 +24,7 @@ router = APIRouter(prefix="/api", dependencies=[Depends(require_stopper)])
 
 
 @router.post("/robot/emergency-stop", response_model=Stopped, tags=["devices"])
-async def robot_emergency_stop(services: ServicesDep) -> Stopped:
+async def robot_emergency_stop(manager: ManagerDep, robot: RobotDep) -> Stopped:
     """Latch the emergency stop: the robot halts now and nothing moves until the release.
 
     Never refused, session or not (the active session pauses until the release), and never
@@ -33,9 +32,9 @@ async def robot_emergency_stop(services: ServicesDep) -> Stopped:
     database is locked. The answer says honestly whether the robot confirmed the stop: when
     ``acknowledged`` is false, the robot may still be moving: stop it by hand.
     """
-    report = await services.manager.emergency_stop()
-    services.manager.publish_state()
-    return stopped(report, services)
+    report = await manager.emergency_stop()
+    manager.publish_state()
+    return stopped(report, robot)
 
 
 @router.post(
@@ -44,28 +43,28 @@ async def robot_emergency_stop(services: ServicesDep) -> Stopped:
     tags=["sessions"],
     responses={404: {"description": "No such session (the robot is stopped all the same)"}},
 )
-async def session_emergency_stop(session_id: str, services: ServicesDep) -> Any:
+async def session_emergency_stop(session_id: str, manager: ManagerDep, robot: RobotDep) -> Any:
     """Latch the emergency stop: the robot halts, the session pauses until the release.
 
     Never refused: the robot is stopped even when the session named does not exist (then
     404). The session stays paused until the release (POST /api/robot/release) and then a
     resume; ``robot_stop`` says whether the robot confirmed the stop.
     """
-    report = await services.manager.emergency_stop()  # the robot's, whichever session plays
-    services.manager.publish_state()
+    report = await manager.emergency_stop()  # the robot's, whichever session plays
+    manager.publish_state()
     try:
-        session = services.manager.get(session_id)
+        session = manager.get(session_id)
     except KeyError:
         raise HTTPException(404, f"no session {session_id!r}; the robot is stopped") from None
-    return {**session.snapshot().payload(), "robot_stop": stopped(report, services)}
+    return {**session.snapshot().payload(), "robot_stop": stopped(report, robot)}
 
 
-def stopped(report: StopReport, services: Services) -> Stopped:
+def stopped(report: StopReport, robot: RobotWorker) -> Stopped:
     """The API's answer to an emergency stop."""
     return Stopped(
         stopped=report.acknowledged,
         acknowledged=report.acknowledged,
         message=report.message,
-        latched=services.robot.stop_latched,
-        stop_id=services.robot.stop_id,
+        latched=robot.stop_latched,
+        stop_id=robot.stop_id,
     )

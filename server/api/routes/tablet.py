@@ -10,7 +10,7 @@ from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from fastapi.templating import Jinja2Templates
 
 from server.api.guards.credentials import TABLET_COOKIE, principal_of, tablet_paired
-from server.deps import ServicesDep
+from server.deps import ManagerDep, MaybeAccountsDep, PairingTokenDep, StopPassesDep
 from server.paths import WEB_DIR
 
 logger = logging.getLogger(__name__)
@@ -22,28 +22,35 @@ PAIRING_MAX_AGE_S = 365 * 24 * 3600
 
 
 @router.get("/tablet", response_class=HTMLResponse, response_model=None)
-async def tablet(request: Request, services: ServicesDep, robot: int = 0) -> Response:
+async def tablet(
+    request: Request,
+    token: PairingTokenDep,
+    manager: ManagerDep,
+    accounts: MaybeAccountsDep,
+    passes: StopPassesDep,
+    robot: int = 0,
+) -> Response:
     """The child's page (?robot=1 also shows the simulated robot).
 
     Opened once with ``?pair=TOKEN`` (the address the dashboard's account page shows, and
     the one a Pepper is told to show), it keeps the token in a cookie and drops it from the
     address.
     """
-    if "pair" in request.query_params and tablet_paired(request, services):
+    if "pair" in request.query_params and tablet_paired(request, token):
         target = "/tablet?robot=1" if robot == 1 else "/tablet"
         response = RedirectResponse(target, status_code=303)
         response.set_cookie(
             TABLET_COOKIE,
-            services.pairing_token,
+            token,
             max_age=PAIRING_MAX_AGE_S,
             httponly=True,
             samesite="lax",
             secure=request.url.scheme == "https",
         )
         return response
-    paired = tablet_paired(request, services)
-    language = services.manager.default_language()
-    if not paired and await run_in_threadpool(principal_of, request, services) is None:
+    paired = tablet_paired(request, token)
+    language = manager.default_language()
+    if not paired and await run_in_threadpool(principal_of, request, accounts, passes) is None:
         unpaired = {"language": language}
         return templates.TemplateResponse(request, "unpaired.html", unpaired, status_code=403)
     context = {"language": language, "show_robot": robot == 1}

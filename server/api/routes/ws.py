@@ -99,7 +99,7 @@ async def _release(services: Services, client: HubClient, stop_id: object) -> st
     principal = principal_on(client)
     if principal is None:
         return "release refused: log in again"
-    refusal = await asyncio.to_thread(release_refusal, services, principal)
+    refusal = await asyncio.to_thread(release_refusal, services.manager, services.store, principal)
     if refusal:
         return refusal
     try:
@@ -114,7 +114,7 @@ async def _sees(services: Services, client: HubClient, session: GameSession) -> 
     principal = principal_on(client)
     if principal is None or principal.is_admin:
         return principal is not None
-    return await asyncio.to_thread(sees_settings, services, principal, session.settings)
+    return await asyncio.to_thread(sees_settings, services.store, principal, session.settings)
 
 
 def _urgent(services: Services) -> Any:
@@ -175,7 +175,9 @@ async def tablet_socket(websocket: WebSocket, services: ServicesDep) -> None:
     if not same_origin(websocket, services.settings.public_base_url):
         await _refuse(websocket, "the tablet socket only opens from this server's pages")
         return
-    if not tablet_paired(websocket, services) and not await _therapist(websocket, services):
+    if not tablet_paired(websocket, services.pairing_token) and not await _therapist(
+        websocket, services
+    ):
         await _refuse(websocket, "this tablet is not paired: open the pairing address")
         return
     await services.hub.serve(websocket, "tablet", _handler(services))
@@ -202,7 +204,9 @@ async def dashboard_socket(websocket: WebSocket, services: ServicesDep) -> None:
 
 async def _therapist(websocket: WebSocket, services: Services) -> bool:
     """Whether a therapist opens the socket (then kept on it: commands are in their name)."""
-    principal = await run_in_threadpool(principal_of, websocket, services)
+    principal = await run_in_threadpool(
+        principal_of, websocket, services.accounts, services.stop_passes
+    )
     websocket.state.principal = principal
     return principal is not None and not principal.must_change_password
 
