@@ -100,6 +100,11 @@ class Snapshot(_Part):
     )
     alert: Alert | None = None
     trial_count: int | None = None
+    trial_index: int | None = Field(
+        default=None,
+        description="the trial in progress (its number from 0, what an override names); "
+        "null between trials",
+    )
     attention: list[str] = Field(
         default_factory=list, description="the attention-getters tried on the current line"
     )

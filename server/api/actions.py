@@ -8,7 +8,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from server.api.schemas.sessions import Override
+from server.api.schemas.sessions import Override, UndoOverride
 from server.game.session.engine import GameSession, InvalidAction
 
 logger = logging.getLogger(__name__)
@@ -22,7 +22,17 @@ async def _override(session: GameSession, body: dict[str, Any], stamp: int | Non
         override = Override.model_validate(body)
     except ValidationError as exc:
         raise InvalidAction(f"override needs an outcome: {exc.errors()[0]['msg']}") from None
-    await session.override(override.outcome, override.by, stamp=stamp)
+    await session.override(
+        override.outcome, override.by, trial=override.trial, reason=override.reason, stamp=stamp
+    )
+
+
+async def _undo_override(session: GameSession, body: dict[str, Any], stamp: int | None) -> None:
+    try:
+        undo = UndoOverride.model_validate(body)
+    except ValidationError as exc:
+        raise InvalidAction(f"undo needs the trial: {exc.errors()[0]['msg']}") from None
+    await session.undo_override(undo.trial, undo.by, stamp=stamp)
 
 
 ACTIONS: dict[str, Action] = {
@@ -35,6 +45,7 @@ ACTIONS: dict[str, Action] = {
     "stop": lambda s, _, stamp: s.stop(stamp=stamp),
     "emergency-stop": lambda s, _, _stamp: s.emergency_stop(),
     "override": _override,
+    "undo-override": _undo_override,
 }
 
 

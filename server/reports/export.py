@@ -50,7 +50,11 @@ CSV_HEADER = (
     "similarity",
     "fix",
     "attention",
+    "first_outcome",
+    "verdict_changes",
 )
+# A trial's verdict changes share a cell, oldest first: "when by: from>to (reason)".
+CHANGE_SEPARATOR = " | "
 # The attention-getters of one trial share a cell, in the order they were tried.
 ATTENTION_SEPARATOR = ";"
 
@@ -62,6 +66,15 @@ FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
 
 def _number(value: float | None, digits: int) -> str:
     return "" if value is None else f"{value:.{digits}f}"
+
+
+def _change_text(change: dict[str, Any]) -> str:
+    """One verdict change as the data sheet writes it, e.g. "2026-12-24T10:07:31 Ana:
+    independent_correct>incorrect (she pointed)"."""
+    at = str(change.get("at", ""))[:19]
+    words = f"{at} {change.get('by', '')}: {change.get('from_outcome')}>{change.get('to_outcome')}"
+    reason = change.get("reason")
+    return f"{words} ({reason})" if reason else words
 
 
 def text_cell(value: str | None) -> str:
@@ -103,6 +116,8 @@ def _csv(
                 _number(trial.similarity, 3),
                 text_cell(trial.fix),
                 text_cell(ATTENTION_SEPARATOR.join(trial.attention or ())),
+                text_cell(trial.override_from),
+                text_cell(CHANGE_SEPARATOR.join(_change_text(c) for c in trial.changes or ())),
             )
         )
     return out.getvalue()

@@ -14,6 +14,7 @@ from collections import Counter
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from datetime import datetime
+from typing import Any
 
 from server.game.trials.records import CAUSES, OUTCOMES
 from server.reports.words import SCORED_OUTCOMES
@@ -94,6 +95,8 @@ class TrialLine:
     fix: str | None = None
     attention: tuple[str, ...] = ()
     visit: int = 1
+    # Each change of the verdict (VerdictChange as JSON), oldest first.
+    changes: tuple[dict[str, Any], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -208,6 +211,7 @@ def _trial_line(row: TrialRow, visit: int) -> TrialLine:
         confidence=row.confidence,
         overridden_by=row.overridden_by,
         override_from=row.override_from,
+        changes=tuple(row.changes or ()),
         response_pose=row.response_pose,
         started_at=row.started_at,
         cause=row.cause,

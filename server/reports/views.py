@@ -87,6 +87,14 @@ def session_json(
                 "confidence": _rounded(t.confidence),
                 "overridden_by": t.overridden_by,
                 "override_from": t.override_from,
+                "changes": [
+                    {
+                        **change,
+                        "from_label": word(str(change.get("from_outcome")), language),
+                        "to_label": word(str(change.get("to_outcome")), language),
+                    }
+                    for change in t.changes
+                ],
                 "response_pose": t.response_pose,
                 "started_at": t.started_at.isoformat(),
                 "visit": t.visit,

@@ -295,6 +295,8 @@ class TrialRow(Base):
     attention: Mapped[list[str]] = mapped_column(JSON, default=list)
     started_at: Mapped[datetime]
     ended_at: Mapped[datetime]
+    # Each change of the verdict (VerdictChange as JSON), oldest first.
+    changes: Mapped[list[dict[str, Any]]] = mapped_column(JSON, default=list)
 
     session: Mapped[SessionRow] = relationship(back_populates="trials")
 

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import logging
+from datetime import datetime
 from typing import Any
 
 from sqlalchemy import select
 from sqlalchemy.orm import Session, sessionmaker
 
-from server.game.trials.records import TrialRecord
-from server.store.models import TrialRow
+from server.game.trials.records import Outcome, TrialRecord
+from server.store.models import SessionRow, TrialRow
 
 logger = logging.getLogger(__name__)
 
@@ -23,7 +24,9 @@ def row_to_record(row: TrialRow) -> TrialRecord:
 
 
 def _columns(record: TrialRecord) -> dict[str, Any]:
-    return {name: getattr(record, name) for name in _FIELDS}
+    columns = {name: getattr(record, name) for name in _FIELDS}
+    columns["changes"] = [change.model_dump(mode="json") for change in record.changes]
+    return columns
 
 
 class SqlTrialStore:
@@ -73,3 +76,52 @@ class SqlTrialStore:
                 raise KeyError(f"no trial {record.index} in session {record.session_id}")
             for name, value in _columns(record).items():
                 setattr(row, name, value)
+
+
+class NotCorrectable(Exception):
+    """A stored trial's verdict cannot be changed here (the reason is the message)."""
+
+
+# A session in these states may be playing on another server, which keeps its trials in
+# memory and would write its own version back over a change made here.
+_LIVE = ("ready", "running", "paused")
+
+
+def correct_trial(
+    sessions: sessionmaker[Session],
+    session_id: str,
+    index: int,
+    outcome: Outcome,
+    *,
+    by: str,
+    at: datetime,
+    reason: str,
+) -> TrialRecord:
+    """Change a stored trial's verdict, the change kept with the trial (who, when, why).
+
+    Raises:
+        KeyError: no such session or trial.
+        NotCorrectable: the session is live (on another server): correct it there.
+    """
+    with sessions.begin() as db:
+        session = db.get(SessionRow, session_id)
+        if session is None:
+            raise KeyError(f"no stored session {session_id!r}")
+        if session.status in _LIVE:
+            raise NotCorrectable(
+                f"session {session_id} is {session.status} on another server: correct it "
+                "from the dashboard that runs it"
+            )
+        row = db.scalar(
+            select(TrialRow).where(TrialRow.session_id == session_id, TrialRow.index == index)
+        )
+        if row is None:
+            raise KeyError(f"no trial {index + 1} in session {session_id}")
+        record = row_to_record(row)
+        if record.outcome == outcome:
+            return record
+        changed = record.changed(outcome, by, at, reason)
+        for name, value in _columns(changed).items():
+            setattr(row, name, value)
+    logger.info("trial %s/%s corrected by %s: %s", session_id, index, by, outcome)
+    return changed

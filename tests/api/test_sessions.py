@@ -184,3 +184,40 @@ def test_base_turns_are_off_by_default_and_a_bad_value_names_the_field(
     response = client.post("/api/sessions", json=body)
     assert response.status_code == 422
     assert "allow_base_turn" in str(response.json()["detail"])
+
+
+def test_a_past_trial_is_corrected_with_a_reason_and_each_change_is_kept(
+    client: TestClient,
+) -> None:
+    sid = create_session(client)["session_id"]
+    client.post(f"/api/sessions/{sid}/start")
+    client.post(f"/api/sessions/{sid}/skip")
+    wait_state(client, sid, lambda s: s["line_index"] == 1)
+    path = f"/api/history/{sid}/trials/1/verdict"
+    no_reason = client.post(path, json={"outcome": "incorrect"})
+    assert no_reason.status_code == 422 and "reason" in no_reason.text
+    assert (
+        client.post(
+            f"/api/history/{sid}/trials/9/verdict", json={"outcome": "incorrect", "reason": "x"}
+        ).status_code
+        == 409
+    )  # not played: the live session says
+    corrected = client.post(path, json={"outcome": "no_response", "reason": "she left"})
+    assert corrected.status_code == 200, corrected.text
+    assert corrected.json()["outcome"] == "no_response"
+    undo = client.post(f"/api/sessions/{sid}/undo-override", json={"trial": 0})
+    assert undo.status_code == 200, undo.text
+    client.post(f"/api/sessions/{sid}/stop")
+    [first] = client.get(f"/api/sessions/{sid}/trials").json()
+    assert first["outcome"] == "skipped"
+    assert [(c["from_outcome"], c["to_outcome"], c["reason"]) for c in first["changes"]] == [
+        ("skipped", "no_response", "she left"),
+        ("no_response", "skipped", "undo"),
+    ]
+    # The stored session, read back from the database, says the same.
+    stored = client.get(f"/api/history/{sid}").json()["trials"][0]
+    assert len(stored["changes"]) == 2 and stored["outcome"] == "skipped"
+    unknown = client.post(
+        "/api/history/nope/trials/1/verdict", json={"outcome": "incorrect", "reason": "x"}
+    )
+    assert unknown.status_code == 404

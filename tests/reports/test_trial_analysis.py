@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import csv
 import io
-from datetime import timedelta
+from datetime import UTC, datetime, timedelta
 
 import pytest
 from sqlalchemy import update
@@ -17,6 +17,7 @@ from server.reports.views import report_json, session_json
 from server.reports.words import fix_text
 from server.store import Store
 from server.store.models import SessionRow, TrialRow
+from server.store.trials import correct_trial
 from tests.reports.helpers import PAUSED_A_S, seed, seed_analysed
 
 NO_CAUSE = {"absent": 0, "inattentive": 0, "attempted": 0, "no_movement": 0}
@@ -94,7 +95,7 @@ def test_the_csv_appends_cause_similarity_fix_and_attention(store: Store) -> Non
     reader = csv.reader(io.StringIO(text))
     header = next(reader)
     assert header[:15] == list(CSV_HEADER[:15])  # the older columns keep their places
-    assert header[15:] == ["cause", "similarity", "fix", "attention"]
+    assert header[15:19] == ["cause", "similarity", "fix", "attention"]
     rows = [dict(zip(header, row, strict=True)) for row in reader]
     assert [r["cause"] for r in rows[:5]] == ["", "attempted", "", "absent", "no_movement"]
     assert (rows[1]["similarity"], rows[1]["fix"]) == ("0.400", "left_arm_higher")
@@ -169,3 +170,21 @@ def test_a_csv_cell_that_would_run_as_a_formula_is_kept_as_text(store: Store) ->
     assert rows[0]["overridden_by"] == "'" + name
     assert rows[1]["overridden_by"] == "'@Léa"
     assert rows[0]["latency_s"][0].isdigit(), "numbers stay numbers"
+
+
+def test_a_corrected_verdict_keeps_its_history_in_the_csv(store: Store) -> None:
+    """A stored trial corrected afterwards: the data sheet's outcome is the correction, the
+    first verdict and every change stay readable in the two columns after the older ones."""
+    child_id = seed_analysed(store.sessions)
+    session_id = "ana-a"
+    at = datetime(2026, 12, 24, 10, 7, 31, tzinfo=UTC)
+    correct_trial(store.sessions, session_id, 0, "incorrect", by="Ana", at=at, reason="she pointed")
+    with store.sessions() as db:
+        text = child_trials_csv(db, child_id, {})
+    rows = list(csv.DictReader(io.StringIO(text)))
+    first = next(r for r in rows if r["session"] == session_id and r["trial"] == "1")
+    assert first["outcome"] == "incorrect" and first["overridden_by"] == "Ana"
+    assert first["first_outcome"] == "independent_correct"
+    assert first["verdict_changes"] == (
+        "2026-12-24T10:07:31 Ana: independent_correct>incorrect (she pointed)"
+    )

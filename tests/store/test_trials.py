@@ -15,6 +15,7 @@ from server.library.rhymes import Rhyme
 from server.paths import RHYMES_DIR
 from server.snapshot import Snapshot
 from server.store import Store, open_store
+from server.store.trials import NotCorrectable, correct_trial
 from tests.snapshots import snapshot
 
 
@@ -150,3 +151,24 @@ def test_a_crash_leaves_sessions_interrupted_and_resumable(db_url: str, rhyme: R
         assert log.resume_point("paused").next_line == 0
     finally:
         second.close()
+
+
+def test_a_stored_trial_is_corrected_unless_its_session_may_be_playing_elsewhere(
+    store: Store, rhyme: Rhyme
+) -> None:
+    _open_session(store, rhyme)  # "ready": another server may be running it
+    store.trials.add(_record(0, outcome="incorrect"))
+    at = datetime(2026, 12, 14, 11, 0, tzinfo=UTC)
+    with pytest.raises(NotCorrectable, match="another server"):
+        correct_trial(store.sessions, "s1", 0, "prompted_correct", by="Ana", at=at, reason="r")
+    store.session_log.changed("s1", _state("ended", 0))
+    with pytest.raises(KeyError, match="no trial 2"):
+        correct_trial(store.sessions, "s1", 1, "prompted_correct", by="Ana", at=at, reason="r")
+    fixed = correct_trial(
+        store.sessions, "s1", 0, "prompted_correct", by="Ana", at=at, reason="she tried"
+    )
+    [back] = store.trials.list("s1")
+    assert back == fixed and back.outcome == "prompted_correct"
+    assert [(c.by, c.from_outcome, c.reason, c.at) for c in back.changes] == [
+        ("Ana", "incorrect", "she tried", at)
+    ]

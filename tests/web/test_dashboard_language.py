@@ -39,7 +39,7 @@ def test_the_dashboard_speaks_english_while_the_robot_sings_french(
     row = page.locator("#trials tr").first
     row.wait_for(timeout=10_000)
     cells = row.locator("td").all_inner_texts()
-    assert cells[-1] == "set by Administrator while the line played", cells
+    assert cells[-1].startswith("set by Administrator while the line played"), cells
     assert cells[4].startswith("prompted correct"), cells
     screenshot(page, "dashboard-language")
 

@@ -42,7 +42,10 @@
       done: (before, s) => s.line_index < before.line_index && `Back to line ${line(s)}`,
     },
     stop: { taken: () => "Stopping the session…", done: (_, s) => s.status === "ended" && "Session stopped" },
+    // The trial's own words (which trial, which verdict) are the verdict row's: these say
+    // only that the server took it.
     override: { taken: () => "Changing the verdict…", done: () => "Verdict changed" },
+    "undo-override": { taken: () => "Undoing the change…", done: () => "Change undone" },
     "emergency-stop": {
       taken: () => "Stopping the robot…",
       done: (_, s) => s.stop_latched && (s.robot_stop && s.robot_stop.acknowledged === false

@@ -17,6 +17,10 @@ const ui = {
   trials: new Map(),
   muted: localStorage.getItem("comptine.muted") === "1",
   overrideOpen: false,
+  // The trial the verdict row was opened on: its verdict lands there whatever the game does
+  // meanwhile (the next line is never cut short by a verdict meant for the last).
+  overrideTrial: null,
+  lastOverride: null, // the trial whose verdict was just changed: what Undo undoes
   figure: new window.PepperFigure($("robot")),
   lastObservation: 0,
   stateAt: Date.now(), // when the last state arrived (the timer counts on from there)
@@ -198,14 +202,17 @@ async function command(action, data) {
     return;
   }
   // While latched nothing but the release does anything (the keys included); the server
-  // refuses it too.
-  if (ui.state && ui.state.stop_latched && action !== "emergency-stop") {
+  // refuses it too. A verdict is data: the server says whether it may land (it may not end
+  // the trial in progress).
+  const data_only = action === "override" || action === "undo-override";
+  if (ui.state && ui.state.stop_latched && action !== "emergency-stop" && !data_only) {
     showError("command-error", new Error("The emergency stop is on: release it first."));
     return;
   }
   const state = await feedback.run(action, ui.state, () => api("POST", `/api/sessions/${id}/${action}`, data));
   if (state && state.session_id) onState(state);
   if (state && state.robot_stop) showStop(state.robot_stop);
+  return state;
 }
 
 // The button that shows a pending command (Pause and Resume share one).
@@ -366,15 +373,80 @@ function stopSession() {
   if (window.confirm(`End the session${who} now?${lines} It cannot be resumed.`)) command("stop");
 }
 
-function toggleOverride(open) {
-  ui.overrideOpen = open === undefined ? !ui.overrideOpen : open;
+// The trial the verdict row opens on with O: the one in progress, else the last recorded.
+function currentTrial() {
+  const s = ui.state;
+  if (s && typeof s.trial_index === "number") {
+    return { index: s.trial_index, line_index: s.line_index, words: s.line ? s.line.words : "", live: true };
+  }
+  const last = [...trialRecords.keys()].sort((a, b) => b - a)[0];
+  return last === undefined ? null : trialTarget(trialRecords.get(last));
+}
+
+function trialTarget(trial) {
+  return { index: trial.index, line_index: trial.line_index, words: poseLabel(trial.pose_id), live: false };
+}
+
+// "Verdict for trial 3 — line 2, «Les mains en l'air» (in progress, opened 10:07:31)".
+function targetText(target) {
+  const when = formatTime(new Date());
+  const what = target.live ? `in progress, opened ${when}` : `recorded, opened ${when}`;
+  return `Verdict for trial ${target.index + 1} — line ${target.line_index + 1}, «${target.words}» (${what}); keys 1–5:`;
+}
+
+function toggleOverride(open, target) {
+  const opening = open === undefined ? !ui.overrideOpen : open;
+  ui.overrideOpen = opening;
+  if (opening) {
+    ui.overrideTrial = target || currentTrial();
+    if (!ui.overrideTrial) {
+      ui.overrideOpen = false;
+      showError("command-error", new Error("No trial yet: the verdict row opens once a line is played."));
+    } else {
+      $("override-target").textContent = targetText(ui.overrideTrial);
+      $("override-reason").value = "";
+    }
+  } else {
+    ui.overrideTrial = null;
+  }
   $("override").hidden = !ui.overrideOpen;
 }
 
-function override(outcome) {
+async function override(outcome) {
+  const target = ui.overrideTrial;
+  if (!target) return;
+  const reason = $("override-reason").value.trim();
   toggleOverride(false);
-  command("override", { outcome });
+  const data = { outcome, trial: target.index };
+  if (reason) data.reason = reason;
+  const state = await command("override", data);
+  if (state) showOverrideDone(target, `Trial ${target.index + 1} (line ${target.line_index + 1}) set to ${outcome.replace(/_/g, " ")}`);
 }
+
+function showOverrideDone(target, text) {
+  ui.lastOverride = target;
+  $("override-done-text").textContent = text;
+  $("override-undo").hidden = false;
+  $("override-done").hidden = false;
+}
+
+async function undoOverride() {
+  const target = ui.lastOverride;
+  if (!target) return;
+  const state = await command("undo-override", { trial: target.index });
+  if (state) {
+    $("override-done-text").textContent = `Trial ${target.index + 1}: change undone`;
+    $("override-undo").hidden = true;
+    ui.lastOverride = null;
+  }
+}
+
+$("override-close").addEventListener("click", () => toggleOverride(false));
+$("override-undo").addEventListener("click", undoOverride);
+$("override-done-close").addEventListener("click", () => {
+  $("override-done").hidden = true;
+  ui.lastOverride = null;
+});
 
 document.querySelectorAll("#commands [data-action]").forEach((button) => {
   button.addEventListener("click", () => {
@@ -390,9 +462,8 @@ document.querySelectorAll("#override [data-outcome]").forEach((button) => {
 });
 
 document.addEventListener("keydown", (event) => {
-  if (event.key === "Escape") { // always, even while typing: it stops the robot
+  if (event.key === "Escape") { // always, even while typing: it stops the robot, and only that
     event.preventDefault();
-    toggleOverride(false);
     command("emergency-stop");
     return;
   }
@@ -750,6 +821,17 @@ function renderTrial(trial) {
     if (i === 4) td.className = `outcome-${trial.outcome}`;
     return td;
   }));
+  // Any recorded trial's verdict can be changed again (the server keeps every change).
+  const changes = (trial.changes || []).length;
+  const last = row.lastChild;
+  if (changes > 1) last.append(` (${changes} changes)`);
+  const change = document.createElement("button");
+  change.type = "button";
+  change.className = "change-verdict";
+  change.textContent = "Change…";
+  change.setAttribute("aria-label", `Change the verdict of trial ${trial.index + 1}`);
+  change.addEventListener("click", () => toggleOverride(true, trialTarget(trial)));
+  last.append(change);
 }
 
 // ---------------------------------------------------------------- skeleton and scores

@@ -43,3 +43,47 @@
     }
   });
 })();
+
+// A stored trial's verdict corrected, with the reason: the server keeps every change with
+// the trial, and the page is drawn again from what it stored.
+(() => {
+  const dialog = document.getElementById("correct-dialog");
+  if (!dialog) return;
+  const form = document.getElementById("correct-form");
+  const error = document.getElementById("correct-error");
+  let trial = null;
+
+  for (const button of document.querySelectorAll("[data-correct]")) {
+    button.addEventListener("click", () => {
+      trial = button.dataset.correct;
+      form.reset();
+      form.elements.outcome.value = button.dataset.outcome;
+      error.textContent = "";
+      document.getElementById("correct-heading").textContent = dialog.dataset.title.replace("{n}", trial);
+      dialog.showModal();
+    });
+  }
+  document.getElementById("correct-cancel").addEventListener("click", () => dialog.close());
+
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    const url = `/api/history/${encodeURIComponent(dialog.dataset.session)}/trials/${trial}/verdict`;
+    const body = { outcome: form.elements.outcome.value, reason: form.elements.reason.value.trim() };
+    try {
+      const response = await fetch(url, {
+        method: "POST",
+        headers: { "Content-Type": "application/json" },
+        body: JSON.stringify(body),
+      });
+      if (response.ok) {
+        window.location.reload();
+        return;
+      }
+      const answer = await response.json().catch(() => ({}));
+      const detail = Array.isArray(answer.detail) ? answer.detail.map((d) => d.msg).join("; ") : answer.detail;
+      error.textContent = detail || `error ${response.status}`;
+    } catch (exc) {
+      error.textContent = String(exc);
+    }
+  });
+})();

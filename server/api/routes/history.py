@@ -1,4 +1,5 @@
-"""Stored sessions: list them, read one with its trials, resume an interrupted one.
+"""Stored sessions: list them, read one with its trials, resume an interrupted one, correct
+a trial's verdict.
 
 Listing and reading are plain ``def`` routes (the database, in FastAPI's threadpool).
 Resuming creates a live session, so it is ``async`` and reads the database in a thread.
@@ -9,23 +10,28 @@ from __future__ import annotations
 import asyncio
 import logging
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from typing import Annotated, Any, Literal
 
-from fastapi import APIRouter, HTTPException, Query, Response
+from fastapi import APIRouter, HTTPException, Path, Query, Response
 from pydantic import ValidationError
 
 from server.api.creating import check_child_classifier, create_or_refuse
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID, Offset
+from server.api.schemas.sessions import Correction
+from server.api.stamp import StampDep
 from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, StoreDep
 from server.game.manager import AlreadyResumed
 from server.game.session.ending import correct_lines
-from server.game.session.settings import SessionSettings
+from server.game.session.settings import InvalidAction, SessionSettings
 from server.game.session.state import Resume
+from server.game.trials.records import TrialRecord
 from server.snapshot import Snapshot
 from server.store import Store
 from server.store.history import StoredSession, StoredSessionDetail, get_stored, list_stored
+from server.store.trials import NotCorrectable, correct_trial
 
 logger = logging.getLogger(__name__)
 
@@ -151,3 +157,47 @@ async def resume_stored(
         raise HTTPException(409, str(exc)) from None
     logger.info("session %s resumes at line %s", session_id, plan.next_line)
     return session.snapshot()
+
+
+@router.post(
+    "/{session_id}/trials/{index}/verdict",
+    response_model=TrialRecord,
+    responses=NOT_FOUND | {409: {"description": "The session is live on another server"}},
+)
+async def correct_verdict(
+    session_id: str,
+    index: Annotated[int, Path(ge=1, le=100_000, description="the trial, from 1 as on the sheet")],
+    body: Correction,
+    db: DbDep,
+    manager: ManagerDep,
+    me: TherapistDep,
+    stamp: StampDep,
+) -> TrialRecord:
+    """Correct a trial's verdict after the fact, with a reason, in your name: every change
+    is kept with the trial (the report and the data sheet show them)."""
+    try:
+        live = manager.get(session_id)
+    except KeyError:
+        live = None
+    if live is not None:  # its trials are held in memory: the session changes its own
+        try:
+            return await live.override(
+                body.outcome, me.name, trial=index - 1, reason=body.reason, stamp=stamp
+            )
+        except InvalidAction as exc:
+            raise HTTPException(409, exc.message) from None
+    try:
+        return await asyncio.to_thread(
+            correct_trial,
+            db,
+            session_id,
+            index - 1,
+            body.outcome,
+            by=me.name,
+            at=datetime.now(UTC),
+            reason=body.reason,
+        )
+    except KeyError as exc:
+        raise HTTPException(404, str(exc.args[0])) from None
+    except NotCorrectable as exc:
+        raise HTTPException(409, str(exc)) from None

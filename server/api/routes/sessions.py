@@ -14,7 +14,7 @@ from server.api.actions import run_action
 from server.api.creating import check_child_classifier, create_or_refuse
 from server.api.guards.access import sees_child, sees_settings
 from server.api.guards.credentials import TherapistDep
-from server.api.schemas.sessions import Override, SessionCreate
+from server.api.schemas.sessions import Override, SessionCreate, UndoOverride
 from server.api.stamp import StampDep
 from server.auth.accounts import Principal
 from server.config import Settings
@@ -214,8 +214,19 @@ for _name, _doc in PLAIN_ACTIONS.items():
 
 @_action_route("override")
 async def override(session: SessionDep, body: Override, me: TherapistDep, stamp: StampDep) -> Any:
-    """Replace the verdict of the current trial (or else the last one), in your name."""
+    """Give your verdict on a trial, in your name: name it with ``trial`` (the state's
+    ``trial_index``, or a record's ``index``). The trial in progress ends with it; a recorded
+    one has its verdict changed and the game goes on untouched. Every change is kept."""
     return await _act(session, "override", stamp, {**body.model_dump(), "by": me.name})
+
+
+@_action_route("undo-override")
+async def undo_override(
+    session: SessionDep, body: UndoOverride, me: TherapistDep, stamp: StampDep
+) -> Any:
+    """Undo the last change of a trial's verdict (kept as a change too); a verdict that
+    ended the trial in progress leaves it skipped (not scored)."""
+    return await _act(session, "undo-override", stamp, {**body.model_dump(), "by": me.name})
 
 
 @_action_route("stop")

@@ -57,17 +57,49 @@ class SessionCreate(BaseModel):
 
 
 class Override(BaseModel):
-    """The therapist's verdict replacing the recogniser's on the current trial."""
+    """The therapist's verdict on one trial: the one in progress ends with it; a recorded
+    one has its verdict changed (kept with who, when and why)."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     outcome: Outcome
+    trial: int | None = Field(
+        default=None,
+        ge=0,
+        le=100_000,
+        description="the trial's number from 0 (the state's trial_index while one is in "
+        "progress, a trial record's index after): the verdict lands on it however the game "
+        "moved on meanwhile; null: the trial in progress, else the last recorded",
+    )
+    reason: str | None = Field(
+        default=None, min_length=1, max_length=200, description="why, kept with the change"
+    )
     by: str = Field(
         default="therapist",
         min_length=1,
         max_length=60,
         description="ignored over REST and the dashboard socket: the record names the "
         "logged-in therapist",
+    )
+
+
+class Correction(BaseModel):
+    """A past trial's verdict corrected, with the reason (kept with the change)."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    outcome: Outcome
+    reason: str = Field(min_length=1, max_length=200, description="why, in your words")
+
+
+class UndoOverride(BaseModel):
+    """Undo the last change of a trial's verdict."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    trial: int = Field(ge=0, le=100_000, description="the trial's number from 0")
+    by: str = Field(
+        default="therapist", min_length=1, max_length=60, description="ignored: as override's"
     )
 
 

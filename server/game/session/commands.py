@@ -170,27 +170,59 @@ def _previous(owner: SessionOwner) -> None:
     _navigate(owner, "previous", lambda: state.goto(state.line_index - 1))
 
 
-def _override(owner: SessionOwner, outcome: str, by: str) -> TrialRecord:
+def _override(
+    owner: SessionOwner,
+    outcome: str,
+    by: str,
+    trial: int | None = None,
+    reason: str | None = None,
+) -> TrialRecord:
+    """The therapist's verdict on the trial numbered ``trial`` (from 0).
+
+    The trial in progress ends with it (the robot praises a success and goes on); a trial
+    already recorded has its verdict changed and nothing else happens, however the game
+    moved on since the therapist chose the trial. Without ``trial``: the one in progress,
+    else the last recorded.
+    """
     ctx, state = owner.ctx, owner.ctx.state
     if outcome not in OUTCOMES:
         raise InvalidAction(f"unknown outcome {outcome!r}: choose one of {', '.join(OUTCOMES)}")
     verdict: Outcome = outcome
-    _unlatched(owner, "override")
     in_progress = state.trial is not None and not state.line_done
-    if in_progress and state.status in ("running", "paused"):
+    live = in_progress and state.status in ("running", "paused")
+    current = state.trial.index if live and state.trial is not None else None
+    if trial is None:
+        trial = current if current is not None else (ctx.records[-1].index if ctx.records else None)
+    if trial is None:
+        raise InvalidAction("there is no trial to override yet")
+    if trial == current:
+        _unlatched(owner, "end the trial in progress")  # the game would move on
         if owner.halt():
             owner.cut_robot()
-        record = ctx.record(verdict, None, None, by=by, override_from="pending")
+        record = ctx.record(verdict, None, None, by=by, reason=reason)
         if verdict in ("independent_correct", "prompted_correct"):
             state.pending_praise = ctx.praise(strong=verdict == "independent_correct")
         if state.status == "running":
             owner.play()
         ctx.publish_state()
         return record
-    if not ctx.records:
-        raise InvalidAction("there is no trial to override yet")
-    last = ctx.records[-1]
-    return ctx.amend_last(outcome=verdict, overridden_by=by, override_from=last.outcome)
+    found = ctx.recorded(trial)
+    if found is None:
+        raise InvalidAction(f"there is no trial {trial + 1} in this session yet")
+    if found.outcome == verdict:
+        return found  # already so: no change to keep
+    return ctx.amend(found.changed(verdict, by, ctx.clock.wall(), reason))
+
+
+def _undo_override(owner: SessionOwner, trial: int, by: str) -> TrialRecord:
+    """Undo the last change of the trial's verdict (kept as a change too)."""
+    found = owner.ctx.recorded(trial)
+    if found is None:
+        raise InvalidAction(f"there is no trial {trial + 1} in this session")
+    try:
+        return owner.ctx.amend(found.undone(by, owner.ctx.clock.wall()))
+    except ValueError as exc:
+        raise InvalidAction(str(exc)) from None
 
 
 def _stop(owner: SessionOwner, force: bool = False) -> None:
@@ -241,6 +273,7 @@ HANDLERS: dict[str, Callable[..., Any]] = {
     "skip": _skip,
     "previous": _previous,
     "override": _override,
+    "undo_override": _undo_override,
     "stop": _stop,
     "emergency_stop": _emergency_stop,
     "unconfirmed_stop": _unconfirmed_stop,

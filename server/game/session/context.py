@@ -21,7 +21,6 @@ import logging
 import random
 import time
 from collections.abc import Callable
-from typing import Any
 
 from server.events import Publish, alert_payload
 from server.game.prompting.attention import AttentionWatch, TrialClock
@@ -33,7 +32,7 @@ from server.game.session.getters import RECALL_EVERY_S, GetterLadder
 from server.game.session.settings import SessionSettings
 from server.game.session.state import SessionState, TrialDraft, build_snapshot
 from server.game.session.timer import SessionTimer
-from server.game.trials.records import Outcome, TrialRecord, TrialStore
+from server.game.trials.records import Outcome, TrialRecord, TrialStore, VerdictChange
 from server.game.trials.writer import StoreWriter
 from server.library.loading import RhymeLibrary
 from server.library.rhymes import Rhyme
@@ -200,7 +199,7 @@ class SessionContext:
         confidence: float | None,
         *,
         by: str | None = None,
-        override_from: str | None = None,
+        reason: str | None = None,
         response_pose: str | None = None,
     ) -> TrialRecord:
         """Record the current line's trial with ``outcome``; the line is then done.
@@ -209,8 +208,9 @@ class SessionContext:
             outcome: the verdict.
             latency_s: seconds to a correct response, if one.
             confidence: the recogniser's confidence to store.
-            by: who overrode the verdict, if someone did.
-            override_from: the verdict an override replaced.
+            by: the therapist whose verdict ends the trial, if one did (an override while
+                the trial was in progress: kept as a change from "pending").
+            reason: why, in their words.
             response_pose: the pose the child held (the draft's by default).
 
         Returns:
@@ -229,7 +229,7 @@ class SessionContext:
             latency_s=latency_s,
             confidence=None if confidence is None else round(confidence, 3),
             overridden_by=by,
-            override_from=override_from,
+            override_from=None if by is None else "pending",
             response_pose=response_pose or trial.response_pose,
             # A cause explains a failure only; a success or a skip has none.
             cause=trial.cause if outcome in ("incorrect", "no_response") else None,
@@ -238,6 +238,17 @@ class SessionContext:
             attention=list(trial.attention),
             started_at=trial.started_at,
             ended_at=self.clock.wall(),
+            changes=[]
+            if by is None
+            else [
+                VerdictChange(
+                    at=self.clock.wall(),
+                    by=by,
+                    from_outcome="pending",
+                    to_outcome=outcome,
+                    reason=reason,
+                )
+            ],
         )
         self.records.append(record)
         self._write(self.trials.add, record)
@@ -247,17 +258,23 @@ class SessionContext:
         self.publish_state()
         return record
 
-    def amend_last(self, **changes: Any) -> TrialRecord:
-        """Change the last recorded trial (e.g. an override of its verdict).
+    def recorded(self, index: int) -> TrialRecord | None:
+        """The recorded trial numbered ``index`` (from 0), if there is one."""
+        return next((r for r in self.records if r.index == index), None)
+
+    def amend(self, record: TrialRecord) -> TrialRecord:
+        """Keep a changed version of a recorded trial (an override, its undo, a correction).
 
         Returns:
-            The new record, kept at once and published once committed.
+            The record, kept at once and published once committed.
 
         Raises:
-            IndexError: no trial was recorded yet.
+            KeyError: no trial with its number was recorded.
         """
-        record = self.records[-1].model_copy(update=changes)
-        self.records[-1] = record
+        at = next((i for i, r in enumerate(self.records) if r.index == record.index), None)
+        if at is None:
+            raise KeyError(record.index)
+        self.records[at] = record
         self._write(self.trials.replace, record)
         return record
 

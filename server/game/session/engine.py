@@ -255,20 +255,47 @@ class GameSession:
         """
         await self._ask("previous", stamp)
 
-    async def override(self, outcome: str, by: str, *, stamp: int | None = None) -> TrialRecord:
-        """Set the verdict of the current trial (ending it now) or else of the last one.
+    async def override(
+        self,
+        outcome: str,
+        by: str,
+        *,
+        trial: int | None = None,
+        reason: str | None = None,
+        stamp: int | None = None,
+    ) -> TrialRecord:
+        """Set the verdict of the trial numbered ``trial`` (from 0): the trial in progress
+        ends with it; a recorded one has its verdict changed, the game left as it is.
 
         Args:
             outcome: one of the record outcomes.
             by: who overrides (the therapist's name or role).
+            trial: the trial the therapist chose; None: the one in progress, else the last
+                recorded (a script racing the game may hit the next one: name it).
+            reason: why, in the therapist's words (kept with the change).
 
         Returns:
             The record as stored (the call answers once it is).
 
         Raises:
-            InvalidAction: unknown outcome, or no trial to override yet.
+            InvalidAction: unknown outcome, no such trial, or ending the trial in progress
+                while the emergency stop is latched.
         """
-        record = await self._ask("override", stamp, outcome=outcome, by=by)
+        record = await self._ask(
+            "override", stamp, outcome=outcome, by=by, trial=trial, reason=reason
+        )
+        assert isinstance(record, TrialRecord)
+        await self._ctx.records_saved()
+        return record
+
+    async def undo_override(self, trial: int, by: str, *, stamp: int | None = None) -> TrialRecord:
+        """Undo the last change of a trial's verdict (the undo is kept as a change too; a
+        verdict that ended the trial in progress leaves it ``skipped``).
+
+        Raises:
+            InvalidAction: no such trial, or its verdict was never changed.
+        """
+        record = await self._ask("undo_override", stamp, trial=trial, by=by)
         assert isinstance(record, TrialRecord)
         await self._ctx.records_saved()
         return record

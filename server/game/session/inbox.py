@@ -25,6 +25,7 @@ Verb = Literal[
     "skip",
     "previous",
     "override",
+    "undo_override",
     "stop",
     "emergency_stop",
     "unconfirmed_stop",

@@ -210,6 +210,9 @@ def build_snapshot(
         stop_id=stop_id,
         alert=None if state.alert is None else Alert(**state.alert),
         trial_count=state.trial_count,
+        trial_index=state.trial.index
+        if state.trial is not None and not state.line_done and state.status != "ended"
+        else None,
         # The attention-getters tried on the current line so far (server/game/session/getters.py).
         attention=list(state.trial.attention) if state.trial is not None else [],
         start_line=state.start_line,

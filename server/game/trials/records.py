@@ -32,6 +32,20 @@ Cause = Literal["absent", "inattentive", "attempted", "no_movement"]
 CAUSES: tuple[Cause, ...] = ("absent", "inattentive", "attempted", "no_movement")
 
 
+class VerdictChange(BaseModel):
+    """One change of a trial's verdict: an override, its undo, or a correction afterwards."""
+
+    model_config = ConfigDict(frozen=True)
+
+    at: datetime
+    by: str = Field(description="the therapist who changed it")
+    from_outcome: Outcome | Literal["pending"] = Field(
+        description="the verdict before ('pending': the trial was still in progress)"
+    )
+    to_outcome: Outcome
+    reason: str | None = Field(default=None, description="why, in the therapist's words")
+
+
 class TrialRecord(BaseModel):
     """One trial: one line of the rhyme, from its first demonstration to its verdict."""
 
@@ -51,9 +65,13 @@ class TrialRecord(BaseModel):
         description="recogniser confidence: of the pose held for a success, else the best "
         "score the target pose reached during the trial",
     )
-    overridden_by: str | None = None
+    overridden_by: str | None = Field(
+        default=None, description="who last changed the verdict, while it differs from the first"
+    )
     override_from: str | None = Field(
-        default=None, description="the verdict the override replaced ('pending' mid-trial)"
+        default=None,
+        description="the first verdict, which the overrides replaced ('pending': the "
+        "therapist's verdict ended the trial); null while the verdict is the first one",
     )
     response_pose: str | None = Field(
         default=None, description="the pose the child held (for an incorrect one: which)"
@@ -83,6 +101,42 @@ class TrialRecord(BaseModel):
     )
     started_at: datetime
     ended_at: datetime
+    changes: list[VerdictChange] = Field(
+        default_factory=list, description="every change of the verdict, oldest first"
+    )
+
+    def changed(self, outcome: Outcome, by: str, at: datetime, reason: str | None) -> TrialRecord:
+        """This record with its verdict changed to ``outcome``, the change kept.
+
+        ``override_from`` keeps the first verdict, so a change back to it reads as no override.
+        """
+        first = self.override_from or self.outcome
+        change = VerdictChange(
+            at=at, by=by, from_outcome=self.outcome, to_outcome=outcome, reason=reason
+        )
+        back = outcome == first
+        return self.model_copy(
+            update={
+                "outcome": outcome,
+                "overridden_by": None if back else by,
+                "override_from": None if back else first,
+                "changes": [*self.changes, change],
+            }
+        )
+
+    def undone(self, by: str, at: datetime) -> TrialRecord:
+        """This record with its last change undone, the undo kept as a change.
+
+        A verdict that ended the trial in progress had no verdict before it: undone, the
+        trial is ``skipped`` (not scored), since the line was cut short.
+
+        Raises:
+            ValueError: the verdict was never changed.
+        """
+        if not self.changes:
+            raise ValueError(f"trial {self.index + 1}'s verdict was never changed")
+        before = self.changes[-1].from_outcome
+        return self.changed("skipped" if before == "pending" else before, by, at, "undo")
 
 
 class TrialStore(Protocol):
