@@ -46,6 +46,7 @@ from server.safety.heading import HEADING_FILE, Heading
 from server.safety.stop import LATCH_FILE, LoopWatchdog, StopLatch
 from server.snapshot import Snapshot
 from server.store import Store, open_store
+from server.store.history import any_resumable
 from server.vision.cameras.browser.source import BrowserCamera
 from server.vision.estimation.estimators import load_estimator
 from server.vision.observation import PoseObservation
@@ -242,6 +243,7 @@ async def open_services(settings: Settings, stack: AsyncExitStack) -> Services:
             confidence_threshold=settings.confidence_threshold,
         ),
         enabled=settings.demo and settings.simulated_child(),
+        resumable=lambda: any_resumable(store.sessions),
     )
     hub.bind(loop, services.state, demo.on_page_connected)
     if settings.loop_watchdog_s > 0:  # last: start-up's own work on the loop is not a freeze

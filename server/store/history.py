@@ -181,3 +181,17 @@ def get_stored(sessions: sessionmaker[Session], session_id: str) -> StoredSessio
         return StoredSessionDetail.model_validate(
             summary | {"settings": dict(row.settings), "trials": trials}
         )
+
+
+def any_resumable(sessions: sessionmaker[Session]) -> bool:
+    """Whether an interrupted session waits to be resumed (lines left, not resumed yet):
+    then the demo is not set up over it (a Start or Space would play the demo instead)."""
+    with sessions() as db:
+        found = db.scalar(
+            select(SessionRow.id)
+            .where(
+                SessionRow.status == "interrupted", SessionRow.line_index < SessionRow.line_count
+            )
+            .limit(1)
+        )
+        return found is not None

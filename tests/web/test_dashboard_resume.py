@@ -64,3 +64,47 @@ def test_a_session_resumed_after_a_crash_keeps_its_trials_and_score(tmp_path: Pa
         assert len(stored) == 1, stored
         assert stored[0]["trial_count"] >= before
     assert errors == []
+
+
+@pytest.mark.timeout(300)
+def test_after_a_crash_the_open_dashboard_offers_the_interrupted_session_first(
+    tmp_path: Path,
+) -> None:
+    """Issue 28, point 2: the page left open through a crash shows the interrupted session
+    as soon as it reconnects, first in its column, with no demo set up over it; starting
+    another session asks first."""
+    with server_process(tmp_path) as server, logged_in(server.url) as (page, errors):
+        start_from_form(page, "Léo")
+        page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+        server.kill()
+        server.start()
+        # No reload: the page reconnects by itself and shows what the crash left.
+        page.wait_for_selector("#resumable:not([hidden])", timeout=30_000)
+        wait_until(page, "() => document.querySelector('#interrupted-list li') !== null")
+        first = page.evaluate(
+            "() => [...document.getElementById('col-left').children]"
+            ".filter((e) => e.offsetParent !== null)[0].id"
+        )
+        assert first == "resumable", first
+        resume = page.locator("#interrupted-list button[data-resume]").first
+        assert "primary" in (resume.get_attribute("class") or "")
+        # No demo waits for Start over Léo's session.
+        wait_until(page, "() => ui.state && ui.state.status === 'idle'")
+        assert page.request.get(f"{server.url}/api/sessions").json() == []
+        screenshot(page, "dashboard-after-crash")
+
+        # Starting another asks; cancelled, nothing is created.
+        page.fill("input[name=child_name]", "Alex")
+        page.click("#start-session")
+        page.wait_for_selector("#interrupted-dialog[open]")
+        assert "Léo" in page.locator("#interrupted-text").inner_text()
+        screenshot(page, "dashboard-start-asks")
+        page.click("#interrupted-cancel")
+        assert page.request.get(f"{server.url}/api/sessions").json() == []
+        # Asked again, Resume goes on with Léo's session.
+        page.click("#start-session")
+        page.click("#interrupted-resume")
+        page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
+        [live] = page.request.get(f"{server.url}/api/sessions").json()
+        assert live["child_name"] == "Léo"
+    assert errors == []

@@ -78,6 +78,7 @@ function fillLanguages() {
 async function startSession(fields) {
   showError("setup-error", null);
   if (feedback.busy) return;
+  if ((await askOverInterrupted()) !== "start") return;
   const started = await feedback.run("start", null, async () => {
     const created = await api("POST", "/api/sessions", fields);
     return api("POST", `/api/sessions/${created.session_id}/start`);
@@ -147,6 +148,7 @@ function renderInterrupted() {
     li.append(`${who} — ${rhyme ? rhyme.title : s.rhyme_id}, ${trials}, stopped at line ${s.line_index + 1} of ${s.line_count}, ${when} `);
     const button = document.createElement("button");
     button.type = "button";
+    button.className = "primary";
     button.textContent = "Resume";
     button.dataset.resume = s.session_id;
     button.addEventListener("click", () => resumeStored(s.session_id, button));
@@ -163,6 +165,33 @@ async function loadInterrupted() {
   } catch (err) {
     showError("resume-error", err);
   }
+}
+
+// Starting a session while an interrupted one waits asks first: Resume is the way on, a
+// new session (or the one set up) only if the therapist says so. "start", "resume" or "".
+function askOverInterrupted() {
+  const open = ui.interrupted || [];
+  if (!open.length) return Promise.resolve("start");
+  const first = open[0];
+  const rhyme = (ui.rhymes || []).find((r) => r.id === first.rhyme_id);
+  $("interrupted-text").textContent = `${first.child_name}'s session (${rhyme ? rhyme.title : first.rhyme_id}) `
+    + `stopped at line ${first.line_index + 1} of ${first.line_count}. Resume it at its next line, or start the other session anyway?`;
+  $("interrupted-resume").textContent = `Resume ${first.child_name}'s session`;
+  const dialog = $("interrupted-dialog");
+  dialog.returnValue = "";
+  dialog.showModal();
+  return new Promise((resolve) => {
+    dialog.addEventListener("close", () => {
+      const choice = dialog.returnValue;
+      if (choice === "resume") {
+        const button = document.querySelector(`#interrupted-list [data-resume="${first.session_id}"]`);
+        if (button) resumeStored(first.session_id, button);
+        resolve("resume");
+      } else {
+        resolve(choice === "start" ? "start" : "");
+      }
+    }, { once: true });
+  });
 }
 
 async function resumeStored(storedId, button) {
@@ -454,6 +483,7 @@ document.querySelectorAll("#commands [data-action]").forEach((button) => {
     if (action === "pause-resume") pauseOrResume();
     else if (action === "override-menu") toggleOverride();
     else if (action === "stop") stopSession();
+    else if (action === "start") askOverInterrupted().then((choice) => { if (choice === "start") command("start"); });
     else command(action);
   });
 });
@@ -991,6 +1021,8 @@ function serverReachable(connected, why) {
   if (connected) {
     $("server-lost").hidden = true;
     body.classList.remove("server-lost");
+    // A server back after a crash has interrupted what it was playing: show it at once.
+    loadInterrupted();
     return;
   }
   lostTimer = setTimeout(() => {
