@@ -1,13 +1,14 @@
-"""What the kinds' config classes share in reading a ``--camera`` spec: a path that must be
-there, a path argument, a kind that takes no argument. Plain pydantic: the settings import it
+"""What the kinds' config classes share in reading and writing a ``--camera`` spec: a path that
+must be there, a path argument; the bases of a kind written ``kind:PATH`` (:class:`PathSpec`)
+and of one that takes no argument (:class:`BareSpec`). Plain pydantic: the settings import it
 without OpenCV."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, TypeVar
+from typing import Annotated, Any, ClassVar, Self
 
-from pydantic import AfterValidator
+from pydantic import AfterValidator, BaseModel
 
 
 def _existing(path: Path) -> Path:
@@ -32,10 +33,55 @@ def path_arg(kind: str, arg: str) -> Path:
     return Path(arg)
 
 
-Config = TypeVar("Config")
+class PathSpec(BaseModel):
+    """A kind written ``kind:PATH`` (``file``, ``replay``); each subclass narrows ``kind`` to
+    its name and says what ``path`` holds. Its ``usage`` is ``kind:PATH``."""
+
+    kind: str
+    path: ExistingPath
+
+    usage: ClassVar[str]
+
+    @classmethod
+    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
+        super().__pydantic_init_subclass__(**kwargs)
+        cls.usage = f"{cls.model_fields['kind'].default}:PATH"
+
+    @classmethod
+    def from_arg(cls, arg: str) -> Self:
+        """``kind:PATH``.
+
+        Raises:
+            ValueError: no path given, or nothing there.
+        """
+        return cls.model_validate({"path": path_arg(cls.model_fields["kind"].default, arg)})
+
+    @property
+    def spec(self) -> str:
+        """``kind:PATH``."""
+        return f"{self.kind}:{self.path}"
 
 
-def bare(config: type[Config], arg: str) -> Config | None:
-    """The default config of a kind that takes nothing after its name; None when something
-    follows (the registry then says the spec is unknown)."""
-    return None if arg else config()
+class BareSpec(BaseModel):
+    """A kind that takes nothing after its name (``browser``, ``naoqi``); each subclass
+    narrows ``kind`` to its name, which is also its ``usage``."""
+
+    kind: str
+
+    usage: ClassVar[str]
+
+    @classmethod
+    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
+        super().__pydantic_init_subclass__(**kwargs)
+        cls.usage = cls.model_fields["kind"].default
+
+    @classmethod
+    def from_arg(cls, arg: str) -> Self | None:
+        """The kind's default config; None when something follows its name (the registry
+        then says the spec is unknown)."""
+        return None if arg else cls.model_validate({})
+
+    @property
+    def spec(self) -> str:
+        """The kind's name."""
+        return self.kind

@@ -6,16 +6,16 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, ClassVar, Literal
 
-from pydantic import BaseModel, Field
+from pydantic import Field
 
-from server.vision.cameras.spec import bare
+from server.vision.cameras.spec import BareSpec
 
 if TYPE_CHECKING:
     from server.vision.cameras.base import CameraWiring
     from server.vision.cameras.naoqi.source import NaoqiCamera
 
 
-class NaoqiCameraConfig(BaseModel):
+class NaoqiCameraConfig(BareSpec):
     """The robot's own camera, over NAOqi's ALVideoDevice."""
 
     kind: Literal["naoqi"] = "naoqi"
@@ -25,17 +25,6 @@ class NaoqiCameraConfig(BaseModel):
     )
 
     gives_skeletons: ClassVar[bool] = False
-    usage: ClassVar[str] = "naoqi"
-
-    @classmethod
-    def from_arg(cls, arg: str) -> NaoqiCameraConfig | None:
-        """``naoqi`` (nothing after it: the driven robot's camera)."""
-        return bare(cls, arg)
-
-    @property
-    def spec(self) -> str:
-        """``naoqi``."""
-        return "naoqi"
 
     def open(self, wiring: CameraWiring) -> NaoqiCamera:
         """The head camera, reached over its own qi session.

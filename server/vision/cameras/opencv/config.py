@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, ClassVar, Literal
 
 from pydantic import BaseModel, Field, field_validator
 
-from server.vision.cameras.spec import ExistingPath, path_arg
+from server.vision.cameras.spec import ExistingPath, PathSpec
 
 if TYPE_CHECKING:
     from server.vision.cameras.base import CameraWiring
@@ -44,24 +44,13 @@ class WebcamConfig(BaseModel):
         return capture(self.index, name=self.spec)
 
 
-class VideoFileConfig(BaseModel):
+class VideoFileConfig(PathSpec):
     """A video file, played at its own rate and looped (a recording standing in for a camera)."""
 
     kind: Literal["file"] = "file"
     path: ExistingPath = Field(description="The video file.")
 
     gives_skeletons: ClassVar[bool] = False
-    usage: ClassVar[str] = "file:PATH"
-
-    @classmethod
-    def from_arg(cls, arg: str) -> VideoFileConfig:
-        """``file:PATH``."""
-        return cls(path=path_arg("file", arg))
-
-    @property
-    def spec(self) -> str:
-        """``file:PATH``."""
-        return f"file:{self.path}"
 
     def open(self, wiring: CameraWiring) -> CaptureCamera:
         """The file, paced at its frame rate, starting over at its end."""

@@ -5,33 +5,22 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, ClassVar, Literal
 
-from pydantic import BaseModel, Field
+from pydantic import Field
 
-from server.vision.cameras.spec import ExistingPath, path_arg
+from server.vision.cameras.spec import ExistingPath, PathSpec
 
 if TYPE_CHECKING:
     from server.vision.cameras.base import CameraWiring
     from server.vision.cameras.replay.source import ReplaySource
 
 
-class ReplayConfig(BaseModel):
+class ReplayConfig(PathSpec):
     """Skeletons from files, played at the wiring's rate and looped."""
 
     kind: Literal["replay"] = "replay"
     path: ExistingPath = Field(description="A folder of OpenPose JSON files, or one file.")
 
     gives_skeletons: ClassVar[bool] = True
-    usage: ClassVar[str] = "replay:PATH"
-
-    @classmethod
-    def from_arg(cls, arg: str) -> ReplayConfig:
-        """``replay:PATH``."""
-        return cls(path=path_arg("replay", arg))
-
-    @property
-    def spec(self) -> str:
-        """``replay:PATH``."""
-        return f"replay:{self.path}"
 
     def open(self, wiring: CameraWiring) -> ReplaySource:
         """The frames, read now (a file that cannot be read is named in the error).
