@@ -131,18 +131,26 @@ class SimulatedRobot:
     def play_audio(self, path: Path, start_s: float | None, end_s: float | None) -> None:
         """Publish the sound to play and wait for its length (3 s when unknown)."""
         duration = end_s - (start_s or 0.0) if end_s is not None else UNKNOWN_AUDIO_S
+        # The web app serves each rhyme's folder at /rhymes/<id>/.
+        url = f"/rhymes/{quote(rhyme_audio_name(path))}"
+        self._play(path.name, url, start_s, end_s, duration)
+
+    def _play(
+        self, file: str, url: str, start_s: float | None, end_s: float | None, duration_s: float
+    ) -> None:
+        """Publish an ``audio`` event (the pages play ``url`` from ``start_s`` to ``end_s``)
+        and wait for its length."""
         payload = {
             "action": "audio",
-            "file": path.name,
-            # The web app serves each rhyme's folder at /rhymes/<id>/.
-            "url": f"/rhymes/{quote(rhyme_audio_name(path))}",
+            "file": file,
+            "url": url,
             "start_s": start_s,
             "end_s": end_s,
-            "duration_s": duration,
+            "duration_s": duration_s,
         }
         with self._acting():
             self._publish("robot", payload)
-        self._wait(duration)
+        self._wait(duration_s)
 
     def stop_audio(self) -> None:
         """Cut the current speech or sound."""
@@ -222,17 +230,7 @@ class SimulatedRobot:
 
     def play_sound(self, url_path: str, duration_s: float) -> None:
         """Publish the sound (the pages play it) and wait for its length."""
-        payload = {
-            "action": "audio",
-            "file": url_path.rsplit("/", 1)[-1],
-            "url": url_path,
-            "start_s": None,
-            "end_s": None,
-            "duration_s": duration_s,
-        }
-        with self._acting():
-            self._publish("robot", payload)
-        self._wait(duration_s)
+        self._play(url_path.rsplit("/", 1)[-1], url_path, None, None, duration_s)
 
     def show_on_tablet(self, url: str) -> None:
         """Nothing to do on screen: the tablet page follows the game state itself."""
