@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from server.jsonfile import read_json
 from server.vision.skeleton import DEFAULT_CONFIDENCE_THRESHOLD, NUM_JOINTS, Skeleton
 
 # BODY_25 index for each COCO-18 joint (BODY_25 adds MidHip at 8 and six foot points).
@@ -72,13 +73,7 @@ def read_openpose(path: Path, threshold: float = DEFAULT_CONFIDENCE_THRESHOLD) -
         SkeletonFileError: the file cannot be read, is not JSON, or is not a skeleton file.
     """
     try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SkeletonFileError(f"{path}: cannot read: {exc}") from exc
-    except json.JSONDecodeError as exc:
-        raise SkeletonFileError(f"{path}: not valid JSON: {exc}") from exc
-    try:
-        return parse_openpose(doc, threshold)
+        return parse_openpose(read_json(path), threshold)
     except ValueError as exc:
         raise SkeletonFileError(f"{path}: {exc}") from exc
 

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from server.jsonfile import read_json
 from server.paths import MODELS_DIR
 from server.vision.recognition.evidence import ruled_out
 from server.vision.recognition.features import (
@@ -486,13 +487,7 @@ class PoseClassifier:
             ClassifierLoadError: the file is missing, not JSON or not a valid classifier.
         """
         try:
-            doc = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ClassifierLoadError(f"cannot read classifier {path}: {exc}") from exc
-        except json.JSONDecodeError as exc:
-            raise ClassifierLoadError(f"classifier {path} is not valid JSON: {exc}") from exc
-        try:
-            return cls.from_dict(doc)
+            return cls.from_dict(read_json(path))
         except ValueError as exc:
             raise ClassifierLoadError(f"classifier {path}: {exc}") from exc
 
