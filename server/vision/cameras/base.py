@@ -96,12 +96,18 @@ class FrameSource:
 
 class ThreadedFrameSource(FrameSource):
     """A frame source that reads on a thread of its own: subclasses write :meth:`_run`,
-    which loops until ``self._stop`` is set."""
+    which loops until ``self._stop`` is set, reaching a lost camera again with a
+    :class:`Backoff` up to ``reconnect_max_s`` and keeping the camera's rate with
+    :meth:`_pace`."""
 
     thread_name = "camera"
 
-    def __init__(self) -> None:
+    def __init__(self, reconnect_max_s: float) -> None:
+        """Args:
+        reconnect_max_s: the longest wait between two attempts to reach the camera.
+        """
         super().__init__()
+        self._reconnect_max_s = reconnect_max_s
         self._thread: threading.Thread | None = None
 
     def start(self) -> None:
@@ -120,6 +126,16 @@ class ThreadedFrameSource(FrameSource):
 
     def _run(self) -> None:
         raise NotImplementedError
+
+    def _pace(self, next_t: float, period: float) -> float:
+        """Wait for the next frame's time, ``period`` after ``next_t`` (the last one's); gives
+        the time it was due, or now when the reader fell behind (it starts afresh)."""
+        next_t += period
+        delay = next_t - time.monotonic()
+        if delay > 0:
+            self._stop.wait(delay)
+            return next_t
+        return time.monotonic()
 
 
 class Backoff:

@@ -89,7 +89,7 @@ class NaoqiCamera(ThreadedFrameSource):
         connect_timeout_s: give up one connection attempt after this long.
         reconnect_max_s: the longest wait between two attempts.
         """
-        super().__init__()
+        super().__init__(reconnect_max_s)
         self.target = target
         self.image_format = image_format
         self._fps = image_format.fps
@@ -97,7 +97,6 @@ class NaoqiCamera(ThreadedFrameSource):
         self._space = image_format.color_space_code
         self._name = name
         self._connect_timeout_s = connect_timeout_s
-        self._reconnect_max_s = reconnect_max_s
 
     def _run(self) -> None:
         backoff = Backoff(self._reconnect_max_s)
@@ -156,12 +155,7 @@ class NaoqiCamera(ThreadedFrameSource):
                 if stamp != last_stamp:  # the same image again: the camera is slower
                     last_stamp = stamp
                     self._offer(image_from_remote(result))
-            next_t += period
-            delay = next_t - time.monotonic()
-            if delay > 0:
-                self._stop.wait(delay)
-            else:
-                next_t = time.monotonic()
+            next_t = self._pace(next_t, period)
 
 
 def open_robot_camera(

@@ -35,11 +35,10 @@ class CaptureCamera(ThreadedFrameSource):
         loop_file: a file: pace at its fps and start over at the end.
         reconnect_max_s: the longest wait between two reopen attempts.
         """
-        super().__init__()
+        super().__init__(reconnect_max_s)
         self._opener = opener
         self.name = name
         self._loop_file = loop_file
-        self._reconnect_max_s = reconnect_max_s
 
     def _run(self) -> None:
         backoff = Backoff(self._reconnect_max_s)
@@ -79,12 +78,7 @@ class CaptureCamera(ThreadedFrameSource):
             empty_reads = 0
             self._offer(np.asarray(image, dtype=np.uint8))
             if period:
-                next_t += period
-                delay = next_t - time.monotonic()
-                if delay > 0:
-                    self._stop.wait(delay)
-                else:
-                    next_t = time.monotonic()
+                next_t = self._pace(next_t, period)
 
 
 def capture(device: int | str, *, name: str, loop_file: bool = False) -> CaptureCamera:
