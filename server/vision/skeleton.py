@@ -132,6 +132,10 @@ class Skeleton:
             return None
         return float(x), float(y)
 
+    def points(self, *joints: Joint) -> tuple[tuple[float, float] | None, ...]:
+        """Each joint's (x, y) as :meth:`point` gives it, in the order asked."""
+        return tuple(self.point(joint) for joint in joints)
+
     def mirrored(self, image_width: float | None = None) -> Skeleton:
         """The left-right mirror image: joints swapped and x reflected.
 

@@ -37,7 +37,7 @@ JUMP_FRAMES = 3
 def torso_px(sk: Skeleton) -> float | None:
     """The torso's length on the picture (neck to the hips' middle), None when unseen."""
     neck = sk.point(Joint.NECK)
-    hips = [p for p in (sk.point(Joint.RIGHT_HIP), sk.point(Joint.LEFT_HIP)) if p is not None]
+    hips = [p for p in sk.points(Joint.RIGHT_HIP, Joint.LEFT_HIP) if p is not None]
     if neck is None or not hips:
         return None
     hip = (sum(p[0] for p in hips) / len(hips), sum(p[1] for p in hips) / len(hips))
@@ -47,7 +47,7 @@ def torso_px(sk: Skeleton) -> float | None:
 
 def shoulders_px(sk: Skeleton) -> float | None:
     """The shoulders' width on the picture, None when either is unseen."""
-    right, left = sk.point(Joint.RIGHT_SHOULDER), sk.point(Joint.LEFT_SHOULDER)
+    right, left = sk.points(Joint.RIGHT_SHOULDER, Joint.LEFT_SHOULDER)
     if right is None or left is None:
         return None
     width = math.dist(right, left)

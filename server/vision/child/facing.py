@@ -74,7 +74,7 @@ def facing(sk: Skeleton) -> Facing:
     yaw = head_yaw(sk)
     if yaw is None or abs(yaw) > 1.0 + 2.0 * NOSE_MARGIN:
         return "away"
-    right_sh, left_sh = sk.point(Joint.RIGHT_SHOULDER), sk.point(Joint.LEFT_SHOULDER)
+    right_sh, left_sh = sk.points(Joint.RIGHT_SHOULDER, Joint.LEFT_SHOULDER)
     right_eye, left_eye = face[1], face[2]
     if right_sh is not None and left_sh is not None and right_eye and left_eye:
         shoulders = abs(left_sh[0] - right_sh[0])

@@ -93,11 +93,8 @@ def body_frame(sk: Skeleton) -> tuple[NDArray[np.float64], float, float] | None:
         ``(origin_xy, scale_px, tilt_rad)``, or None when neither shoulder is visible or the
         neck cannot be placed.
     """
-    rs, ls, neck, nose = (
-        sk.point(Joint.RIGHT_SHOULDER),
-        sk.point(Joint.LEFT_SHOULDER),
-        sk.point(Joint.NECK),
-        sk.point(Joint.NOSE),
+    rs, ls, neck, nose = sk.points(
+        Joint.RIGHT_SHOULDER, Joint.LEFT_SHOULDER, Joint.NECK, Joint.NOSE
     )
     if rs is None and ls is None:
         return None

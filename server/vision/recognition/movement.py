@@ -166,11 +166,8 @@ class RollingHandsRecogniser:
         cfg = self.config
         if sk is None:
             return None
-        rs, ls, nose, neck = (
-            sk.point(Joint.RIGHT_SHOULDER),
-            sk.point(Joint.LEFT_SHOULDER),
-            sk.point(Joint.NOSE),
-            sk.point(Joint.NECK),
+        rs, ls, nose, neck = sk.points(
+            Joint.RIGHT_SHOULDER, Joint.LEFT_SHOULDER, Joint.NOSE, Joint.NECK
         )
         if rs is None or ls is None:
             return None
