@@ -13,6 +13,7 @@ from typing import Any, Protocol
 from server.events import Publish, alert_payload
 from server.game.prompting.guided import Clearance
 from server.game.session.clock import Clock, LoopClock
+from server.game.session.context import SessionContext
 from server.game.session.engine import GameSession
 from server.game.session.settings import InvalidAction, SessionSettings
 from server.game.session.state import Resume, check_start_line
@@ -207,22 +208,25 @@ class SessionManager:
                 # find the row, and a refused row leaves nothing half-created here.
                 await asyncio.shield(written)
             # Built once the row is there, knowing the devices as they are now.
-            session = GameSession(
+            context = SessionContext(
                 session_id,
                 settings,
                 rhyme,
-                self.robot,
-                self.trials,
-                self._publish,
-                self._clock,
+                robot=self.robot,
+                trials=self.trials,
+                publish=self._publish,
+                clock=self._clock or LoopClock(),
                 library=self.library,
+                writer=self.writer,
+                clearance=self.clearance,
+                on_snapshot=followed,
+            )
+            session = GameSession(
+                context,
                 claim=self._claim,
                 start_line=start_line,
                 resume=resume,
-                writer=self.writer,
                 camera_connected=self.camera_connected,
-                clearance=self.clearance,
-                on_snapshot=followed,
             )
         finally:
             if resumed_from is not None:

@@ -73,7 +73,9 @@ class SessionContext:
         writer: the thread that makes the store's calls (the manager's; one of its own
             by default).
         clearance: whether the camera shows the child clear of everybody else (the
-            manager's; one of its own, never fed, by default).
+            manager's, fed every observation; server/game/prompting/guided.py). Without
+            one, the session has its own, which :meth:`GameSession.observe
+            <server.game.session.engine.GameSession.observe>` feeds.
         on_snapshot: called with each ``state`` snapshot just after it is published.
         """
         self.session_id = session_id
@@ -96,6 +98,7 @@ class SessionContext:
         self.getters = GetterLadder()  # the attention-getters (server/game/session/getters.py)
         # When the robot moves nothing (server/game/prompting/guided.py).
         self.guided = Guided(clearance)
+        self.owns_clearance = clearance is None
         self.trial_clock = TrialClock()
         self.state = SessionState(robot_connected=robot.is_connected)
         self.timer = SessionTimer()

@@ -26,19 +26,13 @@ import logging
 import math
 from collections.abc import Callable
 
-from server.events import Publish
-from server.game.prompting.guided import Clearance
-from server.game.session.clock import Clock, LoopClock
 from server.game.session.context import SessionContext
 from server.game.session.inbox import Command, DeviceChanged, Observed, Verb
 from server.game.session.owner import SessionOwner
 from server.game.session.settings import InvalidAction, SessionSettings
 from server.game.session.state import Phase, Resume, Status, check_start_line
-from server.game.trials.records import TrialRecord, TrialStore
-from server.game.trials.writer import StoreWriter
-from server.library.loading import RhymeLibrary
-from server.library.rhymes import Rhyme
-from server.robot.worker import RobotWorker, StopReport
+from server.game.trials.records import TrialRecord
+from server.robot.worker import StopReport
 from server.safety.stop import PRESSED
 from server.snapshot import Snapshot
 from server.vision.observation import PoseObservation
@@ -53,66 +47,34 @@ class GameSession:
 
     def __init__(
         self,
-        session_id: str,
-        settings: SessionSettings,
-        rhyme: Rhyme,
-        robot: RobotWorker,
-        trials: TrialStore,
-        publish: Publish,
-        clock: Clock | None = None,
+        ctx: SessionContext,
         *,
-        library: RhymeLibrary,
         claim: Callable[[GameSession], None] | None = None,
         start_line: int = 0,
         resume: Resume | None = None,
-        writer: StoreWriter | None = None,
         camera_connected: bool = True,
-        clearance: Clearance | None = None,
-        on_snapshot: Callable[[Snapshot], None] | None = None,
     ) -> None:
         """Args:
-        session_id: unique id.
-        settings: per-child settings.
-        rhyme: the rhyme to play (from ``library``).
-        robot: the robot worker (shared by every session; one plays at a time).
-        trials: where trial records go.
-        publish: where events go (``state``, ``trial``, ``praise``, ``alert``).
-        clock: the time source (the running loop's by default).
-        library: poses, gestures and pictures of the rhyme.
+        ctx: the session's id, settings and rhyme with its collaborators (the robot
+            worker every session shares, the trial store, where events go, the clock, the
+            library, the manager's store writer and clearance, who reads each snapshot),
+            new: the session holds it from now on (server/game/session/context.py).
         claim: called by :meth:`start`; raises InvalidAction when another session plays.
         start_line: the line it begins at (a session resumed after a crash goes on there).
         resume: the interrupted session it goes on with, if any (its ``session_id`` is
             this one's).
-        writer: the thread making the store's calls, off the loop (the manager's).
         camera_connected: whether the camera gives frames now.
-        clearance: whether the camera shows the child clear of everybody else (the
-            manager's, fed every observation; server/game/prompting/guided.py). Without one, the
-            session has its own, fed by :meth:`observe`.
-        on_snapshot: called with each ``state`` snapshot just after it is published (the
-            manager's: the journal and the session's followers read it typed).
 
         Must be built on the running loop (the session's owner task starts at once).
 
         Raises:
             ValueError: ``start_line`` is not a line of the rhyme.
         """
-        check_start_line(rhyme, start_line)
-        self.session_id = session_id
-        self.settings = settings
-        self.rhyme = rhyme
-        self._ctx = ctx = SessionContext(
-            session_id,
-            settings,
-            rhyme,
-            robot=robot,
-            trials=trials,
-            publish=publish,
-            clock=clock or LoopClock(),
-            library=library,
-            writer=writer,
-            clearance=clearance,
-            on_snapshot=on_snapshot,
-        )
+        check_start_line(ctx.rhyme, start_line)
+        self.session_id = ctx.session_id
+        self.settings = ctx.settings
+        self.rhyme = ctx.rhyme
+        self._ctx = ctx
         self.language = ctx.language
         ctx.state.goto(start_line)
         ctx.state.start_line = start_line
@@ -124,7 +86,7 @@ class GameSession:
         ctx.state.camera_connected = camera_connected
         if not camera_connected:  # missing since before this session: for how long, unknown
             ctx.state.lost_at["camera"] = -math.inf
-        self._feeds_clearance = clearance is None
+        self._feeds_clearance = ctx.owns_clearance
         self._owner = SessionOwner(ctx, None if claim is None else lambda: claim(self))
 
     # ----- state -----
