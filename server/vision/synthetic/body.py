@@ -261,6 +261,16 @@ def sample_camera(
     )
 
 
+def sample_person(
+    rng: np.random.Generator, view: ViewRange | None = None, child_fraction: float = 0.5
+) -> tuple[Body, Head, Camera]:
+    """A random person and a random viewpoint on them, drawn in that order (the body, the
+    head, then the camera, as :func:`sample_body`, :func:`sample_head` and
+    :func:`sample_camera` draw them)."""
+    body, head = sample_body(rng, child_fraction), sample_head(rng)
+    return body, head, sample_camera(rng, body, view)
+
+
 def project(
     points: NDArray[np.float64], cam: Camera
 ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:

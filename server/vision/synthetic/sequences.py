@@ -32,10 +32,8 @@ from server.vision.synthetic.body import (
     ViewRange,
     head_points,
     render,
-    sample_body,
-    sample_camera,
-    sample_head,
     sample_noise,
+    sample_person,
 )
 from server.vision.synthetic.generators import POSE_SPECS
 from server.vision.synthetic.kinematics import assemble, free_arm, frontal_down, reach
@@ -138,8 +136,7 @@ def rolling_hands(
             from straight in front, which looks like drumming in 2D).
         child_fraction: probability that the person is a child.
     """
-    body, head = sample_body(rng, child_fraction), sample_head(rng)
-    cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
+    body, head, cam = sample_person(rng, view or MOVEMENT_VIEW, child_fraction)
     h = body.height
     centre = h * np.array([_u(rng, -0.03, 0.03), -_u(rng, 0.10, 0.20), _u(rng, 0.10, 0.22)])
     r = _u(rng, *radius) * h
@@ -182,8 +179,7 @@ def drum(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
     natural looseness (a loop a tenth as wide as it is tall). One clip in five pats with
     both hands together instead.
     """
-    body, head = sample_body(rng), sample_head(rng)
-    cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
+    body, head, cam = sample_person(rng, view or MOVEMENT_VIEW)
     freq = _u(rng, 0.8, 4.0)
     amp = math.radians(_u(rng, 12.0, 35.0))
     lift = math.radians(_u(rng, -10.0, 25.0))  # forearms' mean angle above horizontal
@@ -215,9 +211,8 @@ def still(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
     """Any static pose (a rhyme pose or a negative) held with a little tremor."""
     specs = [*POSE_SPECS.values(), *(s for s, _ in NEGATIVE_SPECS.values())]
     spec = specs[int(rng.integers(len(specs)))]
-    body, head = sample_body(rng), sample_head(rng)
+    body, head, cam = sample_person(rng, view or MOVEMENT_VIEW)
     hp = head_points(body, head)
-    cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
     shoulders = _shoulders(body)
     arms = {
         side: (spec.active if side == RIGHT else spec.other)(rng, body, hp, side, shoulders[side])
@@ -231,9 +226,8 @@ def still(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
 
 def wave(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
     """One hand waving, high (forearm up) or low (in front of the chest); the other down."""
-    body, head = sample_body(rng), sample_head(rng)
+    body, head, cam = sample_person(rng, view or MOVEMENT_VIEW)
     hp = head_points(body, head)
-    cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
     side = RIGHT if rng.random() < 0.5 else LEFT
     other = -side
     high = rng.random() < 0.6
@@ -266,8 +260,7 @@ def walk(
     rng: Rng, duration: float, view: ViewRange | None = None, *, past: bool = True
 ) -> Sequence:
     """Walking past (turned sideways, crossing the image) or toward the camera; arms swing."""
-    body, head = sample_body(rng), sample_head(rng)
-    base_cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
+    body, head, base_cam = sample_person(rng, view or MOVEMENT_VIEW)
     yaw = (
         math.radians(_u(rng, 60, 95) * (1 if rng.random() < 0.5 else -1))
         if past
@@ -323,8 +316,7 @@ def walk(
 
 def clap(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
     """Clapping in front of the chest: the wrists meet and part sideways."""
-    body, head = sample_body(rng), sample_head(rng)
-    cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
+    body, head, cam = sample_person(rng, view or MOVEMENT_VIEW)
     h = body.height
     centre = h * np.array([0.0, -_u(rng, 0.10, 0.25), _u(rng, 0.12, 0.22)])
     freq, amp = _u(rng, 1.5, 3.5), _u(rng, 0.04, 0.12) * h
@@ -348,8 +340,7 @@ def clap(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
 
 def fidget(rng: Rng, duration: float, view: ViewRange | None = None) -> Sequence:
     """Hands drifting slowly and independently in front of the body."""
-    body, head = sample_body(rng), sample_head(rng)
-    cam = sample_camera(rng, body, view or MOVEMENT_VIEW)
+    body, head, cam = sample_person(rng, view or MOVEMENT_VIEW)
     h = body.height
     times = _times(rng, duration)
     params = {
