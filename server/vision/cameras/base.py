@@ -102,9 +102,10 @@ class ThreadedFrameSource(FrameSource):
 
     thread_name = "camera"
 
-    def __init__(self, reconnect_max_s: float) -> None:
+    def __init__(self, reconnect_max_s: float = 10.0) -> None:
         """Args:
-        reconnect_max_s: the longest wait between two attempts to reach the camera.
+        reconnect_max_s: the longest wait between two attempts to reach a lost camera
+            (for a reader that reaches one again).
         """
         super().__init__()
         self._reconnect_max_s = reconnect_max_s
