@@ -8,7 +8,8 @@ database, the camera) is refused here once, as a 503 saying which.
 from __future__ import annotations
 
 import logging
-from typing import Annotated
+from collections.abc import Awaitable, Callable
+from typing import Annotated, Any
 
 from fastapi import Depends, HTTPException, status
 from starlette.requests import HTTPConnection
@@ -44,136 +45,65 @@ async def get_services(conn: HTTPConnection) -> Services:
 ServicesDep = Annotated[Services, Depends(get_services)]
 
 
-async def get_settings(services: ServicesDep) -> Settings:
-    """The settings the app was built with."""
-    return services.settings
+def part(name: str) -> Callable[[Services], Awaitable[Any]]:
+    """A dependency handing over the part ``name`` of the services (None when it is not there)."""
+
+    async def dependency(services: ServicesDep) -> Any:
+        return getattr(services, name)
+
+    dependency.__name__ = f"get_{name}"
+    return dependency
 
 
-async def get_library(services: ServicesDep) -> RhymeLibrary:
-    """The rhyme and pose library."""
-    return services.library
+def required(name: str, missing: str) -> Callable[[Services], Awaitable[Any]]:
+    """A dependency handing over the part ``name``, or refusing with a 503 saying ``missing``
+    when the server runs without it."""
+
+    async def dependency(services: ServicesDep) -> Any:
+        found = getattr(services, name)
+        if found is None:
+            raise HTTPException(status.HTTP_503_SERVICE_UNAVAILABLE, missing)
+        return found
+
+    dependency.__name__ = f"get_{name}"
+    return dependency
 
 
-async def get_manager(services: ServicesDep) -> SessionManager:
-    """The session manager."""
-    return services.manager
+NO_DATABASE = "this server has no database"
+
+# The parts, one alias each. "Maybe": the part or None, for a check that lets the request
+# through when there is nothing to check against (no database, no accounts, no camera).
+SettingsDep = Annotated[Settings, Depends(part("settings"))]
+LibraryDep = Annotated[RhymeLibrary, Depends(part("library"))]
+ManagerDep = Annotated[SessionManager, Depends(part("manager"))]
+HubDep = Annotated[Hub, Depends(part("hub"))]
+RobotDep = Annotated[RobotWorker, Depends(part("robot"))]
+TrialsDep = Annotated[TrialStore, Depends(part("trials"))]
+# The switch to a child's own classifier (none without a camera and a database).
+ClassifiersDep = Annotated[ClassifierSwitch | None, Depends(part("classifiers"))]
+StoreDep = Annotated[Store, Depends(required("store", NO_DATABASE))]
+MaybeStoreDep = Annotated[Store | None, Depends(part("store"))]
+AccountsDep = Annotated[
+    AccountStore,
+    Depends(required("accounts", "accounts are not available: the store did not open")),
+]
+MaybeAccountsDep = Annotated[AccountStore | None, Depends(part("accounts"))]
+# Who may press the emergency stop, decided in memory (server/auth/stop_pass.py).
+StopPassesDep = Annotated[StopPasses, Depends(part("stop_passes"))]
+# What the robot's tablet presents now (a rotation replaces it).
+PairingTokenDep = Annotated[str, Depends(part("pairing_token"))]
+LoginGateDep = Annotated[LoginGate, Depends(part("login_gate"))]
+ThrottleDep = Annotated[Throttle, Depends(part("throttle"))]
+PipelineDep = Annotated[PosePipeline, Depends(required("pipeline", "this server has no camera"))]
+MaybePipelineDep = Annotated[PosePipeline | None, Depends(part("pipeline"))]
 
 
-async def get_hub(services: ServicesDep) -> Hub:
-    """The WebSocket hub."""
-    return services.hub
-
-
-async def get_robot(services: ServicesDep) -> RobotWorker:
-    """The worker making every robot call."""
-    return services.robot
-
-
-async def get_trials(services: ServicesDep) -> TrialStore:
-    """The trial records."""
-    return services.trials
-
-
-async def get_classifiers(services: ServicesDep) -> ClassifierSwitch | None:
-    """The switch to a child's own classifier (none without a camera and a database)."""
-    return services.classifiers
-
-
-async def get_store(services: ServicesDep) -> Store:
-    """The database.
-
-    Raises:
-        HTTPException: 503 when the server runs without one.
-    """
-    if services.store is None:
-        raise HTTPException(status.HTTP_503_SERVICE_UNAVAILABLE, "this server has no database")
-    return services.store
-
-
-async def get_maybe_store(services: ServicesDep) -> Store | None:
-    """The database, or None when the server runs without one (a check with nothing to
-    check against lets the request through)."""
-    return services.store
-
-
-async def get_db(store: Annotated[Store, Depends(get_store)]) -> SessionFactory:
+async def get_db(store: StoreDep) -> SessionFactory:
     """The database's session factory (what the store's repositories take)."""
     return store.sessions
 
 
-async def get_accounts(services: ServicesDep) -> AccountStore:
-    """The therapists' accounts.
-
-    Raises:
-        HTTPException: 503 when the store did not open.
-    """
-    if services.accounts is None:
-        raise HTTPException(
-            status.HTTP_503_SERVICE_UNAVAILABLE,
-            "accounts are not available: the store did not open",
-        )
-    return services.accounts
-
-
-async def get_maybe_accounts(services: ServicesDep) -> AccountStore | None:
-    """The therapists' accounts, or None when the store did not open (no one logs in)."""
-    return services.accounts
-
-
-async def get_stop_passes(services: ServicesDep) -> StopPasses:
-    """Who may press the emergency stop, decided in memory (server/auth/stop_pass.py)."""
-    return services.stop_passes
-
-
-async def get_login_gate(services: ServicesDep) -> LoginGate:
-    """One password check at a time per address and account (server/auth/login_gate.py)."""
-    return services.login_gate
-
-
-async def get_throttle(services: ServicesDep) -> Throttle:
-    """Failed logins per username and address."""
-    return services.throttle
-
-
-async def get_pairing_token(services: ServicesDep) -> str:
-    """What the robot's tablet presents now (a rotation replaces it)."""
-    return services.pairing_token
-
-
-async def get_pipeline(services: ServicesDep) -> PosePipeline:
-    """The camera and recogniser.
-
-    Raises:
-        HTTPException: 503 when the server runs without a camera.
-    """
-    if services.pipeline is None:
-        raise HTTPException(status.HTTP_503_SERVICE_UNAVAILABLE, "this server has no camera")
-    return services.pipeline
-
-
-async def get_maybe_pipeline(services: ServicesDep) -> PosePipeline | None:
-    """The camera and recogniser, or None when the server runs without a camera."""
-    return services.pipeline
-
-
-SettingsDep = Annotated[Settings, Depends(get_settings)]
-LibraryDep = Annotated[RhymeLibrary, Depends(get_library)]
-ManagerDep = Annotated[SessionManager, Depends(get_manager)]
-HubDep = Annotated[Hub, Depends(get_hub)]
-RobotDep = Annotated[RobotWorker, Depends(get_robot)]
-TrialsDep = Annotated[TrialStore, Depends(get_trials)]
-ClassifiersDep = Annotated[ClassifierSwitch | None, Depends(get_classifiers)]
-StoreDep = Annotated[Store, Depends(get_store)]
-MaybeStoreDep = Annotated[Store | None, Depends(get_maybe_store)]
 DbDep = Annotated[SessionFactory, Depends(get_db)]
-AccountsDep = Annotated[AccountStore, Depends(get_accounts)]
-MaybeAccountsDep = Annotated[AccountStore | None, Depends(get_maybe_accounts)]
-StopPassesDep = Annotated[StopPasses, Depends(get_stop_passes)]
-PairingTokenDep = Annotated[str, Depends(get_pairing_token)]
-LoginGateDep = Annotated[LoginGate, Depends(get_login_gate)]
-ThrottleDep = Annotated[Throttle, Depends(get_throttle)]
-PipelineDep = Annotated[PosePipeline, Depends(get_pipeline)]
-MaybePipelineDep = Annotated[PosePipeline | None, Depends(get_maybe_pipeline)]
 
 
 async def get_session(session_id: str, manager: ManagerDep) -> GameSession:

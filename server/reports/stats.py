@@ -200,25 +200,32 @@ def _paused_s(row: SessionRow) -> float:
     return paused
 
 
+# The fields a trial's line reads from its row under the same name.
+_ROW_FIELDS = (
+    "pose_id",
+    "prompt_level",
+    "outcome",
+    "latency_s",
+    "confidence",
+    "overridden_by",
+    "override_from",
+    "response_pose",
+    "started_at",
+    "cause",
+    "similarity",
+    "fix",
+)
+
+
 def _trial_line(row: TrialRow, visit: int) -> TrialLine:
+    same = {name: getattr(row, name) for name in _ROW_FIELDS}
     return TrialLine(
         number=row.index + 1,
         line=row.line_index + 1,
-        pose_id=row.pose_id,
-        prompt_level=row.prompt_level,
-        outcome=row.outcome,
-        latency_s=row.latency_s,
-        confidence=row.confidence,
-        overridden_by=row.overridden_by,
-        override_from=row.override_from,
         changes=tuple(row.changes or ()),
-        response_pose=row.response_pose,
-        started_at=row.started_at,
-        cause=row.cause,
-        similarity=row.similarity,
-        fix=row.fix,
         attention=tuple(row.attention or ()),
         visit=visit,
+        **same,
     )
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import logging
 import secrets
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from datetime import datetime
 from typing import Any
 
@@ -89,21 +89,13 @@ def new_code() -> str:
     return "C-" + "".join(secrets.choice(CODE_ALPHABET) for _ in range(CODE_LENGTH))
 
 
+# What a record counts across sessions; its other fields are the row's, name for name.
+_COUNTED = frozenset({"session_count", "last_session_at"})
+
+
 def _record(child: Child, count: int = 0, last: datetime | None = None) -> ChildRecord:
-    return ChildRecord(
-        id=child.id,
-        code=child.code,
-        display_name=child.display_name,
-        birth_year=child.birth_year,
-        notes=child.notes,
-        preferred_language=child.preferred_language,
-        response_window_s=child.response_window_s,
-        hold_s=child.hold_s,
-        created_at=child.created_at,
-        session_count=count,
-        last_session_at=last,
-        owner_id=child.owner_id,
-    )
+    same = {f.name: getattr(child, f.name) for f in fields(ChildRecord) if f.name not in _COUNTED}
+    return ChildRecord(session_count=count, last_session_at=last, **same)
 
 
 def _code_taken(db: Session, code: str, *, besides: int | None = None) -> bool:

@@ -98,12 +98,21 @@ def _credential(conn: HTTPConnection) -> tuple[str, str] | None:
     return ("cookie", cookie) if cookie else None
 
 
-async def require_stopper(
-    request: Request,
-    passes: StopPassesDep,
-    accounts: MaybeAccountsDep,
+async def _presented(
     token: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer_scheme)],
     cookie: Annotated[str | None, Depends(cookie_scheme)],
+) -> None:
+    """The two credentials a request may present, declared for the OpenAPI page; the guards
+    read them from the request itself (:func:`_credential`). Async: the stop's door waits
+    for no thread."""
+    del token, cookie
+
+
+Presented = Annotated[None, Depends(_presented)]
+
+
+async def require_stopper(
+    request: Request, passes: StopPassesDep, accounts: MaybeAccountsDep, _: Presented
 ) -> None:
     """The emergency stop's door: any credential that was valid, decided in memory on the
     loop (no thread, no database: see server/auth/stop_pass.py).
@@ -115,7 +124,6 @@ async def require_stopper(
     Raises:
         LoginRequired: nothing that ever let a therapist in.
     """
-    del token, cookie  # declared for the OpenAPI page; read below
     secret = _credential(request)
     if secret is not None and passes.knows(secret[1]):
         return
@@ -138,8 +146,7 @@ def require_therapist(
     accounts: MaybeAccountsDep,
     passes: StopPassesDep,
     settings: SettingsDep,
-    token: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer_scheme)],
-    cookie: Annotated[str | None, Depends(cookie_scheme)],
+    _: Presented,
 ) -> Principal:
     """The therapist the request acts for (a plain def: FastAPI runs the read in a thread).
 
@@ -150,7 +157,6 @@ def require_therapist(
         LoginRequired: no valid token or login cookie.
         PasswordChangeRequired: the account must change its one-time password first.
     """
-    del token, cookie  # declared for the OpenAPI page; read by principal_of
     principal = principal_of(request, accounts, passes)
     if principal is None:
         raise LoginRequired("log in first, or send an API token", path=request.url.path)

@@ -26,9 +26,8 @@ from server.api.schemas.access import (
     PasswordChange,
     TokenCreate,
     TokenCreated,
-    TokenOut,
 )
-from server.auth.accounts import AccountError, AccountStore, Principal
+from server.auth.accounts import AccountError, AccountStore, Principal, TokenInfo
 from server.auth.pairing_qr import qr_svg
 from server.auth.stop_pass import PASS_DAYS, STOP_COOKIE, STOP_COOKIE_PATH
 from server.auth.tablet_address import tablet_address
@@ -245,14 +244,7 @@ def _change_password(
 @protected.get("/api/auth/me", response_model=Me)
 def me(principal: TherapistDep) -> Me:
     """Who the request acts for."""
-    return Me(
-        id=principal.therapist_id,
-        username=principal.username,
-        name=principal.name,
-        via=principal.via,
-        must_change_password=principal.must_change_password,
-        role=principal.role,
-    )
+    return Me.model_validate(principal)
 
 
 @protected.post("/api/auth/password", status_code=204, responses={422: {"description": "Refused"}})
@@ -263,10 +255,11 @@ def change_password(body: PasswordChange, principal: TherapistDep, accounts: Acc
         raise HTTPException(422, refused[0])
 
 
-@protected.get("/api/auth/tokens", response_model=list[TokenOut])
+# The store's own listing is the answer: a token's first characters, never the token.
+@protected.get("/api/auth/tokens", response_model=list[TokenInfo])
 def list_tokens(principal: TherapistDep, accounts: AccountsDep) -> list[Any]:
     """The account's API tokens (never the tokens themselves)."""
-    return [TokenOut(**vars(t)) for t in accounts.tokens(principal.therapist_id)]
+    return accounts.tokens(principal.therapist_id)
 
 
 @protected.post(

@@ -55,13 +55,7 @@ async def robot_release(
     except InvalidAction as exc:
         raise HTTPException(409, exc.message) from None
     manager.publish_state()
-    return Stopped(
-        stopped=False,
-        acknowledged=True,
-        message="released: the robot stays still until a session resumes",
-        latched=robot.stop_latched,
-        stop_id=robot.stop_id,
-    )
+    return Stopped.after_release(robot)
 
 
 @router.post(

@@ -17,17 +17,7 @@ router = APIRouter(prefix="/api/poses", tags=["poses"])
 @router.get("", response_model=list[PoseOut])
 def list_poses(library: LibraryDep) -> list[PoseOut]:
     """List the poses a rhyme line may ask for."""
-    return [
-        PoseOut(
-            id=p.id,
-            labels=p.labels,
-            kind=p.kind,
-            mirror_ok=p.mirror_ok,
-            picture_url=p.pictogram,
-            gesture=p.gesture,
-        )
-        for p in library.poses.values()
-    ]
+    return [PoseOut.model_validate(p) for p in library.poses.values()]
 
 
 @router.get("/fixes", response_model=dict[str, dict[str, str]])

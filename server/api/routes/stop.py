@@ -16,7 +16,6 @@ from server.api.guards.credentials import require_stopper
 from server.api.schemas.robot import Stopped
 from server.api.schemas.sessions import SessionStopped
 from server.deps import ManagerDep, RobotDep
-from server.robot.worker import RobotWorker, StopReport
 
 logger = logging.getLogger(__name__)
 
@@ -34,7 +33,7 @@ async def robot_emergency_stop(manager: ManagerDep, robot: RobotDep) -> Stopped:
     """
     report = await manager.emergency_stop()
     manager.publish_state()
-    return stopped(report, robot)
+    return Stopped.after_stop(report, robot)
 
 
 @router.post(
@@ -56,15 +55,4 @@ async def session_emergency_stop(session_id: str, manager: ManagerDep, robot: Ro
         session = manager.get(session_id)
     except KeyError:
         raise HTTPException(404, f"no session {session_id!r}; the robot is stopped") from None
-    return {**session.snapshot().payload(), "robot_stop": stopped(report, robot)}
-
-
-def stopped(report: StopReport, robot: RobotWorker) -> Stopped:
-    """The API's answer to an emergency stop."""
-    return Stopped(
-        stopped=report.acknowledged,
-        acknowledged=report.acknowledged,
-        message=report.message,
-        latched=robot.stop_latched,
-        stop_id=robot.stop_id,
-    )
+    return {**session.snapshot().payload(), "robot_stop": Stopped.after_stop(report, robot)}

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from datetime import datetime
-
 from pydantic import BaseModel, ConfigDict, Field
 
 # Where the pairing QR code is served (server/api/routes/access.py), named in the pairing body.
@@ -11,9 +9,11 @@ QR_PATH = "/api/auth/pairing/qr.svg"
 
 
 class Me(BaseModel):
-    """The account a request acts for."""
+    """The account a request acts for (read from its :class:`~server.auth.accounts.Principal`)."""
 
-    id: int
+    model_config = ConfigDict(from_attributes=True)
+
+    id: int = Field(validation_alias="therapist_id")
     username: str
     name: str
     via: str = Field(description="cookie (dashboard login) or token (API token)")
@@ -44,17 +44,6 @@ class TokenCreated(BaseModel):
     id: int
     name: str
     token: str
-
-
-class TokenOut(BaseModel):
-    """A token as listed: its first characters only."""
-
-    id: int
-    name: str
-    prefix: str
-    created_at: datetime
-    last_used_at: datetime | None
-    revoked: bool
 
 
 class Pairing(BaseModel):

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from pydantic import BaseModel, ConfigDict, Field
+
+if TYPE_CHECKING:
+    from server.robot.worker import RobotWorker, StopReport
 
 
 class SetDown(BaseModel):
@@ -26,6 +31,24 @@ class Stopped(BaseModel):
         description="the stop that holds, which a release names (POST /api/robot/release); "
         "null when none holds",
     )
+
+    @classmethod
+    def after_stop(cls, report: StopReport, robot: RobotWorker) -> Stopped:
+        """The answer to an emergency stop: whether the robot confirmed it, and the latch."""
+        ack = report.acknowledged
+        return cls(stopped=ack, acknowledged=ack, message=report.message, **_latch(robot))
+
+    @classmethod
+    def after_release(cls, robot: RobotWorker) -> Stopped:
+        """The answer to a release: nothing moves until a session resumes."""
+        return cls(stopped=False, acknowledged=True, message=RELEASED, **_latch(robot))
+
+
+RELEASED = "released: the robot stays still until a session resumes"
+
+
+def _latch(robot: RobotWorker) -> dict[str, Any]:
+    return {"latched": robot.stop_latched, "stop_id": robot.stop_id}
 
 
 class Release(BaseModel):
