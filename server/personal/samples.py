@@ -10,7 +10,7 @@ import io
 import json
 import logging
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -55,15 +55,8 @@ class Sample:
 
 
 def _sample(row: PoseSample) -> Sample:
-    return Sample(
-        row.id,
-        row.child_id,
-        row.pose_id,
-        row.skeleton,
-        row.confirmed_by,
-        row.session_id,
-        row.captured_at,
-    )
+    # A sample's fields are its row's columns, name for name.
+    return Sample(**{f.name: getattr(row, f.name) for f in fields(Sample)})
 
 
 def skeleton_document(sk: Skeleton) -> dict[str, Any]:

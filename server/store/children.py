@@ -68,6 +68,9 @@ class ChildRecord:
         created_at: when the record was made.
         session_count: stored sessions filed under this child.
         last_session_at: when the latest of them was created, if any.
+        owner_id: the therapist who added the child (None: shared by admins only).
+
+    The API answers with it as it is (server/api/routes/children.py).
     """
 
     id: int

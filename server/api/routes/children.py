@@ -14,7 +14,7 @@ from fastapi import APIRouter, HTTPException
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
-from server.api.schemas.children import ChildCreate, ChildOut, ChildUpdate
+from server.api.schemas.children import ChildCreate, ChildUpdate
 from server.deps import DbDep
 from server.store.children import (
     ChildRecord,
@@ -40,7 +40,7 @@ def _child(db: SessionFactory, child_id: int) -> ChildRecord:
         raise HTTPException(404, f"no child {child_id}") from None
 
 
-@router.post("", status_code=201, response_model=ChildOut, responses=CONFLICT)
+@router.post("", status_code=201, response_model=ChildRecord, responses=CONFLICT)
 def create(body: ChildCreate, db: DbDep, me: TherapistDep) -> Any:
     """Add a child (a code like C-7K2Q is generated when none is given). The child is the
     therapist's own: other therapists see it once it is shared with them."""
@@ -50,19 +50,19 @@ def create(body: ChildCreate, db: DbDep, me: TherapistDep) -> Any:
         raise HTTPException(409, f"{exc}: choose another code, or leave it out") from None
 
 
-@router.get("", response_model=list[ChildOut])
+@router.get("", response_model=list[ChildRecord])
 def list_all(db: DbDep, me: TherapistDep) -> Any:
     """List the children you see (an admin: every child), by name."""
     return list_children(db, viewer_of(me))
 
 
-@router.get("/{child_id}", response_model=ChildOut, responses=NOT_FOUND)
+@router.get("/{child_id}", response_model=ChildRecord, responses=NOT_FOUND)
 def get_one(child_id: Id, db: DbDep) -> Any:
     """Get one child's record."""
     return _child(db, child_id)
 
 
-@router.patch("/{child_id}", response_model=ChildOut, responses=NOT_FOUND | CONFLICT)
+@router.patch("/{child_id}", response_model=ChildRecord, responses=NOT_FOUND | CONFLICT)
 def update(child_id: Id, body: ChildUpdate, db: DbDep) -> Any:
     """Change a child's name, code, notes or settings (null clears an optional setting)."""
     try:

@@ -11,7 +11,7 @@ import logging
 
 from fastapi import APIRouter, HTTPException, status
 
-from server.api.guards.access import sees_settings
+from server.api.guards.access import check_camera
 from server.api.guards.credentials import TherapistDep
 from server.api.schemas.people import ChildPick, PeopleView
 from server.deps import ManagerDep, MaybeStoreDep, PipelineDep
@@ -58,11 +58,8 @@ async def pick_child(
     """Make this person the child, answered once the next frame has applied it (409 when
     nobody with that id is in view or they left before that frame: pick again). Only for a
     session you see (403 otherwise)."""
-    playing = manager.current()
-    if playing is not None and not await asyncio.to_thread(
-        sees_settings, store, me, playing.settings
-    ):
-        raise HTTPException(status.HTTP_403_FORBIDDEN, "the session playing is not one of yours")
+    # Who is the child is the camera's view of the session playing: only for one you see.
+    await asyncio.to_thread(check_camera, manager, store, me)
     try:
         applied = pipeline.pick_child(pick.person_id)
     except KeyError:

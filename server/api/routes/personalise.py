@@ -124,15 +124,8 @@ def _shipped(switch: ClassifierSwitch | None, settings: Settings) -> tuple[PoseC
 
 def _model_view(switch: ClassifierSwitch | None, info: ModelInfo) -> ModelView:
     in_use = switch is not None and switch.in_use.model_id == info.id
-    return ModelView(
-        id=info.id,
-        name=info.name,
-        active=info.active,
-        in_use=in_use,
-        pose_ids=info.pose_ids,
-        created_at=info.created_at,
-        evaluation=info.evaluation,
-    )
+    # The stored model's own fields, and whether the camera uses it now.
+    return ModelView.model_validate({**vars(info), "in_use": in_use})
 
 
 # ----- samples ---------------------------------------------------------------------------

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import logging
-from datetime import date, datetime
+from datetime import date
 from typing import Annotated
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
@@ -86,24 +86,3 @@ class ChildUpdate(BaseModel):
             for name, value in self.model_dump(exclude_unset=True).items()
             if not (name in required and value is None)
         }
-
-
-class ChildOut(BaseModel):
-    """A child's record, with how many sessions are filed under it."""
-
-    model_config = ConfigDict(from_attributes=True)
-
-    id: int
-    code: str
-    display_name: str
-    birth_year: int | None
-    notes: str
-    preferred_language: str | None
-    response_window_s: float | None
-    hold_s: float | None
-    created_at: datetime
-    session_count: int
-    last_session_at: datetime | None
-    owner_id: int | None = Field(
-        description="the therapist who added the child (null: shared by admins only)"
-    )
