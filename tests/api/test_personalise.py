@@ -180,6 +180,17 @@ def test_ask_the_robot(client: TestClient) -> None:
     assert "Zoé" in response.json()["said"]
 
 
+def test_the_robot_asks_in_the_childs_own_language(client: TestClient) -> None:
+    """Issue 28, point 3: a child whose language is English is asked in English, though the
+    clinic's rhymes (and so its default) are French."""
+    made = client.post("/api/children", json={"display_name": "Amy", "preferred_language": "en"})
+    assert made.status_code == 201, made.text
+    cid = made.json()["id"]
+    asked = client.post(f"/api/children/{cid}/samples/ask", json={"pose_id": "hands_up"}).json()
+    assert (asked["language"], asked["label"]) == ("en", "Hands up"), asked
+    assert "Amy" in asked["said"] and "Hands up" in asked["said"], asked
+
+
 def test_train_too_few_samples_is_422(client: TestClient) -> None:
     cid = new_child(client)
     store_samples(client, cid, child_samples(("hands_up",), 4))

@@ -135,3 +135,31 @@ def test_the_page_fits_without_scrolling_far(server: str, client: httpx.Client) 
         height = page.evaluate("document.documentElement.scrollHeight")
         assert height <= 1.5 * LAPTOP["height"], height
     assert errors == []
+
+
+def test_the_robot_can_be_stopped_from_the_page_that_moves_it(
+    server: str, client: httpx.Client
+) -> None:
+    """Issue 28, point 3: "Ask the robot" moves it, so the page has the emergency stop and
+    Esc, as the dashboard does; once stopped, nothing on it asks the robot."""
+    with _personalise(server, client, "Nour") as (page, errors, _):
+        assert page.locator("#btn-estop").is_visible()
+        assert page.locator("#stop-banner").is_hidden()
+        page.click("button[data-action=capture] >> nth=0")  # a field or button focused: Esc works
+        page.keyboard.press("Escape")
+        page.wait_for_selector("#stop-banner:visible", timeout=10_000)
+        health = client.get("/api/health").json()
+        assert health["stop_latched"] is True, health
+        assert page.locator("button[data-action=ask]").first.is_disabled()
+        screenshot(page, "personalise-stopped")
+        released = client.post("/api/robot/release", json={"stop_id": health["stop_id"]})
+        assert released.status_code == 200, released.text
+        page.wait_for_selector("#stop-banner", state="hidden", timeout=10_000)
+        assert page.locator("button[data-action=ask]").first.is_enabled()
+        # The button stops it too.
+        page.click("#btn-estop")
+        page.wait_for_selector("#stop-banner:visible", timeout=10_000)
+        health = client.get("/api/health").json()
+        assert health["stop_latched"] is True
+        client.post("/api/robot/release", json={"stop_id": health["stop_id"]})
+    assert errors == []

@@ -47,7 +47,8 @@ async function askRobot(card, button) {
     sayStatus("", "");
     showError("sample-error", `The robot did not show ${label}: ${err.message || err}`);
   } finally {
-    for (const b of asks) b.disabled = false;
+    const latched = !$("stop-banner").hidden; // stopped meanwhile: nothing asks the robot
+    for (const b of asks) b.disabled = latched;
     button.textContent = "Ask the robot";
     button.removeAttribute("aria-busy");
   }
@@ -199,7 +200,38 @@ $("discard").onclick = () => {
 $("train").onclick = train;
 $("revert").onclick = () => modelAction(() => api("POST", `${base}/classifiers/revert`));
 
+// The emergency stop: over the open socket first (the server takes it ahead of everything),
+// then the request, whose answer says whether the robot confirmed it. Never refused, even
+// once the login has ended (the stop has a door of its own).
+async function emergencyStop() {
+  const socket = window.comptinePersonalise && window.comptinePersonalise.socket;
+  if (socket) socket.send("command", { action: "emergency-stop" });
+  showStopped(true);
+  try {
+    const report = await api("POST", "/api/robot/emergency-stop");
+    if (report && report.acknowledged === false) {
+      $("stop-text").textContent = "The stop was sent but the robot did not confirm it: stop it by hand now.";
+    }
+  } catch (err) {
+    $("stop-text").textContent = `The stop request failed (${err.message || err}): stop the robot by hand.`;
+  }
+}
+
+function showStopped(latched) {
+  $("stop-banner").hidden = !latched;
+  for (const b of document.querySelectorAll("button[data-action=ask]")) b.disabled = latched || page.busy;
+}
+
+$("btn-estop").addEventListener("click", emergencyStop);
+document.addEventListener("keydown", (event) => {
+  if (event.key === "Escape") { // always, even while typing: it stops the robot, and only that
+    event.preventDefault();
+    emergencyStop();
+  }
+});
+
 function onMessage(topic, payload) {
+  if (topic === "state" && typeof payload.stop_latched === "boolean") showStopped(payload.stop_latched);
   if (topic === "observation") {
     window.ComptineSkeleton.draw($("live"), payload.skeleton, {
       empty: payload.person_visible === false ? "nobody in view" : "no skeleton",

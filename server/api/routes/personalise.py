@@ -56,7 +56,7 @@ from server.personal.training import (
 )
 from server.robot.worker import RobotCallError
 from server.store import Store
-from server.store.children import child_exists, child_name
+from server.store.children import child_exists, child_name, get_child
 from server.vision.recognition.classifier import PoseClassifier, load_classifier
 from server.vision.recognition.evaluation import evaluate_labelled
 
@@ -214,21 +214,24 @@ def export_samples(child_id: Id, store: StoreDep) -> Response:
 async def ask(
     child_id: Id, body: PoseRequest, store: StoreDep, library: LibraryDep, manager: ManagerDep
 ) -> Asked:
-    """The robot shows the pose and asks the child to do it (not while a session plays)."""
-    name = await asyncio.to_thread(child_name, store.sessions, child_id)
-    if name is None:
-        raise HTTPException(404, f"no child {child_id}")
+    """The robot shows the pose and asks the child to do it, in the child's language (not
+    while a session plays)."""
+    try:
+        child = await asyncio.to_thread(get_child, store.sessions, child_id)
+    except KeyError:
+        raise HTTPException(404, f"no child {child_id}") from None
     pose = _pose(library, body.pose_id)
-    language = manager.default_language()
+    # The robot speaks to the child in the child's language, as it would in a session.
+    language = child.preferred_language or manager.default_language()
     label = pose.label(language)
-    said = phrase("verbal", language, name=name, label=label)
+    said = phrase("verbal", language, name=child.display_name, label=label)
     try:
         await manager.show_pose(pose, said, language)
     except InvalidAction as exc:
         raise HTTPException(409, exc.message) from None
     except RobotCallError as exc:
         raise HTTPException(409, f"the robot failed: {exc}") from None
-    return Asked(pose_id=body.pose_id, label=label, said=said)
+    return Asked(pose_id=body.pose_id, label=label, said=said, language=language)
 
 
 # ----- classifiers -----------------------------------------------------------------------

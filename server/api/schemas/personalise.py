@@ -100,5 +100,6 @@ class Asked(BaseModel):
     """What the robot did."""
 
     pose_id: str
-    label: str = Field(description="the pose's name in the clinic's language, as shown")
+    label: str = Field(description="the pose's name in the language the robot spoke")
     said: str
+    language: str = Field(description="the child's language (else the clinic's)")
