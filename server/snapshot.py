@@ -58,6 +58,15 @@ class LiveLikeness(_Part):
     )
 
 
+class Score(_Part):
+    """The session's score so far, from its trial records (server/game/trials/score.py: the
+    reports count the same way)."""
+
+    counts: dict[str, int] = Field(description="trials per outcome, skipped included")
+    scored: int = Field(description="trials that gave the child an opportunity (not skipped)")
+    correct: int = Field(description="scored trials correct, independently or prompted")
+
+
 class Snapshot(_Part):
     """A session's state, the same as the "state" WebSocket topic (or the idle server's:
     then only the fields an idle server has are set, and only those are sent)."""
@@ -100,6 +109,9 @@ class Snapshot(_Part):
     )
     alert: Alert | None = None
     trial_count: int | None = None
+    score: Score | None = Field(
+        default=None, description="the score so far, counted as the reports count it"
+    )
     trial_index: int | None = Field(
         default=None,
         description="the trial in progress (its number from 0, what an override names); "

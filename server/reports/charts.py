@@ -32,8 +32,9 @@ from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any, Literal, cast
 
 from server.game.trials.records import CAUSES
-from server.reports.stats import ChildReport, PoseStats, SessionStats, Tally
-from server.reports.words import SCORED_OUTCOMES, prompt_level_name, word
+from server.game.trials.score import SCORED_OUTCOMES, Tally
+from server.reports.stats import ChildReport, PoseStats, SessionStats
+from server.reports.words import date_text, prompt_level_name, word
 
 if TYPE_CHECKING:
     from matplotlib.artist import Artist
@@ -140,21 +141,32 @@ def dodge(index: int, count: int) -> float:
 
 
 def session_label(
-    stats: SessionStats, number: int, *, counted: bool = False, year: bool = True
+    stats: SessionStats,
+    number: int,
+    *,
+    counted: bool = False,
+    year: bool = True,
+    language: str = "en",
 ) -> str:
-    """A session's tick label: its number and date (and time, for same-day sessions), with
-    ``counted`` its scored trials ("n=8", for the charts whose marks carry no count), and
-    without ``year`` the date as day/month (the axis then says the year)."""
-    date = f"{stats.date:%d/%m/%Y}" if year else f"{stats.date:%d/%m}"
-    label = f"{number}\n{date}\n{stats.date:%H:%M}"
+    """A session's tick label: its number (↻ when it was resumed after an interruption) and
+    its day and time as the report's tables write them, with ``counted`` its scored trials
+    ("n=8", for the charts whose marks carry no count), and without ``year`` the day without
+    its year (the axis then says the year)."""
+    mark = " ↻" if stats.interruptions else ""
+    label = f"{number}{mark}\n{date_text(stats.date, language, year=year)}\n{stats.date:%H:%M}"
     return f"{label}\nn={stats.tally.scored}" if counted else label
 
 
-def _session_ticks(ax: Axes, sessions: Sequence[SessionStats], *, counted: bool = False) -> None:
+def _session_ticks(
+    ax: Axes, sessions: Sequence[SessionStats], language: str, *, counted: bool = False
+) -> None:
     """Label each session under its place; past FULL_DATE_SESSIONS the dates lose their
     year (said once, under the axis) and shrink to fit, so two labels never overlap."""
     year = len(sessions) <= FULL_DATE_SESSIONS
-    labels = [session_label(s, i + 1, counted=counted, year=year) for i, s in enumerate(sessions)]
+    labels = [
+        session_label(s, i + 1, counted=counted, year=year, language=language)
+        for i, s in enumerate(sessions)
+    ]
     ax.set_xticks(_places(len(sessions)), labels)
     if not year:
         ax.tick_params(axis="x", labelsize=_label_size(len(sessions)))
@@ -307,7 +319,7 @@ def _outcomes(fig: Figure, report: ChildReport, labels: Mapping[str, str], langu
         weight = "bold" if is_small else "normal"
         count = f"n={stats.tally.scored}"
         ax.text(x, 101.5, count, ha="center", va="bottom", fontsize=size, weight=weight)
-    _session_ticks(ax, sessions)
+    _session_ticks(ax, sessions, language)
     ax.set_ylim(0, 112)
     ax.set_yticks([0, 25, 50, 75, 100])
     ax.set_ylabel(word("share_of_trials", language))
@@ -421,7 +433,7 @@ def _progress(fig: Figure, report: ChildReport, labels: Mapping[str, str], langu
         )
         bottom.set_ylim(0, max(v for _, v in known) * 1.25 + 0.5)
     bottom.set_ylabel(word("median_latency", language))
-    _session_ticks(bottom, sessions, counted=True)
+    _session_ticks(bottom, sessions, language, counted=True)
     bottom.set_xlim(-0.5, len(sessions) - 0.5)
     if hollow:
         _small_point_legend(top, language)
@@ -516,7 +528,7 @@ def _causes(fig: Figure, report: ChildReport, labels: Mapping[str, str], languag
         gid="causes-pose",
         horizontal=True,
     )
-    _session_ticks(by_session, sessions)
+    _session_ticks(by_session, sessions, language)
     by_session.set_ylim(0, max(tallest, 1) * 1.25)
     by_session.set_ylabel(word("causes_session_axis", language))
     styles: dict[str, tuple[str, str]] = {c: (CAUSE_COLOURS[c], CAUSE_HATCHES[c]) for c in CAUSES}
@@ -560,7 +572,7 @@ def _similarity(fig: Figure, report: ChildReport, labels: Mapping[str, str], lan
             label=textwrap.fill(f"{labels.get(pose, pose)} (n={trials})", LEGEND_WRAP),
             gid=f"similarity-{pose}",
         )
-    _session_ticks(ax, sessions, counted=True)
+    _session_ticks(ax, sessions, language, counted=True)
     ax.set_xlim(-0.5, len(sessions) - 0.5)
     ax.set_ylim(0, 105)
     ax.set_ylabel(word("similarity_axis", language))

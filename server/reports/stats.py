@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 from datetime import datetime
 from typing import Any
 
-from server.game.trials.records import CAUSES, OUTCOMES
-from server.reports.words import SCORED_OUTCOMES
+from server.game.trials.records import CAUSES
+from server.game.trials.score import SCORED_OUTCOMES, Tally
 from server.store.engine import DbSession
 from server.store.models import SessionRow, TrialRow
 from server.store.report_queries import (
@@ -35,44 +35,6 @@ def filed_child_id(row: SessionRow) -> int | None:
         return row.child_id
     value = row.settings.get("child_id")
     return value if isinstance(value, int) else None
-
-
-@dataclass(frozen=True)
-class Tally:
-    """Counts of outcomes over some trials, and the shares of the scored ones.
-
-    Attributes:
-        counts: trials per outcome (every outcome, skipped included, zero when absent).
-    """
-
-    counts: dict[str, int]
-
-    @classmethod
-    def of(cls, outcomes: list[str]) -> Tally:
-        """The tally of these outcomes."""
-        found = Counter(outcomes)
-        return cls({name: found.get(name, 0) for name in OUTCOMES})
-
-    @property
-    def total(self) -> int:
-        """Every trial, skipped ones included."""
-        return sum(self.counts.values())
-
-    @property
-    def scored(self) -> int:
-        """Trials with an opportunity to respond (skipped ones left out)."""
-        return sum(self.counts[name] for name in SCORED_OUTCOMES)
-
-    def share(self, outcome: str) -> float | None:
-        """``outcome``'s share of the scored trials, in [0, 1]; None without any."""
-        return self.counts[outcome] / self.scored if self.scored else None
-
-    @property
-    def success(self) -> float | None:
-        """Share of scored trials correct, independently or prompted."""
-        if not self.scored:
-            return None
-        return (self.counts["independent_correct"] + self.counts["prompted_correct"]) / self.scored
 
 
 @dataclass(frozen=True)
@@ -110,6 +72,12 @@ class SessionStats:
         rhyme_id: what was played.
         language: what the robot spoke.
         status: ended, interrupted, ...
+        ending: once ended: complete, tried (few lines right) or stopped (before the last);
+            None for sessions stored before it was kept.
+        line: the line it stands on (numbered from 1): where it was stopped or interrupted.
+        line_count: the rhyme's lines.
+        interruptions: how often a stopped server interrupted it and it was resumed.
+        interrupted_s: the time between those interruptions and their resumes.
         date: when it started (when it was created, if it never started).
         duration_s: from start to end less the paused time, when both are known.
         paused_s: the time it spent paused.
@@ -138,6 +106,11 @@ class SessionStats:
     causes: dict[str, int] = field(default_factory=dict)
     similarity: dict[str, float] = field(default_factory=dict)
     similarity_n: dict[str, int] = field(default_factory=dict)
+    ending: str | None = None
+    line: int = 1
+    line_count: int = 0
+    interruptions: int = 0
+    interrupted_s: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -265,6 +238,11 @@ def _session_stats(row: SessionRow, trials: list[TrialRow]) -> SessionStats:
         causes=count_causes(t.cause for t in trials),
         similarity={pose: statistics.fmean(v) for pose, v in similarities.items()},
         similarity_n={pose: len(v) for pose, v in similarities.items()},
+        ending=row.ending,
+        line=row.line_index + 1,
+        line_count=row.line_count,
+        interruptions=row.interruptions,
+        interrupted_s=row.interrupted_s,
     )
 
 

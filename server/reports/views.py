@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from datetime import datetime
 from typing import Any
 
-from server.reports.stats import ChildReport, SessionStats, Tally
+from server.game.trials.score import Tally, close_percent
+from server.reports.stats import ChildReport, SessionStats
 from server.reports.words import (
     OUTCOME_SYMBOLS,
     attention_names,
     cause_name,
     fix_text,
+    how_it_ended,
+    moment_text,
     prompt_level_name,
     word,
 )
@@ -61,8 +65,15 @@ def session_json(
         "rhyme_id": stats.rhyme_id,
         "language": stats.language,
         "status": stats.status,
+        "how_it_ended": how_it_ended(
+            stats.status, stats.ending, stats.line, stats.line_count, language
+        ),
+        "ending": stats.ending,
+        "interruptions": stats.interruptions,
+        "interrupted_s": _rounded(stats.interrupted_s, 1),
         # In the server's time zone (the clinic's), as the pages write every moment.
         "date": stats.date.astimezone().isoformat(),
+        "date_text": moment_text(stats.date.astimezone(), language),
         "duration_s": _rounded(stats.duration_s, 1),
         "paused_s": _rounded(stats.paused_s, 1),
         **tally_json(stats.tally),
@@ -92,6 +103,9 @@ def session_json(
                         **change,
                         "from_label": word(str(change.get("from_outcome")), language),
                         "to_label": word(str(change.get("to_outcome")), language),
+                        "at_text": moment_text(
+                            datetime.fromisoformat(str(change["at"])).astimezone(), language
+                        ),
                     }
                     for change in t.changes
                 ],
@@ -101,6 +115,7 @@ def session_json(
                 "cause": t.cause,
                 "cause_label": cause_name(t.cause, language),
                 "similarity": _rounded(t.similarity),
+                "close_percent": None if t.similarity is None else close_percent(t.similarity),
                 "fix": t.fix,
                 "fix_text": fix_text(t.fix, phrases),
                 "attention": list(t.attention),

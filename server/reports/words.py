@@ -5,6 +5,7 @@ fix sentences, and the few labels the charts and pages show, in French and Engli
 from __future__ import annotations
 
 from collections.abc import Mapping
+from datetime import datetime
 
 from server.game.prompting import prompts
 
@@ -17,8 +18,6 @@ OUTCOME_SYMBOLS: dict[str, str] = {
     "skipped": "S",
 }
 
-# The outcomes rates are computed over: a skipped line gave the child no opportunity.
-SCORED_OUTCOMES = ("independent_correct", "prompted_correct", "incorrect", "no_response")
 
 _WORDS: dict[str, dict[str, str]] = {
     "en": {
@@ -81,6 +80,12 @@ _WORDS: dict[str, dict[str, str]] = {
         "status_paused": "paused",
         "status_ended": "ended",
         "status_interrupted": "interrupted",
+        "ended_complete": "played to the end",
+        "ended_tried": "played to the end (few lines right)",
+        "ended_stopped": "stopped at line {n} of {m}",
+        "interrupted_at": "interrupted at line {n} of {m}",
+        "resumed": "resumed after {k} interruption(s), {t} waiting",
+        "resumed_mark": "↻ resumed after an interruption",
         "cause_absent": "not in view",
         "cause_inattentive": "looking away",
         "cause_attempted": "tried another pose",
@@ -164,6 +169,12 @@ _WORDS: dict[str, dict[str, str]] = {
         "status_paused": "en pause",
         "status_ended": "terminée",
         "status_interrupted": "interrompue",
+        "ended_complete": "jouée jusqu’au bout",
+        "ended_tried": "jouée jusqu’au bout (peu de lignes réussies)",
+        "ended_stopped": "arrêtée à la ligne {n} sur {m}",
+        "interrupted_at": "interrompue à la ligne {n} sur {m}",
+        "resumed": "reprise après {k} interruption(s), {t} d’attente",
+        "resumed_mark": "↻ reprise après une interruption",
         "cause_absent": "hors du champ",
         "cause_inattentive": "regardait ailleurs",
         "cause_attempted": "a essayé une autre posture",
@@ -234,3 +245,33 @@ def fix_text(fix: str | None, phrases: Mapping[str, str] | None = None) -> str:
     if phrases and fix in phrases:
         return phrases[fix]
     return fix.replace("_", " ")
+
+
+def date_text(when: datetime, language: str, *, year: bool = True) -> str:
+    """A day as the reports write it in ``language``: 2026-12-24 in English, 24/12/2026 in
+    French (without ``year``: 12-24, 24/12), tables and charts alike."""
+    if language == "fr":
+        return f"{when:%d/%m/%Y}" if year else f"{when:%d/%m}"
+    return f"{when:%Y-%m-%d}" if year else f"{when:%m-%d}"
+
+
+def moment_text(when: datetime, language: str) -> str:
+    """A day and a time as the reports write it: 2026-12-24 10:07, 24/12/2026 10:07."""
+    return f"{date_text(when, language)} {when:%H:%M}"
+
+
+def how_it_ended(
+    status: str,
+    ending: str | None,
+    line: int,
+    line_count: int,
+    language: str,
+) -> str:
+    """How a stored session stands or ended, in words: played to the end, stopped at line 4
+    of 8, interrupted at line 3 of 8, playing..."""
+    w = _WORDS.get(language, _WORDS["en"])
+    if status == "ended" and ending is not None:
+        return w[f"ended_{ending}"].format(n=line, m=line_count)
+    if status == "interrupted":
+        return w["interrupted_at"].format(n=line, m=line_count)
+    return w.get(f"status_{status}", status)

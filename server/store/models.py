@@ -239,6 +239,15 @@ class SessionRow(Base):
         doc="the interrupted session this one goes on from",
     )
     start_line: Mapped[int] = mapped_column(Integer, default=0, doc="the line it began at")
+    ending: Mapped[str | None] = mapped_column(
+        String(16), doc="once ended: complete, tried (few lines right) or stopped (before the last)"
+    )
+    interruptions: Mapped[int] = mapped_column(
+        Integer, default=0, doc="how often a stopped server interrupted it and it was resumed"
+    )
+    interrupted_s: Mapped[float] = mapped_column(
+        default=0.0, doc="seconds between those interruptions and their resumes (not paused)"
+    )
     server_id: Mapped[str | None] = mapped_column(
         String(32), doc="the server process that runs it (a ServerInstance id; null: older rows)"
     )

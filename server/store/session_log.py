@@ -8,6 +8,7 @@ import logging
 import threading
 from dataclasses import dataclass
 from datetime import datetime
+from typing import Any
 
 from sqlalchemy import func, select, update
 from sqlalchemy.exc import IntegrityError, SQLAlchemyError
@@ -71,6 +72,21 @@ def _follow_pause(row: SessionRow, status: str, now: datetime) -> None:
     elif row.paused_at is not None:
         row.paused_s += max(0.0, (now - row.paused_at).total_seconds())
         row.paused_at = None
+
+
+def _interruption(row: SessionRow, now: datetime) -> dict[str, Any]:
+    """What a resume at ``now`` adds to an interrupted row: its pause in progress lasted until
+    the interruption (``ended_at``), and the time since is interrupted, not paused. Read in
+    the resume's own transaction; the update applies only while the row is still interrupted
+    (two servers resuming it: the second changes nothing)."""
+    interrupted_at = row.ended_at or now
+    paused = 0.0 if row.paused_at is None else (interrupted_at - row.paused_at).total_seconds()
+    return {
+        "paused_s": row.paused_s + max(0.0, paused),
+        "paused_at": None,
+        "interruptions": row.interruptions + 1,
+        "interrupted_s": row.interrupted_s + max(0.0, (now - interrupted_at).total_seconds()),
+    }
 
 
 class SqlSessionLog:
@@ -166,14 +182,16 @@ class SqlSessionLog:
         """Make the interrupted row ``session_id`` this server's, ``ready`` again.
 
         One conditional update: of two servers resuming it, only the first finds it
-        interrupted. The time it spent interrupted counts as paused (from ``ended_at``, the
-        moment it was interrupted, or from the pause it was in), so the report's duration is
-        the time played.
+        interrupted. The time it spent interrupted (from ``ended_at``, the moment it was
+        interrupted) is counted apart from its pauses: a pause it was in ends there, so the
+        report's duration is still the time played.
 
         Raises:
             OpenConflict: it is no longer interrupted, or no longer stored.
         """
         with self._sessions.begin() as db:
+            row = db.get(SessionRow, session_id)
+            gap = _interruption(row, utcnow()) if row is not None else {}
             reopened = db.execute(
                 update(SessionRow)
                 .where(SessionRow.id == session_id, SessionRow.status == "interrupted")
@@ -182,9 +200,9 @@ class SqlSessionLog:
                     therapist_id=settings.therapist_id,
                     settings=settings.model_dump(mode="json"),
                     language=language,
-                    paused_at=func.coalesce(SessionRow.paused_at, SessionRow.ended_at),
                     ended_at=None,
                     server_id=None if self.server is None else self.server.id,
+                    **gap,
                 )
             )
             if reopened.rowcount == 1:  # type: ignore[attr-defined]
@@ -222,6 +240,8 @@ class SqlSessionLog:
                     logger.warning("no row for session %s: not followed", session_id)
                     return
                 row.status, row.line_index = status, line_index
+                if status == "ended":
+                    row.ending = state.ending
                 _follow_pause(row, status, utcnow())
                 if status == "running" and row.started_at is None:
                     row.started_at = utcnow()

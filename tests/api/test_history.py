@@ -3,7 +3,7 @@ after the server stopped (a real app closed, then a new one on the same data fol
 
 from __future__ import annotations
 
-from datetime import UTC, datetime
+from datetime import UTC, datetime, timedelta
 from typing import Any
 
 from fastapi.testclient import TestClient
@@ -186,3 +186,30 @@ def test_one_stored_session_has_its_trials(client: TestClient) -> None:
     assert [t["outcome"] for t in stored["trials"]] == ["skipped"]
     assert stored["trials"] == client.get(f"/api/sessions/{sid}/trials").json()
     assert stored["settings"]["child_name"] == "Léo"
+
+
+def test_the_report_says_how_a_session_ended_and_keeps_its_interruption_apart(
+    settings: Settings,
+) -> None:
+    """Issue 28, point 7: a session stopped at line 3 of 8 does not read "ended", and one
+    resumed after a crash says so, its wait counted apart from its pauses."""
+    old, child = _interrupted_session(settings)
+    with open_client(settings) as client:
+        services = services_of(client)
+        assert services.store is not None
+        with services.store.sessions.begin() as db:  # the crash, a minute ago
+            row = db.get_one(SessionRow, old)
+            row.ended_at = datetime.now(UTC) - timedelta(seconds=60)
+            paused_before = row.paused_s
+        assert client.post(f"/api/history/{old}/resume").status_code == 201
+        client.post(f"/api/sessions/{old}/start")
+        state = client.post(f"/api/sessions/{old}/stop").json()
+        assert state["status"] == "ended" and state["ending"] == "stopped"
+        [stored] = client.get(f"/api/children/{child['id']}/report").json()["sessions"]
+        assert stored["how_it_ended"] == "stopped at line 3 of 8", stored
+        assert stored["interruptions"] == 1 and stored["interrupted_s"] >= 59
+        assert stored["paused_s"] - paused_before < 30  # the minute's wait is not a pause
+        page = client.get(f"/reports/sessions/{old}").text
+        assert "stopped at line 3 of 8" in page and "resumed after 1 interruption" in page
+        french = client.get(f"/reports/children/{child['id']}?lang=fr").text
+        assert "arrêtée à la ligne 3 sur 8" in french and "↻" in french

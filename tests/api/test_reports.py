@@ -6,13 +6,14 @@ import csv
 import io
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import Any
 
 from fastapi.testclient import TestClient
 from sqlalchemy import func, select
 
 from server.config import Settings
 from server.store.models import ClassifierModel, PoseSample, SessionRow, TrialRow
-from tests.api.helpers import create_session
+from tests.api.helpers import create_session, wait_state
 from tests.conftest import open_client, services_of
 from tests.reports.helpers import Seeded, seed
 
@@ -72,7 +73,7 @@ def test_charts_are_svg_with_the_dates_and_the_legend(client: TestClient) -> Non
     assert response.headers["content-type"].startswith("image/svg+xml")
     root = ET.fromstring(response.content)
     text = " ".join("".join(n.itertext()) for n in root.iter("{http://www.w3.org/2000/svg}text"))
-    assert "02/03/2026" in text and "Independent" in text and "No response" in text
+    assert "2026-03-02" in text and "Independent" in text and "No response" in text
     png = client.get(f"/api/children/{seeded.child_id}/charts/poses.png")
     assert png.headers["content-type"] == "image/png" and png.content.startswith(b"\x89PNG")
 
@@ -192,3 +193,41 @@ def test_the_reports_follow_the_interface_language_setting(settings: Settings) -
         assert report["language"] == "fr"
         page = client.get(f"/reports/children/{seeded.child_id}").text
         assert "Effacer cet enfant" in page
+
+
+def test_the_dashboards_score_the_report_and_the_sheet_count_the_same_trials(
+    client: TestClient,
+) -> None:
+    """Issue 28, point 6: one count from the trial records, with a verdict changed on a
+    trial the game has left behind."""
+    child = client.post("/api/children", json={"display_name": "Mila"}).json()
+    sid = create_session(client, child_name=None, child_id=child["id"])["session_id"]
+    client.post(f"/api/sessions/{sid}/start")
+    for line in (1, 2):
+        client.post(f"/api/sessions/{sid}/skip")
+
+        def moved_on(state: dict[str, Any], n: int = line) -> bool:
+            return bool(state["line_index"] == n)
+
+        wait_state(client, sid, moved_on)
+    changed = client.post(
+        f"/api/sessions/{sid}/override", json={"outcome": "prompted_correct", "trial": 0}
+    )
+    assert changed.status_code == 200, changed.text
+    state = client.post(f"/api/sessions/{sid}/stop").json()
+    assert state["score"] == {
+        "counts": {
+            "independent_correct": 0,
+            "prompted_correct": 1,
+            "incorrect": 0,
+            "no_response": 0,
+            "skipped": 1,
+        },
+        "scored": 1,
+        "correct": 1,
+    }
+    [stored] = client.get(f"/api/children/{child['id']}/report").json()["sessions"]
+    assert stored["counts"] == state["score"]["counts"]
+    sheet = client.get(f"/api/sessions/{sid}/trials.csv").text.lstrip("\ufeff")
+    outcomes = [row["outcome"] for row in csv.DictReader(io.StringIO(sheet))]
+    assert sorted(outcomes) == ["prompted_correct", "skipped"]

@@ -33,8 +33,8 @@ def report(store: Store) -> ChildReport:
 def test_outcome_bars_are_dated_with_a_worded_legend(report: ChildReport) -> None:
     english = _texts(render_chart("outcomes", report, LABELS, "en"))
     for words in (
-        "02/03/2026",
-        "09/03/2026",
+        "2026-03-02",  # as the report's tables write a day in English (issue 28, point 7)
+        "2026-03-09",
         "Independent",
         "Prompted",
         "Incorrect",
@@ -42,7 +42,7 @@ def test_outcome_bars_are_dated_with_a_worded_legend(report: ChildReport) -> Non
     ):
         assert words in english
     french = _texts(render_chart("outcomes", report, LABELS, "fr"))
-    assert "Avec aide" in french and "Pas de réponse" in french
+    assert "Avec aide" in french and "Pas de réponse" in french and "02/03/2026" in french
 
 
 def test_pose_bars_name_the_poses(report: ChildReport) -> None:
@@ -53,7 +53,7 @@ def test_pose_bars_name_the_poses(report: ChildReport) -> None:
 
 def test_progress_lines_are_dated(report: ChildReport) -> None:
     text = _texts(render_chart("progress", report, LABELS, "en"))
-    assert "09/03/2026" in text and "Mean prompt level" in text and "gestural" in text
+    assert "2026-03-09" in text and "Mean prompt level" in text and "gestural" in text
 
 
 @pytest.mark.parametrize("name", CHART_NAMES)

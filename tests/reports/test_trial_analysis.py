@@ -136,7 +136,7 @@ def test_the_similarity_chart_has_a_line_per_pose_with_a_score(store: Store) -> 
     svg = render_chart("similarity", report, {"hands_up": "Hands up"}, "en").decode()
     assert "How close the pose came" in svg and "Hands up" in svg
     assert "hands_on_shoulders" in svg  # scored in the second session only
-    assert "02/03/2026" in svg and "09/03/2026" in svg
+    assert "2026-03-02" in svg and "2026-03-09" in svg
 
 
 def test_charts_without_analysis_say_so_rather_than_no_trials(store: Store) -> None:

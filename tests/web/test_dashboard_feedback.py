@@ -95,7 +95,7 @@ def test_commands_show_pending_then_their_effect_and_never_go_twice(paced_server
 
         # At a glance: the timer runs, nothing is scored yet, the next line is named.
         _wait_text(page, "#session-timer", r"^0:0[1-9] played$")
-        assert page.locator("#session-score").inner_text() == "no line scored yet"
+        assert page.locator("#session-score").inner_text() == "no trial scored yet"
         # The rhyme's words, and the pose's name in the interface's language.
         assert page.locator("#next-line").inner_text() == "Sur la tête (Hands on head)"
         assert "next: Sur la tête" in page.locator("#bar-glance").inner_text()
@@ -140,7 +140,7 @@ def test_commands_show_pending_then_their_effect_and_never_go_twice(paced_server
         # Repeat during the demonstration: the line's demonstration visibly starts again.
         press(page, "s")
         _wait_text(page, "#command-status", r"^Skipped line 1$")
-        _wait_text(page, "#session-score", r"^no line scored yet, 1 skipped$")
+        _wait_text(page, "#session-score", r"^no trial scored yet, 1 skipped$")
         # The trial table names the level as the ladder does.
         headers = page.locator("#trial-log th").all_inner_texts()
         row = page.locator("#trials tr").first.locator("td").all_inner_texts()

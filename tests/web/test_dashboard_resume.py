@@ -54,8 +54,8 @@ def test_a_session_resumed_after_a_crash_keeps_its_trials_and_score(tmp_path: Pa
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
         page.locator("#trials tr").nth(before - 1).wait_for(state="attached", timeout=10_000)
         score = page.locator("#session-score").inner_text()
-        assert score != "no line scored yet", score
-        lines = re.search(r"of (\d+) line", score)
+        assert score != "no trial scored yet", score
+        lines = re.search(r"of (\d+) trial", score)
         assert lines is not None and int(lines.group(1)) >= before, score
         screenshot(page, "dashboard-resumed")
 

@@ -118,9 +118,10 @@ def test_the_trial_log_says_why_how_close_and_what_was_tried(
     assert errors == []
     column = {name: i for i, name in enumerate(headers)}
     absent, attempted, success = rows
-    # Line 3 played twice (Skip then Previous): both rows say which visit they were.
-    assert absent[column["Line"]] == "3, 1st visit"
-    assert attempted[column["Line"]] == "3, 2nd visit"
+    # Line 3 played twice (Skip then Previous): the second row says which visit, as the
+    # report does (issue 28, point 6: "3, 1st visit" on one, "3 (visit 2)" on the other).
+    assert absent[column["Line"]] == "3"
+    assert attempted[column["Line"]] == "3 (visit 2)"
     assert success[column["Line"]] == "4"
     assert absent[column["Outcome"]] == "no response — not in view"
     # What was held is named as the interface names it, never by its id.

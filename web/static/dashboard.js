@@ -605,7 +605,7 @@ function renderGlance() {
     timer = `${G.clock(t.played)} played` + (t.paused >= 1 ? `, ${G.clock(t.paused)} paused` : "");
     barTimer = `${G.clock(t.played)} played` + (t.paused >= 1 ? ` (${G.clock(t.paused)} paused)` : "");
   }
-  const score = active ? G.scoreText(G.score(trialRecords.values())) : "—";
+  const score = active ? G.scoreText(s.score) : "—";
   const nextPose = s && s.next_line ? poseLabel(s.next_line.pose_id) : "";
   const next = active && s.next_line
     ? s.next_line.words + (nextPose !== s.next_line.words ? ` (${nextPose})` : "")

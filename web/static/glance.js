@@ -4,8 +4,6 @@
 "use strict";
 
 (() => {
-  const CORRECT = new Set(["independent_correct", "prompted_correct"]);
-
   /** "4:05" (or "1:02:03") for a number of seconds. */
   function clock(seconds) {
     const s = Math.max(0, Math.floor(seconds));
@@ -32,41 +30,20 @@
   }
 
   /**
-   * The running score: per line, its latest trial that gave the child a chance (a skipped
-   * line counts apart), correct when independent or prompted correct.
-   * @param {Iterable<Object>} trials the session's trial records
-   * @returns {{lines: number, correct: number, independent: number, skipped: number}}
+   * "3 of 4 trials correct (2 independent), 1 skipped": the state's score, which the server
+   * counts from the trial records as the reports do (server/game/trials/score.py). A skipped
+   * line gave no opportunity: counted apart, left out of the share.
+   * @param {?{counts: Object<string, number>, scored: number, correct: number}} score
    */
-  function score(trials) {
-    const last = new Map();
-    const skipped = new Set();
-    for (const t of trials) {
-      const key = t.line_index ?? 0;
-      if (t.outcome === "skipped") {
-        skipped.add(key);
-        continue;
-      }
-      const seen = last.get(key);
-      if (!seen || t.index > seen.index) last.set(key, t);
+  function scoreText(score) {
+    let text = "no trial scored yet";
+    if (score && score.scored) {
+      text = `${score.correct} of ${score.scored} trial${score.scored === 1 ? "" : "s"} correct`;
+      if (score.correct) text += ` (${score.counts.independent_correct || 0} independent)`;
     }
-    const outcomes = [...last.values()].map((t) => t.outcome);
-    return {
-      lines: outcomes.length,
-      correct: outcomes.filter((o) => CORRECT.has(o)).length,
-      independent: outcomes.filter((o) => o === "independent_correct").length,
-      skipped: [...skipped].filter((k) => !last.has(k)).length,
-    };
+    const skipped = score ? score.counts.skipped || 0 : 0;
+    return skipped ? `${text}, ${skipped} skipped` : text;
   }
 
-  /** "3 of 4 lines correct (2 independent), 1 skipped". */
-  function scoreText(s) {
-    let text = "no line scored yet";
-    if (s.lines) {
-      text = `${s.correct} of ${s.lines} line${s.lines === 1 ? "" : "s"} correct`;
-      if (s.correct) text += ` (${s.independent} independent)`;
-    }
-    return s.skipped ? `${text}, ${s.skipped} skipped` : text;
-  }
-
-  window.ComptineGlance = { clock, elapsed, score, scoreText };
+  window.ComptineGlance = { clock, elapsed, scoreText };
 })();

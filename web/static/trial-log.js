@@ -45,7 +45,8 @@
   function closeText(trial, phrases) {
     if (trial.similarity === null || trial.similarity === undefined) return "";
     const fix = fixText(trial.fix, phrases);
-    return `${Math.round(trial.similarity * 100)} % close${fix ? ` — ${fix}` : ""}`;
+    // Halves rounded up, the sum server/game/trials/score.py::close_percent does on the same value.
+    return `${Math.floor(trial.similarity * 100 + 0.5)} % close${fix ? ` — ${fix}` : ""}`;
   }
 
   const OUTCOME_WORDS = {
@@ -84,15 +85,9 @@
       : Number(trial.confidence).toFixed(2);
   }
 
-  function ordinal(n) {
-    const tens = n % 100;
-    if (tens >= 11 && tens <= 13) return `${n}th`;
-    return `${n}${{ 1: "st", 2: "nd", 3: "rd" }[n % 10] || "th"}`;
-  }
-
   /**
-   * The line of a trial, numbered from 1, with its visit when the line was played more than
-   * once: "3", or "3, 2nd visit".
+   * The line of a trial, numbered from 1, with its visit when the line is played again:
+   * "3", or "3 (visit 2)" (the report's words, server/reports/views.py).
    * @param {Object} trial the record.
    * @param {Object[]} trials every record of the session (any order).
    */
@@ -101,7 +96,8 @@
     const same = trials.filter((t) => (t.line_index ?? 0) === line).map((t) => t.index);
     const visit = same.filter((index) => index <= trial.index).length;
     const number = line + 1;
-    return same.length > 1 ? `${number}, ${ordinal(visit)} visit` : String(number);
+    // As the report writes it: a line played again says which visit, the first says nothing.
+    return visit > 1 ? `${number} (visit ${visit})` : String(number);
   }
 
   global.TrialLog = {

@@ -26,12 +26,13 @@ from fastapi.templating import Jinja2Templates
 from server.api.guards.access import AdminDep
 from server.api.params import Id
 from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, SettingsDep
+from server.game.trials.score import SCORED_OUTCOMES
 from server.paths import WEB_DIR
 from server.reports.charts import CHART_NAMES, forget_charts, render_chart, warm_up
 from server.reports.export import child_document, child_trials_csv, session_trials_csv
 from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
 from server.reports.views import report_json, session_json
-from server.reports.words import LANGUAGES, OUTCOME_SYMBOLS, SCORED_OUTCOMES, words
+from server.reports.words import LANGUAGES, OUTCOME_SYMBOLS, words
 from server.store.engine import DbSession, SessionFactory
 from server.store.erasure import ChildInPlay, erase_child
 from server.store.models import Child

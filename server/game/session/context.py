@@ -126,6 +126,7 @@ class SessionContext:
             stop_latched=self.robot.stop_latched,
             stop_id=self.robot.stop_id,
             timer=self.timer.payload(self.clock.now()),
+            outcomes=[r.outcome for r in self.records],
         )
 
     def publish_state(self) -> None:
@@ -236,7 +237,8 @@ class SessionContext:
             response_pose=response_pose or trial.response_pose,
             # A cause explains a failure only; a success or a skip has none.
             cause=trial.cause if outcome in ("incorrect", "no_response") else None,
-            similarity=trial.similarity,
+            # Kept as the data sheet writes it (3 decimals): every page reads the same value.
+            similarity=None if trial.similarity is None else round(trial.similarity, 3),
             fix=trial.fix,
             attention=list(trial.attention),
             started_at=trial.started_at,
@@ -279,6 +281,7 @@ class SessionContext:
             raise KeyError(record.index)
         self.records[at] = record
         self._write(self.trials.replace, record)
+        self.publish_state()  # the score changed
         return record
 
     async def records_saved(self) -> None:

@@ -9,6 +9,7 @@ followers see (server/snapshot.py).
 from __future__ import annotations
 
 import logging
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from datetime import datetime
 from typing import Any, Literal
@@ -17,9 +18,10 @@ from server.game.prompting.praise import Praise
 from server.game.session.ending import Ending
 from server.game.session.settings import SessionSettings
 from server.game.trials.records import Cause
+from server.game.trials.score import Tally
 from server.library.loading import RhymeLibrary
 from server.library.rhymes import Line, Rhyme
-from server.snapshot import Alert, LineView, LiveLikeness, Snapshot, Timer
+from server.snapshot import Alert, LineView, LiveLikeness, Score, Snapshot, Timer
 
 logger = logging.getLogger(__name__)
 
@@ -164,6 +166,7 @@ def build_snapshot(
     stop_latched: bool = False,
     stop_id: int | None = None,
     timer: dict[str, Any] | None = None,
+    outcomes: Iterable[str] = (),
 ) -> Snapshot:
     """The ``state`` topic's snapshot.
 
@@ -178,6 +181,7 @@ def build_snapshot(
         stop_latched: the robot's emergency stop holds (until the therapist releases it).
         stop_id: the stop that holds, which a release names (None when none does).
         timer: seconds played and paused (:meth:`server.game.session.timer.SessionTimer.payload`).
+        outcomes: the outcomes of its trials recorded so far (the score).
 
     Returns:
         Everything the pages show about the session.
@@ -210,6 +214,7 @@ def build_snapshot(
         stop_id=stop_id,
         alert=None if state.alert is None else Alert(**state.alert),
         trial_count=state.trial_count,
+        score=_score(Tally.of(outcomes)),
         trial_index=state.trial.index
         if state.trial is not None and not state.line_done and state.status != "ended"
         else None,
@@ -222,6 +227,10 @@ def build_snapshot(
         timer=Timer(**(timer or {})),
         likeness=None if state.likeness is None else LiveLikeness(**state.likeness),
     )
+
+
+def _score(tally: Tally) -> Score:
+    return Score(counts=tally.counts, scored=tally.scored, correct=tally.correct)
 
 
 def _line_view(

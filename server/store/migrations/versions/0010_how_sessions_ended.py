@@ -1,0 +1,35 @@
+"""How a session ended, and its interruptions kept apart from its pauses.
+
+Before this revision a session stopped at line 4 of 8 read "ended" like a complete one, a
+session interrupted by a crash and resumed was charted like any other, and the time between
+the crash and the resume counted as paused, which the dashboard never showed.
+"""
+
+from __future__ import annotations
+
+import sqlalchemy as sa
+from alembic import op
+
+revision: str = "0010"
+down_revision: str | None = "0009"
+
+
+def upgrade() -> None:
+    """Add the ending (null for older sessions: not known), the interruptions and their time
+    (0 for older sessions: a resumed one's gap stays in its paused time)."""
+    with op.batch_alter_table("sessions") as batch:
+        batch.add_column(sa.Column("ending", sa.String(16), nullable=True))
+        batch.add_column(
+            sa.Column("interruptions", sa.Integer(), nullable=False, server_default=sa.text("0"))
+        )
+        batch.add_column(
+            sa.Column("interrupted_s", sa.Double(), nullable=False, server_default=sa.text("0"))
+        )
+
+
+def downgrade() -> None:
+    """Drop the three columns."""
+    with op.batch_alter_table("sessions") as batch:
+        batch.drop_column("interrupted_s")
+        batch.drop_column("interruptions")
+        batch.drop_column("ending")
