@@ -24,6 +24,7 @@ from pathlib import Path
 
 from server.robot.guard import REASON_SILENT
 from server.robot.worker import RobotWorker
+from server.safety.stop import watch_limit
 
 logger = logging.getLogger(__name__)
 
@@ -51,11 +52,9 @@ class StopGuard:
         env: settings for the guard beside this process's environment (the robot's, as
             ``COMPTINE_ROBOT__*``, when they are not in it).
         """
-        if limit_s <= 0:
-            raise ValueError(f"the guard's limit must be positive, not {limit_s}")
+        self.limit_s = watch_limit(limit_s, "guard")
         self._robot = robot
         self._latch_path = latch_path
-        self.limit_s = limit_s
         self._on_stopped = on_stopped
         self._proc: subprocess.Popen[bytes] | None = None
         self._loop: asyncio.AbstractEventLoop | None = None

@@ -190,6 +190,18 @@ def _sync_folder(folder: Path) -> None:
         os.close(fd)
 
 
+def watch_limit(limit_s: float, watch: str) -> float:
+    """A silence limit, checked: a watch (the loop's watchdog, the guard process) with a
+    limit of zero or less would stop the robot at once, or never.
+
+    Raises:
+        ValueError: the limit is not positive.
+    """
+    if limit_s <= 0:
+        raise ValueError(f"the {watch}'s limit must be positive, not {limit_s}")
+    return limit_s
+
+
 class LoopWatchdog:
     """Calls ``on_silent`` from its own thread when the event loop stops answering."""
 
@@ -211,9 +223,7 @@ class LoopWatchdog:
         armed: whether a silence now needs the stop (default: always); called on the
             watchdog's thread, it must not need the loop.
         """
-        if limit_s <= 0:
-            raise ValueError(f"the watchdog's limit must be positive, not {limit_s}")
-        self.limit_s = limit_s
+        self.limit_s = watch_limit(limit_s, "watchdog")
         self._loop = loop
         self._on_silent = on_silent
         self._on_back = on_back

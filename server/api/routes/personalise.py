@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import asyncio
 import logging
-from typing import Annotated, Any
+from collections.abc import Callable
+from typing import Annotated, Any, TypeVar
 
-from fastapi import APIRouter, Body, HTTPException, Query, Request, Response
+from fastapi import APIRouter, Body, Depends, HTTPException, Query, Request, Response
 from fastapi.responses import HTMLResponse
 from fastapi.templating import Jinja2Templates
 
@@ -31,7 +32,6 @@ from server.api.schemas.personalise import (
     SampleView,
     TrainRequest,
 )
-from server.config import Settings
 from server.deps import (
     ClassifiersDep,
     LibraryDep,
@@ -48,7 +48,6 @@ from server.paths import WEB_DIR
 from server.personal import activation, models, samples
 from server.personal.models import ModelInfo
 from server.personal.samples import TARGET_PER_POSE, Sample
-from server.personal.switch import ClassifierSwitch
 from server.personal.training import (
     DEFAULT_MIN_SAMPLES,
     TrainingError,
@@ -66,6 +65,7 @@ router = APIRouter(tags=["personalise"])
 BASE = "/api/children/{child_id}"
 templates = Jinja2Templates(directory=WEB_DIR / "templates")
 NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "Unknown child or item"}}
+Route = TypeVar("Route", bound=Callable[..., Any])
 
 
 # ----- helpers ---------------------------------------------------------------------------
@@ -116,16 +116,31 @@ def _sample_view(s: Sample) -> SampleView:
     )
 
 
-def _shipped(switch: ClassifierSwitch | None, settings: Settings) -> tuple[PoseClassifier, str]:
-    if switch is not None:
-        return switch.shipped, switch.shipped_name
-    return load_classifier(settings.classifier), settings.classifier
+class ChildModels:
+    """A child's stored classifiers, with what the answers about them need: the database,
+    the switch the camera recognises with, and the shipped model they start from."""
+
+    def __init__(self, store: StoreDep, switch: ClassifiersDep, settings: SettingsDep) -> None:
+        self.store, self.switch, self.settings = store, switch, settings
+
+    def of(self, child_id: int) -> ChildModels:
+        """These, for a child that exists (blocking; 404 otherwise)."""
+        _child(self.store, child_id)
+        return self
+
+    def shipped(self) -> tuple[PoseClassifier, str]:
+        """The shipped classifier and its name."""
+        if self.switch is not None:
+            return self.switch.shipped, self.switch.shipped_name
+        return load_classifier(self.settings.classifier), self.settings.classifier
+
+    def view(self, info: ModelInfo) -> ModelView:
+        """A stored model's own fields, and whether the camera uses it now."""
+        in_use = self.switch is not None and self.switch.in_use.model_id == info.id
+        return ModelView.model_validate({**vars(info), "in_use": in_use})
 
 
-def _model_view(switch: ClassifierSwitch | None, info: ModelInfo) -> ModelView:
-    in_use = switch is not None and switch.in_use.model_id == info.id
-    # The stored model's own fields, and whether the camera uses it now.
-    return ModelView.model_validate({**vars(info), "in_use": in_use})
+ModelsDep = Annotated[ChildModels, Depends()]
 
 
 # ----- samples ---------------------------------------------------------------------------
@@ -235,25 +250,26 @@ async def ask(
 
 
 # ----- classifiers -----------------------------------------------------------------------
-@router.post(
-    BASE + "/classifiers/train",
-    status_code=201,
-    response_model=ModelView,
-    responses={**NOT_FOUND, 422: {"description": "Not enough samples"}},
-)
+def _model_route(path: str, *, refused: str) -> Callable[[Route], Route]:
+    """A POST route storing a new model of the child: 201 with it, or 422 saying why not."""
+    return router.post(
+        BASE + path,
+        status_code=201,
+        response_model=ModelView,
+        responses={**NOT_FOUND, 422: {"description": refused}},
+    )
+
+
+@_model_route("/classifiers/train", refused="Not enough samples")
 def train(
-    child_id: Id,
-    store: StoreDep,
-    classifiers: ClassifiersDep,
-    settings: SettingsDep,
-    body: Annotated[TrainRequest | None, Body()] = None,
+    child_id: Id, child_models: ModelsDep, body: Annotated[TrainRequest | None, Body()] = None
 ) -> ModelView:
     """Train a classifier from the child's samples, starting from the shipped one; stored
     inactive, with its cross-validated accuracy, confusion matrix and each pose's source."""
-    _child(store, child_id)
+    store = child_models.of(child_id).store
     body = body or TrainRequest()
     found = samples.list_samples(store.sessions, child_id)
-    base, base_name = _shipped(classifiers, settings)
+    base, base_name = child_models.shipped()
     try:
         result = train_personal(
             samples.training_data(found),
@@ -270,21 +286,18 @@ def train(
     info = models.store_model(
         store.sessions, child_id, name, result.classifier, result.evaluation()
     )
-    return _model_view(classifiers, info)
+    return child_models.view(info)
 
 
 @router.get(BASE + "/classifiers", response_model=ModelList, responses=NOT_FOUND)
-def list_classifiers(
-    child_id: Id, store: StoreDep, classifiers: ClassifiersDep, settings: SettingsDep
-) -> ModelList:
+def list_classifiers(child_id: Id, child_models: ModelsDep) -> ModelList:
     """List the child's classifiers (which one is active, which one the camera uses)."""
-    _child(store, child_id)
-    found = models.list_models(store.sessions, child_id)
+    found = models.list_models(child_models.of(child_id).store.sessions, child_id)
     active = next((m.id for m in found if m.active), None)
     return ModelList(
-        shipped=_shipped(classifiers, settings)[1],
+        shipped=child_models.shipped()[1],
         active_id=active,
-        models=[_model_view(classifiers, m) for m in found],
+        models=[child_models.view(m) for m in found],
     )
 
 
@@ -293,43 +306,34 @@ def list_classifiers(
     response_model=ModelView,
     responses=NOT_FOUND,
 )
-def activate(child_id: Id, model_id: Id, store: StoreDep, classifiers: ClassifiersDep) -> ModelView:
+def activate(child_id: Id, model_id: Id, child_models: ModelsDep) -> ModelView:
     """Make this the child's classifier: their sessions recognise with it."""
-    _child(store, child_id)
+    store = child_models.of(child_id).store
     try:
-        info = activation.activate_model(store, classifiers, child_id, model_id)
+        info = activation.activate_model(store, child_models.switch, child_id, model_id)
     except ValueError as exc:
         raise HTTPException(422, f"classifier {model_id} does not load: {exc}") from None
     if info is None:
         raise HTTPException(404, f"child {child_id} has no classifier {model_id}")
-    return _model_view(classifiers, info)
+    return child_models.view(info)
 
 
 @router.post(BASE + "/classifiers/revert", response_model=ModelList, responses=NOT_FOUND)
-def revert(
-    child_id: Id, store: StoreDep, classifiers: ClassifiersDep, settings: SettingsDep
-) -> ModelList:
+def revert(child_id: Id, child_models: ModelsDep) -> ModelList:
     """Go back to the shipped classifier for this child (no model active)."""
-    _child(store, child_id)
-    activation.revert_to_shipped(store, classifiers, child_id)
-    return list_classifiers(child_id, store, classifiers, settings)
+    activation.revert_to_shipped(child_models.of(child_id).store, child_models.switch, child_id)
+    return list_classifiers(child_id, child_models)
 
 
-@router.post(
-    BASE + "/classifiers",
-    status_code=201,
-    response_model=ModelView,
-    responses={**NOT_FOUND, 422: {"description": "Not a classifier that loads"}},
-)
+@_model_route("/classifiers", refused="Not a classifier that loads")
 def upload(
     child_id: Id,
-    store: StoreDep,
-    classifiers: ClassifiersDep,
+    child_models: ModelsDep,
     document: Annotated[dict[str, Any], Body(description="a model file from `comptine train`")],
     name: Annotated[str, Query(min_length=1, max_length=80)] = "uploaded",
 ) -> ModelView:
     """Upload a classifier trained offline (`comptine train --base ...`), stored inactive."""
-    _child(store, child_id)
+    store = child_models.of(child_id).store
     try:
         clf = models.parse_classifier(document)
     except ValueError as exc:
@@ -343,7 +347,7 @@ def upload(
         "on_samples": evaluate_labelled(clf, known).to_dict() if known else None,
     }
     info = models.store_model(store.sessions, child_id, name, clf, evaluation)
-    return _model_view(classifiers, info)
+    return child_models.view(info)
 
 
 # ----- the page --------------------------------------------------------------------------

@@ -14,22 +14,25 @@ revision: str = "0010"
 down_revision: str | None = "0009"
 
 
+def _columns() -> list[sa.Column[object]]:
+    """The ending (null for older sessions: not known), the interruptions and their time (0
+    for older sessions: a resumed one's wait stays in its paused time)."""
+    return [
+        sa.Column("ending", sa.String(16), nullable=True),
+        sa.Column("interruptions", sa.Integer(), nullable=False, server_default=sa.text("0")),
+        sa.Column("interrupted_s", sa.Double(), nullable=False, server_default=sa.text("0")),
+    ]
+
+
 def upgrade() -> None:
-    """Add the ending (null for older sessions: not known), the interruptions and their time
-    (0 for older sessions: a resumed one's gap stays in its paused time)."""
+    """Add the three columns."""
     with op.batch_alter_table("sessions") as batch:
-        batch.add_column(sa.Column("ending", sa.String(16), nullable=True))
-        batch.add_column(
-            sa.Column("interruptions", sa.Integer(), nullable=False, server_default=sa.text("0"))
-        )
-        batch.add_column(
-            sa.Column("interrupted_s", sa.Double(), nullable=False, server_default=sa.text("0"))
-        )
+        for column in _columns():
+            batch.add_column(column)
 
 
 def downgrade() -> None:
     """Drop the three columns."""
     with op.batch_alter_table("sessions") as batch:
-        batch.drop_column("interrupted_s")
-        batch.drop_column("interruptions")
-        batch.drop_column("ending")
+        for column in reversed(_columns()):
+            batch.drop_column(column.name)
