@@ -17,7 +17,7 @@ from server.game.session.context import SessionContext
 from server.game.session.engine import GameSession
 from server.game.session.settings import InvalidAction, SessionSettings
 from server.game.session.state import Resume, check_start_line
-from server.game.trials.records import TrialStore
+from server.game.trials.records import TrialRecord, TrialStore
 from server.game.trials.writer import StoreWriter
 from server.library.loading import RhymeLibrary
 from server.library.poses import Pose
@@ -207,6 +207,11 @@ class SessionManager:
                 # Awaited before the session exists: its state writes, queued after, always
                 # find the row, and a refused row leaves nothing half-created here.
                 await asyncio.shield(written)
+            # A resumed session holds the trials it had: its score counts them, as the
+            # report does, and a verdict from before the interruption can still be changed.
+            earlier: list[TrialRecord] = []
+            if resumed_from is not None:
+                earlier = await asyncio.shield(self.writer.submit(self.trials.list, resumed_from))
             # Built once the row is there, knowing the devices as they are now.
             context = SessionContext(
                 session_id,
@@ -221,6 +226,7 @@ class SessionManager:
                 clearance=self.clearance,
                 on_snapshot=followed,
             )
+            context.records.extend(earlier)
             session = GameSession(
                 context,
                 claim=self._claim,

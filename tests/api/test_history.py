@@ -64,6 +64,8 @@ def test_an_interrupted_session_resumes_at_its_next_line_as_the_same_session(
         assert state["line_index"] == 2 and state["line"]["pose_id"] == "hands_on_shoulders"
         assert state["resumed_from"] == old and state["child_name"] == "Mila"
         assert state["session_id"] == old and state["trial_count"] == 2
+        # Its score counts the trials it had, as its report does (issue 28, point 6).
+        assert state["score"]["counts"]["skipped"] == 2
         assert client.post(f"/api/sessions/{old}/start").status_code == 200
         client.post(f"/api/sessions/{old}/skip")
         wait_state(client, old, lambda s: s["trial_count"] >= 3)
