@@ -202,6 +202,10 @@ def test_a_past_trial_is_corrected_with_a_reason_and_each_change_is_kept(
         ).status_code
         == 409
     )  # not played: the live session says
+    playing = client.post(
+        f"/api/history/{sid}/trials/2/verdict", json={"outcome": "incorrect", "reason": "x"}
+    )
+    assert playing.status_code == 409 and "in progress" in playing.json()["detail"]
     corrected = client.post(path, json={"outcome": "no_response", "reason": "she left"})
     assert corrected.status_code == 200, corrected.text
     assert corrected.json()["outcome"] == "no_response"

@@ -180,6 +180,10 @@ async def correct_verdict(
     except KeyError:
         live = None
     if live is not None:  # its trials are held in memory: the session changes its own
+        if live.snapshot().trial_index == index - 1:
+            raise HTTPException(
+                409, f"trial {index} is in progress: give its verdict from the dashboard"
+            )
         try:
             return await live.override(
                 body.outcome, me.name, trial=index - 1, reason=body.reason, stamp=stamp

@@ -188,9 +188,7 @@ def _override(
     if outcome not in OUTCOMES:
         raise InvalidAction(f"unknown outcome {outcome!r}: choose one of {', '.join(OUTCOMES)}")
     verdict: Outcome = outcome
-    in_progress = state.trial is not None and not state.line_done
-    live = in_progress and state.status in ("running", "paused")
-    current = state.trial.index if live and state.trial is not None else None
+    current = state.trial_in_progress
     if trial is None:
         trial = current if current is not None else (ctx.records[-1].index if ctx.records else None)
     if trial is None:

@@ -112,6 +112,14 @@ class SessionState:
     # When each device was lost (the session's clock), while it is.
     lost_at: dict[str, float] = field(default_factory=dict)
 
+    @property
+    def trial_in_progress(self) -> int | None:
+        """The number of the trial under way (what a verdict on it names), None between
+        trials or when the session does not play."""
+        if self.trial is None or self.line_done or self.status not in ("running", "paused"):
+            return None
+        return self.trial.index
+
     def goto(self, index: int) -> None:
         """Stand at the start of line ``index``: rung 0, no trial, nothing to praise."""
         self.line_index, self.rung, self.line_done = index, 0, False
@@ -215,9 +223,7 @@ def build_snapshot(
         alert=None if state.alert is None else Alert(**state.alert),
         trial_count=state.trial_count,
         score=_score(Tally.of(outcomes)),
-        trial_index=state.trial.index
-        if state.trial is not None and not state.line_done and state.status != "ended"
-        else None,
+        trial_index=state.trial_in_progress,
         # The attention-getters tried on the current line so far (server/game/session/getters.py).
         attention=list(state.trial.attention) if state.trial is not None else [],
         start_line=state.start_line,
