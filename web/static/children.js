@@ -25,6 +25,7 @@ function link(href, text) {
 function render() {
   const editing = form.elements.id.value;
   $("children-count").textContent = `(${children.length})`;
+  $("children-empty").hidden = children.length > 0;
   $("children").replaceChildren(...children.map((child) => {
     const tr = document.createElement("tr");
     tr.dataset.id = child.id;
