@@ -110,6 +110,11 @@ class AccountStore:
         """How many accounts exist."""
         return rows.count_accounts(self._sessions)
 
+    def one_time_pending(self) -> bool:
+        """Whether an account still waits for its one-time password to be changed (the
+        login page then speaks of it)."""
+        return rows.one_time_passwords(self._sessions) > 0
+
     def create(
         self,
         username: str,

@@ -45,6 +45,17 @@ def count_accounts(sessions: SessionFactory) -> int:
         return int(db.scalar(select(func.count()).select_from(Therapist)) or 0)
 
 
+def one_time_passwords(sessions: SessionFactory) -> int:
+    """How many active accounts still have a one-time password to change."""
+    with sessions() as db:
+        found = db.scalar(
+            select(func.count())
+            .select_from(Therapist)
+            .where(Therapist.must_change_password, Therapist.active)
+        )
+        return int(found or 0)
+
+
 def insert_account(
     sessions: SessionFactory,
     *,

@@ -110,6 +110,7 @@ def test_the_first_run_prints_a_one_time_password_to_replace(
     client, printed = first_run
     assert "First run: log in at" in printed and "username: admin" in printed
     password = printed.split("one-time password: ")[1].split()[0]
+    assert "one-time password the server printed" in client.get("/login").text
 
     response = _login(client, "admin", password)
     assert response.headers["location"] == "/account/password"  # type: ignore[attr-defined]
@@ -136,6 +137,9 @@ def test_the_first_run_prints_a_one_time_password_to_replace(
     assert page.status_code == 200 and 'id="setup"' in page.text
     client.cookies.clear()
     assert client.get("/api/sessions").status_code == 401
+    # Changed: the login page speaks of it no more (issue 28, point 9).
+    form = client.get("/login").text
+    assert "one-time password" not in form and "A forgotten password" in form
     assert _login(client, "admin", password).status_code == 401  # type: ignore[attr-defined]
     assert _login(client, "admin", new).headers["location"] == "/dashboard"  # type: ignore[attr-defined]
     assert client.get("/api/sessions").status_code == 200

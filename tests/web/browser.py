@@ -229,8 +229,8 @@ def start_from_form(page: Page, name: str) -> None:
 
 def stop_session(page: Page) -> None:
     """Click Stop session and confirm it in the dialog the dashboard asks."""
-    page.once("dialog", lambda dialog: dialog.accept())
     page.click("#commands [data-action=stop]")
+    page.click("#stop-session-end")
 
 
 def wait_until(page: Page, script: str, *, arg: object = None, timeout_ms: float = 30_000) -> None:

@@ -1,4 +1,5 @@
-"""Every page the app serves passes axe-core with no serious or critical violation (issue 21).
+"""Every page the app serves passes axe-core with no moderate, serious or critical violation
+(issues 21 and 28).
 
 axe-core (the copy bundled by axe-playwright-python) runs inside each page, in Debian's
 chromium, on one real server with the simulated robot speaking instantly: the login page
@@ -11,8 +12,8 @@ docs (our page around Swagger UI; see test_the_api_docs), and the child's tablet
 
 A failure lists each violation: its rule, impact, the elements it found, and axe's help.
 With COMPTINE_SCREENSHOT_DIR set, each checked page is saved as ``a11y-<page>.png``.
-Minor and moderate findings are printed (``pytest -s``) but do not fail the test: the
-"Done when" of issue 21 asks for no serious violation.
+Minor findings are printed (``pytest -s``) but do not fail the test; moderate ones do since
+issue 28 (the tablet's meta viewport, which forbade zooming, was one).
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ pytestmark = NEEDS_CHROMIUM
 # information (mypy --strict would refuse the import), and passing the context and options
 # as JSON arguments is exact where its class pastes Python reprs into the script.
 AXE_SCRIPT = (files("axe_playwright_python") / "axe.min.js").read_text(encoding="utf-8")
-FAILING = ("serious", "critical")
+FAILING = ("moderate", "serious", "critical")
 # WCAG 2.0/2.1/2.2 A and AA plus axe's best practices (landmarks, one main, headings...).
 AXE_OPTIONS = {
     "runOnly": {

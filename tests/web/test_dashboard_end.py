@@ -63,17 +63,15 @@ def test_ending_asks_first_and_an_ended_session_offers_its_report_not_its_contro
         "getComputedStyle(document.querySelector('[data-action=override-menu] kbd')).fontFamily"
     )
     assert "mono" not in kbd_font.lower(), kbd_font
-    # Point 4: one click is not enough; dismissing the question keeps the session.
-    asked: list[str] = []
-
-    def dismiss(dialog: object) -> None:
-        asked.append(dialog.message)  # type: ignore[attr-defined]
-        dialog.dismiss()  # type: ignore[attr-defined]
-
-    page.once("dialog", dismiss)
+    # Point 4: one click is not enough; keeping it keeps the session. The question is the
+    # page's own dialog, as the release's (issue 28, point 9), not the browser's confirm.
     page.click("#commands [data-action=stop]")
+    page.wait_for_selector("#stop-session-dialog[open]")
+    asked = page.locator("#stop-session-text").inner_text()
+    assert "End the session with Léa now?" in asked, asked
+    screenshot(page, "dashboard-stop-asks")
+    page.click("#stop-session-keep")
     page.wait_for_timeout(500)
-    assert asked and "End the session with Léa now?" in asked[0], asked
     assert page.locator("#session-status").inner_text() == "running"
     stop_session(page)
     page.wait_for_selector("#session-status:text-is('ended')", timeout=15_000)

@@ -73,6 +73,23 @@ function fillLanguages() {
   const rhyme = ui.rhymes.find((r) => r.id === $("rhyme-select").value);
   const langs = rhyme ? (rhyme.languages && rhyme.languages.length ? rhyme.languages : [rhyme.language]) : [];
   $("language-select").replaceChildren(...langs.map((l) => new Option(l, l)));
+  const child = ui.children && ui.children.get($("setup").child_id.value);
+  const own = child && child.preferred_language;
+  if (own && langs.includes(own)) $("language-select").value = own;
+  warnAboutRhyme(rhyme, child, langs);
+}
+
+// A rhyme the picked child would not understand, or one with too few lines to be a session,
+// is said before Start (the form still lets the therapist choose it).
+function warnAboutRhyme(rhyme, child, langs) {
+  const notes = [];
+  const own = child && child.preferred_language;
+  if (rhyme && own && !langs.includes(own)) {
+    notes.push(`${rhyme.title} is sung in ${langs.join(", ")}; ${child.display_name}'s language is ${own}.`);
+  }
+  if (rhyme && rhyme.line_count < 2) notes.push(`${rhyme.title} has ${rhyme.line_count} line only.`);
+  $("rhyme-warning").textContent = notes.join(" ");
+  $("rhyme-warning").hidden = notes.length === 0;
 }
 
 async function startSession(fields) {
@@ -127,10 +144,7 @@ $("child-select").addEventListener("change", () => {
   const timing = (name) => (child[name] === null ? form[name].defaultValue : child[name]);
   form.response_window_s.value = timing("response_window_s");
   form.hold_s.value = timing("hold_s");
-  const language = child.preferred_language;
-  if (language && [...$("language-select").options].some((o) => o.value === language)) {
-    $("language-select").value = language;
-  }
+  fillLanguages(); // the child's own language where the rhyme has it, a warning where not
 });
 
 // Sessions the server stopped mid-play: "Resume" makes the same session live again at its
@@ -399,7 +413,12 @@ function stopSession() {
   const left = s && typeof s.line_count === "number" && typeof s.line_index === "number"
     ? s.line_count - s.line_index : 0;
   const lines = left > 0 ? ` The ${left} line${left === 1 ? "" : "s"} not played yet will not be played.` : "";
-  if (window.confirm(`End the session${who} now?${lines} It cannot be resumed.`)) command("stop");
+  // A dialog of the page's own, as the release's: the browser's confirm looked like an error.
+  $("stop-session-text").textContent = `End the session${who} now?${lines} It cannot be resumed.`;
+  const dialog = $("stop-session-dialog");
+  dialog.returnValue = "";
+  dialog.addEventListener("close", () => { if (dialog.returnValue === "end") command("stop"); }, { once: true });
+  dialog.showModal();
 }
 
 // The trial the verdict row opens on with O: the one in progress, else the last recorded.
@@ -548,14 +567,16 @@ function onState(state) {
   const who = hidden ? "another therapist's child" : state.child_name;
   $("session-who").textContent = !active ? "No session."
     : hidden ? "A session with a child not shared with you: Pause and Stop still work."
-      : `${state.child_name} — ${state.rhyme_id} (${state.language})`;
+      : `${state.child_name} — ${state.rhyme_title || state.rhyme_id} (${state.language})`;
   const line = state.line || null;
   $("line-counter").textContent = lineText(state);
   $("bar-line").textContent = active ? `${who} · ${lineText(state, true)}` : "no session";
   $("line-words").textContent = line ? line.words : "";
   $("line-pose").textContent = line ? poseLabel(line.pose_id) : "—";
   const pic = $("line-picture");
-  pic.hidden = !(line && line.picture_url);
+  // An ended session shows no line any more: its last picture would read as the next one.
+  const over = state.status === "ended";
+  pic.hidden = over || !(line && line.picture_url);
   if (line && line.picture_url && pic.getAttribute("src") !== line.picture_url) pic.src = line.picture_url;
   pic.classList.toggle("highlight", Boolean(state.highlight));
   $("phase").textContent = finished(state) && state.status !== "ended"
@@ -580,6 +601,11 @@ function onState(state) {
   renderGlance();
   renderLikeness(state.likeness || null);
   if (active && !hidden && ui.trialsFor !== state.session_id) loadTrials(state.session_id);
+  // A new session's alerts start afresh: the earlier sessions' would pile up above them.
+  if (active && ui.alertsFor !== state.session_id) {
+    if (ui.alertsFor) $("alerts").replaceChildren();
+    ui.alertsFor = state.session_id;
+  }
   if (hidden) hideChild();
   // The last command's word ("Playing again: line 5") is stale once the session is over.
   const ended = state.status === "ended" && active;
@@ -607,7 +633,7 @@ function renderGlance() {
   }
   const score = active ? G.scoreText(s.score) : "—";
   const nextPose = s && s.next_line ? poseLabel(s.next_line.pose_id) : "";
-  const next = active && s.next_line
+  const next = active && s.status === "ended" ? "—" : active && s.next_line
     ? s.next_line.words + (nextPose !== s.next_line.words ? ` (${nextPose})` : "")
     : active && s.line ? "none: this is the last line" : "—";
   $("session-timer").textContent = timer;
@@ -755,7 +781,10 @@ function onAlert(alert) {
   time.dateTime = at.toISOString();
   time.textContent = formatTime(at);
   const kind = alertKindText(alert.kind);
-  li.append(time, `${kind ? kind + ": " : ""}${alert.message || ""}`);
+  // "Emergency stop: Emergency stop: ..." when the message names its kind already.
+  const message = String(alert.message || "");
+  const named = kind && message.toLowerCase().startsWith(kind.toLowerCase());
+  li.append(time, `${kind && !named ? kind + ": " : ""}${message}`);
   $("alerts").prepend(li);
   while ($("alerts").children.length > 50) $("alerts").lastChild.remove();
 }

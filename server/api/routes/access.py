@@ -35,6 +35,7 @@ from server.config import Settings
 from server.deps import (
     AccountsDep,
     LoginGateDep,
+    MaybeAccountsDep,
     PairingTokenDep,
     ServicesDep,
     SettingsDep,
@@ -68,17 +69,24 @@ def _client_key(request: Request) -> str:
 
 @router.get("/login", response_class=HTMLResponse, include_in_schema=False)
 def login_page(
-    request: Request, settings: SettingsDep, next: str = "/dashboard", error: str = ""
+    request: Request,
+    settings: SettingsDep,
+    accounts: MaybeAccountsDep,
+    next: str = "/dashboard",
+    error: str = "",
 ) -> HTMLResponse:
     """The login form."""
-    context = {"next": _safe_next(next), "error": error[:200], **_login_hints(settings)}
+    hints = _login_hints(settings, accounts)
+    context = {"next": _safe_next(next), "error": error[:200], **hints}
     return templates.TemplateResponse(request, "login.html", context)
 
 
-def _login_hints(settings: Settings) -> dict[str, bool]:
-    """Whether the form speaks of the first run's one-time password: not when the first
-    account's password was set in the settings (COMPTINE_ADMIN_PASSWORD), none was printed."""
-    return {"one_time_hint": settings.admin_password is None}
+def _login_hints(settings: Settings, accounts: AccountStore | None) -> dict[str, bool]:
+    """Whether the form speaks of the first run's one-time password (blocking: a read): only
+    while one waits to be changed, and never when the first account's password was set in
+    the settings (COMPTINE_ADMIN_PASSWORD: none was printed)."""
+    pending = accounts is not None and accounts.one_time_pending()
+    return {"one_time_hint": settings.admin_password is None and pending}
 
 
 @router.post("/login", include_in_schema=False, response_model=None)
@@ -113,7 +121,7 @@ def login(
                 "next": target,
                 "error": "Wrong username or password.",
                 "username": username,
-                **_login_hints(logins.settings),
+                **_login_hints(logins.settings, logins.accounts),
             }
             return templates.TemplateResponse(request, "login.html", context, status_code=401)
     throttle.succeeded(*keys)

@@ -366,10 +366,13 @@ def personalise_page(
         {"id": pid, "label": p.label(language), "picture_url": p.pictogram}
         for pid, p in _static_poses(library).items()
     ]
+    # Movements are recognised from their motion, not from held samples: named, not listed.
+    movements = [p.label(language) for p in library.poses.values() if p.kind != "static"]
     context = {
         "child_id": child_id,
         "child_name": name,
         "poses": poses,
+        "movements": movements,
         "target": TARGET_PER_POSE,
         "min_samples": DEFAULT_MIN_SAMPLES,
     }
