@@ -80,6 +80,9 @@ class Snapshot(_Part):
     rhyme_title: str | None = None
     language: str | None = None
     child_name: str | None = None
+    child_id: int | None = Field(
+        default=None, description="the child's record, when the session is filed under one"
+    )
     line_index: int | None = None
     line_count: int | None = None
     line: LineView | None = None

@@ -568,6 +568,10 @@ function onState(state) {
   $("session-who").textContent = !active ? "No session."
     : hidden ? "A session with a child not shared with you: Pause and Stop still work."
       : `${state.child_name} — ${state.rhyme_title || state.rhyme_id} (${state.language})`;
+  // The child's notes (what helps them), from their record, while their session is shown.
+  const record = !hidden && state.child_id != null && ui.children ? ui.children.get(String(state.child_id)) : null;
+  $("child-notes").textContent = record && record.notes ? `Notes: ${record.notes}` : "";
+  $("child-notes").hidden = !(record && record.notes);
   const line = state.line || null;
   $("line-counter").textContent = lineText(state);
   $("bar-line").textContent = active ? `${who} · ${lineText(state, true)}` : "no session";

@@ -204,6 +204,7 @@ def build_snapshot(
         rhyme_title=rhyme.title,
         language=language,
         child_name=settings.child_name,
+        child_id=settings.child_id,
         line_index=state.line_index,
         line_count=len(rhyme.lines),
         line=_line_view(rhyme, line, library, language),
