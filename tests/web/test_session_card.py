@@ -6,7 +6,14 @@ A real server (simulated robot at its real pace) and Debian's chromium at 1366x7
 
 from __future__ import annotations
 
-from tests.web.browser import NEEDS_CHROMIUM, admin_client, logged_in, screenshot, stop_session
+from tests.web.browser import (
+    NEEDS_CHROMIUM,
+    admin_client,
+    logged_in,
+    screenshot,
+    stop_session,
+    wait_until,
+)
 
 pytestmark = NEEDS_CHROMIUM
 
@@ -29,6 +36,18 @@ def test_the_card_names_the_rhyme_and_shows_the_childs_notes(paced_server: str) 
         notes = page.locator("#child-notes")
         notes.wait_for()
         assert notes.inner_text() == "Notes: likes the robot to wave first"
+        # The last trials are in the card, in view without scrolling to the log.
+        session = page.evaluate("ui.state.session_id")
+        wait_until(page, "() => ui.state.trial_index === 0")
+        ended = page.request.post(
+            f"{paced_server}/api/sessions/{session}/override",
+            data={"outcome": "prompted_correct", "trial": 0},
+            headers={"Origin": paced_server},
+        )
+        assert ended.status == 200, ended.text()
+        first = page.locator("#recent-trials li").first
+        first.wait_for(timeout=10_000)
+        assert first.inner_text() == "#1 · line 1 · Hands up: prompted correct"
         screenshot(page, "dashboard-child-notes")
         stop_session(page)
         page.wait_for_selector("#session-status:text-is('ended')", timeout=15_000)

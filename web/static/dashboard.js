@@ -803,6 +803,7 @@ async function loadTrials(id) {
   ui.trials.clear();
   trialRecords.clear();
   $("trials").replaceChildren();
+  renderRecentTrials();
   try {
     const trials = await api("GET", `/api/sessions/${id}/trials`);
     trials.forEach(onTrial);
@@ -848,6 +849,26 @@ function onTrial(trial) {
     if ((t.line_index ?? 0) === (trial.line_index ?? 0)) renderTrial(t);
   }
   renderGlance();
+  renderRecentTrials();
+}
+
+// The last three trials in the session card, newest first: in view during the session on a
+// small screen, where the trial log is below the fold.
+const RECENT_TRIALS = 3;
+
+function renderRecentTrials() {
+  const log = window.TrialLog;
+  const all = [...trialRecords.values()];
+  const recent = all.sort((a, b) => b.index - a.index).slice(0, RECENT_TRIALS);
+  $("recent-trials").hidden = recent.length === 0;
+  $("recent-trials").replaceChildren(...recent.map((trial) => {
+    const li = document.createElement("li");
+    const outcome = document.createElement("span");
+    outcome.className = `outcome outcome-${trial.outcome}`;
+    outcome.textContent = trial.outcome.replace(/_/g, " ");
+    li.append(`#${trial.index + 1} · line ${log.lineText(trial, all)} · ${poseLabel(trial.pose_id)}: `, outcome);
+    return li;
+  }));
 }
 
 // Each fix's sentence in the interface's language, English otherwise (the robot says it in
@@ -913,6 +934,13 @@ function hideChild() {
   $("obs-label").textContent = "—";
   $("obs-conf").textContent = "";
   renderScores(null);
+  if (ui.trialsFor !== null) {
+    ui.trialsFor = null; // loaded again if the child is shared meanwhile
+    ui.trials.clear();
+    trialRecords.clear();
+    $("trials").replaceChildren();
+    renderRecentTrials();
+  }
 }
 
 function drawSkeleton(obs) {
