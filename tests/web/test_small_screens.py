@@ -9,7 +9,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from tests.web.browser import NEEDS_CHROMIUM, admin_client, laptop_in, press, screenshot
+from tests.web.browser import (
+    NEEDS_CHROMIUM,
+    admin_client,
+    laptop_in,
+    press,
+    screenshot,
+    wait_until,
+)
 
 if TYPE_CHECKING:
     from playwright.sync_api import Browser, Page, ViewportSize
@@ -40,7 +47,18 @@ def test_the_dashboard_keeps_its_controls_in_one_row_on_a_small_laptop(
     # The header and the controls took 196 px of 600 before; the session keeps the rest.
     assert _bottom(page, "#topbar") <= 130, _bottom(page, "#topbar")
     screenshot(page, "dashboard-1024x600")
-    page.wait_for_selector("#trials tr", timeout=60_000)  # a trial, so the row opens on it
+    # A trial recorded, so the row opens on it: a script's verdict ends the first one (the
+    # simulated child may take the whole prompt ladder, minutes on a loaded machine).
+    wait_until(page, "() => ui.state.trial_index === 0")
+    session = page.evaluate("ui.state.session_id")
+    url = page.url.split("/dashboard")[0]
+    ended = page.request.post(
+        f"{url}/api/sessions/{session}/override",
+        data={"outcome": "prompted_correct", "trial": 0},
+        headers={"Origin": url},
+    )
+    assert ended.status == 200, ended.text()
+    page.wait_for_selector("#trials tr", timeout=20_000)
     press(page, "o")
     page.wait_for_selector("#override:visible")
     assert _bottom(page, "#topbar") <= 210, _bottom(page, "#topbar")  # 265 px before
