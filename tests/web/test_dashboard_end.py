@@ -122,6 +122,12 @@ def test_the_demo_has_a_report_too_and_one_start(tmp_path: Path) -> None:
         page.wait_for_selector("body[data-moment=ready]", timeout=20_000)
         starts = page.locator("button:visible", has_text=re.compile(r"^Start\b")).all_inner_texts()
         assert [s.split()[0] for s in starts] == ["Start", "Start"], starts  # bar, form
+        # Only the bar's stands out (issue 28, point 9: two blue Start buttons).
+        colours = page.evaluate(
+            "() => ['#commands [data-action=start]', '#start-session'].map("
+            "(s) => getComputedStyle(document.querySelector(s)).backgroundColor)"
+        )
+        assert colours[0] != colours[1], colours
         assert page.locator("#ready-hint").is_visible()  # the session card is in sight
         box = page.locator("#ready-hint").bounding_box()
         assert box is not None and box["y"] + box["height"] <= LAPTOP["height"], box
