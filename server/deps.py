@@ -22,6 +22,7 @@ from server.config import Settings
 from server.game.manager import SessionManager
 from server.game.session.engine import GameSession
 from server.game.trials.records import TrialStore
+from server.i18n.catalogue import LANGUAGES
 from server.library.loading import RhymeLibrary
 from server.pages.hub import Hub
 from server.personal.switch import ClassifierSwitch
@@ -119,3 +120,15 @@ async def get_session(session_id: str, manager: ManagerDep) -> GameSession:
 
 
 SessionDep = Annotated[GameSession, Depends(get_session)]
+
+
+async def get_page_language(
+    request: HTTPConnection, settings: Annotated[Settings, Depends(part("settings"))]
+) -> str:
+    """The language of a therapist's page: ``?lang=`` when the catalogues have it, else the
+    interface's (``COMPTINE_INTERFACE_LANGUAGE``)."""
+    asked = request.query_params.get("lang")
+    return asked if asked in LANGUAGES else settings.interface_language
+
+
+PageLanguageDep = Annotated[str, Depends(get_page_language)]

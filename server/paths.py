@@ -12,3 +12,4 @@ RHYMES_DIR = REPO_ROOT / "rhymes"
 WEB_DIR = REPO_ROOT / "web"
 SHARED_DATA_DIR = REPO_ROOT.parent / "shared" / "data"
 PICTOGRAMS_DIR = WEB_DIR / "static" / "pictograms"  # one per pose (scripts/make_pictograms.py)
+LOCALE_DIR = REPO_ROOT / "locale"  # the translation catalogues (server/i18n/catalogue.py)

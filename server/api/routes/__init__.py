@@ -26,10 +26,11 @@ from server.api.routes import (
     sharing,
     stop,
     tablet,
+    words,
     ws,
 )
 
-PUBLIC: tuple[ModuleType, ...] = (health, access, tablet, ws, favicon, stop)
+PUBLIC: tuple[ModuleType, ...] = (health, access, tablet, ws, favicon, stop, words)
 PROTECTED: tuple[ModuleType, ...] = (
     rhymes,
     poses,

@@ -7,7 +7,6 @@ from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, Form, HTTPException, Request
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
-from fastapi.templating import Jinja2Templates
 
 from server.api.guards.access import AdminDep
 from server.api.guards.credentials import (
@@ -27,6 +26,7 @@ from server.api.schemas.access import (
     TokenCreate,
     TokenCreated,
 )
+from server.api.templating import render
 from server.auth.accounts import AccountError, AccountStore, Principal, TokenInfo
 from server.auth.pairing_qr import qr_svg
 from server.auth.stop_pass import PASS_DAYS, STOP_COOKIE, STOP_COOKIE_PATH
@@ -36,13 +36,14 @@ from server.deps import (
     AccountsDep,
     LoginGateDep,
     MaybeAccountsDep,
+    PageLanguageDep,
     PairingTokenDep,
     ServicesDep,
     SettingsDep,
     StopPassesDep,
     ThrottleDep,
 )
-from server.paths import WEB_DIR
+from server.i18n.catalogue import translate as _t
 
 logger = logging.getLogger(__name__)
 
@@ -50,7 +51,6 @@ logger = logging.getLogger(__name__)
 router = APIRouter(tags=["access"])
 # Everything but the login form itself needs a therapist.
 protected = APIRouter(tags=["access"], dependencies=[Depends(require_therapist)])
-templates = Jinja2Templates(directory=WEB_DIR / "templates")
 
 
 def _safe_next(target: str) -> str:
@@ -72,13 +72,14 @@ def login_page(
     request: Request,
     settings: SettingsDep,
     accounts: MaybeAccountsDep,
+    language: PageLanguageDep,
     next: str = "/dashboard",
     error: str = "",
 ) -> HTMLResponse:
     """The login form."""
     hints = _login_hints(settings, accounts)
     context = {"next": _safe_next(next), "error": error[:200], **hints}
-    return templates.TemplateResponse(request, "login.html", context)
+    return render(request, "login.html", context, language=language)
 
 
 def _login_hints(settings: Settings, accounts: AccountStore | None) -> dict[str, bool]:
@@ -97,6 +98,7 @@ def login(
     throttle: ThrottleDep,
     username: Annotated[str, Form(max_length=60)],
     password: Annotated[str, Form(max_length=200)],
+    language: PageLanguageDep,
     next: Annotated[str, Form()] = "/dashboard",
 ) -> Response:
     """Check the password, then set the login cookie and go on to ``next``."""
@@ -107,11 +109,17 @@ def login(
     target = _safe_next(next)
     with gate.attempt(address, account) as admitted:
         if not admitted:
-            return _too_many(request, target, 1.0, "Another login is being checked: try again.")
+            return _too_many(
+                request,
+                target,
+                1.0,
+                _t(language, "Another login is being checked: try again."),
+                language,
+            )
         wait = throttle.retry_after(*keys)
         if wait > 0:
-            message = f"Too many failed logins: try again in {int(wait) + 1} s."
-            return _too_many(request, target, wait, message)
+            message = _t(language, "Too many failed logins: try again in {s} s.", s=int(wait) + 1)
+            return _too_many(request, target, wait, message, language)
         principal = gate.check(logins.accounts.authenticate, username, password)
         if principal is None:
             throttle.failed(*keys)
@@ -119,11 +127,11 @@ def login(
             # The username stays typed: only the password was wrong (or the name).
             context = {
                 "next": target,
-                "error": "Wrong username or password.",
+                "error": _t(language, "Wrong username or password."),
                 "username": username,
                 **_login_hints(logins.settings, logins.accounts),
             }
-            return templates.TemplateResponse(request, "login.html", context, status_code=401)
+            return render(request, "login.html", context, language=language, status_code=401)
     throttle.succeeded(*keys)
     if principal.must_change_password:
         target = "/account/password"
@@ -133,9 +141,9 @@ def login(
     return response
 
 
-def _too_many(request: Request, target: str, wait: float, message: str) -> Response:
+def _too_many(request: Request, target: str, wait: float, message: str, language: str) -> Response:
     context = {"next": target, "error": message}
-    refused = templates.TemplateResponse(request, "login.html", context, status_code=429)
+    refused = render(request, "login.html", context, language=language, status_code=429)
     refused.headers["Retry-After"] = str(int(wait) + 1)
     return refused
 
@@ -183,18 +191,22 @@ def logout(request: Request, accounts: AccountsDep, recheck: SocketRecheckDep) -
 
 @protected.get("/account", response_class=HTMLResponse, include_in_schema=False)
 def account_page(
-    request: Request, me: TherapistDep, settings: SettingsDep, token: PairingTokenDep
+    request: Request,
+    me: TherapistDep,
+    settings: SettingsDep,
+    token: PairingTokenDep,
+    language: PageLanguageDep,
 ) -> HTMLResponse:
     """The account page: password, API tokens, the tablet's pairing link."""
     context = {"me": me, "pairing": _pairing(settings, token)}
-    return templates.TemplateResponse(request, "account.html", context)
+    return render(request, "account.html", context, language=language)
 
 
 @protected.get("/account/password", response_class=HTMLResponse, include_in_schema=False)
-def password_page(request: Request, me: TherapistDep) -> HTMLResponse:
+def password_page(request: Request, me: TherapistDep, language: PageLanguageDep) -> HTMLResponse:
     """The form to choose a new password (required after a one-time password)."""
     context = {"me": me, "error": "", "invalid": ()}
-    return templates.TemplateResponse(request, "password.html", context)
+    return render(request, "password.html", context, language=language)
 
 
 # The form's fields, as the page names them: an error says which of them to fix.
@@ -212,6 +224,7 @@ def change_password_form(
     current_password: Annotated[str, Form(max_length=200)],
     new_password: Annotated[str, Form(max_length=200)],
     repeat_password: Annotated[str, Form(max_length=200)],
+    language: PageLanguageDep,
 ) -> Response:
     """Change the password from the form and go on to the dashboard: every other login of
     the account ends, this browser gets a new one (no second login with what was just
@@ -222,8 +235,8 @@ def change_password_form(
     else:
         refused = _change_password(logins.accounts, me, current_password, new_password)
     if refused:
-        context = {"me": me, "error": refused[0], "invalid": refused[1]}
-        return templates.TemplateResponse(request, "password.html", context, status_code=422)
+        context = {"me": me, "error": _t(language, refused[0]), "invalid": refused[1]}
+        return render(request, "password.html", context, language=language, status_code=422)
     response = RedirectResponse("/dashboard", status_code=303)
     logins.open(request, me.therapist_id, response)
     return response

@@ -19,9 +19,9 @@ from pathlib import Path
 from fastapi import APIRouter, FastAPI, Request
 from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
-from fastapi.templating import Jinja2Templates
 
-from server.paths import WEB_DIR
+from server.api.templating import render
+from server.deps import PageLanguageDep
 
 logger = logging.getLogger(__name__)
 
@@ -29,16 +29,15 @@ ASSETS_URL = "/static/api-docs"
 ASSETS_DIR = Path(str(files("fastapi_offline") / "static"))
 
 router = APIRouter(include_in_schema=False)
-templates = Jinja2Templates(directory=WEB_DIR / "templates")
 
 
 @router.get("/docs", response_class=HTMLResponse)
-async def swagger_ui(request: Request) -> HTMLResponse:
+async def swagger_ui(request: Request, language: PageLanguageDep) -> HTMLResponse:
     """The operations, read and tried from the page (Swagger UI)."""
     app = request.app
     # The templates name ASSETS_URL's files literally (tests/web check every script's source).
     context = {"title": app.title, "openapi_url": app.openapi_url}
-    return templates.TemplateResponse(request, "docs.html", context)
+    return render(request, "docs.html", context, language=language)
 
 
 def add_docs(app: FastAPI) -> None:

@@ -7,17 +7,15 @@ from datetime import date
 
 from fastapi import APIRouter, Request
 from fastapi.responses import HTMLResponse, RedirectResponse
-from fastapi.templating import Jinja2Templates
 
 from server.api.schemas.children import MAX_AGE_YEARS
-from server.deps import SettingsDep
+from server.api.templating import render
+from server.deps import PageLanguageDep, SettingsDep
 from server.game.prompting.prompts import LANGUAGE_NAMES, PROMPT_LEVELS
-from server.paths import WEB_DIR
 
 logger = logging.getLogger(__name__)
 
 router = APIRouter(include_in_schema=False)
-templates = Jinja2Templates(directory=WEB_DIR / "templates")
 
 
 @router.get("/")
@@ -27,7 +25,7 @@ def home() -> RedirectResponse:
 
 
 @router.get("/dashboard", response_class=HTMLResponse)
-def dashboard(request: Request, settings: SettingsDep) -> HTMLResponse:
+def dashboard(request: Request, settings: SettingsDep, language: PageLanguageDep) -> HTMLResponse:
     """The therapist's page."""
     context = {
         "allow_images": settings.allow_images,
@@ -36,13 +34,15 @@ def dashboard(request: Request, settings: SettingsDep) -> HTMLResponse:
         "response_window_s": settings.response_window_s,
         "hold_s": settings.hold_s,
         "prompt_levels": PROMPT_LEVELS,
-        "interface_language": settings.interface_language,
+        "interface_language": language,
     }
-    return templates.TemplateResponse(request, "dashboard.html", context)
+    return render(request, "dashboard.html", context, language=language)
 
 
 @router.get("/children", response_class=HTMLResponse)
-def children_page(request: Request, settings: SettingsDep) -> HTMLResponse:
+def children_page(
+    request: Request, settings: SettingsDep, language: PageLanguageDep
+) -> HTMLResponse:
     """The children's records: list, add, change a child's settings."""
     this_year = date.today().year
     context = {
@@ -53,4 +53,4 @@ def children_page(request: Request, settings: SettingsDep) -> HTMLResponse:
         "birth_year_min": this_year - MAX_AGE_YEARS,
         "birth_year_max": this_year,
     }
-    return templates.TemplateResponse(request, "children.html", context)
+    return render(request, "children.html", context, language=language)

@@ -16,7 +16,6 @@ from typing import Annotated, Any, TypeVar
 
 from fastapi import APIRouter, Body, Depends, HTTPException, Query, Request, Response
 from fastapi.responses import HTMLResponse
-from fastapi.templating import Jinja2Templates
 
 from server.api.guards.access import check_camera
 from server.api.guards.credentials import TherapistDep
@@ -32,11 +31,13 @@ from server.api.schemas.personalise import (
     SampleView,
     TrainRequest,
 )
+from server.api.templating import render
 from server.deps import (
     ClassifiersDep,
     LibraryDep,
     ManagerDep,
     MaybePipelineDep,
+    PageLanguageDep,
     SettingsDep,
     StoreDep,
 )
@@ -44,7 +45,6 @@ from server.game.prompting.prompts import phrase
 from server.game.session.settings import InvalidAction
 from server.library.loading import RhymeLibrary
 from server.library.poses import Pose
-from server.paths import WEB_DIR
 from server.personal import activation, models, samples
 from server.personal.models import ModelInfo
 from server.personal.samples import TARGET_PER_POSE, Sample
@@ -63,7 +63,6 @@ logger = logging.getLogger(__name__)
 
 router = APIRouter(tags=["personalise"])
 BASE = "/api/children/{child_id}"
-templates = Jinja2Templates(directory=WEB_DIR / "templates")
 NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "Unknown child or item"}}
 Route = TypeVar("Route", bound=Callable[..., Any])
 
@@ -355,13 +354,16 @@ def upload(
     "/children/{child_id}/personalise", response_class=HTMLResponse, include_in_schema=False
 )
 def personalise_page(
-    request: Request, child_id: Id, store: StoreDep, library: LibraryDep, manager: ManagerDep
+    request: Request,
+    child_id: Id,
+    store: StoreDep,
+    library: LibraryDep,
+    language: PageLanguageDep,
 ) -> HTMLResponse:
     """The therapist's page to record a child's samples and train their classifier."""
     name = child_name(store.sessions, child_id)
     if name is None:
         raise HTTPException(404, f"no child {child_id}")
-    language = manager.default_language()
     poses = [
         {"id": pid, "label": p.label(language), "picture_url": p.pictogram}
         for pid, p in _static_poses(library).items()
@@ -376,4 +378,4 @@ def personalise_page(
         "target": TARGET_PER_POSE,
         "min_samples": DEFAULT_MIN_SAMPLES,
     }
-    return templates.TemplateResponse(request, "personalise.html", context)
+    return render(request, "personalise.html", context, language=language)

@@ -21,13 +21,12 @@ from typing import Annotated, Any, TypeVar
 from fastapi import APIRouter, Depends, FastAPI, HTTPException, Query, Request, Response
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse, JSONResponse
-from fastapi.templating import Jinja2Templates
 
 from server.api.guards.access import AdminDep
 from server.api.params import Id
+from server.api.templating import render
 from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, SettingsDep
 from server.game.trials.score import SCORED_OUTCOMES
-from server.paths import WEB_DIR
 from server.reports.charts import CHART_NAMES, forget_charts, render_chart, warm_up
 from server.reports.export import child_document, child_trials_csv, session_trials_csv
 from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
@@ -60,7 +59,6 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
 # The app includes this router: its lifespan runs within the app's, after the services.
 router = APIRouter(lifespan=_lifespan)
 Route = TypeVar("Route", bound=Callable[..., Any])
-templates = Jinja2Templates(directory=WEB_DIR / "templates")
 
 LangQuery = Annotated[
     str | None, Query(pattern=r"^[a-z]{2}$", description="fr or en; the interface's by default")
@@ -251,9 +249,8 @@ def _page_route(path: str) -> Callable[[Route], Route]:
 
 def _render(request: Request, template: str, language: str, **context: Any) -> HTMLResponse:
     """A report page in ``language``: its template gets the words and the language too."""
-    return templates.TemplateResponse(
-        request, template, {"w": words(language), "language": language, **context}
-    )
+    context = {"w": words(language), **context}
+    return render(request, template, context, language=language)
 
 
 @_page_route("/reports/children/{child_id}")

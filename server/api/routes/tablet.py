@@ -7,16 +7,14 @@ import logging
 from fastapi import APIRouter, Request
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
-from fastapi.templating import Jinja2Templates
 
 from server.api.guards.credentials import TABLET_COOKIE, principal_of, tablet_paired
+from server.api.templating import render
 from server.deps import ManagerDep, MaybeAccountsDep, PairingTokenDep, StopPassesDep
-from server.paths import WEB_DIR
 
 logger = logging.getLogger(__name__)
 
 router = APIRouter(include_in_schema=False)
-templates = Jinja2Templates(directory=WEB_DIR / "templates")
 # A paired tablet stays paired for a year (until the token is rotated).
 PAIRING_MAX_AGE_S = 365 * 24 * 3600
 
@@ -52,6 +50,6 @@ async def tablet(
     language = manager.default_language()
     if not paired and await run_in_threadpool(principal_of, request, accounts, passes) is None:
         unpaired = {"language": language}
-        return templates.TemplateResponse(request, "unpaired.html", unpaired, status_code=403)
+        return render(request, "unpaired.html", unpaired, language=language, status_code=403)
     context = {"language": language, "show_robot": robot == 1}
-    return templates.TemplateResponse(request, "tablet.html", context)
+    return render(request, "tablet.html", context, language=language)
