@@ -33,8 +33,10 @@ from typing import TYPE_CHECKING, Any, Literal, cast
 
 from server.game.trials.records import CAUSES
 from server.game.trials.score import SCORED_OUTCOMES, Tally
+from server.i18n.catalogue import translate_plural
+from server.i18n.formats import date_text, number_text, time_text
 from server.reports.stats import ChildReport, PoseStats, SessionStats
-from server.reports.words import date_text, prompt_level_name, word
+from server.reports.words import prompt_level_name, word
 
 if TYPE_CHECKING:
     from matplotlib.artist import Artist
@@ -102,11 +104,6 @@ SHORT_LABEL_EM = 3.6
 # (and a cause's name, 26 at the most, stays on one line, whole to a search).
 LEGEND_WRAP = 26
 
-# Words only the charts use (the pages' words are in server/reports/words.py).
-_CHART_WORDS: dict[str, dict[str, str]] = {
-    "en": {"small_sample": "Small sample:\nfewer than {n} trials"},
-    "fr": {"small_sample": "Petit échantillon :\nmoins de {n} essais"},
-}
 
 # rcParams are global: one chart at a time (REST routes run in a thread pool).
 _LOCK = threading.Lock()
@@ -124,8 +121,15 @@ _RC = {
 }
 
 
-def _chart_word(key: str, language: str) -> str:
-    return _CHART_WORDS.get(language, _CHART_WORDS["en"])[key]
+def _small_sample(language: str) -> str:
+    """The legend of a bar drawn from too few trials to trust (the one word only the charts
+    use; the pages' words are in server/reports/words.py)."""
+    return translate_plural(
+        language,
+        "Small sample:\nfewer than {n} trial",
+        "Small sample:\nfewer than {n} trials",
+        SMALL_SAMPLE,
+    )
 
 
 def is_small_sample(scored: int) -> bool:
@@ -153,7 +157,7 @@ def session_label(
     ("n=8", for the charts whose marks carry no count), and without ``year`` the day without
     its year (the axis then says the year)."""
     mark = " ↻" if stats.interruptions else ""
-    label = f"{number}{mark}\n{date_text(stats.date, language, year=year)}\n{stats.date:%H:%M}"
+    label = f"{number}{mark}\n{date_text(stats.date, language, year=year)}\n{time_text(stats.date, language)}"
     return f"{label}\nn={stats.tally.scored}" if counted else label
 
 
@@ -255,7 +259,7 @@ def _legend(
                 edgecolor=FRAME_COLOUR,
                 linestyle="--",
                 linewidth=1.5,
-                label=_chart_word("small_sample", language).format(n=SMALL_SAMPLE),
+                label=_small_sample(language),
             )
         )
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
@@ -433,6 +437,7 @@ def _progress(fig: Figure, report: ChildReport, labels: Mapping[str, str], langu
         )
         bottom.set_ylim(0, max(v for _, v in known) * 1.25 + 0.5)
     bottom.set_ylabel(word("median_latency", language))
+    _local_numbers(bottom, language)
     _session_ticks(bottom, sessions, language, counted=True)
     bottom.set_xlim(-0.5, len(sessions) - 0.5)
     if hollow:
@@ -440,6 +445,15 @@ def _progress(fig: Figure, report: ChildReport, labels: Mapping[str, str], langu
     for ax in (top, bottom):
         ax.grid(axis="y", alpha=0.3)
         ax.spines[["top", "right"]].set_visible(False)
+
+
+def _local_numbers(ax: Axes, language: str) -> None:
+    """The y axis's numbers as ``language`` writes them (1,5 s in French, not 1.5)."""
+    from matplotlib.ticker import FuncFormatter
+
+    ax.yaxis.set_major_formatter(
+        FuncFormatter(lambda value, _: number_text(value, language, 0 if value % 1 == 0 else 1))
+    )
 
 
 def _small_point_legend(ax: Axes, language: str) -> None:
@@ -455,7 +469,7 @@ def _small_point_legend(ax: Axes, language: str) -> None:
         markeredgewidth=2.5,
         markerfacecolor="white",
         markeredgecolor=FRAME_COLOUR,
-        label=_chart_word("small_sample", language).format(n=SMALL_SAMPLE),
+        label=_small_sample(language),
     )
     ax.legend(handles=[handle], loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
 

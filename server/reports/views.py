@@ -7,6 +7,7 @@ from datetime import datetime
 from typing import Any
 
 from server.game.trials.score import Tally, close_percent
+from server.i18n.formats import moment_text
 from server.reports.stats import ChildReport, SessionStats
 from server.reports.words import (
     OUTCOME_SYMBOLS,
@@ -14,7 +15,6 @@ from server.reports.words import (
     cause_name,
     fix_text,
     how_it_ended,
-    moment_text,
     prompt_level_name,
     word,
 )

@@ -27,11 +27,12 @@ from server.api.params import Id
 from server.api.templating import render
 from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, SettingsDep
 from server.game.trials.score import SCORED_OUTCOMES
+from server.i18n.catalogue import LANGUAGES
 from server.reports.charts import CHART_NAMES, forget_charts, render_chart, warm_up
 from server.reports.export import child_document, child_trials_csv, session_trials_csv
 from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
 from server.reports.views import report_json, session_json
-from server.reports.words import LANGUAGES, OUTCOME_SYMBOLS, words
+from server.reports.words import OUTCOME_SYMBOLS, words
 from server.store.engine import DbSession, SessionFactory
 from server.store.erasure import ChildInPlay, erase_child
 from server.store.models import Child

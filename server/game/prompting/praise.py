@@ -6,29 +6,26 @@ import logging
 import random
 from dataclasses import dataclass
 
+from server.i18n.catalogue import N_, translate
 from server.library.loading import REWARD_PICTURE_URL
 
 logger = logging.getLogger(__name__)
 
-PRAISE: dict[str, dict[bool, tuple[str, ...]]] = {
-    "fr": {
-        True: (
-            "Bravo {name} ! Tu as réussi tout de suite !",
-            "Super, {name} ! Quelle belle réussite !",
-            "Excellent, {name} ! C'est parfait !",
-            "Génial, {name} ! Magnifique !",
-        ),
-        False: ("Bravo {name} !", "Très bien, {name} !", "C'est ça, {name} !", "Super, {name} !"),
-    },
-    "en": {
-        True: (
-            "Brilliant, {name}! You did it all by yourself!",
-            "Super, {name}! What a star!",
-            "Excellent, {name}! That's perfect!",
-            "Amazing, {name}! Well done!",
-        ),
-        False: ("Well done, {name}!", "Very good, {name}!", "That's it, {name}!", "Great, {name}!"),
-    },
+# The robot's praise, in English; each sentence is translated into the child's language (the
+# catalogue, locale/) when it is said.
+PRAISE: dict[bool, tuple[str, ...]] = {
+    True: (
+        N_("Brilliant, {name}! You did it all by yourself!"),
+        N_("Super, {name}! What a star!"),
+        N_("Excellent, {name}! That's perfect!"),
+        N_("Amazing, {name}! Well done!"),
+    ),
+    False: (
+        N_("Well done, {name}!"),
+        N_("Very good, {name}!"),
+        N_("That's it, {name}!"),
+        N_("Great, {name}!"),
+    ),
 }
 
 
@@ -54,7 +51,7 @@ class PraiseGiver:
 
     def praise(self, name: str, language: str, *, strong: bool) -> Praise:
         """Praise for a success; ``strong`` for an independent one."""
-        choices = [t for t in PRAISE.get(language, PRAISE["en"])[strong] if t != self._last]
+        choices = [t for t in PRAISE[strong] if t != self._last]
         template = self._rng.choice(choices)
         self._last = template
-        return Praise(template.format(name=name), REWARD_PICTURE_URL, strong)
+        return Praise(translate(language, template, name=name), REWARD_PICTURE_URL, strong)

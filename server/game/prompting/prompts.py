@@ -7,7 +7,7 @@ prompt. The ladder is bounded (``prompt_rungs``, default 3): after the last rung
 recorded and the game moves on, never an endless retry.
 
 :data:`PROMPT_LEVELS` is the one definition of the levels' numbers and names (as therapists
-name them, in French and English): the dashboard's ladder and trial table, the session
+name them; the catalogue translates them): the dashboard's ladder and trial table, the session
 settings' description and the reports all read it, so a level is called the same everywhere.
 Its number is the rung, the one :class:`~server.game.trials.records.TrialRecord` stores.
 
@@ -22,6 +22,8 @@ import logging
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Literal
 
+from server.i18n.catalogue import N_, translate
+
 if TYPE_CHECKING:
     from server.game.prompting.causes import Finding
 
@@ -32,37 +34,22 @@ LADDER: tuple[PromptKind, ...] = ("verbal", "gestural", "therapist")
 SLOW_SPEED = 0.6
 MAX_RUNGS = 5
 
-PHRASES: dict[str, dict[str, str]] = {
-    "fr": {
-        "invite": "À toi, {name} !",
-        "verbal": "Allez {name}, fais comme moi : {label} !",
-        "gestural": "Regarde bien, {name}. Je le refais doucement.",
-        "therapist": "On le fait ensemble, {name} ?",
-        "move_on": "Ce n'est pas grave, {name}. On continue !",
-        "recall": "{name}, où es-tu ? Viens jouer avec moi !",
-        "look_here": "{name}, regarde-moi !",
-        "wave": "Coucou {name} !",
-        "look": "{name}, regarde-moi ! Je te montre.",
-        "encourage": "Tu peux le faire, {name} ! Essaie avec moi.",
-        "intro": "Bonjour {name} ! On joue ensemble ? Regarde-moi bien.",
-        "go_on": "Re-bonjour {name} ! On continue la comptine. Regarde-moi bien.",
-        "outro": "C'est fini, {name}. Merci, au revoir !",
-    },
-    "en": {
-        "invite": "Your turn, {name}!",
-        "verbal": "Come on {name}, do like me: {label}!",
-        "gestural": "Watch carefully, {name}. I'll do it again, slowly.",
-        "therapist": "Shall we do it together, {name}?",
-        "move_on": "That's all right, {name}. Let's go on!",
-        "recall": "{name}, where are you? Come and play with me!",
-        "look_here": "{name}, look at me!",
-        "wave": "Hello {name}!",
-        "look": "{name}, look at me! I'll show you.",
-        "encourage": "You can do it, {name}! Try with me.",
-        "intro": "Hello {name}! Shall we play together? Watch me.",
-        "go_on": "Hello again, {name}! Let's go on with the rhyme. Watch me.",
-        "outro": "All done, {name}. Thank you, goodbye!",
-    },
+# The robot's sentences by what they are for, in English; :func:`phrase` says them in the
+# child's language (the catalogue, locale/).
+PHRASES: dict[str, str] = {
+    "invite": N_("Your turn, {name}!"),
+    "verbal": N_("Come on {name}, do like me: {label}!"),
+    "gestural": N_("Watch carefully, {name}. I'll do it again, slowly."),
+    "therapist": N_("Shall we do it together, {name}?"),
+    "move_on": N_("That's all right, {name}. Let's go on!"),
+    "recall": N_("{name}, where are you? Come and play with me!"),
+    "look_here": N_("{name}, look at me!"),
+    "wave": N_("Hello {name}!"),
+    "look": N_("{name}, look at me! I'll show you."),
+    "encourage": N_("You can do it, {name}! Try with me."),
+    "intro": N_("Hello {name}! Shall we play together? Watch me."),
+    "go_on": N_("Hello again, {name}! Let's go on with the rhyme. Watch me."),
+    "outro": N_("All done, {name}. Thank you, goodbye!"),
 }
 
 
@@ -73,53 +60,38 @@ class PromptLevel:
     Attributes:
         number: the rung (0 independent), as trial records store it.
         kind: the prompt given at this level.
-        names: its name per language ("en", "fr").
-        means: what the robot (or the therapist) does at this level, per language.
+        english_name: its name, in English (:meth:`name` translates it).
+        english_meaning: what the robot (or the therapist) does at this level, in English.
     """
 
     number: int
     kind: PromptKind
-    names: dict[str, str]
-    means: dict[str, str]
+    english_name: str
+    english_meaning: str
 
     def name(self, language: str = "en") -> str:
-        """The level's name in ``language`` (English when there is none)."""
-        return self.names.get(language, self.names["en"])
+        """The level's name in ``language`` (English when the catalogues lack it)."""
+        return translate(language, self.english_name)
+
+    def meaning(self, language: str = "en") -> str:
+        """What is done at this level, in ``language``."""
+        return translate(language, self.english_meaning)
 
 
 PROMPT_LEVELS: tuple[PromptLevel, ...] = (
-    PromptLevel(
-        0,
-        "independent",
-        {"en": "independent", "fr": "autonome"},
-        {
-            "en": "the robot shows the line once and waits",
-            "fr": "le robot montre la ligne une fois et attend",
-        },
-    ),
-    PromptLevel(
-        1,
-        "verbal",
-        {"en": "verbal", "fr": "verbale"},
-        {"en": "the robot asks again", "fr": "le robot redemande"},
-    ),
+    PromptLevel(0, "independent", N_("independent"), N_("the robot shows the line once and waits")),
+    PromptLevel(1, "verbal", N_("verbal"), N_("the robot asks again")),
     PromptLevel(
         2,
         "gestural",
-        {"en": "gestural", "fr": "gestuelle"},
-        {
-            "en": "the robot shows it again slowly, picture highlighted",
-            "fr": "le robot remontre lentement, image en évidence",
-        },
+        N_("gestural"),
+        N_("the robot shows it again slowly, picture highlighted"),
     ),
     PromptLevel(
         3,
         "therapist",
-        {"en": "model / physical", "fr": "modèle / physique"},
-        {
-            "en": "the therapist models the pose or guides the child",
-            "fr": "le thérapeute montre la posture ou guide l'enfant",
-        },
+        N_("model / physical"),
+        N_("the therapist models the pose or guides the child"),
     ),
 )
 
@@ -147,14 +119,13 @@ def rungs_description() -> str:
     return f"prompts after the independent try (levels: {levels})"
 
 
-# The languages the robot speaks (those of PHRASES), by their own names.
+# The languages the robot speaks (those of the catalogues), by their own names.
 LANGUAGE_NAMES: dict[str, str] = {"fr": "Français", "en": "English"}
 
 
 def phrase(key: str, language: str, **values: str) -> str:
     """A robot sentence in ``language`` (English when there is none), filled in."""
-    table = PHRASES.get(language, PHRASES["en"])
-    return table[key].format(**values)
+    return translate(language, PHRASES[key], **values)
 
 
 @dataclass(frozen=True)

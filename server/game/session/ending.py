@@ -13,6 +13,7 @@ from collections.abc import Iterable
 from typing import Literal
 
 from server.game.trials.records import TrialRecord
+from server.i18n.catalogue import N_, translate, translate_plural
 
 Ending = Literal["complete", "tried", "stopped"]
 ENDINGS: tuple[Ending, ...] = ("complete", "tried", "stopped")
@@ -22,16 +23,8 @@ CORRECT = frozenset({"independent_correct", "prompted_correct"})
 # was done right; below it the goodbye thanks the child for what was done instead.
 PRAISED_SHARE = 0.5
 
-FAREWELLS: dict[str, dict[str, str]] = {
-    "fr": {
-        "tried_some": "C'est fini, {name}. Tu as fait {count} geste{s} avec moi. Merci, au revoir !",
-        "tried_none": "C'est fini pour aujourd'hui, {name}. Merci d'être venu jouer. Au revoir !",
-    },
-    "en": {
-        "tried_some": "All done, {name}. You did {count} gesture{s} with me. Thank you, goodbye!",
-        "tried_none": "That's all for today, {name}. Thank you for coming to play. Goodbye!",
-    },
-}
+# The robot's goodbyes when the rhyme's own does not fit, in English (the catalogue translates).
+_TRIED_NONE = N_("That's all for today, {name}. Thank you for coming to play. Goodbye!")
 
 
 def correct_lines(records: Iterable[TrialRecord]) -> set[int]:
@@ -56,7 +49,12 @@ def farewell(ending: Ending, *, outro: str, language: str, name: str, correct: i
     ``stopped`` sessions get no goodbye from the robot and are not asked for one)."""
     if ending == "complete":
         return outro
-    table = FAREWELLS.get(language, FAREWELLS["en"])
     if correct == 0:
-        return table["tried_none"].format(name=name)
-    return table["tried_some"].format(name=name, count=correct, s="" if correct == 1 else "s")
+        return translate(language, _TRIED_NONE, name=name)
+    return translate_plural(
+        language,
+        "All done, {name}. You did {n} gesture with me. Thank you, goodbye!",
+        "All done, {name}. You did {n} gestures with me. Thank you, goodbye!",
+        correct,
+        name=name,
+    )
