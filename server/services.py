@@ -325,7 +325,9 @@ def _open_camera(
         load_estimator=lambda: load_estimator(settings.estimator),
         on_connection=manager.set_camera_connected,
         # Who the child is (chosen, picked, lost, re-acquired): the dashboard's alerts.
-        on_alert=lambda kind, message: services.hub.publish("alert", alert_payload(kind, message)),
+        on_alert=lambda kind, message, values: services.hub.publish(
+            "alert", alert_payload(kind, message, values)
+        ),
         allow_images=settings.allow_images,
         # The robot's camera (``naoqi``) is the driven robot's: handed over, not looked up.
         robot_target=backend.target if isinstance(backend, ReachedOverNaoqi) else None,

@@ -39,11 +39,19 @@ class Timer(_Part):
     )
 
 
+class AlertWords(_Part):
+    """An alert's sentence as written, for a page to translate (its catalogue has it)."""
+
+    text: str = Field(description="the English sentence with its {placeholders}")
+    values: dict[str, str] = Field(default_factory=dict, description="what fills them in")
+
+
 class Alert(_Part):
     """The dashboard's current alert."""
 
     kind: str = Field(description="a short machine name, e.g. heading_unknown")
-    message: str
+    message: str = Field(description="the sentence, in English, filled in")
+    words: AlertWords | None = None
 
 
 class LiveLikeness(_Part):

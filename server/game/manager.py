@@ -19,6 +19,7 @@ from server.game.session.settings import InvalidAction, SessionSettings
 from server.game.session.state import Resume, check_start_line
 from server.game.trials.records import TrialRecord, TrialStore
 from server.game.trials.writer import StoreWriter
+from server.i18n.catalogue import N_
 from server.library.loading import RhymeLibrary
 from server.library.poses import Pose
 from server.library.rhymes import Rhyme
@@ -441,19 +442,20 @@ class SessionManager:
                 # stop's own thread.
                 report = await asyncio.wrap_future(self.robot.stop_now(reason))
                 if report.acknowledged:
-                    text = stop_message(self.robot.stop_reason)
-                    self._publish("alert", alert_payload("emergency_stop", text))
+                    text, values = stop_message(self.robot.stop_reason)
+                    self._publish("alert", alert_payload("emergency_stop", text, values))
                 else:
-                    text = f"Robot unreachable: stop it by hand ({report.message})."
-                    self._publish("alert", alert_payload("robot_unreachable", text))
+                    text = N_("Robot unreachable: stop it by hand ({error}).")
+                    values = {"error": report.message}
+                    self._publish("alert", alert_payload("robot_unreachable", text, values))
             unsaved = self.robot.stop_unsaved
             if unsaved:
-                text = (
-                    f"The emergency stop could not be written to disk ({unsaved}): it holds now, "
+                text = N_(
+                    "The emergency stop could not be written to disk ({error}): it holds now, "
                     "but a restart would lose it, and it cannot be released until the data "
                     "folder can be written. Keep the robot stopped and call for help."
                 )
-                self._publish("alert", alert_payload("stop_not_kept", text))
+                self._publish("alert", alert_payload("stop_not_kept", text, {"error": unsaved}))
             return report
         finally:
             self._stops.discard(in_flight)

@@ -68,7 +68,6 @@ _WORDS: dict[str, str] = {
     "erase_mismatch": N_(
         "That is not this child's code: type it exactly as it is written above the report."
     ),
-    "overridden": N_("changed by"),
     "pending": N_("in progress"),
     "correct_verdict": N_("Correct"),
     "correct_title": N_("Correct the verdict of trial {n}"),
@@ -87,7 +86,6 @@ _WORDS: dict[str, str] = {
     "ended_tried": N_("played to the end (few lines right)"),
     "ended_stopped": N_("stopped at line {n} of {m}"),
     "interrupted_at": N_("interrupted at line {n} of {m}"),
-    "resumed": N_("resumed after {k} interruption(s), {t} waiting"),
     "resumed_mark": N_("↻ resumed after an interruption"),
     "cause_absent": N_("not in view"),
     "cause_inattentive": N_("looking away"),
@@ -103,7 +101,6 @@ _WORDS: dict[str, str] = {
     "similarity_axis": N_("Mean similarity (%)"),
     "n_of_m": N_("{n} of {m}"),
     "trials_skipped": N_("{n}, of which {k} skipped"),
-    "paused": N_("paused"),
     "cause": N_("Why"),
     "similarity": N_("How close"),
     "fix": N_("To improve"),

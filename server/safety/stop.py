@@ -31,6 +31,8 @@ from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
 
+from server.i18n.catalogue import N_
+
 logger = logging.getLogger(__name__)
 
 LATCH_FILE = "robot-stop.json"
@@ -40,10 +42,19 @@ PRESSED = "the emergency stop was pressed"
 UNKNOWN_REASON = "the emergency stop was latched before the server restarted"
 
 
-def stop_message(reason: str) -> str:
-    """The therapist's sentence for a latched stop, with its reason unless it was pressed."""
-    why = "" if reason in ("", PRESSED) else f" ({reason})"
-    return f"Emergency stop{why}: the robot is stopped and stays stopped until you release it."
+def stop_message(reason: str) -> tuple[str, dict[str, object]]:
+    """The therapist's sentence for a latched stop, with its reason unless it was pressed:
+    the English sentence (marked for the catalogue) and its values."""
+    if reason in ("", PRESSED):
+        return N_(
+            "Emergency stop: the robot is stopped and stays stopped until you release it."
+        ), {}
+    return (
+        N_(
+            "Emergency stop ({reason}): the robot is stopped and stays stopped until you release it."
+        ),
+        {"reason": reason},
+    )
 
 
 class StopLatch:

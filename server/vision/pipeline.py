@@ -82,7 +82,7 @@ class PosePipeline:
         loop: asyncio.AbstractEventLoop,
         *,
         on_connection: Callable[[bool], None] | None = None,
-        on_alert: Callable[[str, str], None] | None = None,
+        on_alert: Callable[[str, str, dict[str, object]], None] | None = None,
         allow_preview: bool = False,
     ) -> None:
         """Args:
@@ -277,9 +277,9 @@ class PosePipeline:
                 self._image_size,
             )
             for notice in notices:
-                logger.info("child: %s", notice.message)
+                logger.info("child: %s", notice.text)
                 if self._on_alert is not None:
-                    self._hand_over(self._on_alert, notice.kind, notice.message)
+                    self._hand_over(self._on_alert, notice.kind, notice.message, notice.values)
             self._hand_over(self._on_observation, obs)
 
 
@@ -291,7 +291,7 @@ def open_pipeline(
     loop: asyncio.AbstractEventLoop,
     load_estimator: Callable[[], Estimator] | None = None,
     on_connection: Callable[[bool], None] | None = None,
-    on_alert: Callable[[str, str], None] | None = None,
+    on_alert: Callable[[str, str, dict[str, object]], None] | None = None,
     allow_images: bool = False,
     fps: float = 15.0,
     seed: int = 0,

@@ -15,7 +15,8 @@ from tests.auth.test_stop_door import log_in
 from tests.conftest import services_of
 
 # What a stranger on the clinic's network may reach: the health check, the login form, the
-# API's documentation, and the tablet page (which answers "not paired" without its token).
+# API's documentation, the tablet page (which answers "not paired" without its token), and the
+# catalogue's words the login page reads (no secret: the same for everyone).
 PUBLIC = {
     ("GET", "/api/health"),
     ("GET", "/login"),
@@ -24,6 +25,7 @@ PUBLIC = {
     ("GET", "/docs"),
     ("GET", "/openapi.json"),
     ("GET", "/favicon.ico"),  # the site's icon, which the login page shows too
+    ("GET", "/words/{language}.js"),
 }
 
 

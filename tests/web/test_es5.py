@@ -85,18 +85,32 @@ def tablet_scripts(client: TestClient) -> list[str]:
     return re.findall(r'<script[^>]*\ssrc="/static/([^"]+\.js)"', page.text)
 
 
+def word_scripts(client: TestClient) -> list[str]:
+    """The catalogue scripts (/words/<language>.js) the rendered tablet page loads."""
+    page = client.get("/tablet")
+    return re.findall(r'<script[^>]*\ssrc="(/words/[a-z]+\.js)"', page.text)
+
+
 def test_tablet_loads_scripts_and_only_local_ones(client: TestClient) -> None:
     page = client.get("/tablet").text
     scripts = tablet_scripts(client)
-    assert "tablet.js" in scripts
+    assert "tablet.js" in scripts and "words.js" in scripts
     # Inline or remote scripts would escape the check below.
-    assert len(re.findall(r"<script", page)) == len(scripts)
+    assert len(re.findall(r"<script", page)) == len(scripts) + len(word_scripts(client))
 
 
 def test_every_tablet_script_is_es5(client: TestClient) -> None:
     for name in tablet_scripts(client):
         source = (WEB_DIR / "static" / name).read_text(encoding="utf-8")
         assert es5_violations(source) == [], name
+
+
+@pytest.mark.parametrize("language", ["en", "fr"])
+def test_the_catalogue_the_tablet_reads_is_es5(client: TestClient, language: str) -> None:
+    assert word_scripts(client), "the tablet loads its words"
+    served = client.get(f"/words/{language}.js")
+    assert served.status_code == 200
+    assert es5_violations(served.text) == [], language
 
 
 @pytest.mark.parametrize(

@@ -14,14 +14,14 @@ async function loadTokens() {
   tokenTable.replaceChildren(
     ...tokens.map((t) => {
       const tr = document.createElement("tr");
-      const when = (iso) => (iso ? formatWhen(iso) : "never");
+      const when = (iso) => (iso ? formatWhen(iso) : _("never"));
       tr.append(cell(t.name), cell(`${t.prefix}…`), cell(when(t.created_at)), cell(when(t.last_used_at)));
       const action = document.createElement("td");
       if (t.revoked) {
-        action.textContent = "revoked";
+        action.textContent = _("revoked");
       } else {
         const button = document.createElement("button");
-        button.textContent = "Revoke";
+        button.textContent = _("Revoke");
         button.onclick = async () => {
           await api("DELETE", `/api/auth/tokens/${t.id}`);
           await loadTokens();
@@ -71,7 +71,7 @@ async function copyPairing() {
   if (navigator.clipboard && window.isSecureContext) {
     try {
       await navigator.clipboard.writeText(url);
-      sayCopied("Copied", "done");
+      sayCopied(_("Copied"), "done");
       return;
     } catch (err) {
       // Refused (no permission, page not focused): fall back to the selection below.
@@ -88,19 +88,19 @@ async function copyPairing() {
   } catch (err) {
     copied = false;
   }
-  if (copied) sayCopied("Copied", "done");
-  else sayCopied("The address is selected: press Ctrl+C to copy it.", "fallback");
+  if (copied) sayCopied(_("Copied"), "done");
+  else sayCopied(_("The address is selected: press Ctrl+C to copy it."), "fallback");
 }
 
 document.getElementById("copy-pairing").addEventListener("click", copyPairing);
 
 // Only an admin's page has the button (server/auth/roles.py).
 document.getElementById("rotate-pairing")?.addEventListener("click", async () => {
-  if (!confirm("The tablet paired now will stop showing the game until it opens the new address. Go on?")) {
+  if (!confirm(_("The tablet paired now will stop showing the game until it opens the new address. Go on?"))) {
     return;
   }
   showPairing(await api("POST", "/api/auth/pairing"));
-  sayCopied("New address made: the old one no longer pairs.", "done");
+  sayCopied(_("New address made: the old one no longer pairs."), "done");
 });
 
 loadTokens();

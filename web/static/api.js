@@ -1,6 +1,13 @@
 // The REST helper of the therapist's pages (modern JS: not loaded by the tablet).
 "use strict";
 
+// The words come from words.js (web/templates/_words.html, loaded first); on a page that does
+// not load it, the English words, their {placeholders} filled in.
+if (typeof window._ !== "function") {
+  window._ = (message, values) =>
+    message.replace(/\{(\w+)\}/g, (whole, name) => (values && name in values ? String(values[name]) : whole));
+}
+
 /**
  * Call the API with the page's login cookie; JSON in and out.
  * @param {string} method
@@ -32,21 +39,46 @@ async function api(method, path, data) {
 function reason(json) {
   if (!json || json.detail === undefined) return "";
   if (typeof json.detail === "string") return json.detail;
-  if (Array.isArray(json.detail)) return json.detail.map(fieldReason).join("; ");
+  if (Array.isArray(json.detail)) return json.detail.map(fieldReason).join(_("; "));
   return JSON.stringify(json.detail);
 }
 
-function fieldReason(d) {
-  const field = String((d.loc || []).slice(-1)[0] ?? "").replace(/_/g, " ");
-  let msg = String(d.msg || "").replace(/^(Value|Assertion) error, /, "");
-  msg = msg.replace(new RegExp(`^${field} `, "i"), ""); // "Birth year: birth year must..."
-  const named = field ? `${field[0].toUpperCase()}${field.slice(1)}: ` : "";
-  return `${named}${msg}`;
+// The fields the pages' forms send, named as the forms' labels name them; another field is
+// named from its code name ("pose_id": "Pose id").
+function fieldLabel(field) {
+  const labels = {
+    display_name: _("Display name"),
+    code: _("Code"),
+    birth_year: _("Birth year"),
+    notes: _("Notes"),
+    preferred_language: _("Language"),
+    response_window_s: _("Response window (s)"),
+    hold_s: _("Hold (s)"),
+    username: _("Username"),
+    name: _("Name"),
+    pose_id: _("Pose"),
+    current_password: _("Current password"),
+    new_password: _("New password"),
+  };
+  if (Object.hasOwn(labels, field)) return labels[field];
+  const words = field.replace(/_/g, " ");
+  return words ? `${words[0].toUpperCase()}${words.slice(1)}` : "";
 }
 
-/** A moment as every page writes it, in this computer's time: "2026-12-22 14:05". */
+function fieldReason(d) {
+  const code = String((d.loc || []).slice(-1)[0] ?? "");
+  const field = code.replace(/_/g, " ");
+  let msg = String(d.msg || "").replace(/^(Value|Assertion) error, /, "");
+  if (field) msg = msg.replace(new RegExp(`^${field} `, "i"), ""); // "Birth year: birth year must..."
+  const label = code ? fieldLabel(code) : "";
+  return label ? _("{field}: {reason}", { field: label, reason: msg }) : msg;
+}
+
+/** A moment as every page writes it, in this computer's time: "2026-12-22 14:05" in English,
+ * as the page's language writes it otherwise ("22/12/2026 14:05" in French). */
 function formatWhen(value) {
   const d = value instanceof Date ? value : new Date(value);
+  if (window.Words && Words.language !== "en") return Words.dateTime(d);
   const two = (n) => String(n).padStart(2, "0");
   return `${d.getFullYear()}-${two(d.getMonth() + 1)}-${two(d.getDate())} ${two(d.getHours())}:${two(d.getMinutes())}`;
 }
@@ -54,6 +86,7 @@ function formatWhen(value) {
 /** A time of today, to the second: "14:05:09". */
 function formatTime(value) {
   const d = value instanceof Date ? value : new Date(value);
+  if (window.Words && Words.language !== "en") return Words.time(d);
   const two = (n) => String(n).padStart(2, "0");
   return `${two(d.getHours())}:${two(d.getMinutes())}:${two(d.getSeconds())}`;
 }

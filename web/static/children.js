@@ -15,6 +15,14 @@ function cell(text) {
   return td;
 }
 
+// A number of seconds as the page's language writes it, with the decimals it has (8, 0,5).
+function seconds(value) {
+  if (value === null || value === undefined || value === "") return "";
+  const n = Number(value);
+  if (!Number.isFinite(n)) return String(value);
+  return Words.number(n, (String(n).split(".")[1] || "").length);
+}
+
 function link(href, text) {
   const a = document.createElement("a");
   a.href = href;
@@ -33,18 +41,18 @@ function render() {
     const last = child.last_session_at ? formatWhen(child.last_session_at) : "";
     tr.append(
       cell(child.code), cell(child.display_name), cell(child.birth_year),
-      cell(child.preferred_language), cell(child.response_window_s), cell(child.hold_s),
+      cell(child.preferred_language), cell(seconds(child.response_window_s)), cell(seconds(child.hold_s)),
       cell(child.session_count), cell(last),
     );
     const actions = document.createElement("td");
     actions.className = "actions";
     const edit = document.createElement("button");
     edit.type = "button";
-    edit.textContent = "Edit";
+    edit.textContent = _("Edit");
     edit.addEventListener("click", () => startEdit(child));
     actions.append(
-      link(`/reports/children/${child.id}`, "Report"),
-      link(`/children/${child.id}/personalise`, "Personalise"),
+      link(`/reports/children/${child.id}`, _("Report")),
+      link(`/children/${child.id}/personalise`, _("Personalise")),
       edit,
     );
     tr.append(actions);
@@ -70,8 +78,8 @@ function startEdit(child) {
     const value = child[name];
     form.elements[name].value = value === null || value === undefined ? "" : value;
   }
-  $("form-title").textContent = `Edit ${child.display_name} (${child.code})`;
-  $("save-child").textContent = "Save changes";
+  $("form-title").textContent = _("Edit {name} ({code})", { name: child.display_name, code: child.code });
+  $("save-child").textContent = _("Save changes");
   $("cancel-edit").hidden = false;
   $("form-error").textContent = "";
   render();
@@ -99,7 +107,7 @@ function renderShares(grants) {
   if (!grants.length) {
     const none = document.createElement("li");
     none.className = "muted";
-    none.textContent = "Nobody else yet.";
+    none.textContent = _("Nobody else yet.");
     $("shared-list").replaceChildren(none);
     return;
   }
@@ -108,7 +116,7 @@ function renderShares(grants) {
     li.textContent = `${grant.name} (${grant.username}) `;
     const remove = document.createElement("button");
     remove.type = "button";
-    remove.textContent = "Stop sharing";
+    remove.textContent = _("Stop sharing");
     remove.addEventListener("click", async () => {
       try {
         await api("DELETE", `/api/children/${childId}/shared-with/${encodeURIComponent(grant.username)}`);
@@ -144,8 +152,8 @@ function keepLanguage(code) {
 function stopEdit() {
   form.reset();
   form.elements.id.value = "";
-  $("form-title").textContent = "Add a child";
-  $("save-child").textContent = "Add child";
+  $("form-title").textContent = _("Add a child");
+  $("save-child").textContent = _("Add child");
   $("cancel-edit").hidden = true;
   sharing.hidden = true;
   render();
@@ -173,9 +181,8 @@ form.addEventListener("submit", async (event) => {
     const saved = id
       ? await api("PATCH", `/api/children/${id}`, body())
       : await api("POST", "/api/children", body());
-    $("form-done").textContent = id
-      ? `Saved ${saved.display_name} (${saved.code}).`
-      : `Added ${saved.display_name} as ${saved.code}.`;
+    const named = { name: saved.display_name, code: saved.code };
+    $("form-done").textContent = id ? _("Saved {name} ({code}).", named) : _("Added {name} as {code}.", named);
     stopEdit();
     await load();
   } catch (err) {
@@ -184,4 +191,10 @@ form.addEventListener("submit", async (event) => {
 });
 
 $("cancel-edit").addEventListener("click", stopEdit);
+// The server's default timings, in the hint and as the empty fields' placeholders.
+for (const span of document.querySelectorAll("[data-seconds]")) span.textContent = seconds(span.dataset.seconds);
+for (const name of ["response_window_s", "hold_s"]) {
+  const input = form.elements[name];
+  input.placeholder = seconds(input.placeholder);
+}
 load();

@@ -12,49 +12,53 @@
   // whether it took effect and what to say then.
   const ACTIONS = {
     start: {
-      taken: () => "Starting…",
-      done: (_, s) => (s.status === "running" || s.status === "paused") && (
-        s.status === "running" ? "Started: the robot greets the child"
-          : "Started, but paused: a device is missing"),
+      taken: () => _("Starting…"),
+      done: (before, s) => (s.status === "running" || s.status === "paused") && (
+        s.status === "running" ? _("Started: the robot greets the child")
+          : _("Started, but paused: a device is missing")),
     },
-    pause: { taken: () => "Pausing…", done: (_, s) => s.status === "paused" && "Paused" },
+    pause: { taken: () => _("Pausing…"), done: (before, s) => s.status === "paused" && _("Paused") },
     resume: {
-      taken: () => "Resuming…",
-      done: (_, s) => s.status === "running" && `Playing again: line ${line(s)}`,
+      taken: () => _("Resuming…"),
+      done: (before, s) => s.status === "running" && _("Playing again: line {n}", { n: line(s) }),
     },
     repeat: {
-      taken: (before) => `Repeating line ${line(before)}…`,
+      taken: (before) => _("Repeating line {n}…", { n: line(before) }),
       // A line played again starts with its demonstration (while paused: on Resume).
       done: (before, s) => {
         if (s.line_index !== before.line_index) return false;
-        if (s.status === "paused") return `Line ${line(s)} starts again on Resume`;
+        if (s.status === "paused") return _("Line {n} starts again on Resume", { n: line(s) });
         return s.phase === "demonstrate" && (s.prompt_level || 0) === 0
-          && `Line ${line(s)} starts again: the robot demonstrates it again`;
+          && _("Line {n} starts again: the robot demonstrates it again", { n: line(s) });
       },
     },
     skip: {
-      taken: (before) => `Skipping line ${line(before)}…`,
+      taken: (before) => _("Skipping line {n}…", { n: line(before) }),
       done: (before, s) => (s.line_index > before.line_index || s.status === "paused"
-        || s.status === "ended") && `Skipped line ${line(before)}`,
+        || s.status === "ended") && _("Skipped line {n}", { n: line(before) }),
     },
     previous: {
-      taken: () => "Going back a line…",
-      done: (before, s) => s.line_index < before.line_index && `Back to line ${line(s)}`,
+      taken: () => _("Going back a line…"),
+      done: (before, s) => s.line_index < before.line_index && _("Back to line {n}", { n: line(s) }),
     },
-    stop: { taken: () => "Stopping the session…", done: (_, s) => s.status === "ended" && "Session stopped" },
+    stop: {
+      taken: () => _("Stopping the session…"),
+      done: (before, s) => s.status === "ended" && _("Session stopped"),
+    },
     // The trial's own words (which trial, which verdict) are the verdict row's: these say
     // only that the server took it.
-    override: { taken: () => "Changing the verdict…", done: () => "Verdict changed" },
-    "undo-override": { taken: () => "Undoing the change…", done: () => "Change undone" },
+    override: { taken: () => _("Changing the verdict…"), done: () => _("Verdict changed") },
+    "undo-override": { taken: () => _("Undoing the change…"), done: () => _("Change undone") },
     "emergency-stop": {
-      taken: () => "Stopping the robot…",
-      done: (_, s) => s.stop_latched && (s.robot_stop && s.robot_stop.acknowledged === false
-        ? "Stop sent, not confirmed by the robot: stop it by hand"
-        : "Robot stopped: the stop holds until you release it"),
+      taken: () => _("Stopping the robot…"),
+      done: (before, s) => s.stop_latched && (s.robot_stop && s.robot_stop.acknowledged === false
+        ? _("Stop sent, not confirmed by the robot: stop it by hand")
+        : _("Robot stopped: the stop holds until you release it")),
     },
     release: {
-      taken: () => "Releasing the stop…",
-      done: (_, s) => !s.stop_latched && "Stop released: the robot stays still until you press Resume",
+      taken: () => _("Releasing the stop…"),
+      done: (before, s) => !s.stop_latched
+        && _("Stop released: the robot stays still until you press Resume"),
     },
   };
 
@@ -109,7 +113,9 @@
       this.onBusy(true, action);
       clearTimeout(this.timer);
       this.timer = setTimeout(() => {
-        if (this.pending === pending) this.finish(`${spec.taken(pending.before)} no change seen yet`, "late");
+        if (this.pending === pending) {
+          this.finish(_("{command} no change seen yet", { command: spec.taken(pending.before) }), "late");
+        }
       }, EFFECT_TIMEOUT_MS);
       try {
         const answer = await send();

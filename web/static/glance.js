@@ -36,13 +36,22 @@
    * @param {?{counts: Object<string, number>, scored: number, correct: number}} score
    */
   function scoreText(score) {
-    let text = "no trial scored yet";
+    let text = _("no trial scored yet");
     if (score && score.scored) {
-      text = `${score.correct} of ${score.scored} trial${score.scored === 1 ? "" : "s"} correct`;
-      if (score.correct) text += ` (${score.counts.independent_correct || 0} independent)`;
+      const independent = score.counts.independent_correct || 0;
+      text = score.correct
+        ? ngettext(
+          "{correct} of {n} trial correct ({independent} independent)",
+          "{correct} of {n} trials correct ({independent} independent)",
+          score.scored, { correct: score.correct, independent },
+        )
+        : ngettext("{correct} of {n} trial correct", "{correct} of {n} trials correct",
+          score.scored, { correct: score.correct });
     }
     const skipped = score ? score.counts.skipped || 0 : 0;
-    return skipped ? `${text}, ${skipped} skipped` : text;
+    return skipped
+      ? ngettext("{score}, {n} skipped", "{score}, {n} skipped", skipped, { score: text })
+      : text;
   }
 
   window.ComptineGlance = { clock, elapsed, scoreText };

@@ -7,7 +7,7 @@
 const form = document.getElementById("password");
 const errorBox = document.getElementById("password-error");
 const FIELDS = ["current_password", "new_password", "repeat_password"];
-const MISMATCH = "“New password” and “New password again” do not match: type the same new password in both.";
+const MISMATCH = _("“New password” and “New password again” do not match: type the same new password in both.");
 
 function refuse(message, invalid) {
   errorBox.textContent = message;
@@ -56,7 +56,7 @@ form.addEventListener("submit", async (event) => {
     if (refusal) refuse(refusal.message, refusal.invalid);
     else form.submit(); // anything else (a login that ended): the plain post says what
   } catch (err) {
-    refuse(`The server did not answer (${err.message}): try again.`, []);
+    refuse(_("The server did not answer ({reason}): try again.", { reason: err.message }), []);
   } finally {
     button.disabled = false;
   }

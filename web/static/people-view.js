@@ -47,7 +47,7 @@
     const ctx = canvas.getContext("2d");
     const { k, ox, oy } = fit(canvas, obs);
     const [x0, y0, , y1] = p.box;
-    const text = p.child ? `child · ${p.id}` : `person ${p.id}`;
+    const text = p.child ? _("child · {id}", { id: p.id }) : _("person {id}", { id: p.id });
     ctx.font = p.child ? "bold 22px system-ui" : "18px system-ui";
     ctx.textAlign = "left";
     const x = Math.max(4, ox + x0 * k);
@@ -63,10 +63,11 @@
   function status(canvas, obs, count) {
     const ctx = canvas.getContext("2d");
     let text = "";
-    if (!count) text = obs && obs.person_visible === false ? "nobody in view" : "no skeleton";
-    else if (obs.child_state === "lost") text = `child (${obs.child_id}) not in view — click the child to pick`;
-    else if (obs.child_state === "waiting") text = "click the child's skeleton";
-    else if (count > 1) text = "click a skeleton to change who the child is";
+    if (!count) text = obs && obs.person_visible === false ? _("nobody in view") : _("no skeleton");
+    else if (obs.child_state === "lost") {
+      text = _("child ({id}) not in view — click the child to pick", { id: obs.child_id });
+    } else if (obs.child_state === "waiting") text = _("click the child's skeleton");
+    else if (count > 1) text = _("click a skeleton to change who the child is");
     if (!text) return;
     ctx.font = "18px system-ui";
     ctx.textAlign = "center";

@@ -11,6 +11,15 @@
 (function (global) {
     "use strict";
 
+    // The catalogue's words (web/static/words.js) when the page has them; the figure also
+    // draws on a page without them, in English then.
+    var _ = global._ || function (text, values) {
+        return text.replace(/\{(\w+)\}/g, function (whole, name) {
+            return values && Object.prototype.hasOwnProperty.call(values, name) ? String(values[name]) : whole;
+        });
+    };
+    var number = global.Words ? global.Words.number : function (value) { return String(value); };
+
     var REST = {
         HeadYaw: 0, HeadPitch: -0.1,
         LShoulderPitch: 1.55, LShoulderRoll: 0.14, LElbowYaw: -1.2, LElbowRoll: -0.5,
@@ -353,14 +362,16 @@
             ctx.fillStyle = "#52606d";
             ctx.font = Math.round(s * 0.04) + "px sans-serif";
             ctx.textAlign = "left";
-            ctx.fillText("base turned " + Math.round(Math.abs(this.heading) * 180 / Math.PI) +
-                "\u00b0 " + (this.heading > 0 ? "to its left" : "to its right"), 6, h - 6);
+            var degrees = number(Math.round(Math.abs(this.heading) * 180 / Math.PI));
+            ctx.fillText(this.heading > 0
+                ? _("base turned {degrees}\u00b0 to its left", { degrees: degrees })
+                : _("base turned {degrees}\u00b0 to its right", { degrees: degrees }), 6, h - 6);
         }
         if (this.stopped) {
             ctx.fillStyle = "rgba(200, 30, 30, 0.85)";
             ctx.font = "bold " + Math.round(s * 0.05) + "px sans-serif";
             ctx.textAlign = "center";
-            ctx.fillText("STOP", cx, h - 0.04 * s);
+            ctx.fillText(_("STOP"), cx, h - 0.04 * s);
         }
     };
 

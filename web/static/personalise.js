@@ -9,6 +9,18 @@ const target = Number(body.dataset.target);
 const base = `/api/children/${childId}`;
 const page = { capture: null, busy: false };
 
+// A pose's name as the page shows it (its card), from the id the answers give.
+function poseName(id) {
+  if (id === "none") return _("no pose");
+  const card = [...document.querySelectorAll(".pose")].find((c) => c.dataset.poseId === id);
+  return card ? card.querySelector("strong").textContent : id;
+}
+
+/** A share (0.25) as a percentage with one decimal, as the page's language writes it. */
+function percent(share) {
+  return Words.number(100 * share, 1);
+}
+
 function showError(id, err) {
   $(id).textContent = err ? String(err.message || err) : "";
 }
@@ -37,19 +49,20 @@ async function askRobot(card, button) {
   const label = card.querySelector("strong").textContent;
   const asks = document.querySelectorAll("button[data-action=ask]");
   for (const b of asks) b.disabled = true;
-  button.textContent = "Asking…";
+  button.textContent = _("Asking…");
   button.setAttribute("aria-busy", "true");
-  sayStatus(`Asking the robot to show ${label}…`, "pending");
+  sayStatus(_("Asking the robot to show {pose}…", { pose: label }), "pending");
   try {
     const asked = await api("POST", `${base}/samples/ask`, { pose_id: card.dataset.poseId });
-    sayStatus(`The robot showed ${asked.label} and said “${asked.said}”`, "done");
+    // The pose as the page names it; what the robot said, in the language it spoke.
+    sayStatus(_("The robot showed {pose} and said “{said}”", { pose: label, said: asked.said }), "done");
   } catch (err) {
     sayStatus("", "");
-    showError("sample-error", `The robot did not show ${label}: ${err.message || err}`);
+    showError("sample-error", _("The robot did not show {pose}: {reason}", { pose: label, reason: err.message || err }));
   } finally {
     const latched = !$("stop-banner").hidden; // stopped meanwhile: nothing asks the robot
     for (const b of asks) b.disabled = latched;
-    button.textContent = "Ask the robot";
+    button.textContent = _("Ask the robot");
     button.removeAttribute("aria-busy");
   }
 }
@@ -66,10 +79,10 @@ async function poseAction(card, button) {
     page.capture = capture;
     for (const c of document.querySelectorAll(".pose")) c.classList.toggle("selected", c === card);
     window.ComptineSkeleton.draw($("captured"), capture.joints);
-    $("captured-label").textContent = `captured: ${label}`;
+    $("captured-label").textContent = _("captured: {pose}", { pose: label });
     $("keep").disabled = false;
     $("discard").disabled = false;
-    sayStatus(`Captured ${label}: keep it only if the child really does the pose.`, "done");
+    sayStatus(_("Captured {pose}: keep it only if the child really does the pose.", { pose: label }), "done");
     // The panel is sticky beside the list; on a short window it may still be off screen.
     $("capture-panel").scrollIntoView({ block: "nearest" });
   } catch (err) {
@@ -80,8 +93,8 @@ async function poseAction(card, button) {
 
 function clearCapture() {
   page.capture = null;
-  window.ComptineSkeleton.draw($("captured"), null, { empty: "no capture" });
-  $("captured-label").textContent = "no capture";
+  window.ComptineSkeleton.draw($("captured"), null, { empty: _("no capture") });
+  $("captured-label").textContent = _("no capture");
   $("keep").disabled = true;
   $("discard").disabled = true;
 }
@@ -92,7 +105,7 @@ async function keep() {
   try {
     await api("POST", `${base}/samples`, { pose_id: capture.pose_id, skeleton: capture.skeleton });
     clearCapture();
-    sayStatus("Kept.", "done");
+    sayStatus(_("Kept."), "done");
     await refreshSamples();
   } catch (err) {
     showError("sample-error", err);
@@ -105,12 +118,12 @@ function confusionTable(ev) {
   const table = document.createElement("table");
   table.className = "confusion";
   const head = table.insertRow();
-  head.insertCell().textContent = "truth \\ answer";
-  for (const label of ev.labels) head.insertCell().textContent = label;
+  head.insertCell().textContent = _("truth \\ answer");
+  for (const label of ev.labels) head.insertCell().textContent = poseName(label);
   ev.confusion.forEach((row, i) => {
     if (!row.some((v) => v > 0)) return;
     const tr = table.insertRow();
-    tr.insertCell().textContent = ev.labels[i];
+    tr.insertCell().textContent = poseName(ev.labels[i]);
     row.forEach((v, j) => {
       const td = tr.insertCell();
       td.textContent = v;
@@ -126,16 +139,33 @@ function showResult(model) {
   out.replaceChildren();
   const p = document.createElement("p");
   if (ev.accuracy !== undefined && ev.source !== "upload") {
-    const fromChild = Object.entries(ev.sources).filter(([, s]) => s === "child").map(([k]) => k);
-    p.textContent = `${model.name}: ${ev.folds}-fold cross-validated accuracy ` +
-      `${(100 * ev.accuracy).toFixed(1)} % on this child's samples (the shipped model: ` +
-      `${(100 * ev.shipped_accuracy).toFixed(1)} %). Trained on the child: ${fromChild.join(", ")}.`;
+    const fromChild = Object.entries(ev.sources).filter(([, s]) => s === "child").map(([k]) => poseName(k));
+    p.textContent = _(
+      "{name}: {folds}-fold cross-validated accuracy {accuracy} % on this child's samples (the shipped model: {shipped} %). Trained on the child: {poses}.",
+      {
+        name: model.name,
+        folds: ev.folds,
+        accuracy: percent(ev.accuracy),
+        shipped: percent(ev.shipped_accuracy),
+        poses: fromChild.length ? fromChild.join(", ") : _("no pose"),
+      },
+    );
     out.append(p, confusionTable(ev));
   } else {
-    p.textContent = `${model.name}: uploaded.`;
+    p.textContent = _("{name}: uploaded.", { name: model.name });
     out.append(p);
     if (ev.on_samples) out.append(confusionTable(ev.on_samples));
   }
+}
+
+// A model in the list: its name, its accuracy when it has one, whether it is the child's
+// (active) and whether the camera uses it now, each state a sentence of its own.
+function modelLine(name, accuracy, active, inUse) {
+  const line = accuracy === undefined ? name : _("{name} — {accuracy} %", { name, accuracy: percent(accuracy) });
+  if (active && inUse) return _("{model} (active) — in use now", { model: line });
+  if (active) return _("{model} (active)", { model: line });
+  if (inUse) return _("{model} — in use now", { model: line });
+  return line;
 }
 
 async function refreshModels() {
@@ -145,13 +175,12 @@ async function refreshModels() {
   for (const model of list.models.slice().reverse()) {
     const li = document.createElement("li");
     const acc = model.evaluation.accuracy;
-    li.textContent = `${model.name}${acc !== undefined ? ` — ${(100 * acc).toFixed(1)} %` : ""}` +
-      `${model.active ? " (active)" : ""}${model.in_use ? " — in use now" : ""} `;
-    const show = Object.assign(document.createElement("button"), { type: "button", textContent: "Details" });
+    li.textContent = `${modelLine(model.name, acc, model.active, model.in_use)} `;
+    const show = Object.assign(document.createElement("button"), { type: "button", textContent: _("Details") });
     show.onclick = () => showResult(model);
     li.append(show);
     if (!model.active) {
-      const act = Object.assign(document.createElement("button"), { type: "button", textContent: "Activate" });
+      const act = Object.assign(document.createElement("button"), { type: "button", textContent: _("Activate") });
       act.onclick = () => modelAction(() => api("POST", `${base}/classifiers/${model.id}/activate`));
       li.append(act);
     }
@@ -159,7 +188,7 @@ async function refreshModels() {
   }
   if (!list.active_id) {
     const li = document.createElement("li");
-    li.textContent = `the shipped model (${list.shipped}) is in use for this child`;
+    li.textContent = _("the shipped model ({name}) is in use for this child", { name: list.shipped });
     ul.append(li);
   }
 }
@@ -179,11 +208,11 @@ async function train() {
   if (page.busy) return;
   page.busy = true;
   $("train").disabled = true;
-  $("train").textContent = "Training…";
+  $("train").textContent = _("Training…");
   await modelAction(() => api("POST", `${base}/classifiers/train`, {}));
   page.busy = false;
   $("train").disabled = false;
-  $("train").textContent = "Train";
+  $("train").textContent = _("Train");
 }
 
 // ---------------------------------------------------------------- wiring
@@ -195,7 +224,7 @@ $("poses").addEventListener("click", (event) => {
 $("keep").onclick = keep;
 $("discard").onclick = () => {
   clearCapture();
-  sayStatus("Discarded.", "done");
+  sayStatus(_("Discarded."), "done");
 };
 $("train").onclick = train;
 $("revert").onclick = () => modelAction(() => api("POST", `${base}/classifiers/revert`));
@@ -210,10 +239,10 @@ async function emergencyStop() {
   try {
     const report = await api("POST", "/api/robot/emergency-stop");
     if (report && report.acknowledged === false) {
-      $("stop-text").textContent = "The stop was sent but the robot did not confirm it: stop it by hand now.";
+      $("stop-text").textContent = _("The stop was sent but the robot did not confirm it: stop it by hand now.");
     }
   } catch (err) {
-    $("stop-text").textContent = `The stop request failed (${err.message || err}): stop the robot by hand.`;
+    $("stop-text").textContent = _("The stop request failed ({reason}): stop the robot by hand.", { reason: err.message || err });
   }
 }
 
@@ -234,7 +263,7 @@ function onMessage(topic, payload) {
   if (topic === "state" && typeof payload.stop_latched === "boolean") showStopped(payload.stop_latched);
   if (topic === "observation") {
     window.ComptineSkeleton.draw($("live"), payload.skeleton, {
-      empty: payload.person_visible === false ? "nobody in view" : "no skeleton",
+      empty: payload.person_visible === false ? _("nobody in view") : _("no skeleton"),
     });
   }
 }

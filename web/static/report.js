@@ -1,6 +1,18 @@
 // The report pages: the print buttons, and the "Erase this child" dialog (the therapist
-// types the code). No inline handlers: the pages' CSP allows only scripts from /static.
+// types the code). No inline handlers: the pages' CSP allows only the server's own script files.
+// The pages' words come from the templates (server/reports/words.py); this script's own
+// through words.js (web/templates/_words.html, loaded first).
 "use strict";
+
+// What a refused request says: the server's reason when it gives one, else its status.
+function refusal(detail, status) {
+  return detail || _("error {status}", { status });
+}
+
+// A request that got no answer at all (the server down, the network gone).
+function unanswered(exc) {
+  return _("The server did not answer ({reason}): try again.", { reason: exc.message || String(exc) });
+}
 
 (() => {
   for (const button of document.querySelectorAll("[data-print]")) {
@@ -37,9 +49,9 @@
       // The server asks for the code in its API's words (?confirm=...): the page says it in
       // the therapist's. Any other refusal (a session still playing) is its own sentence.
       const mismatch = response.status === 409 && /confirm=/.test(String(body.detail || ""));
-      error.textContent = mismatch ? dialog.dataset.mismatch : body.detail || `error ${response.status}`;
+      error.textContent = mismatch ? dialog.dataset.mismatch : refusal(body.detail, response.status);
     } catch (exc) {
-      error.textContent = String(exc);
+      error.textContent = unanswered(exc);
     }
   });
 })();
@@ -59,7 +71,7 @@
       form.reset();
       form.elements.outcome.value = button.dataset.outcome;
       error.textContent = "";
-      document.getElementById("correct-heading").textContent = dialog.dataset.title.replace("{n}", trial);
+      document.getElementById("correct-heading").textContent = dialog.dataset.title.replace("{n}", Words.number(Number(trial)));
       dialog.showModal();
     });
   }
@@ -80,10 +92,10 @@
         return;
       }
       const answer = await response.json().catch(() => ({}));
-      const detail = Array.isArray(answer.detail) ? answer.detail.map((d) => d.msg).join("; ") : answer.detail;
-      error.textContent = detail || `error ${response.status}`;
+      const detail = Array.isArray(answer.detail) ? answer.detail.map((d) => d.msg).join(_("; ")) : answer.detail;
+      error.textContent = refusal(detail, response.status);
     } catch (exc) {
-      error.textContent = String(exc);
+      error.textContent = unanswered(exc);
     }
   });
 })();

@@ -59,7 +59,7 @@
       ctx.fillStyle = "#9aa5b1";
       ctx.font = "20px system-ui";
       ctx.textAlign = "center";
-      ctx.fillText(opts.empty || "no skeleton", w / 2, h / 2);
+      ctx.fillText(opts.empty || _("no skeleton"), w / 2, h / 2);
       return;
     }
     const iw = opts.width || 640;

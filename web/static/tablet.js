@@ -18,30 +18,21 @@
     var praising = false;
     var praiseTimer = null;
     var praiseShownAt = 0;
-    var language = "";
     var figure = null;
     var PHASE_CLASSES = ["idle", "playing", "paused", "ended", "praising"];
     // The praise stays at least this long: 0.6 s of fades (tablet.css), then 2.6 s fully
     // visible, even when the server moves on at once (the server holds it 3.5 s too).
     var PRAISE_MIN_MS = 3200;
-    // The page's own words, in the session's language (English when it has none here). The
-    // end praises only what was done (server/game/session/ending.py): "Bravo" after most lines right,
-    // thanks after few, a goodbye when the therapist stopped before the end.
-    var WORDS = {
-        fr: {
-            turn: "\u00c0 toi\u00a0!",
-            complete: "Bravo, c'est fini\u00a0!",
-            tried: "C'est fini, merci d'avoir jou\u00e9\u00a0!",
-            stopped: "\u00c0 bient\u00f4t\u00a0!"
-        },
-        en: {
-            turn: "Your turn!",
-            complete: "All done, well done!",
-            tried: "All done, thank you for playing!",
-            stopped: "See you soon!"
-        }
-    };
+    // The page's own words come from the catalogue (locale/, through words.js), in the
+    // session's language: the page arrives with its language's (/words/<language>.js, before
+    // words.js), and a session in another one fetches that language's words (loadWords). The
+    // end praises only what was done (server/game/session/ending.py): "Bravo" after most lines
+    // right, thanks after few, a goodbye when the therapist stopped before the end.
     var ending = "complete";
+    var wanted = "";
+    var shownWords = "";
+    var loadingWords = false;
+    var failedWords = {};
 
     function query(name) {
         var match = new RegExp("[?&]" + name + "=([^&]*)").exec(global.location.search);
@@ -85,15 +76,83 @@
         fitText(el, maxPx, minPx);
     }
 
-    function setLanguage(lang, end) {
-        var words = WORDS[lang] || WORDS.en;
-        if (lang === language && end === ending) {
+    /* The catalogue's words (words.js, read at each call: loadWords may bring another
+       language's); the English ones should words.js be missing. */
+    function _(message) {
+        return typeof global._ === "function" ? global._(message) : message;
+    }
+
+    function wordsLanguage() {
+        return global.Words ? global.Words.language : "en";
+    }
+
+    function endWords(end) {
+        if (end === "tried") {
+            return _("All done, thank you for playing!");
+        }
+        if (end === "stopped") {
+            return _("See you soon!");
+        }
+        return _("All done, well done!");
+    }
+
+    function showWords() {
+        var key = wordsLanguage() + " " + ending;
+        if (key === shownWords) {
             return;
         }
-        language = lang;
+        shownWords = key;
+        setFitted("your-turn-text", _("Your turn!"), 52, 28);
+        setFitted("done-text", endWords(ending), 84, 44);
+    }
+
+    /* The words of the language the page wants: its catalogue, English when it has none. */
+    function catalogueFor(lang) {
+        return failedWords[lang] ? "en" : lang;
+    }
+
+    function loadScript(src, done, failed) {
+        var script = doc.createElement("script");
+        function settle(then) {
+            return function () {
+                script.onload = script.onerror = null;
+                body.removeChild(script);
+                then();
+            };
+        }
+        script.onload = settle(done);
+        script.onerror = settle(failed);
+        script.src = src;
+        doc.body.appendChild(script);
+    }
+
+    /* Fetch another language's words: /words/<lang>.js sets COMPTINE_WORDS, and words.js,
+       run again, makes _() read them. One language at a time; the latest wanted wins. */
+    function loadWords() {
+        var lang = catalogueFor(wanted);
+        if (loadingWords || lang === wordsLanguage() || failedWords[lang]) {
+            showWords();
+            return;
+        }
+        loadingWords = true;
+        function failed() {
+            failedWords[lang] = true;
+            loadingWords = false;
+            loadWords();
+        }
+        loadScript("/words/" + encodeURIComponent(lang) + ".js", function () {
+            loadScript("/static/words.js", function () {
+                loadingWords = false;
+                doc.documentElement.setAttribute("lang", wordsLanguage());
+                loadWords();
+            }, failed);
+        }, failed);
+    }
+
+    function setLanguage(lang, end) {
+        wanted = lang;
         ending = end;
-        setFitted("your-turn-text", words.turn, 52, 28);
-        setFitted("done-text", words[end] || words.complete, 84, 44);
+        loadWords();
     }
 
     /* Show a new picture once it has loaded (or failed: never stay stuck); tablet.css fades
@@ -269,6 +328,9 @@
         function () { return { speech: query("speech") !== "0" }; },
         function (connected) {
             setClass(body, "offline", !connected);
+            if (connected) {
+                failedWords = {};  // a language's words may have failed with the connection
+            }
             if (!connected && global.ComptineVoice) {
                 // The simulated robot's voice is this page's: nobody could cut it now.
                 global.ComptineVoice.silence();

@@ -7,16 +7,16 @@
 
 (function (global) {
   const CAUSES = {
-    absent: "not in view",
-    inattentive: "looking away",
-    attempted: "tried another pose",
-    no_movement: "did not move",
+    absent: _("not in view"),
+    inattentive: _("looking away"),
+    attempted: _("tried another pose"),
+    no_movement: _("did not move"),
   };
   const ATTENTION = {
-    name: "called the name",
-    wave: "waved",
-    sound: "played a sound",
-    turn: "turned towards the child",
+    name: _("called the name"),
+    wave: _("waved"),
+    sound: _("played a sound"),
+    turn: _("turned towards the child"),
   };
   const SUCCESSES = ["independent_correct", "prompted_correct"];
 
@@ -26,7 +26,7 @@
    * how far: server/game/prompting/closeness.py).
    */
   function causeText(trial) {
-    if (trial.cause === "attempted" && !trial.response_pose) return "tried, not there yet";
+    if (trial.cause === "attempted" && !trial.response_pose) return _("tried, not there yet");
     return trial.cause ? CAUSES[trial.cause] || trial.cause : "";
   }
 
@@ -46,16 +46,22 @@
     if (trial.similarity === null || trial.similarity === undefined) return "";
     const fix = fixText(trial.fix, phrases);
     // Halves rounded up, the sum server/game/trials/score.py::close_percent does on the same value.
-    return `${Math.floor(trial.similarity * 100 + 0.5)} % close${fix ? ` — ${fix}` : ""}`;
+    const percent = Words.number(Math.floor(trial.similarity * 100 + 0.5));
+    return fix ? _("{percent} % close — {fix}", { percent, fix }) : _("{percent} % close", { percent });
   }
 
   const OUTCOME_WORDS = {
-    independent_correct: "independent correct",
-    prompted_correct: "prompted correct",
-    incorrect: "incorrect",
-    no_response: "no response",
-    skipped: "skipped",
+    independent_correct: _("independent correct"),
+    prompted_correct: _("prompted correct"),
+    incorrect: _("incorrect"),
+    no_response: _("no response"),
+    skipped: _("skipped"),
   };
+
+  /** A verdict in words ("no response"); an unknown code as its plain words. */
+  function outcomeText(outcome) {
+    return OUTCOME_WORDS[outcome] || String(outcome || "").replace(/_/g, " ");
+  }
 
   /**
    * Who changed the verdict and from what, in words: "was no response; changed by Ana", or
@@ -64,8 +70,9 @@
   function overrideText(trial) {
     if (!trial.overridden_by) return "";
     const from = trial.override_from;
-    if (!from || from === "pending") return `set by ${trial.overridden_by} while the line played`;
-    return `was ${OUTCOME_WORDS[from] || from.replace(/_/g, " ")}; changed by ${trial.overridden_by}`;
+    const who = trial.overridden_by;
+    if (!from || from === "pending") return _("set by {who} while the line played", { who });
+    return _("was {outcome}; changed by {who}", { outcome: outcomeText(from), who });
   }
 
   /** The attention-getters tried, in order: "called the name → waved". */
@@ -82,7 +89,7 @@
     if (!SUCCESSES.includes(trial.outcome)) return "—";
     return trial.confidence === null || trial.confidence === undefined
       ? "—"
-      : Number(trial.confidence).toFixed(2);
+      : Words.number(Number(trial.confidence), 2);
   }
 
   /**
@@ -97,10 +104,11 @@
     const visit = same.filter((index) => index <= trial.index).length;
     const number = line + 1;
     // As the report writes it: a line played again says which visit, the first says nothing.
-    return visit > 1 ? `${number} (visit ${visit})` : String(number);
+    return visit > 1 ? _("{line} (visit {visit})", { line: number, visit }) : String(number);
   }
 
   global.TrialLog = {
     causeText, fixText, closeText, attentionText, confidenceText, lineText, overrideText,
+    outcomeText,
   };
 })(window);

@@ -43,6 +43,7 @@ from server.deps import (
     StopPassesDep,
     ThrottleDep,
 )
+from server.i18n.catalogue import N_
 from server.i18n.catalogue import translate as _t
 
 logger = logging.getLogger(__name__)
@@ -209,9 +210,10 @@ def password_page(request: Request, me: TherapistDep, language: PageLanguageDep)
     return render(request, "password.html", context, language=language)
 
 
-# The form's fields, as the page names them: an error says which of them to fix.
+# The form's fields, as the page names them: an error says which of them to fix. The
+# refusals are English (the API's answer); the form shows them in the page's language.
 CURRENT, NEW, REPEAT = "current_password", "new_password", "repeat_password"
-MISMATCH = (
+MISMATCH = N_(
     "“New password” and “New password again” do not match: type the same new password in both."
 )
 
@@ -248,9 +250,9 @@ def _change_password(
     """Why the change was refused and the fields to fix, or None once it is done (every
     login of the account ends)."""
     if accounts.authenticate(me.username, current) is None:
-        return "The current password is wrong.", (CURRENT,)
+        return N_("The current password is wrong."), (CURRENT,)
     if current == new:
-        return "Choose a password different from the current one.", (NEW, REPEAT)
+        return N_("Choose a password different from the current one."), (NEW, REPEAT)
     try:
         accounts.set_password(me.therapist_id, new)
     except AccountError as exc:

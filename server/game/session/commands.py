@@ -18,6 +18,7 @@ from server.game.session.devices import emergency
 from server.game.session.settings import InvalidAction
 from server.game.session.state import DEVICE_REASONS
 from server.game.trials.records import OUTCOMES, Outcome, TrialRecord
+from server.i18n.catalogue import N_
 
 if TYPE_CHECKING:
     from server.game.session.owner import SessionOwner
@@ -242,7 +243,8 @@ def _emergency_stop(owner: SessionOwner) -> None:
 def _unconfirmed_stop(owner: SessionOwner, message: str) -> None:
     owner.ctx.set_alert(
         "robot_unreachable",
-        f"Robot unreachable: stop it by hand (the emergency stop was not confirmed: {message}).",
+        N_("Robot unreachable: stop it by hand (the emergency stop was not confirmed: {error})."),
+        error=message,
     )
 
 
@@ -257,7 +259,7 @@ def _release(owner: SessionOwner) -> None:
             "alert",
             alert_payload(
                 "stop_released",
-                "The emergency stop is released. The robot stays still until you resume.",
+                N_("The emergency stop is released. The robot stays still until you resume."),
             ),
         )
     ctx.publish_state()

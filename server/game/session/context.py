@@ -34,6 +34,7 @@ from server.game.session.state import SessionState, TrialDraft, build_snapshot
 from server.game.session.timer import SessionTimer
 from server.game.trials.records import Outcome, TrialRecord, TrialStore, VerdictChange
 from server.game.trials.writer import StoreWriter
+from server.i18n.catalogue import N_
 from server.library.loading import RhymeLibrary
 from server.library.rhymes import Rhyme
 from server.robot.worker import RobotWorker
@@ -102,7 +103,9 @@ class SessionContext:
         self.state = SessionState(robot_connected=robot.is_connected)
         self.timer = SessionTimer()
         # How news reaches the owner from a callback (the owner sets it).
-        self.alert_later: Callable[[str, str], None] = self.set_alert
+        self.alert_later: Callable[[str, str, dict[str, object]], None] = (
+            lambda kind, message, values: self.set_alert(kind, message, **values)
+        )
 
     # ----- what the pages see -----
 
@@ -138,10 +141,11 @@ class SessionContext:
         if self.on_snapshot is not None:
             self.on_snapshot(snapshot)
 
-    def set_alert(self, kind: str, message: str) -> None:
-        """Raise an alert on the dashboard (the ``alert`` topic, then the state)."""
-        self.state.alert = alert_payload(kind, message)
-        logger.info("session %s alert %s: %s", self.session_id, kind, message)
+    def set_alert(self, kind: str, message: str, /, **values: object) -> None:
+        """Raise an alert on the dashboard (the ``alert`` topic, then the state): ``message``
+        an English sentence marked for the catalogue, its ``{placeholders}`` from ``values``."""
+        self.state.alert = alert_payload(kind, message, values)
+        logger.info("session %s alert %s: %s", self.session_id, kind, self.state.alert["message"])
         self.publish("alert", self.state.alert)
         self.publish_state()
 
@@ -299,7 +303,8 @@ class SessionContext:
         try:
             future = self.writer.submit(call, record)
         except RuntimeError as exc:  # the server is shutting down
-            self.set_alert(*self._not_stored(record, exc))
+            kind, message, values = self._not_stored(record, exc)
+            self.set_alert(kind, message, **values)
             return
         future.add_done_callback(functools.partial(self._written, record))
         self._last_write = future
@@ -314,14 +319,22 @@ class SessionContext:
             # A done-callback is not the owner: it hands the alert over (see owner.py).
             self.alert_later(*self._not_stored(record, exc))
 
-    def _not_stored(self, record: TrialRecord, exc: BaseException) -> tuple[str, str]:
+    def _not_stored(
+        self, record: TrialRecord, exc: BaseException
+    ) -> tuple[str, str, dict[str, object]]:
         logger.error("session %s: trial %s not stored", self.session_id, record.index, exc_info=exc)
         return (
             "store_error",
-            f"Trial {record.index + 1} (line {record.line_index + 1}, "
-            f"{record.outcome.replace('_', ' ')}) could not be saved ({_reason(exc)}). The "
-            "game goes "
-            "on; note this trial by hand.",
+            N_(
+                "Trial {trial} (line {line}, {outcome}) could not be saved ({reason}). The game "
+                "goes on; note this trial by hand."
+            ),
+            {
+                "trial": record.index + 1,
+                "line": record.line_index + 1,
+                "outcome": record.outcome.replace("_", " "),
+                "reason": _reason(exc),
+            },
         )
 
 

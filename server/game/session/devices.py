@@ -23,6 +23,7 @@ from server.events import alert_payload
 from server.game.prompting.attention import AttentionEvent
 from server.game.session.getters import child_x
 from server.game.session.state import Device
+from server.i18n.catalogue import N_
 from server.safety.stop import stop_message
 from server.vision.child.facing import Facing, facing
 from server.vision.recognition.classifier import PoseScores
@@ -35,6 +36,17 @@ logger = logging.getLogger(__name__)
 
 # A camera back within this (a flicker, a cable jolt) lets the session go on by itself.
 CAMERA_GRACE_S = 3.0
+
+
+# What the dashboard is told when a device goes or comes back, by (device, what happened).
+_DEVICE_WORDS: dict[tuple[Device, str], str] = {
+    ("robot", "lost"): N_("The robot is lost: the game is paused until it is back."),
+    ("camera", "lost"): N_("The camera is lost: the game is paused until it is back."),
+    ("robot", "held"): N_("The robot is back: press Resume to go on."),
+    ("camera", "held"): N_("The camera is back: press Resume to go on."),
+    ("robot", "back"): N_("The robot is back."),
+    ("camera", "back"): N_("The camera is back."),
+}
 
 
 def device_changed(owner: SessionOwner, device: Device, connected: bool) -> None:
@@ -53,9 +65,7 @@ def device_changed(owner: SessionOwner, device: Device, connected: bool) -> None
         ctx.publish_state()
         return
     if not connected:
-        ctx.set_alert(
-            f"{device}_lost", f"The {device} is lost: the game is paused until it is back."
-        )
+        ctx.set_alert(f"{device}_lost", _DEVICE_WORDS[device, "lost"])
         if state.status == "running":
             if device == "robot":
                 _restart_line(owner)
@@ -75,9 +85,9 @@ def device_changed(owner: SessionOwner, device: Device, connected: bool) -> None
     short = device == "camera" and lost_at is not None and now - lost_at <= CAMERA_GRACE_S
     if held and not short and "emergency" not in state.reasons:  # the release says it then
         state.reasons.add("therapist")  # the therapist says when the game goes on
-        ctx.set_alert(f"{device}_back", f"The {device} is back: press Resume to go on.")
+        ctx.set_alert(f"{device}_back", _DEVICE_WORDS[device, "held"])
     else:
-        ctx.publish("alert", alert_payload(f"{device}_back", f"The {device} is back."))
+        ctx.publish("alert", alert_payload(f"{device}_back", _DEVICE_WORDS[device, "back"]))
     if state.status == "paused" and not state.reasons:
         owner.resume()
     else:
@@ -93,14 +103,20 @@ def robot_fault(owner: SessionOwner, exc: Exception) -> None:
         owner.pause("robot")
         ctx.set_alert(
             "robot_lost",
-            f"The robot stopped answering ({exc}): the game is paused and plays the line "
-            "again when it is back.",
+            N_(
+                "The robot stopped answering ({error}): the game is paused and plays the line "
+                "again when it is back."
+            ),
+            error=exc,
         )
         return
     owner.pause("robot_error")
     ctx.set_alert(
         "robot_error",
-        f"The robot could not do that ({exc}): the game is paused; resume to play the line again.",
+        N_(
+            "The robot could not do that ({error}): the game is paused; resume to play the line again."
+        ),
+        error=exc,
     )
 
 
@@ -119,7 +135,8 @@ def emergency(owner: SessionOwner) -> None:
         return
     if state.status in ("running", "paused"):
         owner.pause("emergency")
-    ctx.set_alert("emergency_stop", stop_message(ctx.robot.stop_reason))
+    text, values = stop_message(ctx.robot.stop_reason)
+    ctx.set_alert("emergency_stop", text, **values)
 
 
 def observed(

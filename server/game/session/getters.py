@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Literal
 from server.events import alert_payload
 from server.game.head.head_follow import PEPPER_HFOV_DEG
 from server.game.prompting.prompts import phrase
+from server.i18n.catalogue import N_
 from server.paths import WEB_DIR
 from server.safety.envelope import MAX_TURN_RAD
 from server.safety.heading import within_bound
@@ -164,15 +165,15 @@ async def attract(ctx: SessionContext, now: float) -> None:
     if kind is None:
         return
     name = settings.child_name
-    away = f"{'out of view' if absent else 'looking away'} {round(watch.absent_for(now))} s"
+    values = {"name": name, "s": round(watch.absent_for(now))}
     call = phrase("recall" if absent else "look_here", ctx.language, name=name)
     if kind == "turn" and turn is not None:
-        side = "left" if turn > 0 else "right"
-        _announce(ctx, kind, f"Turned {abs(math.degrees(turn)):.0f}° {side} toward {name} ({away})")
+        values["degrees"] = round(abs(math.degrees(turn)))
+        _announce(ctx, kind, _GETTER_WORDS[kind, absent, turn > 0], values)
         await ctx.robot.turn_base(turn, TURN_SPEED_RAD_S)
         await ctx.say(call)
     elif kind == "wave" and gesture is not None:
-        _announce(ctx, kind, f"Waved at {name} ({away})")
+        _announce(ctx, kind, _GETTER_WORDS[kind, absent, None], values)
         started = ctx.clock.now()
         await ctx.robot.perform_gesture(gesture, 1.0)
         await ctx.say(phrase("wave", ctx.language, name=name))
@@ -181,18 +182,37 @@ async def attract(ctx: SessionContext, now: float) -> None:
             await ctx.clock.sleep(remaining)
         await ctx.robot.rest()
     elif kind == "sound":
-        _announce(ctx, kind, f"Played a short sound for {name} ({away})")
+        _announce(ctx, kind, _GETTER_WORDS[kind, absent, None], values)
         await ctx.robot.play_sound(SOUND_URL, sound_duration_s())
     else:
-        _announce(ctx, kind, f"Called {name}'s name ({away})")
+        _announce(ctx, kind, _GETTER_WORDS[kind, absent, None], values)
         await ctx.say(call)
 
 
-def _announce(ctx: SessionContext, kind: GetterKind, message: str) -> None:
+# What the dashboard is told of each attempt, by (kind, the child out of view rather than
+# looking away, a turn to the left): whole sentences, for the catalogue to translate.
+_GETTER_WORDS: dict[tuple[GetterKind, bool, bool | None], str] = {
+    ("turn", True, True): N_("Turned {degrees}° left toward {name} (out of view {s} s)"),
+    ("turn", True, False): N_("Turned {degrees}° right toward {name} (out of view {s} s)"),
+    ("turn", False, True): N_("Turned {degrees}° left toward {name} (looking away {s} s)"),
+    ("turn", False, False): N_("Turned {degrees}° right toward {name} (looking away {s} s)"),
+    ("wave", True, None): N_("Waved at {name} (out of view {s} s)"),
+    ("wave", False, None): N_("Waved at {name} (looking away {s} s)"),
+    ("sound", True, None): N_("Played a short sound for {name} (out of view {s} s)"),
+    ("sound", False, None): N_("Played a short sound for {name} (looking away {s} s)"),
+    ("name", True, None): N_("Called {name}'s name (out of view {s} s)"),
+    ("name", False, None): N_("Called {name}'s name (looking away {s} s)"),
+}
+
+
+def _announce(
+    ctx: SessionContext, kind: GetterKind, message: str, values: dict[str, object]
+) -> None:
     """Record the attempt in the trial, tell the dashboard, refresh the state."""
     trial = ctx.state.trial
     if trial is not None:
         trial.attention.append(kind)
-    logger.info("session %s attention: %s", ctx.session_id, message)
-    ctx.publish("alert", alert_payload("attention", message))
+    payload = alert_payload("attention", message, values)
+    logger.info("session %s attention: %s", ctx.session_id, payload["message"])
+    ctx.publish("alert", payload)
     ctx.publish_state()

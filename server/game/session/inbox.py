@@ -89,6 +89,7 @@ class Alert:
 
     kind: str
     message: str
+    values: dict[str, object]
 
 
 Message = Command | Observed | DeviceChanged | ScriptEnded | Tick | Alert

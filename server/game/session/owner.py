@@ -54,6 +54,7 @@ from server.game.session.inbox import (
 from server.game.session.script import LineScript
 from server.game.session.settings import InvalidAction
 from server.game.session.state import Status
+from server.i18n.catalogue import N_
 from server.robot.worker import RobotCallError, RobotStopped
 
 logger = logging.getLogger(__name__)
@@ -77,7 +78,7 @@ class SessionOwner:
         self.ctx = ctx
         self.claim = claim
         self.script = LineScript(ctx, post=self.post)
-        ctx.alert_later = lambda kind, text: self.post(Alert(kind, text))
+        ctx.alert_later = lambda kind, text, values: self.post(Alert(kind, text, values))
         self._inbox: asyncio.Queue[Message] = asyncio.Queue()
         self._script_task: asyncio.Task[None] | None = None
         self._robot_task: asyncio.Task[None] | None = None  # a rest after a pause or stop
@@ -135,7 +136,7 @@ class SessionOwner:
         elif isinstance(message, DeviceChanged):
             devices.device_changed(self, message.device, message.connected)
         elif isinstance(message, Alert):
-            self.ctx.set_alert(message.kind, message.message)
+            self.ctx.set_alert(message.kind, message.message, **message.values)
         else:
             self._script_ended(message.task)
 
@@ -281,4 +282,4 @@ class SessionOwner:
         else:
             logger.error("session %s script failed", ctx.session_id, exc_info=exc)
             self.pause("error")
-            ctx.set_alert("error", f"The game stopped on an internal error: {exc}")
+            ctx.set_alert("error", N_("The game stopped on an internal error: {error}"), error=exc)

@@ -33,6 +33,7 @@ from server.game.session.ending import farewell
 from server.game.session.getters import TURN_SPEED_RAD_S, attract
 from server.game.session.inbox import Message, Tick
 from server.game.session.state import TrialDraft
+from server.i18n.catalogue import N_
 from server.library.rhymes import Line
 from server.vision.recognition.classifier import PoseScores
 from server.vision.recognition.similarity import Likeness
@@ -114,9 +115,12 @@ class LineScript:
         if ctx.settings.allow_base_turn and unknown:
             ctx.set_alert(
                 "heading_unknown",
-                f"The robot will not turn its base this session: where it faces is unknown "
-                f"({unknown}). Put it back facing its place, then say so: the dashboard's "
-                "button, POST /api/robot/set-down or `comptine robot set-down`.",
+                N_(
+                    "The robot will not turn its base this session: where it faces is unknown "
+                    "({why}). Put it back facing its place, then say so: the dashboard's "
+                    "button, POST /api/robot/set-down or `comptine robot set-down`."
+                ),
+                why=unknown,
             )
         if not state.intro_done:
             state.phase = "intro"
@@ -217,7 +221,9 @@ class LineScript:
         if step.ask_therapist:
             ctx.set_alert(
                 "prompt_request",
-                f"Please help {name} with '{label}': show it, or guide their arms gently.",
+                N_("Please help {name} with '{label}': show it, or guide their arms gently."),
+                name=name,
+                label=label,
             )
         else:
             ctx.publish_state()

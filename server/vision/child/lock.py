@@ -33,8 +33,9 @@ import concurrent.futures
 import math
 import threading
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+from server.i18n.catalogue import N_
 from server.snapshot import Snapshot
 from server.vision.child.body_match import BodyMemory
 from server.vision.observation import Box, ChildState, Person, box_centre, box_size
@@ -56,11 +57,19 @@ class ChildNotice:
 
     Attributes:
         kind: ``child_chosen``, ``child_picked``, ``child_lost`` or ``child_reacquired``.
-        message: one sentence for the therapist.
+        message: one sentence for the therapist, in English (marked for the catalogue), its
+            ``{person}`` filled in from ``values``.
+        values: the sentence's values.
     """
 
     kind: str
     message: str
+    values: dict[str, object] = field(default_factory=dict)
+
+    @property
+    def text(self) -> str:
+        """The sentence filled in."""
+        return self.message.format(**self.values)
 
 
 def someone_near(people: Sequence[Person], child_id: int | None) -> bool:
@@ -186,15 +195,22 @@ class ChildLock:
             notices.append(
                 ChildNotice(
                     "child_pick_failed",
-                    f"Person {pick} left the view before the pick took effect: pick again "
-                    "once they are back.",
+                    N_(
+                        "Person {person} left the view before the pick took effect: pick again "
+                        "once they are back.",
+                    ),
+                    {"person": pick},
                 )
             )
         if pick is not None and pick in by_id:
             self._lock_on(by_id[pick], picked=True)
             notices.append(
                 ChildNotice(
-                    "child_picked", f"Person {pick} is the child now (picked on the live view)."
+                    "child_picked",
+                    N_(
+                        "Person {person} is the child now (picked on the live view).",
+                    ),
+                    {"person": pick},
                 )
             )
         if answer is not None:  # after the lock: whoever reads the lock on the answer sees it
@@ -209,8 +225,11 @@ class ChildLock:
                 notices.append(
                     ChildNotice(
                         "child_chosen",
-                        f"Person {child.id}, in front of the robot, is taken as the child; "
-                        "click another skeleton on the live view to change.",
+                        N_(
+                            "Person {person}, in front of the robot, is taken as the child; "
+                            "click another skeleton on the live view to change.",
+                        ),
+                        {"person": child.id},
                     )
                 )
         elif self._child_id in by_id and self._body.jumped(by_id[self._child_id].skeleton):
@@ -231,9 +250,12 @@ class ChildLock:
                 notices.append(
                     ChildNotice(
                         "child_lost",
-                        f"The child (person {self._child_id}) is out of view: the game waits "
-                        "for them. Others in view are not judged; pick the child on the live "
-                        "view if they are back under another number.",
+                        N_(
+                            "The child (person {person}) is out of view: the game waits "
+                            "for them. Others in view are not judged; pick the child on the live "
+                            "view if they are back under another number.",
+                        ),
+                        {"person": self._child_id},
                     )
                 )
             child = self._reacquire(people, notices)
@@ -241,8 +263,11 @@ class ChildLock:
                 notices.append(
                     ChildNotice(
                         "child_reacquired",
-                        f"Person {child.id} came into view where the child left and is taken "
-                        "as the child; pick on the live view if that is wrong.",
+                        N_(
+                            "Person {person} came into view where the child left and is taken "
+                            "as the child; pick on the live view if that is wrong.",
+                        ),
+                        {"person": child.id},
                     )
                 )
         self._newest_seen = max([self._newest_seen, *by_id])
@@ -278,9 +303,12 @@ class ChildLock:
         notices.append(
             ChildNotice(
                 "child_unconfirmed",
-                f"Is person {person.id} the child? They are where the child left but do not "
-                "look like them (their size there): nobody is judged until you click the child's "
-                "skeleton on the live view.",
+                N_(
+                    "Is person {person} the child? They are where the child left but do not "
+                    "look like them (their size there): nobody is judged until you click the child's "
+                    "skeleton on the live view.",
+                ),
+                {"person": person.id},
             )
         )
 

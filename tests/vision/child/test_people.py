@@ -71,7 +71,7 @@ def test_the_only_newcomer_where_the_child_left_is_taken_back_with_an_alert() ->
     child, notices = lock.choose([person(1, 400.0, 150.0), person(5, 40.0, 300.0)])
     assert child is not None and child.id == 5 and lock.state == "locked"
     assert [n.kind for n in notices] == ["child_reacquired"]
-    assert "person 5" in notices[0].message.lower()
+    assert "person 5" in notices[0].text.lower()
 
 
 def test_two_newcomers_wait_for_the_therapist_who_can_pick_anyone_in_view() -> None:
@@ -243,7 +243,7 @@ def test_the_pipeline_gives_the_game_only_the_child_and_tells_the_dashboard() ->
             Recogniser(load_classifier("mains-en-lair")),
             got.append,
             loop,
-            on_alert=lambda kind, msg: alerts.append((kind, msg)),
+            on_alert=lambda kind, msg, values: alerts.append((kind, msg.format(**values))),
         )
         pipeline.start()
         try:
