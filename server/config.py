@@ -177,10 +177,10 @@ class Settings(BaseSettings):
     interface_language: Literal["en", "fr"] = Field(
         default="en",
         title="Interface language",
-        description="The language of the therapist's pages: the reports' words and dates, and on "
-        "the dashboard the names of the poses and the advice. Apart from each rhyme's language "
-        "(what the robot sings and says to the child, and the tablet's words), which a child "
-        "can change. The dashboard's own words are English.",
+        description="The language of the therapist's pages (every word of them, the reports' "
+        "numbers and dates, the names of the poses and the advice; a page's ?lang= overrides "
+        "it). Apart from each rhyme's language (what the robot sings and says to the child, "
+        "and the tablet's words), which a child can change.",
     )
     demo_child_name: str = Field(
         default="Alex",
