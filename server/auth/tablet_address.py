@@ -21,6 +21,7 @@ from typing import Literal
 from urllib.parse import urlsplit
 
 from server.config import Settings
+from server.i18n.catalogue import N_
 
 logger = logging.getLogger(__name__)
 
@@ -44,13 +45,23 @@ class TabletAddress:
             (a LAN address of this machine, the server listening on every interface),
             ``listen`` (the address the server listens on), ``loopback`` (it listens on
             loopback only) or ``none`` (every interface, but no LAN address found).
-        reason: why a tablet cannot reach it, and what to do (None when it can).
+        reason: why a tablet cannot reach it, and what to do (None when it can), filled in.
+        words: the same sentence as written (English, marked for the catalogue) and its
+            values, for a page to translate.
     """
 
     base_url: str
     reachable: bool
     source: Source
-    reason: str | None = None
+    words: tuple[str, dict[str, str]] | None = None
+
+    @property
+    def reason(self) -> str | None:
+        """Why a tablet cannot reach the address, in English (None when it can)."""
+        if self.words is None:
+            return None
+        text, values = self.words
+        return text.format(**values) if values else text
 
 
 def tablet_address(
@@ -75,9 +86,14 @@ def tablet_address(
                 settings.base_url(),
                 reachable=False,
                 source="none",
-                reason="The server listens on every network, but this computer has no network "
-                "address a tablet could reach: connect it to the robot's Wi-Fi, then reload "
-                "this page.",
+                words=(
+                    N_(
+                        "The server listens on every network, but this computer has no network "
+                        "address a tablet could reach: connect it to the robot's Wi-Fi, then "
+                        "reload this page."
+                    ),
+                    {},
+                ),
             )
         return TabletAddress(_url(scheme, address, settings.port), reachable=True, source="lan")
     if is_loopback(host):
@@ -85,10 +101,15 @@ def tablet_address(
             settings.base_url(),
             reachable=False,
             source="loopback",
-            reason=f"The server listens on {host} only, which a tablet cannot reach (on the "
-            "tablet that address is the tablet itself): restart it with "
-            "‘comptine serve --host 0.0.0.0’, or set COMPTINE_PUBLIC_BASE_URL to the "
-            "address a proxy serves it at.",
+            words=(
+                N_(
+                    "The server listens on {host} only, which a tablet cannot reach (on the "
+                    "tablet that address is the tablet itself): restart it with "
+                    "‘comptine serve --host 0.0.0.0’, or set COMPTINE_PUBLIC_BASE_URL to the "
+                    "address a proxy serves it at."
+                ),
+                {"host": host},
+            ),
         )
     return TabletAddress(_url(scheme, host, settings.port), reachable=True, source="listen")
 
@@ -100,9 +121,14 @@ def _configured(url: str) -> TabletAddress:
             url,
             reachable=False,
             source="setting",
-            reason="The configured address (COMPTINE_PUBLIC_BASE_URL or "
-            "COMPTINE_ROBOT__TABLET_BASE_URL) is a loopback address, which a tablet cannot "
-            "reach: set it to this computer's address on the robot's network.",
+            words=(
+                N_(
+                    "The configured address (COMPTINE_PUBLIC_BASE_URL or "
+                    "COMPTINE_ROBOT__TABLET_BASE_URL) is a loopback address, which a tablet "
+                    "cannot reach: set it to this computer's address on the robot's network."
+                ),
+                {},
+            ),
         )
     return TabletAddress(url, reachable=True, source="setting")
 

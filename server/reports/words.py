@@ -100,7 +100,6 @@ _WORDS: dict[str, str] = {
     "causes_session_axis": N_("Failed trials"),
     "similarity_axis": N_("Mean similarity (%)"),
     "n_of_m": N_("{n} of {m}"),
-    "trials_skipped": N_("{n}, of which {k} skipped"),
     "cause": N_("Why"),
     "similarity": N_("How close"),
     "fix": N_("To improve"),

@@ -54,7 +54,10 @@ function showPairing(pairing) {
   // A new query string: the browser fetches the new code (the answer is never cached).
   document.getElementById("pairing-qr").src = `${pairing.qr_url}?t=${Date.now()}`;
   document.getElementById("pairing-warning").hidden = pairing.reachable_from_tablet;
-  document.getElementById("pairing-reason").textContent = pairing.reason || "";
+  const words = pairing.reason_words;
+  document.getElementById("pairing-reason").textContent = words
+    ? _(words.text, words.values)
+    : pairing.reason || "";
 }
 
 function sayCopied(text, kind) {

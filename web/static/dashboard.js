@@ -9,6 +9,16 @@ const allowImages = body.dataset.allowImages === "true";
 
 const OUTCOMES = ["independent_correct", "prompted_correct", "incorrect", "no_response", "skipped"];
 
+// The verdicts in words (the codes are the server's); a code not listed reads as its words.
+const OUTCOME_TEXT = {
+  independent_correct: _("independent correct"), prompted_correct: _("prompted correct"),
+  incorrect: _("incorrect"), no_response: _("no response"), skipped: _("skipped"),
+};
+
+function outcomeText(outcome) {
+  return OUTCOME_TEXT[outcome] || String(outcome || "").replace(/_/g, " ");
+}
+
 const ui = {
   state: null,
   rhymes: [],
@@ -56,7 +66,7 @@ async function loadLibrary() {
     fillLanguages();
     $("refused").replaceChildren(...errors.map((e) => {
       const li = document.createElement("li");
-      li.textContent = `Refused ${e.rhyme_id || e.file}: ${e.message}`;
+      li.textContent = _("Refused {rhyme}: {reason}", { rhyme: e.rhyme_id || e.file, reason: e.message });
       return li;
     }));
     renderScores(ui.lastScores || null);
@@ -72,11 +82,22 @@ async function loadLibrary() {
 function fillLanguages() {
   const rhyme = ui.rhymes.find((r) => r.id === $("rhyme-select").value);
   const langs = rhyme ? (rhyme.languages && rhyme.languages.length ? rhyme.languages : [rhyme.language]) : [];
-  $("language-select").replaceChildren(...langs.map((l) => new Option(l, l)));
+  $("language-select").replaceChildren(...langs.map((l) => new Option(`${languageName(l)} (${l})`, l)));
   const child = ui.children && ui.children.get($("setup").child_id.value);
   const own = child && child.preferred_language;
   if (own && langs.includes(own)) $("language-select").value = own;
   warnAboutRhyme(rhyme, child, langs);
+}
+
+// A language by its own name ("Français"), as every language menu names it; its code where the
+// browser does not know it.
+function languageName(code) {
+  try {
+    const name = new Intl.DisplayNames([code], { type: "language" }).of(code);
+    return name && name !== code ? name.charAt(0).toLocaleUpperCase(code) + name.slice(1) : code;
+  } catch {
+    return code;
+  }
 }
 
 // A rhyme the picked child would not understand, or one with too few lines to be a session,
@@ -85,9 +106,14 @@ function warnAboutRhyme(rhyme, child, langs) {
   const notes = [];
   const own = child && child.preferred_language;
   if (rhyme && own && !langs.includes(own)) {
-    notes.push(`${rhyme.title} is sung in ${langs.join(", ")}; ${child.display_name}'s language is ${own}.`);
+    notes.push(_("{rhyme} is sung in {languages}; {child}'s language is {language}.", {
+      rhyme: rhyme.title, languages: langs.join(", "), child: child.display_name, language: own,
+    }));
   }
-  if (rhyme && rhyme.line_count < 2) notes.push(`${rhyme.title} has ${rhyme.line_count} line only.`);
+  if (rhyme && rhyme.line_count < 2) {
+    notes.push(ngettext("{rhyme} has {n} line only.", "{rhyme} has {n} lines only.", rhyme.line_count,
+      { rhyme: rhyme.title }));
+  }
   $("rhyme-warning").textContent = notes.join(" ");
   $("rhyme-warning").hidden = notes.length === 0;
 }
@@ -158,12 +184,16 @@ function renderInterrupted() {
     const when = formatWhen(s.started_at || s.created_at);
     // The rhyme by its title once the library has arrived (the two load side by side).
     const rhyme = (ui.rhymes || []).find((r) => r.id === s.rhyme_id);
-    const trials = `${s.trial_count} ${s.trial_count === 1 ? "trial" : "trials"}`;
-    li.append(`${who} — ${rhyme ? rhyme.title : s.rhyme_id}, ${trials}, stopped at line ${s.line_index + 1} of ${s.line_count}, ${when} `);
+    li.append(ngettext(
+      "{who} — {rhyme}, {n} trial, stopped at line {line} of {lines}, {when}",
+      "{who} — {rhyme}, {n} trials, stopped at line {line} of {lines}, {when}",
+      s.trial_count,
+      { who, rhyme: rhyme ? rhyme.title : s.rhyme_id, line: s.line_index + 1, lines: s.line_count, when },
+    ), " ");
     const button = document.createElement("button");
     button.type = "button";
     button.className = "primary";
-    button.textContent = "Resume";
+    button.textContent = _("Resume");
     button.dataset.resume = s.session_id;
     button.addEventListener("click", () => resumeStored(s.session_id, button));
     li.append(button);
@@ -188,9 +218,14 @@ function askOverInterrupted() {
   if (!open.length) return Promise.resolve("start");
   const first = open[0];
   const rhyme = (ui.rhymes || []).find((r) => r.id === first.rhyme_id);
-  $("interrupted-text").textContent = `${first.child_name}'s session (${rhyme ? rhyme.title : first.rhyme_id}) `
-    + `stopped at line ${first.line_index + 1} of ${first.line_count}. Resume it at its next line, or start the other session anyway?`;
-  $("interrupted-resume").textContent = `Resume ${first.child_name}'s session`;
+  $("interrupted-text").textContent = _(
+    "{child}'s session ({rhyme}) stopped at line {line} of {lines}. Resume it at its next line, or start the other session anyway?",
+    {
+      child: first.child_name, rhyme: rhyme ? rhyme.title : first.rhyme_id,
+      line: first.line_index + 1, lines: first.line_count,
+    },
+  );
+  $("interrupted-resume").textContent = _("Resume {child}'s session", { child: first.child_name });
   const dialog = $("interrupted-dialog");
   dialog.returnValue = "";
   dialog.showModal();
@@ -241,7 +276,7 @@ async function command(action, data) {
     return;
   }
   if (!id) {
-    showError("command-error", new Error("No session: start one first."));
+    showError("command-error", new Error(_("No session: start one first.")));
     return;
   }
   // While latched nothing but the release does anything (the keys included); the server
@@ -249,7 +284,7 @@ async function command(action, data) {
   // the trial in progress).
   const data_only = action === "override" || action === "undo-override";
   if (ui.state && ui.state.stop_latched && action !== "emergency-stop" && !data_only) {
-    showError("command-error", new Error("The emergency stop is on: release it first."));
+    showError("command-error", new Error(_("The emergency stop is on: release it first.")));
     return;
   }
   const state = await feedback.run(action, ui.state, () => api("POST", `/api/sessions/${id}/${action}`, data));
@@ -297,19 +332,19 @@ function showLatch(state) {
   }
   $("stop-banner").hidden = !latched;
   $("stop-title").textContent = unreachable
-    ? "ROBOT UNREACHABLE — stop it by hand (emergency stop not confirmed)"
-    : "EMERGENCY STOP — the robot is stopped";
+    ? _("ROBOT UNREACHABLE — stop it by hand (emergency stop not confirmed)")
+    : _("EMERGENCY STOP — the robot is stopped");
   $("stop-text").textContent = unreachable
-    ? "The robot did not confirm the stop: it may still move. Use its own stop or hold it, then release here."
-    : "Nothing moves or speaks until you release the stop. Check the child and the robot first.";
-  const release = "Release the emergency stop first";
+    ? _("The robot did not confirm the stop: it may still move. Use its own stop or hold it, then release here.")
+    : _("Nothing moves or speaks until you release the stop. Check the child and the robot first.");
+  const release = _("Release the emergency stop first");
   // Start is for a session made but not started: once it has played, the bar says why not.
   const played = ["running", "paused", "ended"].includes(state.status);
   const start = document.querySelector('#commands [data-action="start"]');
   start.disabled = latched || feedback.busy || played;
   start.title = latched ? release
-    : state.status === "ended" ? "This session has ended: start the next one from the form"
-    : played ? "This session is already playing" : "";
+    : state.status === "ended" ? _("This session has ended: start the next one from the form")
+    : played ? _("This session is already playing") : "";
   $("btn-pause").disabled = latched || feedback.busy;
   $("btn-pause").title = latched ? release : "";
   // Every other control too: only the release (and the stop itself) stays.
@@ -324,14 +359,14 @@ function showLatch(state) {
     for (const action of ["pause-resume", "repeat", "previous", "skip", "override-menu", "stop"]) {
       const button = document.querySelector(`#commands [data-action="${action}"]`);
       button.disabled = true;
-      button.title = "This session has ended: start the next one from the form";
+      button.title = _("This session has ended: start the next one from the form");
     }
   }
   // Nothing before the first line (its key still answers why, as the server does).
   const previous = document.querySelector('#commands [data-action="previous"]');
   if (!latched && !ended && state.session_id && (state.line_index || 0) === 0) {
     previous.disabled = true;
-    previous.title = "This is the first line";
+    previous.title = _("This is the first line");
   }
   const report = $("report-link");
   report.hidden = !ended || state.private === true;
@@ -339,27 +374,27 @@ function showLatch(state) {
   // A session of a child not shared with this account: Pause and Stop only (the server
   // refuses the rest too); its own therapist resumes it.
   if (state.private === true && state.session_id) {
-    const mine = "Not your session: only Pause and Stop";
+    const mine = _("Not your session: only Pause and Stop");
     for (const action of ["start", "repeat", "previous", "skip", "override-menu"]) {
       const button = document.querySelector(`#commands [data-action="${action}"]`);
       if (button) { button.disabled = true; button.title = mine; }
     }
     if (isPaused(state)) {
       $("btn-pause").disabled = true;
-      $("btn-pause").title = "Not your session: its therapist resumes it";
+      $("btn-pause").title = _("Not your session: its therapist resumes it");
     }
   }
   const why = $("paused-why");
   const reasons = state.paused_reasons || [];
   why.hidden = state.status !== "paused" || !reasons.length;
-  why.textContent = `Paused: ${reasons.map((r) => PAUSE_TEXT[r] || r).join(", ")}`;
+  why.textContent = _("Paused: {reasons}", { reasons: reasons.map((r) => PAUSE_TEXT[r] || r).join(", ") });
 }
 
 const PAUSE_TEXT = {
-  emergency: "emergency stop (release it, then resume)", therapist: "waiting for you to resume",
-  camera: "camera lost", robot: "robot lost (resume once it is back)",
-  robot_error: "robot error (resume to play the line again)", absence: "child out of view",
-  error: "internal error",
+  emergency: _("emergency stop (release it, then resume)"), therapist: _("waiting for you to resume"),
+  camera: _("camera lost"), robot: _("robot lost (resume once it is back)"),
+  robot_error: _("robot error (resume to play the line again)"), absence: _("child out of view"),
+  error: _("internal error"),
 };
 
 // The release names the stop the therapist saw when they opened the dialog: a stop pressed
@@ -389,7 +424,7 @@ function isPaused(state) {
 }
 
 function phaseText(state) {
-  if (state.phase === "paused" && !isPaused(state)) return "resuming";
+  if (state.phase === "paused" && !isPaused(state)) return _("resuming");
   return PHASE_TEXT[state.phase] || state.phase || "—";
 }
 
@@ -409,12 +444,16 @@ function pauseOrResume() {
 // the row of controls used to end it at once).
 function stopSession() {
   const s = ui.state;
-  const who = s && !s.private && s.child_name ? ` with ${s.child_name}` : "";
+  const asked = s && !s.private && s.child_name
+    ? _("End the session with {child} now?", { child: s.child_name }) : _("End the session now?");
   const left = s && typeof s.line_count === "number" && typeof s.line_index === "number"
     ? s.line_count - s.line_index : 0;
-  const lines = left > 0 ? ` The ${left} line${left === 1 ? "" : "s"} not played yet will not be played.` : "";
+  const lines = left > 0
+    ? ngettext("The {n} line not played yet will not be played.",
+      "The {n} lines not played yet will not be played.", left)
+    : "";
   // A dialog of the page's own, as the release's: the browser's confirm looked like an error.
-  $("stop-session-text").textContent = `End the session${who} now?${lines} It cannot be resumed.`;
+  $("stop-session-text").textContent = [asked, lines, _("It cannot be resumed.")].filter(Boolean).join(" ");
   const dialog = $("stop-session-dialog");
   dialog.returnValue = "";
   dialog.addEventListener("close", () => { if (dialog.returnValue === "end") command("stop"); }, { once: true });
@@ -437,9 +476,12 @@ function trialTarget(trial) {
 
 // "Verdict for trial 3 — line 2, «Les mains en l'air» (in progress, opened 10:07:31)".
 function targetText(target) {
-  const when = formatTime(new Date());
-  const what = target.live ? `in progress, opened ${when}` : `recorded, opened ${when}`;
-  return `Verdict for trial ${target.index + 1} — line ${target.line_index + 1}, «${target.words}» (${what}); keys 1–5:`;
+  const values = {
+    trial: target.index + 1, line: target.line_index + 1, words: target.words, time: formatTime(new Date()),
+  };
+  return target.live
+    ? _("Verdict for trial {trial} — line {line}, «{words}» (in progress, opened {time}); keys 1–5:", values)
+    : _("Verdict for trial {trial} — line {line}, «{words}» (recorded, opened {time}); keys 1–5:", values);
 }
 
 function toggleOverride(open, target) {
@@ -449,7 +491,7 @@ function toggleOverride(open, target) {
     ui.overrideTrial = target || currentTrial();
     if (!ui.overrideTrial) {
       ui.overrideOpen = false;
-      showError("command-error", new Error("No trial yet: the verdict row opens once a line is played."));
+      showError("command-error", new Error(_("No trial yet: the verdict row opens once a line is played.")));
     } else {
       $("override-target").textContent = targetText(ui.overrideTrial);
       $("override-reason").value = "";
@@ -468,7 +510,11 @@ async function override(outcome) {
   const data = { outcome, trial: target.index };
   if (reason) data.reason = reason;
   const state = await command("override", data);
-  if (state) showOverrideDone(target, `Trial ${target.index + 1} (line ${target.line_index + 1}) set to ${outcome.replace(/_/g, " ")}`);
+  if (state) {
+    showOverrideDone(target, _("Trial {trial} (line {line}) set to {outcome}", {
+      trial: target.index + 1, line: target.line_index + 1, outcome: outcomeText(outcome),
+    }));
+  }
 }
 
 function showOverrideDone(target, text) {
@@ -483,7 +529,7 @@ async function undoOverride() {
   if (!target) return;
   const state = await command("undo-override", { trial: target.index });
   if (state) {
-    $("override-done-text").textContent = `Trial ${target.index + 1}: change undone`;
+    $("override-done-text").textContent = _("Trial {trial}: change undone", { trial: target.index + 1 });
     $("override-undo").hidden = true;
     ui.lastOverride = null;
   }
@@ -540,12 +586,20 @@ document.addEventListener("keydown", (event) => {
 // ---------------------------------------------------------------- live state
 
 const PHASE_TEXT = {
-  intro: "greeting", demonstrate: "robot demonstrates", respond: "waiting for the child",
-  prompt: "prompting", praise: "praise", between: "between lines", paused: "paused", ended: "ended",
+  idle: _("idle"), intro: _("greeting"), demonstrate: _("robot demonstrates"),
+  respond: _("waiting for the child"), prompt: _("prompting"), praise: _("praise"),
+  between: _("between lines"), paused: _("paused"), ended: _("ended"),
+};
+
+// The session's statuses (server/game/session/state.py), as the therapist reads them.
+const STATUS_TEXT = {
+  idle: _("idle"), ready: _("ready"), running: _("running"), paused: _("paused"), ended: _("ended"),
 };
 
 // The attention-getters of server/game/session/getters.py, as the therapist reads them.
-const ATTENTION_TEXT = { name: "called the name", wave: "waved", sound: "a sound", turn: "turned toward the child" };
+const ATTENTION_TEXT = {
+  name: _("called the name"), wave: _("waved"), sound: _("a sound"), turn: _("turned toward the child"),
+};
 
 function onState(state) {
   ui.state = state;
@@ -564,17 +618,17 @@ function onState(state) {
   $("bar-status").textContent = status;
   // A session of a child not shared with this account: where it stands, never who plays.
   const hidden = active && state.private === true;
-  const who = hidden ? "another therapist's child" : state.child_name;
-  $("session-who").textContent = !active ? "No session."
-    : hidden ? "A session with a child not shared with you: Pause and Stop still work."
+  const who = hidden ? _("another therapist's child") : state.child_name;
+  $("session-who").textContent = !active ? _("No session.")
+    : hidden ? _("A session with a child not shared with you: Pause and Stop still work.")
       : `${state.child_name} — ${state.rhyme_title || state.rhyme_id} (${state.language})`;
   // The child's notes (what helps them), from their record, while their session is shown.
   const record = !hidden && state.child_id != null && ui.children ? ui.children.get(String(state.child_id)) : null;
-  $("child-notes").textContent = record && record.notes ? `Notes: ${record.notes}` : "";
+  $("child-notes").textContent = record && record.notes ? _("Notes: {notes}", { notes: record.notes }) : "";
   $("child-notes").hidden = !(record && record.notes);
   const line = state.line || null;
   $("line-counter").textContent = lineText(state);
-  $("bar-line").textContent = active ? `${who} · ${lineText(state, true)}` : "no session";
+  $("bar-line").textContent = active ? `${who} · ${lineText(state, true)}` : _("no session");
   $("line-words").textContent = line ? line.words : "";
   $("line-pose").textContent = line ? poseLabel(line.pose_id) : "—";
   const pic = $("line-picture");
@@ -584,7 +638,7 @@ function onState(state) {
   if (line && line.picture_url && pic.getAttribute("src") !== line.picture_url) pic.src = line.picture_url;
   pic.classList.toggle("highlight", Boolean(state.highlight));
   $("phase").textContent = finished(state) && state.status !== "ended"
-    ? "saying goodbye" : phaseText(state);
+    ? _("saying goodbye") : phaseText(state);
   const rungs = document.querySelectorAll("#rungs li");
   // Rungs past the last named level repeat it (server/game/prompting/prompts.py).
   const rung = Math.min(state.prompt_level || 0, rungs.length - 1);
@@ -595,10 +649,12 @@ function onState(state) {
   });
   const tried = active && Array.isArray(state.attention) ? state.attention : [];
   $("attention-tried").hidden = tried.length === 0;
-  $("attention-tried").textContent = `Attention-getters on this line: ${tried.map((k) => ATTENTION_TEXT[k] || k).join(", ")}`;
+  $("attention-tried").textContent = _("Attention-getters on this line: {getters}", {
+    getters: tried.map((k) => ATTENTION_TEXT[k] || k).join(", "),
+  });
   setPill("pill-robot", state.robot_connected);
   setPill("pill-camera", state.camera_connected);
-  $("btn-pause").firstChild.textContent = isPaused(state) ? "Resume " : "Pause ";
+  $("btn-pause").firstChild.textContent = (isPaused(state) ? _("Resume") : _("Pause")) + " ";
   showBanner(state);
   showLatch(state);
   renderScores(ui.lastScores || null);
@@ -615,7 +671,7 @@ function onState(state) {
   const ended = state.status === "ended" && active;
   // (A Stop the therapist gave says so itself: "Session stopped".)
   if (ended && !ui.sawEnd && !feedback.busy) {
-    $("command-status").textContent = "The session has ended";
+    $("command-status").textContent = _("The session has ended");
   }
   ui.sawEnd = ended;
   feedback.settle(state);
@@ -632,18 +688,19 @@ function renderGlance() {
   let barTimer = "";
   if (active && s.timer && (s.timer.played_s || s.timer.paused_s || s.timer.counting)) {
     const t = G.elapsed(s.timer, ui.stateAt);
-    timer = `${G.clock(t.played)} played` + (t.paused >= 1 ? `, ${G.clock(t.paused)} paused` : "");
-    barTimer = `${G.clock(t.played)} played` + (t.paused >= 1 ? ` (${G.clock(t.paused)} paused)` : "");
+    const times = { played: G.clock(t.played), paused: G.clock(t.paused) };
+    timer = t.paused >= 1 ? _("{played} played, {paused} paused", times) : _("{played} played", times);
+    barTimer = t.paused >= 1 ? _("{played} played ({paused} paused)", times) : _("{played} played", times);
   }
   const score = active ? G.scoreText(s.score) : "—";
   const nextPose = s && s.next_line ? poseLabel(s.next_line.pose_id) : "";
   const next = active && s.status === "ended" ? "—" : active && s.next_line
     ? s.next_line.words + (nextPose !== s.next_line.words ? ` (${nextPose})` : "")
-    : active && s.line ? "none: this is the last line" : "—";
+    : active && s.line ? _("none: this is the last line") : "—";
   $("session-timer").textContent = timer;
   $("session-score").textContent = score;
   $("next-line").textContent = next;
-  $("bar-glance").textContent = active ? [barTimer, score, s.next_line ? `next: ${s.next_line.words}` : ""]
+  $("bar-glance").textContent = active ? [barTimer, score, s.next_line ? _("next: {words}", { words: s.next_line.words }) : ""]
     .filter(Boolean).join(" · ") : "";
   // A session made but not started (the demo, or a resumed one) waits for the therapist.
   const ready = active && s.status === "ready";
@@ -658,11 +715,11 @@ function renderLikeness(likeness) {
   if (!likeness) return;
   const pct = Math.round(Math.max(0, Math.min(1, Number(likeness.score))) * 100);
   $("likeness-fill").style.width = `${pct}%`;
-  $("likeness-value").textContent = `${pct} %`;
+  $("likeness-value").textContent = _("{percent} %", { percent: Words.number(pct) });
   $("likeness-meter").setAttribute("aria-valuenow", String(pct));
   // The advice in the therapist's language (the state's is the robot's, in the rhyme's).
   const advice = likeness.fix ? window.TrialLog.fixText(likeness.fix, fixPhrases()) : "";
-  $("likeness-advice").textContent = advice || "On target.";
+  $("likeness-advice").textContent = advice || _("On target.");
 }
 
 // Past the last line the session only says goodbye: no "Line 9 of 8", no "running".
@@ -673,10 +730,10 @@ function finished(state) {
 }
 
 function statusText(state) {
-  if (!state.session_id) return "idle";
-  if (state.status === "ended") return "ended";
-  if (finished(state)) return "saying goodbye";
-  return state.status || "idle";
+  if (!state.session_id) return STATUS_TEXT.idle;
+  if (state.status === "ended") return STATUS_TEXT.ended;
+  if (finished(state)) return _("saying goodbye");
+  return STATUS_TEXT[state.status || "idle"] || state.status;
 }
 
 // Where the session stands; short: for the command bar (its status says the rest).
@@ -684,12 +741,16 @@ function lineText(state, short) {
   const total = state.line_count || state.lines || null;
   if (!state.session_id || state.line_index === undefined || state.line_index === null) return "";
   if (finished(state)) {
-    const played = `all ${total} lines played`;
-    if (short) return played;
-    return state.status === "ended" ? `Ended: ${played}` : `Saying goodbye: ${played}`;
+    if (short) return ngettext("all {n} line played", "all {n} lines played", total);
+    return state.status === "ended"
+      ? ngettext("Ended: all {n} line played", "Ended: all {n} lines played", total)
+      : ngettext("Saying goodbye: all {n} line played", "Saying goodbye: all {n} lines played", total);
   }
-  if (state.status === "ended") return `Ended at line ${state.line_index + 1}${total ? " of " + total : ""}`;
-  return `Line ${state.line_index + 1}${total ? " of " + total : ""}`;
+  const at = { line: state.line_index + 1, lines: total };
+  if (state.status === "ended") {
+    return total ? _("Ended at line {line} of {lines}", at) : _("Ended at line {line}", at);
+  }
+  return total ? _("Line {line} of {lines}", at) : _("Line {line}", at);
 }
 
 function showBanner(state) {
@@ -698,10 +759,10 @@ function showBanner(state) {
   let prompt = false;
   const stopAlert = state.alert && ["emergency_stop", "robot_unreachable"].includes(state.alert.kind);
   if (state.alert && !(stopAlert && state.stop_latched)) { // the stop banner says it already
-    text = typeof state.alert === "string" ? state.alert : state.alert.message || state.alert.kind;
+    text = typeof state.alert === "string" ? state.alert : alertText(state.alert) || alertKindText(state.alert.kind);
     prompt = typeof state.alert === "object" && /prompt/.test(state.alert.kind || "");
   } else if (state.session_id && state.phase === "prompt" && state.prompt_level >= 3) {
-    text = "Therapist prompt: model the pose or guide the child's arms now.";
+    text = _("Therapist prompt: model the pose or guide the child's arms now.");
     prompt = true;
   }
   banner.hidden = !text;
@@ -716,12 +777,12 @@ function setDownButton(banner) {
   const button = document.createElement("button");
   button.type = "button";
   button.id = "set-down";
-  button.textContent = "The robot is back in its place";
+  button.textContent = _("The robot is back in its place");
   button.addEventListener("click", async () => {
     button.disabled = true;
     try {
       await api("POST", "/api/robot/set-down");
-      banner.textContent = "Thank you: the robot faces its place again, base turns are allowed.";
+      banner.textContent = _("Thank you: the robot faces its place again, base turns are allowed.");
     } catch (err) {
       button.disabled = false;
       showError("command-error", err);
@@ -743,7 +804,7 @@ function tickCountdown() {
   const end = ui.deadlineAt || (s && s.deadline > 1e9 ? s.deadline : null);
   if (s && end && (s.phase === "respond" || s.phase === "prompt")) {
     const left = Math.max(0, end - Date.now() / 1000);
-    el.textContent = `${left.toFixed(1)} s left`;
+    el.textContent = _("{s} s left", { s: Words.number(left, 1) });
   } else {
     el.textContent = "";
   }
@@ -758,19 +819,32 @@ ui.alertsSeen = new Set();
 // The alerts' kinds in the therapist's words (the kinds are the server's ids); a kind not
 // listed here reads as its words, never as an id.
 const ALERT_KIND_TEXT = {
-  child_chosen: "Child chosen", child_picked: "Child picked", child_lost: "Child out of view",
-  child_reacquired: "Child back in view", child_unconfirmed: "Who is the child?",
-  child_pick_failed: "Pick not applied", emergency_stop: "Emergency stop",
-  stop_released: "Stop released", robot_unreachable: "Robot unreachable",
-  stop_not_kept: "Stop not kept on disk", heading_unknown: "Base turns off",
-  prompt_request: "Your prompt", attention: "Attention", store_error: "Not saved",
-  error: "Error",
+  child_chosen: _("Child chosen"), child_picked: _("Child picked"), child_lost: _("Child out of view"),
+  child_reacquired: _("Child back in view"), child_unconfirmed: _("Who is the child?"),
+  child_pick_failed: _("Pick not applied"), emergency_stop: _("Emergency stop"),
+  stop_released: _("Stop released"), robot_unreachable: _("Robot unreachable"),
+  stop_not_kept: _("Stop not kept on disk"), heading_unknown: _("Base turns off"),
+  prompt_request: _("Your prompt"), attention: _("Attention"), store_error: _("Not saved"),
+  error: _("Error"), camera: _("Camera"), camera_lost: _("Camera lost"), camera_back: _("Camera back"),
+  robot_lost: _("Robot lost"), robot_back: _("Robot back"), robot_error: _("Robot error"),
+  absence: _("Absence"),
 };
 
 function alertKindText(kind) {
   if (!kind) return "";
   const words = String(kind).replace(/_/g, " ");
   return ALERT_KIND_TEXT[kind] || words.charAt(0).toUpperCase() + words.slice(1);
+}
+
+// An alert's sentence in the page's language: the server sends the English sentence as written
+// with its values (``words``, server/events.py), which the catalogue translates; the filled-in
+// English ``message`` where it sends no words.
+function alertText(alert) {
+  const words = alert && alert.words;
+  if (words && typeof words.text === "string" && words.text) {
+    return Words.gettext(words.text, words.values || {});
+  }
+  return String((alert && alert.message) || "");
 }
 
 function onAlert(alert) {
@@ -786,9 +860,9 @@ function onAlert(alert) {
   time.textContent = formatTime(at);
   const kind = alertKindText(alert.kind);
   // "Emergency stop: Emergency stop: ..." when the message names its kind already.
-  const message = String(alert.message || "");
+  const message = alertText(alert);
   const named = kind && message.toLowerCase().startsWith(kind.toLowerCase());
-  li.append(time, `${kind && !named ? kind + ": " : ""}${message}`);
+  li.append(time, kind && !named ? _("{kind}: {message}", { kind, message }) : message);
   $("alerts").prepend(li);
   while ($("alerts").children.length > 50) $("alerts").lastChild.remove();
 }
@@ -814,7 +888,7 @@ async function loadTrials(id) {
 
 // The therapist's language (COMPTINE_INTERFACE_LANGUAGE): pose names and advice follow it;
 // the line's words stay in the rhyme's language (what the robot sings).
-const UI_LANGUAGE = document.body.dataset.interfaceLanguage || "en";
+const UI_LANGUAGE = Words.language || document.body.dataset.interfaceLanguage || "en";
 
 // A pose's label in the interface's language (its id when the library does not know it).
 function poseLabel(id) {
@@ -836,9 +910,9 @@ function promptLevelText(level) {
 function heldText(trial) {
   const held = trial.response_pose;
   if (!held || held === trial.pose_id) return "";
-  if (held === "none") return " (held: no pose)";
+  if (held === "none") return " " + _("(held: no pose)");
   // The pose's name in the interface's language, never its id.
-  return ` (held: ${poseLabel(held)})`;
+  return " " + _("(held: {pose})", { pose: poseLabel(held) });
 }
 
 function onTrial(trial) {
@@ -865,8 +939,10 @@ function renderRecentTrials() {
     const li = document.createElement("li");
     const outcome = document.createElement("span");
     outcome.className = `outcome outcome-${trial.outcome}`;
-    outcome.textContent = trial.outcome.replace(/_/g, " ");
-    li.append(`#${trial.index + 1} · line ${log.lineText(trial, all)} · ${poseLabel(trial.pose_id)}: `, outcome);
+    outcome.textContent = outcomeText(trial.outcome);
+    li.append(_("#{trial} · line {line} · {pose}:", {
+      trial: trial.index + 1, line: log.lineText(trial, all), pose: poseLabel(trial.pose_id),
+    }), " ", outcome);
     return li;
   }));
 }
@@ -882,12 +958,12 @@ function fixPhrases() {
 // One row of the log: the outcome with its cause, how close the pose came, the attempts.
 function renderTrial(trial) {
   const log = window.TrialLog;
-  const fmt = (v, d) => (v === null || v === undefined ? "—" : Number(v).toFixed(d));
+  const fmt = (v, d) => (v === null || v === undefined ? "—" : Words.number(Number(v), d));
   const cause = log.causeText(trial);
   const cells = [
     trial.index + 1, log.lineText(trial, [...trialRecords.values()]), poseLabel(trial.pose_id),
     promptLevelText(trial.prompt_level),
-    trial.outcome.replace(/_/g, " ") + heldText(trial) + (cause ? ` — ${cause}` : ""),
+    outcomeText(trial.outcome) + heldText(trial) + (cause ? ` — ${cause}` : ""),
     log.closeText(trial, fixPhrases()) || "—", fmt(trial.latency_s, 2), log.confidenceText(trial),
     log.attentionText(trial) || "—",
     log.overrideText(trial),
@@ -908,12 +984,12 @@ function renderTrial(trial) {
   // Any recorded trial's verdict can be changed again (the server keeps every change).
   const changes = (trial.changes || []).length;
   const last = row.lastChild;
-  if (changes > 1) last.append(` (${changes} changes)`);
+  if (changes > 1) last.append(" ", ngettext("({n} change)", "({n} changes)", changes));
   const change = document.createElement("button");
   change.type = "button";
   change.className = "change-verdict";
-  change.textContent = "Change…";
-  change.setAttribute("aria-label", `Change the verdict of trial ${trial.index + 1}`);
+  change.textContent = _("Change…");
+  change.setAttribute("aria-label", _("Change the verdict of trial {trial}", { trial: trial.index + 1 }));
   change.addEventListener("click", () => toggleOverride(true, trialTarget(trial)));
   last.append(change);
 }
@@ -928,9 +1004,9 @@ function hideChild() {
   ui.lastObs = null;
   ui.lastScores = null;
   window.ComptineSkeleton.draw(skeletonCanvas, null, {
-    width: 640, height: 480, empty: "not shown: this child is not shared with you",
+    width: 640, height: 480, empty: _("not shown: this child is not shared with you"),
   });
-  $("obs-child").textContent = "child: not shown";
+  $("obs-child").textContent = _("child: not shown");
   $("obs-label").textContent = "—";
   $("obs-conf").textContent = "";
   renderScores(null);
@@ -952,7 +1028,7 @@ function drawSkeleton(obs) {
   window.ComptineSkeleton.draw(skeletonCanvas, (obs && obs.skeleton) || null, {
     width: (obs && (obs.width || obs.image_width)) || 640,
     height: (obs && (obs.height || obs.image_height)) || 480,
-    empty: obs && obs.person_visible === false ? "nobody in view" : "no skeleton",
+    empty: obs && obs.person_visible === false ? _("nobody in view") : _("no skeleton"),
   });
 }
 
@@ -973,7 +1049,7 @@ function renderScores(scores) {
       row.dataset.pose = id;
       row.innerHTML = '<span class="name"></span><span class="track"><span class="fill"></span></span><span class="value"></span>';
       row.querySelector(".name").textContent = poseLabel(id);
-      row.querySelector(".name").title = id;
+      row.querySelector(".name").title = _("Pose id: {id}", { id });
       return row;
     }));
   }
@@ -981,7 +1057,7 @@ function renderScores(scores) {
     const id = row.dataset.pose;
     const v = scores && scores[id] !== undefined ? Number(scores[id]) : 0;
     row.querySelector(".fill").style.width = `${Math.round(Math.max(0, Math.min(1, v)) * 100)}%`;
-    row.querySelector(".value").textContent = scores ? v.toFixed(2) : "";
+    row.querySelector(".value").textContent = scores ? Words.number(v, 2) : "";
     row.classList.toggle("target", id === target);
     row.classList.toggle("seen", id === seen);
   }
@@ -989,15 +1065,16 @@ function renderScores(scores) {
 
 window.ComptinePeople.enablePicking(skeletonCanvas, () => ui.lastObs, (err, picked) => {
   showError("command-error", err);
-  if (picked) $("obs-child").textContent = `child: person ${picked.child_id}`;
+  if (picked) $("obs-child").textContent = _("child: person {id}", { id: picked.child_id });
 });
 
 function onObservation(obs) {
   ui.lastObservation = Date.now();
   ui.lastObs = obs;
   if (obs.child_id !== undefined) {
-    $("obs-child").textContent = obs.child_id === null ? "child: not chosen"
-      : `child: person ${obs.child_id}${obs.child_state === "lost" ? " (not in view)" : ""}`;
+    $("obs-child").textContent = obs.child_id === null ? _("child: not chosen")
+      : obs.child_state === "lost" ? _("child: person {id} (not in view)", { id: obs.child_id })
+        : _("child: person {id}", { id: obs.child_id });
   }
   drawSkeleton(obs);
   const scores = obs.scores && obs.scores.scores ? obs.scores.scores : obs.scores;
@@ -1006,8 +1083,9 @@ function onObservation(obs) {
   const conf = obs.confidence ?? (obs.scores && obs.scores.confidence);
   // "none" is the recogniser finding no pose: its confidence would read as certainty.
   const nothing = ui.lastLabel === "none";
-  $("obs-label").textContent = nothing ? "nothing recognised" : ui.lastLabel ? poseLabel(ui.lastLabel) : "—";
-  $("obs-conf").textContent = !nothing && conf !== undefined && conf !== null ? `(score ${Number(conf).toFixed(2)})` : "";
+  $("obs-label").textContent = nothing ? _("nothing recognised") : ui.lastLabel ? poseLabel(ui.lastLabel) : "—";
+  $("obs-conf").textContent = !nothing && conf !== undefined && conf !== null
+    ? _("(score {score})", { score: Words.number(Number(conf), 2) }) : "";
   renderScores(ui.lastScores);
 }
 
@@ -1028,12 +1106,12 @@ function onRobot(event) {
     ui.figure.stopped = false;
     ui.figure.draw();
   }
-  if (event.action === "speak") $("robot-said").textContent = `“${event.text}”`;
+  if (event.action === "speak") $("robot-said").textContent = _("“{words}”", { words: event.text });
   window.ComptineVoice.handle(event, ui.muted);
 }
 
 function renderVoice() {
-  $("voice").textContent = `Robot voice here: ${ui.muted ? "off" : "on"}`;
+  $("voice").textContent = ui.muted ? _("Robot voice here: off") : _("Robot voice here: on");
 }
 
 $("voice").addEventListener("click", () => {
@@ -1055,8 +1133,13 @@ function onMessage(topic, payload) {
     case "observation": onObservation(payload); break;
     case "robot": onRobot(payload); break;
     case "alert": onAlert(payload); break;
-    case "praise": $("robot-said").textContent = `“${payload.text}”`; break;
-    case "clients": $("pill-tablet").textContent = `tablet: ${payload.tablet || 0}`; setPill("pill-tablet", (payload.tablet || 0) > 0); break;
+    case "praise": $("robot-said").textContent = _("“{words}”", { words: payload.text }); break;
+    case "clients": {
+      const tablets = payload.tablet || 0;
+      $("pill-tablet").textContent = ngettext("tablet: {n}", "tablet: {n}", tablets);
+      setPill("pill-tablet", tablets > 0);
+      break;
+    }
     case "error": showError("command-error", payload.reason); break;
     default: break;
   }
@@ -1115,7 +1198,7 @@ async function startBrowserCamera() {
       socket.send("camera_frame", { jpeg: grab.toDataURL("image/jpeg", 0.7) });
     }, 125);
   } catch (err) {
-    onAlert({ kind: "camera", message: `This page's camera cannot start: ${err.message}` });
+    onAlert({ kind: "camera", message: _("This page's camera cannot start: {reason}", { reason: err.message }) });
   }
 }
 

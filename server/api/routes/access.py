@@ -23,6 +23,7 @@ from server.api.schemas.access import (
     Me,
     Pairing,
     PasswordChange,
+    ReasonWords,
     TokenCreate,
     TokenCreated,
 )
@@ -364,6 +365,9 @@ def _pairing(settings: Settings, token: str) -> Pairing:
         reachable_from_tablet=address.reachable,
         source=address.source,
         reason=address.reason,
+        reason_words=None
+        if address.words is None
+        else ReasonWords(text=address.words[0], values=address.words[1]),
     )
 
 

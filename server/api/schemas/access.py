@@ -59,6 +59,16 @@ class Pairing(BaseModel):
         "LAN address of this computer), listen (--host), loopback, none"
     )
     reason: str | None = Field(
-        default=None, description="why a tablet cannot reach it, and what to do"
+        default=None, description="why a tablet cannot reach it, and what to do (English)"
     )
+    reason_words: ReasonWords | None = Field(
+        default=None, description="the reason as written, for a page to translate"
+    )
+
+
+class ReasonWords(BaseModel):
+    """A sentence as written in English, with its {placeholders}, and what fills them in."""
+
+    text: str
+    values: dict[str, str]
     qr_url: str = Field(default=QR_PATH, description="the address as a QR code (SVG)")

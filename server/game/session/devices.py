@@ -197,12 +197,18 @@ def _on_attention(owner: SessionOwner, event: AttentionEvent) -> None:
         return
     if event == "long_absence":
         owner.pause("absence")
-        seconds = round(ctx.settings.absence_pause_s)
-        where = "looking away" if ctx.attention.cause == "facing_away" else "out of view"
+        if ctx.attention.cause == "facing_away":
+            text = N_(
+                "{name} has been looking away for over {s} s: the session is paused. Resume "
+                "when they are back."
+            )
+        else:
+            text = N_(
+                "{name} has been out of view for over {s} s: the session is paused. Resume "
+                "when they are back."
+            )
         ctx.set_alert(
-            "absence",
-            f"{ctx.settings.child_name} has been {where} for over {seconds} s: the "
-            "session is paused. Resume when they are back.",
+            "absence", text, name=ctx.settings.child_name, s=round(ctx.settings.absence_pause_s)
         )
         return
     if event == "away":
