@@ -89,7 +89,7 @@ def test_the_report_pages_say_it_in_french_too(client: TestClient) -> None:
     assert store is not None
     child_id = seed_analysed(store.sessions)
     page = client.get(f"/reports/children/{child_id}?lang=fr").text.replace("&#39;", "'")
-    assert "9, dont passés : 1" in page
+    assert "9, dont 1 passé" in page
     assert "hors du champ (1), a essayé une autre posture (1)" in page
     assert "50 % (1 sur 2)" in page
     summary = client.get("/reports/sessions/ana-a?lang=fr").text.replace("&#39;", "'")

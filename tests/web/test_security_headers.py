@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -63,4 +64,5 @@ def test_no_template_has_inline_code() -> None:
         assert " onclick=" not in text and " onload=" not in text, page.name
         for line in text.splitlines():
             if "<script" in line:
-                assert 'src="/static/' in line, (page.name, line)
+                # Only files the server serves: its scripts, and the catalogue's words.
+                assert re.search(r'src="/(?:static/|words/)', line), (page.name, line)

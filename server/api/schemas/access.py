@@ -46,6 +46,13 @@ class TokenCreated(BaseModel):
     token: str
 
 
+class ReasonWords(BaseModel):
+    """A sentence as written in English, with its {placeholders}, and what fills them in."""
+
+    text: str
+    values: dict[str, str]
+
+
 class Pairing(BaseModel):
     """The address to open on the robot's tablet (it pairs the tablet to this server)."""
 
@@ -65,10 +72,4 @@ class Pairing(BaseModel):
         default=None, description="the reason as written, for a page to translate"
     )
 
-
-class ReasonWords(BaseModel):
-    """A sentence as written in English, with its {placeholders}, and what fills them in."""
-
-    text: str
-    values: dict[str, str]
     qr_url: str = Field(default=QR_PATH, description="the address as a QR code (SVG)")
