@@ -215,13 +215,18 @@ class ChildLock:
             )
         if answer is not None:  # after the lock: whoever reads the lock on the answer sees it
             answer.set_result(pick in by_id)
-        elif rechoose and not (self._picked and self._child_id in by_id):
+        # Who was followed before a new session chose again: the same person chosen again
+        # is no news (the therapist saw "taken as the child" when it happened).
+        before: int | None = None
+        if answer is None and rechoose and not (self._picked and self._child_id in by_id):
+            before = self._child_id
             self._child_id, self._state, self._picked = None, "waiting", False
         child: Person | None = None
         if self._child_id is None:
             child = default_child(people, image_width)
             if child is not None:
                 self._lock_on(child, picked=False)
+            if child is not None and child.id != before:
                 notices.append(
                     ChildNotice(
                         "child_chosen",

@@ -121,6 +121,23 @@ def test_a_new_session_takes_the_one_in_front_unless_the_therapist_picked() -> N
     assert child is not None and child.id == 2 and notices[0].kind == "child_chosen"
 
 
+def test_a_new_session_that_takes_the_same_child_again_says_nothing_new() -> None:
+    """The dashboard heard "taken as the child" once; each Start after it is not news."""
+    lock = ChildLock()
+    people = [person(1, 400.0, 150.0), person(2, 0.0, 300.0)]
+    _, notices = lock.choose(people)
+    assert [n.kind for n in notices] == ["child_chosen"]
+    for session in ("s1", "s2"):
+        lock.follow_state(snapshot(**{"session_id": session, "status": "running"}))
+        child, notices = lock.choose(people)
+        assert child is not None and child.id == 2 and notices == [], session
+    # Someone else in front at the next Start: that is news.
+    lock.follow_state(snapshot(**{"session_id": "s3", "status": "running"}))
+    child, notices = lock.choose([person(1, 400.0, 150.0), person(7, 0.0, 320.0)])
+    assert child is not None and child.id == 7
+    assert [n.kind for n in notices] == ["child_chosen"]
+
+
 def _clip_frames() -> list[NDArray[np.uint8]]:
     """The clip's frames at the robot camera's size, their shape kept (1920x1080 -> 640x360:
     squeezed to 4:3 the two men are a quarter thinner and merge in the hug)."""
