@@ -20,6 +20,7 @@ from server.api.guards.access import check_path_access
 from server.api.guards.credentials import LoginRequired, PasswordChangeRequired, require_therapist
 from server.api.invalid import add_validation_handler
 from server.api.openapi import document_errors
+from server.api.refusal import add_refusal_handler
 from server.api.routes import PROTECTED, PUBLIC, docs
 from server.api.routes.health import package_version
 from server.api.security import OriginCheck, SecurityHeaders
@@ -80,6 +81,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         app.include_router(module.router, dependencies=access)
     _add_auth_handlers(app)
     add_validation_handler(app)
+    add_refusal_handler(app)
     document_errors(app)
     docs.add_docs(app)  # before /static: its assets lie under /static/api-docs
     app.mount("/static", StaticFiles(directory=WEB_DIR / "static"), name="static")

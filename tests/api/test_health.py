@@ -7,7 +7,7 @@ from pathlib import Path
 
 from fastapi.testclient import TestClient
 
-from tests.api.helpers import create_session
+from tests.api.helpers import create_session, wait_state
 from tests.conftest import fast_settings, open_client, used_data_folder
 
 
@@ -52,6 +52,8 @@ def test_a_heading_lost_with_its_record_allows_no_turn_until_a_therapist_sets_th
         assert (health["heading_known"], health["heading_deg"]) == (False, None)
         sid = create_session(client)["session_id"]
         client.post(f"/api/sessions/{sid}/start")
+        # Playing, not paused for a camera still connecting (a loaded machine is slower).
+        wait_state(client, sid, lambda state: state["status"] == "running", timeout=30.0)
         refused = client.post("/api/robot/set-down")
         assert refused.status_code == 409 and "pause or end it" in refused.json()["detail"]
         client.post(f"/api/sessions/{sid}/stop")

@@ -147,3 +147,25 @@ def test_the_servers_own_words_are_french_in_french_and_english_in_english() -> 
         "(1 change)",
         "(2 changes)",
     ]
+
+
+def test_a_refusal_carries_its_words_which_the_catalogue_says_in_french(client: TestClient) -> None:
+    """What api.js shows a French page: the refusal's sentence and its values, translated."""
+    missing = client.get("/api/children/999")
+    assert missing.status_code == 404
+    body = missing.json()
+    assert body["detail"] == "no child 999", "every client still reads the English detail"
+    words = body["words"]
+    assert words == {"text": "no child {child_id}", "values": {"child_id": "999"}}
+    assert translate("fr", words["text"], **words["values"]) == "aucun enfant 999"
+    # A game command refused in the session's state: its words, values and all.
+    session = client.post("/api/sessions", json={"child_name": "Léa", "rhyme_id": "mains-en-lair"})
+    assert session.status_code == 201, session.text
+    refused = client.post(f"/api/sessions/{session.json()['session_id']}/repeat")
+    assert refused.status_code == 409
+    words = refused.json()["words"]
+    assert words["text"] == "cannot {verb}: the session is {status}"
+    values = {name: translate("fr", value) for name, value in words["values"].items()}
+    assert translate("fr", words["text"], **values) == (
+        "impossible (répéter la ligne) : la séance est prête"
+    )

@@ -9,13 +9,15 @@ from __future__ import annotations
 import logging
 from typing import Any
 
-from fastapi import APIRouter, HTTPException
+from fastapi import APIRouter
 
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
+from server.api.refusal import Refusal
 from server.api.schemas.children import ChildCreate, ChildUpdate
 from server.deps import DbDep
+from server.i18n.catalogue import N_
 from server.store.children import (
     ChildRecord,
     DuplicateCode,
@@ -37,7 +39,7 @@ def _child(db: SessionFactory, child_id: int) -> ChildRecord:
     try:
         return get_child(db, child_id)
     except KeyError:
-        raise HTTPException(404, f"no child {child_id}") from None
+        raise Refusal(404, N_("no child {child_id}"), child_id=child_id) from None
 
 
 @router.post("", status_code=201, response_model=ChildRecord, responses=CONFLICT)
@@ -47,7 +49,7 @@ def create(body: ChildCreate, db: DbDep, me: TherapistDep) -> Any:
     try:
         return create_child(db, body.model_dump(), owner_id=me.therapist_id)
     except DuplicateCode as exc:
-        raise HTTPException(409, f"{exc}: choose another code, or leave it out") from None
+        raise Refusal(409, N_("{error}: choose another code, or leave it out"), error=exc) from None
 
 
 @router.get("", response_model=list[ChildRecord])
@@ -68,6 +70,6 @@ def update(child_id: Id, body: ChildUpdate, db: DbDep) -> Any:
     try:
         return update_child(db, child_id, body.changes())
     except KeyError:
-        raise HTTPException(404, f"no child {child_id}") from None
+        raise Refusal(404, N_("no child {child_id}"), child_id=child_id) from None
     except DuplicateCode as exc:
-        raise HTTPException(409, f"{exc}: choose another code") from None
+        raise Refusal(409, N_("{error}: choose another code"), error=exc) from None

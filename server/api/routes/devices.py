@@ -11,9 +11,11 @@ from fastapi import APIRouter, HTTPException, Response
 
 from server.api.guards.access import check_camera, release_refusal
 from server.api.guards.credentials import TherapistDep
+from server.api.refusal import Refusal
 from server.api.schemas.robot import Release, SetDown, Stopped
 from server.deps import ManagerDep, MaybePipelineDep, MaybeStoreDep, RobotDep, SettingsDep
 from server.game.session.settings import InvalidAction
+from server.i18n.catalogue import N_
 
 logger = logging.getLogger(__name__)
 
@@ -53,7 +55,7 @@ async def robot_release(
     try:
         await manager.release_stop(body.stop_id)
     except InvalidAction as exc:
-        raise HTTPException(409, exc.message) from None
+        raise Refusal.of(409, exc) from None
     manager.publish_state()
     return Stopped.after_release(robot)
 
@@ -70,9 +72,9 @@ async def robot_set_down(manager: ManagerDep, robot: RobotDep, me: TherapistDep)
     place)."""
     active = manager.active
     if active is not None and active.status == "running":
-        raise HTTPException(409, "a session is playing: pause or end it first")
+        raise Refusal(409, N_("a session is playing: pause or end it first"))
     if robot.busy:  # a turn's call lasts as long as the turn
-        raise HTTPException(409, "the robot is moving: wait until it is still")
+        raise Refusal(409, N_("the robot is moving: wait until it is still"))
     was = await manager.set_robot_down()
     logger.info("%s set the robot down facing its place", me.username)
     return SetDown(heading_deg=0.0, was_deg=None if was is None else round(math.degrees(was), 1))
@@ -93,9 +95,9 @@ def camera_preview(
     """The latest camera frame as JPEG, only when the settings allow images (and not while
     a session of a child not shared with you plays)."""
     if not settings.allow_images:
-        raise HTTPException(403, "camera images are off (privacy): set COMPTINE_ALLOW_IMAGES=1")
+        raise Refusal(403, N_("camera images are off (privacy): set COMPTINE_ALLOW_IMAGES=1"))
     check_camera(manager, store, me)
     jpeg = pipeline.latest_preview_jpeg() if pipeline is not None else None
     if jpeg is None:
-        raise HTTPException(404, "no camera frame yet")
+        raise Refusal(404, N_("no camera frame yet"))
     return Response(jpeg, media_type="image/jpeg", headers={"Cache-Control": "no-store"})

@@ -20,6 +20,7 @@ from server.api.creating import check_child_classifier, create_or_refuse
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID, Offset
+from server.api.refusal import Refusal
 from server.api.schemas.sessions import Correction
 from server.api.stamp import StampDep
 from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, StoreDep
@@ -28,6 +29,7 @@ from server.game.session.ending import correct_lines
 from server.game.session.settings import InvalidAction, SessionSettings
 from server.game.session.state import Resume
 from server.game.trials.records import TrialRecord
+from server.i18n.catalogue import N_
 from server.snapshot import Snapshot
 from server.store import Store
 from server.store.history import StoredSession, StoredSessionDetail, get_stored, list_stored
@@ -70,7 +72,9 @@ def get_history(session_id: str, db: DbDep) -> Any:
     try:
         return get_stored(db, session_id)
     except KeyError:
-        raise HTTPException(404, f"no stored session {session_id!r}") from None
+        raise Refusal(
+            404, N_("no stored session {session_id}"), session_id=repr(session_id)
+        ) from None
 
 
 @dataclass(frozen=True)
@@ -90,15 +94,29 @@ def _plan(store: Store, session_id: str) -> _Plan:
         stored = get_stored(store.sessions, session_id)
         point = store.session_log.resume_point(session_id)
     except KeyError:
-        raise HTTPException(404, f"no stored session {session_id!r}") from None
+        raise Refusal(
+            404, N_("no stored session {session_id}"), session_id=repr(session_id)
+        ) from None
     if stored.status != "interrupted":
-        raise HTTPException(
-            409, f"session {session_id} is {stored.status}: only an interrupted one resumes"
+        raise Refusal(
+            409,
+            N_("session {session_id} is {status}: only an interrupted one resumes"),
+            session_id=session_id,
+            status=stored.status,
         )
     if stored.resumed_by is not None:  # resumed as another session, before resumes kept the id
-        raise HTTPException(409, f"session {session_id} was already resumed as {stored.resumed_by}")
+        raise Refusal(
+            409,
+            N_("session {session_id} was already resumed as {resumed_by}"),
+            session_id=session_id,
+            resumed_by=stored.resumed_by,
+        )
     if point.next_line >= point.line_count:
-        raise HTTPException(409, f"session {session_id} has every line done: nothing to resume")
+        raise Refusal(
+            409,
+            N_("session {session_id} has every line done: nothing to resume"),
+            session_id=session_id,
+        )
     resume = Resume(
         session_id,
         point.trial_count,
@@ -128,13 +146,20 @@ async def resume_stored(
     # server's claim is refused by the row itself (reopened only while interrupted).
     for live in manager.list():
         if live.session_id == session_id:
-            raise HTTPException(409, f"session {session_id} is live in this server ({live.status})")
+            raise Refusal(
+                409,
+                N_("session {session_id} is live in this server ({status})"),
+                session_id=session_id,
+                status=live.status,
+            )
     if manager.resuming(session_id):
-        raise HTTPException(409, f"session {session_id} was already resumed")
+        raise Refusal(409, N_("session {session_id} was already resumed"), session_id=session_id)
     stored = plan.stored
     rhyme = library.rhymes.get(stored.rhyme_id)
     if rhyme is None:
-        raise HTTPException(409, f"rhyme {stored.rhyme_id!r} is no longer playable")
+        raise Refusal(
+            409, N_("rhyme {rhyme_id} is no longer playable"), rhyme_id=repr(stored.rhyme_id)
+        )
     if len(rhyme.lines) != stored.line_count:
         raise HTTPException(
             409,
@@ -147,7 +172,9 @@ async def resume_stored(
             {**stored.settings, "therapist_id": me.therapist_id}
         )
     except ValidationError as exc:
-        raise HTTPException(409, f"its stored settings are no longer valid: {exc}") from None
+        raise Refusal(
+            409, N_("its stored settings are no longer valid: {error}"), error=exc
+        ) from None
     check_child_classifier(classifiers, library, settings)
     try:
         session = await create_or_refuse(
@@ -181,15 +208,17 @@ async def correct_verdict(
         live = None
     if live is not None:  # its trials are held in memory: the session changes its own
         if live.snapshot().trial_index == index - 1:
-            raise HTTPException(
-                409, f"trial {index} is in progress: give its verdict from the dashboard"
+            raise Refusal(
+                409,
+                N_("trial {index} is in progress: give its verdict from the dashboard"),
+                index=index,
             )
         try:
             return await live.override(
                 body.outcome, me.name, trial=index - 1, reason=body.reason, stamp=stamp
             )
         except InvalidAction as exc:
-            raise HTTPException(409, exc.message) from None
+            raise Refusal.of(409, exc) from None
     try:
         return await asyncio.to_thread(
             correct_trial,

@@ -20,6 +20,7 @@ from fastapi.responses import HTMLResponse
 from server.api.guards.access import check_camera
 from server.api.guards.credentials import TherapistDep
 from server.api.params import Id
+from server.api.refusal import Refusal
 from server.api.schemas.personalise import (
     Asked,
     Capture,
@@ -43,6 +44,7 @@ from server.deps import (
 )
 from server.game.prompting.prompts import phrase
 from server.game.session.settings import InvalidAction
+from server.i18n.catalogue import N_
 from server.library.loading import RhymeLibrary
 from server.library.poses import Pose
 from server.personal import activation, models, samples
@@ -78,7 +80,7 @@ def _child(store: Store, child_id: int) -> Store:
         HTTPException: 404 when there is no such child.
     """
     if not child_exists(store.sessions, child_id):
-        raise HTTPException(404, f"no child {child_id}")
+        raise Refusal(404, N_("no child {child_id}"), child_id=child_id)
     return store
 
 
@@ -86,10 +88,14 @@ def _pose(library: RhymeLibrary, pose_id: str) -> Pose:
     pose = library.poses.get(pose_id)
     if pose is None:
         known = ", ".join(sorted(_static_poses(library))) or "none"
-        raise HTTPException(422, f"unknown pose {pose_id!r}; poses: {known}")
+        raise Refusal(
+            422, N_("unknown pose {pose_id}; poses: {poses}"), pose_id=repr(pose_id), poses=known
+        )
     if pose.kind != "static":
-        raise HTTPException(
-            422, f"{pose_id!r} is a movement: the pose classifier learns static poses only"
+        raise Refusal(
+            422,
+            N_("{pose_id} is a movement: the pose classifier learns static poses only"),
+            pose_id=repr(pose_id),
         )
     return pose
 
@@ -164,7 +170,7 @@ def capture(
     _pose(library, body.pose_id)
     sk = pipeline.latest_person() if pipeline is not None else None
     if sk is None:
-        raise HTTPException(409, "nobody in view of the camera: ask the child to stand in front")
+        raise Refusal(409, N_("nobody in view of the camera: ask the child to stand in front"))
     return Capture(
         pose_id=body.pose_id, skeleton=samples.skeleton_document(sk), joints=sk.to_dict()
     )
@@ -180,7 +186,7 @@ def add_sample(
     try:
         sk = samples.parse_sample_document(body.skeleton)
     except ValueError as exc:
-        raise HTTPException(422, f"skeleton: {exc}") from None
+        raise Refusal(422, N_("skeleton: {error}"), error=exc) from None
     sample = samples.record_sample(store.sessions, child_id, body.pose_id, sk, confirmed_by=me.name)
     return _sample_view(sample)
 
@@ -203,7 +209,12 @@ def delete_sample(child_id: Id, sample_id: Id, store: StoreDep) -> Response:
     """Delete one of the child's samples."""
     _child(store, child_id)
     if not samples.delete_sample(store.sessions, child_id, sample_id):
-        raise HTTPException(404, f"child {child_id} has no sample {sample_id}")
+        raise Refusal(
+            404,
+            N_("child {child_id} has no sample {sample_id}"),
+            child_id=child_id,
+            sample_id=sample_id,
+        )
     return Response(status_code=204)
 
 
@@ -233,7 +244,7 @@ async def ask(
     try:
         child = await asyncio.to_thread(get_child, store.sessions, child_id)
     except KeyError:
-        raise HTTPException(404, f"no child {child_id}") from None
+        raise Refusal(404, N_("no child {child_id}"), child_id=child_id) from None
     pose = _pose(library, body.pose_id)
     # The robot speaks to the child in the child's language, as it would in a session.
     language = child.preferred_language or manager.default_language()
@@ -242,9 +253,9 @@ async def ask(
     try:
         await manager.show_pose(pose, said, language)
     except InvalidAction as exc:
-        raise HTTPException(409, exc.message) from None
+        raise Refusal.of(409, exc) from None
     except RobotCallError as exc:
-        raise HTTPException(409, f"the robot failed: {exc}") from None
+        raise Refusal(409, N_("the robot failed: {error}"), error=exc) from None
     return Asked(pose_id=body.pose_id, label=label, said=said, language=language)
 
 
@@ -311,9 +322,16 @@ def activate(child_id: Id, model_id: Id, child_models: ModelsDep) -> ModelView:
     try:
         info = activation.activate_model(store, child_models.switch, child_id, model_id)
     except ValueError as exc:
-        raise HTTPException(422, f"classifier {model_id} does not load: {exc}") from None
+        raise Refusal(
+            422, N_("classifier {model_id} does not load: {error}"), model_id=model_id, error=exc
+        ) from None
     if info is None:
-        raise HTTPException(404, f"child {child_id} has no classifier {model_id}")
+        raise Refusal(
+            404,
+            N_("child {child_id} has no classifier {model_id}"),
+            child_id=child_id,
+            model_id=model_id,
+        )
     return child_models.view(info)
 
 
@@ -336,7 +354,7 @@ def upload(
     try:
         clf = models.parse_classifier(document)
     except ValueError as exc:
-        raise HTTPException(422, f"not a usable classifier: {exc}") from None
+        raise Refusal(422, N_("not a usable classifier: {error}"), error=exc) from None
     data = samples.training_data(samples.list_samples(store.sessions, child_id))
     known = {p: sks for p, sks in data.items() if p in clf.pose_ids}
     evaluation: dict[str, Any] = {
@@ -363,7 +381,7 @@ def personalise_page(
     """The therapist's page to record a child's samples and train their classifier."""
     name = child_name(store.sessions, child_id)
     if name is None:
-        raise HTTPException(404, f"no child {child_id}")
+        raise Refusal(404, N_("no child {child_id}"), child_id=child_id)
     poses = [
         {"id": pid, "label": p.label(language), "picture_url": p.pictogram}
         for pid, p in _static_poses(library).items()

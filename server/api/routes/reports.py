@@ -24,10 +24,11 @@ from fastapi.responses import HTMLResponse, JSONResponse
 
 from server.api.guards.access import AdminDep
 from server.api.params import Id
+from server.api.refusal import Refusal
 from server.api.templating import render
 from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, SettingsDep
 from server.game.trials.score import SCORED_OUTCOMES
-from server.i18n.catalogue import LANGUAGES
+from server.i18n.catalogue import LANGUAGES, N_
 from server.reports.charts import CHART_NAMES, forget_charts, render_chart, warm_up
 from server.reports.export import child_document, child_trials_csv, session_trials_csv
 from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
@@ -93,7 +94,7 @@ def _child(db: DbSession, child_id: int) -> Child:
     try:
         return child_row(db, child_id)
     except KeyError:
-        raise HTTPException(404, f"no child {child_id}") from None
+        raise Refusal(404, N_("no child {child_id}"), child_id=child_id) from None
 
 
 def _report(sessions: SessionFactory, child_id: int) -> ChildReport:
@@ -107,7 +108,9 @@ def _summary(sessions: SessionFactory, session_id: str) -> SessionStats:
         try:
             stats = session_summary(db, session_id)
         except KeyError:
-            raise HTTPException(404, f"no stored session {session_id!r}") from None
+            raise Refusal(
+                404, N_("no stored session {session_id}"), session_id=repr(session_id)
+            ) from None
         return stats
 
 
@@ -138,9 +141,14 @@ def child_report_json(child_id: Id, db: DbDep, wording: WordingDep) -> Any:
 def child_chart(child_id: Id, name: str, fmt: str, db: DbDep, wording: WordingDep) -> Response:
     """One chart of a child's progress (outcomes, poses, progress) as SVG, or PNG."""
     if name not in CHART_NAMES:
-        raise HTTPException(404, f"no chart {name!r}: try {', '.join(CHART_NAMES)}")
+        raise Refusal(
+            404,
+            N_("no chart {name}: try {CHART_NAMES}"),
+            name=repr(name),
+            CHART_NAMES=", ".join(CHART_NAMES),
+        )
     if fmt not in ("svg", "png"):
-        raise HTTPException(404, f"charts are .svg or .png, not .{fmt}")
+        raise Refusal(404, N_("charts are .svg or .png, not .{fmt}"), fmt=fmt)
     report, language = _report(db, child_id), wording.language
     body = render_chart(name, report, wording.labels, language, "png" if fmt == "png" else "svg")
     return Response(body, media_type="image/svg+xml" if fmt == "svg" else "image/png")
@@ -226,15 +234,18 @@ async def erase(
         )
     live = manager.live_session_of(child_id)
     if live is not None:
-        raise HTTPException(
-            409, f"session {live.session_id} of this child is {live.status}: stop it first"
+        raise Refusal(
+            409,
+            N_("session {session_id} of this child is {status}: stop it first"),
+            session_id=live.session_id,
+            status=live.status,
         )
     try:
         await run_in_threadpool(erase_child, sessions, child_id)
     except KeyError:
-        raise HTTPException(404, f"no child {child_id}") from None
+        raise Refusal(404, N_("no child {child_id}"), child_id=child_id) from None
     except ChildInPlay as exc:  # on another server sharing the database
-        raise HTTPException(409, f"{exc}: stop it first") from None
+        raise Refusal(409, N_("{error}: stop it first"), error=exc) from None
     if classifiers is not None:
         # The child's own classifier, loaded for their sessions, goes with their data.
         classifiers.set_model(child_id, None)

@@ -7,13 +7,14 @@ import logging
 from collections.abc import Callable
 from typing import Any, TypeVar
 
-from fastapi import APIRouter, HTTPException
+from fastapi import APIRouter
 from pydantic import ValidationError
 
 from server.api.actions import run_action
 from server.api.creating import check_child_classifier, create_or_refuse
 from server.api.guards.access import sees_child, sees_settings
 from server.api.guards.credentials import TherapistDep
+from server.api.refusal import Refusal
 from server.api.schemas.sessions import Override, SessionCreate, UndoOverride
 from server.api.stamp import StampDep
 from server.auth.accounts import Principal
@@ -29,6 +30,7 @@ from server.deps import (
 )
 from server.game.session.engine import GameSession, InvalidAction, SessionSettings
 from server.game.trials.records import TrialRecord
+from server.i18n.catalogue import N_
 from server.library.loading import RhymeLibrary
 from server.pages.hub import private_view
 from server.snapshot import Snapshot
@@ -66,8 +68,8 @@ def _child(body: SessionCreate, store: Store | None, me: Principal) -> ChildReco
             raise KeyError(body.child_id)
         return get_child(store.sessions, body.child_id)
     except KeyError:
-        raise HTTPException(
-            422, f"child_id: no child {body.child_id} (see GET /api/children)"
+        raise Refusal(
+            422, N_("child_id: no child {child_id} (see GET /api/children)"), child_id=body.child_id
         ) from None
 
 
@@ -93,7 +95,13 @@ def _settings(
         known = ", ".join(sorted(library.rhymes)) or "none"
         refused = any(body.rhyme_id in e.path.parts for e in library.errors)
         why = "was refused (see GET /api/rhymes/errors)" if refused else "is unknown"
-        raise HTTPException(422, f"rhyme {body.rhyme_id!r} {why}; playable: {known}")
+        raise Refusal(
+            422,
+            N_("rhyme {rhyme_id} {why}; playable: {poses}"),
+            rhyme_id=repr(body.rhyme_id),
+            why=why,
+            poses=known,
+        )
     values: dict[str, Any] = {
         "response_window_s": defaults.response_window_s,
         "hold_s": defaults.hold_s,
@@ -110,7 +118,7 @@ def _settings(
     except ValidationError as exc:
         first = exc.errors()[0]
         where = ".".join(str(p) for p in first["loc"])
-        raise HTTPException(422, f"{where}: {first['msg']}") from None
+        raise Refusal(422, N_("{where}: {msg}"), where=where, msg=first["msg"]) from None
 
 
 async def _act(
@@ -119,7 +127,7 @@ async def _act(
     try:
         await run_action(session, action, body or {}, stamp)
     except InvalidAction as exc:
-        raise HTTPException(409, exc.message) from None
+        raise Refusal.of(409, exc) from None
     return session.snapshot()
 
 
@@ -179,7 +187,7 @@ async def start(session: SessionDep, manager: ManagerDep, stamp: StampDep) -> An
     try:
         await manager.start(session, stamp=stamp)
     except InvalidAction as exc:
-        raise HTTPException(409, exc.message) from None
+        raise Refusal.of(409, exc) from None
     return session.snapshot()
 
 

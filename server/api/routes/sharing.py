@@ -9,15 +9,17 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, HTTPException, Path
+from fastapi import APIRouter, Path
 from fastapi.concurrency import run_in_threadpool
 
 from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.guards.socket_logins import SocketRecheckDep
 from server.api.params import Id
+from server.api.refusal import Refusal
 from server.api.schemas.sharing import SharedWith
 from server.deps import DbDep
+from server.i18n.catalogue import N_
 from server.store.access import grants, may_share, share, unshare
 
 router = APIRouter(prefix="/api/children/{child_id}/shared-with", tags=["children"])
@@ -30,7 +32,7 @@ Username = Annotated[str, Path(min_length=2, max_length=60, pattern=r"^[A-Za-z0-
 
 def _owner_or_admin(db: DbDep, me: TherapistDep, child_id: int) -> None:
     if not may_share(db, viewer_of(me), child_id):
-        raise HTTPException(403, "only the child's therapist or an admin shares this child")
+        raise Refusal(403, N_("only the child's therapist or an admin shares this child"))
 
 
 @router.get("", response_model=list[SharedWith], responses=ERRORS)
@@ -49,7 +51,7 @@ async def add_share(
     try:
         made = await run_in_threadpool(share, db, child_id, username, by=me.therapist_id)
     except KeyError:
-        raise HTTPException(404, f"no account {username!r}") from None
+        raise Refusal(404, N_("no account {username}"), username=repr(username)) from None
     await recheck.now()  # their open dashboards see the child now
     return SharedWith(**vars(made))
 
@@ -67,5 +69,10 @@ async def remove_share(
     listed = await run_in_threadpool(grants, db, child_id)
     found = next((g for g in listed if g.username == username.lower()), None)
     if found is None or not await run_in_threadpool(unshare, db, child_id, found.therapist_id):
-        raise HTTPException(404, f"child {child_id} is not shared with {username!r}")
+        raise Refusal(
+            404,
+            N_("child {child_id} is not shared with {username}"),
+            child_id=child_id,
+            username=repr(username),
+        )
     await recheck.now()

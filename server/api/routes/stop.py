@@ -10,12 +10,14 @@ from __future__ import annotations
 import logging
 from typing import Any
 
-from fastapi import APIRouter, Depends, HTTPException
+from fastapi import APIRouter, Depends
 
 from server.api.guards.credentials import require_stopper
+from server.api.refusal import Refusal
 from server.api.schemas.robot import Stopped
 from server.api.schemas.sessions import SessionStopped
 from server.deps import ManagerDep, RobotDep
+from server.i18n.catalogue import N_
 
 logger = logging.getLogger(__name__)
 
@@ -54,5 +56,7 @@ async def session_emergency_stop(session_id: str, manager: ManagerDep, robot: Ro
     try:
         session = manager.get(session_id)
     except KeyError:
-        raise HTTPException(404, f"no session {session_id!r}; the robot is stopped") from None
+        raise Refusal(
+            404, N_("no session {session_id}; the robot is stopped"), session_id=repr(session_id)
+        ) from None
     return {**session.snapshot().payload(), "robot_stop": Stopped.after_stop(report, robot)}

@@ -25,7 +25,15 @@ if TYPE_CHECKING:
 
 logger = logging.getLogger(__name__)
 
-RELEASE_TAKES = "release it first (the dashboard's Release button, or POST /api/robot/release)"
+# The command's name in a refusal's words (the catalogue translates a value it has).
+_COMMAND_WORDS = (
+    N_("start"),
+    N_("resume"),
+    N_("repeat"),
+    N_("skip"),
+    N_("previous"),
+    N_("override"),
+)
 
 
 # What a command from before the latest stop or release may still do: make things safer.
@@ -59,22 +67,31 @@ def _current(owner: SessionOwner, verb: str, stamp: int) -> None:
     """Refuse a command sent before the latest emergency stop or release."""
     if stamp != owner.ctx.robot.stop_generation:
         raise InvalidAction(
-            f"not done: this {verb} was sent before the emergency stop was pressed or "
-            "released, and is not done after it; send it again if you still mean it"
+            N_(
+                "not done: this {verb} was sent before the emergency stop was pressed or "
+                "released, and is not done after it; send it again if you still mean it"
+            ),
+            verb=verb,
         )
 
 
-def _unlatched(owner: SessionOwner, verb: str) -> None:
-    """Refuse ``verb`` while the emergency stop is latched: the game does not move either."""
-    if owner.ctx.robot.stop_latched:
-        raise InvalidAction(f"cannot {verb}: the emergency stop is latched; {RELEASE_TAKES}")
+def _unlatched(owner: SessionOwner, verb: str, *, latched: bool = False) -> None:
+    """Refuse ``verb`` while the emergency stop is latched (or the session holds for it:
+    ``latched``): the game does not move either."""
+    if latched or owner.ctx.robot.stop_latched:
+        raise InvalidAction(
+            N_(
+                "cannot {verb}: the emergency stop is latched; release it first (the "
+                "dashboard's Release button, or POST /api/robot/release)"
+            ),
+            verb=verb,
+        )
 
 
 def _start(owner: SessionOwner) -> None:
     ctx, state = owner.ctx, owner.ctx.state
-    owner.require("ready", verb="start")
-    if ctx.robot.stop_latched:
-        raise InvalidAction(f"cannot start: the emergency stop is latched; {RELEASE_TAKES}")
+    owner.require("ready", verb=N_("start"))
+    _unlatched(owner, N_("start"))
     if owner.claim is not None:
         owner.claim()
     state.status = "running"
@@ -88,19 +105,26 @@ def _start(owner: SessionOwner) -> None:
 
 
 def _pause(owner: SessionOwner) -> None:
-    owner.require("running", verb="pause")
+    owner.require("running", verb=N_("pause"))
     owner.pause("therapist")
 
 
 def _resume(owner: SessionOwner) -> None:
     ctx, state = owner.ctx, owner.ctx.state
-    owner.require("paused", verb="resume")
+    owner.require("paused", verb=N_("resume"))
     if ctx.robot.stop_latched or "emergency" in state.reasons:
-        raise InvalidAction(f"cannot resume: the emergency stop is latched; {RELEASE_TAKES}")
+        _unlatched(owner, N_("resume"), latched=True)
     missing = sorted(state.reasons & DEVICE_REASONS)
     if missing:
+        if len(missing) > 1:
+            raise InvalidAction(
+                N_(
+                    "cannot resume: the camera and the robot are disconnected; resume once they are back"
+                )
+            )
         raise InvalidAction(
-            f"cannot resume: the {' and '.join(missing)} is disconnected; resume once it is back"
+            N_("cannot resume: the {device} is disconnected; resume once it is back"),
+            device=missing[0],
         )
     state.reasons.clear()
     ctx.clear_alert()
@@ -126,26 +150,28 @@ def _in_outro(owner: SessionOwner, verb: str) -> None:
     """Refuse ``verb`` once every line is played (the robot is saying goodbye)."""
     ctx = owner.ctx
     if ctx.state.line_index >= len(ctx.rhyme.lines):
-        raise InvalidAction(f"cannot {verb}: every line is played; the robot is saying goodbye")
+        raise InvalidAction(
+            N_("cannot {verb}: every line is played; the robot is saying goodbye"), verb=verb
+        )
 
 
 def _repeat(owner: SessionOwner) -> None:
     state = owner.ctx.state
-    owner.require("running", "paused", verb="repeat the line")
-    _unlatched(owner, "repeat the line")
-    _in_outro(owner, "repeat the line")
+    owner.require("running", "paused", verb=N_("repeat the line"))
+    _unlatched(owner, N_("repeat the line"))
+    _in_outro(owner, N_("repeat the line"))
     _navigate(owner, "repeat", lambda: state.goto(state.line_index))
 
 
 def _skip(owner: SessionOwner) -> TrialRecord | None:
     ctx, state = owner.ctx, owner.ctx.state
-    owner.require("running", "paused", verb="skip the line")
-    _unlatched(owner, "skip the line")
-    _in_outro(owner, "skip the line")
+    owner.require("running", "paused", verb=N_("skip the line"))
+    _unlatched(owner, N_("skip the line"))
+    _in_outro(owner, N_("skip the line"))
     last = state.line_index + 1 >= len(ctx.rhyme.lines)
     if state.status == "paused" and last and state.line_done:
         raise InvalidAction(
-            "cannot skip: the last line is already recorded; resume to finish, or stop"
+            N_("cannot skip: the last line is already recorded; resume to finish, or stop")
         )
     record: list[TrialRecord] = []
 
@@ -164,10 +190,10 @@ def _skip(owner: SessionOwner) -> TrialRecord | None:
 
 def _previous(owner: SessionOwner) -> None:
     state = owner.ctx.state
-    owner.require("running", "paused", verb="go back a line")
-    _unlatched(owner, "go back a line")
+    owner.require("running", "paused", verb=N_("go back a line"))
+    _unlatched(owner, N_("go back a line"))
     if state.line_index == 0:
-        raise InvalidAction("cannot go back: this is the first line")
+        raise InvalidAction(N_("cannot go back: this is the first line"))
     _navigate(owner, "previous", lambda: state.goto(state.line_index - 1))
 
 
@@ -187,15 +213,19 @@ def _override(
     """
     ctx, state = owner.ctx, owner.ctx.state
     if outcome not in OUTCOMES:
-        raise InvalidAction(f"unknown outcome {outcome!r}: choose one of {', '.join(OUTCOMES)}")
+        raise InvalidAction(
+            N_("unknown outcome {outcome}: choose one of {outcomes}"),
+            outcome=repr(outcome),
+            outcomes=", ".join(OUTCOMES),
+        )
     verdict: Outcome = outcome
     current = state.trial_in_progress
     if trial is None:
         trial = current if current is not None else (ctx.records[-1].index if ctx.records else None)
     if trial is None:
-        raise InvalidAction("there is no trial to override yet")
+        raise InvalidAction(N_("there is no trial to override yet"))
     if trial == current:
-        _unlatched(owner, "end the trial in progress")  # the game would move on
+        _unlatched(owner, N_("end the trial in progress"))  # the game would move on
         if owner.halt():
             owner.cut_robot()
         record = ctx.record(verdict, None, None, by=by, reason=reason)
@@ -207,7 +237,7 @@ def _override(
         return record
     found = ctx.recorded(trial)
     if found is None:
-        raise InvalidAction(f"there is no trial {trial + 1} in this session yet")
+        raise InvalidAction(N_("there is no trial {n} in this session yet"), n=trial + 1)
     if found.outcome == verdict:
         return found  # already so: no change to keep
     return ctx.amend(found.changed(verdict, by, ctx.clock.wall(), reason))
@@ -217,7 +247,7 @@ def _undo_override(owner: SessionOwner, trial: int, by: str) -> TrialRecord:
     """Undo the last change of the trial's verdict (kept as a change too)."""
     found = owner.ctx.recorded(trial)
     if found is None:
-        raise InvalidAction(f"there is no trial {trial + 1} in this session")
+        raise InvalidAction(N_("there is no trial {n} in this session"), n=trial + 1)
     try:
         return owner.ctx.amend(found.undone(by, owner.ctx.clock.wall()))
     except ValueError as exc:
@@ -225,9 +255,9 @@ def _undo_override(owner: SessionOwner, trial: int, by: str) -> TrialRecord:
 
 
 def _stop(owner: SessionOwner, force: bool = False) -> None:
-    owner.require("ready", "running", "paused", verb="stop")
+    owner.require("ready", "running", "paused", verb=N_("stop"))
     if not force:  # the server's own stop (shutdown) ends a session whatever the latch
-        _unlatched(owner, "stop the session")
+        _unlatched(owner, N_("stop the session"))
     owner.halt()
     owner.cut_robot()
     owner.ctx.end()

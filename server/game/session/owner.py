@@ -168,6 +168,9 @@ class SessionOwner:
         """A script task plays."""
         return self._script_task is not None
 
+    # The statuses in a refusal's words (the catalogue translates a value it has).
+    _STATUS_WORDS = (N_("ready"), N_("running"), N_("paused"), N_("ended"))
+
     def require(self, *statuses: Status, verb: str) -> None:
         """Refuse a command unless the session is in one of ``statuses``.
 
@@ -176,7 +179,9 @@ class SessionOwner:
         """
         status = self.ctx.state.status
         if status not in statuses:
-            raise InvalidAction(f"cannot {verb}: the session is {status}")
+            raise InvalidAction(
+                N_("cannot {verb}: the session is {status}"), verb=verb, status=status
+            )
 
     def play(self) -> None:
         """Start the script from the current position (status ``running``)."""

@@ -14,13 +14,20 @@ logger = logging.getLogger(__name__)
 class InvalidAction(Exception):
     """A command that makes no sense in the session's current state (HTTP 409).
 
+    Args:
+        text: a sentence for the therapist, in English (marked for the catalogue with
+            ``N_``), its ``{placeholders}`` filled in from ``values``.
+
     Attributes:
-        message: a sentence for the therapist.
+        message: the sentence filled in.
+        words: the sentence as written and its values, for a page to translate.
     """
 
-    def __init__(self, message: str) -> None:
-        super().__init__(message)
-        self.message = message
+    def __init__(self, text: str, /, **values: object) -> None:
+        given = {name: str(value) for name, value in values.items()}
+        self.message = text.format(**given) if given else text
+        self.words = (text, given)
+        super().__init__(self.message)
 
 
 class SessionSettings(BaseModel):
