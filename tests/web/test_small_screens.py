@@ -59,6 +59,10 @@ def test_the_dashboard_keeps_its_controls_in_one_row_on_a_small_laptop(
     )
     assert ended.status == 200, ended.text()
     page.wait_for_selector("#trials tr", timeout=20_000)
+    # The last trials are in view while the session plays, the whole log below (point 9).
+    page.wait_for_selector("#recent-trials li", timeout=10_000)
+    page.evaluate("window.scrollTo(0, 0)")
+    assert _bottom(page, "#recent-trials li") <= SMALL["height"], _bottom(page, "#recent-trials li")
     press(page, "o")
     page.wait_for_selector("#override:visible")
     assert _bottom(page, "#topbar") <= 210, _bottom(page, "#topbar")  # 265 px before
