@@ -6,9 +6,11 @@ from __future__ import annotations
 
 from fastapi import HTTPException
 
+from server.api.refusal import Refusal
 from server.game.manager import JournalUnavailable, OpenConflict, SessionManager
 from server.game.session.engine import GameSession, SessionSettings
 from server.game.session.state import Resume
+from server.i18n.catalogue import N_
 from server.library.loading import RhymeLibrary
 from server.personal.switch import ClassifierSwitch
 from server.vision.recognition.recogniser import Recogniser
@@ -40,7 +42,7 @@ def check_child_classifier(
     """Refuse a rhyme the child's own classifier cannot judge (it would never see the pose).
 
     Raises:
-        HTTPException: 409 naming the rhyme, the line and the pose.
+        Refusal: 409 naming the rhyme, the line and the pose.
     """
     switch, child_id = classifiers, settings.child_id
     found = switch.model_for(child_id) if switch is not None and child_id is not None else None
@@ -51,10 +53,16 @@ def check_child_classifier(
     rhyme = library.rhyme(settings.rhyme_id)
     for i, line in enumerate(rhyme.lines):
         if line.pose not in known:
-            raise HTTPException(
+            raise Refusal(
                 409,
-                f"no session created: rhyme {rhyme.id!r} line {i + 1} ({line.words!r}) asks "
-                f"for pose {line.pose!r}, which this child's classifier {name!r} cannot "
-                "recognise; train it again with that pose or revert the child to the shipped "
-                "classifier",
+                N_(
+                    "no session created: rhyme {rhyme} line {line} ({words}) asks for pose "
+                    "{pose}, which this child's classifier {classifier} cannot recognise; train "
+                    "it again with that pose or revert the child to the shipped classifier"
+                ),
+                rhyme=repr(rhyme.id),
+                line=i + 1,
+                words=repr(line.words),
+                pose=repr(line.pose),
+                classifier=repr(name),
             )
