@@ -47,6 +47,8 @@ SCREENSHOT_DIR = os.environ.get("COMPTINE_SCREENSHOT_DIR")
 
 # The therapist's laptop and the child's tablet.
 LAPTOP: ViewportSize = {"width": 1366, "height": 768}
+# A small laptop (issue 28, point 8): what every page must stay usable at.
+SMALL_LAPTOP: ViewportSize = {"width": 1024, "height": 600}
 TABLET: ViewportSize = {"width": 1280, "height": 800}
 
 # The admin's password on the servers these tests start (see ``serve``).

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import httpx
+import pytest
 
 from tests.web.browser import (
     LAPTOP,
@@ -91,6 +92,7 @@ def test_ending_asks_first_and_an_ended_session_offers_its_report_not_its_contro
     assert errors == []
 
 
+@pytest.mark.parametrize("screen", [LAPTOP], ids=["1366x768"])
 def test_the_controls_stay_on_one_row_at_1366_with_the_stop_apart(
     playing: tuple[Page, list[str]],
 ) -> None:

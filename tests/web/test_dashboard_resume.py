@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pytest
 
@@ -20,6 +21,9 @@ from tests.web.browser import (
     start_from_form,
     wait_until,
 )
+
+if TYPE_CHECKING:
+    from playwright.sync_api import ViewportSize
 
 pytestmark = NEEDS_CHROMIUM
 
@@ -68,12 +72,13 @@ def test_a_session_resumed_after_a_crash_keeps_its_trials_and_score(tmp_path: Pa
 
 @pytest.mark.timeout(300)
 def test_after_a_crash_the_open_dashboard_offers_the_interrupted_session_first(
-    tmp_path: Path,
+    tmp_path: Path, screen: ViewportSize
 ) -> None:
     """Issue 28, point 2: the page left open through a crash shows the interrupted session
     as soon as it reconnects, first in its column, with no demo set up over it; starting
     another session asks first."""
     with server_process(tmp_path) as server, logged_in(server.url) as (page, errors):
+        page.set_viewport_size(screen)
         start_from_form(page, "Léo")
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
         server.kill()

@@ -26,7 +26,7 @@ from tests.web.browser import (
 )
 
 if TYPE_CHECKING:
-    from playwright.sync_api import Page
+    from playwright.sync_api import Page, ViewportSize
 
 pytestmark = NEEDS_CHROMIUM
 
@@ -138,11 +138,12 @@ def test_the_page_fits_without_scrolling_far(server: str, client: httpx.Client) 
 
 
 def test_the_robot_can_be_stopped_from_the_page_that_moves_it(
-    server: str, client: httpx.Client
+    server: str, client: httpx.Client, screen: ViewportSize
 ) -> None:
     """Issue 28, point 3: "Ask the robot" moves it, so the page has the emergency stop and
     Esc, as the dashboard does; once stopped, nothing on it asks the robot."""
     with _personalise(server, client, "Nour") as (page, errors, _):
+        page.set_viewport_size(screen)
         assert page.locator("#btn-estop").is_visible()
         assert page.locator("#stop-banner").is_hidden()
         page.click("button[data-action=capture] >> nth=0")  # a field or button focused: Esc works

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+import pytest
+
 from tests.web.browser import (
     NEEDS_CHROMIUM,
     admin_client,
@@ -32,6 +34,7 @@ def _bottom(page: Page, selector: str) -> float:
     )
 
 
+@pytest.mark.parametrize("screen", [SMALL], ids=["1024x600"])
 def test_the_dashboard_keeps_its_controls_in_one_row_on_a_small_laptop(
     playing: tuple[Page, list[str]],
 ) -> None:

@@ -38,15 +38,16 @@ async function api(method, path, data) {
  */
 function reason(json) {
   if (!json || json.detail === undefined) return "";
-  if (json.words) return refusalText(json.words);
+  if (json.words) return serverSentence(json.words);
   if (typeof json.detail === "string") return json.detail;
   if (Array.isArray(json.detail)) return json.detail.map(fieldReason).join(_("; "));
   return JSON.stringify(json.detail);
 }
 
-// A refusal's sentence as the server wrote it (server/api/refusal.py), in the page's words:
-// its values too where the catalogue has them ("the session is {status}": "running").
-function refusalText(words) {
+// A sentence the server wrote as words (a refusal, server/api/refusal.py; an alert,
+// server/events.py) in the page's language: its values too where the catalogue has them
+// ("the session is {status}": "running").
+function serverSentence(words) {
   const values = {};
   for (const [name, value] of Object.entries(words.values || {})) values[name] = _(value);
   return _(words.text, values);

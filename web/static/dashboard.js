@@ -841,9 +841,7 @@ function alertKindText(kind) {
 // English ``message`` where it sends no words.
 function alertText(alert) {
   const words = alert && alert.words;
-  if (words && typeof words.text === "string" && words.text) {
-    return Words.gettext(words.text, words.values || {});
-  }
+  if (words && typeof words.text === "string" && words.text) return serverSentence(words);
   return String((alert && alert.message) || "");
 }
 
