@@ -169,6 +169,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="the classifier whose poses the lines may ask for (default: mains-en-lair)",
     )
     validate.set_defaults(handler="rhymes:validate")
+    listed = rhymes.add_parser(
+        "list", help="every rhyme: its id, title, language and each line's gesture and kind"
+    )
+    _add_json(listed)
+    listed.set_defaults(handler="rhymes:list_rhymes")
 
     db = _group(sub, "db", "database tools")
     upgrade = db.add_parser(

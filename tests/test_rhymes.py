@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import json
 import shutil
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -309,3 +312,25 @@ def test_a_target_that_does_not_fit_its_pose_is_refused_with_its_field(rhymes_co
     assert messages["poses.rolling_hands"] == (
         "target: a movement's target is its speed, hz: [low, high]"
     ), messages
+
+
+def test_rhymes_list_gives_every_rhyme_its_lines_gestures_and_their_kind() -> None:
+    """`comptine rhymes list --json`, as a tool outside the project reads it."""
+    ran = subprocess.run(
+        [sys.executable, "-m", "server", "rhymes", "list", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+        cwd=REPO_ROOT,
+    )
+    assert ran.returncode == 0, ran.stderr
+    listed = json.loads(ran.stdout)
+    library = load_library(RHYMES_DIR)
+    assert [r["id"] for r in listed] == list(library.rhymes)
+    french = next(r for r in listed if r["id"] == "mains-en-lair")
+    assert (french["title"], french["language"]) == ("Mains en l'air", "fr")
+    assert french["lines"][0] == {"words": "Mains en l'air", "pose": "hands_up", "kind": "static"}
+    kinds = {line["pose"]: line["kind"] for r in listed for line in r["lines"]}
+    assert kinds["rolling_hands"] == "movement" and kinds["hands_on_head"] == "static"
+    assert all(len(r["lines"]) == len(library.rhyme(r["id"]).lines) for r in listed)

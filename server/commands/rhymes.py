@@ -1,4 +1,5 @@
-"""`comptine rhymes validate [PATH] [--classifier M]`: check rhyme files, name every error.
+"""`comptine rhymes validate [PATH] [--classifier M]`: check rhyme files, name every error;
+`comptine rhymes list [--json]`: every rhyme and its lines' gestures.
 
 Besides the files themselves, every line's pose must be one the classifier (the shipped
 one by default) or a movement recogniser can tell, and every pose must have its parts: the
@@ -9,7 +10,9 @@ its pictogram (docs/poses.md).
 from __future__ import annotations
 
 import argparse
+import json
 import logging
+import sys
 from pathlib import Path
 
 from server.library.files import RhymeError
@@ -72,3 +75,27 @@ def validate(args: argparse.Namespace) -> int:
     refused = len({e.path for e in errors})
     print(f"{loaded} rhyme(s) valid, {len(errors)} error(s) in {refused} file(s)")
     return 1 if errors else 0
+
+
+def list_rhymes(args: argparse.Namespace) -> int:
+    """Every rhyme of the library, its language and its lines' gestures; with ``--json`` one
+    JSON array of :meth:`~server.library.loading.RhymeLibrary.listing` entries.
+
+    Returns:
+        0; 1 when a rhyme file was refused (its error printed on stderr, the rest listed).
+    """
+    library = load_library(RHYMES_DIR)
+    listed = [library.listing(rhyme) for rhyme in library.rhymes.values()]
+    for error in library.errors:
+        print(error, file=sys.stderr)
+    if args.json:
+        print(json.dumps(listed, ensure_ascii=False, indent=2))
+    else:
+        for entry in listed:
+            moves = sum(1 for line in entry["lines"] if line["kind"] == "movement")
+            gestures = ", ".join(dict.fromkeys(line["pose"] for line in entry["lines"]))
+            print(
+                f"{entry['id']}  {entry['title']} ({entry['language']})  "
+                f"{len(entry['lines'])} lines, {moves} movement(s): {gestures}"
+            )
+    return 1 if library.errors else 0

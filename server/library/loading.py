@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from server.library.files import RhymeError
 from server.library.gestures import GESTURES_FILE, Gesture, load_gestures
@@ -63,6 +64,20 @@ class RhymeLibrary:
             KeyError: no such rhyme loaded (unknown, or refused: see ``errors``).
         """
         return self.rhymes[rhyme_id]
+
+    def listing(self, rhyme: Rhyme) -> dict[str, Any]:
+        """The rhyme as ``comptine rhymes list --json`` gives it (the contract other tools
+        read): ``id``, ``title``, ``language`` and its ``lines``, each with its ``words``,
+        ``pose`` (the gesture's id) and ``kind`` (``static`` or ``movement``)."""
+        return {
+            "id": rhyme.id,
+            "title": rhyme.title,
+            "language": rhyme.language,
+            "lines": [
+                {"words": line.words, "pose": line.pose, "kind": self.poses[line.pose].kind}
+                for line in rhyme.lines
+            ],
+        }
 
     def gesture_for(self, line: Line) -> Gesture:
         """The line's own gesture, or its pose's."""

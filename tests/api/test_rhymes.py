@@ -17,6 +17,10 @@ def test_the_shipped_rhymes_are_listed(client: TestClient) -> None:
     rhymes = {r["id"]: r for r in client.get("/api/rhymes").json()}
     assert rhymes["mains-en-lair"]["language"] == "fr"
     assert rhymes["mains-en-lair"]["line_count"] == 8
+    # What the set-up form can show of a rhyme: its gestures, once each, and its movements.
+    assert rhymes["mains-en-lair"]["gestures"][:2] == ["hands_up", "hands_on_head"]
+    assert len(rhymes["mains-en-lair"]["gestures"]) == 8
+    assert rhymes["mains-en-lair"]["movement_count"] == 1  # the rolling hands
     assert rhymes["hands-up"]["language"] == "en"
     assert client.get("/api/rhymes/errors").json() == []
 

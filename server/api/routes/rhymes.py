@@ -8,6 +8,8 @@ from fastapi import APIRouter, HTTPException
 
 from server.api.schemas.rhymes import LineOut, RhymeDetail, RhymeErrorOut, RhymeSummary
 from server.deps import LibraryDep
+from server.library.loading import RhymeLibrary
+from server.library.rhymes import Rhyme
 
 logger = logging.getLogger(__name__)
 
@@ -17,10 +19,19 @@ router = APIRouter(prefix="/api/rhymes", tags=["rhymes"])
 @router.get("", response_model=list[RhymeSummary])
 def list_rhymes(library: LibraryDep) -> list[RhymeSummary]:
     """List the rhymes that loaded."""
-    return [
-        RhymeSummary(id=r.id, title=r.title, language=r.language, line_count=len(r.lines))
-        for r in library.rhymes.values()
-    ]
+    return [_summary(library, rhyme) for rhyme in library.rhymes.values()]
+
+
+def _summary(library: RhymeLibrary, rhyme: Rhyme) -> RhymeSummary:
+    lines = library.listing(rhyme)["lines"]
+    return RhymeSummary(
+        id=rhyme.id,
+        title=rhyme.title,
+        language=rhyme.language,
+        line_count=len(lines),
+        gestures=list(dict.fromkeys(line["pose"] for line in lines)),
+        movement_count=sum(1 for line in lines if line["kind"] == "movement"),
+    )
 
 
 @router.get("/errors", response_model=list[RhymeErrorOut])
@@ -49,10 +60,7 @@ def get_rhyme(rhyme_id: str, library: LibraryDep) -> RhymeDetail:
         for i, line in enumerate(rhyme.lines)
     ]
     return RhymeDetail(
-        id=rhyme.id,
-        title=rhyme.title,
-        language=rhyme.language,
-        line_count=len(lines),
+        **_summary(library, rhyme).model_dump(),
         intro=rhyme.intro,
         outro=rhyme.outro,
         lines=lines,

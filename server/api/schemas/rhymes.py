@@ -15,6 +15,10 @@ class RhymeSummary(BaseModel):
     title: str
     language: str
     line_count: int
+    gestures: list[str] = Field(
+        description="the gestures its lines ask for, in their order, once each"
+    )
+    movement_count: int = Field(description="how many of its lines ask for a movement")
 
 
 class LineOut(BaseModel):
