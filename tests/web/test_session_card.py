@@ -30,6 +30,10 @@ def test_the_card_names_the_rhyme_and_shows_the_childs_notes(paced_server: str) 
         page.wait_for_selector(f"#child-select option[value='{child['id']}']", state="attached")
         page.select_option("#child-select", str(child["id"]))
         page.select_option("#rhyme-select", "mains-en-lair")
+        # The form says what the rhyme asks before it is chosen: its length, its movements, its
+        # gestures by name.
+        facts = page.locator("#rhyme-facts").inner_text()
+        assert facts.startswith("8 lines · 1 movement: Hands up, Hands on head, "), facts
         page.click("#start-session")
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
         assert page.locator("#session-who").inner_text() == "Noé — Mains en l'air (fr)"

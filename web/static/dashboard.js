@@ -87,6 +87,21 @@ function fillLanguages() {
   const own = child && child.preferred_language;
   if (own && langs.includes(own)) $("language-select").value = own;
   warnAboutRhyme(rhyme, child, langs);
+  showRhymeFacts(rhyme);
+}
+
+// What the picked rhyme asks of the child before it is chosen: how long it is, how many of
+// its lines are movements, and its gestures by name.
+function showRhymeFacts(rhyme) {
+  if (!rhyme) {
+    $("rhyme-facts").textContent = "";
+    return;
+  }
+  // Each word on its own line: the catalogue's gathering misses a call inside another's.
+  const lines = ngettext("{n} line", "{n} lines", rhyme.line_count);
+  const movements = ngettext("{n} movement", "{n} movements", rhyme.movement_count || 0);
+  const gestures = (rhyme.gestures || []).map(poseLabel).join(", ");
+  $("rhyme-facts").textContent = _("{lines} · {movements}: {gestures}", { lines, movements, gestures });
 }
 
 // A language by its own name ("Français"), as every language menu names it; its code where the
