@@ -32,8 +32,12 @@ def test_the_card_names_the_rhyme_and_shows_the_childs_notes(paced_server: str) 
         page.select_option("#rhyme-select", "mains-en-lair")
         # The form says what the rhyme asks before it is chosen: its length, its movements, its
         # gestures by name.
-        facts = page.locator("#rhyme-facts").inner_text()
-        assert facts.startswith("8 lines · 1 movement: Hands up, Hands on head, "), facts
+        facts = page.locator("#rhyme-facts")
+        page.wait_for_function(
+            "() => document.getElementById('rhyme-facts').textContent.includes(' new to Noé')"
+        )
+        assert facts.inner_text().startswith("8 lines · 1 movement: Hands up, Hands on head, ")
+        assert "8 new to Noé: Hands up, " in facts.inner_text()  # no trial of any of them yet
         page.click("#start-session")
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
         assert page.locator("#session-who").inner_text() == "Noé — Mains en l'air (fr)"

@@ -101,7 +101,18 @@ function showRhymeFacts(rhyme) {
   const lines = ngettext("{n} line", "{n} lines", rhyme.line_count);
   const movements = ngettext("{n} movement", "{n} movements", rhyme.movement_count || 0);
   const gestures = (rhyme.gestures || []).map(poseLabel).join(", ");
-  $("rhyme-facts").textContent = _("{lines} · {movements}: {gestures}", { lines, movements, gestures });
+  let text = _("{lines} · {movements}: {gestures}", { lines, movements, gestures });
+  const child = ui.children && ui.children.get($("setup").child_id.value);
+  const met = child && ui.met.get(String(child.id));
+  if (met) {
+    const fresh = (rhyme.gestures || []).filter((id) => !met.has(id));
+    const newToChild = fresh.length
+      ? ngettext("{n} new to {child}: {gestures}.", "{n} new to {child}: {gestures}.", fresh.length,
+        { child: child.display_name, gestures: fresh.map(poseLabel).join(", ") })
+      : _("{child} has met every one of them.", { child: child.display_name });
+    text = _("{facts}. {new}", { facts: text, new: newToChild });
+  }
+  $("rhyme-facts").textContent = text;
 }
 
 // A language by its own name ("Français"), as every language menu names it; its code where the
@@ -186,7 +197,23 @@ $("child-select").addEventListener("change", () => {
   form.response_window_s.value = timing("response_window_s");
   form.hold_s.value = timing("hold_s");
   fillLanguages(); // the child's own language where the rhyme has it, a warning where not
+  loadMetGestures(form.child_id.value);
 });
+
+// The gestures a child has been scored on before, by child id (their report's poses): the
+// form names the picked rhyme's gestures that would be new to them.
+ui.met = new Map();
+
+async function loadMetGestures(childId) {
+  if (!childId || ui.met.has(childId)) return;
+  try {
+    const report = await api("GET", `/api/children/${childId}/report`);
+    ui.met.set(childId, new Set(report.poses.filter((p) => p.scored > 0).map((p) => p.pose_id)));
+  } catch {
+    return; // the facts say nothing of it; the form works as before
+  }
+  fillLanguages();
+}
 
 // Sessions the server stopped mid-play: "Resume" makes the same session live again at its
 // next line (its trials and time kept) and starts it.
