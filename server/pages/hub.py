@@ -251,9 +251,15 @@ class Hub:
             return
         client.private = private
 
-    def send_error(self, client: HubClient, reason: str) -> None:
-        """Tell one page its message was refused, and why."""
-        self.send(client, "error", {"reason": reason})
+    def send_error(
+        self, client: HubClient, reason: str, words: tuple[str, dict[str, str]] | None = None
+    ) -> None:
+        """Tell one page its message was refused, and why (``words``: the reason as written,
+        and its values, for the page to translate; see server/api/refusal.py)."""
+        payload: dict[str, Any] = {"reason": reason}
+        if words is not None:
+            payload["words"] = {"text": words[0], "values": words[1]}
+        self.send(client, "error", payload)
 
     def _publish_now(self, topic: str, payload: dict[str, Any]) -> None:
         if topic == "alert":

@@ -17,6 +17,7 @@ from fastapi.testclient import TestClient
 from server.i18n import gathering
 from server.i18n.catalogue import translate, translate_plural
 from server.paths import WEB_DIR
+from tests.api.helpers import receive_until
 
 # A word and a plural the catalogue has, with their French.
 WORD, FRENCH_WORD = "Cancel", "Annuler"
@@ -169,3 +170,13 @@ def test_a_refusal_carries_its_words_which_the_catalogue_says_in_french(client: 
     assert translate("fr", words["text"], **values) == (
         "impossible (répéter la ligne) : la séance est prête"
     )
+    # The same refusal over the dashboard's socket carries its words too.
+    with client.websocket_connect("/ws/dashboard") as ws:
+        ws.send_json(
+            {
+                "topic": "command",
+                "payload": {"action": "repeat", "session_id": session.json()["session_id"]},
+            }
+        )
+        error = receive_until(ws, "error")
+    assert error["words"] == words

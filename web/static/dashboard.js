@@ -1180,7 +1180,9 @@ function onMessage(topic, payload) {
       setPill("pill-tablet", tablets > 0);
       break;
     }
-    case "error": showError("command-error", payload.reason); break;
+    case "error":
+      showError("command-error", payload.words ? serverSentence(payload.words) : payload.reason);
+      break;
     default: break;
   }
 }

@@ -84,7 +84,7 @@ def _handler(services: Services) -> Any:
             else:
                 await run_action(session, action, fields, stamp)
         except InvalidAction as exc:
-            hub.send_error(client, str(exc))
+            hub.send_error(client, exc.message, exc.words)
 
     return handle
 
