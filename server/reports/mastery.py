@@ -64,7 +64,7 @@ class Target:
         gesture: the pose or movement id.
         status: see the module's docstring.
         since: when the session that gave it that status started.
-        criterion: the criterion's version it was computed with.
+        criterion_version: the criterion's version it was computed with.
         streak: the sessions in a row that met the criterion, up to now.
         why_not_yet: what is missing before mastery, in English (None once mastered).
     """
@@ -72,7 +72,7 @@ class Target:
     gesture: str
     status: Status
     since: datetime
-    criterion: str
+    criterion_version: str
     streak: int
     why_not_yet: str | None
 

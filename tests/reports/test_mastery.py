@@ -61,7 +61,9 @@ def test_a_gesture_is_mastered_on_the_third_session_in_a_row_at_90_percent(store
     with store.sessions() as db:
         [found] = targets(child_report(db, child_id))
     assert (
-        found.gesture == "hands_up" and found.criterion == "90%-4-3" and found.why_not_yet is None
+        found.gesture == "hands_up"
+        and found.criterion_version == "90%-4-3"
+        and found.why_not_yet is None
     )
 
 
@@ -102,4 +104,4 @@ def test_the_looser_preset_masters_sooner(store: Store) -> None:
         report = child_report(db, child_id)
     strict, loose = target(report, "hands_up"), target(report, "hands_up", PRESETS["80%-5-2"])
     assert strict is not None and strict.status == "acquisition"
-    assert loose is not None and loose.status == "mastered" and loose.criterion == "80%-5-2"
+    assert loose is not None and loose.status == "mastered" and loose.criterion_version == "80%-5-2"

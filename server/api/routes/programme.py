@@ -70,21 +70,8 @@ def programme(
             raise Refusal(404, N_("no child {child_id}"), child_id=child_id) from None
     return Programme(
         child_id=child_id,
-        criterion=CriterionOut(
-            version=chosen.version,
-            share=chosen.share,
-            min_trials=chosen.min_trials,
-            sessions=chosen.sessions,
-        ),
+        criterion=CriterionOut.model_validate(chosen, from_attributes=True),
         targets=[
-            TargetOut(
-                gesture=t.gesture,
-                status=t.status,
-                since=t.since,
-                criterion_version=t.criterion,
-                streak=t.streak,
-                why_not_yet=t.why_not_yet,
-            )
-            for t in targets(report, chosen)
+            TargetOut.model_validate(t, from_attributes=True) for t in targets(report, chosen)
         ],
     )
