@@ -21,6 +21,8 @@ OUTCOME_SYMBOLS: dict[str, str] = {
 }
 
 
+# Keys are also looked up by value (an outcome, "pending" for a trial in progress; a cause):
+# a key no code names may still be in use.
 _WORDS: dict[str, str] = {
     "independent_correct": N_("Independent"),
     "prompted_correct": N_("Prompted"),
@@ -68,6 +70,7 @@ _WORDS: dict[str, str] = {
     "erase_mismatch": N_(
         "That is not this child's code: type it exactly as it is written above the report."
     ),
+    "pending": N_("in progress"),
     "correct_verdict": N_("Correct"),
     "correct_title": N_("Correct the verdict of trial {n}"),
     "correct_reason": N_("Why (kept with the change)"),
@@ -101,6 +104,7 @@ _WORDS: dict[str, str] = {
     "n_of_m": N_("{n} of {m}"),
     "cause": N_("Why"),
     "similarity": N_("How close"),
+    "fix": N_("To improve"),
     "attention": N_("Attention"),
     "visit": N_("visit {n}"),
     "causes": N_("Causes"),
