@@ -182,3 +182,173 @@ poses:
       # The fist under the chin, the finger up on the lips.
       angles: {RShoulderPitch: 1.199, RShoulderRoll: -0.077, RElbowYaw: 0.654, RElbowRoll: 2.378}
       finger: R
+  wave:
+    labels: {fr: "Coucou", en: "Wave"}
+    definition: "One hand raised (the wrist above the elbow, the hand at shoulder height or higher) swings from side to side at least twice, either hand or both; a hand held up still, or moved once, does not count."
+    kind: movement
+    mirror_ok: true
+    generator: wave
+    gesture:
+      keyframes:
+        - {t: 1.2, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.9, RShoulderRoll: -0.35, RElbowYaw: 1.6, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 1.55, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.9, RShoulderRoll: -0.75, RElbowYaw: 1.6, RElbowRoll: 0.6, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 1.9, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.9, RShoulderRoll: -0.35, RElbowYaw: 1.6, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 2.25, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.9, RShoulderRoll: -0.75, RElbowYaw: 1.6, RElbowRoll: 0.6, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 2.6, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.9, RShoulderRoll: -0.35, RElbowYaw: 1.6, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 2.95, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.9, RShoulderRoll: -0.75, RElbowYaw: 1.6, RElbowRoll: 0.6, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 3.3, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.9, RShoulderRoll: -0.35, RElbowYaw: 1.6, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 1.0}}
+  clap:
+    labels: {fr: "Bravo", en: "Clap"}
+    definition: "Both hands meet in front of the body and part again at least twice within about three seconds, at any height in front of the trunk; hands held together or rubbed do not count."
+    kind: movement
+    mirror_ok: true
+    generator: clap
+    gesture:
+      keyframes:
+        - {t: 1.0, angles: {LShoulderPitch: 0.5, LShoulderRoll: 0.45, LElbowYaw: -1.4, LElbowRoll: -0.6, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.5, RShoulderRoll: -0.45, RElbowYaw: 1.4, RElbowRoll: 0.6, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 1.35, angles: {LShoulderPitch: 0.5, LShoulderRoll: 0.02, LElbowYaw: -1.4, LElbowRoll: -0.9, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.5, RShoulderRoll: -0.02, RElbowYaw: 1.4, RElbowRoll: 0.9, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 1.7, angles: {LShoulderPitch: 0.5, LShoulderRoll: 0.45, LElbowYaw: -1.4, LElbowRoll: -0.6, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.5, RShoulderRoll: -0.45, RElbowYaw: 1.4, RElbowRoll: 0.6, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 2.05, angles: {LShoulderPitch: 0.5, LShoulderRoll: 0.02, LElbowYaw: -1.4, LElbowRoll: -0.9, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.5, RShoulderRoll: -0.02, RElbowYaw: 1.4, RElbowRoll: 0.9, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 2.4, angles: {LShoulderPitch: 0.5, LShoulderRoll: 0.45, LElbowYaw: -1.4, LElbowRoll: -0.6, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.5, RShoulderRoll: -0.45, RElbowYaw: 1.4, RElbowRoll: 0.6, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 2.75, angles: {LShoulderPitch: 0.5, LShoulderRoll: 0.02, LElbowYaw: -1.4, LElbowRoll: -0.9, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.5, RShoulderRoll: -0.02, RElbowYaw: 1.4, RElbowRoll: 0.9, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 3.1, angles: {LShoulderPitch: 0.5, LShoulderRoll: 0.45, LElbowYaw: -1.4, LElbowRoll: -0.6, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.5, RShoulderRoll: -0.45, RElbowYaw: 1.4, RElbowRoll: 0.6, RWristYaw: -0.0, RHand: 1.0}}
+  flap:
+    labels: {fr: "Vole comme un oiseau", en: "Fly like a bird"}
+    definition: "Both arms out at the sides, going up and down together at least twice like wings, the hands rising to about shoulder height or above and coming down again; one arm alone does not count."
+    kind: movement
+    mirror_ok: true
+    generator: flap
+    gesture:
+      keyframes:
+        - {t: 1.0, angles: {LShoulderPitch: 1.4, LShoulderRoll: 0.45, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.4, RShoulderRoll: -0.45, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 1.5, angles: {LShoulderPitch: 1.3, LShoulderRoll: 1.45, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.3, RShoulderRoll: -1.45, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 2.0, angles: {LShoulderPitch: 1.4, LShoulderRoll: 0.45, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.4, RShoulderRoll: -0.45, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 2.5, angles: {LShoulderPitch: 1.3, LShoulderRoll: 1.45, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.3, RShoulderRoll: -1.45, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 3.0, angles: {LShoulderPitch: 1.4, LShoulderRoll: 0.45, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.4, RShoulderRoll: -0.45, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 3.5, angles: {LShoulderPitch: 1.3, LShoulderRoll: 1.45, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.3, RShoulderRoll: -1.45, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 4.0, angles: {LShoulderPitch: 1.4, LShoulderRoll: 0.45, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.4, RShoulderRoll: -0.45, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0}}
+  swim:
+    labels: {fr: "Nage", en: "Swim"}
+    definition: "Arm strokes as if swimming, standing: the hands reach forward or up and pull back or sweep out to the sides, at least twice, both arms together (breaststroke) or in turn (crawl)."
+    kind: movement
+    mirror_ok: true
+    generator: swim
+    gesture:
+      keyframes:
+        - {t: 1.2, angles: {LShoulderPitch: 0.25, LShoulderRoll: 0.05, LElbowYaw: -1.3, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.25, RShoulderRoll: -0.05, RElbowYaw: 1.3, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 1.8, angles: {LShoulderPitch: 0.35, LShoulderRoll: 1.1, LElbowYaw: -1.3, LElbowRoll: -0.3, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.35, RShoulderRoll: -1.1, RElbowYaw: 1.3, RElbowRoll: 0.3, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 2.4, angles: {LShoulderPitch: 0.85, LShoulderRoll: 0.35, LElbowYaw: -1.3, LElbowRoll: -1.3, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.85, RShoulderRoll: -0.35, RElbowYaw: 1.3, RElbowRoll: 1.3, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 3.0, angles: {LShoulderPitch: 0.25, LShoulderRoll: 0.05, LElbowYaw: -1.3, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.25, RShoulderRoll: -0.05, RElbowYaw: 1.3, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 3.6, angles: {LShoulderPitch: 0.35, LShoulderRoll: 1.1, LElbowYaw: -1.3, LElbowRoll: -0.3, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.35, RShoulderRoll: -1.1, RElbowYaw: 1.3, RElbowRoll: 0.3, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 4.2, angles: {LShoulderPitch: 0.85, LShoulderRoll: 0.35, LElbowYaw: -1.3, LElbowRoll: -1.3, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.85, RShoulderRoll: -0.35, RElbowYaw: 1.3, RElbowRoll: 1.3, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 4.8, angles: {LShoulderPitch: 0.25, LShoulderRoll: 0.05, LElbowYaw: -1.3, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.25, RShoulderRoll: -0.05, RElbowYaw: 1.3, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 5.4, angles: {LShoulderPitch: 0.35, LShoulderRoll: 1.1, LElbowYaw: -1.3, LElbowRoll: -0.3, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.35, RShoulderRoll: -1.1, RElbowYaw: 1.3, RElbowRoll: 0.3, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 6.0, angles: {LShoulderPitch: 0.85, LShoulderRoll: 0.35, LElbowYaw: -1.3, LElbowRoll: -1.3, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.85, RShoulderRoll: -0.35, RElbowYaw: 1.3, RElbowRoll: 1.3, RWristYaw: -0.0, RHand: 1.0}}
+        - {t: 6.6, angles: {LShoulderPitch: 0.25, LShoulderRoll: 0.05, LElbowYaw: -1.3, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.25, RShoulderRoll: -0.05, RElbowYaw: 1.3, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0}}
+  jump:
+    labels: {fr: "Saute", en: "Jump"}
+    definition: "The whole body springs up and comes down: both feet leave the floor, the hips rising clearly above where they stood, at least once; a bob of the knees with the feet down, or a squat, does not count."
+    kind: movement
+    mirror_ok: true
+    generator: jump
+    gesture:
+      keyframes:
+        - {t: 0.8, angles: {LShoulderPitch: 1.6, LShoulderRoll: 0.2, LElbowYaw: -1.2, LElbowRoll: -0.3, LWristYaw: 0.0, LHand: 0.6, RShoulderPitch: 1.6, RShoulderRoll: -0.2, RElbowYaw: 1.2, RElbowRoll: 0.3, RWristYaw: -0.0, RHand: 0.6, KneePitch: 0.2, HipPitch: -0.15}}
+        - {t: 1.9, angles: {LShoulderPitch: -0.6, LShoulderRoll: 0.35, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: -0.6, RShoulderRoll: -0.35, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0, KneePitch: 0.0, HipPitch: 0.0}}
+        - {t: 3.0, angles: {LShoulderPitch: 1.6, LShoulderRoll: 0.2, LElbowYaw: -1.2, LElbowRoll: -0.3, LWristYaw: 0.0, LHand: 0.6, RShoulderPitch: 1.6, RShoulderRoll: -0.2, RElbowYaw: 1.2, RElbowRoll: 0.3, RWristYaw: -0.0, RHand: 0.6, KneePitch: 0.2, HipPitch: -0.15}}
+        - {t: 4.1, angles: {LShoulderPitch: -0.6, LShoulderRoll: 0.35, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: -0.6, RShoulderRoll: -0.35, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0, KneePitch: 0.0, HipPitch: 0.0}}
+        - {t: 5.2, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, KneePitch: 0.0, HipPitch: 0.0}}
+  march:
+    labels: {fr: "Marche sur place", en: "March"}
+    definition: "Walking in place: the knees lift in turn, each at least twice, the feet coming off the floor and down again, the body staying where it is; swinging the arms alone does not count."
+    kind: movement
+    mirror_ok: true
+    generator: march
+    gesture:
+      keyframes:
+        - {t: 0.8, angles: {LShoulderPitch: 0.7, LShoulderRoll: 0.15, LElbowYaw: -1.2, LElbowRoll: -1.0, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.8, RShoulderRoll: -0.15, RElbowYaw: 1.2, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 1.35, angles: {LShoulderPitch: 1.8, LShoulderRoll: 0.15, LElbowYaw: -1.2, LElbowRoll: -1.0, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.7, RShoulderRoll: -0.15, RElbowYaw: 1.2, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 1.9, angles: {LShoulderPitch: 0.7, LShoulderRoll: 0.15, LElbowYaw: -1.2, LElbowRoll: -1.0, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.8, RShoulderRoll: -0.15, RElbowYaw: 1.2, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 2.45, angles: {LShoulderPitch: 1.8, LShoulderRoll: 0.15, LElbowYaw: -1.2, LElbowRoll: -1.0, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.7, RShoulderRoll: -0.15, RElbowYaw: 1.2, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 3.0, angles: {LShoulderPitch: 0.7, LShoulderRoll: 0.15, LElbowYaw: -1.2, LElbowRoll: -1.0, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.8, RShoulderRoll: -0.15, RElbowYaw: 1.2, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 3.55, angles: {LShoulderPitch: 1.8, LShoulderRoll: 0.15, LElbowYaw: -1.2, LElbowRoll: -1.0, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.7, RShoulderRoll: -0.15, RElbowYaw: 1.2, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 4.1, angles: {LShoulderPitch: 0.7, LShoulderRoll: 0.15, LElbowYaw: -1.2, LElbowRoll: -1.0, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.8, RShoulderRoll: -0.15, RElbowYaw: 1.2, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 0.3}}
+  climb:
+    labels: {fr: "Grimpe à l'échelle", en: "Climb the ladder"}
+    definition: "Climbing an imaginary ladder: the hands reach up in turn above the head, each at least twice, the other hand lower meanwhile; the knees may lift in turn too."
+    kind: movement
+    mirror_ok: true
+    generator: climb
+    gesture:
+      keyframes:
+        - {t: 1.2, angles: {LShoulderPitch: -1.2, LShoulderRoll: 0.15, LElbowYaw: -1.0, LElbowRoll: -0.3, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.1, RShoulderRoll: -0.15, RElbowYaw: 1.0, RElbowRoll: 1.2, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 1.95, angles: {LShoulderPitch: -0.1, LShoulderRoll: 0.15, LElbowYaw: -1.0, LElbowRoll: -1.2, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -1.2, RShoulderRoll: -0.15, RElbowYaw: 1.0, RElbowRoll: 0.3, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 2.7, angles: {LShoulderPitch: -1.2, LShoulderRoll: 0.15, LElbowYaw: -1.0, LElbowRoll: -0.3, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.1, RShoulderRoll: -0.15, RElbowYaw: 1.0, RElbowRoll: 1.2, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 3.45, angles: {LShoulderPitch: -0.1, LShoulderRoll: 0.15, LElbowYaw: -1.0, LElbowRoll: -1.2, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -1.2, RShoulderRoll: -0.15, RElbowYaw: 1.0, RElbowRoll: 0.3, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 4.2, angles: {LShoulderPitch: -1.2, LShoulderRoll: 0.15, LElbowYaw: -1.0, LElbowRoll: -0.3, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.1, RShoulderRoll: -0.15, RElbowYaw: 1.0, RElbowRoll: 1.2, RWristYaw: -0.0, RHand: 0.3}}
+        - {t: 4.95, angles: {LShoulderPitch: -0.1, LShoulderRoll: 0.15, LElbowYaw: -1.0, LElbowRoll: -1.2, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -1.2, RShoulderRoll: -0.15, RElbowYaw: 1.0, RElbowRoll: 0.3, RWristYaw: -0.0, RHand: 0.3}}
+  beckon:
+    labels: {fr: "Viens ici", en: "Come here"}
+    definition: "Come here: one hand in front of the body, the forearm or fingers drawn in toward the body and out again at least twice; a hand pushed away (stop) or pointing does not count."
+    kind: movement
+    mirror_ok: true
+    generator: beckon
+    gesture:
+      keyframes:
+        - {t: 1.0, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.6, RShoulderRoll: -0.2, RElbowYaw: 1.8, RElbowRoll: 0.4, RWristYaw: 1.2, RHand: 1.0}}
+        - {t: 1.45, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.6, RShoulderRoll: -0.2, RElbowYaw: 1.8, RElbowRoll: 1.25, RWristYaw: 1.2, RHand: 0.4}}
+        - {t: 1.9, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.6, RShoulderRoll: -0.2, RElbowYaw: 1.8, RElbowRoll: 0.4, RWristYaw: 1.2, RHand: 1.0}}
+        - {t: 2.35, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.6, RShoulderRoll: -0.2, RElbowYaw: 1.8, RElbowRoll: 1.25, RWristYaw: 1.2, RHand: 0.4}}
+        - {t: 2.8, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.6, RShoulderRoll: -0.2, RElbowYaw: 1.8, RElbowRoll: 0.4, RWristYaw: 1.2, RHand: 1.0}}
+        - {t: 3.25, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.6, RShoulderRoll: -0.2, RElbowYaw: 1.8, RElbowRoll: 1.25, RWristYaw: 1.2, RHand: 0.4}}
+        - {t: 3.7, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.6, RShoulderRoll: -0.2, RElbowYaw: 1.8, RElbowRoll: 0.4, RWristYaw: 1.2, RHand: 1.0}}
+  jumping_jacks:
+    labels: {fr: "Saut en étoile", en: "Jumping jacks"}
+    definition: "The arms swing from the sides up above the head and back down at least twice, the feet jumping apart as the arms go up and together as they come down."
+    kind: movement
+    mirror_ok: true
+    generator: jumping_jacks
+    gesture:
+      keyframes:
+        - {t: 0.4, angles: {LShoulderPitch: 1.45, LShoulderRoll: 0.3, LElbowYaw: -1.2, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.45, RShoulderRoll: -0.3, RElbowYaw: 1.2, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0, KneePitch: 0.0}}
+        - {t: 1.5, angles: {LShoulderPitch: -0.9, LShoulderRoll: 0.5, LElbowYaw: -1.2, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: -0.9, RShoulderRoll: -0.5, RElbowYaw: 1.2, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0, KneePitch: 0.1}}
+        - {t: 2.6, angles: {LShoulderPitch: 1.45, LShoulderRoll: 0.3, LElbowYaw: -1.2, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.45, RShoulderRoll: -0.3, RElbowYaw: 1.2, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0, KneePitch: 0.0}}
+        - {t: 3.7, angles: {LShoulderPitch: -0.9, LShoulderRoll: 0.5, LElbowYaw: -1.2, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: -0.9, RShoulderRoll: -0.5, RElbowYaw: 1.2, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0, KneePitch: 0.1}}
+        - {t: 4.8, angles: {LShoulderPitch: 1.45, LShoulderRoll: 0.3, LElbowYaw: -1.2, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.45, RShoulderRoll: -0.3, RElbowYaw: 1.2, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0, KneePitch: 0.0}}
+  bow:
+    labels: {fr: "Révérence", en: "Bow"}
+    definition: "Bending forward from the hips, the head and shoulders going down clearly toward the knees, then coming back up; the hands stay above the knees (reaching lower is touching the toes)."
+    kind: movement
+    mirror_ok: true
+    generator: bow
+    gesture:
+      keyframes:
+        - {t: 1.2, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, HipPitch: -0.45, HeadPitch: 0.3}}
+        - {t: 2.4, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, HipPitch: -0.45, HeadPitch: 0.3}}
+        - {t: 3.6, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, HipPitch: 0.0, HeadPitch: -0.1}}
+  touch_toes:
+    labels: {fr: "Touche tes pieds", en: "Touch your toes"}
+    definition: "Bending down until one hand or both reach below the knees (the shins, the feet or the floor), the legs straight or bent, then standing up again."
+    kind: movement
+    mirror_ok: true
+    generator: touch_toes
+    gesture:
+      keyframes:
+        - {t: 1.4, angles: {LShoulderPitch: 1.1, LShoulderRoll: 0.1, LElbowYaw: -1.2, LElbowRoll: -0.05, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.1, RShoulderRoll: -0.1, RElbowYaw: 1.2, RElbowRoll: 0.05, RWristYaw: -0.0, RHand: 1.0, HipPitch: -0.8, KneePitch: 0.3, HeadPitch: 0.3}}
+        - {t: 2.6, angles: {LShoulderPitch: 1.1, LShoulderRoll: 0.1, LElbowYaw: -1.2, LElbowRoll: -0.05, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.1, RShoulderRoll: -0.1, RElbowYaw: 1.2, RElbowRoll: 0.05, RWristYaw: -0.0, RHand: 1.0, HipPitch: -0.8, KneePitch: 0.3, HeadPitch: 0.3}}
+        - {t: 4.0, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, HipPitch: 0.0, KneePitch: 0.0, HeadPitch: -0.1}}
+  knock:
+    labels: {fr: "Toc toc", en: "Knock"}
+    definition: "Knocking on a door: one hand raised in front of the body at about shoulder or head height, rapping forward and back at least three times in quick succession, either hand."
+    kind: movement
+    mirror_ok: true
+    generator: knock
+    gesture:
+      keyframes:
+        - {t: 1.2, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.1, RShoulderRoll: -0.25, RElbowYaw: 0.3, RElbowRoll: 1.4, RWristYaw: -0.0, RHand: 0.0}}
+        - {t: 1.45, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.15, RShoulderRoll: -0.25, RElbowYaw: 0.3, RElbowRoll: 1.1, RWristYaw: -0.0, RHand: 0.0}}
+        - {t: 1.7, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.1, RShoulderRoll: -0.25, RElbowYaw: 0.3, RElbowRoll: 1.4, RWristYaw: -0.0, RHand: 0.0}}
+        - {t: 1.95, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.15, RShoulderRoll: -0.25, RElbowYaw: 0.3, RElbowRoll: 1.1, RWristYaw: -0.0, RHand: 0.0}}
+        - {t: 2.2, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.1, RShoulderRoll: -0.25, RElbowYaw: 0.3, RElbowRoll: 1.4, RWristYaw: -0.0, RHand: 0.0}}
+        - {t: 2.45, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.15, RShoulderRoll: -0.25, RElbowYaw: 0.3, RElbowRoll: 1.1, RWristYaw: -0.0, RHand: 0.0}}
+        - {t: 2.7, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.1, RShoulderRoll: -0.25, RElbowYaw: 0.3, RElbowRoll: 1.4, RWristYaw: -0.0, RHand: 0.0}}

@@ -18,6 +18,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from server.commands.moves import TakesRefused, evaluate_moves
 from server.personal.training import TrainingError, train_personal
 from server.vision.openpose_json import SkeletonFileError, iter_json_files, read_openpose
 from server.vision.recognition.classifier import (
@@ -35,6 +36,7 @@ from server.vision.recognition.evaluation import (
 )
 from server.vision.recognition.training import FitOptions, fit_classifier
 from server.vision.skeleton import Skeleton
+from server.vision.takes import holds_takes
 
 logger = logging.getLogger(__name__)
 
@@ -268,8 +270,14 @@ def _train_from_base(args: argparse.Namespace) -> int:
 
 @_command
 def evaluate(args: argparse.Namespace) -> int:
-    """`comptine evaluate --model NAME|PATH --data DIR [--json]`."""
+    """`comptine evaluate --model NAME|PATH --data DIR [--json]`: a folder of skeleton
+    files by pose, or of movement takes (server/commands/moves.py)."""
     clf = _load(args.model)
+    if args.data.is_dir() and holds_takes(args.data):
+        try:
+            return evaluate_moves(args, clf)
+        except TakesRefused as exc:
+            raise _Refused(str(exc), 1) from exc
     try:
         data = load_labelled(args.data)
     except FileNotFoundError as exc:

@@ -35,7 +35,7 @@ import logging
 import threading
 from collections import deque
 from dataclasses import dataclass
-from typing import Protocol
+from typing import ClassVar, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -50,7 +50,10 @@ logger = logging.getLogger(__name__)
 class MovementRecogniser(Protocol):
     """Scores one movement over a sliding window of frames."""
 
+    # The name the movement's pose entry gives as its generator (rhymes/poses.yaml).
+    generator: ClassVar[str]
     pose_id: str
+    last_details: dict[str, float]
 
     def update(self, t: float, sk: Skeleton | None) -> float:
         """Add the frame at time ``t`` (seconds; None when nobody was seen); return the score."""
@@ -127,7 +130,7 @@ class RollingHandsRecogniser:
 
     # The name its pose entry gives as its generator (rhymes/poses.yaml): the pose it answers
     # is that entry's, whatever the library calls it.
-    generator = "rolling_hands"
+    generator: ClassVar[str] = "rolling_hands"
 
     def __init__(self, config: RollingHandsConfig | None = None) -> None:
         """Args:

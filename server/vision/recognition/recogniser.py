@@ -1,9 +1,10 @@
 """Per-frame pose recognition: the static classifier and the movement recognisers together.
 
 Each frame goes to the static classifier (poses such as hands_up) and to every movement
-recogniser (rolling_hands). A movement whose window score reaches ``movement_threshold``
+recogniser (server/vision/recognition/moves/). A movement whose window score reaches ``movement_threshold``
 wins over the static label: the moulinet passes through positions that look like
-arms_crossed on single frames.
+arms_crossed on single frames. And a static label is given only while the arms are held
+still (server/vision/recognition/stillness.py): a movement on its way is no held pose.
 """
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ from typing import Any
 
 from server.snapshot import Snapshot
 from server.vision.recognition.classifier import NONE_LABEL, PoseClassifier, PoseScores
-from server.vision.recognition.movement import MovementRecogniser, RollingHandsRecogniser
+from server.vision.recognition.movement import MovementRecogniser
+from server.vision.recognition.moves import all_movements
+from server.vision.recognition.stillness import Stillness
 from server.vision.skeleton import Skeleton
 
 logger = logging.getLogger(__name__)
@@ -32,16 +35,17 @@ class Recogniser:
     ) -> None:
         """Args:
         classifier: the static pose classifier (e.g. ``load_classifier("mains-en-lair")``).
-        movements: movement recognisers; by default the rolling-hands one.
+        movements: movement recognisers; by default one of every movement of the library.
         movement_threshold: the score from which a movement's label wins.
         """
         self.classifier = classifier
         # The pipeline thread reads the classifier per frame; a route may swap it meanwhile.
         self._lock = threading.Lock()
         self.movements: list[MovementRecogniser] = (
-            list(movements) if movements is not None else [RollingHandsRecogniser()]
+            list(movements) if movements is not None else all_movements()
         )
         self.movement_threshold = movement_threshold
+        self._stillness = Stillness()
         self._responding = False
         self._window_key: tuple[Any, ...] = ()
 
@@ -66,6 +70,7 @@ class Recogniser:
         """
         for m in self.movements:
             m.reset()
+        self._stillness.reset()
 
     def follow_state(self, state: Snapshot) -> None:
         """Follow the game's ``state`` payload: a response window opening clears the
@@ -93,6 +98,7 @@ class Recogniser:
         with self._lock:
             classifier = self.classifier  # one model for the whole frame
         moves = {m.pose_id: m.update(t, sk) for m in self.movements}
+        still = self._stillness.update(t, sk)
         if sk is None:
             static = PoseScores(NONE_LABEL, 1.0, dict.fromkeys(classifier.pose_ids, 0.0))
         else:
@@ -102,6 +108,7 @@ class Recogniser:
             best = max(moves, key=lambda k: moves[k])
             if moves[best] >= self.movement_threshold:
                 return PoseScores(best, moves[best], scores)
-        if static.label == NONE_LABEL:
+        if static.label == NONE_LABEL or not still:
+            # Moving arms hold no pose: the frame's likeness to each pose stays in scores.
             return PoseScores(NONE_LABEL, 1.0 - max(scores.values(), default=0.0), scores)
         return PoseScores(static.label, static.confidence, scores, static.mirrored)

@@ -15,11 +15,8 @@ from pathlib import Path
 
 from server.library.files import RhymeError
 from server.library.poses import Pose
-from server.vision.recognition.movement import RollingHandsRecogniser
+from server.vision.recognition.moves import MOVEMENT_GENERATORS
 from server.vision.synthetic.generators import GENERATORS
-
-# The movements a recogniser (and a clip generator) exists for, by generator name.
-MOVEMENT_GENERATORS: frozenset[str] = frozenset({RollingHandsRecogniser.generator})
 
 
 def generator_errors(path: Path, poses: Mapping[str, Pose]) -> list[RhymeError]:
@@ -44,7 +41,7 @@ def generator_errors(path: Path, poses: Mapping[str, Pose]) -> list[RhymeError]:
                     path,
                     loc,
                     f"movement {pose.id!r} names the generator {pose.generator!r}, which no "
-                    "movement recogniser answers to (server/vision/recognition/movement.py knows "
+                    "movement recogniser answers to (server/vision/recognition/moves/ knows "
                     f"{', '.join(sorted(MOVEMENT_GENERATORS))})",
                 )
             )

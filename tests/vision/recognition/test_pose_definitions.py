@@ -16,7 +16,7 @@ from server.library.loading import load_library
 from server.library.poses import POSES_FILE
 from server.paths import RHYMES_DIR
 from server.vision.recognition.classifier import PoseClassifier, load_classifier
-from server.vision.recognition.movement import RollingHandsRecogniser
+from server.vision.recognition.moves import all_movements
 from server.vision.synthetic import SyntheticConfig, generate_pose
 from server.vision.synthetic.body import LEFT, RIGHT, Body, Head, ViewRange, head_points
 from server.vision.synthetic.check import generator_errors
@@ -58,7 +58,7 @@ def test_every_library_pose_has_a_definition_a_generator_and_a_recogniser(
     assert sorted(DEFINITIONS) == STATIC
     assert all(POSE_SPECS[p].pose_id == p for p in STATIC)
     assert sorted(shipped.pose_ids) == STATIC
-    assert [RollingHandsRecogniser().pose_id] == MOVEMENT
+    assert sorted(m.pose_id for m in all_movements()) == MOVEMENT
     kinds = {seq.label for seq in generate_sequences(0, 1, 0)}
     assert kinds == set(MOVEMENT)
 

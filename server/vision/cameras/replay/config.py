@@ -15,10 +15,12 @@ if TYPE_CHECKING:
 
 
 class ReplayConfig(PathSpec):
-    """Skeletons from files, played at the wiring's rate and looped."""
+    """Skeletons from files, played at the wiring's rate (a take at its own) and looped."""
 
     kind: Literal["replay"] = "replay"
-    path: ExistingPath = Field(description="A folder of OpenPose JSON files, or one file.")
+    path: ExistingPath = Field(
+        description="A folder of OpenPose JSON files, one such file, or one take."
+    )
 
     gives_skeletons: ClassVar[bool] = True
 
@@ -26,8 +28,8 @@ class ReplayConfig(PathSpec):
         """The frames, read now (a file that cannot be read is named in the error).
 
         Raises:
-            ValueError: no readable OpenPose JSON file there.
+            ValueError: no readable OpenPose JSON file or take there.
         """
         from server.vision.cameras.replay.source import ReplaySource
 
-        return ReplaySource(self.path, fps=wiring.fps)
+        return ReplaySource.open_path(self.path, fps=wiring.fps)

@@ -1,4 +1,5 @@
-"""OpenPose JSON frames played back as a skeleton source, paced and looped."""
+"""Recorded skeletons played back as a skeleton source, paced and looped: OpenPose JSON
+frames, or one take at its own frame rate (server/vision/takes.py)."""
 
 from __future__ import annotations
 
@@ -7,9 +8,11 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from server.jsonfile import read_json
 from server.vision.cameras.base import Pacer, SkeletonSource
 from server.vision.openpose_json import iter_json_files, read_openpose
 from server.vision.skeleton import Skeleton
+from server.vision.takes import Take, TakeError, is_take, parse_take
 
 
 class ReplaySource(SkeletonSource):
@@ -35,10 +38,41 @@ class ReplaySource(SkeletonSource):
                 raise ValueError(f"replay: {exc}") from exc
         if not self._frames:
             raise ValueError(f"replay: no OpenPose JSON file in {', '.join(map(str, items))}")
+        self._start(fps, loop)
+
+    def _start(self, fps: float, loop: bool) -> None:
         self._loop = loop
         self._index = 0
         self._stop = threading.Event()
         self._pacer = Pacer(fps, self._stop)
+
+    @classmethod
+    def of_take(cls, take: Take, *, loop: bool = True) -> ReplaySource:
+        """A take's frames at the take's own rate (a frame without anybody gives nobody)."""
+        source = cls.__new__(cls)
+        source._frames = [[] if sk is None else [sk] for sk in take.frames]
+        source._start(take.fps, loop)
+        return source
+
+    @classmethod
+    def open_path(cls, path: Path, *, fps: float, loop: bool = True) -> ReplaySource:
+        """A take file at its own rate, else OpenPose JSON frames (a folder or a file) at
+        ``fps``.
+
+        Raises:
+            ValueError: nothing readable there (the message names the file).
+        """
+        if path.is_file():
+            try:
+                doc = read_json(path)
+            except ValueError as exc:
+                raise ValueError(f"replay: {path}: {exc}") from exc
+            if is_take(doc):
+                try:
+                    return cls.of_take(parse_take(path, doc), loop=loop)
+                except TakeError as exc:
+                    raise ValueError(f"replay: {exc}") from exc
+        return cls(path, fps=fps, loop=loop)
 
     @property
     def connected(self) -> bool:

@@ -1,0 +1,50 @@
+"""The movement recognisers, one class per movement of the library, sharing one design
+(:mod:`server.vision.recognition.moves.window`): a sliding window of skeletons scored
+against the movement's definition.
+
+:data:`MOVEMENT_CLASSES` lists them; :func:`all_movements` makes one of each, as the game's
+recogniser uses them.
+"""
+
+from __future__ import annotations
+
+from server.vision.recognition.movement import MovementRecogniser, RollingHandsRecogniser
+from server.vision.recognition.moves.arms import (
+    ClapRecogniser,
+    ClimbRecogniser,
+    FlapRecogniser,
+    SwimRecogniser,
+)
+from server.vision.recognition.moves.body import (
+    BowRecogniser,
+    JumpingJacksRecogniser,
+    JumpRecogniser,
+    MarchRecogniser,
+    TouchToesRecogniser,
+)
+from server.vision.recognition.moves.hand import BeckonRecogniser, KnockRecogniser, WaveRecogniser
+
+MOVEMENT_CLASSES: tuple[type[MovementRecogniser], ...] = (
+    RollingHandsRecogniser,
+    WaveRecogniser,
+    ClapRecogniser,
+    FlapRecogniser,
+    SwimRecogniser,
+    JumpRecogniser,
+    MarchRecogniser,
+    ClimbRecogniser,
+    BeckonRecogniser,
+    JumpingJacksRecogniser,
+    BowRecogniser,
+    TouchToesRecogniser,
+    KnockRecogniser,
+)
+"""Every movement recogniser, by the library's order of movements."""
+
+MOVEMENT_GENERATORS: frozenset[str] = frozenset(c.generator for c in MOVEMENT_CLASSES)
+"""The generator names a movement's pose entry may give (rhymes/poses.yaml)."""
+
+
+def all_movements() -> list[MovementRecogniser]:
+    """A fresh recogniser of every movement (each keeps its own window)."""
+    return [cls() for cls in MOVEMENT_CLASSES]
