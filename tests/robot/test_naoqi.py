@@ -16,7 +16,11 @@ pytestmark = pytest.mark.qi_process
 from server.devices.errors import RobotError  # noqa: E402
 from server.devices.pepper.net import check_naoqi_url  # noqa: E402
 from server.library.gestures import Gesture, Keyframe  # noqa: E402
+from server.library.loading import load_library  # noqa: E402
+from server.library.poses import Pose  # noqa: E402
+from server.paths import RHYMES_DIR  # noqa: E402
 from server.robot.backends.base import ReachedOverNaoqi, Robot  # noqa: E402
+from server.robot.backends.naoqi.motion import PEAK_TO_MEAN  # noqa: E402
 from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.backends.registry import make_robot  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
@@ -109,6 +113,27 @@ def test_a_gesture_starts_at_once_within_limits_and_slower_when_asked(
         low, high = JOINT_LIMITS[joint]
         assert all(low - TOL <= a <= high + TOL for a in keys)
     assert angles[names.index("LShoulderPitch")] == pytest.approx([-1.5], abs=TOL)
+
+
+MOVEMENTS = [p for p in load_library(RHYMES_DIR).poses.values() if p.kind == "movement"]
+
+
+@pytest.mark.parametrize("pose", MOVEMENTS, ids=[p.id for p in MOVEMENTS])
+def test_every_movement_reaches_pepper_within_its_limits_and_speed_cap(
+    fake: FakeNaoqi, pepper: NaoqiRobot, pose: Pose
+) -> None:
+    fake.clear()
+    pepper.perform_gesture(pose.gesture, 1.0)
+    names, angles, times, _ = fake.wait_call("ALMotion.angleInterpolation")[0]["args"]
+    assert len(times[0]) == len(pose.gesture.keyframes), "every keyframe sent"
+    for joint, keys, stamps in zip(names, angles, times, strict=True):
+        low, high = JOINT_LIMITS[joint]
+        assert all(low - TOL <= a <= high + TOL for a in keys), f"{pose.id}: {joint}"
+        here, t0 = NEUTRAL_POSTURE[joint], 0.0
+        for angle, t in zip(keys, stamps, strict=True):
+            peak = PEAK_TO_MEAN * abs(angle - here) / (t - t0)
+            assert peak <= speed_cap(joint) * (1 + 1e-3), f"{pose.id}: {joint} at {peak:.2f}/s"
+            here, t0 = angle, t
 
 
 def test_an_out_of_limits_or_too_fast_gesture_is_clamped_and_stretched(
