@@ -69,6 +69,9 @@ fixes:
   roll_slower: {fr: "Tourne les mains plus doucement !", en: "Roll your hands more slowly!"}
   roll_steady: {fr: "Tourne les mains sans t'arrêter !", en: "Keep your hands rolling!"}
   roll_round: {fr: "Fais tourner les mains l'une autour de l'autre !", en: "Roll your hands around each other!"}
+  move_more: {fr: "Encore, continue !", en: "Again, keep going!"}
+  move_bigger: {fr: "Plus grand, comme moi !", en: "Bigger, like me!"}
+  move_like_me: {fr: "Regarde-moi et fais pareil !", en: "Watch me and do the same!"}
 
 poses:
   hands_up:
@@ -114,7 +117,7 @@ poses:
       angles: {LShoulderPitch: 1.106, LShoulderRoll: 1.305, LElbowYaw: -2.086, LElbowRoll: -2.6, RShoulderPitch: 1.106, RShoulderRoll: -1.305, RElbowYaw: 2.086, RElbowRoll: 2.6}
   arms_forward:
     labels: {fr: "Bras en avant", en: "Arms forward"}
-    definition: "Both arms stretched forward toward the robot, within about 35 degrees of level and of straight ahead, elbows straight or a little bent (or the arms rounded, elbows out, as in a hug), the hands apart or together; seen from the front the arms look short."
+    definition: "Both arms stretched forward toward the robot, within about 35 degrees of level and of straight ahead, elbows straight or a little bent (the elbows may point a little out), the hands apart or together; seen from the front the arms look short. Arms rounded as in a hug, elbows well out, do not count."
     target: {arms: {shoulder: [20, 165], elbow: [0, 90], reach: [0, 1.3]}}
     kind: static
     mirror_ok: true

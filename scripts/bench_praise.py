@@ -18,7 +18,15 @@ It prints, p50 / p95 / max over the trials, in milliseconds:
 
 Goals (issue 20): frame -> verdict p95 <= 100 ms; praise within the hold time + 300 ms.
 
-    .venv/bin/python scripts/bench_praise.py [--sessions 3] [--fps 30] [--delay 0.5]
+With ``--moves`` the lines are the library's movements instead (a rhyme of one line per
+movement, made for the bench in a copy of the library), and the child makes each line's
+movement: one real person's take of it (``../shared/data/kinect-moves-dev``), its frames in
+order at ``--fps``, looped. Frame -> verdict is then from the frame that completed the
+movement (the last before the verdict) to the verdict; pose -> praise - hold from the
+take's first frame, so it includes the time the person took to start and to make the
+movement as often as its definition asks.
+
+    .venv/bin/python scripts/bench_praise.py [--sessions 3] [--fps 30] [--delay 0.5] [--moves]
 """
 
 from __future__ import annotations
@@ -28,6 +36,7 @@ import asyncio
 import bisect
 import itertools
 import os
+import shutil
 import statistics
 import sys
 import tempfile
@@ -46,16 +55,19 @@ from server.config import Settings
 from server.game.session.engine import InvalidAction
 from server.game.session.settings import SessionSettings
 from server.pages.hub import Hub
-from server.paths import SHARED_DATA_DIR
+from server.paths import RHYMES_DIR, SHARED_DATA_DIR
 from server.robot.backends.sim.config import SimRobotConfig
 from server.services import open_services
 from server.vision.cameras.base import SkeletonSource
 from server.vision.openpose_json import iter_json_files, read_openpose
 from server.vision.pipeline import PosePipeline
 from server.vision.skeleton import Skeleton
+from server.vision.takes import read_takes
 
 POSES_DIR = SHARED_DATA_DIR / "kinect-poses-dev"
+MOVES_DIR = SHARED_DATA_DIR / "kinect-moves-dev"
 RHYME = "mains-en-lair"
+MOVES_RHYME = "bench-moves"
 
 
 def recordings(folder: Path) -> dict[str, list[list[Skeleton]]]:
@@ -70,6 +82,35 @@ def recordings(folder: Path) -> dict[str, list[list[Skeleton]]]:
         if any(takes.values()):
             found[pose_dir.name] = [frames for frames in takes.values() if frames]
     return found
+
+
+def take_recordings(folder: Path) -> dict[str, list[list[Skeleton]]]:
+    """The takes of each movement (``<label>/<take>.json``), each its frames in order (a
+    frame without anybody kept as the frame before it); ``none`` left out."""
+    found: dict[str, list[list[Skeleton]]] = {}
+    for take in read_takes(folder):
+        if take.label == "none":
+            continue
+        frames: list[Skeleton] = []
+        for sk in take.frames:
+            if sk is not None:
+                frames.append(sk)
+            elif frames:
+                frames.append(frames[-1])
+        found.setdefault(take.label, []).append(frames)
+    return found
+
+
+def moves_library(folder: Path, movements: list[str]) -> Path:
+    """A copy of the shipped library with a rhyme of one line per movement."""
+    rhymes = folder / "rhymes"
+    shutil.copytree(RHYMES_DIR, rhymes)
+    lines = "".join(f"  - words: Now {m}\n    pose: {m}\n" for m in movements)
+    (rhymes / MOVES_RHYME).mkdir()
+    (rhymes / MOVES_RHYME / "rhyme.yaml").write_text(
+        f"title: Bench of the movements\nlanguage: en\nlines:\n{lines}", encoding="utf-8"
+    )
+    return rhymes
 
 
 @dataclass
@@ -175,7 +216,14 @@ def stats(values: list[float]) -> str:
 
 
 async def play(args: argparse.Namespace, folder: Path) -> None:
-    child = ScriptedChild(recordings(POSES_DIR), args.fps, args.delay)
+    poses = recordings(POSES_DIR)
+    rhyme, rhymes_dir = RHYME, RHYMES_DIR
+    if args.moves:
+        # The neutral frames stay the posed ones: someone standing, waiting for the line.
+        poses = {"none": poses["none"], **take_recordings(MOVES_DIR)}
+        rhyme = MOVES_RHYME
+        rhymes_dir = moves_library(folder, sorted(m for m in poses if m != "none"))
+    child = ScriptedChild(poses, args.fps, args.delay)
     skipped: list[str] = []
     recorder = Recorder(child)
 
@@ -195,6 +243,7 @@ async def play(args: argparse.Namespace, folder: Path) -> None:
         data_dir=folder / "var",
         robot=SimRobotConfig(time_scale=args.robot_time_scale),
         demo=False,
+        rhymes_dir=rhymes_dir,
         between_lines_s=0.0,
         praise_s=0.0,
         admin_password="a password for the bench",
@@ -210,7 +259,7 @@ async def play(args: argparse.Namespace, folder: Path) -> None:
                 made = await services.manager.create(
                     SessionSettings(
                         child_name=f"Bench {n + 1}",
-                        rhyme_id=RHYME,
+                        rhyme_id=rhyme,
                         response_window_s=settings.response_window_s,
                         hold_s=settings.hold_s,
                     )
@@ -231,7 +280,8 @@ async def play(args: argparse.Namespace, folder: Path) -> None:
     ]
     print(
         f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; {args.sessions} sessions of "
-        f"{RHYME}, {args.fps:g} fps, pose {args.delay:g} s into each window, hold "
+        f"{rhyme}, {args.fps:g} fps, {'movement' if args.moves else 'pose'} {args.delay:g} s "
+        f"into each window, hold "
         f"{settings.hold_s:g} s, robot time scale {args.robot_time_scale:g}"
     )
     print(f"{'ms':24} {'p50':>8} {'p95':>8} {'max':>8}   trials")
@@ -259,10 +309,14 @@ def main() -> int:
         default=0.0,
         help="the simulated robot's pace (0: instant, 1: Pepper's own)",
     )
+    parser.add_argument(
+        "--moves", action="store_true", help="the movements' lines, real takes of them"
+    )
     args = parser.parse_args()
-    if not POSES_DIR.is_dir():
-        print(f"needs the recordings in {POSES_DIR}", file=sys.stderr)
-        return 2
+    for needed in (POSES_DIR, *((MOVES_DIR,) if args.moves else ())):
+        if not needed.is_dir():
+            print(f"needs the recordings in {needed}", file=sys.stderr)
+            return 2
     with tempfile.TemporaryDirectory() as tmp:
         asyncio.run(play(args, Path(tmp)))
     return 0

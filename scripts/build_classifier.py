@@ -202,7 +202,10 @@ def definitions_section() -> list[str]:
     for pose in library.poses.values():
         spec = POSE_SPECS.get(pose.id)
         if spec is None:
-            drawn = "a movement: `server/vision/synthetic/sequences.py` (`rolling_hands` clips)"
+            drawn = (
+                f"a movement: its recogniser (`{pose.generator}`, server/vision/recognition/"
+                "moves/) judges a window of frames; its clips are synthetic sequences"
+            )
         else:
             drawn = _doc(spec.active)
             if spec.other is not spec.active:
@@ -348,9 +351,10 @@ def model_card(info: dict[str, Any]) -> str:
         "- Mirror imitation: `classify` scores the skeleton and its mirror image and keeps the "
         "better; `finger_on_lips` is trained with the right hand only, so a left hand is "
         "recognised through the mirror (`mirrored: true`).",
-        "- `rolling_hands` is a movement, not in this file: `server.vision.recognition.movement."
-        "RollingHandsRecogniser` scores it over a 2 s window, combined per frame by "
-        "`server.vision.recognition.recogniser.Recogniser`.",
+        "- The movements (`rolling_hands`, `wave`, `clap`, ...) are not in this file: each has "
+        "a recogniser (server/vision/recognition/moves/) scoring a window of frames, combined "
+        "per frame by `server.vision.recognition.recogniser.Recogniser`; a static pose counts "
+        "only while the arms are held still (server/vision/recognition/stillness.py).",
         "- File format: JSON parameters only (weights, means, covariances, thresholds, "
         "priors), no pickle.",
         "",

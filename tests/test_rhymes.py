@@ -267,8 +267,11 @@ def test_a_pose_without_a_definition_is_refused(rhymes_copy: Path) -> None:
 def test_each_static_pose_has_a_target_and_every_fix_has_a_sentence_in_both_languages() -> None:
     library = load_library(RHYMES_DIR)
     for pose in library.poses.values():
-        assert pose.target is not None, pose.id
-        assert (pose.target.hz is not None) == (pose.kind == "movement"), pose.id
+        if pose.kind == "static":
+            assert pose.target is not None and pose.target.hz is None, pose.id
+        assert pose.fix_keys, f"{pose.id}: no coaching"
+        for key in pose.fix_keys:
+            assert set(library.fixes[key]) >= {"fr", "en"}, (pose.id, key)
     assert library.fix_phrase("left_arm_higher", "fr") == "Lève le bras gauche plus haut !"
     assert library.fix_phrase("left_arm_higher", "en") == "Raise your left arm higher!"
     assert library.fix_phrase("left_arm_higher", "de") == "Raise your left arm higher!"

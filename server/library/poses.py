@@ -27,7 +27,13 @@ from server.library.files import (
     yaml_line,
 )
 from server.library.gestures import Gesture
-from server.library.targets import FIX_KEYS, ROLLING_FIXES, ArmTarget, PoseTarget
+from server.library.targets import (
+    FIX_KEYS,
+    MOVEMENT_FIXES,
+    ROLLING_FIXES,
+    ArmTarget,
+    PoseTarget,
+)
 
 POSES_FILE = "poses.yaml"
 REQUIRED_LANGUAGES = ("fr", "en")
@@ -222,7 +228,9 @@ class Pose(Strict):
     @property
     def fix_keys(self) -> tuple[str, ...]:
         """The fix keys its coaching may use (the ``fixes`` table has their sentences): a
-        movement's speed fixes, or those the similarity can name against its target."""
+        movement's fixes, or those the similarity can name against its target."""
+        if self.kind == "movement" and (self.target is None or self.target.hz is None):
+            return MOVEMENT_FIXES
         if self.target is None:
             return ()
         if self.target.hz is not None:

@@ -34,11 +34,14 @@ FIX_WORDS: dict[tuple[Measure, str], tuple[str, str]] = {
     ("across", "high"): ("arm_out", "arms_out"),
 }
 ROLLING_FIXES: tuple[str, ...] = ("roll_faster", "roll_slower", "roll_steady", "roll_round")
+# Any other movement: too few times, too small, or not yet like the robot's.
+MOVEMENT_FIXES: tuple[str, ...] = ("move_more", "move_bigger", "move_like_me")
 FIX_KEYS: tuple[str, ...] = tuple(
     sorted(
         {f"{side}_{one}" for one, _ in FIX_WORDS.values() for side in ("right", "left")}
         | {both for _, both in FIX_WORDS.values()}
         | set(ROLLING_FIXES)
+        | set(MOVEMENT_FIXES)
     )
 )
 

@@ -22,8 +22,9 @@ and a wrong pose can be told: the cause is then None rather than a guess.
 
 It also scores how close the child came (server/vision/recognition/similarity.py): each frame's
 likeness to the target, smoothed over :data:`SMOOTH_FRAMES` frames so one noisy frame
-cannot claim the best, or for the rolling movement the rolling's speed and regularity
-from a recogniser of its own fed the same frames; read through the recogniser and held
+cannot claim the best, or for a movement how close its recogniser's window came (the
+rolling's speed and regularity; another movement's times, size and definition) from a
+recogniser of its own fed the same frames; read through the recogniser and held
 for the verdict's hold time, so that it agrees with the outcome (server/game/prompting/closeness.py).
 """
 
@@ -42,8 +43,14 @@ from server.library.targets import PoseTarget
 from server.vision.child.facing import facing
 from server.vision.recognition.classifier import NONE_LABEL, PoseScores
 from server.vision.recognition.features import to_body_frame
-from server.vision.recognition.movement import RollingHandsRecogniser
-from server.vision.recognition.similarity import Likeness, likeness, rolling_similarity
+from server.vision.recognition.movement import MovementRecogniser
+from server.vision.recognition.moves import recogniser_for
+from server.vision.recognition.similarity import (
+    Likeness,
+    likeness,
+    movement_similarity,
+    rolling_similarity,
+)
 from server.vision.skeleton import Joint, Skeleton
 
 logger = logging.getLogger(__name__)
@@ -100,6 +107,7 @@ class WindowAnalysis:
         *,
         mirror_ok: bool,
         rolling_hz: tuple[float, float] | None = None,
+        movement: str | None = None,
         hold_s: float = 0.0,
         threshold: float = 0.0,
     ) -> None:
@@ -107,7 +115,8 @@ class WindowAnalysis:
         target_pose: the pose id the line asks for.
         target: its held target (None: a movement, or a pose without a target).
         mirror_ok: the mirror image counts.
-        rolling_hz: the rolling's target speed, for a rolling line.
+        rolling_hz: a movement's target speed (the rolling hands'), for its line.
+        movement: the generator of the movement the line asks for (None: a held pose).
         hold_s: how long the verdict needs a pose held (how close is held as long).
         threshold: the recogniser's confidence the verdict needs.
         """
@@ -115,7 +124,9 @@ class WindowAnalysis:
         self._target = target
         self._mirror_ok = mirror_ok
         self._rolling_hz = rolling_hz
-        self._rolling = RollingHandsRecogniser() if rolling_hz is not None else None
+        self._movement: MovementRecogniser | None = (
+            recogniser_for(movement) if movement is not None else None
+        )
         self._last_t: float | None = None
         self.total_s = 0.0
         self.absent_s = 0.0
@@ -149,6 +160,7 @@ class WindowAnalysis:
             target.pose_target() if target is not None else None,
             mirror_ok=pose.mirror_ok,
             rolling_hz=target.hz if target is not None and pose.kind == "movement" else None,
+            movement=pose.generator if pose.kind == "movement" else None,
             hold_s=hold_s,
             threshold=threshold,
         )
@@ -180,9 +192,11 @@ class WindowAnalysis:
 
     def _likeness(self, t: float, skeleton: Skeleton) -> Likeness | None:
         """The frame's likeness to the target (smoothed), None when it cannot be judged."""
-        if self._rolling is not None and self._rolling_hz is not None:
-            self._rolling.update(t, skeleton)
-            return rolling_similarity(self._rolling.last_details, self._rolling_hz)
+        if self._movement is not None:
+            self._movement.update(t, skeleton)
+            if self._rolling_hz is not None:
+                return rolling_similarity(self._movement.last_details, self._rolling_hz)
+            return movement_similarity(self._movement.last_details)
         if self._target is None:
             return None
         frame = likeness(skeleton, self._target, mirror_ok=self._mirror_ok)

@@ -223,3 +223,36 @@ def rolling_similarity(details: dict[str, float], hz: Range) -> Likeness | None:
     score = sum(p for p, _ in parts) / len(parts)
     weakest, fix = min(parts, key=lambda p: p[0])
     return Likeness(round(score, 3), fix if weakest < 1.0 else None)
+
+
+# ----- the other movements ----------------------------------------------------------------
+def movement_similarity(details: dict[str, float]) -> Likeness | None:
+    """How close a movement came, from its recogniser's window (``last_details``, the keys
+    of server/vision/recognition/moves/window.py): how many times of the times needed, how
+    big of the size needed, and the window's own score (every part of the definition).
+
+    Returns:
+        The mean of the parts measured and the fix: of the times and the size, the one
+        furthest off (``move_more``, ``move_bigger``: a child told what to change), else,
+        while the movement is not yet the definition's, ``move_like_me``; None when the
+        window had too few frames.
+    """
+    if not details:
+        return None
+    parts: list[tuple[float, str]] = []
+    for have, need, key in (
+        ("reps", "reps_needed", "move_more"),
+        ("amplitude_sw", "amplitude_needed_sw", "move_bigger"),
+    ):
+        got, wanted = details.get(have), details.get(need)
+        if got is not None and wanted and math.isfinite(got) and math.isfinite(wanted):
+            parts.append((float(np.clip(got / wanted, 0.0, 1.0)), key))
+    score = details.get("score", 0.0)
+    whole = float(np.clip(score, 0.0, 1.0)) if math.isfinite(score) else 0.0
+    fix: str | None = None
+    if parts and min(p for p, _ in parts) < 1.0:
+        fix = min(parts, key=lambda p: p[0])[1]
+    elif whole < 1.0:
+        fix = "move_like_me"
+    everything = [p for p, _ in parts] + [whole]
+    return Likeness(round(sum(everything) / len(everything), 3), fix)

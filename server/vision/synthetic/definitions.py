@@ -101,13 +101,13 @@ def arm_on_shoulder(body: Body, hp: HeadPoints, arm: Arm, loose: bool = False) -
 
 def arm_forward(body: Body, hp: HeadPoints, arm: Arm, loose: bool = False) -> bool:
     """Stretched forward: the wrist well in front of the shoulder, within about 35 degrees of
-    horizontal and of straight ahead, the elbow straight or a little bent (up to about 60
-    degrees when the arms are rounded, elbows out, as in a hug: the hand is still an arm's
-    length ahead, far from the chest)."""
+    horizontal and of straight ahead, the elbow straight or a little bent (under 50
+    degrees). Arms rounded further, elbows out as in a hug, are not arms forward: seen from
+    the front their elbows out and hands in look like hands on the hips or on the head."""
     del body, hp
     v = arm.wrist - arm.shoulder
     ahead = float(v[2])
-    share, angle, bend = (0.35, 60.0, 90.0) if loose else (0.6, 40.0, 62.0)
+    share, angle, bend = (0.35, 60.0, 90.0) if loose else (0.6, 40.0, 50.0)
     return bool(
         ahead > share * arm.reach
         and abs(float(v[1])) < math.tan(math.radians(angle)) * ahead

@@ -100,12 +100,14 @@ def arm_forward(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
     degrees under to 35 over the horizontal of the trunk (bent forward in a squat, people
     hold the arms level with the floor, so higher than level with the trunk), straight
     ahead or a little out, the elbow straight or a little bent with the forearm turning in
-    (a push, the hands together). Rounded (four in ten), held about level (25 under to 22
-    over): the elbow out to the side, 10-40 degrees off straight ahead, the forearm turning
-    back in by 15-55 degrees and a little under or over the upper arm, so the hand is ahead
-    of the shoulder or nearer the midline (a hug, holding a big ball; the elbow bent up to
-    about 60 degrees). Seen from the front both are short arms, and reaching forward brings
-    the shoulder points forward and in (see ``_shoulder_follows_arm``)."""
+    (a push, the hands together). A little rounded (four in ten), held about level: the
+    elbow 10-25 degrees out from straight ahead, the forearm turning back in by 10-35
+    degrees and not rising above the upper arm, so the elbow stays under the definition's
+    50 degrees of bend. Rounder arms (a hug, the elbows well out) are left out: seen from
+    the front, elbows out and hands in are the look of hands on the hips or on the head,
+    and the pose must not take those (rhymes/poses.yaml). Seen from the front both shapes
+    are short arms, and reaching forward brings the shoulder points forward and in (see
+    ``_shoulder_follows_arm``)."""
     del hp
     a_len, f_len = _lengths(body)
     shape = rng.random()
@@ -120,12 +122,12 @@ def arm_forward(rng: Rng, body: Body, hp: dict[str, Vec], side: int, s: Vec) -> 
             ),
             (a_len, f_len),
         )
-    # Rounded: the elbow out, the forearm turning back in (a hug), held about level.
-    e, a = float(rng.triangular(65, 90, 112)), _u(rng, 50, 80)
+    # A little rounded: the elbow a little out, the forearm turning back in, held level.
+    e, a = float(rng.triangular(68, 90, 105)), _u(rng, 65, 80)
     return free_arm(
         s,
         direction(side, e, a),
-        direction(side, e + float(rng.triangular(-30, 0, 20)), min(130.0, a + _u(rng, 15, 55))),
+        direction(side, e + float(rng.triangular(-20, -5, 5)), min(125.0, a + _u(rng, 10, 35))),
         (a_len, f_len),
     )
 

@@ -358,16 +358,21 @@ def _files() -> dict[tuple[str, str], list[Path]]:
     return found
 
 
+# Where everyone's feet are on the picture: one floor, one camera.
+FLOOR_Y = 440.0
+
+
 def real(subject: str, pose: str, index: int, *, scale: float = 1.0) -> Skeleton:
     """A real person's skeleton (kinect-poses-dev) scaled about their feet and standing at
-    x=320: a scale of 0.6 is a young child at an adult's distance."""
+    x=320 on the floor at :data:`FLOOR_Y`: a scale of 0.6 is a young child at an adult's
+    distance."""
     sk = read_openpose(_files()[(subject, pose)][index])[0]
     kp = sk.keypoints.copy()
     seen = kp[:, 2] > 0
     feet_y = float(kp[seen, 1].max())
     centre_x = float(kp[seen, 0].mean())
     kp[seen, 0] = 320.0 + (kp[seen, 0] - centre_x) * scale
-    kp[seen, 1] = feet_y + (kp[seen, 1] - feet_y) * scale
+    kp[seen, 1] = FLOOR_Y + (kp[seen, 1] - feet_y) * scale
     return Skeleton(kp)
 
 

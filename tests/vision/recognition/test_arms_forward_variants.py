@@ -1,7 +1,7 @@
 """Arms held forward: the variants the generator draws and the negatives just past them.
 
 Seen from the front, arms held toward the camera are short; people hold them straight or
-rounded (the elbows out, the forearms turning back in, as in a hug), a little raised or
+a little rounded (the elbows a little out, the forearms turning back in), a little raised or
 lowered, the hands apart or together, and reaching forward brings the shoulders forward
 and in. Arms held lower than the definition allows (reaching down, balancing while kicking)
 are a negative family of their own, so `none` claims them rather than arms_forward.
@@ -65,9 +65,12 @@ def _joints_with(
     return assemble(body, Head(), arms, {side: s, other: so})
 
 
-def test_a_rounded_hug_and_straight_arms_both_count_as_arms_forward() -> None:
+def test_straight_and_a_little_rounded_arms_count_as_arms_forward_a_hug_does_not() -> None:
     assert _both((90, 90), (90, 90)) == ["arms_forward"]  # straight, level
-    assert _both((90, 60), (85, 115)) == ["arms_forward"]  # elbows out, forearms back in
+    assert _both((90, 72), (88, 100)) == ["arms_forward"]  # elbows a little out, hands in
+    # A hug: elbows well out, forearms folded back in. Seen from the front it has the look
+    # of hands on the hips or on the head, which arms forward must not take.
+    assert "arms_forward" not in _both((90, 55), (85, 125))
     assert _both((72, 90), (70, 95)) == ["arms_forward"]  # a little lowered
     assert _both((110, 88), (112, 100)) == ["arms_forward"]  # a little raised
 
@@ -77,18 +80,18 @@ def test_arms_held_low_in_front_or_bent_at_the_chest_are_not_arms_forward() -> N
     assert _both((80, 40), (95, 150)) == []  # forearm folded across the chest
 
 
-def test_the_generator_draws_straight_and_rounded_arms_within_the_definition() -> None:
+def test_the_generator_draws_straight_and_a_little_rounded_arms_within_the_definition() -> None:
     draws = _draws(1500)
     off = np.array([d[0] for d in draws])
     bend = np.array([d[1] for d in draws])
     holds = np.array([d[2] for d in draws])
-    rounded = (off > 12) & (bend > 30)
+    rounded = (off > 8) & (bend > 15)
     straight = bend < 20
     assert rounded.mean() > 0.15, rounded.mean()
     assert straight.mean() > 0.25, straight.mean()
     # Raw draws before the redraw: nearly all already satisfy the definition.
     assert holds.mean() > 0.9, holds.mean()
-    assert np.percentile(bend[holds], 99) < 62.0
+    assert np.percentile(bend[holds], 99) < 50.0
 
 
 def test_reaching_forward_brings_the_shoulders_forward_and_in() -> None:

@@ -48,3 +48,15 @@ MOVEMENT_GENERATORS: frozenset[str] = frozenset(c.generator for c in MOVEMENT_CL
 def all_movements() -> list[MovementRecogniser]:
     """A fresh recogniser of every movement (each keeps its own window)."""
     return [cls() for cls in MOVEMENT_CLASSES]
+
+
+def recogniser_for(generator: str) -> MovementRecogniser:
+    """A fresh recogniser of the movement whose pose entry names ``generator``.
+
+    Raises:
+        LookupError: no recogniser answers to that name.
+    """
+    for cls in MOVEMENT_CLASSES:
+        if cls.generator == generator:
+            return cls()
+    raise LookupError(f"no movement recogniser answers to {generator!r}")

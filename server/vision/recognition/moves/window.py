@@ -103,23 +103,32 @@ class WindowRecogniser:
             pose it answers is that entry's, whatever the library calls it.
         window_s: how many seconds of frames the score looks at.
         min_frames: fewest frames with somebody in view before anything is scored.
+        score_every_s: the window is scored again only this long after the last score (the
+            frames between keep the last score): a movement takes a second or more and the
+            game's hold half a second, so scoring ten times a second loses nothing and keeps
+            twenty recognisers cheap at 30 frames a second.
     """
 
     generator: ClassVar[str]
     window_s: ClassVar[float] = 3.0
     min_frames: ClassVar[int] = 10
+    score_every_s: ClassVar[float] = 0.1
 
     def __init__(self) -> None:
         self.pose_id = movement_pose_id(self.generator)
         self._frames: deque[tuple[float, NDArray[np.float64]]] = deque()
         self._lock = threading.Lock()
         self.last_details: dict[str, float] = {}
+        self._scored_at: float | None = None
+        self._score = 0.0
 
     def reset(self) -> None:
         """Forget every frame: the next score only sees frames given after this call."""
         with self._lock:
             self._frames.clear()
             self.last_details = {}
+            self._scored_at = None
+            self._score = 0.0
 
     def update(self, t: float, sk: Skeleton | None) -> float:
         """Add the frame at time ``t`` (None: nobody in view); return the window's score."""
@@ -136,7 +145,19 @@ class WindowRecogniser:
             self._frames.append((t, xy))
             while self._frames and self._frames[0][0] < t - self.window_s:
                 self._frames.popleft()
+            if (
+                self._scored_at is not None
+                and self._scored_at <= t < self._scored_at + self.score_every_s
+            ):
+                return self._score
+            self._scored_at = t
             frames = list(self._frames)
+        score = self._score_frames(frames)
+        with self._lock:
+            self._score = score
+        return score
+
+    def _score_frames(self, frames: list[tuple[float, NDArray[np.float64]]]) -> float:
         seen = sum(1 for _, f in frames if np.isfinite(f[int(Joint.NECK), 0]))
         if seen < self.min_frames:
             self.last_details = {}
