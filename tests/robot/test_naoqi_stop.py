@@ -5,6 +5,7 @@ from __future__ import annotations
 import asyncio
 import time
 from collections.abc import Callable
+from contextlib import suppress
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +16,7 @@ pytest.importorskip("qi", reason="the qi package (pip install 'comptine[naoqi]')
 pytestmark = pytest.mark.qi_process
 
 from server.devices.errors import RobotError  # noqa: E402
+from server.library.shipped import shipped_poses  # noqa: E402
 from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.backends.sim.robot import SimulatedRobot  # noqa: E402
 from server.robot.worker import RobotInterrupted, RobotStopped, RobotWorker  # noqa: E402
@@ -330,3 +332,33 @@ def test_pepper_s_own_life_is_quiet_from_the_connect_under_the_stop_and_after_th
     assert moves_by_itself(calls) == [], "left to move by itself after the server let it go"
     assert fake.calls("ALMotion.rest"), "at rest once the server let it go"
     assert ["solitary"] not in [c["args"] for c in fake.calls("ALAutonomousLife.setState")]
+
+
+def test_the_stop_cuts_every_movement_mid_way_on_pepper(fake: FakeNaoqi) -> None:
+    """Each movement's gesture, begun on Pepper over qi, is cut where it is by the stop;
+    nothing moves after it until the release."""
+    robot = robot_for(fake)
+    movements = [p for p in shipped_poses().values() if p.kind == "movement"]
+
+    def cut_motion() -> bool:
+        ended = fake.ends("ALMotion.angleInterpolation")
+        return bool(ended) and ended[-1]["cut"] is True
+
+    async def main() -> None:
+        async with running_worker(robot) as worker:
+            for pose in movements:
+                fake.clear()
+                gesture = asyncio.ensure_future(worker.perform_gesture(pose.gesture, 1.0))
+                await asyncio.to_thread(fake.wait_call, "ALMotion.angleInterpolation")
+                worker.emergency_stop()
+                await until(cut_motion, what=f"{pose.id}: the motion cut by the stop")
+                with suppress(RobotStopped, RobotInterrupted):
+                    await gesture
+                fake.clear()
+                with pytest.raises(RobotStopped):
+                    await worker.perform_gesture(pose.gesture, 1.0)
+                assert moving(fake.calls()) == [], pose.id
+                # The therapist's own release, before the next movement.
+                assert await asyncio.wrap_future(worker.release_now()) == ""
+
+    asyncio.run(main())
