@@ -87,14 +87,14 @@ def _first_trial(tmp_path: Path, take: Take, pose: str) -> dict[str, Any]:
 def test_a_real_take_of_the_movement_is_a_correct_trial(tmp_path: Path, movement: str) -> None:
     take = _accepted_take(movement, movement)
     trial = _first_trial(tmp_path, take, movement)
-    assert trial["outcome"] == "correct", (take.path.name, trial)
+    assert trial["outcome"] == "independent_correct", (take.path.name, trial)
     assert trial["pose_id"] == movement
 
 
 def test_a_real_take_of_another_movement_is_not_a_correct_trial(tmp_path: Path) -> None:
     take = read_take(sorted((MOVES_DEV / "none").glob("*.json"))[0])
     trial = _first_trial(tmp_path, take, "wave")
-    assert trial["outcome"] != "correct", (take.path.name, trial)
+    assert not trial["outcome"].endswith("correct"), (take.path.name, trial)
 
 
 @pytest.mark.parametrize("label", ["march", "none", "clap", "wave"])

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from server.library.shipped import shipped_poses
 from server.vision.openpose_json import read_openpose
 from server.vision.skeleton import Joint
 from server.vision.synthetic import (
@@ -73,7 +74,8 @@ def test_dataset_is_written_as_openpose_folders(tmp_path: Path) -> None:
 def test_sequences_are_reproducible_and_timed() -> None:
     a, b = generate_sequences(1, 2, 6), generate_sequences(1, 2, 6)
     assert [s.kind for s in a] == [s.kind for s in b]
-    assert {s.label for s in a} == {"rolling_hands", "none"}
+    movements = {p.id for p in shipped_poses().values() if p.kind == "movement"}
+    assert {s.label for s in a} == {*movements, "none"}
     for s in a:
         times = [t for t, _ in s.frames]
         assert times == sorted(times) and times[-1] > 2.0

@@ -82,9 +82,7 @@ class BodyMemory:
     def __init__(self) -> None:
         self._sizes: deque[float] = deque(maxlen=PRINT_FRAMES)
         self._standing: deque[float] = deque(maxlen=STANDING_FRAMES)
-        self._latest: deque[tuple[float, float, tuple[float, float]]] = deque(
-            maxlen=JUMP_FRAMES
-        )
+        self._latest: deque[tuple[float, float, tuple[float, float]]] = deque(maxlen=JUMP_FRAMES)
 
     def clear(self) -> None:
         """Forget (another person is the child now)."""

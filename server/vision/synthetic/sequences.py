@@ -15,6 +15,7 @@ and one viewpoint per sequence, with estimator noise and dropped frames. Kinds:
 from __future__ import annotations
 
 import math
+import zlib
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -377,11 +378,18 @@ def generate_sequences(
     *,
     duration: float = 3.0,
     view: ViewRange | None = None,
+    moves: int | None = None,
 ) -> list[Sequence]:
-    """Rolling-hands clips and negative clips (spread evenly over the negative kinds).
+    """Rolling-hands clips and negative clips (spread evenly over the negative kinds), then
+    ``moves`` clips (default ``n_positive``) of every other movement of the library
+    (server/vision/synthetic/moves.py, each labelled with its movement: a negative here is
+    a negative for the moulinet).
 
-    Seeded: the same arguments always give the same clips.
+    Seeded: the same arguments always give the same clips; the moulinet's and the
+    negatives' do not depend on ``moves``.
     """
+    from server.vision.synthetic.moves import MOVE_GENERATORS
+
     rng = np.random.default_rng([seed, 7177])
     out = [rolling_hands(rng, duration, view) for _ in range(n_positive)]
     makers: dict[str, Callable[[Rng, float, ViewRange | None], Sequence]] = {
@@ -396,4 +404,9 @@ def generate_sequences(
     for i in range(n_negative):
         kind = MOVEMENT_NEGATIVE_KINDS[i % len(MOVEMENT_NEGATIVE_KINDS)]
         out.append(makers[kind](rng, duration, view))
+    for name, make in MOVE_GENERATORS.items():
+        move_rng = np.random.default_rng([seed, 7177, zlib.crc32(name.encode())])
+        out.extend(
+            make(move_rng, duration, view) for _ in range(n_positive if moves is None else moves)
+        )
     return out

@@ -109,3 +109,80 @@ def test_every_joint_the_child_shows_belongs_to_its_body() -> None:
                     # Raised arms narrow the shoulder points by up to a quarter and shrug
                     # them up, so the trunk can reach 2.6 shoulder widths; no limb reaches 3.
                     assert bone < 3.0 * width, (seed, pose, a.name, b.name)
+
+
+def _best_score(child: SimChild, pose: str, start: float, end: float) -> float:
+    from server.vision.recognition.moves import MOVEMENT_CLASSES
+
+    rec = next(cls() for cls in MOVEMENT_CLASSES if cls().pose_id == pose)
+    best, t = 0.0, start
+    while t < end:
+        best = max(best, rec.update(t, child.skeleton_at(t)))
+        t += 1 / 15
+    return best
+
+
+def test_the_child_claps_and_jumps_when_a_line_asks_for_it() -> None:
+    # Checked with the movements' own recognisers (server/vision/recognition/moves).
+    for seed in range(3):
+        for pose in ("clap", "jump"):
+            child = SimChild(SimChildConfig(**{**ALWAYS.__dict__, "seed": seed}))
+            child.set_target(pose, now=0.0)
+            plan = child._plan
+            assert plan is not None and plan.pose == pose and plan.start == 1.0
+            assert _best_score(child, pose, 0.0, plan.end) >= 0.5, (seed, pose)
+            # Before its delay is over the child stands: not the movement yet.
+            assert _best_score(child, pose, 0.0, 0.95) < 0.5
+
+
+def test_the_child_waves_a_raised_hand_side_to_side() -> None:
+    # The wave recogniser still misses some of the generator's waves, so the definition's
+    # facts are measured here: one wrist raised to the shoulder or above (image y down),
+    # swinging side to side at least twice.
+    import numpy as np
+
+    from server.vision.skeleton import Joint
+
+    for seed in range(3):
+        child = SimChild(SimChildConfig(**{**ALWAYS.__dict__, "seed": seed}))
+        child.set_target("wave", now=0.0)
+        plan = child._plan
+        assert plan is not None and plan.take is not None
+        ts = np.arange(plan.start + 0.6, plan.end, 1 / 15)
+        best = 0
+        for wrist, shoulder in (
+            (Joint.RIGHT_WRIST, Joint.RIGHT_SHOULDER),
+            (Joint.LEFT_WRIST, Joint.LEFT_SHOULDER),
+        ):
+            rel = []
+            for t in ts:
+                sk = child.skeleton_at(float(t))
+                assert sk is not None
+                if sk.present[wrist] and sk.present[shoulder]:
+                    rel.append(sk.keypoints[wrist, :2] - sk.keypoints[shoulder, :2])
+            if len(rel) < 0.7 * len(ts):
+                continue
+            d = np.array(rel) / 120.0  # SHOULDER_PX at most
+            if np.mean(d[:, 1] < 0.15) < 0.8:
+                continue  # not the raised hand
+            x, swings, armed = d[:, 0] - np.median(d[:, 0]), 0, False
+            for v in x:
+                if v < -0.08:
+                    armed = True
+                elif v > 0.08 and armed:
+                    swings, armed = swings + 1, False
+            best = max(best, swings)
+        assert best >= 2, seed
+
+
+def test_a_child_may_make_the_wrong_movement_or_none() -> None:
+    wrong = SimChild(SimChildConfig(seed=1, p_correct=0.0, p_wrong=1.0, p_leave=0.0))
+    made = set()
+    for i in range(40):
+        wrong.set_target("clap", now=10.0 * i)
+        assert wrong._plan is not None and wrong._plan.pose != "clap"
+        made.add(wrong._plan.pose)
+    assert "jump" in made or "wave" in made or "march" in made
+    lazy = SimChild(SimChildConfig(p_correct=0.0, p_wrong=0.0, p_leave=0.0))
+    lazy.set_target("clap", now=0.0)
+    assert _best_score(lazy, "clap", 0.0, 6.0) < 0.5

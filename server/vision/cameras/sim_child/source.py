@@ -7,10 +7,21 @@ same place and size in the image (the generator draws a new person and camera ea
 then jittered a little on every frame, so the child looks like one steady person. Rolling
 hands, a movement the static generator does not make, is drawn here: the wrists circle in
 anti-phase in front of the chest.
+
+Every other movement of the library (wave, clap, jump...) is a take of its clip generator
+(server/vision/synthetic/moves.py), drawn when the child decides to make it: the child's
+own way of making it (tempo, amplitude, hand), starting from standing still when its delay
+is over and going on at its own pace while it keeps at it. The take is brought to the
+child's place and size in the image by one scaling for the whole take (so a jump still
+rises), smaller where the movement needs the room (the legs of a jump or a march, arms
+over the head), and shown as the estimator gave it (its noise, a joint lost now and then;
+a frame it lost entirely shows the one before, as the child is still there).
 """
 
 from __future__ import annotations
 
+import bisect
+import dataclasses
 import logging
 import math
 import threading
@@ -20,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from server.library.shipped import movement_pose_id
+from server.library.shipped import movement_pose_id, shipped_poses
 from server.snapshot import Snapshot
 from server.vision.cameras.base import Pacer, SkeletonSource
 from server.vision.recognition.movement import RollingHandsRecogniser
@@ -28,6 +39,7 @@ from server.vision.skeleton import Joint, Skeleton
 from server.vision.synthetic import class_rng
 from server.vision.synthetic.body import ViewRange
 from server.vision.synthetic.generators import POSE_SPECS
+from server.vision.synthetic.moves import MOVE_GENERATORS
 from server.vision.synthetic.poses import NEGATIVE_SPECS
 from server.vision.synthetic.sampling import sample_pose
 
@@ -42,6 +54,33 @@ TYPICAL_OF = 9
 VIEW = ViewRange(
     yaw_sd_deg=5.0, max_yaw_deg=12.0, roll_sd_deg=1.0, distance_m=(1.5, 2.2), lean_share=0.0
 )
+# The movements' takes: the same child, seen by a level camera.
+MOVE_VIEW = dataclasses.replace(VIEW, pitch_deg=(-5.0, 5.0))
+IMAGE_SIZE = (640, 480)
+MARGIN_PX = 10.0
+# Each movement the clip generators of moves.py draw, by its pose id, with its generator.
+MOVES: dict[str, str] = {
+    p.id: p.generator
+    for p in shipped_poses().values()
+    if p.kind == "movement" and p.generator in MOVE_GENERATORS
+}
+
+
+@dataclass(frozen=True)
+class _Take:
+    """A movement as the child makes it: skeletons from the take's start (seconds)."""
+
+    times: tuple[float, ...]
+    frames: tuple[Skeleton, ...]
+
+    def at(self, tau: float) -> Skeleton:
+        """The frame shown ``tau`` seconds into the take (the last one after its end)."""
+        i = bisect.bisect_right(self.times, tau) - 1
+        return self.frames[max(0, i)]
+
+    @property
+    def length(self) -> float:
+        return self.times[-1]
 
 
 @dataclass(frozen=True)
@@ -74,6 +113,7 @@ class _Plan:
     pose: str | None  # None: out of view
     start: float
     end: float
+    take: _Take | None = None  # a movement of moves.py: how the child makes it
 
 
 class SimChild:
@@ -124,18 +164,26 @@ class SimChild:
                     None, t + delay, t + delay + float(self._rng.uniform(*cfg.away_s))
                 )
             elif roll < cfg.p_leave + p_correct:
-                self._plan = _Plan(
-                    pose_id, t + delay, t + delay + float(self._rng.uniform(*cfg.hold_s))
-                )
+                hold = float(self._rng.uniform(*cfg.hold_s))
+                self._plan = self._doing(pose_id, t + delay, hold)
             elif roll < cfg.p_leave + p_correct + cfg.p_wrong:
-                others = [p for p in (*POSE_SPECS, ROLLING) if p != pose_id]
+                others = [p for p in (*POSE_SPECS, ROLLING, *MOVES) if p != pose_id]
                 other = others[int(self._rng.integers(len(others)))]
-                self._plan = _Plan(
-                    other, t + delay, t + delay + float(self._rng.uniform(*cfg.hold_s))
-                )
+                hold = float(self._rng.uniform(*cfg.hold_s))
+                self._plan = self._doing(other, t + delay, hold)
             else:
                 self._plan = None
             logger.debug("sim child, target %s rung %s: %s", pose_id, rung, self._plan)
+
+    def _doing(self, pose: str, start: float, hold: float) -> _Plan:
+        """The plan of making ``pose`` from ``start`` for about ``hold`` seconds: a movement
+        of moves.py is drawn now, as this child makes it, and goes on as long as its take
+        (a movement needing more repetitions than fit in ``hold`` takes longer)."""
+        if pose not in MOVES:
+            return _Plan(pose, start, start + hold)
+        seed = int(self._rng.integers(2**32))
+        take = _draw_take(MOVES[pose], np.random.default_rng([self.config.seed, seed]), hold)
+        return _Plan(pose, start, start + max(hold, take.length), take)
 
     def skeleton_at(self, t: float) -> Skeleton | None:
         """What the camera sees at ``t``: the child's skeleton, or None when out of view."""
@@ -145,6 +193,8 @@ class SimChild:
             if plan is not None and plan.start <= t < plan.end:
                 if plan.pose is None:
                     return None
+                if plan.take is not None:
+                    return plan.take.at(t - plan.start)
                 pose = plan.pose
             base = self._posture(ROLLING if pose == ROLLING else pose)
             jitter = self._rng.normal(0.0, 1.5, size=(18, 2)).astype(np.float32)
@@ -197,6 +247,59 @@ def _normalise(sk: Skeleton) -> Skeleton:
     scale = SHOULDER_PX / width if width > 1e-3 else 1.0
     kp[:, :2] = (kp[:, :2] - neck) * scale + np.array(NECK_PX, dtype=np.float32)
     return Skeleton(kp, sk.threshold)
+
+
+def _draw_take(generator: str, rng: np.random.Generator, duration: float) -> _Take:
+    """One take of a movement of moves.py, with no still start (the child has stood still
+    through its delay) and nothing out of the image, brought to the child's place and size
+    in the image.
+
+    One scaling and shift for the whole take: the neck where the child's stands
+    (:data:`NECK_PX`) at the take's start, :data:`SHOULDER_PX` between the shoulders, or
+    smaller (and the neck higher or lower) where the take's joints would leave the image.
+    """
+    for _ in range(20):
+        seq = MOVE_GENERATORS[generator](rng, duration, MOVE_VIEW, lead_s=(0.0, 0.0))
+        if not seq.kind.endswith("-cut"):
+            break  # a steady child in full view, not one with a hand or the feet cut off
+    seen = [(t, sk) for t, sk in seq.frames if sk is not None]
+    first = next(
+        sk
+        for _, sk in seen
+        if sk.present[[Joint.NECK, Joint.RIGHT_SHOULDER, Joint.LEFT_SHOULDER]].all()
+    )
+    neck = first.keypoints[Joint.NECK, :2].astype(np.float64)
+    width = float(
+        np.linalg.norm(
+            first.keypoints[Joint.LEFT_SHOULDER, :2] - first.keypoints[Joint.RIGHT_SHOULDER, :2]
+        )
+    )
+    pts = np.concatenate([sk.keypoints[sk.present, :2] for _, sk in seen]).astype(np.float64)
+    lo, hi = pts.min(axis=0) - neck, pts.max(axis=0) - neck  # the take's extent about the neck
+    w, h = IMAGE_SIZE
+    room = np.array([w, h], dtype=np.float64) - 2 * MARGIN_PX
+    scale = min(SHOULDER_PX / max(width, 1e-3), *(room / np.maximum(hi - lo, 1e-3)))
+    target = np.array(NECK_PX, dtype=np.float64)
+    # The neck moved (least) so that the whole take stays in the image.
+    for axis, size in ((0, w), (1, h)):
+        low, high = MARGIN_PX - scale * lo[axis], size - MARGIN_PX - scale * hi[axis]
+        target[axis] = min(max(target[axis], low), high)
+    times: list[float] = []
+    frames: list[Skeleton] = []
+    for t, sk in seq.frames:
+        if sk is None:
+            if frames:  # a frame the estimator lost: the child is still there
+                times.append(t)
+                frames.append(frames[-1])
+            continue
+        kp = sk.keypoints.copy()
+        pres = sk.present
+        kp[pres, :2] = ((kp[pres, :2] - neck) * scale + target).astype(np.float32)
+        kp[~pres] = 0.0
+        times.append(t)
+        frames.append(Skeleton(kp, sk.threshold))
+    times[0] = 0.0
+    return _Take(tuple(times), tuple(frames))
 
 
 def _roll_wrists(kp: np.ndarray[Any, np.dtype[np.float32]], t: float, hz: float = 1.5) -> None:
