@@ -24,7 +24,7 @@ sys.path.insert(0, str(REPO))
 from server.vision.recognition.movement import RollingHandsRecogniser  # noqa: E402
 from server.vision.synthetic import sequences as seqs  # noqa: E402
 from server.vision.synthetic.body import ViewRange  # noqa: E402
-from server.vision.synthetic.sequences import Sequence  # noqa: E402
+from server.vision.synthetic.clips import Sequence  # noqa: E402
 
 Maker = Callable[[np.random.Generator, float], Sequence]
 

@@ -151,7 +151,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_json(train)
     train.set_defaults(handler="poses:train")
 
-    evaluate = sub.add_parser("evaluate", help="accuracy, per-class recall, confusion matrix (poses or movement takes)")
+    evaluate = sub.add_parser(
+        "evaluate", help="accuracy, per-class recall, confusion matrix (poses or movement takes)"
+    )
     evaluate.add_argument("--model", default="mains-en-lair", help="classifier NAME|PATH")
     evaluate.add_argument("--data", type=Path, required=True, metavar="DIR")
     _add_json(evaluate)

@@ -10,7 +10,8 @@ import pytest
 
 from server.cli import main
 from server.paths import SHARED_DATA_DIR
-from server.vision.synthetic.sequences import Sequence, drum, rolling_hands
+from server.vision.synthetic.clips import Sequence
+from server.vision.synthetic.sequences import drum, rolling_hands
 
 MOVES_DEV = SHARED_DATA_DIR / "kinect-moves-dev"
 
@@ -65,7 +66,7 @@ def test_evaluate_takes_prints_a_table_and_the_confusion_matrix(
 
 
 def test_a_broken_take_is_an_error_naming_it(
-    tmp_path: Path, takes: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     (tmp_path / "wave").mkdir()
     (tmp_path / "wave" / "a.json").write_text(

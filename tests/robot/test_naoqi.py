@@ -20,11 +20,15 @@ from server.library.loading import load_library  # noqa: E402
 from server.library.poses import Pose  # noqa: E402
 from server.paths import RHYMES_DIR  # noqa: E402
 from server.robot.backends.base import ReachedOverNaoqi, Robot  # noqa: E402
-from server.robot.backends.naoqi.motion import PEAK_TO_MEAN  # noqa: E402
 from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.backends.registry import make_robot  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
-from server.safety.envelope import JOINT_LIMITS, NEUTRAL_POSTURE, speed_cap  # noqa: E402
+from server.safety.envelope import (  # noqa: E402
+    JOINT_LIMITS,
+    NEUTRAL_POSTURE,
+    PEAK_TO_MEAN,
+    speed_cap,
+)
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
 from tests.robot.gestures import hands_up  # noqa: E402
 

@@ -1,4 +1,4 @@
-"""The movements' clip generators (server/vision/synthetic/moves.py): valid skeletons, takes
+"""The movements' clip generators (server/vision/synthetic/moves/): valid skeletons, takes
 that vary, and each definition of rhymes/poses.yaml kept as a fact measured on the clips
 (in the image, as a camera would see them: lengths in shoulder widths)."""
 
@@ -12,8 +12,9 @@ import pytest
 from numpy.typing import NDArray
 
 from server.vision.skeleton import Joint
+from server.vision.synthetic.clips import MOVEMENT_VIEW, Sequence
 from server.vision.synthetic.moves import MOVE_GENERATORS
-from server.vision.synthetic.sequences import MOVEMENT_VIEW, Sequence, generate_sequences
+from server.vision.synthetic.sequences import generate_sequences
 
 N = 12  # takes per movement
 Array = NDArray[np.float64]

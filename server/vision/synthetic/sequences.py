@@ -17,13 +17,11 @@ from __future__ import annotations
 import math
 import zlib
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
 from server.library.shipped import movement_pose_id
 from server.vision.recognition.movement import RollingHandsRecogniser
-from server.vision.skeleton import Skeleton
 from server.vision.synthetic.body import (
     LEFT,
     RIGHT,
@@ -36,17 +34,12 @@ from server.vision.synthetic.body import (
     sample_noise,
     sample_person,
 )
+from server.vision.synthetic.clips import MOVEMENT_VIEW, Frame, Sequence
 from server.vision.synthetic.generators import POSE_SPECS
 from server.vision.synthetic.kinematics import assemble, free_arm, frontal_down, reach
 from server.vision.synthetic.poses import NEGATIVE_SPECS, arm_relaxed
 
 Rng = np.random.Generator
-Frame = tuple[float, Skeleton | None]
-# The clips' viewpoints by default: the spread the movement recogniser was built on
-# (upright people, turned up to 40 degrees); the static poses draw from a wider one.
-MOVEMENT_VIEW = ViewRange(
-    yaw_sd_deg=15.0, max_yaw_deg=40.0, pitch_deg=(-20.0, 20.0), lean_share=0.0
-)
 MOVEMENT_NEGATIVE_KINDS: tuple[str, ...] = (
     "still",
     "wave",
@@ -56,21 +49,6 @@ MOVEMENT_NEGATIVE_KINDS: tuple[str, ...] = (
     "fidget",
     "drum",
 )
-
-
-@dataclass(frozen=True)
-class Sequence:
-    """One synthetic clip.
-
-    Attributes:
-        label: the movement's pose id (``rolling_hands``) or ``"none"``.
-        kind: what the person does (see the module docstring).
-        frames: ``(t, skeleton or None)`` in seconds from 0.
-    """
-
-    label: str
-    kind: str
-    frames: list[Frame]
 
 
 def _u(rng: Rng, lo: float, hi: float) -> float:
@@ -382,7 +360,7 @@ def generate_sequences(
 ) -> list[Sequence]:
     """Rolling-hands clips and negative clips (spread evenly over the negative kinds), then
     ``moves`` clips (default ``n_positive``) of every other movement of the library
-    (server/vision/synthetic/moves.py, each labelled with its movement: a negative here is
+    (server/vision/synthetic/moves/, each labelled with its movement: a negative here is
     a negative for the moulinet).
 
     Seeded: the same arguments always give the same clips; the moulinet's and the

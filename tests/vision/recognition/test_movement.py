@@ -13,8 +13,8 @@ from server.vision.recognition.movement import RollingHandsRecogniser
 from server.vision.recognition.recogniser import Recogniser
 from server.vision.skeleton import Skeleton
 from server.vision.synthetic.body import ViewRange
+from server.vision.synthetic.clips import Sequence
 from server.vision.synthetic.sequences import (
-    Sequence,
     clap,
     drum,
     fidget,

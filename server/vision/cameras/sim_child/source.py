@@ -9,7 +9,7 @@ hands, a movement the static generator does not make, is drawn here: the wrists 
 anti-phase in front of the chest.
 
 Every other movement of the library (wave, clap, jump...) is a take of its clip generator
-(server/vision/synthetic/moves.py), drawn when the child decides to make it: the child's
+(server/vision/synthetic/moves/), drawn when the child decides to make it: the child's
 own way of making it (tempo, amplitude, hand), starting from standing still when its delay
 is over and going on at its own pace while it keeps at it. The take is brought to the
 child's place and size in the image by one scaling for the whole take (so a jump still

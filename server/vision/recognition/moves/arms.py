@@ -1,49 +1,469 @@
-"""Movement recognisers (arms): a first version that scores nothing; see window.py."""
+"""Movement recognisers (arms): clap, flap, swim and climb; see window.py for the design.
+
+All lengths are in shoulder widths (sw) from the neck, y down in the image; "height" below
+is measured upward. The person's right arm is the COCO right_* joints (the image's left
+for a person facing the camera); every recogniser accepts the movement mirrored.
+
+Clap (what counts): both hands meet in front of the trunk and part again, at least twice
+within the 3 s window, at any height from the belly to above the head. Measured on the
+horizontal gap between the wrists (left wrist x minus right wrist x), so that
+
+1. a *meeting* is a valley of that gap, reached after the gap fell and followed by the gap
+   opening again by at least :data:`CLAP_PART_SW` (the wrists sit a hand's width apart
+   when the palms touch, so the valley itself may be up to :data:`CLAP_MEET_SW`);
+2. at the valley the hands are in front of the trunk (midpoint near the body's midline,
+   between above the head and the hips) and at about the same height (touching);
+3. the arms are not crossed at the valley (crossing the arms takes the gap below zero).
+
+Hands held together (no valley-and-opening) or rubbed (the relative motion is vertical or
+tiny, the horizontal gap hardly changes) do not count; neither does one hand moving on its
+own: both wrists must move in the meetings (:data:`CLAP_BALANCE`). Boxing, pushing with
+both hands and arm curls keep the wrists' gap about constant or far apart.
+
+Flap (what counts): both arms out at the sides go up and down together at least twice, the
+hands rising to about shoulder height or above and coming down again. Each wrist's height
+above its own shoulder must swing from below (:data:`FLAP_DOWN`) to about shoulder height
+(:data:`FLAP_UP`) at least twice, for both arms (one arm alone, a single raise to the side,
+the letter T held still: none counts); the two heights move together (correlation); when
+up, the wrists are out beyond the shoulders, not in front of the body or over the head
+(jumping jacks bring the hands together over the head; a two-handed push or boxing keeps
+them in front).
+
+Swim (what counts): arm strokes, at least twice, in either of two styles, the better of
+which scores:
+
+- breaststroke: both hands reach forward together (close together in front of the chest)
+  and sweep out to the sides (wide apart), at chest-to-shoulder height, at least twice
+  (a clap never opens wide at chest height; rolling hands stay close; jumping jacks meet
+  over the head, not in front of the chest; arms raised and lowered at the sides never
+  close in front of the chest);
+- breaststroke needs both arms alike (each wrist travels sideways about as much as the
+  other): one hand waving across the chest opens and closes the gap alone;
+- crawl: the arms in turn reach up above the head and pull back down to the hips, three
+  strokes in all and each arm at least once, one arm up while the other is down (jumping
+  jacks lift both at once). Three, not two: one raise of each arm (a jump's arm swing,
+  lifting one hand then the other) makes two, and is not yet a repeated stroke.
+
+Climb (what counts): the hands take turns at being up above the head (wrist at least
+:data:`CLIMB_HIGH` above the neck) and the higher hand by :data:`CLIMB_APART_SW` or more,
+each hand at least two turns (right, left, right, left: four reaches). A hand up again
+without the other having had its turn is the same reach ("in turn"). How low the other
+hand comes is not asked: a gripping hand may stay at head height (hand over hand) or pull
+down to the chest or hips. Both hands up together (jumping jacks, arms raised), one hand
+reaching alone, or hands that never rise above the head do not count. The legs are not
+looked at (they "may" lift).
+
+In 2D from the front a crawl whose hands go above the head is the same picture as a
+ladder climb whose hands pull down to the hips: both recognisers may accept it.
+"""
 
 from __future__ import annotations
 
-from server.vision.recognition.moves.window import FrameWindow, WindowRecogniser
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from server.vision.recognition.moves.signals import correlation, swings
+from server.vision.recognition.moves.window import FrameWindow, WindowRecogniser, ramp
+from server.vision.skeleton import Joint
+
+Track = NDArray[np.float64]
+
+# --- clap ---
+# The wrists are a hand's width apart when the palms meet (Kinect/OpenPose wrists are at
+# the base of the palm): a valley of the gap up to 0.7 sw is a meeting, fully so under 0.5.
+CLAP_MEET_SW = (0.9, 0.6)
+# The gap must open again by at least this much after a meeting (and have closed by as
+# much before it). Quick adult claps part by only 0.15-0.3 sw in a 30 fps skeleton; a
+# pose estimator's jitter on a still hand is a few hundredths: 0.12 keeps both margins.
+CLAP_PART_SW = 0.12
+# Palms meeting with the forearms toward the camera show the wrists overlapping by up to a
+# hand's width (-0.5 sw and more); crossed arms put each wrist near the other shoulder
+# (-1); -0.6 splits the two.
+CLAP_CROSSED_SW = -0.6
+# Hands meeting are at about the same height (a vertical offset under half a sw).
+CLAP_SAME_HEIGHT_SW = 0.6
+# In front of the trunk: the hands' midpoint within 0.8 sw of the neck sideways, from a
+# sw above the neck (clapping above the head) to 1.7 sw below (the belly / low hands).
+CLAP_MID_X_SW = 0.8
+CLAP_Y_RANGE_SW = (-1.2, 1.7)
+# Both wrists take part: the smaller wrist's share of the gap's changes.
+CLAP_BALANCE = (0.1, 0.25)
+# The hands close and open together, mirror-wise: the correlation of the wrists' sideways
+# steps (right's against minus left's) between the meetings. Boxing (one fist at a time)
+# is about 0 or below.
+CLAP_MIRROR = (0.0, 0.25)
+# The hands move toward each other, not up and down: the gap's travel over the hands'
+# vertical travel between the meetings (arm curls travel mostly vertically).
+CLAP_SIDEWAYS = (0.4, 0.7)
+
+# --- flap ---
+# Wrist height above its own shoulder (sw, up positive): "down" at half a sw below the
+# shoulder (the arm hangs at 1.2-1.5 sw below), "up" at about shoulder height (0.15 below,
+# the margin for "about").
+FLAP_DOWN = -0.5
+FLAP_UP = -0.15
+# Out at the sides: when up, the wrist's outward reach past its shoulder (a straight arm
+# held out reaches 1.2 sw; a bent "wing" about half that; hands in front or over the head
+# are at or inside the shoulder).
+FLAP_OUT_SW = (0.2, 0.5)
+# Most of the time the hands are up, they are out at the sides.
+FLAP_OUT_SHARE = (0.6, 0.85)
+# A wrist more than 1.1 sw above its shoulder is over the head (an arm is about 1.3 sw);
+# a wing beat may overshoot there for a few frames, not for most of the up time.
+FLAP_OVERHEAD_SW = 1.1
+FLAP_OVERHEAD_SHARE = (0.4, 0.2)
+# Together: the two wrists' heights move as one (in turn is about -1).
+FLAP_TOGETHER = (0.3, 0.6)
+
+# --- climb ---
+# Wrist height above the neck: a reach "above the head" tops at least 0.65 sw above the
+# neck (the head's top is about 0.8 sw above the neck; the wrist of a raised hand is above
+# the crown at 0.9+, 0.65 gives margin for bent arms and small reaches).
+# A hand's turn: above the head (CLIMB_HIGH) and the higher of the two by CLIMB_APART_SW
+# (a hand's length is about 0.6 sw; the next rung is a forearm up, so 0.4 keeps margin for
+# a child's short reaches while jitter between two hands held level is a few hundredths).
+CLIMB_HIGH = 0.65
+# While one hand is up, the other is lower by at least this (sw), on most such frames.
+CLIMB_APART_SW = 0.4
+CLIMB_IN_TURN = (0.4, 0.7)
+
+# --- swim ---
+# Breaststroke: hands "forward" = wrists close together in front (horizontal gap under
+# 1.0 sw; reaching forward toward the camera brings them within a shoulder width), then
+# "out to the sides" = wider than 1.9 sw (beyond the shoulders on each side); both at
+# chest-to-shoulder height: hands' midpoint from 0.6 sw above the neck to 1.0 below (the
+# hips are 1.0-1.3 below, so hands hanging down do not count).
+SWIM_CLOSE_SW = 1.0
+SWIM_WIDE_SW = 1.9
+SWIM_Y_RANGE_SW = (-0.6, 1.0)
+# Both arms take part alike: the smaller wrist's sideways travel over the larger's.
+SWIM_BOTH = (0.35, 0.6)
+# Crawl: a wrist reaches above the head (0.6 sw above the neck) and pulls back down below
+# the chest, to the hips (0.9 sw below the neck; the hips are 1.0-1.3 below); one is up while the other is 0.5 sw lower or more.
+SWIM_CRAWL_HIGH = 0.6
+SWIM_CRAWL_LOW = -0.9
+SWIM_APART_SW = 0.5
+SWIM_IN_TURN = (0.4, 0.7)
+
+
+def _reps(count: float, needed: float) -> float:
+    """The ramp for a repetition count: nothing at one fewer than needed, full at needed."""
+    return ramp(count, (needed - 1.0, needed))
+
+
+def _valleys(values: Track, amplitude: float) -> list[int]:
+    """Indices of the track's valleys that it reached after falling by ``amplitude`` and
+    left by rising by ``amplitude`` (a hysteresis turning-point search; NaN skipped)."""
+    idx = np.flatnonzero(np.isfinite(values))
+    out: list[int] = []
+    if len(idx) < 3:
+        return out
+    v = values[idx]
+    hi = float(v[0])  # highest since the last confirmed valley
+    lo = math.inf
+    lo_i = -1
+    falling = False  # a fall of ``amplitude`` seen, looking for the valley
+    for k in range(1, len(v)):
+        x = float(v[k])
+        if not falling:
+            hi = max(hi, x)
+            if hi - x >= amplitude:
+                falling, lo, lo_i = True, x, k
+        else:
+            if x < lo:
+                lo, lo_i = x, k
+            elif x - lo >= amplitude:
+                out.append(int(idx[lo_i]))
+                falling, hi = False, x
+    return out
+
+
+def _arm_tracks(window: FrameWindow) -> dict[str, Track]:
+    """The tracks every arm movement uses, in sw from the neck (y down)."""
+    rw = window.relative(Joint.RIGHT_WRIST, Joint.NECK)
+    lw = window.relative(Joint.LEFT_WRIST, Joint.NECK)
+    rs = window.relative(Joint.RIGHT_SHOULDER, Joint.NECK)
+    ls = window.relative(Joint.LEFT_SHOULDER, Joint.NECK)
+    return {
+        "rwx": rw[:, 0],
+        "rwy": rw[:, 1],
+        "lwx": lw[:, 0],
+        "lwy": lw[:, 1],
+        "rsx": rs[:, 0],
+        "rsy": rs[:, 1],
+        "lsx": ls[:, 0],
+        "lsy": ls[:, 1],
+    }
+
+
+def _nanmedian(values: Track) -> float:
+    good = values[np.isfinite(values)]
+    return float(np.median(good)) if len(good) else math.nan
+
+
+def _side(right: float, left: float) -> float:
+    """0 when the right arm did the most, 1 the left, 2 both about alike."""
+    if right > 1.5 * left:
+        return 0.0
+    if left > 1.5 * right:
+        return 1.0
+    return 2.0
 
 
 class ClapRecogniser(WindowRecogniser):
-    """clap (rhymes/poses.yaml has its definition)."""
+    """Clapping: both hands meet in front of the trunk and part, twice within 3 s."""
 
     generator = "clap"
+    # "at least twice within about three seconds".
+    window_s = 3.0
+    min_frames = 10
 
     def score(self, window: FrameWindow) -> tuple[float, dict[str, float]]:
-        """Not yet written: nothing counts."""
-        del window
-        return 0.0, {}
+        """Meetings counted on the wrists' horizontal gap; see the module docstring."""
+        tr = _arm_tracks(window)
+        gap = tr["lwx"] - tr["rwx"]
+        dy = np.abs(tr["lwy"] - tr["rwy"])
+        mid_x = (tr["lwx"] + tr["rwx"]) / 2
+        mid_y = (tr["lwy"] + tr["rwy"]) / 2
+        meets: list[int] = []
+        for i in _valleys(gap, CLAP_PART_SW):
+            if not CLAP_CROSSED_SW <= gap[i] <= CLAP_MEET_SW[0]:
+                continue
+            if dy[i] > CLAP_SAME_HEIGHT_SW or abs(mid_x[i]) > CLAP_MID_X_SW:
+                continue
+            if not CLAP_Y_RANGE_SW[0] <= mid_y[i] <= CLAP_Y_RANGE_SW[1]:
+                continue
+            meets.append(i)
+        reps = float(len(meets))
+        closest = max((float(gap[i]) for i in meets), default=math.nan)
+        # How much each wrist moved sideways across the meetings: both hands take part.
+        if len(meets) >= 2:
+            # From a little before the first meeting counted to a little after the last.
+            lo, hi = max(meets[-2] - 3, 0), min(meets[-1] + 4, len(gap))
+            r_move = _path(tr["rwx"][lo:hi])
+            l_move = _path(tr["lwx"][lo:hi])
+            balance = min(r_move, l_move) / max(r_move + l_move, 1e-9)
+            mirror = correlation(np.diff(tr["rwx"][lo:hi]), -np.diff(tr["lwx"][lo:hi]))
+            vertical = _path(tr["rwy"][lo:hi]) + _path(tr["lwy"][lo:hi])
+            sideways = _path(gap[lo:hi]) / max(vertical, 1e-9)
+        else:
+            balance = mirror = sideways = 0.0
+        amplitude = _opening(gap, meets)
+        parts = {
+            "count": _reps(reps, 2.0),
+            "meet": ramp(closest, CLAP_MEET_SW) if meets else 0.0,
+            "balance": ramp(balance, CLAP_BALANCE),
+            "mirror": ramp(mirror, CLAP_MIRROR),
+            "sideways": ramp(sideways, CLAP_SIDEWAYS),
+        }
+        score = float(np.prod(list(parts.values())))
+        return score, {
+            **parts,
+            "reps": reps,
+            "reps_needed": 2.0,
+            "amplitude_sw": amplitude,
+            "amplitude_needed_sw": CLAP_PART_SW,
+            "hz": _rate(window, meets),
+            "side": 2.0,
+            "balance_ratio": balance,
+            "mirror_corr": mirror,
+            "sideways_ratio": sideways,
+        }
+
+
+def _path(values: Track) -> float:
+    """The total distance a track travelled (NaN skipped)."""
+    good = values[np.isfinite(values)]
+    return float(np.abs(np.diff(good)).sum()) if len(good) > 1 else 0.0
+
+
+def _opening(gap: Track, meets: list[int]) -> float:
+    """The median opening of the gap after each meeting (up to the next one or 0.5 s)."""
+    sizes = []
+    for k, i in enumerate(meets):
+        j = meets[k + 1] if k + 1 < len(meets) else min(i + 15, len(gap))
+        seg = gap[i : max(j, i + 1)]
+        seg = seg[np.isfinite(seg)]
+        if len(seg):
+            sizes.append(float(seg.max() - gap[i]))
+    return float(np.median(sizes)) if sizes else 0.0
+
+
+def _rate(window: FrameWindow, events: list[int]) -> float:
+    """Events per second between the first and the last (0 for fewer than two)."""
+    if len(events) < 2:
+        return 0.0
+    dt = float(window.t[events[-1]] - window.t[events[0]])
+    return (len(events) - 1) / dt if dt > 0 else 0.0
 
 
 class FlapRecogniser(WindowRecogniser):
-    """flap (rhymes/poses.yaml has its definition)."""
+    """Flapping: both arms out at the sides go up and down together, twice."""
 
     generator = "flap"
+    # Two wing beats of a slow child (about 1 s each) and the way in.
+    window_s = 3.0
+    min_frames = 10
 
     def score(self, window: FrameWindow) -> tuple[float, dict[str, float]]:
-        """Not yet written: nothing counts."""
-        del window
-        return 0.0, {}
+        """Each arm's wrist height above its shoulder, counted; see the module docstring."""
+        tr = _arm_tracks(window)
+        hr = tr["rsy"] - tr["rwy"]  # up positive
+        hl = tr["lsy"] - tr["lwy"]
+        out_r = tr["rsx"] - tr["rwx"]  # the right arm's outside is the image's left
+        out_l = tr["lwx"] - tr["lsx"]
+        beats_r = float(swings(hr, FLAP_DOWN, FLAP_UP))
+        beats_l = float(swings(hl, FLAP_DOWN, FLAP_UP))
+        reps = min(beats_r, beats_l)
+        up = (hr >= FLAP_UP) & (hl >= FLAP_UP)
+        # The share of the up frames with both wrists out at the sides (jumping jacks pass
+        # through the sides on the way to meeting over the head).
+        out_share = (
+            float(np.mean((out_r[up] >= FLAP_OUT_SW[1]) & (out_l[up] >= FLAP_OUT_SW[1])))
+            if up.any()
+            else 0.0
+        )
+        # Wings beat at the sides, not over the head: the share of the up frames with a
+        # wrist a whole arm above its shoulder (jumping jacks' hands meet up there).
+        overhead = (
+            float(np.mean((hr[up] > FLAP_OVERHEAD_SW) | (hl[up] > FLAP_OVERHEAD_SW)))
+            if up.any()
+            else 0.0
+        )
+        out = min(_nanmedian(out_r[up]), _nanmedian(out_l[up])) if up.any() else math.nan
+        together = correlation(hr, hl)
+        amp = min(_range(hr), _range(hl))
+        parts = {
+            "count": _reps(reps, 2.0),
+            "out": ramp(out, FLAP_OUT_SW) * ramp(out_share, FLAP_OUT_SHARE),
+            "together": ramp(together, FLAP_TOGETHER),
+            "at_sides": ramp(overhead, FLAP_OVERHEAD_SHARE),
+        }
+        score = float(np.prod(list(parts.values())))
+        return score, {
+            **parts,
+            "reps": reps,
+            "reps_needed": 2.0,
+            "amplitude_sw": amp,
+            "amplitude_needed_sw": FLAP_UP - FLAP_DOWN,
+            "hz": reps / window.span if window.span > 0 else 0.0,
+            "side": _side(beats_r, beats_l),
+            "out_sw": out,
+            "together_corr": together,
+        }
+
+
+def _range(values: Track) -> float:
+    """The track's 5-95 percentile range (0 when empty)."""
+    good = values[np.isfinite(values)]
+    if not len(good):
+        return 0.0
+    return float(np.percentile(good, 95) - np.percentile(good, 5))
+
+
+def _in_turn(up_a: Track, up_b: Track, high: float, apart: float) -> float:
+    """On the frames where one wrist is at least ``high`` (height, up positive), the share
+    where the other is at least ``apart`` lower (NaN heights never count)."""
+    either = (up_a >= high) | (up_b >= high)
+    if not either.any():
+        return 0.0
+    diff = np.abs(up_a - up_b)[either]
+    return float(np.mean(np.nan_to_num(diff, nan=0.0) >= apart))
 
 
 class SwimRecogniser(WindowRecogniser):
-    """swim (rhymes/poses.yaml has its definition)."""
+    """Swimming strokes, standing: breaststroke or crawl, twice."""
 
     generator = "swim"
+    # Two strokes of about 1.5 s each.
+    window_s = 3.5
+    min_frames = 10
 
     def score(self, window: FrameWindow) -> tuple[float, dict[str, float]]:
-        """Not yet written: nothing counts."""
-        del window
-        return 0.0, {}
+        """The better of breaststroke and crawl; see the module docstring."""
+        tr = _arm_tracks(window)
+        gap = tr["lwx"] - tr["rwx"]
+        mid_y = (tr["lwy"] + tr["rwy"]) / 2
+        at_chest = (mid_y >= SWIM_Y_RANGE_SW[0]) & (mid_y <= SWIM_Y_RANGE_SW[1])
+        close = at_chest & (gap <= SWIM_CLOSE_SW) & (gap >= CLAP_CROSSED_SW)
+        wide = at_chest & (gap >= SWIM_WIDE_SW)
+        state = np.where(close, -1.0, np.where(wide, 1.0, 0.0))
+        strokes_b = float(swings(state, -0.5, 0.5))
+        # Both arms stroke, mirror-wise: each wrist travels sideways about as much as the
+        # other (one hand waving across the chest opens and closes the gap alone).
+        r_path, l_path = _path(tr["rwx"]), _path(tr["lwx"])
+        both = min(r_path, l_path) / max(r_path, l_path, 1e-9)
+        breast = _reps(strokes_b, 2.0) * ramp(both, SWIM_BOTH)
+
+        ur, ul = -tr["rwy"], -tr["lwy"]  # wrist height above the neck
+        strokes_r = float(swings(ur, SWIM_CRAWL_LOW, SWIM_CRAWL_HIGH))
+        strokes_l = float(swings(ul, SWIM_CRAWL_LOW, SWIM_CRAWL_HIGH))
+        strokes_c = strokes_r + strokes_l
+        in_turn = _in_turn(ur, ul, SWIM_CRAWL_HIGH, SWIM_APART_SW)
+        crawl = (
+            _reps(strokes_c, 3.0)
+            * _reps(min(strokes_r, strokes_l), 1.0)
+            * ramp(in_turn, SWIM_IN_TURN)
+        )
+        crawl_wins = crawl > breast
+        score = max(breast, crawl)
+        return score, {
+            "breaststroke": breast,
+            "crawl": crawl,
+            "in_turn": ramp(in_turn, SWIM_IN_TURN),
+            "reps": strokes_c if crawl_wins else strokes_b,
+            "reps_needed": 3.0 if crawl_wins else 2.0,
+            "both_ratio": both,
+            "amplitude_sw": _range(gap) if not crawl_wins else min(_range(ur), _range(ul)),
+            "amplitude_needed_sw": (
+                SWIM_WIDE_SW - SWIM_CLOSE_SW if not crawl_wins else SWIM_CRAWL_HIGH - SWIM_CRAWL_LOW
+            ),
+            "hz": (strokes_c if crawl_wins else strokes_b) / window.span if window.span else 0.0,
+            "side": _side(strokes_r, strokes_l) if crawl_wins else 2.0,
+        }
 
 
 class ClimbRecogniser(WindowRecogniser):
-    """climb (rhymes/poses.yaml has its definition)."""
+    """Climbing a ladder: the hands reach up above the head in turn, each twice."""
 
     generator = "climb"
+    # Four reaches (two per hand) of a slow child, about 1 s each.
+    window_s = 4.0
+    min_frames = 10
 
     def score(self, window: FrameWindow) -> tuple[float, dict[str, float]]:
-        """Not yet written: nothing counts."""
-        del window
-        return 0.0, {}
+        """The hands' turns at being up above the head and higher than the other, counted."""
+        tr = _arm_tracks(window)
+        ur, ul = -tr["rwy"], -tr["lwy"]  # wrist height above the neck
+        d = ur - ul
+        # Per frame: +1 the right hand is up and the higher by CLIMB_APART_SW, -1 the left,
+        # 0 neither (NaN heights: neither). A reach is a run of one hand's turns: the same
+        # hand up again without the other having been up is the same reach (in turn).
+        r_up = (ur >= CLIMB_HIGH) & (d >= CLIMB_APART_SW)
+        l_up = (ul >= CLIMB_HIGH) & (d <= -CLIMB_APART_SW)
+        state = np.where(r_up, 1, np.where(l_up, -1, 0))
+        turns = state[state != 0]
+        if len(turns):
+            runs = turns[np.r_[True, turns[1:] != turns[:-1]]]
+            reach_r, reach_l = float((runs > 0).sum()), float((runs < 0).sum())
+        else:
+            reach_r = reach_l = 0.0
+        reps = min(reach_r, reach_l)
+        in_turn = _in_turn(ur, ul, CLIMB_HIGH, CLIMB_APART_SW)
+        parts = {
+            "count": _reps(reps, 2.0),
+            "in_turn": ramp(in_turn, CLIMB_IN_TURN),
+        }
+        score = float(np.prod(list(parts.values())))
+        return score, {
+            **parts,
+            "reps": reps,
+            "reps_needed": 2.0,
+            "amplitude_sw": min(_range(ur), _range(ul)),
+            "amplitude_needed_sw": CLIMB_APART_SW,
+            "hz": (reach_r + reach_l) / window.span if window.span > 0 else 0.0,
+            "side": _side(reach_r, reach_l),
+            "in_turn_share": in_turn,
+        }

@@ -1,0 +1,306 @@
+"""Tests of the arm movement recognisers (clap, flap, swim, climb): real takes when the
+shared data is present, and made-up skeleton sequences at the definitions' edges."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from server.paths import SHARED_DATA_DIR
+from server.vision.recognition.hysteresis import HoldTimer
+from server.vision.recognition.moves.arms import (
+    ClapRecogniser,
+    ClimbRecogniser,
+    FlapRecogniser,
+    SwimRecogniser,
+)
+from server.vision.recognition.moves.window import WindowRecogniser
+from server.vision.skeleton import NUM_JOINTS, Joint, Skeleton
+from server.vision.takes import Take, read_takes
+
+DATA = SHARED_DATA_DIR / "kinect-moves-dev"
+FPS = 30.0
+SW = 60.0  # shoulder width of the made-up body, pixels
+NECK = (320.0, 160.0)
+
+# --- made-up skeletons -------------------------------------------------------------------
+
+Pose = dict[Joint, tuple[float, float]]
+
+
+def _body(rw: tuple[float, float], lw: tuple[float, float]) -> Pose:
+    """A standing body facing the camera, wrists at (x, y) in sw from the neck (y down)."""
+    rel: Pose = {
+        Joint.NOSE: (0.0, -0.4),
+        Joint.NECK: (0.0, 0.0),
+        Joint.RIGHT_SHOULDER: (-0.5, 0.05),
+        Joint.LEFT_SHOULDER: (0.5, 0.05),
+        Joint.RIGHT_ELBOW: ((-0.5 + rw[0]) / 2 - 0.1, (0.05 + rw[1]) / 2),
+        Joint.LEFT_ELBOW: ((0.5 + lw[0]) / 2 + 0.1, (0.05 + lw[1]) / 2),
+        Joint.RIGHT_WRIST: rw,
+        Joint.LEFT_WRIST: lw,
+        Joint.RIGHT_HIP: (-0.35, 1.15),
+        Joint.LEFT_HIP: (0.35, 1.15),
+        Joint.RIGHT_KNEE: (-0.35, 1.9),
+        Joint.LEFT_KNEE: (0.35, 1.9),
+        Joint.RIGHT_ANKLE: (-0.35, 2.6),
+        Joint.LEFT_ANKLE: (0.35, 2.6),
+    }
+    return rel
+
+
+def _skeleton(rel: Pose, drop: tuple[Joint, ...] = ()) -> Skeleton:
+    kp = np.zeros((NUM_JOINTS, 3), dtype=np.float32)
+    for j, (x, y) in rel.items():
+        if j in drop:
+            continue
+        kp[int(j)] = (NECK[0] + x * SW, NECK[1] + y * SW, 0.9)
+    return Skeleton(kp)
+
+
+Wrists = Callable[[float], tuple[tuple[float, float], tuple[float, float]]]
+
+
+def _run(rec: WindowRecogniser, wrists: Wrists, seconds: float, nobody: float = -1.0) -> float:
+    """Feed ``seconds`` of frames; return the best score (frames before ``nobody`` s are
+    empty when given)."""
+    rec.reset()
+    best = 0.0
+    for i in range(int(seconds * FPS)):
+        t = i / FPS
+        sk = None if t < nobody else _skeleton(_body(*wrists(t)))
+        best = max(best, rec.update(t, sk))
+    return best
+
+
+def _mirror(wrists: Wrists) -> Wrists:
+    """The same movement with the arms' roles swapped (mirrored)."""
+
+    def f(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        (rx, ry), (lx, ly) = wrists(t)
+        return (-lx, ly), (-rx, ry)
+
+    return f
+
+
+def still(_t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    return (-0.6, 1.4), (0.6, 1.4)
+
+
+def clap(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Claps at 2 Hz at chest height: the gap goes 0.1 <-> 0.8 sw."""
+    half = 0.05 + 0.35 * (1 - math.cos(2 * math.pi * 2.0 * t)) / 2
+    return (-half, 0.5), (half, 0.5)
+
+
+def hands_together(_t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    return (-0.05, 0.5), (0.05, 0.5)
+
+
+def rubbing(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Palms together sliding up and down against each other."""
+    d = 0.15 * math.sin(2 * math.pi * 2.0 * t)
+    return (-0.05, 0.5 + d), (0.05, 0.5 - d)
+
+
+def boxing(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Fists at the chin, one then the other going out and back (never both)."""
+    ph = (t * 1.5) % 1.0
+    r = 0.4 * math.sin(2 * math.pi * ph) if ph < 0.5 else 0.0
+    left = 0.4 * math.sin(2 * math.pi * (ph - 0.5)) if ph >= 0.5 else 0.0
+    return (-0.15 - r, 0.3), (0.15 + left, 0.3)
+
+
+def one_clap(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    return clap(t) if t < 0.5 else ((-0.4, 0.5), (0.4, 0.5))
+
+
+def flap(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Straight arms out at the sides, up to shoulder height and down, at 1 Hz."""
+    a = math.radians(20 + 80 * (1 - math.cos(2 * math.pi * t)) / 2)  # from the body
+    return (-0.5 - 1.3 * math.sin(a), 0.05 + 1.3 * math.cos(a)), (
+        0.5 + 1.3 * math.sin(a),
+        0.05 + 1.3 * math.cos(a),
+    )
+
+
+def flap_one_arm(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    return flap(t)[0], (0.6, 1.4)
+
+
+def letter_t(_t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    return (-1.8, 0.05), (1.8, 0.05)
+
+
+def arms_over_head(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Jumping-jack arms: from down at the sides to meeting over the head, together."""
+    a = math.radians(20 + 150 * (1 - math.cos(2 * math.pi * t)) / 2)
+    return (-0.5 - 1.3 * math.sin(a), 0.05 + 1.3 * math.cos(a)), (
+        0.5 + 1.3 * math.sin(a),
+        0.05 + 1.3 * math.cos(a),
+    )
+
+
+def climb(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Hands reach above the head in turn (0.8 Hz), pulling down to the chest."""
+    up_r = (1 - math.cos(2 * math.pi * 0.8 * t)) / 2
+    up_l = 1 - up_r
+    return (-0.4, 0.3 - 1.4 * up_r), (0.4, 0.3 - 1.4 * up_l)
+
+
+def breaststroke(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Hands together in front of the chest, then out wide, at 0.8 Hz."""
+    half = 0.15 + 1.1 * (1 - math.cos(2 * math.pi * 0.8 * t)) / 2
+    return (-half, 0.3), (half, 0.3)
+
+
+def curls(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Both forearms curled up to the shoulders and down, the wrists going up and down."""
+    up = (1 - math.cos(2 * math.pi * 1.0 * t)) / 2
+    return (-0.55, 1.3 - 1.1 * up), (0.55, 1.3 - 1.1 * up)
+
+
+# --- definition edges ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("cls", [ClapRecogniser, FlapRecogniser, SwimRecogniser, ClimbRecogniser])
+def test_standing_still_scores_zero(cls: type[WindowRecogniser]) -> None:
+    assert _run(cls(), still, 4.0) == 0.0
+
+
+@pytest.mark.parametrize("cls", [ClapRecogniser, FlapRecogniser, SwimRecogniser, ClimbRecogniser])
+def test_nobody_in_view_does_not_crash(cls: type[WindowRecogniser]) -> None:
+    rec = cls()
+    for i in range(60):
+        assert rec.update(i / FPS, None) == 0.0
+    # People come into view after an empty stretch; a wrist missing now and then.
+    for i in range(60, 150):
+        drop = (Joint.LEFT_WRIST,) if i % 7 == 0 else ()
+        rec.update(i / FPS, _skeleton(_body(*clap(i / FPS)), drop))
+
+
+@pytest.mark.parametrize(
+    ("cls", "move"),
+    [
+        (ClapRecogniser, clap),
+        (FlapRecogniser, flap),
+        (SwimRecogniser, breaststroke),
+        (ClimbRecogniser, climb),
+    ],
+)
+def test_movement_counts_and_mirrored(cls: type[WindowRecogniser], move: Wrists) -> None:
+    assert _run(cls(), move, 4.0) >= 0.9
+    assert _run(cls(), _mirror(move), 4.0) >= 0.9
+
+
+def test_clap_small_body_counts() -> None:
+    """A child's smaller claps (gap 0.2 <-> 0.5 sw) still count."""
+
+    def small(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        half = 0.1 + 0.15 * (1 - math.cos(2 * math.pi * 2.5 * t)) / 2
+        return (-half, 0.6), (half, 0.6)
+
+    assert _run(ClapRecogniser(), small, 3.0) >= 0.9
+
+
+@pytest.mark.parametrize("move", [hands_together, rubbing, one_clap, boxing, curls, still])
+def test_clap_near_misses(move: Wrists) -> None:
+    assert _run(ClapRecogniser(), move, 4.0) < 0.5
+
+
+@pytest.mark.parametrize("move", [flap_one_arm, letter_t, arms_over_head, clap, climb])
+def test_flap_near_misses(move: Wrists) -> None:
+    assert _run(FlapRecogniser(), move, 4.0) < 0.5
+
+
+@pytest.mark.parametrize("move", [clap, letter_t, flap, hands_together, curls])
+def test_swim_near_misses(move: Wrists) -> None:
+    assert _run(SwimRecogniser(), move, 4.0) < 0.5
+
+
+@pytest.mark.parametrize("move", [arms_over_head, flap, breaststroke, still])
+def test_climb_near_misses(move: Wrists) -> None:
+    """Both arms up together (jumping jacks) is not climbing."""
+    assert _run(ClimbRecogniser(), move, 4.0) < 0.5
+
+
+def test_climb_one_hand_only_does_not_count() -> None:
+    def one(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        return climb(t)[0], (0.6, 1.4)
+
+    assert _run(ClimbRecogniser(), one, 5.0) < 0.5
+
+
+def test_climb_hands_kept_up_alternating_counts() -> None:
+    """On a ladder the gripping hand may stay at head height: the hands take turns at
+    being the higher one above the head, neither coming down to the shoulders."""
+
+    def grip(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        up_r = (1 - math.cos(2 * math.pi * 0.8 * t)) / 2
+        return (-0.4, -0.5 - 0.8 * up_r), (0.4, -0.5 - 0.8 * (1 - up_r))
+
+    assert _run(ClimbRecogniser(), grip, 4.0) >= 0.9
+    assert _run(ClimbRecogniser(), _mirror(grip), 4.0) >= 0.9
+
+
+# --- real takes ---------------------------------------------------------------------------
+
+CLASSES: dict[str, type[WindowRecogniser]] = {
+    "clap": ClapRecogniser,
+    "flap": FlapRecogniser,
+    "swim": SwimRecogniser,
+    "climb": ClimbRecogniser,
+}
+
+
+@pytest.fixture(scope="module")
+def verdicts() -> list[tuple[str, dict[str, bool]]]:
+    """Per take, its label and whether each of the four recognisers accepted it: the
+    game's judgement on the first 8 s (the score held >= 0.5 for 0.5 s, HoldTimer), all
+    four fed the same frames in one pass over the take."""
+    if not DATA.is_dir():
+        pytest.skip(f"{DATA} is absent (the shared data is not on this machine)")
+    takes: list[Take] = read_takes(DATA)
+    out = []
+    for take in takes:
+        recs = {k: c() for k, c in CLASSES.items()}
+        holds = {k: HoldTimer(0.5, 0.5) for k in CLASSES}
+        ok = dict.fromkeys(CLASSES, False)
+        for t, sk in take.timed():
+            if t > 8.0 or all(ok.values()):
+                break
+            for k, rec in recs.items():
+                if ok[k]:
+                    continue
+                s = rec.update(t, sk)
+                held = holds[k].update(t, rec.pose_id if s >= 0.5 else "none", s)
+                ok[k] = held not in (None, "none")
+        out.append((take.label, ok))
+    return out
+
+
+@pytest.mark.parametrize("label", sorted(CLASSES))
+def test_real_takes_recall(verdicts: list[tuple[str, dict[str, bool]]], label: str) -> None:
+    own = [ok[label] for lab, ok in verdicts if lab == label]
+    assert own, f"no {label} takes"
+    recall = sum(own) / len(own)
+    # The target is 0.90; the floor here is what the recogniser reaches now on the dev
+    # set (climb: two takes never raise a hand above the head), so a regression fails.
+    floor = {"clap": 0.8, "flap": 0.9, "swim": 0.9, "climb": 0.8}[label]
+    assert recall >= floor, f"{label}: recall {recall:.2f}"
+
+
+@pytest.mark.parametrize("label", sorted(CLASSES))
+def test_real_takes_false_accepts(verdicts: list[tuple[str, dict[str, bool]]], label: str) -> None:
+    """Every other label's takes, none included."""
+    others = [ok[label] for lab, ok in verdicts if lab != label]
+    rate = sum(others) / len(others)
+    assert rate <= 0.05, f"{label}: false accepts {rate:.3f}"
+
+
+def test_data_path_is_a_path() -> None:
+    assert isinstance(DATA, Path)
