@@ -108,7 +108,8 @@ def moves_library(folder: Path, movements: list[str]) -> Path:
     lines = "".join(f"  - words: Now {m}\n    pose: {m}\n" for m in movements)
     (rhymes / MOVES_RHYME).mkdir()
     (rhymes / MOVES_RHYME / "rhyme.yaml").write_text(
-        f"title: Bench of the movements\nlanguage: en\nlines:\n{lines}", encoding="utf-8"
+        f"title: Bench of the movements\nlanguage: en\nsource: the bench's own\nlines:\n{lines}",
+        encoding="utf-8",
     )
     return rhymes
 

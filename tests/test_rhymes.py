@@ -49,7 +49,8 @@ def run_validate(path: Path, capsys: pytest.CaptureFixture[str]) -> tuple[int, l
 def test_the_shipped_rhymes_load_without_errors() -> None:
     library = load_library(RHYMES_DIR)
     assert library.errors == []
-    assert set(library.rhymes) == {"mains-en-lair", "hands-up"}
+    assert {"mains-en-lair", "hands-up"} <= set(library.rhymes)
+    assert all(rhyme.source for rhyme in library.rhymes.values())
     french = library.rhyme("mains-en-lair")
     assert french.language == "fr"
     assert [(line.words, line.pose) for line in french.lines] == MAINS_EN_LAIR
@@ -88,7 +89,8 @@ def test_lines_without_audio_are_spoken_and_use_the_pose_pictogram() -> None:
 def test_validate_accepts_the_shipped_rhymes(capsys: pytest.CaptureFixture[str]) -> None:
     code, out = run_validate(RHYMES_DIR, capsys)
     assert code == 0
-    assert out[-1].startswith("2 rhyme(s) valid, 0 error(s)")
+    count = len(load_library(RHYMES_DIR).rhymes)
+    assert out[-1].startswith(f"{count} rhyme(s) valid, 0 error(s)")
 
 
 def test_validate_names_the_file_line_and_field_of_each_error(
@@ -105,14 +107,21 @@ def test_validate_names_the_file_line_and_field_of_each_error(
     code, out = run_validate(Path("rhymes"), capsys)
     assert code == 1
     assert any(
-        o.startswith("rhymes/mains-en-lair/rhyme.yaml: lines[3].pose: unknown pose 'hans_up'")
+        o.startswith(
+            "rhymes/mains-en-lair/rhyme.yaml: lines[3].pose: unknown pose 'hans_up': "
+            "no gesture of that id in poses.yaml (did you mean 'hands_up'?)"
+        )
         for o in out
     ), out
-    assert any("lines[4].picture: no file 'missing.png'" in o for o in out), out
+    assert any(
+        "lines[4].picture: no file 'missing.png' in mains-en-lair/ (the line's picture is "
+        "missing)" in o
+        for o in out
+    ), out
     assert all("(yaml line " in o for o in out[:-1])
-    # The broken rhyme is refused alone: the English one still loads.
+    # The broken rhyme is refused alone: the others still load.
     library = load_library(rhymes_copy)
-    assert set(library.rhymes) == {"hands-up"}
+    assert "mains-en-lair" not in library.rhymes and "hands-up" in library.rhymes
 
 
 def test_structural_errors_are_reported_with_their_field(
@@ -121,7 +130,7 @@ def test_structural_errors_are_reported_with_their_field(
     bad = rhymes_copy / "bad"
     bad.mkdir()
     (bad / "rhyme.yaml").write_text(
-        "title: Bad\nlanguage: French\nlines:\n"
+        "title: Bad\nlanguage: French\nsource: ' '\nlines:\n"
         "  - words: ''\n    pose: hands_up\n    audio: {start: 2, end: 1}\n"
         "  - pose: hands_up\n    colour: red\n",
         encoding="utf-8",
@@ -130,6 +139,7 @@ def test_structural_errors_are_reported_with_their_field(
     text = "\n".join(out)
     assert code == 1
     assert "language: language must be a two-letter code" in text
+    assert "source: the rhyme's source is missing or empty" in text
     assert "lines[0].words:" in text
     assert "lines[0].audio: audio end must come after its start" in text
     assert "lines[0].audio: a start/end needs the rhyme's `song` file" in text
@@ -161,7 +171,7 @@ def test_a_gesture_beyond_the_joint_limits_or_too_fast_is_refused(
 def test_a_rhyme_file_that_is_not_yaml_is_refused_alone(rhymes_copy: Path) -> None:
     (rhymes_copy / "hands-up" / "rhyme.yaml").write_text("title: [unclosed\n", encoding="utf-8")
     library = load_library(rhymes_copy)
-    assert set(library.rhymes) == {"mains-en-lair"}
+    assert "hands-up" not in library.rhymes and "mains-en-lair" in library.rhymes
     assert any("cannot read the rhyme" in str(e) for e in library.errors)
 
 
@@ -236,7 +246,7 @@ def test_a_rhyme_asking_for_a_pose_the_classifier_lacks_is_refused_at_load(
     rhyme.write_text(text.replace("pose: arms_crossed", "pose: star_jump"), encoding="utf-8")
     shipped = load_classifier("mains-en-lair")
     library = load_library(rhymes_copy, Recognisable(Recogniser(shipped).pose_ids, "mains-en-lair"))
-    assert set(library.rhymes) == {"mains-en-lair"}
+    assert "hands-up" not in library.rhymes and "mains-en-lair" in library.rhymes
     (error,) = library.errors
     assert error.loc == "lines[4].pose" and error.yaml_line is not None
     assert error.message.startswith(
@@ -245,7 +255,7 @@ def test_a_rhyme_asking_for_a_pose_the_classifier_lacks_is_refused_at_load(
     ), error.message
     assert "python scripts/build_classifier.py" in error.message
     # Without a recogniser to check against, the pose library alone accepts it.
-    assert set(load_library(rhymes_copy).rhymes) == {"mains-en-lair", "hands-up"}
+    assert {"mains-en-lair", "hands-up"} <= set(load_library(rhymes_copy).rhymes)
     code, out = run_validate(rhymes_copy, capsys)
     assert code == 1 and any("cannot recognise" in line for line in out), out
 
@@ -333,6 +343,7 @@ def test_rhymes_list_gives_every_rhyme_its_lines_gestures_and_their_kind() -> No
     assert [r["id"] for r in listed] == list(library.rhymes)
     french = next(r for r in listed if r["id"] == "mains-en-lair")
     assert (french["title"], french["language"]) == ("Mains en l'air", "fr")
+    assert french["level"] == 2 and "own text" in french["source"]
     assert french["lines"][0] == {"words": "Mains en l'air", "pose": "hands_up", "kind": "static"}
     kinds = {line["pose"]: line["kind"] for r in listed for line in r["lines"]}
     assert kinds["rolling_hands"] == "movement" and kinds["hands_on_head"] == "static"

@@ -3,6 +3,7 @@
 # (see rhymes/mains-en-lair/rhyme.yaml for the audio and picture fields).
 title: Hands up high
 language: en
+source: "The project's own text: an English rhyme written for the game on the eight gestures of Mains en l'air; no third-party rights."
 intro: "Hello {name}! Shall we play Hands up high together? Watch me."
 outro: "All done, {name}. Thank you, you played so well! Goodbye!"
 lines:

@@ -8,6 +8,7 @@
 # gesture (same format as rhymes/poses.yaml).
 title: Mains en l'air
 language: fr
+source: "The project's own text, written for the game (the rhyme of the original study): no third-party rights."
 intro: "Bonjour {name} ! On chante Mains en l'air ensemble ? Regarde-moi bien."
 outro: "C'est fini, {name}. Merci, tu as super bien joué ! Au revoir !"
 lines:

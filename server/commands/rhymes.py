@@ -1,6 +1,10 @@
 """`comptine rhymes validate [PATH] [--classifier M]`: check rhyme files, name every error;
 `comptine rhymes list [--json]`: every rhyme and its lines' gestures.
 
+Every rhyme names its ``source`` (where its text comes from and why it is free to use); a
+line's pose missing from the library, a missing picture or audio file and a missing or
+empty source are each an error naming the file and the field.
+
 Besides the files themselves, every line's pose must be one the classifier (the shipped
 one by default) or a movement recogniser can tell, and every pose must have its parts: the
 generator it names (server/vision/synthetic/generators.py, or a movement's recogniser) and
@@ -95,7 +99,7 @@ def list_rhymes(args: argparse.Namespace) -> int:
             moves = sum(1 for line in entry["lines"] if line["kind"] == "movement")
             gestures = ", ".join(dict.fromkeys(line["pose"] for line in entry["lines"]))
             print(
-                f"{entry['id']}  {entry['title']} ({entry['language']})  "
+                f"{entry['id']}  {entry['title']} ({entry['language']}, level {entry['level']})  "
                 f"{len(entry['lines'])} lines, {moves} movement(s): {gestures}"
             )
     return 1 if library.errors else 0

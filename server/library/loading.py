@@ -21,6 +21,11 @@ logger = logging.getLogger(__name__)
 
 REWARD_PICTURE_URL = "/static/pictograms/reward.svg"  # the tablet's praise (make_pictograms)
 
+# The movements of the whole body (the legs or the trunk: the recognisers of
+# server/vision/recognition/moves/body.py); a rhyme asking for one is of level 3.
+WHOLE_BODY_MOVEMENTS = frozenset({"jump", "march", "jumping_jacks", "bow", "touch_toes"})
+LEVELS = (1, 2, 3)
+
 
 @dataclass
 class RhymeLibrary:
@@ -65,14 +70,37 @@ class RhymeLibrary:
         """
         return self.rhymes[rhyme_id]
 
+    def level(self, rhyme: Rhyme) -> int:
+        """How demanding the rhyme is for the child, 1 to 3, from its lines' poses alone.
+
+        * 1: static poses only: each line is one held position, shown whole in one picture;
+        * 2: some movements (at most half of the lines), all of the arms or hands;
+        * 3: mostly movements (more than half of the lines), or any whole-body movement
+          (:data:`WHOLE_BODY_MOVEMENTS`: a jump, marching, a bow, touching the toes).
+
+        Why: a held pose is the easiest to imitate (the picture shows all of it, the child
+        has the line's whole time to find it); a movement must be copied in time and
+        repeated; a whole-body one also asks for balance, room to move and the legs in the
+        camera's view. It is a guide for choosing a rhyme, not a measure of the child.
+        """
+        kinds = [self.poses[line.pose].kind for line in rhyme.lines]
+        moves = kinds.count("movement")
+        if moves == 0:
+            return 1
+        whole_body = any(line.pose in WHOLE_BODY_MOVEMENTS for line in rhyme.lines)
+        return 3 if whole_body or 2 * moves > len(kinds) else 2
+
     def listing(self, rhyme: Rhyme) -> dict[str, Any]:
         """The rhyme as ``comptine rhymes list --json`` gives it (the contract other tools
-        read): ``id``, ``title``, ``language`` and its ``lines``, each with its ``words``,
+        read): ``id``, ``title``, ``language``, ``source`` (where its text comes from),
+        ``level`` (:meth:`level`, 1 to 3) and its ``lines``, each with its ``words``,
         ``pose`` (the gesture's id) and ``kind`` (``static`` or ``movement``)."""
         return {
             "id": rhyme.id,
             "title": rhyme.title,
             "language": rhyme.language,
+            "source": rhyme.source,
+            "level": self.level(rhyme),
             "lines": [
                 {"words": line.words, "pose": line.pose, "kind": self.poses[line.pose].kind}
                 for line in rhyme.lines

@@ -8,6 +8,7 @@ active recogniser cannot tell).
 
 from __future__ import annotations
 
+import difflib
 import re
 from collections.abc import Collection
 from dataclasses import dataclass
@@ -71,10 +72,32 @@ class Rhyme(Strict):
             raise ValueError(f"language must be a two-letter code such as fr or en, not {value!r}")
         return value
 
+    # Where the text comes from and why it may be used (public domain, or the project's own
+    # words): a rhyme without it is refused (a default "" so a missing one gets the same
+    # message as an empty one).
+    source: str = Field(default="", validate_default=True)
+
+    @field_validator("source")
+    @classmethod
+    def _source(cls, value: str) -> str:
+        if not value.strip():
+            raise ValueError(
+                "the rhyme's source is missing or empty: say where its text comes from and "
+                "why it is free to use (public domain, or the project's own text)"
+            )
+        return value.strip()
+
     song: str | None = None
     intro: str | None = None
     outro: str | None = None
     lines: list[Line] = Field(min_length=1)
+
+
+def _unknown_pose(pose: str, poses: dict[str, Pose]) -> str:
+    """The message for a line naming a pose the library lacks: the gesture is missing."""
+    message = f"unknown pose {pose!r}: no gesture of that id in {POSES_FILE}"
+    close = difflib.get_close_matches(pose, list(poses), n=1)
+    return message + (f" (did you mean {close[0]!r}?)" if close else "")
 
 
 def _check_references(
@@ -86,18 +109,18 @@ def _check_references(
     """
     problems: list[tuple[Loc, str]] = []
 
-    def check_file(loc: Loc, name: Any) -> None:
+    def check_file(loc: Loc, name: Any, what: str) -> None:
         if not isinstance(name, str):
             return  # pydantic reports the type
         rel = PurePosixPath(name)
         if rel.is_absolute() or ".." in rel.parts:
             problems.append((loc, f"{name!r} must be a file inside the rhyme's folder"))
         elif not (folder / rel).is_file():
-            problems.append((loc, f"no file {name!r} in {folder.name}/"))
+            problems.append((loc, f"no file {name!r} in {folder.name}/ ({what} is missing)"))
 
     song = data.get("song")
     if song is not None:
-        check_file(("song",), song)
+        check_file(("song",), song, "the rhyme's song")
     lines = data.get("lines")
     for i, line in enumerate(lines if isinstance(lines, list) else []):
         if not isinstance(line, dict):
@@ -106,13 +129,13 @@ def _check_references(
         if isinstance(pose, str) and pose in refused:
             problems.append((("lines", i, "pose"), f"pose {pose!r} is refused (see {POSES_FILE})"))
         elif isinstance(pose, str) and pose not in poses:
-            problems.append((("lines", i, "pose"), f"unknown pose {pose!r}"))
+            problems.append((("lines", i, "pose"), _unknown_pose(pose, poses)))
         if line.get("picture") is not None:
-            check_file(("lines", i, "picture"), line["picture"])
+            check_file(("lines", i, "picture"), line["picture"], "the line's picture")
         audio = line.get("audio")
         if isinstance(audio, dict):
             if audio.get("file") is not None:
-                check_file(("lines", i, "audio", "file"), audio["file"])
+                check_file(("lines", i, "audio", "file"), audio["file"], "the line's audio")
             elif audio.get("start") is not None and song is None:
                 problems.append(
                     (("lines", i, "audio"), "a start/end needs the rhyme's `song` file")

@@ -44,7 +44,7 @@ def _rhymes_with_a_line_of(tmp_path: Path, pose: str) -> Path:
     shutil.copytree(RHYMES_DIR, rhymes)
     (rhymes / "one-line").mkdir()
     (rhymes / "one-line" / "rhyme.yaml").write_text(
-        f"title: One line\nlanguage: en\nlines:\n  - words: Now you\n    pose: {pose}\n",
+        f"title: One line\nlanguage: en\nsource: a test rhyme\nlines:\n  - words: Now you\n    pose: {pose}\n",
         encoding="utf-8",
     )
     return rhymes

@@ -23,20 +23,28 @@ def test_the_shipped_rhymes_are_listed(client: TestClient) -> None:
     assert rhymes["mains-en-lair"]["movement_count"] == 1  # the rolling hands
     assert rhymes["hands-up"]["language"] == "en"
     assert client.get("/api/rhymes/errors").json() == []
+    # Every rhyme's level (1 to 3, from its lines' gestures) and where its text comes from.
+    assert rhymes["mains-en-lair"]["level"] == 2
+    assert "own text" in rhymes["mains-en-lair"]["source"]
+    assert all(r["level"] in (1, 2, 3) and r["source"] for r in rhymes.values())
+    assert len(rhymes) >= 8
 
 
 def test_one_rhyme_has_its_lines_and_pictures(client: TestClient) -> None:
     rhyme = client.get("/api/rhymes/mains-en-lair").json()
     assert rhyme["title"] == "Mains en l'air"
+    assert rhyme["level"] == 2 and rhyme["source"]
     assert [line["pose_id"] for line in rhyme["lines"]][:2] == ["hands_up", "hands_on_head"]
     assert "{name}" in rhyme["intro"]
     assert client.get("/api/rhymes/nope").status_code == 404
 
 
-def test_the_pose_library_has_the_eight_poses(client: TestClient) -> None:
+def test_the_pose_library_has_its_poses_and_movements(client: TestClient) -> None:
     poses = {p["id"]: p for p in client.get("/api/poses").json()}
-    assert len(poses) == 8
+    kinds = [p["kind"] for p in poses.values()]
+    assert (kinds.count("static"), kinds.count("movement")) == (7, 13)
     assert poses["rolling_hands"]["kind"] == "movement"
+    assert poses["jump"]["labels"] == {"fr": "Saute", "en": "Jump"}
     assert poses["hands_up"]["labels"]["en"] == "Hands up"
     assert poses["hands_up"]["gesture"]["keyframes"][0]["angles"]["LShoulderPitch"] < 0
 
@@ -68,7 +76,8 @@ def broken_client(tmp_path: Path) -> Iterator[TestClient]:
 
 
 def test_a_broken_rhyme_is_refused_alone_and_says_why(broken_client: TestClient) -> None:
-    assert [r["id"] for r in broken_client.get("/api/rhymes").json()] == ["mains-en-lair"]
+    listed = [r["id"] for r in broken_client.get("/api/rhymes").json()]
+    assert "hands-up" not in listed and "mains-en-lair" in listed
     errors = broken_client.get("/api/rhymes/errors").json()
     assert errors and all(e["rhyme_id"] == "hands-up" for e in errors)
     assert any("jazz_hands" in e["message"] for e in errors)

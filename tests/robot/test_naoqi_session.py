@@ -32,6 +32,7 @@ RHYME = "hands-up"
 SHORT_RHYME = """\
 title: Short
 language: en
+source: a test rhyme
 intro: "Hello {name}!"
 outro: "Bye {name}!"
 lines:

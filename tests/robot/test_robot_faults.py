@@ -168,6 +168,7 @@ def test_a_robot_gone_silent_mid_sentence_is_cut_by_the_heartbeat(fake: FakeNaoq
 AUDIO_RHYME = """\
 title: Sung
 language: en
+source: a test rhyme
 intro: "Hello {name}!"
 outro: "Bye {name}!"
 lines:

@@ -88,6 +88,7 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
 # the whole session, praise and end included, in a third of the time.
 SHORT_RHYME = """title: Trois gestes
 language: fr
+source: a test rhyme (Mains en l'air cut short)
 intro: "Bonjour {name} ! On chante ensemble ? Regarde-moi bien."
 outro: "C'est fini, {name}. Au revoir !"
 lines:

@@ -23,7 +23,8 @@ def list_rhymes(library: LibraryDep) -> list[RhymeSummary]:
 
 
 def _summary(library: RhymeLibrary, rhyme: Rhyme) -> RhymeSummary:
-    lines = library.listing(rhyme)["lines"]
+    listed = library.listing(rhyme)
+    lines = listed["lines"]
     return RhymeSummary(
         id=rhyme.id,
         title=rhyme.title,
@@ -31,6 +32,8 @@ def _summary(library: RhymeLibrary, rhyme: Rhyme) -> RhymeSummary:
         line_count=len(lines),
         gestures=list(dict.fromkeys(line["pose"] for line in lines)),
         movement_count=sum(1 for line in lines if line["kind"] == "movement"),
+        level=listed["level"],
+        source=listed["source"],
     )
 
 

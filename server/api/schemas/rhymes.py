@@ -19,6 +19,13 @@ class RhymeSummary(BaseModel):
         description="the gestures its lines ask for, in their order, once each"
     )
     movement_count: int = Field(description="how many of its lines ask for a movement")
+    level: int = Field(
+        ge=1,
+        le=3,
+        description="1 static poses only, 2 some movements, 3 mostly movements or a "
+        "whole-body one (RhymeLibrary.level)",
+    )
+    source: str = Field(description="where its text comes from and why it is free to use")
 
 
 class LineOut(BaseModel):
