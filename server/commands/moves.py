@@ -67,8 +67,10 @@ def _print(ev: MoveEvaluation, figures: dict[str, Any]) -> None:
     print(f"  {'movement':<15} {'takes':>5} {'recall':>7} {'worst':>7} {'false':>7} {'worst':>7}")
     for label, move in figures["moves"].items():
         subjects = [s[label] for s in per_subject.values() if label in s]
-        worst_recall = min(s["recall"] for s in subjects if s["takes"]) if subjects else 0.0
-        worst_false = max(s["false_accept"] for s in subjects) if subjects else 0.0
+        recalls = [s["recall"] for s in subjects if s["recall"] is not None]
+        falses = [s["false_accept"] for s in subjects if s["false_accept"] is not None]
+        worst_recall = min(recalls, default=0.0)
+        worst_false = max(falses, default=0.0)
         print(
             f"  {label:<15} {move['takes']:>5} {move['recall']:>7.3f} {worst_recall:>7.3f}"
             f" {move['false_accept']:>7.3f} {worst_false:>7.3f}"

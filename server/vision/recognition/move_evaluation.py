@@ -72,11 +72,12 @@ class MoveFigures:
         return self.falsely_accepted / self.others if self.others else 0.0
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready figures."""
+        """JSON-ready figures (``recall`` null without a take of the movement,
+        ``false_accept`` null without any other take)."""
         return {
             "takes": self.takes,
-            "recall": round(self.recall, 4),
-            "false_accept": round(self.false_accept, 4),
+            "recall": round(self.recall, 4) if self.takes else None,
+            "false_accept": round(self.false_accept, 4) if self.others else None,
         }
 
 
@@ -130,8 +131,10 @@ class MoveEvaluation:
             "moves": {
                 k: v.to_dict() for k, v in figures(self.answers, self.movements).items() if k in own
             },
+            # Every movement, for every subject: a subject without a take of a movement
+            # still has takes it may wrongly accept for it.
             "per_subject": {
-                who: {k: v.to_dict() for k, v in figs.items() if v.takes}
+                who: {k: v.to_dict() for k, v in figs.items() if k in own}
                 for who, figs in self.per_subject().items()
             },
             "labels": labels,

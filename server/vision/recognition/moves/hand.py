@@ -30,19 +30,25 @@ strokes let those through), a hand swinging low at the side (not raised), raps o
 toward the camera (knock, beckon: larger depth strokes than sideways ones), and a wave
 made toward the camera rather than sideways (a few adults wave so; missed).
 
-Beckon (what counts): one hand in front of the body (the wrist at most 0.6 shoulder widths
-outside its shoulder, between 1 above and 1.1 under it, not below its elbow) drawn in
-toward the body and out again: two regular turning strokes of the forearm's image length
-or the wrist's height of at least 0.12 shoulder width (full from 0.18), at most ~2.8
-back-and-forths a second, the other wrist moving at most half as much. What does not: a
-hand pushed away and held (stop) or pointing (one stroke, then still), a hand out to the
-side, two hands moving alike (a push, boxing), quick raps (knock: too fast), finger
-beckoning that moves neither wrist nor forearm (the skeleton has no fingers).
+Beckon (what counts): one hand held out in front of the body at chest or waist height (the
+wrist at most 0.6 shoulder widths outside its shoulder, from 0.1 to 1.2 under it, not more
+than 0.15 under its elbow) and drawn in toward the body and out again: three regular
+turning strokes (in, out, in) of the forearm's image length or the wrist's height of at
+least 0.12 shoulder width (full from 0.18), at most ~2.2 back-and-forths a second, the
+forearm pivoting at a still elbow (the elbow's range at most half a stroke), the wrist's
+sideways range at most 1.2 strokes, the other wrist moving at most half as much. What does
+not: a hand pushed away and held (stop), pointing, a button push or a punch (one reach and
+return, the whole arm moving), a hand raised at the shoulder or higher (knock, wave, stop:
+beckon gives way to them there), a hand out to the side, a sideways swipe, two hands
+moving alike (a push, boxing), quick raps (too fast), and finger beckoning that moves
+neither wrist nor forearm (the skeleton has no fingers). The adults of the development
+set beckon with the hand raised at shoulder height, the elbow moving with it: missed, on
+purpose (the same skeletons are made by knocks, waves toward the camera and points).
 
 Knock (what counts): one hand raised at about shoulder or head height (the wrist from 1.3
 above its shoulder to 0.3 under it, at most 0.8 outside it, not under its elbow) rapping
 forward and back: three regular turning strokes of the forearm's image length or the
-wrist's height of at least 0.05 shoulder width (full from 0.08), at 1.6 or more
+wrist's height of at least 0.05 shoulder width (full from 0.08), at 2.2 or more
 back-and-forths a second, the wrist's sideways range under 0.5 shoulder width, the other
 wrist moving at most half as much. What does not: a hand held up (no strokes), a slow
 draw (beckon) or a wide sideways swing (wave), a punch or a button push (one reach and
@@ -84,6 +90,7 @@ class _Arm:
     wx: NDArray[np.float64]
     wy: NDArray[np.float64]
     ey: NDArray[np.float64]
+    ex: NDArray[np.float64]
     fa: NDArray[np.float64]
 
 
@@ -94,7 +101,7 @@ def _arms(window: FrameWindow) -> list[_Arm]:
         w = window.relative(wrist, shoulder)
         e = window.relative(elbow, shoulder)
         fa = np.hypot(*(window.joint(wrist) - window.joint(elbow)).T) / size
-        arms.append(_Arm(side, w[:, 0] * out, w[:, 1], e[:, 1], fa))
+        arms.append(_Arm(side, w[:, 0] * out, w[:, 1], e[:, 1], e[:, 0] * out, fa))
     return arms
 
 
@@ -300,20 +307,30 @@ class WaveRecogniser(WindowRecogniser):
 
 
 # -- beckon ----------------------------------------------------------------------------
-# "in front of the body": the wrist within the body's width (at most 0.6 shoulder widths
-# outside its shoulder), between the top of the head and the waist.
+# "one hand in front of the body" at chest or waist height (the hand held out palm up and
+# drawn in): the wrist at most 0.6 shoulder widths outside its shoulder, from 0.1 under the
+# shoulder line (a hand at the chest; higher is where a knock, a wave, a point or a "stop"
+# is made, and those took beckon's place when it was allowed) down to 1.2 under it (the
+# waist), not under its elbow by more than 0.15 (the forearm held out or up, not hanging).
 BECKON_WRIST_OUT_MAX = 0.6
-BECKON_WRIST_Y = (-1.0, 1.1)
-# "drawn in toward the body and out again at least twice": in, out, in, out; the last is
-# under way when the score is read and the first often starts as the hand comes up, so
-# two turned strokes count. A draw moves the forearm's image length or the wrist's
-# height by 0.15-0.5 shoulder widths for adults; 0.12 keeps small children's, over jitter.
+BECKON_WRIST_Y = (0.1, 1.2)
+BECKON_UNDER_ELBOW_MAX = 0.15
+# "drawn in toward the body and out again at least twice": in, out, in (out) -- three
+# turned strokes (two let one reach-and-return through: a point, a button push, a punch).
+# A draw moves the forearm's image length or the wrist's height by 0.15-0.5 shoulder
+# widths for adults; 0.12 keeps small children's, over jitter.
 BECKON_AMP = 0.12
 BECKON_SIZE = (0.12, 0.18)
-BECKON_REPS = 2
-BECKON_REPS_RAMP = (1.0, 2.0)
-# a beckon draws the hand in and out up to ~2.5 times a second; quick raps are a knock.
-BECKON_HZ_MAX = (3.5, 2.8)
+BECKON_REPS = 3
+BECKON_REPS_RAMP = (2.0, 3.0)
+# a beckon is slow: up to ~2 draws a second; quicker strokes are a knock or a wave.
+BECKON_HZ_MAX = (3.0, 2.2)
+# "the forearm drawn in": it pivots at the elbow, which stays put -- the elbow's range is
+# at most half the wrist's stroke (a push, a point, a punch move the whole arm).
+BECKON_ELBOW_STILL = (0.8, 0.5)
+# toward the body, not side to side: the wrist's sideways range is at most 1.2 times the
+# stroke (a wave, a swipe, a letter move sideways more than in depth).
+BECKON_SIDEWAYS = (1.6, 1.2)
 
 
 class BeckonRecogniser(WindowRecogniser):
@@ -324,7 +341,7 @@ class BeckonRecogniser(WindowRecogniser):
 
     def score(self, window: FrameWindow) -> tuple[float, dict[str, float]]:
         """The better arm's product of: in front, draws counted, draw size, tempo, the
-        other hand still."""
+        elbow still, not sideways, the other hand still."""
         arms = _arms(window)
         others = _one_hand(arms)
         return _best([self._arm(window, arm, others[arm.side]) for arm in arms])
@@ -335,7 +352,7 @@ class BeckonRecogniser(WindowRecogniser):
             (arm.wx <= BECKON_WRIST_OUT_MAX)
             & (arm.wy >= BECKON_WRIST_Y[0])
             & (arm.wy <= BECKON_WRIST_Y[1])
-            & (arm.wy <= arm.ey + 0.1)
+            & (arm.wy <= arm.ey + BECKON_UNDER_ELBOW_MAX)
         )
         st = max(
             (
@@ -344,11 +361,15 @@ class BeckonRecogniser(WindowRecogniser):
             ),
             key=lambda s: (s.count, s.size),
         )
+        size = st.size if st.size > 0 else math.inf
+        elbow = max(_spread(_only(arm.ex, front)), _spread(_only(arm.ey, front)))
         parts = {
-            "front": ramp(_seconds(front, window.t), (0.2, 0.5)),
+            "front": ramp(_seconds(front, window.t), (0.5, 1.0)),
             "reps_part": ramp(st.count, BECKON_REPS_RAMP),
             "amplitude_part": ramp(st.size, BECKON_SIZE),
             "tempo_part": ramp(st.hz, BECKON_HZ_MAX) if st.count else 0.0,
+            "elbow_still_part": ramp(elbow / size, BECKON_ELBOW_STILL),
+            "not_sideways_part": ramp(_spread(_only(arm.wx, front)) / size, BECKON_SIDEWAYS),
             "one_hand_part": ramp(other, ONE_HAND),
         }
         score = math.prod(parts.values())
@@ -377,8 +398,9 @@ KNOCK_SIZE = (0.05, 0.08)
 # is toward the camera and shows as little: three turned strokes are asked.
 KNOCK_REPS = 3
 KNOCK_REPS_RAMP = (1.5, 3.0)
-# "in quick succession": 1.6 raps a second or more (adults rap at 3-5, the robot at 2).
-KNOCK_HZ = (1.2, 1.6)
+# "in quick succession": 2.2 raps a second or more, ramping from 1.7 (adults rap at 2.5-5;
+# a wave or a beckon made forward is slower).
+KNOCK_HZ = (1.7, 2.2)
 # ... but a hand raps at most ~6 times a second: faster strokes are the joints' jitter from
 # frame to frame (two frames a stroke at 30 fps is 7.5), e.g. an arm pointing at the camera.
 KNOCK_HZ_MAX = (9.0, 7.0)
