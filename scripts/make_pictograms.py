@@ -2,14 +2,18 @@
 
     python scripts/make_pictograms.py [--rhymes DIR] [--out DIR]
 
-A friendly stick figure seen from the front, driven by the pose's gesture (its last keyframe,
-or the first for a movement) through the same forward kinematics as the on-screen robot,
+A friendly stick figure seen from the front, driven by the pose's gesture (its last keyframe;
+for a movement, the keyframe furthest from where the gesture starts) through the same
+forward kinematics as the on-screen robot,
 overridden by the pose's ``figure`` where a child's body bends further than Pepper's. Arms
 that point at the viewer vanish in a front view: such a pose is drawn turned (its figure's
 ``turn``), with an arrow past the hands saying where they reach. Big, thick, high-contrast
 shapes: readable by a child at 1 m from a 10-inch tablet. The tablet's cues are drawn here
 too, in the same style: the reward star (praise), the waving hand ("your turn") and three
-stars (all done). The output is committed (web/static/pictograms); run this again after
+stars (all done). A movement also gets a picture that moves, ``<id>-moving.svg``: its two
+most different keyframes in turn (CSS inside the SVG, nothing for the tablet to run or
+download; still where the reader asks for reduced motion), which the tablet shows for the
+line; the reports keep the still one. The output is committed (web/static/pictograms); run this again after
 editing rhymes/poses.yaml.
 """
 
@@ -123,17 +127,33 @@ def _body(turn: float) -> str:
     return "".join(legs) + torso
 
 
-def _pose_angles(pose: Pose) -> dict[str, float]:
-    keyframes = pose.gesture.keyframes
-    angles = dict((keyframes[0] if pose.kind == "movement" else keyframes[-1]).angles)
+def _distance(a: dict[str, float], b: dict[str, float]) -> float:
+    return sum(abs(a[j] - b.get(j, 0.0)) for j in a if "Shoulder" in j or "Elbow" in j)
+
+
+def _frames(pose: Pose) -> list[dict[str, float]]:
+    """The postures a pose's picture shows: a held pose's last keyframe; a movement's two
+    most different keyframes (its first and the one furthest from it), the further from
+    the start of the gesture first (the still picture's)."""
+    keyframes = [dict(kf.angles) for kf in pose.gesture.keyframes]
+    if pose.kind != "movement" or len(keyframes) < 2:
+        frames = [keyframes[-1]]
+    else:
+        far = max(keyframes, key=lambda k: _distance(k, keyframes[0]))
+        frames = [far, keyframes[0]]
     if pose.figure is not None:
-        angles.update(pose.figure.angles)
-    return angles
+        for frame in frames:
+            frame.update(pose.figure.angles)
+    return frames
 
 
-def _arms(pose: Pose, turn: float, raised: bool) -> str:
+def _pose_angles(pose: Pose) -> dict[str, float]:
+    return _frames(pose)[0]
+
+
+def _arms(pose: Pose, turn: float, raised: bool, angles: dict[str, float] | None = None) -> str:
     """The arms whose hands are above the head's centre (``raised``) or the others."""
-    angles = _pose_angles(pose)
+    angles = angles if angles is not None else _pose_angles(pose)
     arms = []
     for side in ("L", "R"):
         shoulder, elbow, hand = arm_points(angles, side)
@@ -227,11 +247,45 @@ def _svg(title: str, body: str) -> str:
     )
 
 
+def _figure(pose: Pose, turn: float, angles: dict[str, float] | None = None) -> str:
+    # Raised hands go behind the head: hands on the head then rest on it, not on the face.
+    return (
+        _body(turn)
+        + _arms(pose, turn, True, angles)
+        + _head(turn)
+        + _arms(pose, turn, False, angles)
+    )
+
+
+# The moving picture: each posture shown in turn, half the beat each (a beat of the slow
+# song, about 1.2 s), switched rather than faded so the child sees two clear pictures.
+MOVING_STYLE = (
+    "<style>"
+    "@keyframes first{0%,49.9%{opacity:1}50%,100%{opacity:0}}"
+    "@keyframes second{0%,49.9%{opacity:0}50%,100%{opacity:1}}"
+    ".first{animation:first 1.2s infinite}"
+    ".second{opacity:0;animation:second 1.2s infinite}"
+    "@media (prefers-reduced-motion:reduce){.first,.second{animation:none}}"
+    "</style>"
+)
+
+
+def render_moving(pose: Pose) -> str:
+    """The SVG text of a movement's moving picture: its two postures in turn."""
+    turn = pose.figure.turn if pose.figure is not None else 0.0
+    first, second = _frames(pose)[:2]
+    body = (
+        MOVING_STYLE
+        + f'<g class="first">{_figure(pose, turn, first)}</g>'
+        + f'<g class="second">{_figure(pose, turn, second)}</g>'
+    )
+    return _svg(pose.label("en").replace("'", ""), body)
+
+
 def render_pose(pose: Pose) -> str:
     """The SVG text of one pose's pictogram."""
     turn = pose.figure.turn if pose.figure is not None else 0.0
-    # Raised hands go behind the head: hands on the head then rest on it, not on the face.
-    body = _body(turn) + _arms(pose, turn, True) + _head(turn) + _arms(pose, turn, False)
+    body = _figure(pose, turn)
     if pose.kind == "movement":
         body += _motion_marks(pose, turn)
     if _reaching(pose):
@@ -351,6 +405,10 @@ def write_all(rhymes_dir: Path, out_dir: Path) -> list[Path]:
         path = out_dir / f"{pose_id}.svg"
         path.write_text(render_pose(pose), encoding="utf-8")
         written.append(path)
+        if pose.kind == "movement":
+            moving = out_dir / f"{pose_id}-moving.svg"
+            moving.write_text(render_moving(pose), encoding="utf-8")
+            written.append(moving)
     for name, render in CUES.items():
         path = out_dir / f"{name}.svg"
         path.write_text(render(), encoding="utf-8")

@@ -101,7 +101,7 @@ def test_lines_are_short_spoken_and_shown_by_their_pictogram(library: RhymeLibra
         for line in rhyme.lines:
             assert 1 <= len(line.words.split()) <= 8, (rid, line.words)
             assert library.audio_for(rhyme, line) is None, (rid, line.words)
-            assert library.picture_url(rhyme, line) == f"/static/pictograms/{line.pose}.svg"
+            assert library.picture_url(rhyme, line) == library.poses[line.pose].line_picture
 
 
 def test_a_rhyme_without_a_source_is_refused_naming_the_file_and_the_field(

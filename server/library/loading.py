@@ -112,10 +112,12 @@ class RhymeLibrary:
         return line.gesture or self.poses[line.pose].gesture
 
     def picture_url(self, rhyme: Rhyme, line: Line) -> str:
-        """URL of the line's picture: its own file under /rhymes/<id>/, or the pictogram."""
+        """URL of the line's picture: its own file under /rhymes/<id>/, or its pose's (a
+        movement's moving picture)."""
         if line.picture:
             return f"/rhymes/{rhyme.id}/{line.picture}"
-        return PICTOGRAM_URL.format(pose_id=line.pose)
+        pose = self.poses.get(line.pose)
+        return pose.line_picture if pose is not None else PICTOGRAM_URL.format(pose_id=line.pose)
 
     def audio_for(self, rhyme: Rhyme, line: Line) -> tuple[Path, float | None, float | None] | None:
         """(file, start_s, end_s) of the line's audio, or None when it is spoken by TTS."""

@@ -38,6 +38,8 @@ from server.library.targets import (
 POSES_FILE = "poses.yaml"
 REQUIRED_LANGUAGES = ("fr", "en")
 PICTOGRAM_URL = "/static/pictograms/{pose_id}.svg"
+# A movement's picture that moves (its postures in turn), for the tablet's line.
+MOVING_PICTOGRAM_URL = "/static/pictograms/{pose_id}-moving.svg"
 # What BlazePose's extra points can confirm of a pose (server/vision/recognition/evidence.py).
 Evidence = Literal["index_at_lips", "hands_at_shoulders", "wrists_forward"]
 # A definition is read by therapists in the model card: one or two sentences.
@@ -245,19 +247,33 @@ class Pose(Strict):
         """URL of the pose's pictogram (drawn by scripts/make_pictograms.py)."""
         return PICTOGRAM_URL.format(pose_id=self.id)
 
+    @property
+    def line_picture(self) -> str:
+        """URL of the picture a line asking for the pose shows: a movement's moving one,
+        a held pose's pictogram."""
+        if self.kind == "movement":
+            return MOVING_PICTOGRAM_URL.format(pose_id=self.id)
+        return self.pictogram
+
 
 def pictogram_errors(path: Path, poses: Mapping[str, Pose], pictograms: Path) -> list[RhymeError]:
-    """An error for each pose of ``path`` with no pictogram file in ``pictograms``."""
-    return [
-        RhymeError(
-            path,
-            f"poses.{pose.id}",
-            f"pose {pose.id!r} has no pictogram {pictograms.name}/{pose.id}.svg: draw it with "
-            "`python scripts/make_pictograms.py` (the build does it too; docs/poses.md)",
-        )
-        for pose in poses.values()
-        if not (pictograms / f"{pose.id}.svg").is_file()
-    ]
+    """An error for each pose of ``path`` with no pictogram file in ``pictograms`` (and,
+    for a movement, no moving picture)."""
+    errors = []
+    for pose in poses.values():
+        names = [f"{pose.id}.svg"] + ([f"{pose.id}-moving.svg"] if pose.kind == "movement" else [])
+        for name in names:
+            if not (pictograms / name).is_file():
+                errors.append(
+                    RhymeError(
+                        path,
+                        f"poses.{pose.id}",
+                        f"pose {pose.id!r} has no pictogram {pictograms.name}/{name}: draw it "
+                        "with `python scripts/make_pictograms.py` (the build does it too; "
+                        "docs/poses.md)",
+                    )
+                )
+    return errors
 
 
 def load_poses(path: Path) -> tuple[dict[str, Pose], list[RhymeError], set[str]]:

@@ -86,8 +86,6 @@ def test_the_tablet_shows_a_line_of_each_new_rhyme_with_its_picture(server: str)
             words, picture = _line_shown(tablet, client, rid)
             first = LIBRARY.rhymes[rid].lines[0]
             assert words == first.words, rid
-            assert picture is not None and f"/pictograms/{first.pose}.svg" in picture, (
-                rid,
-                picture,
-            )
+            # A movement's line shows its moving picture, a held pose's its pictogram.
+            assert picture == LIBRARY.poses[first.pose].line_picture, (rid, picture)
     assert errors == []
