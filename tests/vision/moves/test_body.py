@@ -122,10 +122,29 @@ def squat_pose(t: float) -> Skeleton:
     return skeleton(shifted(0.8 * SW * bump(t, 1.0, 2.0), UPPER))
 
 
-def march_pose(right: bool, left: bool) -> Callable[[float], Skeleton]:
+def scores(
+    cls: type[WindowRecogniser], pose: Callable[[float], Skeleton | None], seconds: float = 7.0
+) -> list[tuple[float, float]]:
+    """Each frame's time and score."""
+    rec = cls()
+    return [(i / FPS, rec.update(i / FPS, pose(i / FPS))) for i in range(int(seconds * FPS))]
+
+
+def accepted_at(cls: type[WindowRecogniser], pose: Callable[[float], Skeleton | None]) -> float:
+    """When the game's hold accepts the movement (inf: never)."""
+    rec = cls()
+    hold = HoldTimer(0.5, 0.5)
+    for i in range(int(7.0 * FPS)):
+        t = i / FPS
+        s = rec.update(t, pose(t))
+        if hold.update(t, rec.pose_id if s >= 0.5 else "none", s) not in (None, "none"):
+            return t
+    return math.inf
+
+
+def march_pose(right: bool, left: bool, period: float = 1.0) -> Callable[[float], Skeleton]:
     def pose(t: float) -> Skeleton:
         p = dict(STAND)
-        period = 1.0
         phase = (t % period) / period
         for side, on, knee, ankle, lo in (
             ("r", right, Joint.RIGHT_KNEE, Joint.RIGHT_ANKLE, 0.0),
@@ -142,10 +161,14 @@ def march_pose(right: bool, left: bool) -> Callable[[float], Skeleton]:
     return pose
 
 
-def jack_pose(feet: bool) -> Callable[[float], Skeleton]:
+def jack_pose(feet: bool, feet_jacks: int = 99) -> Callable[[float], Skeleton]:
+    """Jacks of 1.2 s from 0.5 s on (arms over the head at 1.1 s, 2.3 s, ...); the feet
+    jump apart with the arms in the first ``feet_jacks`` of them."""
+
     def pose(t: float) -> Skeleton:
         p = dict(STAND)
         k = bump((t - 0.5) % 1.2, 0.0, 1.2) if t >= 0.5 else 0.0
+        feet_now = feet and t < 0.5 + 1.2 * feet_jacks
         # Wrists from the sides (hips' height) to 1.2 shoulder widths above the neck.
         for w, e, sx in (
             (Joint.RIGHT_WRIST, Joint.RIGHT_ELBOW, -1),
@@ -155,7 +178,7 @@ def jack_pose(feet: bool) -> Callable[[float], Skeleton]:
             p[w] = (x0 + sx * 40 * k, y0 - (275 - 170 + 1.2 * SW) * k)
             xe, ye = STAND[e]
             p[e] = (xe + sx * 40 * k, ye - 110 * k)
-        if feet:
+        if feet_now:
             for a, sx in ((Joint.RIGHT_ANKLE, -1), (Joint.LEFT_ANKLE, 1)):
                 x0, y0 = STAND[a]
                 p[a] = (x0 + sx * 0.6 * SW * k, y0)
@@ -217,6 +240,40 @@ def test_jump_counts_and_squat_does_not() -> None:
     assert run(JumpRecogniser, squat_pose)[0] < 0.5
 
 
+def test_jump_with_arms_swung_up_and_feet_spread_in_the_air_counts() -> None:
+    def pose(t: float) -> Skeleton:
+        sk = jump_pose(t)
+        kp = sk.keypoints.copy()
+        air = bump(t, 1.4, 1.8)
+        # Both wrists swing 0.9 shoulder widths over the neck to take off; the ankles
+        # spread 0.5 shoulder widths each way in the air, back under the body to land.
+        neck_y = float(kp[int(Joint.NECK), 1])
+        for w in (Joint.RIGHT_WRIST, Joint.LEFT_WRIST):
+            kp[int(w), 1] += (neck_y - 0.9 * SW - kp[int(w), 1]) * bump(t, 1.2, 1.7)
+        kp[int(Joint.RIGHT_ANKLE), 0] -= 0.5 * SW * air
+        kp[int(Joint.LEFT_ANKLE), 0] += 0.5 * SW * air
+        return Skeleton(kp)
+
+    assert run(JumpRecogniser, pose)[1]
+
+
+def test_a_jumping_jack_landing_is_not_a_jump() -> None:
+    def pose(t: float) -> Skeleton:
+        # Hop once, landing with the feet 1.2 shoulder widths apart and the arms over
+        # the head, and stay so.
+        sk = jump_pose(t)
+        kp = sk.keypoints.copy()
+        k = min(1.0, max(0.0, (t - 1.3) / 0.4))
+        neck_y = float(kp[int(Joint.NECK), 1])
+        for w in (Joint.RIGHT_WRIST, Joint.LEFT_WRIST):
+            kp[int(w), 1] += (neck_y - 0.9 * SW - kp[int(w), 1]) * k
+        kp[int(Joint.RIGHT_ANKLE), 0] -= 0.6 * SW * k
+        kp[int(Joint.LEFT_ANKLE), 0] += 0.6 * SW * k
+        return Skeleton(kp)
+
+    assert not run(JumpRecogniser, pose)[1]
+
+
 def test_standing_up_from_a_bend_is_not_a_jump() -> None:
     def pose(t: float) -> Skeleton:
         # Bent low (whole body 0.8 lower) for 3 s, then up and staying up.
@@ -230,6 +287,16 @@ def test_march_both_legs_in_turn_and_not_one_knee() -> None:
     # One leg lifting (a kick, a knee bob of one side) is not marching.
     assert run(MarchRecogniser, march_pose(True, False))[0] < 0.5
     assert run(MarchRecogniser, march_pose(False, True))[0] < 0.5
+
+
+@pytest.mark.parametrize("period", [0.8, 1.0, 1.4])
+def test_march_stays_recognised_while_it_goes_on(period: float) -> None:
+    # Once the definition is met the score must not flicker under 0.5 between steps (a
+    # step leaving the window while the next is under way), at a brisk or a slow pace.
+    rows = scores(MarchRecogniser, march_pose(True, True, period))
+    first = next(t for t, s in rows if s >= 0.5)
+    assert first < 4.0
+    assert min(s for t, s in rows if t >= first) >= 0.5
 
 
 def test_march_refuses_both_knees_together() -> None:
@@ -246,6 +313,15 @@ def test_march_refuses_both_knees_together() -> None:
 def test_jumping_jacks_need_the_feet_too() -> None:
     assert run(JumpingJacksRecogniser, jack_pose(True))[1]
     assert run(JumpingJacksRecogniser, jack_pose(False))[0] < 0.5
+    # The feet jump apart with the first jack only: not twice.
+    assert run(JumpingJacksRecogniser, jack_pose(True, feet_jacks=1))[0] < 0.5
+
+
+def test_jumping_jacks_fire_with_the_second_jack() -> None:
+    # The second jack brings the arms over the head at 2.3 s: the game's hold (0.5 s)
+    # must be met by then and a little (the score rises with the second jack, it does not
+    # wait for it to end), before a movement the jack contains (arms flapping) is held.
+    assert accepted_at(JumpingJacksRecogniser, jack_pose(True)) <= 2.6
 
 
 def test_bow_and_touch_toes_are_told_by_the_hands() -> None:
@@ -297,11 +373,11 @@ def verdicts(takes: list[Take]) -> dict[str, list[tuple[str, bool]]]:
     return out
 
 
-# Measured on kinect-moves-dev: jump 17/19 (two takes with a barely visible hop), march
-# 13/36. March's takes in which the steps are
-# hardly visible (a foot lifted 1 cm or less) are not recognised; its bar is lower until
-# the definition's "feet coming off the floor" is met by them.
-RECALL_BAR = {"march": 0.30, "jump": 0.85}
+# A ratchet at what was measured on kinect-moves-dev, the issue's target being 0.90 like
+# the others: march 13/36. In most missed march takes the legs' alternation is at the
+# camera's jitter (0.01-0.03 shoulder widths, as large as what wave or clap takes show in
+# the legs), or the take (2-3 s) ends before "each knee twice" and the hold are met.
+RECALL_BAR = {"march": 0.33}
 
 
 @pytest.mark.parametrize("cls", CLASSES)

@@ -21,24 +21,35 @@ standing level (the hips' median height, the ankles' floor level), the recognise
    (a bob of the knees or a squat only lowers the hips; standing up from a chair raises
    them but leaves the feet on the floor);
 3. the hips come back down afterwards (most of the way to standing);
-4. the feet do not land wide apart with the arms over the head (that is a jumping jack,
-   which contains a jump; see "definition wording" in the report).
+4. the body does not land with the feet wide apart and the arms over the head in the same
+   frame (that is a jumping jack, which contains a jump); arms swung up to take off, or
+   feet spread in the air, are a jump's.
 
 March (what counts): walking in place, the knees lifting in turn, each at least twice,
-the feet coming off the floor, the body staying where it is. Per knee, the lift is how
-much the knee comes up toward its hip from its standing distance (the thigh swinging
-forward); the recogniser asks that each knee lifts >= 0.1 shoulder widths (foreshortened: seen from the front) at least twice
-(one knee bob, a kick or a lunge lift one knee once), that the knees lift in turn (their
-lifts are not in step: a jump or a squat bends both together), that each foot rises off
-the floor, and that the hips do not travel (walking across the room is not marching).
-Swinging the arms counts for nothing either way.
+the feet coming off the floor, the body staying where it is. The step is the difference
+of the two legs' heights (ankle and knee, the left's above the right's): it swings one
+way when the left leg lifts and the other way when the right does, and cancels the body's
+bob, which moves both legs together. The recogniser asks that this alternation swings
+>= 0.045 shoulder widths each way with each leg lifting at least twice (one knee bob, a
+kick or a lunge lift one knee once; a jump or a squat bends both together), that each
+foot rises off the floor (>= 0.06), that the body stays upright (no lunge or squat), the
+feet under it and the hands mostly below the head (climbing a ladder), and that the hips
+do not travel (walking across the room is not marching).
+Swinging the arms counts for nothing either way. The count of each leg's lifts includes
+the share of the lift under way, so a march that goes on keeps its score while its
+oldest step leaves the window and the next is still rising. A march whose steps the
+skeleton does not show (the legs' alternation at the camera's jitter, 0.01-0.03
+shoulder widths) is not recognised: nothing in the picture tells it from standing.
 
 Jumping jacks (what counts): the arms swing from the sides (wrists below the shoulders)
 to above the head (wrists >= 0.5 shoulder widths above the neck, about the top of the
 head) and back at least twice, both arms, and the feet jump apart as the arms go up and
 together as they come down: the ankles' gap opens by >= 0.5 shoulder widths at least
 twice, in step with the arms. Raising the arms alone (the letter Y, flapping, climbing)
-is not a jumping jack, nor is stepping the feet apart alone.
+is not a jumping jack, nor is stepping the feet apart alone. The count grows with the
+second jack (the share of the way up its arms and feet have come), so the score reaches
+0.5 half-way through the second jack and the game's hold ends as it completes: a jack
+contains arm flaps, and the first movement held takes the take.
 
 Bow (what counts): bending forward from the hips, the head going down toward the hips and
 knees, then coming back up; the hands stay above the knees. The lean is how much the
@@ -58,6 +69,7 @@ before and after (rising from a chair is not touching the toes).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import ClassVar
 
 import numpy as np
@@ -217,7 +229,7 @@ class JumpRecogniser(WindowRecogniser):
             took_off = landed = 0.0
         landing = ramp(min(took_off, landed), self.LANDING)
         # A jumping jack's landing: feet wide apart with the arms over the head.
-        jack = _jack_landing(window, peak)
+        jack = _jack_landing(window, peak, rise)
         not_jack = 1.0 - jack
         score = legs * airborne * landing * not_jack
         return score, {
@@ -233,16 +245,22 @@ class JumpRecogniser(WindowRecogniser):
         }
 
 
-def _jack_landing(window: FrameWindow, at: int) -> float:
+def _jack_landing(window: FrameWindow, at: int, rise: Track) -> float:
     """How much the frames around ``at`` (half a second either side) look like a jumping
-    jack: the feet apart and both arms over the head, in [0, 1]."""
+    jack's landing, in [0, 1]: in the same frame, the body down on its feet (the hips back
+    within ``JumpRecogniser.HIPS[0]`` of standing), the feet apart and both arms over the
+    head. Frame by frame, not over the half second: a jump swings the arms up to take off
+    and may spread its feet in the air, but lands with the feet under it."""
     half = max(1, int(np.searchsorted(window.t, window.t[at] + 0.5) - at))
     lo, hi = max(0, at - half), min(len(window.t), at + half + 1)
     up_r, up_l = _arms_up(window)
-    arms = float(np.nanmax(np.fmin(up_r[lo:hi], up_l[lo:hi]), initial=-np.inf))
+    arms = np.clip((np.fmin(up_r[lo:hi], up_l[lo:hi]) - ARM_DOWN) / (ARM_UP - ARM_DOWN), 0, 1)
     sep = np.abs(_x(window, Joint.LEFT_ANKLE) - _x(window, Joint.RIGHT_ANKLE))
-    opened = float(np.nanmax(sep[lo:hi], initial=-np.inf)) - _pct(sep, 10)
-    return ramp(arms, (ARM_DOWN, ARM_UP)) * ramp(opened, FEET_OPEN)
+    opened = sep[lo:hi] - _pct(sep, 10)
+    feet = np.clip((opened - FEET_OPEN[0]) / (FEET_OPEN[1] - FEET_OPEN[0]), 0, 1)
+    down = rise[lo:hi] < JumpRecogniser.HIPS[0]
+    landing = np.fmin(arms, feet)[down & np.isfinite(arms) & np.isfinite(feet)]
+    return float(landing.max()) if len(landing) else 0.0
 
 
 def _smooth(values: Track) -> Track:
@@ -255,17 +273,55 @@ def _smooth(values: Track) -> Track:
     return out
 
 
-def _turns(values: Track, level: float) -> tuple[int, int]:
+def _turns(values: Track, level: float) -> tuple[float, float]:
     """How many times the track went over ``+level`` and how many times under
     ``-level``, counting a side again only after the other side was reached (a hysteresis
-    count of the alternation: jitter around zero counts nothing)."""
-    state = np.where(values >= level, 1, np.where(values <= -level, -1, 0))
-    state = state[state != 0]
-    if not len(state):
-        return 0, 0
-    starts = np.concatenate(([True], state[1:] != state[:-1]))
-    runs = state[starts]
-    return int((runs > 0).sum()), int((runs < 0).sum())
+    count of the alternation: jitter around zero counts nothing), plus, for the side the
+    track is heading to, the share of the way from zero to its level that the step under
+    way has come (so the count does not drop by a whole step when the oldest step leaves
+    the window while the next is under way: the score stays up while the march goes on)."""
+    good = values[np.isfinite(values)]
+    state = np.where(good >= level, 1, np.where(good <= -level, -1, 0))
+    marked = np.flatnonzero(state)
+    if not len(marked):
+        return 0.0, 0.0
+    runs = state[marked]
+    starts = np.concatenate(([True], runs[1:] != runs[:-1]))
+    ups, downs = float((runs[starts] > 0).sum()), float((runs[starts] < 0).sum())
+    last = int(runs[-1])
+    # The way the track has come since it left its last side toward the other one.
+    tail = good[marked[-1] + 1 :]
+    if len(tail):
+        toward = float(np.max(-last * tail)) / level
+        share = min(max(toward, 0.0), 1.0) * 0.99
+        if last > 0:
+            downs += share
+        else:
+            ups += share
+    return ups, downs
+
+
+# The levels a step's size and a foot's rise are measured on, shoulder widths (a
+# twentieth of a centimetre's resolution is far finer than the joints' jitter).
+STEP_LEVELS = np.arange(0.01, 0.2, 0.005)
+FOOT_LEVELS = np.arange(0.01, 0.3, 0.005)
+
+
+def _largest(levels: NDArray[np.float64], holds: Callable[[float], bool]) -> float:
+    """The largest of ``levels`` (ascending) at which ``holds`` is true, 0 when none; the
+    fact must hold below a level where it holds (a count over a threshold: the higher the
+    threshold, the fewer), so a bisection finds it in a few tries."""
+    lo, hi = 0, len(levels)  # holds at every index below lo; not at hi and above
+    if not hi or not holds(float(levels[0])):
+        return 0.0
+    lo = 1
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if holds(float(levels[mid])):
+            lo = mid + 1
+        else:
+            hi = mid
+    return float(levels[lo - 1])
 
 
 class MarchRecogniser(WindowRecogniser):
@@ -320,29 +376,24 @@ class MarchRecogniser(WindowRecogniser):
         # difference: positive when the left leg is up, negative when the right is.
         diff = _smooth(((ar - al) + (kr - kl)) / 2)
         diff = diff - _pct(diff, 50)
+
         # The step's size: the largest level at which each leg still lifts twice.
-        amplitude = 0.0
-        reps = 0.0
-        for level in np.arange(0.01, 0.2, 0.005):
-            up_l, up_r = _turns(diff, float(level))
-            if min(up_l, up_r) < 1:
-                break
-            if min(up_l, up_r) >= self.REPS[1]:
-                amplitude = float(level)
-            if level <= self.LIFT[1] + 1e-9:
-                reps = float(min(up_l, up_r))
+        def twice(level: float) -> bool:
+            return min(_turns(diff, level)) >= self.REPS[1]
+
+        amplitude = _largest(STEP_LEVELS, twice)
+        reps = float(min(_turns(diff, self.LIFT[1])))
         # Each foot off the floor and down again: its ankle rising from its own floor level
         # (the ankle's lowest positions: a marching foot is down most of the time) and back,
         # the largest rise it makes so (the alternation above counts the steps).
         feet = []
         for ankle in (ar, al):
             rise = _smooth(_pct(ankle, 80) - ankle)
-            best = 0.0
-            for level in np.arange(0.01, 0.3, 0.005):
-                if swings(rise, float(level) / 3, float(level)) < 1:
-                    break
-                best = float(level)
-            feet.append(best)
+
+            def off(level: float, rise: Track = rise) -> bool:
+                return swings(rise, level / 3, level) >= 1
+
+            feet.append(_largest(FOOT_LEVELS, off))
         hips = _mid(_y(window, Joint.RIGHT_HIP), _y(window, Joint.LEFT_HIP))
         height = np.fmax(ar, al) - hips
         standing = _pct(height, 75)
@@ -377,6 +428,33 @@ class MarchRecogniser(WindowRecogniser):
         }
 
 
+def _rises(values: Track, low: float, high: float) -> float:
+    """How many times the track went from at or under ``low`` to at or over ``high`` (as
+    :func:`swings` counts them), plus the share of the way from ``low`` to ``high`` that
+    the rise under way has come: the count grows as the movement is done, so the score
+    rises with the second repetition instead of jumping when it ends, and the game's hold
+    runs while the arms go up the second time."""
+    count = 0.0
+    good = values[np.isfinite(values)]
+    # A window that opens with the track at least half-way down has seen it come from
+    # down (the window cut the start of the rise off, or the body's resting level is a
+    # little above ``low``: feet standing a little apart before the first jump).
+    armed = bool(len(good)) and float(good[0]) <= (low + high) / 2
+    top = max(low, float(good[0])) if armed else low
+    for v in good:
+        if v <= low:
+            armed, top = True, low
+        elif armed:
+            if v >= high:
+                count += 1.0
+                armed = False
+            else:
+                top = max(top, float(v))
+    if armed:
+        count += (top - low) / (high - low)
+    return count
+
+
 class JumpingJacksRecogniser(WindowRecogniser):
     """Jumping jacks: arms from the sides to over the head and feet apart, twice."""
 
@@ -394,11 +472,11 @@ class JumpingJacksRecogniser(WindowRecogniser):
         if legs == 0.0:
             return 0.0, {"legs_seen": 0.0}
         up_r, up_l = _arms_up(window)
-        arm_reps = min(swings(up_r, ARM_DOWN, ARM_UP), swings(up_l, ARM_DOWN, ARM_UP))
+        arm_reps = min(_rises(up_r, ARM_DOWN, ARM_UP), _rises(up_l, ARM_DOWN, ARM_UP))
         arms_height = np.fmin(up_r, up_l)
         sep = np.abs(_x(window, Joint.LEFT_ANKLE) - _x(window, Joint.RIGHT_ANKLE))
         closed = _pct(sep, 10)
-        feet_reps = swings(sep - closed, FEET_OPEN[0] / 2, FEET_OPEN[1])
+        feet_reps = _rises(sep - closed, FEET_OPEN[0] / 2, FEET_OPEN[1])
         opened = _robust_max(sep, 3) - closed
         reps = float(min(arm_reps, feet_reps))
         in_step = correlation(arms_height, sep)
