@@ -105,6 +105,7 @@ class Recogniser:
             static = classifier.classify(sk)
         scores = {**static.scores, **moves}
         if moves:
+            # The first of the best (MOVEMENT_CLASSES' order breaks a tie).
             best = max(moves, key=lambda k: moves[k])
             if moves[best] >= self.movement_threshold:
                 return PoseScores(best, moves[best], scores)

@@ -25,21 +25,25 @@ from server.vision.recognition.moves.body import (
 from server.vision.recognition.moves.hand import BeckonRecogniser, KnockRecogniser, WaveRecogniser
 
 MOVEMENT_CLASSES: tuple[type[MovementRecogniser], ...] = (
-    RollingHandsRecogniser,
-    WaveRecogniser,
-    ClapRecogniser,
-    FlapRecogniser,
-    SwimRecogniser,
+    JumpingJacksRecogniser,
     JumpRecogniser,
+    TouchToesRecogniser,
+    BowRecogniser,
     MarchRecogniser,
     ClimbRecogniser,
-    BeckonRecogniser,
-    JumpingJacksRecogniser,
-    BowRecogniser,
-    TouchToesRecogniser,
+    RollingHandsRecogniser,
+    SwimRecogniser,
+    FlapRecogniser,
+    ClapRecogniser,
+    WaveRecogniser,
     KnockRecogniser,
+    BeckonRecogniser,
 )
-"""Every movement recogniser, by the library's order of movements."""
+"""Every movement recogniser, in the order a tie is broken (the game's recogniser takes the
+first of the movements at the best score, server/vision/recognition/recogniser.py): the
+movement that asks more of the body first, since its definition holds the other's look
+(a jumping jack's arms flap, a toe touch passes through a bow), then both arms before one
+(the moulinet's hands pass each other as a clap's meet)."""
 
 MOVEMENT_GENERATORS: frozenset[str] = frozenset(c.generator for c in MOVEMENT_CLASSES)
 """The generator names a movement's pose entry may give (rhymes/poses.yaml)."""
