@@ -12,13 +12,20 @@ horizontal gap between the wrists (left wrist x minus right wrist x), so that
    opening again by at least :data:`CLAP_PART_SW` (the wrists sit a hand's width apart
    when the palms touch, so the valley itself may be up to :data:`CLAP_MEET_SW`);
 2. at the valley the hands are in front of the trunk (midpoint near the body's midline,
-   between above the head and the hips) and at about the same height (touching);
-3. the arms are not crossed at the valley (crossing the arms takes the gap below zero).
+   from the head down to the belly, above the hips) and at about the same height;
+3. the arms are not crossed at the valley (crossing the arms takes the gap below zero);
+4. between two meetings the hands part by a small amount: more than a hand's width
+   (:data:`CLAP_PARTED_SW`) but not wide out to the sides (:data:`CLAP_OPEN_SW`);
+5. a meeting over the head with the arms straight is a jumping jack's, not a clap's
+   (:data:`CLAP_OVERHEAD_SW`, :data:`CLAP_STRAIGHT`), and two meetings less than
+   :data:`CLAP_MIN_APART_S` apart are one.
 
 Hands held together (no valley-and-opening) or rubbed (the relative motion is vertical or
 tiny, the horizontal gap hardly changes) do not count; neither does one hand moving on its
 own: both wrists must move in the meetings (:data:`CLAP_BALANCE`). Boxing, pushing with
-both hands and arm curls keep the wrists' gap about constant or far apart.
+both hands and arm curls keep the wrists' gap about constant or far apart. A breaststroke
+brings the hands together in front and then sweeps them wide (2.5+ sw): not a clap.
+Jumping jacks meet over the head with straight arms and part down to the hips: not a clap.
 
 Flap (what counts): both arms out at the sides go up and down together at least twice, the
 hands rising to about shoulder height or above and coming down again. Each wrist's height
@@ -27,7 +34,10 @@ above its own shoulder must swing from below (:data:`FLAP_DOWN`) to about should
 the letter T held still: none counts); the two heights move together (correlation); when
 up, the wrists are out beyond the shoulders, not in front of the body or over the head
 (jumping jacks bring the hands together over the head; a two-handed push or boxing keeps
-them in front).
+them in front). A beat is a rise of :data:`FLAP_SWING_SW` or more to about shoulder
+height, wherever it starts from (small beats around the shoulders count). Wings never
+fold in front: hands together in front of the chest for more than a moment
+(:data:`FLAP_FOLDED_SHARE`) is a breaststroke or a clap, not a flap.
 
 Swim (what counts): arm strokes, at least twice, in either of two styles, the better of
 which scores:
@@ -41,7 +51,9 @@ which scores:
   other): one hand waving across the chest opens and closes the gap alone;
 - crawl: the arms in turn reach up above the head and pull back down to the hips, three
   strokes in all and each arm at least once, one arm up while the other is down (jumping
-  jacks lift both at once). Three, not two: one raise of each arm (a jump's arm swing,
+  jacks lift both at once), the straight arm going over and round: at the top the wrist
+  is out past its own shoulder (:data:`SWIM_ROUND_SW`), not straight above it as on a
+  ladder's rail. Three, not two: one raise of each arm (a jump's arm swing,
   lifting one hand then the other) makes two, and is not yet a repeated stroke.
 
 Climb (what counts): the hands take turns at being up above the head (wrist at least
@@ -49,12 +61,15 @@ Climb (what counts): the hands take turns at being up above the head (wrist at l
 each hand at least two turns (right, left, right, left: four reaches). A hand up again
 without the other having had its turn is the same reach ("in turn"). How low the other
 hand comes is not asked: a gripping hand may stay at head height (hand over hand) or pull
-down to the chest or hips. Both hands up together (jumping jacks, arms raised), one hand
-reaching alone, or hands that never rise above the head do not count. The legs are not
-looked at (they "may" lift).
+down to the chest or hips. The reaching hand goes up about above its own shoulder, the
+hands about shoulder-width apart like a ladder's rails (:data:`CLIMB_RAIL_SW`). Both hands
+up together (jumping jacks, arms raised), one hand reaching alone, or hands that never
+rise above the head do not count. The legs are not looked at (they "may" lift).
 
-In 2D from the front a crawl whose hands go above the head is the same picture as a
-ladder climb whose hands pull down to the hips: both recognisers may accept it.
+In 2D from the front a crawl whose hands go above the head looks much like a ladder
+climb whose hands pull down to the hips; what tells them apart is where the top hand is:
+above its shoulder (a rail: climb) or out past it (an arm going over and round: crawl).
+The two ramps meet so that at most one of them reaches 0.5; in between, neither fires.
 """
 
 from __future__ import annotations
@@ -85,9 +100,29 @@ CLAP_CROSSED_SW = -0.6
 # Hands meeting are at about the same height (a vertical offset under half a sw).
 CLAP_SAME_HEIGHT_SW = 0.6
 # In front of the trunk: the hands' midpoint within 0.8 sw of the neck sideways, from a
-# sw above the neck (clapping above the head) to 1.7 sw below (the belly / low hands).
+# sw above the neck (clapping above the head) to 1.0 sw below (the belly; the hips are
+# 1.0-1.3 below, where hands on the hips meet when the body twists; claps here meet no
+# lower than 0.4 sw below the neck).
 CLAP_MID_X_SW = 0.8
-CLAP_Y_RANGE_SW = (-1.2, 1.7)
+CLAP_Y_RANGE_SW = (-1.2, 1.0)
+# Part again by a small amount: between two meetings the wrists open to at most about
+# the shoulders' width (claps here open 0.4-0.9 sw); a breaststroke sweeps the hands wide
+# out to the sides (2.5-3 sw) and jumping jacks part them down to the hips (3.5+ sw).
+# Full up to 1.4 sw, nothing from 1.8 sw (wrists beyond the shoulders on both sides).
+CLAP_OPEN_SW = (1.8, 1.4)
+# ... and part: the wrists more than a hand's width apart between two meetings (palms
+# touching put them 0.3-0.5 sw apart; claps here open to 0.4 sw at least; arms crossed
+# and held, or hands held together, jitter around one gap).
+CLAP_PARTED_SW = (0.2, 0.35)
+# Two meetings closer than 0.15 s apart are one (a clap rate of over 6 Hz is faster than
+# hands can clap; it is the pose estimator's jitter on hands held overlapping).
+CLAP_MIN_APART_S = 0.15
+# Over the head with the arms straight is a jumping jack's meeting, not a clap (the
+# elbows are bent when clapping): hands' midpoint more than 0.8 sw above the neck (at the
+# crown) and the arms' straightness (shoulder-wrist chord over the arm's length) above
+# 0.8 (claps here 0.2-0.6, jumping jacks 0.85-0.95).
+CLAP_OVERHEAD_SW = 0.8
+CLAP_STRAIGHT = 0.8
 # Both wrists take part: the smaller wrist's share of the gap's changes.
 CLAP_BALANCE = (0.1, 0.25)
 # The hands close and open together, mirror-wise: the correlation of the wrists' sideways
@@ -104,6 +139,11 @@ CLAP_SIDEWAYS = (0.4, 0.7)
 # the margin for "about").
 FLAP_DOWN = -0.5
 FLAP_UP = -0.15
+# "Coming down again": a beat is a rise to FLAP_UP or above by at least this much from
+# where the wrist came down to (the old FLAP_UP - FLAP_DOWN), wherever the bottom is: a
+# small wing beat around shoulder height counts as well as one from the hips. A third of
+# a sw is a hand's length, ten times a still wrist's jitter.
+FLAP_SWING_SW = FLAP_UP - FLAP_DOWN
 # Out at the sides: when up, the wrist's outward reach past its shoulder (a straight arm
 # held out reaches 1.2 sw; a bent "wing" about half that; hands in front or over the head
 # are at or inside the shoulder).
@@ -114,20 +154,31 @@ FLAP_OUT_SHARE = (0.6, 0.85)
 # a wing beat may overshoot there for a few frames, not for most of the up time.
 FLAP_OVERHEAD_SW = 1.1
 FLAP_OVERHEAD_SHARE = (0.4, 0.2)
+# Out at the sides, never folded in front: the share of the window's frames with the
+# hands together in front of the chest (wrists' gap under a shoulder width, at chest
+# height, as SWIM_CLOSE_SW / SWIM_Y_RANGE_SW), full up to 5%, nothing from 15% (wings
+# here: never; a breaststroke's hands meet in front for 10-30% of the time).
+FLAP_FOLDED_SHARE = (0.15, 0.05)
 # Together: the two wrists' heights move as one (in turn is about -1).
 FLAP_TOGETHER = (0.3, 0.6)
 
 # --- climb ---
-# Wrist height above the neck: a reach "above the head" tops at least 0.65 sw above the
-# neck (the head's top is about 0.8 sw above the neck; the wrist of a raised hand is above
-# the crown at 0.9+, 0.65 gives margin for bent arms and small reaches).
+# Wrist height above the neck: a reach "above the head" tops at least 0.75 sw above the
+# neck (the head's top is about 0.8 sw above the neck in adults, more in children, whose
+# heads are bigger for their shoulders; the climbs here top at 0.85-1.6). Fists raised to
+# the face (boxing uppercuts, 0.7) are not above the head.
 # A hand's turn: above the head (CLIMB_HIGH) and the higher of the two by CLIMB_APART_SW
 # (a hand's length is about 0.6 sw; the next rung is a forearm up, so 0.4 keeps margin for
 # a child's short reaches while jitter between two hands held level is a few hundredths).
-CLIMB_HIGH = 0.65
+CLIMB_HIGH = 0.75
 # While one hand is up, the other is lower by at least this (sw), on most such frames.
 CLIMB_APART_SW = 0.4
 CLIMB_IN_TURN = (0.4, 0.7)
+# A ladder's rails: the reaching hand goes up about straight above its own shoulder (the
+# hands stay about shoulder-width apart). The median outward offset of the upper wrist
+# past its shoulder while reaching: full up to 0.25 sw, nothing from 0.45 sw (climbs here
+# -0.15 to 0.1; a crawl's arm goes over and round, out past the shoulder: 0.2 to 0.7).
+CLIMB_RAIL_SW = (0.25, 0.1)
 
 # --- swim ---
 # Breaststroke: hands "forward" = wrists close together in front (horizontal gap under
@@ -146,6 +197,10 @@ SWIM_CRAWL_HIGH = 0.6
 SWIM_CRAWL_LOW = -0.9
 SWIM_APART_SW = 0.5
 SWIM_IN_TURN = (0.4, 0.7)
+# Crawl: the straight arm goes over and round, so at the top the wrist is out past its
+# shoulder (see CLIMB_RAIL_SW): nothing at 0.05 sw, full from 0.25 sw. Between the two
+# ramps' ends (0.05-0.45) climb and crawl may both score; below 0.05 only climb can.
+SWIM_ROUND_SW = (0.1, 0.25)
 
 
 def _reps(count: float, needed: float) -> float:
@@ -182,10 +237,13 @@ def _valleys(values: Track, amplitude: float) -> list[int]:
 
 def _arm_tracks(window: FrameWindow) -> dict[str, Track]:
     """The tracks every arm movement uses, in sw from the neck (y down)."""
-    rw = window.relative(Joint.RIGHT_WRIST, Joint.NECK)
-    lw = window.relative(Joint.LEFT_WRIST, Joint.NECK)
-    rs = window.relative(Joint.RIGHT_SHOULDER, Joint.NECK)
-    ls = window.relative(Joint.LEFT_SHOULDER, Joint.NECK)
+    # As window.relative, with the window's shoulder width worked out once.
+    sw = window.shoulder_width()
+    neck = window.joint(Joint.NECK)
+    rw = (window.joint(Joint.RIGHT_WRIST) - neck) / sw
+    lw = (window.joint(Joint.LEFT_WRIST) - neck) / sw
+    rs = (window.joint(Joint.RIGHT_SHOULDER) - neck) / sw
+    ls = (window.joint(Joint.LEFT_SHOULDER) - neck) / sw
     return {
         "rwx": rw[:, 0],
         "rwy": rw[:, 1],
@@ -235,6 +293,10 @@ class ClapRecogniser(WindowRecogniser):
                 continue
             if not CLAP_Y_RANGE_SW[0] <= mid_y[i] <= CLAP_Y_RANGE_SW[1]:
                 continue
+            if meets and window.t[i] - window.t[meets[-1]] < CLAP_MIN_APART_S:
+                continue
+            if -mid_y[i] > CLAP_OVERHEAD_SW and _straightness(window, [i]) > CLAP_STRAIGHT:
+                continue
             meets.append(i)
         reps = float(len(meets))
         closest = max((float(gap[i]) for i in meets), default=math.nan)
@@ -251,9 +313,18 @@ class ClapRecogniser(WindowRecogniser):
         else:
             balance = mirror = sideways = 0.0
         amplitude = _opening(gap, meets)
+        if len(meets) >= 2:
+            between = gap[meets[-2] : meets[-1] + 1]
+            open_sw = float(np.nanmax(between))
+            meet_up = float(-np.nanmin(mid_y[meets]))
+            straight = _straightness(window, meets)
+        else:
+            open_sw = meet_up = straight = math.nan
         parts = {
             "count": _reps(reps, 2.0),
             "meet": ramp(closest, CLAP_MEET_SW) if meets else 0.0,
+            "small_opening": ramp(open_sw, CLAP_OPEN_SW) if meets else 0.0,
+            "parted": ramp(open_sw, CLAP_PARTED_SW) if meets else 0.0,
             "balance": ramp(balance, CLAP_BALANCE),
             "mirror": ramp(mirror, CLAP_MIRROR),
             "sideways": ramp(sideways, CLAP_SIDEWAYS),
@@ -270,7 +341,26 @@ class ClapRecogniser(WindowRecogniser):
             "balance_ratio": balance,
             "mirror_corr": mirror,
             "sideways_ratio": sideways,
+            "open_sw": open_sw,
+            "meet_up_sw": meet_up,
+            "straight": straight,
         }
+
+
+def _straightness(window: FrameWindow, at: list[int]) -> float:
+    """How straight the arms look at the frames ``at``: the shoulder-to-wrist distance
+    over the upper arm's plus the forearm's length (1 straight, lower bent or foreshortened
+    toward the camera), the median over both arms and the frames."""
+    vals = []
+    for sh, el, wr in (
+        (Joint.RIGHT_SHOULDER, Joint.RIGHT_ELBOW, Joint.RIGHT_WRIST),
+        (Joint.LEFT_SHOULDER, Joint.LEFT_ELBOW, Joint.LEFT_WRIST),
+    ):
+        s, e, w = window.joint(sh)[at], window.joint(el)[at], window.joint(wr)[at]
+        chord = np.linalg.norm(w - s, axis=1)
+        limb = np.linalg.norm(e - s, axis=1) + np.linalg.norm(w - e, axis=1)
+        vals.append(chord / np.maximum(limb, 1e-9))
+    return _nanmedian(np.concatenate(vals))
 
 
 def _path(values: Track) -> float:
@@ -314,8 +404,8 @@ class FlapRecogniser(WindowRecogniser):
         hl = tr["lsy"] - tr["lwy"]
         out_r = tr["rsx"] - tr["rwx"]  # the right arm's outside is the image's left
         out_l = tr["lwx"] - tr["lsx"]
-        beats_r = float(swings(hr, FLAP_DOWN, FLAP_UP))
-        beats_l = float(swings(hl, FLAP_DOWN, FLAP_UP))
+        beats_r = float(_beats(hr))
+        beats_l = float(_beats(hl))
         reps = min(beats_r, beats_l)
         up = (hr >= FLAP_UP) & (hl >= FLAP_UP)
         # The share of the up frames with both wrists out at the sides (jumping jacks pass
@@ -335,11 +425,21 @@ class FlapRecogniser(WindowRecogniser):
         out = min(_nanmedian(out_r[up]), _nanmedian(out_l[up])) if up.any() else math.nan
         together = correlation(hr, hl)
         amp = min(_range(hr), _range(hl))
+        gap = tr["lwx"] - tr["rwx"]
+        mid_y = (tr["lwy"] + tr["rwy"]) / 2
+        folded = float(
+            np.mean(
+                (gap < SWIM_CLOSE_SW)
+                & (mid_y >= SWIM_Y_RANGE_SW[0])
+                & (mid_y <= SWIM_Y_RANGE_SW[1])
+            )
+        )
         parts = {
             "count": _reps(reps, 2.0),
             "out": ramp(out, FLAP_OUT_SW) * ramp(out_share, FLAP_OUT_SHARE),
             "together": ramp(together, FLAP_TOGETHER),
             "at_sides": ramp(overhead, FLAP_OVERHEAD_SHARE),
+            "not_folded": ramp(folded, FLAP_FOLDED_SHARE),
         }
         score = float(np.prod(list(parts.values())))
         return score, {
@@ -352,7 +452,28 @@ class FlapRecogniser(WindowRecogniser):
             "side": _side(beats_r, beats_l),
             "out_sw": out,
             "together_corr": together,
+            "folded_share": folded,
         }
+
+
+def _beats(height: Track) -> int:
+    """Wing beats of one wrist: rises to :data:`FLAP_UP` or above by at least
+    :data:`FLAP_SWING_SW` from the lowest point since the wrist last came down by as much
+    (the first rise counts from where the window starts)."""
+    count = 0
+    armed = True  # the wrist has come down: a rise of FLAP_SWING_SW now counts
+    lo = hi = math.inf
+    for v in height[np.isfinite(height)]:
+        x = float(v)
+        if armed:
+            lo = min(lo, x)
+            if x >= FLAP_UP and x - lo >= FLAP_SWING_SW:
+                count, armed, hi = count + 1, False, x
+        else:
+            hi = max(hi, x)
+            if hi - x >= FLAP_SWING_SW:
+                armed, lo = True, x
+    return count
 
 
 def _range(values: Track) -> float:
@@ -361,6 +482,19 @@ def _range(values: Track) -> float:
     if not len(good):
         return 0.0
     return float(np.percentile(good, 95) - np.percentile(good, 5))
+
+
+def _reach_out(tr: dict[str, Track], high: float, apart: float) -> float:
+    """The median outward offset (sw) of the upper wrist past its own shoulder on the
+    frames where one wrist is at least ``high`` above the neck and ``apart`` above the
+    other (NaN when there is no such frame)."""
+    ur, ul = -tr["rwy"], -tr["lwy"]
+    r_up = (ur >= high) & (ur - ul >= apart)
+    l_up = (ul >= high) & (ul - ur >= apart)
+    out = np.concatenate(
+        [(tr["rsx"] - tr["rwx"])[r_up], (tr["lwx"] - tr["lsx"])[l_up]]
+    )  # the right arm's outside is the image's left
+    return _nanmedian(out)
 
 
 def _in_turn(up_a: Track, up_b: Track, high: float, apart: float) -> float:
@@ -402,10 +536,12 @@ class SwimRecogniser(WindowRecogniser):
         strokes_l = float(swings(ul, SWIM_CRAWL_LOW, SWIM_CRAWL_HIGH))
         strokes_c = strokes_r + strokes_l
         in_turn = _in_turn(ur, ul, SWIM_CRAWL_HIGH, SWIM_APART_SW)
+        round_out = _reach_out(tr, SWIM_CRAWL_HIGH, SWIM_APART_SW)
         crawl = (
             _reps(strokes_c, 3.0)
             * _reps(min(strokes_r, strokes_l), 1.0)
             * ramp(in_turn, SWIM_IN_TURN)
+            * ramp(round_out, SWIM_ROUND_SW)
         )
         crawl_wins = crawl > breast
         score = max(breast, crawl)
@@ -413,6 +549,8 @@ class SwimRecogniser(WindowRecogniser):
             "breaststroke": breast,
             "crawl": crawl,
             "in_turn": ramp(in_turn, SWIM_IN_TURN),
+            "round": ramp(round_out, SWIM_ROUND_SW),
+            "reach_out_sw": round_out,
             "reps": strokes_c if crawl_wins else strokes_b,
             "reps_needed": 3.0 if crawl_wins else 2.0,
             "both_ratio": both,
@@ -452,9 +590,11 @@ class ClimbRecogniser(WindowRecogniser):
             reach_r = reach_l = 0.0
         reps = min(reach_r, reach_l)
         in_turn = _in_turn(ur, ul, CLIMB_HIGH, CLIMB_APART_SW)
+        rail = _reach_out(tr, CLIMB_HIGH, CLIMB_APART_SW)
         parts = {
             "count": _reps(reps, 2.0),
             "in_turn": ramp(in_turn, CLIMB_IN_TURN),
+            "on_rails": ramp(rail, CLIMB_RAIL_SW),
         }
         score = float(np.prod(list(parts.values())))
         return score, {
@@ -466,4 +606,5 @@ class ClimbRecogniser(WindowRecogniser):
             "hz": (reach_r + reach_l) / window.span if window.span > 0 else 0.0,
             "side": _side(reach_r, reach_l),
             "in_turn_share": in_turn,
+            "reach_out_sw": rail,
         }
