@@ -187,7 +187,7 @@ poses:
       finger: R
   wave:
     labels: {fr: "Coucou", en: "Wave"}
-    definition: "One hand raised (the wrist above the elbow, the hand at shoulder height or higher) swings from side to side at least twice, either hand or both; a hand held up still, or moved once, does not count."
+    definition: "One hand raised (the wrist above the elbow, at shoulder height or higher) swings from side to side, left-right-left at least (three sweeps), either hand or both; a hand held up still, moved once, or rapped back and forth in small quick raps (a knock) does not count."
     kind: movement
     mirror_ok: true
     generator: wave
@@ -202,7 +202,7 @@ poses:
         - {t: 3.3, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.9, RShoulderRoll: -0.35, RElbowYaw: 1.6, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 1.0}}
   clap:
     labels: {fr: "Bravo", en: "Clap"}
-    definition: "Both hands meet in front of the body and part again at least twice within about three seconds, at any height in front of the trunk; hands held together or rubbed do not count."
+    definition: "Both hands meet in front of the body, between the belly and the face, and part again by a little (not out to the sides), at least twice within about three seconds; hands held together or rubbed, or straight arms swung together over the head, do not count."
     kind: movement
     mirror_ok: true
     generator: clap
@@ -217,7 +217,7 @@ poses:
         - {t: 3.1, angles: {LShoulderPitch: 0.5, LShoulderRoll: 0.45, LElbowYaw: -1.4, LElbowRoll: -0.6, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.5, RShoulderRoll: -0.45, RElbowYaw: 1.4, RElbowRoll: 0.6, RWristYaw: -0.0, RHand: 1.0}}
   flap:
     labels: {fr: "Vole comme un oiseau", en: "Fly like a bird"}
-    definition: "Both arms out at the sides, going up and down together at least twice like wings, the hands rising to about shoulder height or above and coming down again; one arm alone does not count."
+    definition: "Both arms out at the sides, going up and down together at least twice like wings, the hands rising to about shoulder height and coming down again, never folding together in front; one arm alone, or the arms swung over the head, does not count."
     kind: movement
     mirror_ok: true
     generator: flap
@@ -232,7 +232,7 @@ poses:
         - {t: 4.0, angles: {LShoulderPitch: 1.4, LShoulderRoll: 0.45, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.4, RShoulderRoll: -0.45, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0}}
   swim:
     labels: {fr: "Nage", en: "Swim"}
-    definition: "Arm strokes as if swimming, standing: the hands reach forward or up and pull back or sweep out to the sides, at least twice, both arms together (breaststroke) or in turn (crawl)."
+    definition: "Arm strokes as if swimming, standing, at least twice: both hands together reaching forward and sweeping wide out to the sides (breaststroke), or each straight arm in turn going up over the head and round, out past its shoulder, down to the hip (crawl)."
     kind: movement
     mirror_ok: true
     generator: swim
@@ -250,7 +250,7 @@ poses:
         - {t: 6.6, angles: {LShoulderPitch: 0.25, LShoulderRoll: 0.05, LElbowYaw: -1.3, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 0.25, RShoulderRoll: -0.05, RElbowYaw: 1.3, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0}}
   jump:
     labels: {fr: "Saute", en: "Jump"}
-    definition: "The whole body springs up and comes down: both feet leave the floor, the hips rising clearly above where they stood, at least once; a bob of the knees with the feet down, or a squat, does not count."
+    definition: "The whole body springs up and comes down: both feet leave the floor, the hips rising clearly above where they stood, at least once (the arms may swing up); a bob of the knees with the feet down, a squat, or a landing feet apart with the arms up (a jumping jack) does not count."
     kind: movement
     mirror_ok: true
     generator: jump
@@ -263,7 +263,7 @@ poses:
         - {t: 5.2, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, KneePitch: 0.0, HipPitch: 0.0}}
   march:
     labels: {fr: "Marche sur place", en: "March"}
-    definition: "Walking in place: the knees lift in turn, each at least twice, the feet coming off the floor and down again, the body staying where it is; swinging the arms alone does not count."
+    definition: "Walking in place: the knees lift in turn, each at least twice, each foot clearly leaving the floor (a few centimetres) and coming down, the body upright where it is and the hands below the head; a shuffle with the feet hardly lifting, or swinging the arms alone, does not count."
     kind: movement
     mirror_ok: true
     generator: march
@@ -278,7 +278,7 @@ poses:
         - {t: 4.1, angles: {LShoulderPitch: 0.7, LShoulderRoll: 0.15, LElbowYaw: -1.2, LElbowRoll: -1.0, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.8, RShoulderRoll: -0.15, RElbowYaw: 1.2, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 0.3}}
   climb:
     labels: {fr: "Grimpe à l'échelle", en: "Climb the ladder"}
-    definition: "Climbing an imaginary ladder: the hands reach up in turn above the head, each at least twice, the other hand lower meanwhile; the knees may lift in turn too."
+    definition: "Climbing an imaginary ladder: the hands take turns reaching up above the head, each straight above its own shoulder like holding a ladder's rails, at least twice each, the other hand lower meanwhile; the knees may lift in turn too."
     kind: movement
     mirror_ok: true
     generator: climb
@@ -292,7 +292,7 @@ poses:
         - {t: 4.95, angles: {LShoulderPitch: -0.1, LShoulderRoll: 0.15, LElbowYaw: -1.0, LElbowRoll: -1.2, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -1.2, RShoulderRoll: -0.15, RElbowYaw: 1.0, RElbowRoll: 0.3, RWristYaw: -0.0, RHand: 0.3}}
   beckon:
     labels: {fr: "Viens ici", en: "Come here"}
-    definition: "Come here: one hand in front of the body, the forearm or fingers drawn in toward the body and out again at least twice; a hand pushed away (stop) or pointing does not count."
+    definition: "Come here: one hand held out in front at chest or waist height, palm up, the forearm drawn in toward the body and out again at least three times, pivoting at the elbow; a hand raised at the shoulder, pushed out (stop), pointing, or the whole arm pushed and pulled does not count."
     kind: movement
     mirror_ok: true
     generator: beckon
@@ -307,7 +307,7 @@ poses:
         - {t: 3.7, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 0.6, RShoulderRoll: -0.2, RElbowYaw: 1.8, RElbowRoll: 0.4, RWristYaw: 1.2, RHand: 1.0}}
   jumping_jacks:
     labels: {fr: "Saut en étoile", en: "Jumping jacks"}
-    definition: "The arms swing from the sides up above the head and back down at least twice, the feet jumping apart as the arms go up and together as they come down."
+    definition: "The arms swing from the sides up above the head and back down at least twice, the feet jumping apart as the arms go up and together as they come down; the arms alone, the feet still, do not count."
     kind: movement
     mirror_ok: true
     generator: jumping_jacks
@@ -320,7 +320,7 @@ poses:
         - {t: 4.8, angles: {LShoulderPitch: 1.45, LShoulderRoll: 0.3, LElbowYaw: -1.2, LElbowRoll: -0.1, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.45, RShoulderRoll: -0.3, RElbowYaw: 1.2, RElbowRoll: 0.1, RWristYaw: -0.0, RHand: 1.0, KneePitch: 0.0}}
   bow:
     labels: {fr: "Révérence", en: "Bow"}
-    definition: "Bending forward from the hips, the head and shoulders going down clearly toward the knees, then coming back up; the hands stay above the knees (reaching lower is touching the toes)."
+    definition: "Bending forward from the hips, the head and shoulders going down clearly toward the knees, then coming back up; the hands stay above the knees (reaching lower is touching the toes) and the feet stay on the floor."
     kind: movement
     mirror_ok: true
     generator: bow
@@ -331,7 +331,7 @@ poses:
         - {t: 3.6, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, HipPitch: 0.0, HeadPitch: -0.1}}
   touch_toes:
     labels: {fr: "Touche tes pieds", en: "Touch your toes"}
-    definition: "Bending down until one hand or both reach below the knees (the shins, the feet or the floor), the legs straight or bent, then standing up again."
+    definition: "Bending forward and down until one hand or both reach below the knees (the shins, the feet or the floor), the legs straight or bent, then standing up again; a lunge or a crouch with the back upright, or a jump's crouch, does not count."
     kind: movement
     mirror_ok: true
     generator: touch_toes
@@ -342,7 +342,7 @@ poses:
         - {t: 4.0, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, HipPitch: 0.0, KneePitch: 0.0, HeadPitch: -0.1}}
   knock:
     labels: {fr: "Toc toc", en: "Knock"}
-    definition: "Knocking on a door: one hand raised in front of the body at about shoulder or head height, rapping forward and back at least three times in quick succession, either hand."
+    definition: "Knocking on a door: one fist raised in front at about shoulder or head height, rapping forward and back in small quick raps (about 2 to 6 a second), at least three, either hand; a hand pushed out and held, pointing, or a slow or wide swing does not count."
     kind: movement
     mirror_ok: true
     generator: knock
