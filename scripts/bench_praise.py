@@ -122,6 +122,7 @@ class ScriptedChild(SkeletonSource):
     poses: dict[str, list[list[Skeleton]]]
     fps: float
     delay_s: float
+    continuous: frozenset[str] = frozenset()  # labels whose takes are every frame in order
     target: str | None = None
     window_opened: float | None = None
     frames: list[tuple[float, str]] = field(default_factory=list)
@@ -147,7 +148,13 @@ class ScriptedChild(SkeletonSource):
             shown = str(self.target)
         if self._playing is None or self._playing[0] != shown:  # the next take of the pose
             takes = self._takes.setdefault(shown, itertools.cycle(self.poses[shown]))
-            self._playing = shown, itertools.cycle(next(takes))
+            take = next(takes)
+            if shown not in self.continuous:
+                # A held pose's recorded frames are seconds apart (kinect-poses-dev keeps a
+                # few frames of each take): each is shown for a second, as someone holding
+                # still, not as arms jumping between them 30 times a second.
+                take = [sk for sk in take for _ in range(round(self.fps))]
+            self._playing = shown, itertools.cycle(take)
         self.frames.append((t, shown))
         return t, [next(self._playing[1])]
 
@@ -224,7 +231,8 @@ async def play(args: argparse.Namespace, folder: Path) -> None:
         poses = {"none": poses["none"], **take_recordings(MOVES_DIR)}
         rhyme = MOVES_RHYME
         rhymes_dir = moves_library(folder, sorted(m for m in poses if m != "none"))
-    child = ScriptedChild(poses, args.fps, args.delay)
+    moving = frozenset(m for m in poses if m != "none") if args.moves else frozenset()
+    child = ScriptedChild(poses, args.fps, args.delay, moving)
     skipped: list[str] = []
     recorder = Recorder(child)
 
