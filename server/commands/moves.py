@@ -9,7 +9,9 @@ window, hold time and confidence threshold of a session (server/game/session/set
 from __future__ import annotations
 
 import argparse
+import functools
 import json
+import os
 from typing import Any
 
 from server.game.session.settings import SessionSettings
@@ -37,11 +39,13 @@ def evaluate_moves(args: argparse.Namespace, classifier: PoseClassifier) -> int:
         for name in ("response_window_s", "hold_s", "confidence_threshold")
     )
     ev = evaluate_takes(
-        lambda: Recogniser(classifier),
+        functools.partial(Recogniser, classifier),
         takes,
         window_s=window_s,
         hold_s=hold_s,
         threshold=threshold,
+        # Each take is judged alone: the cores share them.
+        workers=len(os.sched_getaffinity(0)),
     )
     figures: dict[str, Any] = {
         "model": str(args.model),

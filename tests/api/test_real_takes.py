@@ -50,14 +50,26 @@ def _rhymes_with_a_line_of(tmp_path: Path, pose: str) -> Path:
     return rhymes
 
 
+def _looped(take: Take, start: int) -> Take:
+    """The take as the looping replay camera shows it from its frame ``start`` on."""
+    n = len(take.frames)
+    count = int(WINDOW_S * take.fps) + 1
+    frames = [take.frames[(start + i) % n] for i in range(count)]
+    return Take(take.path, take.label, take.fps, frames, take.info)
+
+
 def _accepted_take(label: str, answered: str) -> Take:
-    """The first take of ``label`` the offline evaluation answers ``answered``."""
+    """The first take of ``label`` the offline evaluation answers ``answered`` wherever the
+    replay camera's loop is when the line's window opens (from its first frame, a third and
+    two thirds of the way in): the camera starts with the app, not with the line."""
     recogniser = Recogniser(load_classifier("mains-en-lair"))
     for path in sorted((MOVES_DEV / label).glob("*.json")):
         take = read_take(path)
-        if answer(recogniser, take, window_s=WINDOW_S).label == answered:
+        starts = [0, len(take.frames) // 3, 2 * len(take.frames) // 3]
+        looped = [_looped(take, k) for k in starts]
+        if all(answer(recogniser, t, window_s=WINDOW_S).label == answered for t in looped):
             return take
-    raise AssertionError(f"no take of {label} is answered {answered}")
+    raise AssertionError(f"no take of {label} is answered {answered} from every start")
 
 
 def _first_trial(tmp_path: Path, take: Take, pose: str) -> dict[str, Any]:

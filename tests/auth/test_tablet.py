@@ -19,10 +19,10 @@ def test_an_unpaired_screen_is_told_so(anonymous: TestClient) -> None:
     page = anonymous.get("/tablet")
     assert page.status_code == 403
     # In the clinic's language, with what to do: the pairing address on the Account page.
-    said = {"fr": "pas encore reliée", "en": "not paired"}[
-        services_of(anonymous).manager.default_language()
-    ]
-    assert said in page.text and "Account" in page.text
+    language = services_of(anonymous).manager.default_language()
+    said = {"fr": "pas encore reliée", "en": "not paired"}[language]
+    where = {"fr": "« compte »", "en": "Account"}[language]
+    assert said in page.text and where in page.text
     assert anonymous.get("/tablet?pair=guess").status_code == 403
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 from pathlib import Path
 
@@ -10,8 +11,12 @@ import pytest
 
 from server.cli import main
 from server.paths import SHARED_DATA_DIR
+from server.vision.recognition.classifier import load_classifier
+from server.vision.recognition.move_evaluation import evaluate_takes
+from server.vision.recognition.recogniser import Recogniser
 from server.vision.synthetic.clips import Sequence
 from server.vision.synthetic.sequences import drum, rolling_hands
+from server.vision.takes import read_takes
 
 MOVES_DEV = SHARED_DATA_DIR / "kinect-moves-dev"
 
@@ -88,3 +93,14 @@ def test_evaluate_reads_the_real_takes_format(
     assert main(["evaluate", "--data", str(tmp_path), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["takes"] == 2 and out["moves"]["wave"]["takes"] == 1
+
+
+def test_the_takes_shared_among_processes_get_the_same_answers(takes: Path) -> None:
+    classifier = load_classifier("mains-en-lair")
+    every = read_takes(takes)
+    alone = evaluate_takes(functools.partial(Recogniser, classifier), every)
+    shared = evaluate_takes(functools.partial(Recogniser, classifier), every, workers=2)
+    assert [(a.take.path, a.label, a.at_s) for a in shared.answers] == [
+        (a.take.path, a.label, a.at_s) for a in alone.answers
+    ]
+    assert shared.to_dict() == alone.to_dict()

@@ -188,7 +188,9 @@ def test_the_child_sees_whose_turn_it_is_the_praise_and_the_end(
         assert box is not None  # centred, with what to do
         assert abs(box["x"] + box["width"] / 2 - TABLET["width"] / 2) < 2
         assert abs(box["y"] + box["height"] / 2 - TABLET["height"] / 2) < 2
-        assert "Account" in stranger.locator("#unpaired").inner_text()
+        # What to do, in the clinic's language: the pairing address on the Account page.
+        where = {"fr": "« compte »", "en": "Account"}[stranger.get_attribute("html", "lang") or ""]
+        assert where in stranger.locator("#unpaired").inner_text()
         _shot(stranger, "unpaired")
 
         tablet = _paired_tablet(browser, server, client)

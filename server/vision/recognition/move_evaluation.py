@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -142,6 +143,21 @@ class MoveEvaluation:
         }
 
 
+def _answers(
+    make_recogniser: Callable[[], Recogniser],
+    takes: list[Take],
+    window_s: float,
+    hold_s: float,
+    threshold: float,
+) -> tuple[list[Answer], list[str]]:
+    recogniser = make_recogniser()
+    answers = [
+        answer(recogniser, take, window_s=window_s, hold_s=hold_s, threshold=threshold)
+        for take in takes
+    ]
+    return answers, [m.pose_id for m in recogniser.movements]
+
+
 def evaluate_takes(
     make_recogniser: Callable[[], Recogniser],
     takes: Iterable[Take],
@@ -149,12 +165,32 @@ def evaluate_takes(
     window_s: float = 8.0,
     hold_s: float = 0.5,
     threshold: float = 0.5,
+    workers: int = 1,
 ) -> MoveEvaluation:
-    """Play every take through one recogniser (reset between takes) and gather answers."""
-    recogniser = make_recogniser()
-    answers = [
-        answer(recogniser, take, window_s=window_s, hold_s=hold_s, threshold=threshold)
-        for take in takes
-    ]
-    movements = [m.pose_id for m in recogniser.movements]
-    return MoveEvaluation(answers, movements)
+    """Play every take through a recogniser (reset between takes) and gather answers.
+
+    Args:
+        make_recogniser: makes the recogniser (with ``workers`` > 1, a picklable callable:
+            each process makes its own).
+        workers: processes to share the takes among (each take is judged alone, so the
+            answers do not depend on how they are shared).
+    """
+    takes = list(takes)
+    if workers <= 1 or len(takes) < 2:
+        answers, movements = _answers(make_recogniser, takes, window_s, hold_s, threshold)
+        return MoveEvaluation(answers, movements)
+    shares = [takes[i::workers] for i in range(workers)]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        done = list(
+            pool.map(
+                _answers,
+                [make_recogniser] * workers,
+                shares,
+                [window_s] * workers,
+                [hold_s] * workers,
+                [threshold] * workers,
+            )
+        )
+    # Back in the takes' order: share i holds takes i, i + workers, ...
+    answers = [done[i % workers][0][i // workers] for i in range(len(takes))]
+    return MoveEvaluation(answers, done[0][1])
