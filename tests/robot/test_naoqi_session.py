@@ -22,7 +22,7 @@ from server.library.loading import RhymeLibrary, load_library  # noqa: E402
 from server.paths import RHYMES_DIR  # noqa: E402
 from server.robot.backends.naoqi.robot import NaoqiRobot  # noqa: E402
 from server.robot.worker import RobotWorker  # noqa: E402
-from server.safety.envelope import JOINT_LIMITS  # noqa: E402
+from server.safety.envelope import JOINT_LIMITS, PEAK_TO_MEAN, speed_cap  # noqa: E402
 from server.vision.observation import PoseObservation  # noqa: E402
 from server.vision.recognition.classifier import PoseScores  # noqa: E402
 from tests.robot.fakenaoqi import FakeNaoqi, robot_for  # noqa: E402
@@ -153,6 +153,42 @@ def test_a_whole_session_plays_on_the_robot(fake: FakeNaoqi) -> None:
     assert [c for c in calls if c in ending][-2:] == list(ending)
     last_kill = len(calls) - 1 - calls[::-1].index("ALMotion.killAll")
     assert last_kill < calls.index("ALMotion.rest", last_kill), "cut before the rest"
+
+
+@pytest.mark.parametrize("rhyme_id", ["jack-be-nimble", "tourne-petit-moulin"])
+def test_a_rhyme_of_movements_plays_on_the_robot_every_call_within_limits(
+    fake: FakeNaoqi, rhyme_id: str
+) -> None:
+    """Two rhymes of the repertoire (whole-body movements in English, arm movements in
+    French) played whole on Pepper over qi: each line's gesture within the joint limits
+    and, eased, under the speed cap."""
+    library = load_library(RHYMES_DIR)
+    rhyme = library.rhyme(rhyme_id)
+
+    async def main() -> None:
+        async with Game(fake, library, rhyme_id) as game:
+            await game.session.start()
+            await game.until(lambda: game.session.status == "ended", 90.0)
+            records = game.trials.list(game.session.session_id)
+            assert [r.pose_id for r in records] == [line.pose for line in rhyme.lines]
+
+    asyncio.run(main())
+    said = [c["args"][0] for c in fake.calls("ALTextToSpeech.say")]
+    for line in rhyme.lines:
+        assert any(line.words in s for s in said), line.words
+    moves = fake.calls("ALMotion.angleInterpolation")
+    assert len(moves) >= len(rhyme.lines)
+    for move in moves:
+        names, angles, times, _ = move["args"]
+        for joint, keys, stamps in zip(names, angles, times, strict=True):
+            low, high = JOINT_LIMITS[joint]
+            assert all(low - TOL <= a <= high + TOL for a in keys), (rhyme_id, joint)
+            here, t0 = None, 0.0
+            for angle, t in zip(keys, stamps, strict=True):
+                if here is not None:
+                    peak = PEAK_TO_MEAN * abs(angle - here) / (t - t0)
+                    assert peak <= speed_cap(joint) * (1 + 1e-3), (rhyme_id, joint, peak)
+                here, t0 = angle, t
 
 
 def test_losing_the_robot_pauses_within_a_second_and_the_session_goes_on_when_resumed(

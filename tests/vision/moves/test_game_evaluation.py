@@ -20,9 +20,14 @@ from server.vision.recognition.recogniser import Recogniser
 from server.vision.takes import read_takes
 
 MOVES_DEV = SHARED_DATA_DIR / "kinect-moves-dev"
-pytestmark = pytest.mark.skipif(
-    not MOVES_DEV.is_dir(), reason=f"{MOVES_DEV} is absent (shared data not mounted)"
-)
+pytestmark = [
+    pytest.mark.skipif(
+        not MOVES_DEV.is_dir(), reason=f"{MOVES_DEV} is absent (shared data not mounted)"
+    ),
+    # The evaluation plays 430 takes through every recogniser: 90 s on an idle core, over
+    # three minutes with the suite's other worker busy beside it.
+    pytest.mark.timeout(900),
+]
 GOAL_RECALL, GOAL_FALSE = 0.90, 0.05
 # Floors below the goal: (recall in all, recall of the worst subject), a little under what
 # was measured on 2026-12-25 (in all: touch_toes 0.90, march 0.36, climb 0.70, swim 0.80,
