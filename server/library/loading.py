@@ -16,6 +16,7 @@ from server.library.files import RhymeError
 from server.library.gestures import GESTURES_FILE, Gesture, load_gestures
 from server.library.poses import PICTOGRAM_URL, POSES_FILE, Pose, load_pose_file
 from server.library.rhymes import RHYME_FILE, Line, Recognisable, Rhyme, load_rhyme
+from server.library.timing import Timed, speech_duration_s, timed_to_words
 
 logger = logging.getLogger(__name__)
 
@@ -110,6 +111,17 @@ class RhymeLibrary:
     def gesture_for(self, line: Line) -> Gesture:
         """The line's own gesture, or its pose's."""
         return line.gesture or self.poses[line.pose].gesture
+
+    def timed_line(self, rhyme: Rhyme, line: Line) -> Timed:
+        """The line's gesture timed to its words: its recording's span, or the words said by
+        text-to-speech (a recording of unknown length leaves the gesture as written)."""
+        audio = self.audio_for(rhyme, line)
+        if audio is None:
+            words_s = speech_duration_s(line.words)
+        else:
+            _, start_s, end_s = audio
+            words_s = end_s - (start_s or 0.0) if end_s is not None else 0.0
+        return timed_to_words(self.gesture_for(line), words_s)
 
     def picture_url(self, rhyme: Rhyme, line: Line) -> str:
         """URL of the line's picture: its own file under /rhymes/<id>/, or its pose's (a

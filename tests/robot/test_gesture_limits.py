@@ -1,4 +1,4 @@
-"""Every gesture of every shipped rhyme stays within Pepper's joint limits and speed cap.
+"""Every gesture of every shipped rhyme, as written and timed to its words, stays within Pepper's joint limits and speed cap.
 
 The cap bounds the peak joint speed on the robot: the plan sent to ``angleInterpolation``
 stretches any segment whose eased peak (1.5x its mean, see
@@ -25,6 +25,8 @@ def shipped_gestures() -> list[tuple[str, Gesture]]:
     for rid, rhyme in library.rhymes.items():
         for i, line in enumerate(rhyme.lines):
             found.append((f"{rid} line {i + 1}", library.gesture_for(line)))
+            # and as the robot plays it, timed to the words
+            found.append((f"{rid} line {i + 1} timed", library.timed_line(rhyme, line).gesture))
     return found
 
 

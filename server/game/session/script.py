@@ -240,15 +240,17 @@ class LineScript:
 
     async def _demonstrate(self, line: Line, speed: float) -> None:
         ctx = self._ctx
-        gesture = ctx.library.gesture_for(line)
+        timed = ctx.library.timed_line(ctx.rhyme, line)
         started = ctx.clock.now()
-        await ctx.robot.perform_gesture(gesture, speed)
+        await ctx.robot.perform_gesture(timed.gesture, speed)
+        if timed.words_at_s > 0:  # a movement's reach first, then the words over its cycles
+            await ctx.clock.sleep(timed.words_at_s / speed)
         audio = ctx.library.audio_for(ctx.rhyme, line)
         if audio is not None:
             await ctx.robot.play_audio(*audio)
         else:
             await ctx.say(line.words, ctx.rhyme.language)
-        remaining = gesture.duration_s / speed + MODEL_HOLD_S - (ctx.clock.now() - started)
+        remaining = timed.duration_s / speed + MODEL_HOLD_S - (ctx.clock.now() - started)
         if remaining > 0:
             await ctx.clock.sleep(remaining)
         await ctx.robot.rest()

@@ -222,11 +222,6 @@ def check_speed(speed: float) -> float:
     return speed
 
 
-def speech_duration_s(text: str, chars_per_s: float = 12.0) -> float:
-    """How long saying ``text`` takes, roughly: a slow, clear voice for children."""
-    return 0.4 + len(text) / chars_per_s
-
-
 def rhyme_audio_name(path: Path) -> str:
     """``<rhyme id>/<path inside the rhyme's folder>`` of a rhyme's sound file (posix).
 

@@ -33,11 +33,11 @@ from server.devices.pepper.session import (
     wait_future,
 )
 from server.library.gestures import Gesture
+from server.library.timing import speech_duration_s
 from server.robot.backends.base import (
     UNREACHABLE,
     StopReport,
     rhyme_audio_name,
-    speech_duration_s,
 )
 from server.robot.backends.naoqi.motion import MotionPlan, plan_gesture, plan_move
 from server.robot.head import HEAD_JOINTS, check_pose, fraction_max_speed

@@ -21,12 +21,12 @@ from urllib.parse import quote
 from server.devices.errors import RobotError
 from server.events import Publish
 from server.library.gestures import Gesture
+from server.library.timing import speech_duration_s
 from server.robot.backends.base import (
     UNREACHABLE,
     StopReport,
     check_speed,
     rhyme_audio_name,
-    speech_duration_s,
 )
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, check_pose
 from server.safety.envelope import check_turn
