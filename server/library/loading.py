@@ -94,7 +94,7 @@ class RhymeLibrary:
     def listing(self, rhyme: Rhyme) -> dict[str, Any]:
         """The rhyme as ``comptine rhymes list --json`` gives it (the contract other tools
         read): ``id``, ``title``, ``language``, ``source`` (where its text comes from),
-        ``level`` (:meth:`level`, 1 to 3) and its ``lines``, each with its ``words``,
+        ``level`` (:meth:`level`, 1 to 3), ``shown_s`` (:meth:`shown_s`) and its ``lines``, each with its ``words``,
         ``pose`` (the gesture's id) and ``kind`` (``static`` or ``movement``)."""
         return {
             "id": rhyme.id,
@@ -102,6 +102,7 @@ class RhymeLibrary:
             "language": rhyme.language,
             "source": rhyme.source,
             "level": self.level(rhyme),
+            "shown_s": round(self.shown_s(rhyme), 1),
             "lines": [
                 {"words": line.words, "pose": line.pose, "kind": self.poses[line.pose].kind}
                 for line in rhyme.lines
@@ -112,16 +113,28 @@ class RhymeLibrary:
         """The line's own gesture, or its pose's."""
         return line.gesture or self.poses[line.pose].gesture
 
-    def timed_line(self, rhyme: Rhyme, line: Line) -> Timed:
-        """The line's gesture timed to its words: its recording's span, or the words said by
-        text-to-speech (a recording of unknown length leaves the gesture as written)."""
+    def words_s(self, rhyme: Rhyme, line: Line) -> float:
+        """How long the line's words last: its recording's span, or the words said by
+        text-to-speech; 0 for a recording of unknown length."""
         audio = self.audio_for(rhyme, line)
         if audio is None:
-            words_s = speech_duration_s(line.words)
-        else:
-            _, start_s, end_s = audio
-            words_s = end_s - (start_s or 0.0) if end_s is not None else 0.0
-        return timed_to_words(self.gesture_for(line), words_s)
+            return speech_duration_s(line.words)
+        _, start_s, end_s = audio
+        return end_s - (start_s or 0.0) if end_s is not None else 0.0
+
+    def timed_line(self, rhyme: Rhyme, line: Line) -> Timed:
+        """The line's gesture timed to its words (:func:`~server.library.timing.timed_to_words`;
+        a recording of unknown length leaves the gesture as written)."""
+        return timed_to_words(self.gesture_for(line), self.words_s(rhyme, line))
+
+    def shown_s(self, rhyme: Rhyme) -> float:
+        """Seconds the robot takes to sing and show every line once: the demonstrations
+        alone, without the child's turns, the praise or the prompts."""
+        total = 0.0
+        for line in rhyme.lines:
+            timed = self.timed_line(rhyme, line)
+            total += max(timed.duration_s, timed.words_at_s + self.words_s(rhyme, line))
+        return total
 
     def picture_url(self, rhyme: Rhyme, line: Line) -> str:
         """URL of the line's picture: its own file under /rhymes/<id>/, or its pose's (a

@@ -15,6 +15,7 @@ from typing import Any
 from sqlalchemy import ColumnElement, and_, inspect, or_, select
 from sqlalchemy.orm import Session
 
+from server.game.trials.score import SCORED_OUTCOMES
 from server.store.engine import get_row
 from server.store.models import Base, Child, ClassifierModel, PoseSample, SessionRow, TrialRow
 
@@ -69,6 +70,18 @@ def trials_by_session(db: Session, session_ids: list[str]) -> dict[str, list[Tri
         for row in rows:
             found[row.session_id].append(row)
     return found
+
+
+def child_scored_gestures(db: Session, child_id: int) -> set[str]:
+    """The gestures the child has been scored on in any session (a trial with a scored
+    outcome: a skipped line or an ended window leaves a gesture unmet)."""
+    query = (
+        select(TrialRow.pose_id)
+        .join(SessionRow, SessionRow.id == TrialRow.session_id)
+        .where(child_sessions_clause(child_id), TrialRow.outcome.in_(SCORED_OUTCOMES))
+        .distinct()
+    )
+    return set(db.scalars(query))
 
 
 def child_codes(db: Session, child_ids: Iterable[int]) -> dict[int, str]:

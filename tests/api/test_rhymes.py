@@ -10,7 +10,8 @@ import pytest
 from fastapi.testclient import TestClient
 
 from server.paths import RHYMES_DIR
-from tests.conftest import fast_settings, open_client
+from tests.conftest import fast_settings, open_client, services_of
+from tests.reports.helpers import DAY_A, add_session
 
 
 def test_the_shipped_rhymes_are_listed(client: TestClient) -> None:
@@ -87,3 +88,53 @@ def test_a_broken_rhyme_is_refused_alone_and_says_why(broken_client: TestClient)
     create = broken_client.post("/api/sessions", json={"child_name": "Sam", "rhyme_id": "hands-up"})
     assert create.status_code == 422 and "refused" in create.json()["detail"]
     assert broken_client.get("/api/health").json()["refused_rhymes"] == 1
+
+
+def test_the_rhymes_say_what_a_child_has_met_and_whether_they_speak_its_language(
+    client: TestClient,
+) -> None:
+    made = client.post("/api/children", json={"display_name": "Amy", "preferred_language": "en"})
+    child_id = made.json()["id"]
+    fresh = {r["id"]: r for r in client.get(f"/api/rhymes?child_id={child_id}").json()}
+    assert fresh["pat-a-cake"]["for_child"] == {
+        "child_id": child_id,
+        "language": "en",
+        "language_matches": True,
+        "met_gestures": [],
+        "new_gestures": fresh["pat-a-cake"]["gestures"],
+    }
+    assert fresh["mains-en-lair"]["for_child"]["language_matches"] is False
+    # Scored on hands up and hands on head (a skipped line meets nothing).
+    with services_of(client).store.sessions() as db:
+        add_session(
+            db,
+            "s-met",
+            child_id,
+            DAY_A,
+            [
+                ("hands_up", 0, "independent_correct", 1.0),
+                ("hands_on_head", 2, "no_response", None),
+                ("arms_crossed", 0, "skipped", None),
+            ],
+        )
+        db.commit()
+    rhymes = {r["id"]: r for r in client.get(f"/api/rhymes?child_id={child_id}").json()}
+    fit = rhymes["mains-en-lair"]["for_child"]
+    assert fit["met_gestures"] == ["hands_up", "hands_on_head"]
+    assert "arms_crossed" in fit["new_gestures"] and "hands_up" not in fit["new_gestures"]
+    assert rhymes["head-shoulders"]["for_child"]["met_gestures"] == ["hands_on_head", "hands_up"]
+    # Without a child nothing is said of one; an unknown child is a 404 saying so.
+    assert all(r["for_child"] is None for r in client.get("/api/rhymes").json())
+    missing = client.get("/api/rhymes?child_id=999")
+    assert missing.status_code == 404 and "no child 999" in missing.json()["detail"]
+    assert client.get("/api/rhymes?child_id=0").status_code == 422
+
+
+def test_each_rhyme_says_how_long_the_robot_takes_to_sing_it(client: TestClient) -> None:
+    poses = {p["id"]: p for p in client.get("/api/poses").json()}
+    for summary in client.get("/api/rhymes").json():
+        lines = client.get(f"/api/rhymes/{summary['id']}").json()["lines"]
+        # Every line's gesture is shown whole, and no line is sped up: never shorter.
+        written = sum(poses[line["pose_id"]]["gesture"]["keyframes"][-1]["t"] for line in lines)
+        assert written <= summary["shown_s"] + 0.1, summary["id"]
+        assert summary["shown_s"] < written + 3.0 * len(lines), "about a line's words more"

@@ -41,6 +41,12 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
 
 
 def test_the_set_up_form_offers_every_rhyme_with_its_facts(server: str) -> None:
+    with admin_client(server) as client:
+        made = client.post(
+            "/api/children", json={"display_name": "Amy", "preferred_language": "en"}
+        )
+        assert made.status_code == 201, made.text
+        child_id = str(made.json()["id"])
     with chromium() as browser:
         page, errors = laptop_in(browser, server, csp=True)
         values = page.eval_on_selector_all(
@@ -51,7 +57,20 @@ def test_the_set_up_form_offers_every_rhyme_with_its_facts(server: str) -> None:
             page.select_option("#rhyme-select", rid)
             facts = page.locator("#rhyme-facts").inner_text()
             assert str(len(LIBRARY.rhymes[rid].lines)) in facts, (rid, facts)
+            assert f"level {LIBRARY.level(LIBRARY.rhymes[rid])} of 3" in facts, (rid, facts)
+            assert "sung and shown in about " in facts
+            source = page.locator("#rhyme-source").inner_text()
+            assert source == f"Text: {LIBRARY.rhymes[rid].source}"
+        # A child on record: which gestures would be new, and a French rhyme for an English
+        # speaker said before Start.
+        page.wait_for_selector(f"#child-select option[value='{child_id}']", state="attached")
+        page.select_option("#child-select", child_id)
         page.select_option("#rhyme-select", "tourne-petit-moulin")
+        page.wait_for_function(
+            "() => document.getElementById('rhyme-facts').textContent.includes(' new to Amy')"
+        )
+        warning = page.locator("#rhyme-warning")
+        assert warning.is_visible() and "Amy's language is en" in warning.inner_text()
         screenshot(page, "setup-form-repertoire")
     assert errors == []
 

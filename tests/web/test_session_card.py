@@ -36,7 +36,8 @@ def test_the_card_names_the_rhyme_and_shows_the_childs_notes(paced_server: str) 
         page.wait_for_function(
             "() => document.getElementById('rhyme-facts').textContent.includes(' new to Noé')"
         )
-        assert facts.inner_text().startswith("8 lines · 1 movement: Hands up, Hands on head, ")
+        assert facts.inner_text().startswith("8 lines · 1 movement · level 2 of 3 · sung and ")
+        assert ": Hands up, Hands on head, " in facts.inner_text()
         assert "8 new to Noé: Hands up, " in facts.inner_text()  # no trial of any of them yet
         page.click("#start-session")
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)

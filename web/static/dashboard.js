@@ -91,21 +91,26 @@ function fillLanguages() {
 }
 
 // What the picked rhyme asks of the child before it is chosen: how long it is, how many of
-// its lines are movements, and its gestures by name.
+// its lines are movements, its gestures by name, its level and how long the robot takes to
+// sing it; for a child on record, which of its gestures would be new to them.
 function showRhymeFacts(rhyme) {
   if (!rhyme) {
     $("rhyme-facts").textContent = "";
+    $("rhyme-source").textContent = "";
     return;
   }
   // Each word on its own line: the catalogue's gathering misses a call inside another's.
   const lines = ngettext("{n} line", "{n} lines", rhyme.line_count);
   const movements = ngettext("{n} movement", "{n} movements", rhyme.movement_count || 0);
   const gestures = (rhyme.gestures || []).map(poseLabel).join(", ");
-  let text = _("{lines} · {movements}: {gestures}", { lines, movements, gestures });
+  const level = _("level {level} of 3", { level: rhyme.level });
+  const sung = _("sung and shown in about {seconds} s", { seconds: Math.round(rhyme.shown_s || 0) });
+  let text = _("{lines} · {movements} · {level} · {sung}: {gestures}", { lines, movements, level, sung, gestures });
   const child = ui.children && ui.children.get($("setup").child_id.value);
-  const met = child && ui.met.get(String(child.id));
-  if (met) {
-    const fresh = (rhyme.gestures || []).filter((id) => !met.has(id));
+  const fits = child && ui.fits.get(String(child.id));
+  const fit = fits && fits.get(rhyme.id);
+  if (fit) {
+    const fresh = fit.new_gestures;
     const newToChild = fresh.length
       ? ngettext("{n} new to {child}: {gestures}.", "{n} new to {child}: {gestures}.", fresh.length,
         { child: child.display_name, gestures: fresh.map(poseLabel).join(", ") })
@@ -113,6 +118,7 @@ function showRhymeFacts(rhyme) {
     text = _("{facts}. {new}", { facts: text, new: newToChild });
   }
   $("rhyme-facts").textContent = text;
+  $("rhyme-source").textContent = _("Text: {source}", { source: rhyme.source });
 }
 
 // A language by its own name ("Français"), as every language menu names it; its code where the
@@ -197,18 +203,18 @@ $("child-select").addEventListener("change", () => {
   form.response_window_s.value = timing("response_window_s");
   form.hold_s.value = timing("hold_s");
   fillLanguages(); // the child's own language where the rhyme has it, a warning where not
-  loadMetGestures(form.child_id.value);
+  loadFits(form.child_id.value);
 });
 
-// The gestures a child has been scored on before, by child id (their report's poses): the
-// form names the picked rhyme's gestures that would be new to them.
-ui.met = new Map();
+// Each rhyme against a child, by child id then rhyme id (GET /api/rhymes?child_id=): the
+// gestures they have been scored on before, so the form names the ones that would be new.
+ui.fits = new Map();
 
-async function loadMetGestures(childId) {
-  if (!childId || ui.met.has(childId)) return;
+async function loadFits(childId) {
+  if (!childId || ui.fits.has(childId)) return;
   try {
-    const report = await api("GET", `/api/children/${childId}/report`);
-    ui.met.set(childId, new Set(report.poses.filter((p) => p.scored > 0).map((p) => p.pose_id)));
+    const rhymes = await api("GET", `/api/rhymes?child_id=${encodeURIComponent(childId)}`);
+    ui.fits.set(childId, new Map(rhymes.map((r) => [r.id, r.for_child])));
   } catch {
     return; // the facts say nothing of it; the form works as before
   }

@@ -8,6 +8,20 @@ from server.library.files import RhymeError
 from server.library.loading import RhymeLibrary
 
 
+class ChildFit(BaseModel):
+    """A rhyme against one child: their language and the gestures they have met."""
+
+    child_id: int
+    language: str | None = Field(description="the child's language (None: not set)")
+    language_matches: bool | None = Field(
+        description="whether the rhyme is sung in the child's language (None: not set)"
+    )
+    met_gestures: list[str] = Field(
+        description="its gestures the child has been scored on before, in the rhyme's order"
+    )
+    new_gestures: list[str] = Field(description="its gestures the child has not met yet")
+
+
 class RhymeSummary(BaseModel):
     """One playable rhyme."""
 
@@ -26,6 +40,13 @@ class RhymeSummary(BaseModel):
         "whole-body one (RhymeLibrary.level)",
     )
     source: str = Field(description="where its text comes from and why it is free to use")
+    shown_s: float = Field(
+        description="seconds the robot takes to sing and show every line once, without "
+        "the child's turns"
+    )
+    for_child: ChildFit | None = Field(
+        None, description="the rhyme against the child asked for with ?child_id="
+    )
 
 
 class LineOut(BaseModel):
