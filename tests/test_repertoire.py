@@ -195,7 +195,8 @@ def test_rhymes_list_json_gives_each_rhyme_its_fields(
     listed = json.loads(capsys.readouterr().out)
     assert [r["id"] for r in listed] == list(library.rhymes)
     for entry in listed:
-        assert set(entry) == {"id", "title", "language", "source", "level", "lines"}
+        assert set(entry) == {"id", "title", "language", "source", "level", "shown_s", "lines"}
+        assert entry["shown_s"] > 0
         rhyme = library.rhyme(entry["id"])
         assert (entry["title"], entry["language"], entry["source"]) == (
             rhyme.title,
