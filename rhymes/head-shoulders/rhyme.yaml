@@ -3,8 +3,9 @@
 title: Head, Shoulders, Knees and Toes
 language: en
 source: >-
-  Traditional English action song, anonymous (no known author), sung to a folk tune;
-  public domain as a traditional text. Adapted for the game: one part of the body a line,
+  Traditional English action song, anonymous (no known author), documented as early as
+  1912 (The Children's Friend, September 1912) and sung to the tune of "There Is a Tavern
+  in the Town" (printed in 1883); public domain as a traditional text. Adapted for the game: one part of the body a line,
   "eyes and ears and mouth and nose" made into a finger on the lips, a last line added.
 intro: "Hello {name}! Shall we sing Head, Shoulders, Knees and Toes? Watch me."
 outro: "All done, {name}. Thank you, you played so well! Goodbye!"
