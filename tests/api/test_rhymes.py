@@ -105,7 +105,9 @@ def test_the_rhymes_say_what_a_child_has_met_and_whether_they_speak_its_language
     }
     assert fresh["mains-en-lair"]["for_child"]["language_matches"] is False
     # Scored on hands up and hands on head (a skipped line meets nothing).
-    with services_of(client).store.sessions() as db:
+    store = services_of(client).store
+    assert store is not None
+    with store.sessions() as db:
         add_session(
             db,
             "s-met",
