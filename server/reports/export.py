@@ -52,6 +52,8 @@ CSV_HEADER = (
     "attention",
     "first_outcome",
     "verdict_changes",
+    "start_rung",
+    "delay_s",
 )
 # A trial's verdict changes share a cell, oldest first: "when by: from>to (reason)".
 CHANGE_SEPARATOR = " | "
@@ -118,6 +120,8 @@ def _csv(
                 text_cell(ATTENTION_SEPARATOR.join(trial.attention or ())),
                 text_cell(trial.override_from),
                 text_cell(CHANGE_SEPARATOR.join(_change_text(c) for c in trial.changes or ())),
+                trial.start_rung,
+                _number(trial.delay_s, 1),
             )
         )
     return out.getvalue()

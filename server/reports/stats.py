@@ -57,6 +57,8 @@ class TrialLine:
     fix: str | None = None
     attention: tuple[str, ...] = ()
     visit: int = 1
+    start_rung: int = 0  # where the trial started on the ladder (prompts faded)
+    delay_s: float = 0.0  # the time delay before that first prompt
     # Each change of the verdict (VerdictChange as JSON), oldest first.
     changes: tuple[dict[str, Any], ...] = ()
 
@@ -187,6 +189,8 @@ _ROW_FIELDS = (
     "cause",
     "similarity",
     "fix",
+    "start_rung",
+    "delay_s",
 )
 
 

@@ -91,6 +91,8 @@ def session_json(
                 "pose_label": labels.get(t.pose_id, t.pose_id),
                 "prompt_level": t.prompt_level,
                 "prompt": prompt_level_name(t.prompt_level, language),
+                "start_rung": t.start_rung,
+                "delay_s": t.delay_s,
                 "outcome": t.outcome,
                 "outcome_code": OUTCOME_SYMBOLS.get(t.outcome, t.outcome),
                 "outcome_label": word(t.outcome, language),

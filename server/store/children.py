@@ -18,6 +18,7 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, sessionmaker
 
 from server.store.access import Viewer, sees_child
+from server.store.criteria import CriterionSetting, change_criterion, current_versions
 from server.store.engine import get_row
 from server.store.models import Child, SessionRow
 
@@ -69,6 +70,8 @@ class ChildRecord:
         session_count: stored sessions filed under this child.
         last_session_at: when the latest of them was created, if any.
         owner_id: the therapist who added the child (None: shared by admins only).
+        mastery_criterion: the version of the mastery criterion chosen last (None: never
+            chosen, the default holds; server/reports/mastery.py).
 
     The API answers with it as it is (server/api/routes/children.py).
     """
@@ -85,6 +88,7 @@ class ChildRecord:
     session_count: int = 0
     last_session_at: datetime | None = None
     owner_id: int | None = None
+    mastery_criterion: str | None = None
 
 
 def new_code() -> str:
@@ -92,13 +96,17 @@ def new_code() -> str:
     return "C-" + "".join(secrets.choice(CODE_ALPHABET) for _ in range(CODE_LENGTH))
 
 
-# What a record counts across sessions; its other fields are the row's, name for name.
-_COUNTED = frozenset({"session_count", "last_session_at"})
+# What a record reads from other rows; its other fields are the child's, name for name.
+_COUNTED = frozenset({"session_count", "last_session_at", "mastery_criterion"})
 
 
-def _record(child: Child, count: int = 0, last: datetime | None = None) -> ChildRecord:
+def _record(
+    child: Child, count: int = 0, last: datetime | None = None, criterion: str | None = None
+) -> ChildRecord:
     same = {f.name: getattr(child, f.name) for f in fields(ChildRecord) if f.name not in _COUNTED}
-    return ChildRecord(session_count=count, last_session_at=last, **same)
+    return ChildRecord(
+        session_count=count, last_session_at=last, mastery_criterion=criterion, **same
+    )
 
 
 def _code_taken(db: Session, code: str, *, besides: int | None = None) -> bool:
@@ -175,7 +183,8 @@ def list_children(sessions: sessionmaker[Session], viewer: Viewer = None) -> lis
     with sessions() as db:
         children = list(db.scalars(query))
         counts = _counts(db, [c.id for c in children])
-        return [_record(c, *counts.get(c.id, (0, None))) for c in children]
+        criteria = current_versions(db, [c.id for c in children])
+        return [_record(c, *counts.get(c.id, (0, None)), criteria.get(c.id)) for c in children]
 
 
 def get_child(sessions: sessionmaker[Session], child_id: int) -> ChildRecord:
@@ -186,7 +195,8 @@ def get_child(sessions: sessionmaker[Session], child_id: int) -> ChildRecord:
     """
     with sessions() as db:
         child = get_row(db, Child, child_id)
-        return _record(child, *_counts(db, [child_id]).get(child_id, (0, None)))
+        counted = _counts(db, [child_id]).get(child_id, (0, None))
+        return _record(child, *counted, current_versions(db, [child_id]).get(child_id))
 
 
 def child_exists(sessions: sessionmaker[Session], child_id: int) -> bool:
@@ -203,7 +213,12 @@ def child_name(sessions: sessionmaker[Session], child_id: int) -> str | None:
 
 
 def update_child(
-    sessions: sessionmaker[Session], child_id: int, changes: dict[str, Any]
+    sessions: sessionmaker[Session],
+    child_id: int,
+    changes: dict[str, Any],
+    *,
+    criterion: CriterionSetting | None = None,
+    by: str = "",
 ) -> ChildRecord:
     """Change some of a child's fields (a None clears an optional one).
 
@@ -211,6 +226,9 @@ def update_child(
         sessions: the store's session factory.
         child_id: the child.
         changes: ``code`` and any of :data:`EDITABLE`; fields left out are kept.
+        criterion: the mastery criterion from now on (None: unchanged), kept with its date
+            in the criterion's history (server/store/criteria.py), in the same transaction.
+        by: who makes the change (the therapist's name, kept with a change of criterion).
 
     Returns:
         The child as stored now.
@@ -230,6 +248,8 @@ def update_child(
             for name in EDITABLE:
                 if name in changes:
                     setattr(child, name, changes[name])
+            if criterion is not None:
+                change_criterion(db, child_id, criterion, by=by)
             db.flush()
     except IntegrityError:
         raise DuplicateCode(str(changes.get("code"))) from None

@@ -25,9 +25,11 @@ from server.store.instances import DEAD_AFTER_S, UNFINISHED
 from server.store.models import (
     Child,
     ClassifierModel,
+    MasteryCriterionRow,
     PoseSample,
     ServerInstance,
     SessionRow,
+    TargetOverrideRow,
     TrialRow,
     utcnow,
 )
@@ -71,6 +73,8 @@ class Erased:
     trials: int
     pose_samples: int
     classifier_models: int
+    mastery_criteria: int = 0
+    target_overrides: int = 0
 
 
 def remaining(db: Session, child_id: int) -> dict[str, int]:
@@ -86,11 +90,14 @@ def remaining(db: Session, child_id: int) -> dict[str, int]:
         "trials": count(TrialRow, TrialRow.session_id.in_(session_ids)),
         "pose_samples": count(PoseSample, PoseSample.child_id == child_id),
         "classifier_models": count(ClassifierModel, ClassifierModel.child_id == child_id),
+        "mastery_criteria": count(MasteryCriterionRow, MasteryCriterionRow.child_id == child_id),
+        "target_overrides": count(TargetOverrideRow, TargetOverrideRow.child_id == child_id),
     }
 
 
 def erase_child(sessions: SessionFactory, child_id: int) -> Erased:
-    """Delete a child, their sessions, trials, pose samples and classifier models.
+    """Delete a child, their sessions, trials, pose samples, classifier models, criterion
+    changes and overrides of their targets.
 
     Args:
         sessions: the store's session factory.
@@ -113,6 +120,12 @@ def erase_child(sessions: SessionFactory, child_id: int) -> Erased:
         trials = db.execute(delete(TrialRow).where(TrialRow.session_id.in_(session_ids)))
         samples = db.execute(delete(PoseSample).where(PoseSample.child_id == child_id))
         models = db.execute(delete(ClassifierModel).where(ClassifierModel.child_id == child_id))
+        criteria = db.execute(
+            delete(MasteryCriterionRow).where(MasteryCriterionRow.child_id == child_id)
+        )
+        overrides = db.execute(
+            delete(TargetOverrideRow).where(TargetOverrideRow.child_id == child_id)
+        )
         # What other rows point at these sessions lets go of them (the foreign keys' SET NULL).
         db.execute(
             update(PoseSample).where(PoseSample.session_id.in_(session_ids)).values(session_id=None)
@@ -133,6 +146,8 @@ def erase_child(sessions: SessionFactory, child_id: int) -> Erased:
             trials=trials.rowcount,  # type: ignore[attr-defined]
             pose_samples=samples.rowcount,  # type: ignore[attr-defined]
             classifier_models=models.rowcount,  # type: ignore[attr-defined]
+            mastery_criteria=criteria.rowcount,  # type: ignore[attr-defined]
+            target_overrides=overrides.rowcount,  # type: ignore[attr-defined]
         )
     logger.info("child %s erased: %s", child_id, erased)
     _checkpoint(sessions)

@@ -25,6 +25,7 @@ from sqlalchemy import (
     Text,
     TypeDecorator,
     UniqueConstraint,
+    text,
 )
 from sqlalchemy.engine import Dialect
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
@@ -292,6 +293,10 @@ class TrialRow(Base):
     line_index: Mapped[int]
     pose_id: Mapped[str] = mapped_column(String(40))
     prompt_level: Mapped[int]
+    # Where the trial started on the ladder and the time delay before that first prompt
+    # (0 and 0 for trials stored before prompts were faded: they all started independent).
+    start_rung: Mapped[int] = mapped_column(Integer, default=0, server_default=text("0"))
+    delay_s: Mapped[float] = mapped_column(default=0.0, server_default=text("0"))
     outcome: Mapped[str] = mapped_column(String(24))
     latency_s: Mapped[float | None]
     confidence: Mapped[float | None]
@@ -340,3 +345,40 @@ class ClassifierModel(Base):
     )
     active: Mapped[bool] = mapped_column(default=False)
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class MasteryCriterionRow(Base):
+    """A change of a child's mastery criterion: which held from when, chosen by whom.
+
+    A child without a row is on the default (server/reports/mastery.py). The figures are
+    kept with the version's name, so a report reads what was chosen even if a preset of
+    that name changes later.
+    """
+
+    __tablename__ = "mastery_criteria"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    child_id: Mapped[int] = mapped_column(ForeignKey("children.id", ondelete="CASCADE"), index=True)
+    version: Mapped[str] = mapped_column(String(16), doc="the criterion's name, e.g. 90%-4-3")
+    share: Mapped[float] = mapped_column(doc="least share of a session's trials independent")
+    min_trials: Mapped[int] = mapped_column(Integer, doc="least scored trials in a session")
+    sessions: Mapped[int] = mapped_column(Integer, doc="consecutive sessions that must meet both")
+    changed_at: Mapped[datetime] = mapped_column(default=utcnow, doc="from when it holds")
+    changed_by: Mapped[str] = mapped_column(String(120), doc="the therapist's name")
+
+
+class TargetOverrideRow(Base):
+    """A therapist's override of a target's computed status, with a reason: a record of its
+    own beside the trials the status is computed from (server/reports/overrides.py)."""
+
+    __tablename__ = "target_overrides"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    child_id: Mapped[int] = mapped_column(ForeignKey("children.id", ondelete="CASCADE"), index=True)
+    gesture: Mapped[str] = mapped_column(String(40))
+    status: Mapped[str] = mapped_column(String(16), doc="the status the therapist set")
+    reason: Mapped[str] = mapped_column(Text)
+    made_at: Mapped[datetime] = mapped_column(default=utcnow)
+    made_by: Mapped[str] = mapped_column(String(120), doc="the therapist's name")
+    withdrawn_at: Mapped[datetime | None]
+    withdrawn_by: Mapped[str | None] = mapped_column(String(120))

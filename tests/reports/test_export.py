@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
-from datetime import UTC, datetime
+from datetime import UTC, datetime, timedelta
 
 from server.reports.export import (
     CSV_HEADER,
@@ -15,7 +15,7 @@ from server.reports.export import (
     session_trials_csv,
 )
 from server.store import Store
-from tests.reports.helpers import SESSION_A, SESSION_B, seed
+from tests.reports.helpers import DAY_B, SESSION_A, SESSION_B, add_session, seed
 
 LABELS = {"hands_up": "Mains en l'air", "hands_on_head": "Sur la tête"}
 
@@ -45,6 +45,31 @@ def test_the_child_sheet_has_one_row_per_trial_with_the_sheet_symbols(store: Sto
     assert rows[1]["target_label"] == "Sur la tête" and rows[1]["prompt"] == "gestural"
     assert rows[3]["overridden_by"] == "Dr Martin" and rows[3]["latency_s"] == ""
     assert rows[2]["target_label"] == "hands_on_shoulders"  # no label known: the id
+
+
+def test_the_sheet_says_where_each_trial_started_on_the_ladder(store: Store) -> None:
+    """Prompts faded across sessions: the start rung and the delay before the first prompt
+    are the sheet's last columns (older trials: started independent, no delay)."""
+    seeded = seed(store.sessions)
+    with store.sessions() as db:
+        add_session(
+            db,
+            "sess-faded",
+            seeded.child_id,
+            DAY_B + timedelta(days=7),
+            [
+                ("hands_up", 0, "independent_correct", 1.5),
+                ("hands_on_head", 2, "prompted_correct", 2.0),
+            ],
+            details=[{"start_rung": 1, "delay_s": 2.0}, {"start_rung": 2, "delay_s": 0.0}],
+        )
+        db.commit()
+        rows = _rows(session_trials_csv(db, "sess-faded", LABELS))
+        older = _rows(session_trials_csv(db, "sess-b", LABELS))
+    assert [(r["start_rung"], r["delay_s"]) for r in rows] == [("1", "2.0"), ("2", "0.0")]
+    assert rows[0]["outcome"] == "independent_correct", "answered within the delay"
+    assert {(r["start_rung"], r["delay_s"]) for r in older} == {("0", "0.0")}
+    assert CSV_HEADER[-2:] == ("start_rung", "delay_s")
 
 
 def test_the_session_sheet_holds_that_session_only(store: Store) -> None:

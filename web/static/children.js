@@ -84,6 +84,7 @@ function startEdit(child) {
   $("form-error").textContent = "";
   render();
   loadShares(child.id);
+  Programme.show(child);
   form.elements.display_name.focus();
 }
 
@@ -156,6 +157,7 @@ function stopEdit() {
   $("save-child").textContent = _("Add child");
   $("cancel-edit").hidden = true;
   sharing.hidden = true;
+  Programme.hide();
   render();
 }
 

@@ -18,6 +18,7 @@ from server.api.refusal import Refusal
 from server.api.schemas.children import ChildCreate, ChildUpdate
 from server.deps import DbDep
 from server.i18n.catalogue import N_
+from server.reports.mastery import PRESETS, setting_of
 from server.store.children import (
     ChildRecord,
     DuplicateCode,
@@ -65,10 +66,14 @@ def get_one(child_id: Id, db: DbDep) -> Any:
 
 
 @router.patch("/{child_id}", response_model=ChildRecord, responses=NOT_FOUND | CONFLICT)
-def update(child_id: Id, body: ChildUpdate, db: DbDep) -> Any:
-    """Change a child's name, code, notes or settings (null clears an optional setting)."""
+def update(child_id: Id, body: ChildUpdate, db: DbDep, me: TherapistDep) -> Any:
+    """Change a child's name, code, notes or settings (null clears an optional setting); a
+    new mastery criterion is kept with its date and your name."""
+    changes = body.changes()
+    version = changes.pop("mastery_criterion", None)
+    criterion = setting_of(PRESETS[str(version)]) if version is not None else None
     try:
-        return update_child(db, child_id, body.changes())
+        return update_child(db, child_id, changes, criterion=criterion, by=me.name)
     except KeyError:
         raise Refusal(404, N_("no child {child_id}"), child_id=child_id) from None
     except DuplicateCode as exc:

@@ -33,6 +33,7 @@ from server.game.trials.records import TrialRecord
 from server.i18n.catalogue import N_
 from server.library.loading import RhymeLibrary
 from server.pages.hub import private_view
+from server.reports.start_points import proposed_start_points
 from server.snapshot import Snapshot
 from server.store import Store
 from server.store.children import ChildRecord, get_child
@@ -145,6 +146,13 @@ async def create_session(
     # The child's row is read off the loop: this route is async (sessions live on the loop).
     child = await asyncio.to_thread(_child, body, store, me)
     settings = _settings(body, library, defaults, child)
+    if body.start_points is None and child is not None and store is not None:
+        # Where each gesture starts, faded from the child's history (a database read).
+        gestures = [line.pose for line in library.rhyme(settings.rhyme_id).lines]
+        proposed = await asyncio.to_thread(
+            proposed_start_points, store.sessions, child.id, gestures, settings.prompt_rungs
+        )
+        settings = settings.model_copy(update={"start_points": proposed})
     check_child_classifier(classifiers, library, settings)
     mine = settings.model_copy(update={"therapist_id": me.therapist_id})
     # The session's row is written on the store's writer thread; the child may be erased

@@ -8,6 +8,8 @@ from typing import Annotated
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
+from server.reports.mastery import PRESETS
+
 logger = logging.getLogger(__name__)
 
 # A child in therapy was born within this many years; an older year is a typing mistake.
@@ -24,6 +26,19 @@ def _plausible_birth_year(year: int | None) -> int | None:
 
 
 BirthYear = Annotated[int | None, AfterValidator(_plausible_birth_year)]
+
+
+def _preset(version: str | None) -> str | None:
+    if version is not None and version not in PRESETS:
+        raise ValueError(f"no criterion {version}: choose one of {', '.join(PRESETS)}")
+    return version
+
+
+CriterionVersion = Annotated[
+    str | None,
+    AfterValidator(_preset),
+    Field(description=f"the mastery criterion from now on, one of {', '.join(PRESETS)}"),
+]
 Code = Annotated[
     str,
     Field(
@@ -77,10 +92,13 @@ class ChildUpdate(BaseModel):
     preferred_language: Language = None
     response_window_s: Window = None
     hold_s: Hold = None
+    # A change is kept with its date (server/store/criteria.py): never cleared, only changed.
+    mastery_criterion: CriterionVersion = None
 
     def changes(self) -> dict[str, object]:
-        """The fields the request set; a null name, code or notes means "unchanged"."""
-        required = {"code", "display_name", "notes"}
+        """The fields the request set; a null name, code, notes or criterion means
+        "unchanged"."""
+        required = {"code", "display_name", "notes", "mastery_criterion"}
         return {
             name: value
             for name, value in self.model_dump(exclude_unset=True).items()

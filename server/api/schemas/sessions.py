@@ -7,7 +7,9 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from server.api.schemas.robot import Stopped
+from server.game.prompting.fading import StartPoint
 from server.game.prompting.prompts import rungs_description
+from server.game.session.settings import PoseKey
 from server.snapshot import Snapshot
 
 Outcome = Literal["independent_correct", "prompted_correct", "incorrect", "no_response", "skipped"]
@@ -47,6 +49,14 @@ class SessionCreate(BaseModel):
         default=None,
         description="the robot may turn on the spot toward a child whose attention dropped "
         "(at most 20° a turn, 45° in all); off by default",
+    )
+
+    start_points: dict[PoseKey, StartPoint] | None = Field(
+        default=None,
+        max_length=64,
+        description="per gesture id: the rung its trials start at and the time delay before "
+        "that first prompt; left out, a child on record gets those their history proposes "
+        "(prompts faded across sessions), anyone else starts every gesture independent",
     )
 
     @model_validator(mode="after")

@@ -233,6 +233,8 @@ class SessionContext:
             line_index=state.line_index,
             pose_id=self.rhyme.lines[state.line_index].pose,
             prompt_level=state.rung,
+            start_rung=trial.start_rung,
+            delay_s=trial.delay_s,
             outcome=outcome,
             latency_s=latency_s,
             confidence=None if confidence is None else round(confidence, 3),

@@ -23,6 +23,7 @@ import asyncio
 import logging
 from collections.abc import Callable
 from contextlib import suppress
+from dataclasses import replace
 
 from server.game.prompting.causes import Finding, WindowAnalysis
 from server.game.prompting.judge import ResponseJudge, Verdict
@@ -151,32 +152,31 @@ class LineScript:
     async def _play_line(self) -> None:
         ctx, state = self._ctx, self._ctx.state
         line = ctx.rhyme.lines[state.line_index]
+        first: PromptStep | None = None
         if state.trial is None:
             state.trial = TrialDraft(state.trial_count, ctx.clock.wall())
+            start = ctx.settings.start_point(line.pose)
+            if start.rung > 0:
+                state.trial.start_rung, state.trial.delay_s = start.rung, start.delay_s
+                first = await self._before_first_prompt(line, start.delay_s)
+                if first is None:
+                    return  # answered on their own within the delay
+                state.rung = start.rung
         recalled: set[int] = set()  # rungs at which a child facing away was called back
         coach: Finding | None = None
         while True:
-            step = coached(
+            step = first or coached(
                 ladder_step(state.rung),
                 coach,
                 fix_text=self._fix_text(coach),
                 encourage=phrase("encourage", ctx.language, name=ctx.settings.child_name),
             )
+            first = None
             await self._present(step, line)
             verdict = await self._respond(line)
             trial = state.trial
             if verdict is not None and verdict.kind == "correct":
-                analysis, self._analysis = self._analysis, None
-                _keep_likeness(trial, analysis.best if analysis is not None else None)
-                independent = state.rung == 0
-                latency = round(max(0.0, ctx.trial_clock.elapsed(verdict.onset_t)), 3)
-                ctx.record(
-                    "independent_correct" if independent else "prompted_correct",
-                    latency,
-                    verdict.confidence,
-                    response_pose=verdict.label,
-                )
-                state.pending_praise = ctx.praise(strong=independent)
+                self._record_correct(verdict)
                 return
             if verdict is not None:
                 trial.failure, trial.response_pose = "incorrect", verdict.label
@@ -191,6 +191,39 @@ class LineScript:
                 ctx.record(trial.failure, None, trial.best_confidence)
                 return
             state.rung += 1
+
+    async def _before_first_prompt(self, line: Line, delay_s: float) -> PromptStep | None:
+        """A trial that starts above independent: the line shown, then ``delay_s`` for the
+        child to answer on their own (recorded as independent: None is returned), then the
+        start rung's prompt, which this returns. With no delay the prompt comes with the
+        line itself, shown once: errorless teaching."""
+        state = self._ctx.state
+        step = ladder_step(state.trial.start_rung if state.trial is not None else 0)
+        if delay_s <= 0:
+            return replace(step, demonstrate=True)
+        await self._present(ladder_step(0), line)
+        verdict = await self._respond(line, window_s=delay_s)
+        if verdict is not None and verdict.kind == "correct":
+            self._record_correct(verdict)
+            return None
+        self._analysis = None  # waiting is not failing: no coaching from the delay
+        return step
+
+    def _record_correct(self, verdict: Verdict) -> None:
+        """Record the line's trial as correct: independent at rung 0, else prompted."""
+        ctx, state = self._ctx, self._ctx.state
+        analysis, self._analysis = self._analysis, None
+        if state.trial is not None:
+            _keep_likeness(state.trial, analysis.best if analysis is not None else None)
+        independent = state.rung == 0
+        latency = round(max(0.0, ctx.trial_clock.elapsed(verdict.onset_t)), 3)
+        ctx.record(
+            "independent_correct" if independent else "prompted_correct",
+            latency,
+            verdict.confidence,
+            response_pose=verdict.label,
+        )
+        state.pending_praise = ctx.praise(strong=independent)
 
     def _conclude(self, verdict: Verdict | None) -> Finding:
         """The failed window's cause, kept in the trial draft for its record."""
@@ -255,7 +288,7 @@ class LineScript:
             await ctx.clock.sleep(remaining)
         await ctx.robot.rest()
 
-    async def _respond(self, line: Line) -> Verdict | None:
+    async def _respond(self, line: Line, window_s: float | None = None) -> Verdict | None:
         ctx, state = self._ctx, self._ctx.state
         self._verdict, self._recall_due = None, False
         pose = ctx.library.poses[line.pose]
@@ -284,7 +317,8 @@ class LineScript:
                     self._recall_due = False
                     await attract(ctx, now)  # the next attention-getter
                     continue
-                remaining = ctx.settings.response_window_s - ctx.trial_clock.elapsed(now)
+                window = ctx.settings.response_window_s if window_s is None else window_s
+                remaining = window - ctx.trial_clock.elapsed(now)
                 if remaining <= 1e-3:
                     return None
                 self._wake.clear()

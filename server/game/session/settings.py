@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import logging
+from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints
 
+from server.game.prompting.fading import StartPoint
 from server.game.prompting.prompts import MAX_RUNGS, rungs_description
 
 logger = logging.getLogger(__name__)
@@ -28,6 +30,9 @@ class InvalidAction(Exception):
         self.message = text.format(**given) if given else text
         self.words = (text, given)
         super().__init__(self.message)
+
+
+PoseKey = Annotated[str, StringConstraints(min_length=1, max_length=40)]
 
 
 class SessionSettings(BaseModel):
@@ -80,7 +85,23 @@ class SessionSettings(BaseModel):
         # for 2.5 s and more after the shortest "Bravo", prompted or not.
         description="how long the praise stays on the tablet at least, from its start",
     )
+    start_points: dict[PoseKey, StartPoint] = Field(
+        default_factory=dict,
+        max_length=64,
+        title="Start points",
+        description="per gesture id: the rung its trials start at and the time delay before "
+        "that first prompt (a gesture not named starts independent); for a child on record, "
+        "proposed from their history when not given",
+    )
     seed: int | None = Field(default=None, description="fixes the praise variety (for tests)")
     # Who plays and who runs it: the game ignores them; the store files the session under them.
     child_id: int | None = Field(default=None, description="the child's record, when known")
     therapist_id: int | None = Field(default=None, description="who runs the session")
+
+    def start_point(self, pose_id: str) -> StartPoint:
+        """Where trials of ``pose_id`` start: its start point, the rung no higher than the
+        ladder this session has."""
+        start = self.start_points.get(pose_id)
+        if start is None or start.rung == 0:
+            return StartPoint()
+        return start.model_copy(update={"rung": min(start.rung, self.prompt_rungs)})

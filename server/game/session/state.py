@@ -50,6 +50,8 @@ class TrialDraft:
         similarity: how close the child came to the target in the last window, if measured.
         fix: the body part furthest off in the last window, as a phrase-table key.
         attention: the attention-getters tried so far on this line, in order.
+        start_rung: the rung the trial started at (0 independent; above, after the delay).
+        delay_s: the time delay before that first prompt.
     """
 
     index: int
@@ -61,6 +63,8 @@ class TrialDraft:
     similarity: float | None = None
     fix: str | None = None
     attention: list[str] = field(default_factory=list)
+    start_rung: int = 0
+    delay_s: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -56,6 +56,12 @@ class TrialRecord(BaseModel):
     line_index: int = Field(ge=0)
     pose_id: str
     prompt_level: int = Field(ge=0, description="0 independent; n = the n-th prompt rung")
+    start_rung: int = Field(
+        default=0, ge=0, description="the rung the trial started at (prompts faded over sessions)"
+    )
+    delay_s: float = Field(
+        default=0.0, ge=0, description="seconds the robot waited before that first prompt"
+    )
     outcome: Outcome
     latency_s: float | None = Field(
         default=None, description="seconds from the invitation to the correct response"
