@@ -15,6 +15,7 @@ from server.game.prompting.guided import Clearance
 from server.game.session.clock import Clock, LoopClock
 from server.game.session.context import SessionContext
 from server.game.session.engine import GameSession
+from server.game.session.plan import planned_rhyme
 from server.game.session.settings import InvalidAction, SessionSettings
 from server.game.session.state import Resume, check_start_line
 from server.game.trials.records import TrialRecord, TrialStore
@@ -169,7 +170,7 @@ class SessionManager:
             NotOpened: the journal could not record it (nothing was created).
         """
         try:
-            rhyme = self.library.rhyme(settings.rhyme_id)
+            rhyme = planned_rhyme(self.library.rhyme(settings.rhyme_id), settings.plan)
         except KeyError:
             known = ", ".join(sorted(self.library.rhymes)) or "none"
             raise ValueError(f"unknown rhyme {settings.rhyme_id!r} (known: {known})") from None

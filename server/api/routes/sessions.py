@@ -115,11 +115,17 @@ def _settings(
     values.update(_child_values(child))
     values.update(body.model_dump(exclude_none=True))
     try:
-        return SessionSettings.model_validate(values)
+        settings = SessionSettings.model_validate(values)
     except ValidationError as exc:
         first = exc.errors()[0]
         where = ".".join(str(p) for p in first["loc"])
         raise Refusal(422, N_("{where}: {msg}"), where=where, msg=first["msg"]) from None
+    if settings.plan is not None:
+        try:
+            settings.plan.check_against(library.rhyme(settings.rhyme_id))
+        except ValueError as exc:
+            raise Refusal(422, N_("plan: {msg}"), msg=str(exc)) from None
+    return settings
 
 
 async def _act(

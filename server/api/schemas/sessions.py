@@ -9,6 +9,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from server.api.schemas.robot import Stopped
 from server.game.prompting.fading import StartPoint
 from server.game.prompting.prompts import rungs_description
+from server.game.session.plan import SessionPlan
 from server.game.session.settings import PoseKey
 from server.snapshot import Snapshot
 
@@ -57,6 +58,12 @@ class SessionCreate(BaseModel):
         description="per gesture id: the rung its trials start at and the time delay before "
         "that first prompt; left out, a child on record gets those their history proposes "
         "(prompts faded across sessions), anyone else starts every gesture independent",
+    )
+
+    plan: SessionPlan | None = Field(
+        default=None,
+        description="which lines are played, how often and in what order, and the pacing; "
+        "left out, the rhyme as written (GET /api/children/{id}/plan proposes one)",
     )
 
     @model_validator(mode="after")

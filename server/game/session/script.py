@@ -33,6 +33,7 @@ from server.game.session.context import SessionContext
 from server.game.session.ending import farewell
 from server.game.session.getters import TURN_SPEED_RAD_S, attract
 from server.game.session.inbox import Message, Tick
+from server.game.session.plan import pacing
 from server.game.session.state import TrialDraft
 from server.i18n.catalogue import N_
 from server.library.rhymes import Line
@@ -362,7 +363,40 @@ class LineScript:
         state.phase = "between"
         ctx.publish_state()
         await ctx.clock.sleep(ctx.settings.between_lines_s)
-        state.goto(state.line_index + 1)
+        state.goto(self._paced_next())
+
+    def _paced_next(self) -> int:
+        """The line after the one just played: the next, or as the plan's pacing says (a
+        break on its easy line inserted next, the last step once the time is up, the end
+        after the last break)."""
+        ctx, state = self._ctx, self._ctx.state
+        following, plan = state.line_index + 1, ctx.settings.plan
+        if plan is None:
+            return following
+        lines = list(ctx.rhyme.lines)
+        move = pacing(
+            plan,
+            [r.outcome for r in ctx.records],
+            played_s=ctx.timer.played(ctx.clock.now()),
+            breaks_taken=state.breaks,
+            at_last=following >= len(lines),
+        )
+        logger.info("session %s: after line %d, %s", ctx.session_id, state.line_index + 1, move)
+        if move == "end":
+            return len(lines)
+        if move == "break":
+            # An easy, mastered gesture next, then on with the plan (after the last break
+            # the session ends on it: pacing says "end" once it is recorded).
+            state.breaks += 1
+            if plan.easy_line is None:
+                return len(lines) if state.breaks >= plan.breaks else following
+            easy = ctx.library.rhyme(ctx.settings.rhyme_id).lines[plan.easy_line]
+            lines.insert(following, easy)
+            ctx.rhyme = ctx.rhyme.model_copy(update={"lines": lines})
+            return following
+        if move == "last":
+            return len(lines) - 1
+        return following
 
 
 def _keep_likeness(trial: TrialDraft | None, best: Likeness | None) -> None:

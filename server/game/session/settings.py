@@ -9,6 +9,7 @@ from pydantic import BaseModel, ConfigDict, Field, StringConstraints
 
 from server.game.prompting.fading import StartPoint
 from server.game.prompting.prompts import MAX_RUNGS, rungs_description
+from server.game.session.plan import SessionPlan
 
 logger = logging.getLogger(__name__)
 
@@ -92,6 +93,11 @@ class SessionSettings(BaseModel):
         description="per gesture id: the rung its trials start at and the time delay before "
         "that first prompt (a gesture not named starts independent); for a child on record, "
         "proposed from their history when not given",
+    )
+    plan: SessionPlan | None = Field(
+        default=None,
+        description="which lines are played, how often, in what order, and the pacing (time "
+        "cap, breaks); none: the rhyme as written, once",
     )
     seed: int | None = Field(default=None, description="fixes the praise variety (for tests)")
     # Who plays and who runs it: the game ignores them; the store files the session under them.

@@ -102,6 +102,7 @@ class SessionState:
     intro_done: bool = False
     trial: TrialDraft | None = None
     trial_count: int = 0
+    breaks: int = 0  # breaks taken on an easy gesture after failures (server/game/session/plan.py)
     pending_praise: Praise | None = None
     highlight: bool = False
     alert: dict[str, Any] | None = None

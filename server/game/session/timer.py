@@ -34,6 +34,10 @@ class SessionTimer:
         self.played_s, self.paused_s = self._totals(now)
         self._status, self._since = status, now
 
+    def played(self, now: float) -> float:
+        """Seconds played as of ``now`` (pauses left out)."""
+        return self._totals(now)[0]
+
     def payload(self, now: float) -> dict[str, Any]:
         """The ``timer`` of the state payload.
 
