@@ -202,7 +202,7 @@ poses:
         - {t: 3.3, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: -0.9, RShoulderRoll: -0.35, RElbowYaw: 1.6, RElbowRoll: 1.0, RWristYaw: -0.0, RHand: 1.0}}
   clap:
     labels: {fr: "Bravo", en: "Clap"}
-    definition: "Both hands meet in front of the body, between the belly and the face, and part again by a little (not out to the sides), at least twice within about three seconds; hands held together or rubbed, or straight arms swung together over the head, do not count."
+    definition: "Both hands meet in front of the body, belly to face, side by side or one coming down on the other, and part again a little (not out to the sides), at least twice within about three seconds; hands held together or rubbed, lifted together (arm curls), or straight arms over the head do not count."
     kind: movement
     mirror_ok: true
     generator: clap
@@ -232,7 +232,7 @@ poses:
         - {t: 4.0, angles: {LShoulderPitch: 1.4, LShoulderRoll: 0.45, LElbowYaw: -1.2, LElbowRoll: -0.2, LWristYaw: 0.0, LHand: 1.0, RShoulderPitch: 1.4, RShoulderRoll: -0.45, RElbowYaw: 1.2, RElbowRoll: 0.2, RWristYaw: -0.0, RHand: 1.0}}
   swim:
     labels: {fr: "Nage", en: "Swim"}
-    definition: "Arm strokes as if swimming, standing, at least twice: both hands together reaching forward and sweeping wide out to the sides (breaststroke), or each straight arm in turn going up over the head and round, out past its shoulder, down to the hip (crawl)."
+    definition: "Arm strokes as if swimming, standing, at least twice: both hands together reaching forward and sweeping wide out to the sides (breaststroke), or each straight arm in turn going up over the head and round, out past its shoulder on the way (not straight up like a ladder), down to the hip (crawl)."
     kind: movement
     mirror_ok: true
     generator: swim
@@ -263,7 +263,7 @@ poses:
         - {t: 5.2, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, KneePitch: 0.0, HipPitch: 0.0}}
   march:
     labels: {fr: "Marche sur place", en: "March"}
-    definition: "Walking in place: the knees lift in turn, each at least twice, each foot clearly leaving the floor (a few centimetres) and coming down, the body upright where it is and the hands below the head; a shuffle with the feet hardly lifting, or swinging the arms alone, does not count."
+    definition: "Walking in place: the knees lift in turn, each at least twice, each foot clearly leaving the floor (a few centimetres) and coming down, the body upright where it is, the hands below the head (not climbing); a shuffle with the feet hardly lifting, or swinging the arms alone, does not count."
     kind: movement
     mirror_ok: true
     generator: march
@@ -342,7 +342,7 @@ poses:
         - {t: 4.0, angles: {LShoulderPitch: 1.55, LShoulderRoll: 0.12, LElbowYaw: -1.2, LElbowRoll: -0.5, LWristYaw: 0.0, LHand: 0.3, RShoulderPitch: 1.55, RShoulderRoll: -0.12, RElbowYaw: 1.2, RElbowRoll: 0.5, RWristYaw: -0.0, RHand: 0.3, HipPitch: 0.0, KneePitch: 0.0, HeadPitch: -0.1}}
   knock:
     labels: {fr: "Toc toc", en: "Knock"}
-    definition: "Knocking on a door: one fist raised in front at about shoulder or head height, rapping forward and back in small quick raps (about 2 to 6 a second), at least three, either hand; a hand pushed out and held, pointing, or a slow or wide swing does not count."
+    definition: "Knocking on a door: one fist raised in front at about shoulder or head height, the elbow bent and the forearm up, rapping forward and back in small quick raps (2 to 6 a second), at least three, either hand; a hand pushed out and held, a stretched arm pointing, or a slow or wide swing does not count."
     kind: movement
     mirror_ok: true
     generator: knock

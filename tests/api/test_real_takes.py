@@ -58,14 +58,17 @@ def _looped(take: Take, start: int) -> Take:
     return Take(take.path, take.label, take.fps, frames, take.info)
 
 
+LOOP_STARTS = 24  # a wave read as a knock from some starts made the trial flaky
+
+
 def _accepted_take(label: str, answered: str) -> Take:
     """The first take of ``label`` the offline evaluation answers ``answered`` wherever the
-    replay camera's loop is when the line's window opens (from its first frame, a third and
-    two thirds of the way in): the camera starts with the app, not with the line."""
+    replay camera's loop is when the line's window opens (from :data:`LOOP_STARTS` points
+    spread over the take): the camera starts with the app, not with the line."""
     recogniser = Recogniser(load_classifier("mains-en-lair"))
     for path in sorted((MOVES_DEV / label).glob("*.json")):
         take = read_take(path)
-        starts = [0, len(take.frames) // 3, 2 * len(take.frames) // 3]
+        starts = [k * len(take.frames) // LOOP_STARTS for k in range(LOOP_STARTS)]
         looped = [_looped(take, k) for k in starts]
         if all(answer(recogniser, t, window_s=WINDOW_S).label == answered for t in looped):
             return take

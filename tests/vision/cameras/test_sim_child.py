@@ -134,11 +134,10 @@ def test_the_child_claps_and_jumps_when_a_line_asks_for_it() -> None:
             recognised[pose] += _best_score(child, pose, 0.0, plan.end) >= 0.5
             # Before its delay is over the child stands: not the movement yet.
             assert _best_score(child, pose, 0.0, 0.95) < 0.5
-    assert recognised["jump"] == 3
-    # Seed 1 draws a toddler's clap (one hand coming down on the other), which the
-    # definition accepts and the clap recogniser, counting the hands' sideways gap, does
-    # not see yet (issue 29's notes).
-    assert recognised["clap"] >= 2
+    # Seed 1 draws a toddler's clap low at its belly (one hand coming down on the other):
+    # a clap by the definition, and by the recogniser (which measures the belly against
+    # the child's own hips).
+    assert recognised == {"clap": 3, "jump": 3}
 
 
 def test_the_child_waves_a_raised_hand_side_to_side() -> None:

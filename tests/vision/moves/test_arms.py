@@ -53,6 +53,12 @@ def _body(rw: tuple[float, float], lw: tuple[float, float]) -> Pose:
     return rel
 
 
+def _bent(rel: Pose) -> Pose:
+    """The same body with both elbows bent out and down beside the trunk (hands held in
+    front of the belly, as a child holds them to clap one on the other)."""
+    return {**rel, Joint.RIGHT_ELBOW: (-0.7, 0.55), Joint.LEFT_ELBOW: (0.7, 0.55)}
+
+
 def _skeleton(rel: Pose, drop: tuple[Joint, ...] = ()) -> Skeleton:
     kp = np.zeros((NUM_JOINTS, 3), dtype=np.float32)
     for j, (x, y) in rel.items():
@@ -65,14 +71,20 @@ def _skeleton(rel: Pose, drop: tuple[Joint, ...] = ()) -> Skeleton:
 Wrists = Callable[[float], tuple[tuple[float, float], tuple[float, float]]]
 
 
-def _run(rec: WindowRecogniser, wrists: Wrists, seconds: float, nobody: float = -1.0) -> float:
+def _run(
+    rec: WindowRecogniser,
+    wrists: Wrists,
+    seconds: float,
+    nobody: float = -1.0,
+    shape: Callable[[Pose], Pose] = lambda rel: rel,
+) -> float:
     """Feed ``seconds`` of frames; return the best score (frames before ``nobody`` s are
-    empty when given)."""
+    empty when given; ``shape`` changes each frame's body)."""
     rec.reset()
     best = 0.0
     for i in range(int(seconds * FPS)):
         t = i / FPS
-        sk = None if t < nobody else _skeleton(_body(*wrists(t)))
+        sk = None if t < nobody else _skeleton(shape(_body(*wrists(t))))
         best = max(best, rec.update(t, sk))
     return best
 
@@ -194,6 +206,37 @@ def curls(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
     return (-0.55, 1.3 - 1.1 * up), (0.55, 1.3 - 1.1 * up)
 
 
+def down_clap(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """A toddler's clap: the right hand comes down on the left, held palm up in front of
+    the belly and rising a little to meet it, twice a second (the wrists stacked,
+    0.25 <-> 0.85 sw apart vertically)."""
+    up = (1 - math.cos(2 * math.pi * 2.0 * t)) / 2
+    return (-0.05, 0.5 - 0.45 * up), (0.05, 0.75 + 0.15 * up)
+
+
+def hands_passing_at_the_hips(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Straight arms hanging, the wrists passing one over the other as the body twists."""
+    d = 0.35 * math.sin(2 * math.pi * 1.0 * t)
+    return (-0.05, 1.1 + d), (0.05, 1.1 - d)
+
+
+def crawl_crossing_over(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """A crawl as seen from the front (0.6 Hz, the arms half a stroke apart): each arm
+    comes up at the side, out past its shoulder, and pulls down through the front, inside
+    it (its hand crossing toward the middle): out past the shoulder for under half of the
+    time it is up."""
+
+    def arm(phase: float, side: float) -> tuple[float, float]:
+        p = phase % 1.0
+        if p < 0.35:  # up at the side
+            up, out = (1 - math.cos(math.pi * p / 0.35)) / 2, 0.4
+        else:  # down through the front
+            up, out = (1 + math.cos(math.pi * (p - 0.35) / 0.65)) / 2, -0.3
+        return side * (0.5 + out), 1.3 - 2.55 * up
+
+    return arm(0.6 * t, -1.0), arm(0.6 * t + 0.5, 1.0)
+
+
 # --- definition edges ---------------------------------------------------------------------
 
 
@@ -238,6 +281,69 @@ def test_clap_small_body_counts() -> None:
     assert _run(ClapRecogniser(), small, 3.0) >= 0.9
 
 
+def _jittered(wrists: Wrists, sd: float, seed: int = 3) -> Wrists:
+    """The movement with a pose estimator's jitter on each wrist (``sd`` sw a frame)."""
+    rng = np.random.default_rng(seed)
+    noise: dict[float, tuple[float, float, float, float]] = {}
+
+    def f(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        (rx, ry), (lx, ly) = wrists(t)
+        n = noise.setdefault(t, tuple(float(v) for v in rng.normal(0.0, sd, 4)))  # type: ignore[arg-type]
+        return (rx + n[0], ry + n[1]), (lx + n[2], ly + n[3])
+
+    return f
+
+
+def test_a_quick_clap_counts_through_the_estimators_jitter() -> None:
+    """A quick clap (4 Hz, the wrists 0.2 <-> 0.6 sw apart) moves the wrists a few
+    hundredths of a sw a frame, as much as the skeleton's jitter: still a clap, while
+    boxing under the same jitter is still not."""
+
+    def quick(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        half = 0.1 + 0.2 * (1 - math.cos(2 * math.pi * 4.0 * t)) / 2
+        return (-half, 0.5), (half, 0.5)
+
+    assert _run(ClapRecogniser(), _jittered(quick, 0.03), 3.0) >= 0.9
+    assert _run(ClapRecogniser(), _jittered(boxing, 0.03), 4.0) < 0.5
+
+
+def test_a_childs_down_clap_counts() -> None:
+    """One hand coming down on the other (a toddler's clap) is a clap, either hand on top,
+    however low a child's long trunk puts its belly."""
+    assert _run(ClapRecogniser(), down_clap, 3.0, shape=_bent) >= 0.9
+    assert _run(ClapRecogniser(), _mirror(down_clap), 3.0, shape=_bent) >= 0.9
+
+
+def test_a_down_clap_at_a_childs_belly_counts() -> None:
+    """A child's hips are 1.3-1.8 shoulder widths below its neck: hands meeting 1.2 below
+    are still at its belly."""
+
+    def low(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        (rx, ry), (lx, ly) = down_clap(t)
+        return (rx, ry + 0.45), (lx, ly + 0.45)
+
+    rec = ClapRecogniser()
+    best = 0.0
+    for i in range(int(3.0 * FPS)):
+        t = i / FPS
+        body = _body(*low(t))
+        # The long trunk: the elbows bent beside it lower down, the hips lower still.
+        body[Joint.RIGHT_ELBOW], body[Joint.LEFT_ELBOW] = (-0.75, 0.85), (0.75, 0.85)
+        for hip in (Joint.RIGHT_HIP, Joint.LEFT_HIP):
+            body[hip] = (body[hip][0], 1.7)
+        best = max(best, rec.update(t, _skeleton(body)))
+    assert best >= 0.9
+
+
+@pytest.mark.parametrize("move", [curls, hands_passing_at_the_hips])
+def test_hands_rising_together_or_hanging_are_not_a_down_clap(move: Wrists) -> None:
+    """Arm curls lift both hands at once (the gap between them hardly changes); straight
+    arms hanging pass the wrists one over the other without the hands meeting."""
+    for shape in (lambda rel: rel, _bent):
+        assert _run(ClapRecogniser(), move, 4.0, shape=shape) < 0.5
+        assert _run(ClapRecogniser(), _mirror(move), 4.0, shape=shape) < 0.5
+
+
 @pytest.mark.parametrize(
     "move",
     [
@@ -271,6 +377,14 @@ def test_climb_near_misses(move: Wrists) -> None:
     """Both arms up together (jumping jacks) is not climbing, nor a crawl's arms going
     over and round out past the shoulders (a ladder's rails are above the shoulders)."""
     assert _run(ClimbRecogniser(), move, 4.0) < 0.5
+
+
+def test_a_crawl_crossing_over_the_head_is_a_swim() -> None:
+    """The arm goes out past its shoulder on its way up (over a quarter of the time it is
+    up) and comes down through the front, inside it: a crawl's arm going over and
+    round."""
+    assert _run(SwimRecogniser(), crawl_crossing_over, 5.0) >= 0.9
+    assert _run(SwimRecogniser(), _mirror(crawl_crossing_over), 5.0) >= 0.9
 
 
 def test_climb_one_hand_only_does_not_count() -> None:

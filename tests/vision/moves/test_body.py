@@ -299,6 +299,25 @@ def test_march_stays_recognised_while_it_goes_on(period: float) -> None:
     assert min(s for t, s in rows if t >= first) >= 0.5
 
 
+def test_knees_lifting_in_turn_with_a_hand_over_the_head_are_not_a_march() -> None:
+    """Climbing a ladder lifts the knees in turn too, a hand reaching over the head from
+    the first rung: a hand up a third of the time is a climb's, not walking in place
+    (whose hands stay below the head)."""
+    march = march_pose(True, True)
+
+    def pose(t: float) -> Skeleton:
+        sk = march(t)
+        if (t % 1.5) < 0.5:
+            kp = sk.keypoints.copy()
+            neck = kp[int(Joint.NECK)]
+            kp[int(Joint.RIGHT_WRIST), :2] = (neck[0] - 0.5 * SW, neck[1] - 1.2 * SW)
+            kp[int(Joint.RIGHT_ELBOW), :2] = (neck[0] - 0.5 * SW, neck[1] - 0.6 * SW)
+            sk = Skeleton(kp)
+        return sk
+
+    assert run(MarchRecogniser, pose)[0] < 0.5
+
+
 def test_march_refuses_both_knees_together() -> None:
     def pose(t: float) -> Skeleton:
         p = dict(STAND)

@@ -30,23 +30,23 @@ pytestmark = [
 ]
 GOAL_RECALL, GOAL_FALSE = 0.90, 0.05
 # Floors below the goal: (recall in all, recall of the worst subject), a little under what
-# was measured on 2026-12-25 (in all: touch_toes 0.90, march 0.36, climb 0.70, swim 0.80,
-# clap 0.81, wave 0.67, knock 0.44, beckon 0.00). A subject with one take of a movement
+# was measured on 2026-12-25 (in all: touch_toes 0.90, march 0.36, climb 0.70, swim 0.90,
+# clap 0.88, wave 0.67, knock 0.56, beckon 0.00). A subject with one take of a movement
 # has a recall of 0 or 1: one miss sets the worst subject to 0.
 FLOORS: dict[str, tuple[float, float]] = {
     "touch_toes": (0.9, 0.0),
     "march": (0.33, 0.0),
     "climb": (0.7, 0.0),
-    "swim": (0.8, 0.0),
-    "clap": (0.8, 0.5),
+    "swim": (0.9, 0.0),
+    "clap": (0.85, 0.75),
     "wave": (0.65, 0.0),
-    "knock": (0.43, 0.0),
+    "knock": (0.55, 0.25),
     "beckon": (0.0, 0.0),
 }
 # A movement may take at most this share of any one subject's other takes, where that was
-# measured over the goal: knock takes 0.167 of one subject's (pointing at the camera, a
-# stop sign, a punch: a held reach's jitter read as raps).
-FALSE_CEILINGS: dict[str, float] = {"knock": 0.17}
+# measured over the goal: knock takes 0.125 of one subject's (a letter C, a small wave, a
+# raised beckon: raps toward the camera look like them in the image).
+FALSE_CEILINGS: dict[str, float] = {"knock": 0.13}
 
 
 @pytest.fixture(scope="module")

@@ -112,6 +112,26 @@ def _knock(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
     return (0.3, 0.0), (0.2, -0.8 + 0.25 * lean)
 
 
+def _point_at_camera(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    # the arm stretched toward the camera at head height, the forearm foreshortened to a
+    # third of its length, the tracker's wobble moving the wrist as a rap would (4 Hz)
+    wobble = 0.5 + 0.5 * math.cos(2 * math.pi * 4.0 * t) if 1.0 <= t <= 2.5 else 0.0
+    return (0.1, -0.1), (0.05, -0.35 + 0.15 * wobble)
+
+
+def _small_knock(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    # a child's knock: small raps (0.1 shoulder width in the image) at 3 a second
+    lean = 0.5 + 0.5 * math.cos(2 * math.pi * 3.0 * t) if 1.0 <= t <= 2.5 else 0.0
+    return (0.3, 0.1), (0.25, -0.6 + 0.1 * lean)
+
+
+def _jitter(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    # a raised fist held still, the joints jumping 0.1 shoulder width every other frame
+    # (7.5 strokes a second at 30 fps): faster than any hand raps
+    step = 0.1 if round(t * FPS) % 2 else 0.0
+    return (0.3, 0.0), (0.2, -0.8 + step)
+
+
 def _hand_held_up(t: float) -> tuple[tuple[float, float], tuple[float, float]]:
     del t
     return (0.3, 0.0), (0.2, -0.8)
@@ -185,6 +205,20 @@ def test_knock_near_misses() -> None:
     assert not _accepted(KnockRecogniser(), _frames(_beckon))
 
 
+def test_a_childs_small_knock_counts() -> None:
+    assert _accepted(KnockRecogniser(), _frames(_small_knock))
+
+
+def test_pointing_at_the_camera_is_not_a_knock() -> None:
+    # the forearm is foreshortened (it points at the camera), not raised with the elbow
+    # bent, so the wobble of the pointing hand is not read as raps
+    assert not _accepted(KnockRecogniser(), _frames(_point_at_camera))
+
+
+def test_joint_jitter_faster_than_raps_is_not_a_knock() -> None:
+    assert not _accepted(KnockRecogniser(), _frames(_jitter))
+
+
 def test_beckon_counts_with_either_hand() -> None:
     assert _accepted(BeckonRecogniser(), _frames(_beckon))
     assert _accepted(BeckonRecogniser(), _frames(_beckon, left=True))
@@ -232,13 +266,13 @@ def rates(takes: list[Take]) -> dict[type[WindowRecogniser], tuple[float, float]
 
 # Ratchets at what was measured on kinect-moves-dev (recall, false accepts), one-vs-all:
 # wave 0.75, 0.025; beckon 0.00, 0.000 (its adults beckon with the hand raised at the
-# shoulder, where knocks and waves are made: missed on purpose, see hand.py); knock 0.56,
-# 0.053. The floors below, a take or so under those, guard against getting worse; the issue's
+# shoulder, where knocks and waves are made: missed on purpose, see hand.py); knock 0.69,
+# 0.041 (0.56, 0.053 before its forearm had to stand up and its raps be at most 6 a second). The floors below, a take or so under those, guard against getting worse; the issue's
 # targets (recall >= 0.90, false accepts <= 0.05, per subject too) are not met yet.
 FLOORS = {
     WaveRecogniser: (0.72, 0.03),
     BeckonRecogniser: (0.0, 0.01),
-    KnockRecogniser: (0.5, 0.06),
+    KnockRecogniser: (0.62, 0.05),
 }
 
 

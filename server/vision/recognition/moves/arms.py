@@ -5,27 +5,41 @@ is measured upward. The person's right arm is the COCO right_* joints (the image
 for a person facing the camera); every recogniser accepts the movement mirrored.
 
 Clap (what counts): both hands meet in front of the trunk and part again, at least twice
-within the 3 s window, at any height from the belly to above the head. Measured on the
-horizontal gap between the wrists (left wrist x minus right wrist x), so that
+within the 3 s window, at any height from the belly to above the head, in either of two
+ways, the better of which scores: side by side (palms facing, the hands closing and
+opening sideways: most claps) or one over the other (a toddler's clap: one hand coming
+down on the other, held palm up, the hands closing and opening up and down). Measured on
+the gap between the wrists along that way (side by side: left wrist x minus right wrist x;
+one over the other: how far one wrist is above the other), so that
 
 1. a *meeting* is a valley of that gap, reached after the gap fell and followed by the gap
    opening again by at least :data:`CLAP_PART_SW` (the wrists sit a hand's width apart
    when the palms touch, so the valley itself may be up to :data:`CLAP_MEET_SW`);
 2. at the valley the hands are in front of the trunk (midpoint near the body's midline,
-   from the head down to the belly, above the hips) and at about the same height;
-3. the arms are not crossed at the valley (crossing the arms takes the gap below zero);
+   from the head down to the belly: :data:`CLAP_ABOVE_HIPS_SW` above the body's own
+   hips' line, a child's trunk being longer for its shoulders than an adult's) and level
+   with each other the other way: side by side at about the same height
+   (:data:`CLAP_SAME_HEIGHT_SW`), one over the other stacked, the upper wrist about
+   above the lower (:data:`CLAP_STACKED_SW`);
+3. the arms are not crossed at the valley (crossing the arms takes the sideways gap
+   below zero);
 4. between two meetings the hands part by a small amount: more than a hand's width
    (:data:`CLAP_PARTED_SW`) but not wide out to the sides (:data:`CLAP_OPEN_SW`);
 5. a meeting over the head with the arms straight is a jumping jack's, not a clap's
-   (:data:`CLAP_OVERHEAD_SW`, :data:`CLAP_STRAIGHT`), and two meetings less than
+   (:data:`CLAP_OVERHEAD_SW`, :data:`CLAP_STRAIGHT`); one hand over the other with
+   straight arms is hands hanging or on the hips, the wrists passing as the body twists
+   (a hand coming down on the other bends both elbows); two meetings less than
    :data:`CLAP_MIN_APART_S` apart are one.
 
-Hands held together (no valley-and-opening) or rubbed (the relative motion is vertical or
-tiny, the horizontal gap hardly changes) do not count; neither does one hand moving on its
-own: both wrists must move in the meetings (:data:`CLAP_BALANCE`). Boxing, pushing with
-both hands and arm curls keep the wrists' gap about constant or far apart. A breaststroke
-brings the hands together in front and then sweeps them wide (2.5+ sw): not a clap.
-Jumping jacks meet over the head with straight arms and part down to the hips: not a clap.
+Hands held together (no valley-and-opening) or rubbed (the relative motion is tiny or
+across the way they meet) do not count; neither does one hand moving on its own: both
+wrists must move along the way they meet (:data:`CLAP_BALANCE`), mirror-wise
+(:data:`CLAP_MIRROR`: boxing moves both fists sideways the same way, one going out as the
+other comes back). The hands move toward each other, not up and down together
+(:data:`CLAP_SIDEWAYS`): arm curls lift both hands at once, their gap hardly changing.
+Pushing with both hands keeps the wrists' gap about constant. A breaststroke brings the
+hands together in front and then sweeps them wide (2.5+ sw): not a clap. Jumping jacks
+meet over the head with straight arms and part down to the hips: not a clap.
 
 Flap (what counts): both arms out at the sides go up and down together at least twice, the
 hands rising to about shoulder height or above and coming down again. Each wrist's height
@@ -51,9 +65,11 @@ which scores:
   other): one hand waving across the chest opens and closes the gap alone;
 - crawl: the arms in turn reach up above the head and pull back down to the hips, three
   strokes in all and each arm at least once, one arm up while the other is down (jumping
-  jacks lift both at once), the straight arm going over and round: at the top the wrist
-  is out past its own shoulder (:data:`SWIM_ROUND_SW`), not straight above it as on a
-  ladder's rail. Three, not two: one raise of each arm (a jump's arm swing,
+  jacks lift both at once), the straight arm going over and round: while up, the wrist
+  is out past its own shoulder for at least a quarter of the time (:data:`SWIM_ROUND_SW`
+  at :data:`SWIM_ROUND_PCT`), not straight above it all along as on a ladder's rail (an
+  arm coming up at the side and crossing over the head toward the other side is out past
+  its shoulder only on the way up). Three, not two: one raise of each arm (a jump's arm swing,
   lifting one hand then the other) makes two, and is not yet a repeated stroke.
 
 Climb (what counts): the hands take turns at being up above the head (wrist at least
@@ -68,8 +84,10 @@ rise above the head do not count. The legs are not looked at (they "may" lift).
 
 In 2D from the front a crawl whose hands go above the head looks much like a ladder
 climb whose hands pull down to the hips; what tells them apart is where the top hand is:
-above its shoulder (a rail: climb) or out past it (an arm going over and round: crawl).
-The two ramps meet so that at most one of them reaches 0.5; in between, neither fires.
+above its shoulder (a rail: climb, on the median of the reaching frames) or out past it
+for part of the way (an arm going over and round: crawl, on their upper quarter). A
+reach mostly above its shoulder that is out past it a quarter of the time may score as
+both; the game then takes the better score, and climb at a tie (moves/__init__.py).
 """
 
 from __future__ import annotations
@@ -99,12 +117,20 @@ CLAP_PART_SW = 0.12
 CLAP_CROSSED_SW = -0.6
 # Hands meeting are at about the same height (a vertical offset under half a sw).
 CLAP_SAME_HEIGHT_SW = 0.6
+# One hand coming down on the other: the hands stacked, the upper wrist within a hand's
+# width sideways of the lower (0.35 sw: a child's palm is about a third of its shoulders;
+# boxing's fists and arm curls' hands, side by side, are 0.5 sw apart and more).
+CLAP_STACKED_SW = 0.35
 # In front of the trunk: the hands' midpoint within 0.8 sw of the neck sideways, from a
 # sw above the neck (clapping above the head) to 1.0 sw below (the belly; the hips are
 # 1.0-1.3 below, where hands on the hips meet when the body twists; claps here meet no
 # lower than 0.4 sw below the neck).
 CLAP_MID_X_SW = 0.8
 CLAP_Y_RANGE_SW = (-1.2, 1.0)
+# ... the belly's lower end measured on the body when its hips are seen: a quarter of a sw
+# above the hips' line (a child's trunk is longer for its shoulders than an adult's: its
+# hips are 1.3-1.8 sw below the neck, so 1.0 would cut off its belly).
+CLAP_ABOVE_HIPS_SW = 0.25
 # Part again by a small amount: between two meetings the wrists open to at most about
 # the shoulders' width (claps here open 0.4-0.9 sw); a breaststroke sweeps the hands wide
 # out to the sides (2.5-3 sw) and jumping jacks part them down to the hips (3.5+ sw).
@@ -123,14 +149,24 @@ CLAP_MIN_APART_S = 0.15
 # 0.8 (claps here 0.2-0.6, jumping jacks 0.85-0.95).
 CLAP_OVERHEAD_SW = 0.8
 CLAP_STRAIGHT = 0.8
-# Both wrists take part: the smaller wrist's share of the gap's changes.
+# Both wrists take part: the smaller wrist's share of the gap's changes (along the way
+# the hands meet).
 CLAP_BALANCE = (0.1, 0.25)
-# The hands close and open together, mirror-wise: the correlation of the wrists' sideways
-# steps (right's against minus left's) between the meetings. Boxing (one fist at a time)
-# is about 0 or below.
-CLAP_MIRROR = (0.0, 0.25)
-# The hands move toward each other, not up and down: the gap's travel over the hands'
-# vertical travel between the meetings (arm curls travel mostly vertically).
+# The hands close and open together, mirror-wise: the correlation of the wrists' moves
+# along the way they meet (right's against minus left's) between the meetings. Boxing
+# (one fist at a time, both moving sideways the same way) is about 0; at 0.1 the two
+# wrists are as good as unrelated (1 % of one's moves explained by the other's), full
+# from 0.3, where a clap's hands keep to each other however unevenly they move.
+CLAP_MIRROR = (0.1, 0.3)
+# ... on the moves over 0.1 s, not from frame to frame: a hand moves a few pixels a frame,
+# as much as the pose estimator's jitter, which decorrelates a real clap's two wrists;
+# over 0.1 s (three frames at 30 a second, still under half of a quick 4 Hz clap's
+# closing) the moves stand out of the jitter.
+CLAP_STEP_S = 0.1
+# The hands move toward each other, not up and down together: the gap's travel over the
+# hands' vertical travel between the meetings (side by side: both wrists' vertical paths;
+# one over the other: twice their midpoint's, the part they travel together). Arm curls
+# travel mostly vertically, both hands at once.
 CLAP_SIDEWAYS = (0.4, 0.7)
 
 # --- flap ---
@@ -201,6 +237,11 @@ SWIM_IN_TURN = (0.4, 0.7)
 # shoulder (see CLIMB_RAIL_SW): nothing at 0.05 sw, full from 0.25 sw. Between the two
 # ramps' ends (0.05-0.45) climb and crawl may both score; below 0.05 only climb can.
 SWIM_ROUND_SW = (0.1, 0.25)
+# ... on the upper quarter of the reaching frames' offsets, not their median: an arm going
+# over and round is out past its shoulder on the way up (or down) at the side and may
+# cross over the head toward the other side at the top, inside its shoulder most of the
+# time it is up (a ladder's rail stays above its shoulder all along).
+SWIM_ROUND_PCT = 75.0
 
 
 def _reps(count: float, needed: float) -> float:
@@ -279,72 +320,134 @@ class ClapRecogniser(WindowRecogniser):
     min_frames = 10
 
     def score(self, window: FrameWindow) -> tuple[float, dict[str, float]]:
-        """Meetings counted on the wrists' horizontal gap; see the module docstring."""
+        """The better of the two ways hands meet; see the module docstring."""
         tr = _arm_tracks(window)
-        gap = tr["lwx"] - tr["rwx"]
-        dy = np.abs(tr["lwy"] - tr["rwy"])
-        mid_x = (tr["lwx"] + tr["rwx"]) / 2
-        mid_y = (tr["lwy"] + tr["rwy"]) / 2
-        meets: list[int] = []
-        for i in _valleys(gap, CLAP_PART_SW):
-            if not CLAP_CROSSED_SW <= gap[i] <= CLAP_MEET_SW[0]:
-                continue
-            if dy[i] > CLAP_SAME_HEIGHT_SW or abs(mid_x[i]) > CLAP_MID_X_SW:
-                continue
-            if not CLAP_Y_RANGE_SW[0] <= mid_y[i] <= CLAP_Y_RANGE_SW[1]:
-                continue
-            if meets and window.t[i] - window.t[meets[-1]] < CLAP_MIN_APART_S:
-                continue
-            if -mid_y[i] > CLAP_OVERHEAD_SW and _straightness(window, [i]) > CLAP_STRAIGHT:
-                continue
-            meets.append(i)
-        reps = float(len(meets))
-        closest = max((float(gap[i]) for i in meets), default=math.nan)
-        # How much each wrist moved sideways across the meetings: both hands take part.
-        if len(meets) >= 2:
-            # From a little before the first meeting counted to a little after the last.
-            lo, hi = max(meets[-2] - 3, 0), min(meets[-1] + 4, len(gap))
-            r_move = _path(tr["rwx"][lo:hi])
-            l_move = _path(tr["lwx"][lo:hi])
-            balance = min(r_move, l_move) / max(r_move + l_move, 1e-9)
-            mirror = correlation(np.diff(tr["rwx"][lo:hi]), -np.diff(tr["lwx"][lo:hi]))
+        side_score, side = _clap(window, tr, sideways=True)
+        down_score, down = _clap(window, tr, sideways=False)
+        if down_score > side_score:
+            return down_score, {**down, "down": 1.0}
+        return side_score, {**side, "down": 0.0}
+
+
+def _clap(
+    window: FrameWindow, tr: dict[str, Track], *, sideways: bool
+) -> tuple[float, dict[str, float]]:
+    """A clap's score and parts with the hands meeting side by side (``sideways``: palms
+    facing, measured on the wrists' horizontal gap) or one over the other (a toddler's
+    hand coming down on the other, measured on their vertical gap)."""
+    # ``along``: the axis the hands close and open on; ``across``: the other one.
+    if sideways:
+        r_along, l_along, r_across, l_across = tr["rwx"], tr["lwx"], tr["rwy"], tr["lwy"]
+        gap = l_along - r_along  # crossing the arms takes it below zero
+    else:
+        r_along, l_along, r_across, l_across = tr["rwy"], tr["lwy"], tr["rwx"], tr["lwx"]
+        gap = np.abs(l_along - r_along)  # either hand may be the upper one
+    offset = np.abs(l_across - r_across)
+    mid_x = (tr["lwx"] + tr["rwx"]) / 2
+    mid_y = (tr["lwy"] + tr["rwy"]) / 2
+    lowest = _belly(window)
+    # Side by side the hands meet at about the same height; one over the other, stacked
+    # (the upper hand's wrist about above the lower's: boxing's fists, side by side, are
+    # not stacked).
+    across_limit = CLAP_SAME_HEIGHT_SW if sideways else CLAP_STACKED_SW
+    meets: list[int] = []
+    for i in _valleys(gap, CLAP_PART_SW):
+        if not CLAP_CROSSED_SW <= gap[i] <= CLAP_MEET_SW[0]:
+            continue
+        if offset[i] > across_limit or abs(mid_x[i]) > CLAP_MID_X_SW:
+            continue
+        if not CLAP_Y_RANGE_SW[0] <= mid_y[i] <= lowest:
+            continue
+        if meets and window.t[i] - window.t[meets[-1]] < CLAP_MIN_APART_S:
+            continue
+        # Over the head with straight arms is a jumping jack's meeting; one hand over the
+        # other with straight arms is hands hanging or on the hips, the wrists passing
+        # as the body twists (a hand coming down on the other bends both elbows).
+        overhead = -mid_y[i] > CLAP_OVERHEAD_SW
+        if (overhead or not sideways) and _straightness(window, [i]) > CLAP_STRAIGHT:
+            continue
+        meets.append(i)
+    reps = float(len(meets))
+    closest = max((float(gap[i]) for i in meets), default=math.nan)
+    # How much each wrist moved along the meeting's axis across the meetings: both hands
+    # take part, mirror-wise.
+    if len(meets) >= 2:
+        # From a little before the first meeting counted to a little after the last.
+        lo, hi = max(meets[-2] - 3, 0), min(meets[-1] + 4, len(gap))
+        r_move = _path(r_along[lo:hi])
+        l_move = _path(l_along[lo:hi])
+        balance = min(r_move, l_move) / max(r_move + l_move, 1e-9)
+        lag = _lag(window, CLAP_STEP_S)
+        mirror = correlation(_steps(r_along[lo:hi], lag), -_steps(l_along[lo:hi], lag))
+        if sideways:
+            # Toward each other, not up and down (arm curls travel mostly vertically).
             vertical = _path(tr["rwy"][lo:hi]) + _path(tr["lwy"][lo:hi])
-            sideways = _path(gap[lo:hi]) / max(vertical, 1e-9)
         else:
-            balance = mirror = sideways = 0.0
-        amplitude = _opening(gap, meets)
-        if len(meets) >= 2:
-            between = gap[meets[-2] : meets[-1] + 1]
-            open_sw = float(np.nanmax(between))
-            meet_up = float(-np.nanmin(mid_y[meets]))
-            straight = _straightness(window, meets)
-        else:
-            open_sw = meet_up = straight = math.nan
-        parts = {
-            "count": _reps(reps, 2.0),
-            "meet": ramp(closest, CLAP_MEET_SW) if meets else 0.0,
-            "small_opening": ramp(open_sw, CLAP_OPEN_SW) if meets else 0.0,
-            "parted": ramp(open_sw, CLAP_PARTED_SW) if meets else 0.0,
-            "balance": ramp(balance, CLAP_BALANCE),
-            "mirror": ramp(mirror, CLAP_MIRROR),
-            "sideways": ramp(sideways, CLAP_SIDEWAYS),
-        }
-        score = float(np.prod(list(parts.values())))
-        return score, {
-            **parts,
-            "reps": reps,
-            "reps_needed": 2.0,
-            "amplitude_sw": amplitude,
-            "amplitude_needed_sw": CLAP_PART_SW,
-            "hz": _rate(window, meets),
-            "side": 2.0,
-            "balance_ratio": balance,
-            "mirror_corr": mirror,
-            "sideways_ratio": sideways,
-            "open_sw": open_sw,
-            "meet_up_sw": meet_up,
-            "straight": straight,
-        }
+            # Toward each other, not up and down together (arm curls lift both at once):
+            # the hands' common vertical travel, twice the midpoint's.
+            vertical = 2.0 * _path(mid_y[lo:hi])
+        toward = _path(gap[lo:hi]) / max(vertical, 1e-9)
+    else:
+        balance = mirror = toward = 0.0
+    amplitude = _opening(gap, meets)
+    if len(meets) >= 2:
+        between = gap[meets[-2] : meets[-1] + 1]
+        open_sw = float(np.nanmax(between))
+        meet_up = float(-np.nanmin(mid_y[meets]))
+        straight = _straightness(window, meets)
+    else:
+        open_sw = meet_up = straight = math.nan
+    parts = {
+        "count": _reps(reps, 2.0),
+        "meet": ramp(closest, CLAP_MEET_SW) if meets else 0.0,
+        "small_opening": ramp(open_sw, CLAP_OPEN_SW) if meets else 0.0,
+        "parted": ramp(open_sw, CLAP_PARTED_SW) if meets else 0.0,
+        "balance": ramp(balance, CLAP_BALANCE),
+        "mirror": ramp(mirror, CLAP_MIRROR),
+        "sideways": ramp(toward, CLAP_SIDEWAYS),
+    }
+    score = float(np.prod(list(parts.values())))
+    return score, {
+        **parts,
+        "reps": reps,
+        "reps_needed": 2.0,
+        "amplitude_sw": amplitude,
+        "amplitude_needed_sw": CLAP_PART_SW,
+        "hz": _rate(window, meets),
+        "side": 2.0,
+        "balance_ratio": balance,
+        "mirror_corr": mirror,
+        "sideways_ratio": toward,
+        "open_sw": open_sw,
+        "meet_up_sw": meet_up,
+        "straight": straight,
+    }
+
+
+def _lag(window: FrameWindow, seconds: float) -> int:
+    """How many frames of the window make about ``seconds`` (at least one)."""
+    if len(window.t) < 2:
+        return 1
+    dt = float(np.median(np.diff(window.t)))
+    return max(1, round(seconds / dt)) if dt > 0 else 1
+
+
+def _steps(values: Track, lag: int) -> Track:
+    """The track's moves over ``lag`` frames (NaN where either end is unseen)."""
+    if len(values) <= lag:
+        return np.array([], dtype=np.float64)
+    return values[lag:] - values[:-lag]
+
+
+def _belly(window: FrameWindow) -> float:
+    """How low (sw below the neck) a clap may meet: a little above the hips' line when the
+    hips are seen, else :data:`CLAP_Y_RANGE_SW`'s lower end."""
+    neck = window.joint(Joint.NECK)[:, 1]
+    hips = (window.joint(Joint.RIGHT_HIP)[:, 1] + window.joint(Joint.LEFT_HIP)[:, 1]) / 2
+    level = _nanmedian((hips - neck) / window.shoulder_width())
+    if not math.isfinite(level):
+        return CLAP_Y_RANGE_SW[1]
+    return level - CLAP_ABOVE_HIPS_SW
 
 
 def _straightness(window: FrameWindow, at: list[int]) -> float:
@@ -484,17 +587,18 @@ def _range(values: Track) -> float:
     return float(np.percentile(good, 95) - np.percentile(good, 5))
 
 
-def _reach_out(tr: dict[str, Track], high: float, apart: float) -> float:
-    """The median outward offset (sw) of the upper wrist past its own shoulder on the
-    frames where one wrist is at least ``high`` above the neck and ``apart`` above the
-    other (NaN when there is no such frame)."""
+def _reach_out(tr: dict[str, Track], high: float, apart: float, pct: float = 50.0) -> float:
+    """A percentile (``pct``, the median by default) of the outward offset (sw) of the
+    upper wrist past its own shoulder on the frames where one wrist is at least ``high``
+    above the neck and ``apart`` above the other (NaN when there is no such frame)."""
     ur, ul = -tr["rwy"], -tr["lwy"]
     r_up = (ur >= high) & (ur - ul >= apart)
     l_up = (ul >= high) & (ul - ur >= apart)
     out = np.concatenate(
         [(tr["rsx"] - tr["rwx"])[r_up], (tr["lwx"] - tr["lsx"])[l_up]]
     )  # the right arm's outside is the image's left
-    return _nanmedian(out)
+    good = out[np.isfinite(out)]
+    return float(np.percentile(good, pct)) if len(good) else math.nan
 
 
 def _in_turn(up_a: Track, up_b: Track, high: float, apart: float) -> float:
@@ -536,7 +640,7 @@ class SwimRecogniser(WindowRecogniser):
         strokes_l = float(swings(ul, SWIM_CRAWL_LOW, SWIM_CRAWL_HIGH))
         strokes_c = strokes_r + strokes_l
         in_turn = _in_turn(ur, ul, SWIM_CRAWL_HIGH, SWIM_APART_SW)
-        round_out = _reach_out(tr, SWIM_CRAWL_HIGH, SWIM_APART_SW)
+        round_out = _reach_out(tr, SWIM_CRAWL_HIGH, SWIM_APART_SW, SWIM_ROUND_PCT)
         crawl = (
             _reps(strokes_c, 3.0)
             * _reps(min(strokes_r, strokes_l), 1.0)

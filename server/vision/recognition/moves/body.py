@@ -33,13 +33,17 @@ bob, which moves both legs together. The recogniser asks that this alternation s
 >= 0.045 shoulder widths each way with each leg lifting at least twice (one knee bob, a
 kick or a lunge lift one knee once; a jump or a squat bends both together), that each
 foot rises off the floor (>= 0.06), that the body stays upright (no lunge or squat), the
-feet under it and the hands mostly below the head (climbing a ladder), and that the hips
-do not travel (walking across the room is not marching).
+feet under it and the hands below the head (a hand over the head for more than a moment
+is climbing a ladder), and that the hips do not travel (walking across the room is not
+marching).
 Swinging the arms counts for nothing either way. The count of each leg's lifts includes
 the share of the lift under way, so a march that goes on keeps its score while its
 oldest step leaves the window and the next is still rising. A march whose steps the
 skeleton does not show (the legs' alternation at the camera's jitter, 0.01-0.03
-shoulder widths) is not recognised: nothing in the picture tells it from standing.
+shoulder widths) is not recognised: nothing in the picture tells it from standing. Nor
+does the rest of the body: the trunk sways from foot to foot (0.05-0.2 shoulder widths)
+and the arms swing in such takes, but a body swaying or swinging its arms standing does
+the same, and the sway keeps no steady timing with the legs' faint alternation.
 
 Jumping jacks (what counts): the arms swing from the sides (wrists below the shoulders)
 to above the head (wrists >= 0.5 shoulder widths above the neck, about the top of the
@@ -354,9 +358,11 @@ class MarchRecogniser(WindowRecogniser):
     # widths (a jumping jack or a side step opens it by a shoulder width).
     FEET_APART = (0.7, 0.4)
     # The share of the window with a hand over the head (falling ramp): climbing a ladder
-    # lifts the knees in turn too, with the hands reaching over the head all along;
-    # marching's arms swing at the sides or rest.
-    HANDS_UP = (0.6, 0.3)
+    # lifts the knees in turn too, a hand reaching over the head from the first rung (a
+    # climber starting with the legs has a hand up a quarter of the window or more before
+    # the other hand's turn); marching's arms swing at the sides or rest, below the head.
+    # A tenth (0.3 s of the window) leaves room for a hand raised for a moment.
+    HANDS_UP = (0.25, 0.1)
     # The hips' travel across the window, shoulder widths: walking in place sways a little.
     TRAVEL = (1.5, 0.8)
 

@@ -45,14 +45,21 @@ neither wrist nor forearm (the skeleton has no fingers). The adults of the devel
 set beckon with the hand raised at shoulder height, the elbow moving with it: missed, on
 purpose (the same skeletons are made by knocks, waves toward the camera and points).
 
-Knock (what counts): one hand raised at about shoulder or head height (the wrist from 1.3
-above its shoulder to 0.3 under it, at most 0.8 outside it, not under its elbow) rapping
-forward and back: three regular turning strokes of the forearm's image length or the
-wrist's height of at least 0.05 shoulder width (full from 0.08), at 2.2 or more
-back-and-forths a second, the wrist's sideways range under 0.5 shoulder width, the other
-wrist moving at most half as much. What does not: a hand held up (no strokes), a slow
-draw (beckon) or a wide sideways swing (wave), a punch or a button push (one reach and
-return), a hand low or out to the side, both hands moving.
+Knock (what counts): one fist raised at about shoulder or head height (the wrist from 1.3
+above its shoulder to 0.3 under it, at most 0.8 outside it, not under its elbow), the
+elbow bent so that the forearm stands up in front (its image length at least 0.5 shoulder
+width, most of a forearm's), rapping forward and back: three regular turning strokes
+(within 3.5 times of each other: the first raps after the fist comes up are larger) of the
+forearm's image length or the wrist's height of at least 0.05 shoulder width (full from
+0.08), at 2.2 to about 6 back-and-forths a second, the wrist's sideways range under 0.5 shoulder
+width, the other wrist moving at most half as much. What does not: a hand held up (no
+strokes), an arm stretched toward the camera -- pointing, a "stop" palm, a punch held --
+whose tracked joints wobble (the forearm foreshortened under 0.4), the joints' jitter
+from frame to frame (7.5 a second and more), a slow draw (beckon) or a wide sideways
+swing (wave), a punch or a button push (one reach and return), a hand low or out to the
+side, both hands moving. Most raps are made toward the camera and show little in the
+image: the development set's knocks last about a second and some show no more than one
+rap (missed).
 """
 
 from __future__ import annotations
@@ -215,6 +222,12 @@ def _spread(values: NDArray[np.float64]) -> float:
     good = np.sort(good)
     n = len(good) - 1
     return float(good[round(0.9 * n)] - good[round(0.1 * n)])
+
+
+def _median(values: NDArray[np.float64]) -> float:
+    """A track's median over its seen frames (NaN when none was seen)."""
+    good = values[np.isfinite(values)]
+    return float(np.median(good)) if len(good) else math.nan
 
 
 def _only(values: NDArray[np.float64], mask: NDArray[np.bool_]) -> NDArray[np.float64]:
@@ -401,9 +414,21 @@ KNOCK_REPS_RAMP = (1.5, 3.0)
 # "in quick succession": 2.2 raps a second or more, ramping from 1.7 (adults rap at 2.5-5;
 # a wave or a beckon made forward is slower).
 KNOCK_HZ = (1.7, 2.2)
-# ... but a hand raps at most ~6 times a second: faster strokes are the joints' jitter from
-# frame to frame (two frames a stroke at 30 fps is 7.5), e.g. an arm pointing at the camera.
-KNOCK_HZ_MAX = (9.0, 7.0)
+# ... but a hand raps at most ~6 times a second (the definition's "about 2 to 6"; a quick
+# 5-a-second knock measures up to 6.5 when a stroke is cut short by a frame): faster
+# strokes are the joints' jitter from frame to frame (two frames a stroke at 30 fps is 7.5,
+# the tracker's wobble on an arm pointing at the camera), none credited from 8.
+KNOCK_HZ_MAX = (8.0, 6.5)
+# "a fist raised in front", the elbow bent: the forearm stands up nearly square to the
+# camera, so its image length is most of its length (an adult's forearm is ~0.7 shoulder
+# widths, a child's about as much of its own). An arm reaching toward the camera -- a
+# point, a "stop" palm, a punch, a button push held -- shows its forearm foreshortened to
+# under 0.45, and its tracker's wobble then reads as raps: none from 0.4, full from 0.5.
+KNOCK_FOREARM_UP = (0.4, 0.5)
+# The raps right after the fist comes up into place are larger than the next ones (the
+# hand settles), by up to ~3 times: within 3.5 of each other counts as one run of raps,
+# still far from a raise (1 shoulder width) followed by a jitter (0.05).
+KNOCK_REGULAR = 3.5
 # "forward and back", not side to side: the wrist's sideways range while raised stays under
 # 0.5 shoulder widths (a wave swings it 0.4-2; a rap's sideways wobble is 0.1-0.4).
 KNOCK_SIDEWAYS_MAX = (0.7, 0.5)
@@ -431,7 +456,10 @@ class KnockRecogniser(WindowRecogniser):
             & (arm.wy <= arm.ey + 0.1)
         )
         st = max(
-            (_strokes(_only(v, raised), window.t, KNOCK_AMP, REGULAR) for v in (arm.fa, arm.wy)),
+            (
+                _strokes(_only(v, raised), window.t, KNOCK_AMP, KNOCK_REGULAR)
+                for v in (arm.fa, arm.wy)
+            ),
             key=lambda s: (s.count, s.size),
         )
         parts = {
@@ -439,6 +467,7 @@ class KnockRecogniser(WindowRecogniser):
             "reps_part": ramp(st.count, KNOCK_REPS_RAMP),
             "amplitude_part": ramp(st.size, KNOCK_SIZE),
             "tempo_part": min(ramp(st.hz, KNOCK_HZ), ramp(st.hz, KNOCK_HZ_MAX)),
+            "forearm_up_part": ramp(_median(_only(arm.fa, raised)), KNOCK_FOREARM_UP),
             "not_sideways_part": ramp(_spread(_only(arm.wx, raised)), KNOCK_SIDEWAYS_MAX),
             "one_hand_part": ramp(other, ONE_HAND),
         }

@@ -49,7 +49,8 @@ def clap(
     Definition: both hands meet in front of the body and part again at least twice within
     about three seconds, at any height in front of the trunk. Spans: the hands meeting
     from belly to face height, 12-25 % of the height in front; parting sideways (most
-    takes), one hand coming down on the other (a toddler's clap) or on a slant; 1.2-3.5
+    takes), one hand coming down on the other (a toddler's clap, the elbows bent: the hands
+    within three quarters of the arm's reach) or on a slant; 1.2-3.5
     claps a second, the tempo wandering; the wrists 2-4 % of the height apart when the
     palms meet and 8-20 % at the widest; at least three claps.
     """
@@ -68,6 +69,10 @@ def clap(
         "slant": np.array([1.0, _u(rng, 0.4, 1.0), 0.0]),
     }[style]
     axis = axis / np.linalg.norm(axis)
+    if style == "down":
+        # A hand coming down on the other is held before the belly with both elbows bent
+        # (straight arms meeting low are hands hanging, the wrists passing: not a clap).
+        centre = _within_reach(body, centre, 0.75)
     shoulders = _shoulders(body)
 
     def pose_at(tau: float) -> Vec:
@@ -217,8 +222,9 @@ def climb(
     """Climbing an imaginary ladder: the hands reaching up above the head in turn.
 
     Definition: the hands reach up in turn above the head, each at least twice, the other
-    hand lower meanwhile; the knees may lift in turn too. Spans: the reaching arm 155-178
-    degrees up, straight ahead or a little out; the lower hand holding a rung at shoulder
+    hand lower meanwhile; the knees may lift in turn too. Spans: the reaching arm 160-178
+    degrees up, straight ahead or turned out by up to 12 degrees (about above its own
+    shoulder, like holding a ladder's rail); the lower hand holding a rung at shoulder
     to face height, a rung (12 % of the height) or more below the other (the upper arm
     50-95 degrees up, the forearm up); a full cycle (both
     hands) every 1-2.2 s, at least 2.6; in four takes in ten the knees lift in turn as
@@ -227,7 +233,10 @@ def climb(
     knees = bool(rng.random() < 0.4)
     p, cut = _person(rng, view, top=0.4, bottom=-0.35, whole_body=knees)
     body = p.body
-    up_e, up_a = _u(rng, 155.0, 178.0), _u(rng, 50.0, 90.0)
+    # The reaching hand about straight above its own shoulder, like holding a rail: at
+    # most 20 degrees off vertical, and then straight ahead or turned out by up to 12
+    # degrees (its wrist within a tenth of a shoulder width outside the shoulder).
+    up_e, up_a = _u(rng, 160.0, 178.0), _u(rng, 78.0, 90.0)
     low_a = _u(rng, 60.0, 90.0)
     ua, fa = _lengths(body)
     up_y = (ua + fa) * -math.cos(math.radians(up_e))

@@ -157,12 +157,14 @@ def knock(
 ) -> Sequence:
     """Knocking on a door: a raised fist rapping forward and back in quick bursts.
 
-    Definition: one hand raised in front of the body at about shoulder or head height,
-    rapping forward and back at least three times in quick succession, either hand.
+    Definition: one fist raised in front of the body at about shoulder or head height, the
+    elbow bent and the forearm up, rapping forward and back at least three times in quick
+    succession, either hand.
     Spans: either hand (mirrored takes), the other at rest; the fist from just under the
-    shoulders to head height, 15-28 % of the height in front, in front of its shoulder or
-    toward the midline; bursts of 3-6 raps at 2.5-5 a second with pauses of 0.3-0.8 s,
-    each rap 2-5 % of the height forward (toward the door, often the camera: seen from the
+    shoulders to head height, 10-18 % of the height in front (the elbow bent forward and
+    down, so the forearm stands up rather than pointing at the camera), in front of its
+    shoulder or toward the midline; bursts of 3-6 raps at 2.5-5 a second with pauses of
+    0.3-0.8 s, each rap 2-5 % of the height forward (toward the door, often the camera: seen from the
     front it barely moves in the image) and a little down, as a forearm pivoting at the
     elbow does.
     """
@@ -170,7 +172,7 @@ def knock(
     body = p.body
     h = body.height
     base = np.array(
-        [RIGHT * _u(rng, -0.02, 0.12) * h, _u(rng, -0.03, 0.17) * h, _u(rng, 0.15, 0.28) * h]
+        [RIGHT * _u(rng, -0.02, 0.12) * h, _u(rng, -0.03, 0.17) * h, _u(rng, 0.1, 0.18) * h]
     )
     base[0] += RIGHT * body.shoulder_width / 2 * _u(rng, 0.0, 1.0)
     amp = _u(rng, 0.02, 0.05) * h
@@ -182,7 +184,7 @@ def knock(
     pause = _u(rng, 0.3, 0.8)
     period = burst / rate + pause
     shoulders = _shoulders(body)
-    hint = np.array([RIGHT * 0.6, -1.0, -0.2])
+    hint = np.array([RIGHT * 0.6, -1.0, 0.4])
 
     def pose_at(tau: float) -> Vec:
         k = tau % period
