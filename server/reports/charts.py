@@ -7,7 +7,9 @@
 - ``causes``: why trials failed (absent, inattentive, attempted, no movement), per session
   and per pose, each bar with its count of the trials ("2 of 8"),
 - ``similarity``: per pose, the mean similarity of the held pose to the target per session
-  (finer than the four outcomes); a session's poses side by side, never on top of each other.
+  (finer than the four outcomes); a session's poses side by side, never on top of each other,
+- ``targets`` and ``mastered``: the programme's, each target's course with its phase lines
+  and the cumulative count of mastered targets (server/reports/target_charts.py).
 
 A bar of fewer than :data:`SMALL_SAMPLE` trials is drawn lighter inside a dashed frame, and
 the legend says it is a small sample: a 2-trial session never reads like an 8-trial one.
@@ -17,7 +19,7 @@ categories stay apart in black-and-white print. Output is deterministic: a fixed
 salt, no date in the metadata, text kept as text (so the words can be searched and tested).
 matplotlib is imported only when a chart is drawn (or warmed up, :func:`warm_up`), and never
 through pyplot's global state. A chart once drawn is kept, keyed by everything it shows, so a
-report seen again (or its five charts asked for at once) is not drawn again.
+report seen again (or its charts asked for at once) is not drawn again.
 """
 
 from __future__ import annotations
@@ -33,9 +35,19 @@ from typing import TYPE_CHECKING, Any, Literal, cast
 
 from server.game.trials.records import CAUSES
 from server.game.trials.score import SCORED_OUTCOMES, Tally
-from server.i18n.catalogue import translate_plural
-from server.i18n.formats import date_text, number_text, time_text
+from server.reports.chart_axes import (
+    FRAME_COLOUR,
+    TITLE_PAD,
+    is_small_sample,
+    label_size,
+    local_numbers,
+    no_data,
+    session_ticks,
+    small_point_legend,
+    small_sample_words,
+)
 from server.reports.stats import ChildReport, PoseStats, SessionStats
+from server.reports.target_charts import draw_mastered, draw_targets
 from server.reports.words import prompt_level_name, word
 
 if TYPE_CHECKING:
@@ -78,28 +90,16 @@ LINE_COLOURS = (
     "#F0E442",
 )
 LINE_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
-NO_DATA_HEIGHT = 2.5  # inches
-# Room between a title and its plot (points), so no title touches what it names.
-TITLE_PAD = 14
 BAR_WIDTH = 0.6
 
-# Fewer scored trials than this make a small sample: one trial then moves a share by more than
-# 20 points, and a "100 %" of 2 trials is an anecdote, not a rate. Such a bar is drawn lighter
-# (SMALL_TINT of white mixed in, the hatches still show) in a dashed frame, and the legend
-# says why, so it never reads like the bar of a full session (8 lines of a rhyme).
-SMALL_SAMPLE = 5
+# A small sample's bar (server/reports/chart_axes.py) is drawn lighter (SMALL_TINT of white
+# mixed in, the hatches still show) in a dashed frame, and the legend says why, so it never
+# reads like the bar of a full session (8 lines of a rhyme).
 SMALL_TINT = 0.6
-FRAME_COLOUR = "#333333"
 # The points of one session spread over this much of the room between two sessions, one
 # place per pose in the report's order: equal similarities never hide each other.
 DODGE_SPAN = 0.6
 COUNT_FONTSIZE = 13
-# Sessions whose labels fit with the full date at the tick font (the plot is 6.5 to 7.5 of
-# the figure's 11 inches, the legend takes the rest); past them a label is "05/01" wide, 3.2
-# em of digits, and with some room between its font shrinks to fit (8 pt at the least).
-FULL_DATE_SESSIONS = 6
-PLOT_WIDTH_PT = 6.5 * 72
-SHORT_LABEL_EM = 3.6
 # A legend's labels wrap past this many characters: a narrow legend leaves the plot room
 # (and a cause's name, 26 at the most, stays on one line, whole to a search).
 LEGEND_WRAP = 26
@@ -121,76 +121,11 @@ _RC = {
 }
 
 
-def _small_sample(language: str) -> str:
-    """The legend of a bar drawn from too few trials to trust (the one word only the charts
-    use; the pages' words are in server/reports/words.py)."""
-    return translate_plural(
-        language,
-        "Small sample:\nfewer than {n} trial",
-        "Small sample:\nfewer than {n} trials",
-        SMALL_SAMPLE,
-    )
-
-
-def is_small_sample(scored: int) -> bool:
-    """Whether a bar of ``scored`` trials is a small sample (see :data:`SMALL_SAMPLE`)."""
-    return scored < SMALL_SAMPLE
-
-
 def dodge(index: int, count: int) -> float:
     """The x offset of the ``index``-th of ``count`` points sharing a session (0 alone)."""
     if count < 2:
         return 0.0
     return DODGE_SPAN * (index / (count - 1) - 0.5)
-
-
-def session_label(
-    stats: SessionStats,
-    number: int,
-    *,
-    counted: bool = False,
-    year: bool = True,
-    language: str = "en",
-) -> str:
-    """A session's tick label: its number (↻ when it was resumed after an interruption) and
-    its day and time as the report's tables write them, with ``counted`` its scored trials
-    ("n=8", for the charts whose marks carry no count), and without ``year`` the day without
-    its year (the axis then says the year)."""
-    mark = " ↻" if stats.interruptions else ""
-    label = f"{number}{mark}\n{date_text(stats.date, language, year=year)}\n{time_text(stats.date, language)}"
-    return f"{label}\nn={stats.tally.scored}" if counted else label
-
-
-def _session_ticks(
-    ax: Axes, sessions: Sequence[SessionStats], language: str, *, counted: bool = False
-) -> None:
-    """Label each session under its place; past FULL_DATE_SESSIONS the dates lose their
-    year (said once, under the axis) and shrink to fit, so two labels never overlap."""
-    year = len(sessions) <= FULL_DATE_SESSIONS
-    labels = [
-        session_label(s, i + 1, counted=counted, year=year, language=language)
-        for i, s in enumerate(sessions)
-    ]
-    ax.set_xticks(_places(len(sessions)), labels)
-    if not year:
-        ax.tick_params(axis="x", labelsize=_label_size(len(sessions)))
-        years = sorted({f"{s.date:%Y}" for s in sessions})
-        ax.set_xlabel(years[0] if len(years) == 1 else f"{years[0]}–{years[-1]}")
-
-
-def _label_size(sessions: int, largest: float = 14.0) -> float:
-    """The font size (pt) of a label under or over each of ``sessions`` bars, at most
-    ``largest``: as large as fits side by side (see FULL_DATE_SESSIONS)."""
-    if sessions <= FULL_DATE_SESSIONS:
-        return largest
-    return min(largest, max(8.0, PLOT_WIDTH_PT / sessions / SHORT_LABEL_EM))
-
-
-def _no_data(fig: Figure, ax: Axes, language: str, key: str = "no_data") -> None:
-    ax.text(0.5, 0.5, word(key, language), ha="center", va="center", fontsize=20)
-    ax.set_axis_off()
-    # A sentence, not a chart: a short figure, so the page shows no large blank block.
-    fig.set_size_inches(fig.get_size_inches()[0], NO_DATA_HEIGHT)
 
 
 def _wrap(key: str, language: str) -> str:
@@ -259,7 +194,7 @@ def _legend(
                 edgecolor=FRAME_COLOUR,
                 linestyle="--",
                 linewidth=1.5,
-                label=_small_sample(language),
+                label=small_sample_words(language),
             )
         )
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
@@ -307,7 +242,7 @@ def _outcomes(fig: Figure, report: ChildReport, labels: Mapping[str, str], langu
     ax.set_title(word("outcomes_title", language), pad=TITLE_PAD)
     sessions = _scored_sessions(report)
     if not sessions:
-        _no_data(fig, ax, language)
+        no_data(fig, ax, language)
         return
     small = [is_small_sample(s.tally.scored) for s in sessions]
     # Shares, so sessions of different lengths compare; the count on top says how many.
@@ -318,12 +253,12 @@ def _outcomes(fig: Figure, report: ChildReport, labels: Mapping[str, str], langu
     _stack(ax, parts, small)
     xs = _places(len(sessions))
     _frame_small(ax, xs, [100.0] * len(xs), small, gid="outcomes")
-    size = _label_size(len(sessions), COUNT_FONTSIZE)
+    size = label_size(len(sessions), COUNT_FONTSIZE)
     for x, stats, is_small in zip(xs, sessions, small, strict=True):
         weight = "bold" if is_small else "normal"
         count = f"n={stats.tally.scored}"
         ax.text(x, 101.5, count, ha="center", va="bottom", fontsize=size, weight=weight)
-    _session_ticks(ax, sessions, language)
+    session_ticks(ax, sessions, language)
     ax.set_ylim(0, 112)
     ax.set_yticks([0, 25, 50, 75, 100])
     ax.set_ylabel(word("share_of_trials", language))
@@ -341,7 +276,7 @@ def _poses(fig: Figure, report: ChildReport, labels: Mapping[str, str], language
     ax.set_title(word("poses_title", language), pad=TITLE_PAD)
     poses = [p for p in report.poses if p.tally.scored]
     if not poses:
-        _no_data(fig, ax, language)
+        no_data(fig, ax, language)
         return
     outcomes = ("independent_correct", "prompted_correct")
     small = [is_small_sample(p.tally.scored) for p in poses]
@@ -398,7 +333,7 @@ def _progress(fig: Figure, report: ChildReport, labels: Mapping[str, str], langu
     if not sessions:
         ax = fig.add_subplot()
         ax.set_title(word("progress_title", language), pad=TITLE_PAD)
-        _no_data(fig, ax, language)
+        no_data(fig, ax, language)
         return
     top, bottom = fig.subplots(2, 1, sharex=True)
     top.set_title(word("progress_title", language), pad=TITLE_PAD)
@@ -437,41 +372,14 @@ def _progress(fig: Figure, report: ChildReport, labels: Mapping[str, str], langu
         )
         bottom.set_ylim(0, max(v for _, v in known) * 1.25 + 0.5)
     bottom.set_ylabel(word("median_latency", language))
-    _local_numbers(bottom, language)
-    _session_ticks(bottom, sessions, language, counted=True)
+    local_numbers(bottom, language)
+    session_ticks(bottom, sessions, language, counted=True)
     bottom.set_xlim(-0.5, len(sessions) - 0.5)
     if hollow:
-        _small_point_legend(top, language)
+        small_point_legend(top, language)
     for ax in (top, bottom):
         ax.grid(axis="y", alpha=0.3)
         ax.spines[["top", "right"]].set_visible(False)
-
-
-def _local_numbers(ax: Axes, language: str) -> None:
-    """The y axis's numbers as ``language`` writes them (1,5 s in French, not 1.5)."""
-    from matplotlib.ticker import FuncFormatter
-
-    ax.yaxis.set_major_formatter(
-        FuncFormatter(lambda value, _: number_text(value, language, 0 if value % 1 == 0 else 1))
-    )
-
-
-def _small_point_legend(ax: Axes, language: str) -> None:
-    """What a hollow point means, outside the plot on the right."""
-    from matplotlib.lines import Line2D
-
-    handle = Line2D(
-        [],
-        [],
-        linestyle="none",
-        marker="o",
-        markersize=10,
-        markeredgewidth=2.5,
-        markerfacecolor="white",
-        markeredgecolor=FRAME_COLOUR,
-        label=_small_sample(language),
-    )
-    ax.legend(handles=[handle], loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
 
 
 def _count_labels(
@@ -485,7 +393,7 @@ def _count_labels(
 ) -> None:
     """Each bar's count of its trials ("2 of 8") past its end."""
     pad = max(max(lengths), 1) * 0.02
-    size = COUNT_FONTSIZE if horizontal else _label_size(len(places), COUNT_FONTSIZE)
+    size = COUNT_FONTSIZE if horizontal else label_size(len(places), COUNT_FONTSIZE)
     for place, length, (n, m) in zip(places, lengths, counts, strict=True):
         text = word("n_of_m", language).format(n=n, m=m)
         if horizontal:
@@ -528,7 +436,7 @@ def _causes(fig: Figure, report: ChildReport, labels: Mapping[str, str], languag
     if not poses:
         ax = fig.add_subplot()
         ax.set_title(word("causes_title", language), pad=TITLE_PAD)
-        _no_data(fig, ax, language, "no_causes" if sessions else "no_data")
+        no_data(fig, ax, language, "no_causes" if sessions else "no_data")
         return
     by_session, by_pose = fig.subplots(2, 1)
     by_session.set_title(word("causes_title", language), pad=TITLE_PAD)
@@ -542,7 +450,7 @@ def _causes(fig: Figure, report: ChildReport, labels: Mapping[str, str], languag
         gid="causes-pose",
         horizontal=True,
     )
-    _session_ticks(by_session, sessions, language)
+    session_ticks(by_session, sessions, language)
     by_session.set_ylim(0, max(tallest, 1) * 1.25)
     by_session.set_ylabel(word("causes_session_axis", language))
     styles: dict[str, tuple[str, str]] = {c: (CAUSE_COLOURS[c], CAUSE_HATCHES[c]) for c in CAUSES}
@@ -564,7 +472,7 @@ def _similarity(fig: Figure, report: ChildReport, labels: Mapping[str, str], lan
     sessions = _scored_sessions(report)
     poses = [p.pose_id for p in report.poses if any(p.pose_id in s.similarity for s in sessions)]
     if not poses:
-        _no_data(fig, ax, language, "no_similarity" if sessions else "no_data")
+        no_data(fig, ax, language, "no_similarity" if sessions else "no_data")
         return
     for i, pose in enumerate(poses):
         # Each pose its own place beside the session's tick: one session's eight poses, or
@@ -586,7 +494,7 @@ def _similarity(fig: Figure, report: ChildReport, labels: Mapping[str, str], lan
             label=textwrap.fill(f"{labels.get(pose, pose)} (n={trials})", LEGEND_WRAP),
             gid=f"similarity-{pose}",
         )
-    _session_ticks(ax, sessions, language, counted=True)
+    session_ticks(ax, sessions, language, counted=True)
     ax.set_xlim(-0.5, len(sessions) - 0.5)
     ax.set_ylim(0, 105)
     ax.set_ylabel(word("similarity_axis", language))
@@ -602,8 +510,13 @@ _CHARTS: dict[str, tuple[_Drawer, tuple[float, float]]] = {
     "progress": (_progress, (11.0, 8.0)),
     "causes": (_causes, (11.0, 9.0)),
     "similarity": (_similarity, (11.0, 6.5)),
+    # The programme's (server/reports/target_charts.py); the targets' grows a row a target.
+    "targets": (draw_targets, (11.0, 6.0)),
+    "mastered": (draw_mastered, (11.0, 6.0)),
 }
 CHART_NAMES = tuple(_CHARTS)
+# The programme's, which the report page shows with the targets' table.
+PROGRAMME_CHARTS = ("targets", "mastered")
 
 
 class _Drawn:
@@ -634,7 +547,7 @@ class _Drawn:
             self._bodies.clear()
 
 
-# Five charts of a dozen children, in two languages, with room (SVGs of 50-150 kB each).
+# Seven charts of a dozen children, in two languages, with room (SVGs of 50-150 kB each).
 _DRAWN = _Drawn(size=128)
 
 

@@ -18,6 +18,7 @@ from typing import Any
 
 from server.game.trials.records import CAUSES
 from server.game.trials.score import SCORED_OUTCOMES, Tally
+from server.store.criteria import CriterionChange, criterion_changes
 from server.store.engine import DbSession
 from server.store.models import SessionRow, TrialRow
 from server.store.report_queries import (
@@ -26,6 +27,7 @@ from server.store.report_queries import (
     session_row,
     trials_by_session,
 )
+from server.store.target_overrides import StoredOverride, child_overrides
 
 
 def filed_child_id(row: SessionRow) -> int | None:
@@ -142,6 +144,10 @@ class ChildReport:
         sessions: the child's sessions, oldest first.
         poses: per pose, in the order the poses were first played.
         total: every trial of every session.
+        criterion_changes: the child's changes of mastery criterion, oldest first, so that
+            the targets' statuses drawn from this report are judged as the programme judges
+            them (server/reports/mastery.py).
+        overrides: the therapist's overrides of the targets' statuses, oldest first.
     """
 
     child_id: int
@@ -150,6 +156,8 @@ class ChildReport:
     sessions: list[SessionStats]
     poses: list[PoseStats]
     total: Tally
+    criterion_changes: tuple[CriterionChange, ...] = ()
+    overrides: tuple[StoredOverride, ...] = ()
 
 
 def count_causes(causes: Iterable[str | None]) -> dict[str, int]:
@@ -290,4 +298,6 @@ def child_report(db: DbSession, child_id: int) -> ChildReport:
             for pose, lines in by_pose.items()
         ],
         total=Tally.of([t.outcome for s in sessions for t in s.trials]),
+        criterion_changes=tuple(criterion_changes(db, child_id)),
+        overrides=tuple(child_overrides(db, child_id)),
     )

@@ -7,8 +7,12 @@ from datetime import datetime
 from typing import Any
 
 from server.game.trials.score import Tally, close_percent
-from server.i18n.formats import moment_text
+from server.i18n.catalogue import translate, translate_plural
+from server.i18n.formats import date_text, moment_text
+from server.reports.mastery import WhyNotYet
+from server.reports.overrides import Override, shown_status
 from server.reports.stats import ChildReport, SessionStats
+from server.reports.trends import TargetTrend, trends
 from server.reports.words import (
     OUTCOME_SYMBOLS,
     attention_names,
@@ -16,6 +20,7 @@ from server.reports.words import (
     fix_text,
     how_it_ended,
     prompt_level_name,
+    target_status,
     word,
 )
 
@@ -143,5 +148,123 @@ def report_json(report: ChildReport, labels: Mapping[str, str], *, language: str
                 "causes": p.causes,
             }
             for p in report.poses
+        ],
+        "programme": targets_json(report, labels, language=language),
+    }
+
+
+def why_text(why: WhyNotYet, language: str) -> str:
+    """What a target misses before mastery, in ``language`` ("2 of 3 sessions; last session
+    had 3 trials, 4 needed"): the children page's sentences (web/static/programme.js)."""
+    parts = [
+        translate_plural(
+            language,
+            "{streak} of {n} session",
+            "{streak} of {n} sessions",
+            why.sessions,
+            streak=why.streak,
+        )
+    ]
+    if why.too_few:
+        parts.append(
+            translate_plural(
+                language,
+                "last session had {n} trial, {min} needed",
+                "last session had {n} trials, {min} needed",
+                why.last_trials,
+                min=why.min_trials,
+            )
+        )
+    elif why.too_prompted:
+        parts.append(
+            translate(
+                language,
+                "last session {last} % independent, {share} % needed",
+                last=why.last_percent,
+                share=why.share_percent,
+            )
+        )
+    return "; ".join(parts)
+
+
+def _day(when: datetime, language: str) -> str:
+    # In the server's time zone (the clinic's), as the pages write every moment.
+    return date_text(when.astimezone(), language)
+
+
+def _override_json(override: Override, language: str) -> dict[str, Any]:
+    stored = override.stored
+    return {
+        "id": stored.id,
+        "status": stored.status,
+        "status_label": target_status(stored.status, language),
+        "reason": stored.reason,
+        "made_by": stored.made_by,
+        "made_at": stored.made_at.isoformat(),
+        "text": word("override_text", language).format(
+            status=target_status(stored.status, language),
+            who=stored.made_by,
+            day=_day(stored.made_at, language),
+            reason=stored.reason,
+        ),
+    }
+
+
+def _target_json(course: TargetTrend, labels: Mapping[str, str], language: str) -> dict[str, Any]:
+    found = course.target
+    return {
+        "gesture": found.gesture,
+        "label": labels.get(found.gesture, found.gesture),
+        "status": found.status,
+        "status_label": target_status(found.status, language),
+        "shown_status": shown_status(found, course.override),
+        "since": found.since.isoformat(),
+        "since_text": _day(found.since, language),
+        "criterion_version": found.criterion_version,
+        "why_not_yet": found.why_not_yet,
+        "why_text": why_text(found.why, language) if found.why is not None else None,
+        "override": _override_json(course.override, language) if course.override else None,
+        "phases": [
+            {
+                "session_id": p.session_id,
+                "status": p.status,
+                "status_label": target_status(p.status, language),
+                "date": p.date.isoformat(),
+                "date_text": _day(p.date, language),
+            }
+            for p in course.phases
+        ],
+        "sessions": [
+            {
+                "session_id": p.session_id,
+                "scored": p.scored,
+                "independent": p.independent,
+                "share": _rounded(p.share),
+                "start_rung": _rounded(p.start_rung, 2),
+                "status": p.status,
+            }
+            for p in course.points
+        ],
+    }
+
+
+def targets_json(
+    report: ChildReport, labels: Mapping[str, str], *, language: str
+) -> dict[str, Any]:
+    """The child's targets as the clinic's report shows them: each one's status and since
+    when (the programme's), the override in force, every change of status with its date,
+    and per session its independent share and starting rung; and the mastered count after
+    each session."""
+    found = trends(report)
+    return {
+        "targets": [_target_json(course, labels, language) for course in found.targets],
+        "mastered": [
+            {
+                "session_id": c.session_id,
+                "targets": c.targets,
+                "mastered": c.mastered,
+                "held": c.held,
+            }
+            for c in found.mastered
         ],
     }

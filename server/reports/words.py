@@ -109,6 +109,46 @@ _WORDS: dict[str, str] = {
     "visit": N_("visit {n}"),
     "causes": N_("Causes"),
     "close": N_("{p} % close"),
+    # The programme: targets, their statuses, their course over sessions (issue 31 point 5).
+    "target_baseline": N_("baseline"),
+    "target_acquisition": N_("acquisition"),
+    "target_mastered": N_("mastered"),
+    "target_maintenance": N_("maintenance"),
+    "targets": N_("Targets"),
+    "target": N_("Target"),
+    "since": N_("Since"),
+    "criterion": N_("Criterion"),
+    "status_changes": N_("Status changes"),
+    "why_not_yet": N_("Not mastered yet"),
+    "override": N_("Override"),
+    "override_text": N_("set to {status} by {who}, {day}: “{reason}”"),
+    "no_targets": N_("No target scored yet"),
+    "targets_title": N_("Each target over sessions: independent responses and starting rung"),
+    "target_row": N_("{label}: {status} since {day}"),
+    "target_row_override": N_("{label}: {status} since {day} (set to {shown} by the therapist)"),
+    "independent_axis": N_("Independent (%)"),
+    "start_rung_axis": N_("Starting rung"),
+    "independent_line": N_(
+        "Independent correct (share of the gesture's trials; count over each point)"
+    ),
+    "start_rung_line": N_("Starting rung (mean of the gesture's trials)"),
+    "phase_line": N_("Status changed"),
+    "mastered_title": N_("Targets mastered, cumulative, over sessions"),
+    "mastered_axis": N_("Targets"),
+    "targets_line": N_("Targets scored so far"),
+    "mastered_line": N_("Mastered so far (of the targets scored)"),
+    "held_line": N_("Mastered and holding after the session"),
+    "all_responses": N_("Every response, over sessions"),
+    "session_note": N_("Session note"),
+    "note_empty": N_("No note for this session."),
+    "note_edit": N_("Write or edit the note"),
+    "note_save": N_("Save the note"),
+    "note_help": N_(
+        "Free text, kept with the session; every version is kept. At most {n} characters."
+    ),
+    "note_versions": N_("Earlier versions"),
+    "note_written": N_("{who}, {when}"),
+    "note_cleared": N_("(cleared)"),
 }
 
 
@@ -120,6 +160,12 @@ def word(key: str, language: str) -> str:
 def words(language: str) -> dict[str, str]:
     """Every key's words in ``language``, for templates."""
     return catalogue_words(language, _WORDS)
+
+
+def target_status(status: str, language: str) -> str:
+    """A target's status (baseline, acquisition, mastered, maintenance) in ``language``."""
+    text = _WORDS.get(f"target_{status}")
+    return translate(language, text) if text else status
 
 
 def prompt_level_name(level: int, language: str = "en") -> str:

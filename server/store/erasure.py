@@ -28,6 +28,7 @@ from server.store.models import (
     MasteryCriterionRow,
     PoseSample,
     ServerInstance,
+    SessionNoteRow,
     SessionRow,
     TargetOverrideRow,
     TrialRow,
@@ -75,6 +76,7 @@ class Erased:
     classifier_models: int
     mastery_criteria: int = 0
     target_overrides: int = 0
+    session_notes: int = 0
 
 
 def remaining(db: Session, child_id: int) -> dict[str, int]:
@@ -92,12 +94,14 @@ def remaining(db: Session, child_id: int) -> dict[str, int]:
         "classifier_models": count(ClassifierModel, ClassifierModel.child_id == child_id),
         "mastery_criteria": count(MasteryCriterionRow, MasteryCriterionRow.child_id == child_id),
         "target_overrides": count(TargetOverrideRow, TargetOverrideRow.child_id == child_id),
+        "session_notes": count(SessionNoteRow, SessionNoteRow.session_id.in_(session_ids)),
     }
 
 
 def erase_child(sessions: SessionFactory, child_id: int) -> Erased:
     """Delete a child, their sessions, trials, pose samples, classifier models, criterion
-    changes and overrides of their targets.
+    changes, overrides of their targets and the therapists' notes on their sessions (every
+    version).
 
     Args:
         sessions: the store's session factory.
@@ -118,6 +122,7 @@ def erase_child(sessions: SessionFactory, child_id: int) -> Erased:
             raise ChildInPlay(playing)
         session_ids = list(db.scalars(select(SessionRow.id).where(child_sessions_clause(child_id))))
         trials = db.execute(delete(TrialRow).where(TrialRow.session_id.in_(session_ids)))
+        notes = db.execute(delete(SessionNoteRow).where(SessionNoteRow.session_id.in_(session_ids)))
         samples = db.execute(delete(PoseSample).where(PoseSample.child_id == child_id))
         models = db.execute(delete(ClassifierModel).where(ClassifierModel.child_id == child_id))
         criteria = db.execute(
@@ -148,6 +153,7 @@ def erase_child(sessions: SessionFactory, child_id: int) -> Erased:
             classifier_models=models.rowcount,  # type: ignore[attr-defined]
             mastery_criteria=criteria.rowcount,  # type: ignore[attr-defined]
             target_overrides=overrides.rowcount,  # type: ignore[attr-defined]
+            session_notes=notes.rowcount,  # type: ignore[attr-defined]
         )
     logger.info("child %s erased: %s", child_id, erased)
     _checkpoint(sessions)

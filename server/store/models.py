@@ -382,3 +382,19 @@ class TargetOverrideRow(Base):
     made_by: Mapped[str] = mapped_column(String(120), doc="the therapist's name")
     withdrawn_at: Mapped[datetime | None]
     withdrawn_by: Mapped[str | None] = mapped_column(String(120))
+
+
+class SessionNoteRow(Base):
+    """One version of the therapist's note on a session: each edit is a row of its own, so
+    the note's history is kept (who wrote what, when); the latest row is the note. Erased
+    with the session's child (server/store/erasure.py)."""
+
+    __tablename__ = "session_notes"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    session_id: Mapped[str] = mapped_column(
+        ForeignKey("sessions.id", ondelete="CASCADE"), index=True
+    )
+    text: Mapped[str] = mapped_column(Text, doc="the note as written ('' once cleared)")
+    written_at: Mapped[datetime] = mapped_column(default=utcnow)
+    written_by: Mapped[str] = mapped_column(String(120), doc="the therapist's name")

@@ -14,10 +14,12 @@ from server.store.models import (
     ClassifierModel,
     PoseSample,
     ServerInstance,
+    SessionNoteRow,
     SessionRow,
     TrialRow,
     utcnow,
 )
+from server.store.session_notes import note_versions, write_note
 from tests.reports.helpers import seed
 
 
@@ -63,3 +65,18 @@ def test_a_child_being_played_on_another_server_is_not_erased(store: Store) -> N
     with store.sessions.begin() as db:
         db.execute(update(ServerInstance).values(heartbeat_at=utcnow() - timedelta(seconds=600)))
     assert erase_child(store.sessions, seeded.child_id).sessions == 2
+
+
+def test_the_notes_on_the_child_s_sessions_go_with_every_version(store: Store) -> None:
+    seeded = seed(store.sessions)
+    write_note(store.sessions, "sess-a", "Calm.", by="Dr Martin")
+    write_note(store.sessions, "sess-a", "Calm; tired at the end.", by="Dr Martin")
+    write_note(store.sessions, "sess-tom", "Tom's note.", by="Dr Martin")
+    write_note(store.sessions, "sess-name", "A named child's note.", by="Dr Martin")
+    erased = erase_child(store.sessions, seeded.child_id)
+    assert erased.session_notes == 2
+    with store.sessions() as db:
+        assert remaining(db, seeded.child_id)["session_notes"] == 0
+        assert db.scalar(select(func.count()).select_from(SessionNoteRow)) == 2
+        assert [v.text for v in note_versions(db, "sess-tom")] == ["Tom's note."]
+        assert [v.text for v in note_versions(db, "sess-name")] == ["A named child's note."]

@@ -16,7 +16,7 @@ from tests.web.browser import NEEDS_CHROMIUM, logged_in, screenshot, serve, wait
 pytestmark = NEEDS_CHROMIUM
 
 POSES = ["hands_up", "hands_on_head", "hands_on_shoulders", "arms_forward"] * 2
-CHARTS = ("outcomes", "poses", "progress", "causes", "similarity")
+CHARTS = ("outcomes", "poses", "progress", "causes", "similarity", "targets", "mastered")
 
 
 def _seed(data_dir: Path) -> int:

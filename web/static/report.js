@@ -99,3 +99,34 @@ function unanswered(exc) {
     }
   });
 })();
+
+// The therapist's note on the session: saved over PUT /api/history/{id}/note, which keeps
+// every version; the page is drawn again from what the server stored.
+(() => {
+  const section = document.getElementById("note");
+  if (!section) return;
+  const form = document.getElementById("note-form");
+  const error = document.getElementById("note-error");
+
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    error.textContent = "";
+    const url = `/api/history/${encodeURIComponent(section.dataset.session)}/note`;
+    try {
+      const response = await fetch(url, {
+        method: "PUT",
+        headers: { "Content-Type": "application/json" },
+        body: JSON.stringify({ text: form.elements.text.value }),
+      });
+      if (response.ok) {
+        window.location.reload();
+        return;
+      }
+      const answer = await response.json().catch(() => ({}));
+      const detail = Array.isArray(answer.detail) ? answer.detail.map((d) => d.msg).join(_("; ")) : answer.detail;
+      error.textContent = refusal(detail, response.status);
+    } catch (exc) {
+      error.textContent = unanswered(exc);
+    }
+  });
+})();

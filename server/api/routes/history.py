@@ -1,5 +1,5 @@
 """Stored sessions: list them, read one with its trials, resume an interrupted one, correct
-a trial's verdict.
+a trial's verdict, read and write the therapist's note on one (each edit kept).
 
 Listing and reading are plain ``def`` routes (the database, in FastAPI's threadpool).
 Resuming creates a live session, so it is ``async`` and reads the database in a thread.
@@ -21,6 +21,7 @@ from server.api.guards.access import viewer_of
 from server.api.guards.credentials import TherapistDep
 from server.api.params import MAX_ID, Offset
 from server.api.refusal import Refusal
+from server.api.schemas.notes import NoteIn, NoteOut, NoteVersionOut
 from server.api.schemas.sessions import Correction
 from server.api.stamp import StampDep
 from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, StoreDep
@@ -33,6 +34,7 @@ from server.i18n.catalogue import N_
 from server.snapshot import Snapshot
 from server.store import Store
 from server.store.history import StoredSession, StoredSessionDetail, get_stored, list_stored
+from server.store.session_notes import NoteVersion, read_note, write_note
 from server.store.trials import NotCorrectable, correct_trial
 
 logger = logging.getLogger(__name__)
@@ -234,3 +236,42 @@ async def correct_verdict(
         raise HTTPException(404, str(exc.args[0])) from None
     except NotCorrectable as exc:
         raise HTTPException(409, str(exc)) from None
+
+
+def _note(session_id: str, versions: list[NoteVersion]) -> NoteOut:
+    last = versions[-1] if versions else None
+    return NoteOut(
+        session_id=session_id,
+        text=last.text if last else "",
+        written_at=last.written_at if last else None,
+        written_by=last.written_by if last else None,
+        versions=[NoteVersionOut.model_validate(v, from_attributes=True) for v in versions],
+    )
+
+
+def _no_session(session_id: str) -> Refusal:
+    return Refusal(404, N_("no stored session {session_id}"), session_id=repr(session_id))
+
+
+@router.get("/{session_id}/note", response_model=NoteOut, responses=NOT_FOUND)
+def get_note(session_id: str, db: DbDep) -> NoteOut:
+    """The therapist's note on a stored session, and every version of it."""
+    try:
+        return _note(session_id, read_note(db, session_id))
+    except KeyError:
+        raise _no_session(session_id) from None
+
+
+@router.put(
+    "/{session_id}/note",
+    response_model=NoteOut,
+    responses=NOT_FOUND | {422: {"description": "Longer than 5000 characters, or not text"}},
+)
+def put_note(session_id: str, body: NoteIn, db: DbDep, me: TherapistDep) -> NoteOut:
+    """Write the note on a stored session, in your name ('' clears it): every version is
+    kept with who wrote it and when; the same text again adds no version."""
+    try:
+        versions = write_note(db, session_id, body.text, by=me.name)
+    except KeyError:
+        raise _no_session(session_id) from None
+    return _note(session_id, versions)

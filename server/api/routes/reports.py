@@ -1,5 +1,6 @@
 """A child's progress: JSON report, SVG charts, CSV data sheets, JSON export, erasure, and
-the therapist's pages (progress report, printable session summary).
+the therapist's pages (progress report with the programme's targets, printable session
+summary with the therapist's note).
 
 Every route reads the store; ``?lang=fr|en`` picks the words (default: the child's preferred
 language, else the server's). Database work runs in the thread pool; only the erasure, which
@@ -25,11 +26,19 @@ from fastapi.responses import HTMLResponse, JSONResponse
 from server.api.guards.access import AdminDep
 from server.api.params import Id
 from server.api.refusal import Refusal
+from server.api.schemas.notes import MAX_NOTE_CHARS
 from server.api.templating import render
 from server.deps import ClassifiersDep, DbDep, LibraryDep, ManagerDep, SettingsDep
 from server.game.trials.score import SCORED_OUTCOMES
 from server.i18n.catalogue import LANGUAGES, N_
-from server.reports.charts import CHART_NAMES, forget_charts, render_chart, warm_up
+from server.i18n.formats import moment_text
+from server.reports.charts import (
+    CHART_NAMES,
+    PROGRAMME_CHARTS,
+    forget_charts,
+    render_chart,
+    warm_up,
+)
 from server.reports.export import child_document, child_trials_csv, session_trials_csv
 from server.reports.stats import ChildReport, SessionStats, child_report, session_summary
 from server.reports.views import report_json, session_json
@@ -38,6 +47,7 @@ from server.store.engine import DbSession, SessionFactory
 from server.store.erasure import ChildInPlay, erase_child
 from server.store.models import Child
 from server.store.report_queries import child_row
+from server.store.session_notes import read_note
 
 logger = logging.getLogger(__name__)
 
@@ -269,14 +279,16 @@ def _render(request: Request, template: str, language: str, **context: Any) -> H
 def child_page(
     request: Request, child_id: Id, db: DbDep, library: LibraryDep, wording: WordingDep
 ) -> HTMLResponse:
-    """The progress report page: charts, a table per session, downloads, erasure."""
+    """The progress report page: the targets (status, since when, overrides, changes) with
+    their charts, the other charts, a table per session, downloads, erasure."""
     report, language = _report(db, child_id), wording.language
     return _render(
         request,
         "report_child.html",
         language,
         report=report_json(report, wording.labels, language=language),
-        charts=CHART_NAMES,
+        charts=[name for name in CHART_NAMES if name not in PROGRAMME_CHARTS],
+        programme_charts=PROGRAMME_CHARTS,
         rhymes={r.id: r.title for r in library.rhymes.values()},
     )
 
@@ -285,8 +297,12 @@ def child_page(
 def session_page(
     request: Request, session_id: str, db: DbDep, library: LibraryDep, wording: WordingDep
 ) -> HTMLResponse:
-    """The printable one-page summary of a stored session."""
+    """The printable one-page summary of a stored session, with the therapist's note."""
     stats, language, labels = _summary(db, session_id), wording.language, wording.labels
+    try:
+        versions = read_note(db, stats.session_id)
+    except KeyError:  # erased meanwhile: the summary read before stands
+        versions = []
     child = None
     if stats.child_id is not None:
         with db() as session, contextlib.suppress(KeyError):  # no such child: none shown
@@ -308,4 +324,14 @@ def session_page(
         rhyme_title=rhyme.title if rhyme is not None else stats.rhyme_id,
         outcomes=[*SCORED_OUTCOMES, "skipped"],
         symbols=OUTCOME_SYMBOLS,
+        note=[
+            {
+                "text": v.text,
+                "written_by": v.written_by,
+                "at": v.written_at.astimezone().isoformat(),
+                "at_text": moment_text(v.written_at.astimezone(), language),
+            }
+            for v in reversed(versions)  # the note now first, then the versions before
+        ],
+        note_max=MAX_NOTE_CHARS,
     )
