@@ -159,6 +159,35 @@ def build_parser() -> argparse.ArgumentParser:
     _add_json(evaluate)
     evaluate.set_defaults(handler="poses:evaluate")
 
+    simulate = sub.add_parser(
+        "simulate",
+        help="whole planned sessions of a simulated child who learns, on the real engine",
+    )
+    simulate.add_argument(
+        "--child",
+        choices=["learning"],
+        default="learning",
+        help="the simulated child: learning (practice raises each gesture's chance, one "
+        "gesture never learned)",
+    )
+    simulate.add_argument("--sessions", type=int, default=6, help="sessions to play (default 6)")
+    simulate.add_argument("--seed", type=int, default=1, help="fixes the child and the plans")
+    simulate.add_argument(
+        "--rhyme",
+        action="append",
+        metavar="ID",
+        help="a rhyme to play, the sessions taking them in turn (repeat it; default "
+        "mains-en-lair and hands-up, the same gestures in French and in English)",
+    )
+    simulate.add_argument(
+        "--never", metavar="POSE", help="the gesture never learned (default: drawn)"
+    )
+    simulate.add_argument(
+        "--data-dir", type=Path, help="keep the SQLite database here (default: a temporary folder)"
+    )
+    _add_json(simulate)
+    simulate.set_defaults(handler="simulate:simulate")
+
     rhymes = _group(sub, "rhymes", "rhyme library tools")
     validate = rhymes.add_parser(
         "validate", help="check rhyme files; name the file, line and field of each error"

@@ -97,6 +97,11 @@ class Snapshot(_Part):
     next_line: LineView | None = Field(
         default=None, description="the line after this one (None on the last line)"
     )
+    purpose: str | None = Field(
+        default=None,
+        description="why the current line is played in the session's plan: baseline, "
+        "acquisition, probe, last or break (None: no plan, the rhyme as written)",
+    )
     prompt_level: int | None = None
     prompt_rungs: int | None = None
     deadline: float | None = Field(

@@ -1,4 +1,5 @@
-"""An asyncio loop on virtual time: sleeps and timeouts take no real time.
+"""An asyncio loop on virtual time: sleeps and timeouts take no real time (for `comptine
+simulate` and the tests, which play whole sessions in a moment).
 
 When every task waits on a timer, the loop jumps its clock to the next one instead of
 sleeping. While ``busy()`` says real work is under way on another thread (the robot worker),

@@ -571,7 +571,7 @@ class RobotWorker:
             # Told before the worker may start the next call: whoever waits for the cut (the
             # rest after a pause) is on its way before the worker looks idle. The other way
             # round, a moment with no call queued, none running and the cut's news not yet
-            # delivered lets a virtual clock jump ahead of that rest (tests/game/vtime.py).
+            # delivered lets a virtual clock jump ahead of that rest (server/game/virtual_time.py).
             done.set_result(None)
             with self._lock:
                 self._cuts -= 1

@@ -26,9 +26,9 @@ def _seed_mastered_hands_up(client: TestClient, child_id: int) -> None:
     assert store is not None
     with store.sessions() as db:
         for day in range(MASTERED_DAYS):
-            trials: list[tuple[str, int, str, float | None]] = [
-                ("hands_up", 0, "independent_correct", 1.0)
-            ] * 4 + [("hands_on_head", 2, "prompted_correct", 2.0)] * 4
+            up: tuple[str, int, str, float | None] = ("hands_up", 0, "independent_correct", 1.0)
+            head: tuple[str, int, str, float | None] = ("hands_on_head", 2, "prompted_correct", 2.0)
+            trials = [up] * 4 + [head] * 4
             add_session(db, f"s-{day}", child_id, DAY_A + timedelta(days=7 * day), trials)
         db.commit()
 

@@ -12,6 +12,7 @@ from server.events import Publish
 from server.game.manager import SessionManager
 from server.game.session.engine import GameSession, SessionSettings
 from server.game.trials.records import InMemoryTrialStore, TrialRecord
+from server.game.virtual_time import VirtualTimeLoop, run_virtual
 from server.library.loading import load_library
 from server.paths import RHYMES_DIR
 from server.robot.backends.sim.robot import SimulatedRobot
@@ -21,7 +22,6 @@ from server.safety.stop import StopLatch
 from server.vision.observation import PoseObservation
 from server.vision.recognition.classifier import PoseScores
 from server.vision.skeleton import Skeleton
-from tests.game.vtime import VirtualTimeLoop, run_virtual
 
 # What the child does: given the state and the seconds since the response window opened
 # (None outside one), a pose id, "none" (in view, no pose) or None (out of view).

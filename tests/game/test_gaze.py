@@ -25,6 +25,7 @@ from server.events import Publish
 from server.game.head.gaze import TABLET_POSE, GazeDirector, gaze_for
 from server.game.head.head_follow import CameraView, HeadFollower, face_point
 from server.game.manager import SessionManager
+from server.game.virtual_time import VirtualTimeLoop, run_virtual
 from server.paths import SHARED_DATA_DIR
 from server.robot.backends.sim.robot import SimulatedRobot
 from server.robot.head import NEUTRAL_HEAD, HeadGlide, HeadPose
@@ -34,7 +35,6 @@ from server.vision.observation import Person, PoseObservation
 from server.vision.openpose_json import read_openpose
 from server.vision.skeleton import Skeleton
 from tests.game.harness import Harness, never
-from tests.game.vtime import VirtualTimeLoop, run_virtual
 from tests.robot.faces import SIZE, face_at, seen_from
 from tests.snapshots import snapshot
 

@@ -37,10 +37,10 @@ from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
 from server.game.session.devices import CAMERA_GRACE_S
 from server.game.session.engine import InvalidAction
 from server.game.trials.records import OUTCOMES, InMemoryTrialStore
+from server.game.virtual_time import VirtualTimeLoop
 from server.robot.backends.base import StopReport
 from server.safety.stop import PRESSED, StopLatch
 from tests.game.harness import Harness
-from tests.game.vtime import VirtualTimeLoop
 
 MAX_EXAMPLES = 60
 STEPS = 30

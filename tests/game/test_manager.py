@@ -6,11 +6,11 @@ import pytest
 
 from server.events import Publish
 from server.game.session.engine import InvalidAction, SessionSettings
+from server.game.virtual_time import VirtualTimeLoop, run_virtual
 from server.robot.backends.sim.robot import SimulatedRobot
 from server.snapshot import Snapshot
 from server.vision.observation import PoseObservation
 from tests.game.harness import Harness, never, play, scores_for
-from tests.game.vtime import VirtualTimeLoop, run_virtual
 
 
 def test_sessions_are_created_found_and_only_one_plays_at_a_time() -> None:

@@ -9,10 +9,10 @@ import pytest
 from server.game.manager import AlreadyResumed
 from server.game.session.engine import SessionSettings
 from server.game.session.state import Resume
+from server.game.virtual_time import VirtualTimeLoop, run_virtual
 from server.library.rhymes import Rhyme
 from server.snapshot import Snapshot
 from tests.game.harness import Harness
-from tests.game.vtime import VirtualTimeLoop, run_virtual
 
 
 class Journal:

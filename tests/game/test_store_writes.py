@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from server.game.trials.records import InMemoryTrialStore, TrialRecord
+from server.game.virtual_time import VirtualTimeLoop, run_virtual
 from tests.game.harness import Harness, imitate_after
-from tests.game.vtime import VirtualTimeLoop, run_virtual
 
 GATE_TIMEOUT_S = 10.0  # a test that forgets to open the gate fails instead of hanging
 

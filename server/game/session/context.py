@@ -101,6 +101,8 @@ class SessionContext:
         self.owns_clearance = clearance is None
         self.trial_clock = TrialClock()
         self.state = SessionState(robot_connected=robot.is_connected)
+        if settings.plan is not None:  # why each line of the session's script is played
+            self.state.purposes = [step.purpose for step in settings.plan.steps]
         self.timer = SessionTimer()
         # How news reaches the owner from a callback (the owner sets it).
         self.alert_later: Callable[[str, str, dict[str, object]], None] = (

@@ -393,6 +393,8 @@ class LineScript:
             easy = ctx.library.rhyme(ctx.settings.rhyme_id).lines[plan.easy_line]
             lines.insert(following, easy)
             ctx.rhyme = ctx.rhyme.model_copy(update={"lines": lines})
+            if state.purposes is not None:
+                state.purposes.insert(following, "break")
             return following
         if move == "last":
             return len(lines) - 1

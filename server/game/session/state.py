@@ -103,6 +103,7 @@ class SessionState:
     trial: TrialDraft | None = None
     trial_count: int = 0
     breaks: int = 0  # breaks taken on an easy gesture after failures (server/game/session/plan.py)
+    purposes: list[str] | None = None  # each script line's purpose in the plan (None: no plan)
     pending_praise: Praise | None = None
     highlight: bool = False
     alert: dict[str, Any] | None = None
@@ -167,6 +168,11 @@ def current_line(rhyme: Rhyme, state: SessionState) -> Line | None:
     return None
 
 
+def _purpose(state: SessionState) -> str | None:
+    purposes, i = state.purposes, state.line_index
+    return purposes[i] if purposes is not None and 0 <= i < len(purposes) else None
+
+
 def build_snapshot(
     *,
     session_id: str,
@@ -213,6 +219,7 @@ def build_snapshot(
         line_index=state.line_index,
         line_count=len(rhyme.lines),
         line=_line_view(rhyme, line, library, language),
+        purpose=_purpose(state),
         next_line=_line_view(rhyme, next_line, library, language),
         phase=state.phase,
         prompt_level=state.rung,
