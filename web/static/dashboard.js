@@ -32,6 +32,8 @@ const ui = {
   overrideTrial: null,
   lastOverride: null, // the trial whose verdict was just changed: what Undo undoes
   figure: new window.PepperFigure($("robot")),
+  // The next session's proposed plan, for the child and rhyme picked (session-plan.js).
+  plan: new window.ComptinePlan.PlanCard($("plan-box"), (id) => poseLabel(id)),
   lastObservation: 0,
   stateAt: Date.now(), // when the last state arrived (the timer counts on from there)
 };
@@ -88,6 +90,7 @@ function fillLanguages() {
   if (own && langs.includes(own)) $("language-select").value = own;
   warnAboutRhyme(rhyme, child, langs);
   showRhymeFacts(rhyme);
+  ui.plan.load(child ? String(child.id) : null, rhyme ? rhyme.id : null);
 }
 
 // What the picked rhyme asks of the child before it is chosen: how long it is, how many of
@@ -175,6 +178,7 @@ $("setup").addEventListener("submit", (event) => {
     response_window_s: Number(form.get("response_window_s")),
     hold_s: Number(form.get("hold_s")),
     allow_base_turn: form.get("allow_base_turn") === "on",
+    plan: form.get("child_id") ? ui.plan.chosen() : null,
   });
 });
 
