@@ -7,7 +7,8 @@ engine (the session manager, the simulated robot on its worker, the trials and s
 written to the database) on virtual time, and the learning child (server/game/learner.py)
 answering through label-only observations; then the child's targets as the programme
 computes them. One JSON object per session on stdout. The database is SQLite in a
-temporary folder unless ``--data-dir`` names one.
+temporary folder unless ``--data-dir`` names one (its ``comptine.db``, which `comptine serve`
+opens with the same data folder).
 """
 
 from __future__ import annotations
@@ -60,7 +61,8 @@ def simulate(args: argparse.Namespace) -> int:
     with tempfile.TemporaryDirectory(prefix="comptine-simulate-") as scratch:
         folder = Path(args.data_dir or scratch)
         folder.mkdir(parents=True, exist_ok=True)
-        store = open_store(f"sqlite:///{folder / 'simulate.db'}", server_name="simulate")
+        # The server's own file name: `COMPTINE_DATA_DIR=DIR comptine serve` opens it after.
+        store = open_store(f"sqlite:///{folder / 'comptine.db'}", server_name="simulate")
         try:
             _play_all(args, library, rhymes, store)
         finally:

@@ -100,6 +100,8 @@ class SessionContext:
         self.guided = Guided(clearance)
         self.owns_clearance = clearance is None
         self.trial_clock = TrialClock()
+        # The open window's length: the session's, or a time delay's before a first prompt.
+        self.window_s = settings.response_window_s
         self.state = SessionState(robot_connected=robot.is_connected)
         if settings.plan is not None:  # why each line of the session's script is played
             self.state.purposes = [step.purpose for step in settings.plan.steps]
@@ -115,7 +117,7 @@ class SessionContext:
         """Epoch seconds when the open response window closes (None when none is counting)."""
         if self.state.phase != "respond" or not self.trial_clock.running:
             return None
-        remaining = self.settings.response_window_s - self.trial_clock.elapsed(self.clock.now())
+        remaining = self.window_s - self.trial_clock.elapsed(self.clock.now())
         return round(time.time() + max(0.0, remaining), 3)
 
     def snapshot(self) -> Snapshot:

@@ -304,6 +304,7 @@ class LineScript:
         )
         self._feed.reset()
         state.likeness = None
+        ctx.window_s = ctx.settings.response_window_s if window_s is None else window_s
         state.phase = "respond"
         ctx.trial_clock.start(ctx.clock.now(), running=not ctx.attention.out_of_view)
         self._recall_due = ctx.attention.away  # they left during the demonstration
@@ -318,8 +319,7 @@ class LineScript:
                     self._recall_due = False
                     await attract(ctx, now)  # the next attention-getter
                     continue
-                window = ctx.settings.response_window_s if window_s is None else window_s
-                remaining = window - ctx.trial_clock.elapsed(now)
+                remaining = ctx.window_s - ctx.trial_clock.elapsed(now)
                 if remaining <= 1e-3:
                     return None
                 self._wake.clear()
