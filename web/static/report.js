@@ -56,6 +56,27 @@ function unanswered(exc) {
   });
 })();
 
+// A change sent as JSON; the page is drawn again from what the server stored, or the
+// refusal's reason (or why there was no answer) said in ``error``.
+async function sendAndReload(method, url, body, error) {
+  try {
+    const response = await fetch(url, {
+      method,
+      headers: { "Content-Type": "application/json" },
+      body: JSON.stringify(body),
+    });
+    if (response.ok) {
+      window.location.reload();
+      return;
+    }
+    const answer = await response.json().catch(() => ({}));
+    const detail = Array.isArray(answer.detail) ? answer.detail.map((d) => d.msg).join(_("; ")) : answer.detail;
+    error.textContent = refusal(detail, response.status);
+  } catch (exc) {
+    error.textContent = unanswered(exc);
+  }
+}
+
 // A stored trial's verdict corrected, with the reason: the server keeps every change with
 // the trial, and the page is drawn again from what it stored.
 (() => {
@@ -81,22 +102,7 @@ function unanswered(exc) {
     event.preventDefault();
     const url = `/api/history/${encodeURIComponent(dialog.dataset.session)}/trials/${trial}/verdict`;
     const body = { outcome: form.elements.outcome.value, reason: form.elements.reason.value.trim() };
-    try {
-      const response = await fetch(url, {
-        method: "POST",
-        headers: { "Content-Type": "application/json" },
-        body: JSON.stringify(body),
-      });
-      if (response.ok) {
-        window.location.reload();
-        return;
-      }
-      const answer = await response.json().catch(() => ({}));
-      const detail = Array.isArray(answer.detail) ? answer.detail.map((d) => d.msg).join(_("; ")) : answer.detail;
-      error.textContent = refusal(detail, response.status);
-    } catch (exc) {
-      error.textContent = unanswered(exc);
-    }
+    await sendAndReload("POST", url, body, error);
   });
 })();
 
@@ -112,21 +118,6 @@ function unanswered(exc) {
     event.preventDefault();
     error.textContent = "";
     const url = `/api/history/${encodeURIComponent(section.dataset.session)}/note`;
-    try {
-      const response = await fetch(url, {
-        method: "PUT",
-        headers: { "Content-Type": "application/json" },
-        body: JSON.stringify({ text: form.elements.text.value }),
-      });
-      if (response.ok) {
-        window.location.reload();
-        return;
-      }
-      const answer = await response.json().catch(() => ({}));
-      const detail = Array.isArray(answer.detail) ? answer.detail.map((d) => d.msg).join(_("; ")) : answer.detail;
-      error.textContent = refusal(detail, response.status);
-    } catch (exc) {
-      error.textContent = unanswered(exc);
-    }
+    await sendAndReload("PUT", url, { text: form.elements.text.value }, error);
   });
 })();
