@@ -210,7 +210,23 @@ def _override_json(override: Override, language: str) -> dict[str, Any]:
     }
 
 
-def _target_json(course: TargetTrend, labels: Mapping[str, str], language: str) -> dict[str, Any]:
+def _per_rhyme(course: TargetTrend, rhyme_of: Mapping[str, str]) -> list[dict[str, Any]]:
+    """The target's scored and independent trials in each rhyme it was played in, in the
+    order first played: whether a gesture holds in other material (generalisation)."""
+    found: dict[str, dict[str, Any]] = {}
+    for point in course.points:
+        if not point.scored:
+            continue
+        rhyme = rhyme_of.get(point.session_id, "")
+        seen = found.setdefault(rhyme, {"rhyme_id": rhyme, "scored": 0, "independent": 0})
+        seen["scored"] += point.scored
+        seen["independent"] += point.independent
+    return list(found.values())
+
+
+def _target_json(
+    course: TargetTrend, labels: Mapping[str, str], language: str, rhyme_of: Mapping[str, str]
+) -> dict[str, Any]:
     found = course.target
     return {
         "gesture": found.gesture,
@@ -224,6 +240,7 @@ def _target_json(course: TargetTrend, labels: Mapping[str, str], language: str) 
         "why_not_yet": found.why_not_yet,
         "why_text": why_text(found.why, language) if found.why is not None else None,
         "override": _override_json(course.override, language) if course.override else None,
+        "rhymes": _per_rhyme(course, rhyme_of),
         "phases": [
             {
                 "session_id": p.session_id,
@@ -256,8 +273,11 @@ def targets_json(
     and per session its independent share and starting rung; and the mastered count after
     each session."""
     found = trends(report)
+    rhyme_of = {session.session_id: session.rhyme_id for session in report.sessions}
     return {
-        "targets": [_target_json(course, labels, language) for course in found.targets],
+        "targets": [
+            _target_json(course, labels, language, rhyme_of) for course in found.targets
+        ],
         "mastered": [
             {
                 "session_id": c.session_id,

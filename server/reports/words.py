@@ -119,6 +119,8 @@ _WORDS: dict[str, str] = {
     "since": N_("Since"),
     "criterion": N_("Criterion"),
     "status_changes": N_("Status changes"),
+    "per_rhyme": N_("In each rhyme"),
+    "independent_of": N_("{independent} of {scored} independent"),
     "why_not_yet": N_("Not mastered yet"),
     "override": N_("Override"),
     "override_text": N_("set to {status} by {who}, {day}: “{reason}”"),

@@ -8,6 +8,7 @@ from typing import Any
 
 from fastapi.testclient import TestClient
 
+from server.store.models import SessionRow
 from tests.conftest import services_of
 from tests.reports.helpers import DAY_A, add_session
 
@@ -104,3 +105,28 @@ def test_the_plan_is_posted_back_and_a_bad_one_refused_with_its_reason(
     assert missing.status_code == 404
     unknown = client.get(f"/api/children/{child_id}/plan", params={"rhyme_id": "nope"})
     assert unknown.status_code == 404 and "no rhyme" in unknown.text
+
+
+def test_the_report_says_per_rhyme_whether_a_target_holds(client: TestClient) -> None:
+    """Generalisation: the same gesture counted in each rhyme it was played in, French and
+    English, on the child's report."""
+    child_id = _child(client)
+    _seed_mastered_hands_up(client, child_id)
+    store = services_of(client).store
+    assert store is not None
+    with store.sessions() as db:
+        up: tuple[str, int, str, float | None] = ("hands_up", 0, "independent_correct", 1.0)
+        missed: tuple[str, int, str, float | None] = ("hands_up", 3, "no_response", None)
+        add_session(db, "s-en", child_id, DAY_A + timedelta(days=30), [up, missed])
+        row = db.get(SessionRow, "s-en")
+        assert row is not None
+        row.rhyme_id = "hands-up"  # the English version of the same gestures
+        db.commit()
+    report = client.get(f"/api/children/{child_id}/report").json()
+    target = next(t for t in report["programme"]["targets"] if t["gesture"] == "hands_up")
+    assert target["rhymes"] == [
+        {"rhyme_id": "mains-en-lair", "scored": 12, "independent": 12},
+        {"rhyme_id": "hands-up", "scored": 2, "independent": 1},
+    ]
+    page = client.get(f"/reports/children/{child_id}")
+    assert "12 of 12 independent" in page.text and "1 of 2 independent" in page.text
