@@ -275,9 +275,7 @@ def targets_json(
     found = trends(report)
     rhyme_of = {session.session_id: session.rhyme_id for session in report.sessions}
     return {
-        "targets": [
-            _target_json(course, labels, language, rhyme_of) for course in found.targets
-        ],
+        "targets": [_target_json(course, labels, language, rhyme_of) for course in found.targets],
         "mastered": [
             {
                 "session_id": c.session_id,
