@@ -34,7 +34,7 @@ from server.reports.overrides import shown_status
 from server.reports.programme import ProgrammeView, programme_of
 from server.reports.start_points import gesture_history
 from server.store.engine import SessionFactory
-from server.store.report_queries import child_session_rows
+from server.store.report_queries import child_row, child_session_rows
 
 PROBE_SHARE = 0.25  # probes are at most this share of a session's trials
 PROBE_EVERY_FIRST = 2  # sessions in a row probed after mastery ...
@@ -57,14 +57,18 @@ class _Gesture:
 
 
 def propose_plan(
-    sessions: SessionFactory, child_id: int, rhyme: Rhyme, *, cap_s: float = DEFAULT_CAP_S
+    sessions: SessionFactory, child_id: int, rhyme: Rhyme, *, cap_s: float | None = None
 ) -> SessionPlan:
-    """The plan for the child's next session of ``rhyme``.
+    """The plan for the child's next session of ``rhyme``, capped at ``cap_s`` (the child's
+    session length by default, else ten minutes).
 
     Raises:
         KeyError: no such child.
     """
     with sessions() as db:
+        if cap_s is None:
+            minutes = child_row(db, child_id).session_minutes
+            cap_s = DEFAULT_CAP_S if minutes is None else 60.0 * minutes
         programme = programme_of(db, child_id)
         rows = child_session_rows(db, child_id, in_order=True)
         played_rhymes = {(row.rhyme_id, row.id) for row in rows}

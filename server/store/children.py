@@ -38,6 +38,7 @@ EDITABLE = (
     "preferred_language",
     "response_window_s",
     "hold_s",
+    "session_minutes",
 )
 
 
@@ -66,6 +67,7 @@ class ChildRecord:
         preferred_language: what the robot speaks to this child (the rhyme's when None).
         response_window_s: this child's response window (the server's when None).
         hold_s: how long this child must hold a pose (the server's when None).
+        session_minutes: how long this child's planned sessions last at most (10 when None).
         created_at: when the record was made.
         session_count: stored sessions filed under this child.
         last_session_at: when the latest of them was created, if any.
@@ -85,6 +87,7 @@ class ChildRecord:
     response_window_s: float | None
     hold_s: float | None
     created_at: datetime
+    session_minutes: int | None = None
     session_count: int = 0
     last_session_at: datetime | None = None
     owner_id: int | None = None

@@ -178,6 +178,9 @@ class Child(Base):
     hold_s: Mapped[float | None] = mapped_column(
         doc="how long this child must hold a pose; the server's default when null"
     )
+    session_minutes: Mapped[int | None] = mapped_column(
+        Integer, doc="the time cap of this child's planned sessions; 10 minutes when null"
+    )
     owner_id: Mapped[int | None] = mapped_column(
         ForeignKey("therapists.id", ondelete="SET NULL"),
         index=True,

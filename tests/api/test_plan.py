@@ -130,3 +130,19 @@ def test_the_report_says_per_rhyme_whether_a_target_holds(client: TestClient) ->
     ]
     page = client.get(f"/reports/children/{child_id}")
     assert "12 of 12 independent" in page.text and "1 of 2 independent" in page.text
+
+
+def test_the_childs_session_length_caps_their_plans(client: TestClient) -> None:
+    child_id = _child(client)
+    plan_url = f"/api/children/{child_id}/plan"
+    assert client.get(plan_url, params={"rhyme_id": "hands-up"}).json()["plan"]["cap_s"] == 600.0
+    changed = client.patch(f"/api/children/{child_id}", json={"session_minutes": 5})
+    assert changed.status_code == 200 and changed.json()["session_minutes"] == 5
+    assert client.get(plan_url, params={"rhyme_id": "hands-up"}).json()["plan"]["cap_s"] == 300.0
+    asked = client.get(plan_url, params={"rhyme_id": "hands-up", "cap_s": 120})
+    assert asked.json()["plan"]["cap_s"] == 120.0, "a cap asked for wins over the child's"
+    for bad in (0, 61, "5", 2.5):
+        refused = client.patch(f"/api/children/{child_id}", json={"session_minutes": bad})
+        assert refused.status_code == 422, (bad, refused.text)
+    cleared = client.patch(f"/api/children/{child_id}", json={"session_minutes": None})
+    assert cleared.json()["session_minutes"] is None

@@ -5,8 +5,8 @@
 const $ = (id) => document.getElementById(id);
 const form = $("child-form");
 // Optional fields: an empty input means "none" (the server's default for a timing).
-const OPTIONAL = ["birth_year", "preferred_language", "response_window_s", "hold_s"];
-const NUMBERS = new Set(["birth_year", "response_window_s", "hold_s"]);
+const OPTIONAL = ["birth_year", "preferred_language", "response_window_s", "hold_s", "session_minutes"];
+const NUMBERS = new Set(["birth_year", "response_window_s", "hold_s", "session_minutes"]);
 let children = [];
 
 function cell(text) {

@@ -25,8 +25,20 @@ const Programme = (() => {
   let childId = null;
   let shown = null;
 
+  // The gestures' names in the page's language (GET /api/poses), once they arrive; the id
+  // in words until then.
+  const language = Words.language || document.body.dataset.interfaceLanguage || "en";
+  let names = new Map();
+  api("GET", "/api/poses").then((poses) => {
+    names = new Map(poses.map((p) => [p.id, p.labels[language] || p.labels.en || p.id]));
+    if (shown) {
+      renderTargets(shown);
+      renderOverrides(shown);
+    }
+  }).catch(() => {});
+
   function gestureName(id) {
-    return id.replace(/_/g, " ");
+    return names.get(id) || id.replace(/_/g, " ");
   }
 
   // A day as formatWhen writes it (api.js), without the time: 2026-12-22, 22/12/2026.

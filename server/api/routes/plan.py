@@ -15,7 +15,6 @@ from server.api.params import Id
 from server.api.refusal import Refusal
 from server.api.schemas.plan import PlannedLine, PlanProposal
 from server.deps import DbDep, LibraryDep
-from server.game.session.plan import DEFAULT_CAP_S
 from server.i18n.catalogue import N_
 from server.reports.planning import propose_plan
 
@@ -30,8 +29,14 @@ def next_plan(
     library: LibraryDep,
     rhyme_id: Annotated[str, Query(min_length=1, max_length=80, description="the rhyme to play")],
     cap_s: Annotated[
-        float, Query(gt=0, le=3600, description="the session's time cap in seconds")
-    ] = DEFAULT_CAP_S,
+        float | None,
+        Query(
+            gt=0,
+            le=3600,
+            description="the session's time cap in seconds (default: the child's session "
+            "length, else ten minutes)",
+        ),
+    ] = None,
 ) -> PlanProposal:
     """The next session's proposed plan for this child and rhyme: targets being taught
     first, mastered ones as probes, the last trial on a likely success, and the pacing."""

@@ -60,6 +60,15 @@ Window = Annotated[
     # strict: a number, never a boolean taken for 0 or 1
     Field(gt=0, le=120, strict=True, description="seconds; the server's default when null"),
 ]
+Minutes = Annotated[
+    int | None,
+    Field(
+        ge=1,
+        le=60,
+        strict=True,
+        description="the time cap of the child's planned sessions, minutes; 10 when null",
+    ),
+]
 Hold = Annotated[
     float | None,
     Field(ge=0, le=10, strict=True, description="seconds; the server's default when null"),
@@ -78,6 +87,7 @@ class ChildCreate(BaseModel):
     preferred_language: Language = None
     response_window_s: Window = None
     hold_s: Hold = None
+    session_minutes: Minutes = None
 
 
 class ChildUpdate(BaseModel):
@@ -92,6 +102,7 @@ class ChildUpdate(BaseModel):
     preferred_language: Language = None
     response_window_s: Window = None
     hold_s: Hold = None
+    session_minutes: Minutes = None
     # A change is kept with its date (server/store/criteria.py): never cleared, only changed.
     mastery_criterion: CriterionVersion = None
 
