@@ -75,6 +75,8 @@ def test_a_mastered_gesture_is_a_probe_and_the_easy_one_to_end_and_rest_on(
         "words": "Mains en l'air",
     }
     assert proposal["plan"]["easy_line"] == 0 and proposal["plan"]["cap_s"] == 300
+    # Hands on head's successes came at the gestural rung, three in a row: one rung less.
+    assert proposal["start_points"] == {"hands_on_head": {"rung": 1, "delay_s": 0.0}}
     # The same gesture in another rhyme, in English, is the same target: still a probe.
     english = client.get(
         f"/api/children/{child_id}/plan", params={"rhyme_id": "head-shoulders"}

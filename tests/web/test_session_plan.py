@@ -39,8 +39,17 @@ def test_the_form_shows_the_plan_and_the_session_follows_it(paced_server: str) -
         page.click("#plan-steps li:first-child button")
         assert page.locator("#plan-steps li").count() == 32
         assert page.locator("#plan-summary").inner_text().startswith("32 trials")
+        # The therapist starts hands on head at the gestural rung this session.
+        page.click("#plan-box details:nth-of-type(2) summary")
+        page.select_option("#plan-starts select[name=hands_on_head]", "2")
         screenshot(page, "setup-form-plan")
-        page.click("#start-session")
+        with page.expect_request(
+            lambda r: r.url.endswith("/api/sessions") and r.method == "POST"
+        ) as sent:
+            page.click("#start-session")
+        posted = sent.value.post_data_json
+        assert posted["start_points"] == {"hands_on_head": {"rung": 2, "delay_s": 0}}
+        assert len(posted["plan"]["steps"]) == 32
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
         wait_until(page, "() => ui.state && ui.state.line_count === 32")
         assert page.evaluate("ui.state.purpose") == "baseline"

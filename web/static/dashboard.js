@@ -179,6 +179,7 @@ $("setup").addEventListener("submit", (event) => {
     hold_s: Number(form.get("hold_s")),
     allow_base_turn: form.get("allow_base_turn") === "on",
     plan: form.get("child_id") ? ui.plan.chosen() : null,
+    start_points: form.get("child_id") ? ui.plan.chosenStarts() : null,
   });
 });
 

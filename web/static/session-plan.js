@@ -1,7 +1,9 @@
 // The next session's proposed plan on the set-up form (GET /api/children/{id}/plan,
 // server/reports/planning.py): what it teaches, probes and ends on, and its steps, each of
-// which the therapist may take out. The new session follows it unless "Follow the plan" is
-// unchecked (then the rhyme is played as written). Modern JS (the laptop's page).
+// which the therapist may take out; and where each gesture starts on the prompt ladder (from
+// the child's history), which the therapist may change for this session. The new session
+// follows the plan unless "Follow the plan" is unchecked (then the rhyme is played as
+// written). Modern JS (the laptop's page).
 "use strict";
 
 (function (global) {
@@ -50,6 +52,24 @@
       }
     }
 
+    /**
+     * Where each gesture starts this session, as POST /api/sessions takes it, or null (no
+     * proposal: the server proposes from the child's history itself).
+     */
+    chosenStarts() {
+      if (!this.proposal) return null;
+      const starts = {};
+      for (const select of this.box.querySelectorAll("#plan-starts select")) {
+        const rung = Number(select.value);
+        const proposed = this.proposal.start_points[select.name];
+        // The proposed time delay goes with the proposed rung; a rung chosen here starts
+        // without one (the prompt at once).
+        const delay = proposed && proposed.rung === rung ? proposed.delay_s : 0;
+        if (rung > 0) starts[select.name] = { rung, delay_s: delay };
+      }
+      return starts;
+    }
+
     /** The plan the new session plays, or null (none, or not followed). */
     chosen() {
       if (!this.proposal || !this.box.querySelector("#plan-follow").checked) return null;
@@ -77,6 +97,7 @@
         "{n} trials, at most {minutes} min: {parts}; the last on {gesture}.",
         steps.length, { minutes, parts: parts.join(", "), gesture: this.label(last.pose_id) },
       );
+      this.renderStarts(steps);
       const list = this.box.querySelector("#plan-steps");
       list.replaceChildren(...steps.map((step, i) => {
         const li = document.createElement("li");
@@ -93,6 +114,31 @@
       }));
     }
   }
+
+  /** The prompt ladder's levels by number, as the dashboard's ladder names them. */
+  function levels() {
+    return [...document.querySelectorAll("#rungs li[data-level]")].map((li) => ({
+      number: Number(li.dataset.level), name: li.dataset.name,
+    }));
+  }
+
+  PlanCard.prototype.renderStarts = function renderStarts(steps) {
+    const gestures = [...new Set(steps.map((s) => s.pose_id))];
+    const starts = this.proposal.start_points;
+    const list = this.box.querySelector("#plan-starts");
+    list.replaceChildren(...gestures.map((id) => {
+      const label = document.createElement("label");
+      const select = document.createElement("select");
+      select.name = id;
+      for (const level of levels()) select.append(new Option(`${level.number} ${level.name}`, level.number));
+      select.value = String(starts[id] ? starts[id].rung : 0);
+      // Each word on its own line: the catalogue's gathering misses a call inside another's.
+      const waits = _("waits {seconds} s first", { seconds: starts[id] ? starts[id].delay_s : 0 });
+      const delay = starts[id] && starts[id].delay_s ? ` (${waits})` : "";
+      label.append(`${this.label(id)}${delay} `, select);
+      return label;
+    }));
+  };
 
   global.ComptinePlan = { PlanCard, tally };
 })(window);

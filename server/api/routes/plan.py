@@ -15,8 +15,10 @@ from server.api.params import Id
 from server.api.refusal import Refusal
 from server.api.schemas.plan import PlannedLine, PlanProposal
 from server.deps import DbDep, LibraryDep
+from server.game.session.settings import SessionSettings
 from server.i18n.catalogue import N_
 from server.reports.planning import propose_plan
+from server.reports.start_points import proposed_start_points
 
 router = APIRouter(tags=["sessions"])
 NOT_FOUND: dict[int | str, dict[str, Any]] = {404: {"description": "No such child or rhyme"}}
@@ -57,4 +59,8 @@ def next_plan(
         )
         for step in plan.steps
     ]
-    return PlanProposal(child_id=child_id, rhyme_id=rhyme.id, plan=plan, steps=steps)
+    top = int(SessionSettings.model_fields["prompt_rungs"].default)
+    starts = proposed_start_points(db, child_id, [s.pose_id for s in steps], top)
+    return PlanProposal(
+        child_id=child_id, rhyme_id=rhyme.id, plan=plan, steps=steps, start_points=starts
+    )

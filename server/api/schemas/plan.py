@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, Field
 
+from server.game.prompting.fading import StartPoint
 from server.game.session.plan import SessionPlan
 
 
@@ -24,3 +25,7 @@ class PlanProposal(BaseModel):
     rhyme_id: str
     plan: SessionPlan
     steps: list[PlannedLine] = Field(description="the plan's steps with their words and gesture")
+    start_points: dict[str, StartPoint] = Field(
+        description="where each gesture's trials start on the prompt ladder, from the child's "
+        "history (those not named start independent); post them as start_points"
+    )
