@@ -48,6 +48,7 @@ def test_the_form_shows_the_plan_and_the_session_follows_it(paced_server: str) -
         ) as sent:
             page.click("#start-session")
         posted = sent.value.post_data_json
+        assert posted is not None
         assert posted["start_points"] == {"hands_on_head": {"rung": 2, "delay_s": 0}}
         assert len(posted["plan"]["steps"]) == 32
         page.wait_for_selector("#session-status:text-is('running')", timeout=20_000)
