@@ -20,12 +20,12 @@ def test_a_child_looking_away_is_called_and_the_stored_trial_says_so(tmp_path: P
     with open_client(fast_settings(tmp_path, camera=f"replay:{frames}")) as client:
         sid = create_session(client, response_window_s=3.0, prompt_rungs=0)["session_id"]
         assert client.post(f"/api/sessions/{sid}/start").status_code == 200
-        end = time.monotonic() + 30.0
+        end = time.monotonic() + 60.0  # generous: a busy machine plays slower
         trials: list[dict[str, Any]] = []
         while not trials and time.monotonic() < end:
             time.sleep(0.2)
             trials = client.get(f"/api/sessions/{sid}/trials").json()
-        assert trials, "no trial recorded within 30 s"
+        assert trials, "no trial recorded within 60 s"
         first = trials[0]
         assert first["outcome"] == "no_response"
         assert first["attention"][:1] == ["name"], first

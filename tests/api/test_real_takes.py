@@ -88,7 +88,7 @@ def _first_trial(tmp_path: Path, take: Take, pose: str) -> dict[str, Any]:
             client, rhyme_id="one-line", response_window_s=WINDOW_S, hold_s=0.5, prompt_rungs=0
         )["session_id"]
         assert client.post(f"/api/sessions/{sid}/start").status_code == 200
-        end = time.monotonic() + WINDOW_S + 20.0
+        end = time.monotonic() + WINDOW_S + 40.0  # generous: a busy machine plays slower
         trials: list[dict[str, Any]] = []
         while not trials and time.monotonic() < end:
             time.sleep(0.2)

@@ -56,7 +56,9 @@ def test_after_sigterm_the_stop_answers_until_the_robot_is_at_rest(
             assert api.post(f"/api/sessions/{sid}/start").status_code == 200
             fake.wait_call("ALTextToSpeech.say", 20.0)  # playing: the robot speaks
             proc.send_signal(signal.SIGTERM)
-            time.sleep(1.0)  # the robot is being put at rest
+            # The robot is being put at rest (its call reached the robot: on a busy machine
+            # a fixed wait could let the stop come first, and a latched stop refuses the rest).
+            fake.wait_call("ALMotion.rest", 20.0)
             started = time.monotonic()
             stopped = api.post("/api/robot/emergency-stop")
             took = time.monotonic() - started

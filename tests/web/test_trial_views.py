@@ -145,7 +145,7 @@ def test_the_report_pages_count_skips_leave_pauses_out_and_chart_causes(
         meta = page.locator(".meta").inner_text()
         charts = page.locator(".charts img").evaluate_all("(imgs) => imgs.map((i) => i.alt)")
         broken = _images_loaded(page)
-        poses = page.locator("table").nth(1).inner_text()
+        poses = page.locator("table.poses").inner_text()
         _shot(page, "report-child")
         page.goto(f"{url}/reports/sessions/ana-a?lang=en")
         facts = page.locator(".facts").inner_text()
