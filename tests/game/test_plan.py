@@ -76,6 +76,13 @@ def test_three_failures_in_a_row_bring_a_break_on_the_easy_gesture_and_two_end_i
     assert h.records()[-1].outcome == "independent_correct"
 
 
+def test_without_a_mastered_gesture_a_break_is_a_short_rest_and_the_second_ends_it() -> None:
+    h = play(to_the_end, only("hands_up"), plan=plan(1, 2, 3, 1, 2, 3, 1, 0), language="en", **FAST)
+    poses = [r.pose_id for r in h.records()]
+    assert poses == ["hands_on_head", "hands_on_shoulders", "arms_forward"] * 2
+    assert h.robot_said().count("Let's have a little rest, Léo. Breathe with me.") == 1
+
+
 def test_once_the_time_is_up_the_last_step_is_played_then_the_session_ends() -> None:
     steps = [0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 3]
     h = play(

@@ -47,6 +47,7 @@ PHRASES: dict[str, str] = {
     "wave": N_("Hello {name}!"),
     "look": N_("{name}, look at me! I'll show you."),
     "encourage": N_("You can do it, {name}! Try with me."),
+    "rest": N_("Let's have a little rest, {name}. Breathe with me."),
     "intro": N_("Hello {name}! Shall we play together? Watch me."),
     "go_on": N_("Hello again, {name}! Let's go on with the rhyme. Watch me."),
     "outro": N_("All done, {name}. Thank you, goodbye!"),

@@ -58,7 +58,8 @@ class SessionPlan(BaseModel):
     easy_line: int | None = Field(
         default=None,
         ge=0,
-        description="the line a break plays (an easy, mastered gesture); none: a pause",
+        description="the line a break plays (an easy, mastered gesture); none: a short rest "
+        "the robot says, then on",
     )
 
     @model_validator(mode="after")
@@ -107,7 +108,8 @@ def pacing(
 
     Args:
         plan: the session's plan.
-        outcomes: the session's outcomes so far, in order (the last one just recorded).
+        outcomes: the session's outcomes since its last break, in order (the last one just
+            recorded).
         played_s: seconds the session has played (pauses left out).
         breaks_taken: breaks already taken this session.
         at_last: the trial just recorded was the plan's last step (or a break).

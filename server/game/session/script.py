@@ -44,6 +44,7 @@ from server.vision.skeleton import Skeleton
 logger = logging.getLogger(__name__)
 
 TICK_S = 0.1  # how often the response window checks its clock and the child's absence
+REST_S = 10.0  # a break without an easy gesture to play: this long, then on with the plan
 MODEL_HOLD_S = 0.6  # the robot holds the final pose this long before going back to rest
 
 
@@ -363,9 +364,9 @@ class LineScript:
         state.phase = "between"
         ctx.publish_state()
         await ctx.clock.sleep(ctx.settings.between_lines_s)
-        state.goto(self._paced_next())
+        state.goto(await self._paced_next())
 
-    def _paced_next(self) -> int:
+    async def _paced_next(self) -> int:
         """The line after the one just played: the next, or as the plan's pacing says (a
         break on its easy line inserted next, the last step once the time is up, the end
         after the last break)."""
@@ -376,7 +377,7 @@ class LineScript:
         lines = list(ctx.rhyme.lines)
         move = pacing(
             plan,
-            [r.outcome for r in ctx.records],
+            [r.outcome for r in ctx.records[state.rested_at :]],  # failures since a rest
             played_s=ctx.timer.played(ctx.clock.now()),
             breaks_taken=state.breaks,
             at_last=following >= len(lines),
@@ -387,9 +388,13 @@ class LineScript:
         if move == "break":
             # An easy, mastered gesture next, then on with the plan (after the last break
             # the session ends on it: pacing says "end" once it is recorded).
-            state.breaks += 1
-            if plan.easy_line is None:
-                return len(lines) if state.breaks >= plan.breaks else following
+            state.breaks, state.rested_at = state.breaks + 1, len(ctx.records)
+            if plan.easy_line is None:  # nothing mastered to rest on: a pause, then on
+                if state.breaks >= plan.breaks:
+                    return len(lines)
+                await ctx.say(phrase("rest", ctx.language, name=ctx.settings.child_name))
+                await ctx.clock.sleep(REST_S)
+                return following
             easy = ctx.library.rhyme(ctx.settings.rhyme_id).lines[plan.easy_line]
             lines.insert(following, easy)
             ctx.rhyme = ctx.rhyme.model_copy(update={"lines": lines})

@@ -103,6 +103,7 @@ class SessionState:
     trial: TrialDraft | None = None
     trial_count: int = 0
     breaks: int = 0  # breaks taken on an easy gesture after failures (server/game/session/plan.py)
+    rested_at: int = 0  # the records before the last break: failures are counted after them
     purposes: list[str] | None = None  # each script line's purpose in the plan (None: no plan)
     pending_praise: Praise | None = None
     highlight: bool = False
