@@ -63,7 +63,7 @@ class SessionPlan(BaseModel):
     )
 
     @model_validator(mode="after")
-    def _last_is_last(self) -> SessionPlan:
+    def _no_scheduled_breaks(self) -> SessionPlan:
         if any(step.purpose == "break" for step in self.steps):
             raise ValueError("a plan does not schedule breaks: they come from failures")
         return self
