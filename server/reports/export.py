@@ -17,8 +17,10 @@ from server.store.report_queries import (
     child_classifier_models,
     child_codes,
     child_pose_samples,
+    child_programme_rows,
     child_row,
     child_session_rows,
+    notes_by_session,
     row_dict,
     session_row,
     trials_by_session,
@@ -177,8 +179,10 @@ def child_trials_csv(
 def child_document(db: DbSession, child_id: int, *, exported_at: datetime) -> dict[str, Any]:
     """Everything held about a child, as one JSON-ready document.
 
-    Sections: ``child`` (the row), ``sessions`` (each with its ``trials``), ``pose_samples``
-    (skeletons, never images) and ``classifier_models`` (with their evaluations).
+    Sections: ``child`` (the row), ``sessions`` (each with its ``trials`` and its ``notes``,
+    every version), ``pose_samples`` (skeletons, never images), ``classifier_models`` (with
+    their evaluations), ``mastery_criteria`` (each change of the child's criterion) and
+    ``target_overrides`` (the therapist's overrides of a status, withdrawn ones included).
 
     Args:
         db: a database session.
@@ -194,14 +198,25 @@ def child_document(db: DbSession, child_id: int, *, exported_at: datetime) -> di
         sid: [row_dict(t, leave_out=("session_id",)) for t in found]
         for sid, found in trials_by_session(db, [s.id for s in sessions]).items()
     }
+    notes = notes_by_session(db, [s.id for s in sessions])
     samples = child_pose_samples(db, child_id)
     models = child_classifier_models(db, child_id)
+    criteria, overrides = child_programme_rows(db, child_id)
     return {
         "format": EXPORT_FORMAT,
         "version": EXPORT_VERSION,
         "exported_at": exported_at.isoformat(),
         "child": row_dict(child),
-        "sessions": [{**row_dict(s), "trials": trials[s.id]} for s in sessions],
+        "sessions": [
+            {
+                **row_dict(s),
+                "trials": trials[s.id],
+                "notes": [row_dict(n, leave_out=("session_id",)) for n in notes[s.id]],
+            }
+            for s in sessions
+        ],
         "pose_samples": [row_dict(s) for s in samples],
         "classifier_models": [row_dict(m) for m in models],
+        "mastery_criteria": [row_dict(c, leave_out=("child_id",)) for c in criteria],
+        "target_overrides": [row_dict(o, leave_out=("child_id",)) for o in overrides],
     }

@@ -17,7 +17,17 @@ from sqlalchemy.orm import Session
 
 from server.game.trials.score import SCORED_OUTCOMES
 from server.store.engine import get_row
-from server.store.models import Base, Child, ClassifierModel, PoseSample, SessionRow, TrialRow
+from server.store.models import (
+    Base,
+    Child,
+    ClassifierModel,
+    MasteryCriterionRow,
+    PoseSample,
+    SessionNoteRow,
+    SessionRow,
+    TargetOverrideRow,
+    TrialRow,
+)
 
 
 def child_sessions_clause(child_id: int) -> ColumnElement[bool]:
@@ -90,6 +100,37 @@ def child_codes(db: Session, child_ids: Iterable[int]) -> dict[int, str]:
     if not wanted:
         return {}
     return {c.id: c.code for c in db.scalars(select(Child).where(Child.id.in_(wanted)))}
+
+
+def notes_by_session(db: Session, session_ids: list[str]) -> dict[str, list[SessionNoteRow]]:
+    """Each session's note versions, oldest first (every session listed)."""
+    found: dict[str, list[SessionNoteRow]] = {sid: [] for sid in session_ids}
+    if session_ids:
+        rows = db.scalars(
+            select(SessionNoteRow)
+            .where(SessionNoteRow.session_id.in_(session_ids))
+            .order_by(SessionNoteRow.written_at, SessionNoteRow.id)
+        )
+        for row in rows:
+            found[row.session_id].append(row)
+    return found
+
+
+def child_programme_rows(
+    db: Session, child_id: int
+) -> tuple[list[MasteryCriterionRow], list[TargetOverrideRow]]:
+    """The child's criterion changes and status overrides, oldest first."""
+    criteria = db.scalars(
+        select(MasteryCriterionRow)
+        .where(MasteryCriterionRow.child_id == child_id)
+        .order_by(MasteryCriterionRow.changed_at, MasteryCriterionRow.id)
+    )
+    overrides = db.scalars(
+        select(TargetOverrideRow)
+        .where(TargetOverrideRow.child_id == child_id)
+        .order_by(TargetOverrideRow.made_at, TargetOverrideRow.id)
+    )
+    return list(criteria), list(overrides)
 
 
 def child_pose_samples(db: Session, child_id: int) -> list[PoseSample]:

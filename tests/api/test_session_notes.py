@@ -85,3 +85,33 @@ def test_the_summary_page_shows_the_note_and_its_versions(client: TestClient) ->
     page = client.get("/reports/sessions/sess-a?lang=fr").text
     assert "Note de séance" in page and "Second words" in page
     assert "Versions précédentes (1)" in page and "First words &lt;b&gt;bold&lt;/b&gt;" in page
+
+
+def test_the_childs_export_holds_the_notes_the_criterion_and_the_overrides(
+    client: TestClient,
+) -> None:
+    """Everything about a child: the session's note with its versions, each change of the
+    mastery criterion and each override of a status."""
+    seeded = _seed(client)
+    _put(client, "Tired today.")
+    _put(client, "Tired today; better after the break.")
+    chosen = client.patch(f"/api/children/{seeded.child_id}", json={"mastery_criterion": "80%-5-2"})
+    assert chosen.status_code == 200, chosen.text
+    made = client.post(
+        f"/api/children/{seeded.child_id}/programme/overrides",
+        json={"gesture": "hands_on_head", "status": "mastered", "reason": "does it at school"},
+    )
+    assert made.status_code == 201, made.text
+    document = client.get(f"/api/children/{seeded.child_id}/export.json").json()
+    first = next(s for s in document["sessions"] if s["id"] == "sess-a")
+    assert [n["text"] for n in first["notes"]] == [
+        "Tired today.",
+        "Tired today; better after the break.",
+    ]
+    assert [c["version"] for c in document["mastery_criteria"]] == ["80%-5-2"]
+    (override,) = document["target_overrides"]
+    assert (override["gesture"], override["status"], override["reason"]) == (
+        "hands_on_head",
+        "mastered",
+        "does it at school",
+    )
